@@ -1,0 +1,60 @@
+"""A plain name -> class registry that refuses a duplicate name."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from typing import Generic, TypeVar
+
+__all__ = ["Registry"]
+
+T = TypeVar("T")
+
+
+class Registry(Generic[T]):
+    """Map of names to objects, filled by :meth:`register`; a name can be used once.
+
+    Parameters
+    ----------
+    what : str
+        What the registry holds, used in error messages ("friction model").
+    """
+
+    def __init__(self, what: str) -> None:
+        self._what = what
+        self._items: dict[str, T] = {}
+
+    def register(self, name: str) -> Callable[[T], T]:
+        """Decorator that registers an object under ``name``."""
+
+        def decorate(obj: T) -> T:
+            self.add(name, obj)
+            return obj
+
+        return decorate
+
+    def add(self, name: str, obj: T) -> None:
+        """Register ``obj`` under ``name``; a name already taken is an error."""
+        if name in self._items:
+            raise ValueError(f"{self._what} {name!r} is already registered")
+        self._items[name] = obj
+
+    def get(self, name: str) -> T:
+        """The object registered as ``name``; an unknown name lists the known ones."""
+        try:
+            return self._items[name]
+        except KeyError:
+            known = ", ".join(sorted(self._items)) or "(none)"
+            raise KeyError(f"unknown {self._what} {name!r}; known: {known}") from None
+
+    def names(self) -> list[str]:
+        """Registered names, in registration order."""
+        return list(self._items)
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._items
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._items)
+
+    def __len__(self) -> int:
+        return len(self._items)

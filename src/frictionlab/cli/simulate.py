@@ -1,0 +1,150 @@
+"""CLI commands ``scenarios`` and ``simulate``."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+__all__ = ["register"]
+
+
+def _fail(message: str, code: int = 2) -> typer.Exit:
+    typer.echo(f"error: {message}", err=True)
+    return typer.Exit(code=code)
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``scenarios`` and ``simulate`` to ``app``."""
+
+    @app.command()
+    def scenarios() -> None:
+        """List the built-in scenarios."""
+        from frictionlab.sim.paper import SCENARIOS
+
+        for name in SCENARIOS:
+            typer.echo(f"{name:40s} {SCENARIOS.get(name).description}")
+
+    @app.command()
+    def compare(
+        case: Annotated[
+            str, typer.Argument(help="Paper case: coulomb-62.8, lugre-62.8 or lugre-220.")
+        ] = "lugre-62.8",
+        modes: Annotated[
+            str, typer.Option(help="Comma-separated compensation modes.")
+        ] = "none,fixed,adaptive",
+        out: Annotated[Path, typer.Option(help="Output folder.")] = Path("frictionlab-compare"),
+        dt: Annotated[float | None, typer.Option(help="RK4 step, s (default 1e-6).")] = None,
+        t_end: Annotated[
+            float | None, typer.Option("--t-end", help="Simulated time, s (default 20).")
+        ] = None,
+    ) -> None:
+        """Simulate one paper case in several compensation modes; write figure and metrics."""
+        from frictionlab._params import ParameterError
+        from frictionlab.io.atomic import write_text_atomic
+        from frictionlab.plotting import plot_comparison, save_figure
+        from frictionlab.sim.engine import SimulationError
+        from frictionlab.sim.engine import simulate as run
+        from frictionlab.sim.paper import paper_scenario
+
+        try:
+            chosen = [
+                paper_scenario(case, mode.strip()).with_settings(dt=dt, t_end=t_end)
+                for mode in modes.split(",")
+            ]
+        except (KeyError, ParameterError) as exc:
+            raise _fail(str(exc).strip("'\"")) from None
+        results = []
+        for scenario in chosen:
+            try:
+                results.append(run(scenario))
+            except SimulationError as exc:
+                raise _fail(str(exc), code=1) from None
+            m = results[-1].metrics
+            typer.echo(
+                f"{scenario.name:36s} ITAE {m.itae:.4e} rad·s²  IAE {m.iae:.4e} rad·s  "
+                f"max|e| {m.max_abs_error:.3e} rad"
+            )
+        out.mkdir(parents=True, exist_ok=True)
+        metrics = {s.name: r.metrics.as_dict() for s, r in zip(chosen, results, strict=True)}
+        path = out / "metrics.json"
+        write_text_atomic(path, json.dumps(metrics, indent=2, allow_nan=False) + "\n")
+        settings = chosen[0].settings
+        fig = plot_comparison(
+            results,
+            [s.compensator.kind for s in chosen],
+            title=f"paper case {case}: dt = {settings.dt:g} s",
+        )
+        save_figure(fig, out / "figure.png")
+        save_figure(fig, out / "figure.svg")
+        typer.echo(f"wrote {path}, {out / 'figure.png'}, {out / 'figure.svg'}")
+
+    @app.command()
+    def simulate(
+        scenario_file: Annotated[
+            Path | None, typer.Argument(help="TOML scenario file (or use --scenario).")
+        ] = None,
+        scenario: Annotated[
+            str | None, typer.Option("--scenario", "-s", help="Built-in scenario name.")
+        ] = None,
+        out: Annotated[Path, typer.Option(help="Output folder.")] = Path("frictionlab-out"),
+        dt: Annotated[float | None, typer.Option(help="RK4 step, s (default: scenario's).")] = None,
+        t_end: Annotated[
+            float | None, typer.Option("--t-end", help="Simulated time, s (default: scenario's).")
+        ] = None,
+        check_convergence: Annotated[
+            bool,
+            typer.Option(
+                "--check-convergence", help="Rerun at dt/2 and report each metric's change."
+            ),
+        ] = False,
+    ) -> None:
+        """Simulate one scenario; write metrics.json, trace.csv and figure.png into OUT."""
+        from frictionlab._params import ParameterError
+        from frictionlab.io.atomic import write_text_atomic
+        from frictionlab.io.results import save_result, write_metrics_json
+        from frictionlab.sim.convergence import check_convergence as run_check
+        from frictionlab.sim.engine import SimulationError
+        from frictionlab.sim.engine import simulate as run
+        from frictionlab.sim.paper import get_scenario
+        from frictionlab.sim.scenario import load_scenario
+
+        if (scenario is None) == (scenario_file is None):
+            raise _fail("give exactly one of SCENARIO_FILE or --scenario NAME")
+        try:
+            if scenario is not None:
+                chosen = get_scenario(scenario)
+            else:
+                if not scenario_file.is_file():
+                    raise _fail(f"scenario file {scenario_file} does not exist")
+                chosen = load_scenario(scenario_file)
+            chosen = chosen.with_settings(dt=dt, t_end=t_end)
+        except (KeyError, ParameterError) as exc:
+            raise _fail(str(exc).strip("'\"")) from None
+        try:
+            if check_convergence:
+                report = run_check(chosen)
+                result = report.coarse
+            else:
+                result = run(chosen)
+        except SimulationError as exc:
+            raise _fail(str(exc), code=1) from None
+        out.mkdir(parents=True, exist_ok=True)
+        metrics = result.metrics.as_dict()
+        write_metrics_json(metrics, out / "metrics.json")
+        save_result(result, out / "trace.csv")
+        result.plot(path=out / "figure.png")
+        typer.echo(
+            f"{chosen.name}: dt = {chosen.settings.dt:g} s, t_end = {chosen.settings.t_end:g} s"
+        )
+        for key, value in metrics.items():
+            typer.echo(f"  {key:28s} {'n/a' if value is None else f'{value:.8g}'}")
+        if check_convergence:
+            text = report.summary()
+            typer.echo(text)
+            write_text_atomic(out / "convergence.txt", text + "\n")
+        typer.echo(f"wrote {out / 'metrics.json'}, {out / 'trace.csv'}, {out / 'figure.png'}")
+        sys.stdout.flush()

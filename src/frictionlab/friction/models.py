@@ -1,0 +1,208 @@
+"""Friction models: Coulomb, the static Stribeck + viscous map, and LuGre.
+
+Each model is an immutable parameter object (SI units) with
+
+* ``kind`` — its registry name, also the ``model`` key of a scenario file;
+* :meth:`force` — the friction torque at a velocity in steady state (numpy);
+* ``coulomb_level`` — the Coulomb torque ``Fc`` that the paper's observer estimates
+  (as ``a_c = Fc / J``);
+* the numbers the compiled kernel needs (:meth:`kernel_code`, :meth:`kernel_params`).
+
+Sign convention: ``sgn(0) = 0`` (:func:`numpy.sign`); a model with stiction decides its
+own torque at rest through its dynamics (LuGre) and not through ``sgn``.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, ClassVar, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from pydantic import Field, model_validator
+
+from frictionlab._params import Params
+from frictionlab._registry import Registry
+
+__all__ = [
+    "FRICTION_MODELS",
+    "Coulomb",
+    "FrictionModel",
+    "LuGre",
+    "StaticFriction",
+    "StribeckViscous",
+]
+
+FRICTION_MODELS: Registry[type[FrictionModel]] = Registry("friction model")
+
+# Kernel codes; the kernel (frictionlab.sim.kernel) switches on these.
+CODE_COULOMB = 0
+CODE_STRIBECK = 1
+CODE_LUGRE = 2
+
+
+class FrictionModel(Params):
+    """Base of all friction models; see the module docstring for the contract."""
+
+    state_size: ClassVar[int] = 0
+
+    @property
+    def coulomb_level(self) -> float:
+        """Coulomb torque ``Fc``, N·m."""
+        raise NotImplementedError
+
+    def force(self, w: ArrayLike) -> NDArray[np.float64]:
+        """Steady-state friction torque at angular velocity ``w`` (rad/s), N·m."""
+        raise NotImplementedError
+
+    def kernel_code(self) -> int:
+        """Integer code of the model in the compiled kernel."""
+        raise NotImplementedError
+
+    def kernel_params(self) -> tuple[float, float, float, float, float, float]:
+        """``(Fc, Fs, ws, Fv, sigma0, sigma1)`` in the kernel's layout."""
+        raise NotImplementedError
+
+
+@FRICTION_MODELS.register("coulomb")
+class Coulomb(FrictionModel):
+    """Coulomb friction with an optional viscous term, ``F = Fc·sgn(w) + Fv·w``.
+
+    Parameters
+    ----------
+    Fc : float
+        Coulomb torque, N·m, ``Fc >= 0``. Table 2: 0.285.
+    Fv : float
+        Viscous coefficient, N·m·s/rad, ``Fv >= 0``; 0 in the paper's Coulomb case.
+
+    References
+    ----------
+    Paper section 2.1: ``F(w) = J a_c sgn(w)`` with ``a_c = Fc / J``.
+    """
+
+    model: Literal["coulomb"] = "coulomb"
+    Fc: float = Field(ge=0, description="Coulomb torque, N·m (>= 0)")
+    Fv: float = Field(default=0.0, ge=0, description="viscous coefficient, N·m·s/rad (>= 0)")
+
+    @property
+    def coulomb_level(self) -> float:
+        return self.Fc
+
+    def force(self, w: ArrayLike) -> NDArray[np.float64]:
+        w = np.asarray(w, dtype=float)
+        return self.Fc * np.sign(w) + self.Fv * w
+
+    def kernel_code(self) -> int:
+        return CODE_COULOMB
+
+    def kernel_params(self) -> tuple[float, float, float, float, float, float]:
+        return (self.Fc, self.Fc, 1.0, self.Fv, 0.0, 0.0)
+
+
+class _StribeckParams(FrictionModel):
+    """Shared fields and checks of the Stribeck curve (76)."""
+
+    Fc: float = Field(ge=0, description="Coulomb torque, N·m (>= 0)")
+    Fs: float = Field(ge=0, description="stiction (break-away) torque, N·m (>= Fc)")
+    ws: float = Field(gt=0, description="Stribeck velocity, rad/s (> 0)")
+    Fv: float = Field(default=0.0, ge=0, description="viscous coefficient, N·m·s/rad (>= 0)")
+
+    @model_validator(mode="after")
+    def _stiction_above_coulomb(self) -> _StribeckParams:
+        if self.Fs < self.Fc:
+            raise ValueError(f"Fs (stiction, {self.Fs} N·m) must be >= Fc (Coulomb, {self.Fc} N·m)")
+        return self
+
+    @property
+    def coulomb_level(self) -> float:
+        return self.Fc
+
+    def stribeck_curve(self, w: ArrayLike) -> NDArray[np.float64]:
+        """``h(w) = Fc + (Fs - Fc) exp(-(w/ws)^2)``, N·m (paper eq. 76)."""
+        w = np.asarray(w, dtype=float)
+        return self.Fc + (self.Fs - self.Fc) * np.exp(-((w / self.ws) ** 2))
+
+    def force(self, w: ArrayLike) -> NDArray[np.float64]:
+        """Static map (77): ``h(w)·sgn(w) + Fv·w``, N·m."""
+        w = np.asarray(w, dtype=float)
+        return self.stribeck_curve(w) * np.sign(w) + self.Fv * w
+
+
+@FRICTION_MODELS.register("stribeck")
+class StribeckViscous(_StribeckParams):
+    """Static Stribeck + viscous friction, paper eq. (77).
+
+    ``F(w) = [Fc + (Fs - Fc) exp(-(w/ws)^2)] sgn(w) + Fv w``
+
+    Parameters
+    ----------
+    Fc : float
+        Coulomb torque, N·m, ``Fc >= 0``.
+    Fs : float
+        Stiction torque, N·m, ``Fs >= Fc``.
+    ws : float
+        Stribeck velocity, rad/s, ``ws > 0``.
+    Fv : float
+        Viscous coefficient, N·m·s/rad, ``Fv >= 0``.
+    """
+
+    model: Literal["stribeck"] = "stribeck"
+
+    def kernel_code(self) -> int:
+        return CODE_STRIBECK
+
+    def kernel_params(self) -> tuple[float, float, float, float, float, float]:
+        return (self.Fc, self.Fs, self.ws, self.Fv, 0.0, 0.0)
+
+
+@FRICTION_MODELS.register("lugre")
+class LuGre(_StribeckParams):
+    """LuGre dynamic friction, paper eqs. (74)–(76) (Canudas de Wit et al., 1995).
+
+    ``z' = w - sigma0 |w| z / h(w)``, ``F = sigma0 z + sigma1 z' + Fv w``,
+    ``h(w) = Fc + (Fs - Fc) exp(-(w/ws)^2)``.
+
+    Parameters
+    ----------
+    Fc, Fs, ws, Fv : float
+        As in :class:`StribeckViscous`.
+    sigma0 : float
+        Bristle stiffness, N·m/rad, ``sigma0 > 0``. Table 2: 3.5e4.
+    sigma1 : float
+        Bristle damping, N·m·s/rad, ``sigma1 >= 0``. Table 2: 0.1.
+    z0 : float
+        Initial bristle deflection, rad.
+
+    Notes
+    -----
+    In steady sliding (``z' = 0``) the model reduces to the static map (77), which
+    :meth:`force` returns. The bristle stiffness makes the closed loop stiff: explicit
+    RK4 needs a step below about 5e-5 s.
+    """
+
+    model: Literal["lugre"] = "lugre"
+    sigma0: float = Field(gt=0, description="bristle stiffness, N·m/rad (> 0)")
+    sigma1: float = Field(ge=0, description="bristle damping, N·m·s/rad (>= 0)")
+    z0: float = Field(default=0.0, description="initial bristle deflection, rad")
+
+    state_size: ClassVar[int] = 1
+
+    def kernel_code(self) -> int:
+        return CODE_LUGRE
+
+    def kernel_params(self) -> tuple[float, float, float, float, float, float]:
+        return (self.Fc, self.Fs, self.ws, self.Fv, self.sigma0, self.sigma1)
+
+    def bristle_rate(self, w: float, z: float) -> float:
+        """``z'`` of eq. (74), rad/s."""
+        h = float(self.stribeck_curve(w))
+        return w - self.sigma0 * abs(w) * z / h
+
+    def dynamic_force(self, w: float, z: float) -> float:
+        """Friction torque of eq. (75) at velocity ``w`` and bristle state ``z``, N·m."""
+        return self.sigma0 * z + self.sigma1 * self.bristle_rate(w, z) + self.Fv * w
+
+
+StaticFriction = Coulomb | StribeckViscous
+"""The friction models without internal state (usable as a fixed compensation)."""
+
+AnyFriction = Annotated[Coulomb | StribeckViscous | LuGre, Field(discriminator="model")]

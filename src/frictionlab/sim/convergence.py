@@ -1,0 +1,114 @@
+"""Is the step fine enough? Rerun at ``dt/2`` and compare metrics and trajectories.
+
+The paper's closed loop switches (``sgn(w)``), and across a switch fixed-step RK4 is
+first-order: trajectories computed with two step sizes drift slowly apart (on the LuGre
+case, 1e-5 rad over 5 s) while integral metrics agree to about 0.1 %. The report says
+both, so the user can tell which conclusion the step supports.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from frictionlab.sim.engine import simulate
+from frictionlab.sim.result import SimulationResult
+from frictionlab.sim.scenario import Scenario
+
+__all__ = ["ConvergenceReport", "check_convergence"]
+
+
+@dataclass(frozen=True)
+class ConvergenceReport:
+    """Metrics at ``dt`` and ``dt/2`` and how far apart they and the trajectories are.
+
+    Attributes
+    ----------
+    dt : float
+        The step under test, s.
+    coarse, fine : SimulationResult
+        Runs at ``dt`` and ``dt / 2``.
+    relative_change : dict[str, float | None]
+        ``|m(dt) - m(dt/2)| / |m(dt/2)|`` per metric (None where a metric is missing in
+        either run; absolute change where ``m(dt/2) = 0``).
+    max_position_difference : float
+        ``max |theta(dt) - theta(dt/2)|`` over the common samples, rad.
+    tolerance : float
+        Relative change below which a metric counts as converged.
+    """
+
+    dt: float
+    coarse: SimulationResult
+    fine: SimulationResult
+    relative_change: dict[str, float | None]
+    max_position_difference: float
+    tolerance: float
+
+    @property
+    def metrics_converged(self) -> bool:
+        """True when every metric changed by less than ``tolerance``."""
+        return all(v is None or v < self.tolerance for v in self.relative_change.values())
+
+    def summary(self) -> str:
+        """Plain-text report, one metric a line, and a verdict."""
+        lines = [f"convergence check: dt = {self.dt:g} s against dt/2 = {self.dt / 2:g} s"]
+        c, f = self.coarse.metrics.as_dict(), self.fine.metrics.as_dict()
+        for name, change in self.relative_change.items():
+            if change is None:
+                lines.append(f"  {name:28s} n/a")
+            else:
+                lines.append(
+                    f"  {name:28s} {c[name]:<14.8g} {f[name]:<14.8g} rel. change {change:.2e}"
+                )
+        amplitude = float(np.max(np.abs(self.fine["r"]))) or 1.0
+        lines.append(
+            f"  max |theta(dt) - theta(dt/2)| = {self.max_position_difference:.3e} rad "
+            f"({self.max_position_difference / amplitude:.2e} of the reference amplitude)"
+        )
+        verdict = "converged" if self.metrics_converged else "NOT converged"
+        lines.append(
+            f"  metrics {verdict} at tolerance {self.tolerance:g}; trajectories of a switching "
+            "loop drift apart slowly between step sizes, compare metrics rather than late "
+            "trajectories."
+        )
+        return "\n".join(lines)
+
+
+def check_convergence(
+    scenario: Scenario, *, dt: float | None = None, tolerance: float = 1e-2
+) -> ConvergenceReport:
+    """Simulate at ``dt`` and ``dt/2`` and compare.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    dt : float, optional
+        Step under test, s; default the scenario's.
+    tolerance : float
+        Relative change of a metric counted as converged, ``0 < tolerance``.
+    """
+    if not (tolerance > 0 and math.isfinite(tolerance)):
+        raise ValueError(f"tolerance must be a finite number > 0, got {tolerance!r}")
+    dt = scenario.settings.dt if dt is None else dt
+    coarse = simulate(scenario, dt=dt)
+    fine = simulate(scenario, dt=dt / 2)
+    changes: dict[str, float | None] = {}
+    for name, a in coarse.metrics.as_dict().items():
+        b = fine.metrics.as_dict()[name]
+        if a is None or b is None:
+            changes[name] = None
+        else:
+            changes[name] = abs(a - b) / abs(b) if b != 0 else abs(a - b)
+    n = min(coarse.t.size, fine.t.size)
+    common = np.isclose(coarse.t[:n], fine.t[:n], rtol=0, atol=dt / 4)
+    dtheta = np.abs(coarse["theta"][:n] - fine["theta"][:n])[common]
+    return ConvergenceReport(
+        dt=dt,
+        coarse=coarse,
+        fine=fine,
+        relative_change=changes,
+        max_position_difference=float(dtheta.max()) if dtheta.size else math.nan,
+        tolerance=tolerance,
+    )

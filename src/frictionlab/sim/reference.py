@@ -1,0 +1,180 @@
+"""Position references ``r(t)``, rad: square wave, step, sine, and a sampled signal.
+
+Discontinuous references (square wave, step) are held constant over each integration
+step and sampled at the step's midpoint, so a jump falls exactly on the step boundary
+nearest its true time, and the result does not depend on floating-point rounding of
+``n * dt``. Smooth references are evaluated at every Runge–Kutta stage.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from pydantic import Field, field_validator, model_validator
+
+from frictionlab._params import Params
+
+__all__ = ["AnyReference", "Sampled", "Sine", "SquareWave", "Step"]
+
+CODE_SQUARE = 0
+CODE_STEP = 1
+CODE_SINE = 2
+CODE_SAMPLED = 3
+
+_EMPTY = np.zeros(1)
+
+
+class SquareWave(Params):
+    """Square wave ``offset ± amplitude``, starting high at ``t = 0``; zero mean by default.
+
+    Parameters
+    ----------
+    amplitude : float
+        Half the peak-to-peak swing, rad, ``amplitude >= 0``. Paper: 0.02.
+    frequency : float
+        Hz, ``frequency > 0``. Paper: 0.1 (jumps at 5 s, 10 s, 15 s).
+    offset : float
+        Mean value, rad.
+    """
+
+    kind: Literal["square"] = "square"
+    amplitude: float = Field(ge=0, description="amplitude, rad (>= 0)")
+    frequency: float = Field(gt=0, description="frequency, Hz (> 0)")
+    offset: float = Field(default=0.0, description="mean value, rad")
+
+    def kernel_code(self) -> int:
+        return CODE_SQUARE
+
+    def kernel_params(self) -> tuple[float, float, float, float]:
+        return (self.amplitude, self.frequency, self.offset, 0.0)
+
+    def samples(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        return _EMPTY, _EMPTY
+
+    def __call__(self, t: ArrayLike) -> NDArray[np.float64]:
+        """``r(t)``, rad (high on ``[k/f, k/f + 1/(2f))``)."""
+        phase = np.mod(np.asarray(t, dtype=float) * self.frequency, 1.0)
+        return np.where(phase < 0.5, self.offset + self.amplitude, self.offset - self.amplitude)
+
+
+class Step(Params):
+    """Step from ``offset`` to ``offset + amplitude`` at ``time``.
+
+    Parameters
+    ----------
+    amplitude : float
+        Step height, rad.
+    time : float
+        Step time, s, ``time >= 0``.
+    offset : float
+        Initial value, rad.
+    """
+
+    kind: Literal["step"] = "step"
+    amplitude: float = Field(description="step height, rad")
+    time: float = Field(default=0.0, ge=0, description="step time, s (>= 0)")
+    offset: float = Field(default=0.0, description="initial value, rad")
+
+    def kernel_code(self) -> int:
+        return CODE_STEP
+
+    def kernel_params(self) -> tuple[float, float, float, float]:
+        return (self.amplitude, 0.0, self.offset, self.time)
+
+    def samples(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        return _EMPTY, _EMPTY
+
+    def __call__(self, t: ArrayLike) -> NDArray[np.float64]:
+        t = np.asarray(t, dtype=float)
+        return np.where(t >= self.time, self.offset + self.amplitude, self.offset)
+
+
+class Sine(Params):
+    """Sine ``offset + amplitude sin(2 pi frequency t + phase)``.
+
+    Parameters
+    ----------
+    amplitude : float
+        rad, ``amplitude >= 0``.
+    frequency : float
+        Hz, ``frequency > 0``.
+    phase : float
+        rad.
+    offset : float
+        rad.
+    """
+
+    kind: Literal["sine"] = "sine"
+    amplitude: float = Field(ge=0, description="amplitude, rad (>= 0)")
+    frequency: float = Field(gt=0, description="frequency, Hz (> 0)")
+    phase: float = Field(default=0.0, description="phase, rad")
+    offset: float = Field(default=0.0, description="mean value, rad")
+
+    def kernel_code(self) -> int:
+        return CODE_SINE
+
+    def kernel_params(self) -> tuple[float, float, float, float]:
+        return (self.amplitude, self.frequency, self.offset, self.phase)
+
+    def samples(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        return _EMPTY, _EMPTY
+
+    def __call__(self, t: ArrayLike) -> NDArray[np.float64]:
+        t = np.asarray(t, dtype=float)
+        return self.offset + self.amplitude * np.sin(2 * np.pi * self.frequency * t + self.phase)
+
+
+class Sampled(Params):
+    """A user-supplied sampled reference, linearly interpolated, held outside its span.
+
+    Parameters
+    ----------
+    t : list of float
+        Sample times, s, strictly increasing, at least two.
+    r : list of float
+        Positions, rad, same length as ``t``.
+    """
+
+    kind: Literal["sampled"] = "sampled"
+    t: tuple[float, ...] = Field(description="sample times, s (strictly increasing)")
+    r: tuple[float, ...] = Field(description="positions, rad")
+
+    @field_validator("t")
+    @classmethod
+    def _increasing(cls, t: tuple[float, ...]) -> tuple[float, ...]:
+        if len(t) < 2:
+            raise ValueError("needs at least two samples")
+        if np.any(np.diff(t) <= 0):
+            raise ValueError("sample times must be strictly increasing")
+        return t
+
+    @model_validator(mode="after")
+    def _same_length(self) -> Sampled:
+        if len(self.t) != len(self.r):
+            raise ValueError(f"t and r must have the same length ({len(self.t)} != {len(self.r)})")
+        return self
+
+    @classmethod
+    def from_arrays(cls, t: ArrayLike, r: ArrayLike) -> Sampled:
+        """Build from two 1-D arrays (s, rad)."""
+        t_arr = np.asarray(t, dtype=float).ravel()
+        r_arr = np.asarray(r, dtype=float).ravel()
+        return cls(t=tuple(t_arr.tolist()), r=tuple(r_arr.tolist()))
+
+    def kernel_code(self) -> int:
+        return CODE_SAMPLED
+
+    def kernel_params(self) -> tuple[float, float, float, float]:
+        return (0.0, 0.0, 0.0, 0.0)
+
+    def samples(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        return np.asarray(self.t, dtype=float), np.asarray(self.r, dtype=float)
+
+    def __call__(self, t: ArrayLike) -> NDArray[np.float64]:
+        ts, rs = self.samples()
+        return np.interp(np.asarray(t, dtype=float), ts, rs)
+
+
+AnyReference = Annotated[SquareWave | Step | Sine | Sampled, Field(discriminator="kind")]

@@ -1,0 +1,234 @@
+"""The immutable result of one simulation: trace, metrics, plots and file formats."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from types import MappingProxyType
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from frictionlab.friction.models import LuGre
+from frictionlab.observers.compensators import (
+    AdaptiveObserver,
+    FriedlandPark,
+    NoCompensation,
+)
+from frictionlab.sim import kernel
+from frictionlab.sim.metrics import percent_overshoot, settling_time
+
+if TYPE_CHECKING:
+    import pandas
+    import xarray
+    from matplotlib.figure import Figure
+
+    from frictionlab.sim.scenario import Scenario
+
+__all__ = ["SERIES", "UNITS", "Metrics", "SimulationResult"]
+
+SERIES = ("t", "r", "r_f", "theta", "w", "w_hat", "a_c_hat", "friction", "friction_hat", "u", "e")
+"""Names of the recorded series, in the column order of ``trace.csv``."""
+
+UNITS = {
+    "t": "s",
+    "r": "rad",
+    "r_f": "rad",
+    "theta": "rad",
+    "w": "rad/s",
+    "w_hat": "rad/s",
+    "a_c_hat": "rad/s^2",
+    "friction": "N m",
+    "friction_hat": "N m",
+    "u": "N m",
+    "e": "rad",
+    "z": "rad",
+}
+
+DESCRIPTIONS = {
+    "t": "time",
+    "r": "reference position",
+    "r_f": "pre-filtered reference (73)",
+    "theta": "position",
+    "w": "angular velocity",
+    "w_hat": "observer velocity estimate (2); NaN where the compensator has none",
+    "a_c_hat": "compensator's Coulomb coefficient Fc/J estimate",
+    "friction": "plant friction torque F",
+    "friction_hat": "compensation torque F_hat",
+    "u": "control torque u = u_p + F_hat",
+    "e": "tracking error e = r_f - theta",
+    "z": "LuGre bristle deflection",
+}
+
+
+@dataclass(frozen=True)
+class Metrics:
+    """Scalar measures of one run.
+
+    Attributes
+    ----------
+    itae : float
+        ``∫ t |e| dt``, rad·s² (68), trapezoid rule on the full RK4 grid.
+    iae : float
+        ``∫ |e| dt``, rad·s.
+    rms_error : float
+        ``sqrt(∫ e² dt / t_end)``, rad.
+    max_abs_error : float
+        ``max |e|`` on the full RK4 grid, rad.
+    final_a_c_hat : float or None
+        The compensator's ``a_c`` at ``t_end``, rad/s² (fixed compensation: its
+        ``Fc_hat / J``); None without compensation.
+    a_c_hat_settling_time : float or None
+        2 % settling time of ``a_c_hat`` towards the plant's ``Fc / J``, s, for the
+        estimating compensators (adaptive, Friedland–Park); None where it does not
+        apply or the estimate has not settled by ``t_end``.
+    a_c_hat_overshoot_percent : float or None
+        Percent overshoot of ``a_c_hat`` past ``Fc / J``, same conditions.
+    """
+
+    itae: float
+    iae: float
+    rms_error: float
+    max_abs_error: float
+    final_a_c_hat: float | None
+    a_c_hat_settling_time: float | None
+    a_c_hat_overshoot_percent: float | None
+
+    def as_dict(self) -> dict[str, float | None]:
+        """The metrics as a plain dict (None for a metric that does not apply)."""
+        return asdict(self)
+
+
+def _readonly(a: NDArray[np.float64]) -> NDArray[np.float64]:
+    a = np.ascontiguousarray(a)
+    a.flags.writeable = False
+    return a
+
+
+@dataclass(frozen=True, eq=False)
+class SimulationResult:
+    """Trace and metrics of one run; immutable (its arrays are read-only).
+
+    Attributes
+    ----------
+    scenario : Scenario
+        What was simulated, with the settings used.
+    series : Mapping[str, ndarray]
+        Each series of :data:`SERIES` (plus ``z`` for LuGre), shape (n,), SI units
+        (:data:`UNITS`).
+    metrics : Metrics
+    """
+
+    scenario: Scenario
+    series: Mapping[str, NDArray[np.float64]]
+    metrics: Metrics
+
+    @classmethod
+    def from_kernel(
+        cls, scenario: Scenario, out: NDArray[np.float64], fine_metrics: NDArray[np.float64]
+    ) -> SimulationResult:
+        """Wrap the kernel's trace array and fine-grid metrics."""
+        names = list(SERIES)
+        if isinstance(scenario.friction, LuGre):
+            names.append("z")
+        columns = {name: kernel.OUT_COLUMNS.index(name) for name in names}
+        series = {name: _readonly(out[:, col].copy()) for name, col in columns.items()}
+        t_end = scenario.settings.n_steps * scenario.settings.dt
+        metrics = _metrics(scenario, series, fine_metrics, t_end)
+        return cls(scenario=scenario, series=MappingProxyType(series), metrics=metrics)
+
+    def __getitem__(self, name: str) -> NDArray[np.float64]:
+        return self.series[name]
+
+    @property
+    def t(self) -> NDArray[np.float64]:
+        """Sample times, s."""
+        return self.series["t"]
+
+    @property
+    def coulomb_target(self) -> float:
+        """The plant's Coulomb coefficient ``Fc / J``, rad/s² (what ``a_c_hat`` aims at)."""
+        return self.scenario.friction.coulomb_level / self.scenario.plant.J
+
+    def lyapunov(self) -> NDArray[np.float64]:
+        """The observer's Lyapunov function (7), ``V = e_w²/2 + e_a²/(2L)``, per sample.
+
+        Only for the adaptive observer; ``e_a = Fc/J - a_c_hat`` uses the plant's
+        Coulomb level, so ``V`` is non-increasing on the pure Coulomb plant (11).
+        """
+        comp = self.scenario.compensator
+        if not isinstance(comp, AdaptiveObserver):
+            raise TypeError("the Lyapunov function (7) is defined for the adaptive observer")
+        e_w = self["w"] - self["w_hat"]
+        e_a = self.coulomb_target - self["a_c_hat"]
+        return 0.5 * e_w**2 + 0.5 * e_a**2 / comp.L
+
+    def plot(self, path: str | Path | None = None, **kwargs: Any) -> Figure:
+        """Figure of position, error, friction estimate; saved to ``path`` if given.
+
+        See :func:`frictionlab.plotting.plot_result` for the keywords.
+        """
+        from frictionlab.plotting import plot_result
+
+        return plot_result(self, path=path, **kwargs)
+
+    def to_xarray(self) -> xarray.Dataset:
+        """The trace as an :class:`xarray.Dataset` on coordinate ``t``, metrics as attrs."""
+        import xarray as xr
+
+        data_vars = {
+            name: ("t", np.asarray(values), {"units": UNITS[name], "long_name": DESCRIPTIONS[name]})
+            for name, values in self.series.items()
+            if name != "t"
+        }
+        attrs = {
+            "scenario": self.scenario.model_dump_json(),
+            "dt": self.scenario.settings.dt,
+        }
+        for key, value in self.metrics.as_dict().items():
+            attrs[f"metric_{key}"] = math.nan if value is None else value
+        return xr.Dataset(
+            data_vars,
+            coords={"t": ("t", np.asarray(self.t), {"units": "s", "long_name": "time"})},
+            attrs=attrs,
+        )
+
+    def to_pandas(self) -> pandas.DataFrame:
+        """The trace as a :class:`pandas.DataFrame`, one column per series (``t`` included)."""
+        import pandas as pd
+
+        return pd.DataFrame({name: np.asarray(v) for name, v in self.series.items()})
+
+    def save(self, path: str | Path) -> Path:
+        """Save the trace; the format follows the suffix: ``.csv``, ``.nc``, ``.mat``."""
+        from frictionlab.io.results import save_result
+
+        return save_result(self, path)
+
+
+def _metrics(
+    scenario: Scenario,
+    series: Mapping[str, NDArray[np.float64]],
+    fine: NDArray[np.float64],
+    t_end: float,
+) -> Metrics:
+    comp = scenario.compensator
+    a_c_hat = series["a_c_hat"]
+    final = None if isinstance(comp, NoCompensation) else float(a_c_hat[-1])
+    ts = po = None
+    target = scenario.friction.coulomb_level / scenario.plant.J
+    if isinstance(comp, AdaptiveObserver | FriedlandPark) and target > 0:
+        ts = settling_time(series["t"], a_c_hat, target)
+        po = percent_overshoot(a_c_hat, target)
+    return Metrics(
+        itae=float(fine[kernel.M_ITAE]),
+        iae=float(fine[kernel.M_IAE]),
+        rms_error=float(math.sqrt(fine[kernel.M_ISE] / t_end)),
+        max_abs_error=float(fine[kernel.M_MAXABS]),
+        final_a_c_hat=final,
+        a_c_hat_settling_time=ts,
+        a_c_hat_overshoot_percent=po,
+    )

@@ -1,0 +1,78 @@
+"""Results out: CSV, netCDF, .mat, JSON; conversion to xarray and pandas; atomic writes."""
+
+import json
+
+import numpy as np
+import pytest
+import scipy.io
+import xarray as xr
+
+import frictionlab as fl
+from frictionlab.io import atomic_directory, atomic_path, save_result, write_metrics_json
+from frictionlab.sim.result import SERIES
+
+
+@pytest.fixture(scope="module")
+def lugre_result():
+    return fl.simulate(fl.get_scenario("paper-lugre-62.8-adaptive"), t_end=0.2, dt=1e-6)
+
+
+def test_series_and_containers(lugre_result):
+    assert list(lugre_result.series) == [*SERIES, "z"]
+    frame = lugre_result.to_pandas()
+    assert list(frame.columns) == [*SERIES, "z"]
+    assert len(frame) == 201  # 0.2 s at 1 kHz, both ends
+    ds = lugre_result.to_xarray()
+    assert ds["theta"].attrs["units"] == "rad"
+    assert ds.attrs["metric_itae"] == pytest.approx(lugre_result.metrics.itae)
+    with pytest.raises(ValueError):
+        lugre_result["theta"][0] = 1.0  # read-only arrays
+
+
+def test_e_is_rf_minus_theta(lugre_result):
+    np.testing.assert_allclose(lugre_result["e"], lugre_result["r_f"] - lugre_result["theta"])
+
+
+def test_file_round_trips(lugre_result, tmp_path):
+    csv = save_result(lugre_result, tmp_path / "trace.csv")
+    table = np.genfromtxt(csv, delimiter=",", names=True)
+    np.testing.assert_allclose(table["theta"], lugre_result["theta"], rtol=1e-9, atol=1e-15)
+    nc = save_result(lugre_result, tmp_path / "trace.nc")
+    with xr.open_dataset(nc, engine="scipy") as ds:
+        np.testing.assert_array_equal(ds["a_c_hat"].values, lugre_result["a_c_hat"])
+    mat = scipy.io.loadmat(save_result(lugre_result, tmp_path / "trace.mat"))
+    np.testing.assert_array_equal(mat["w"].ravel(), lugre_result["w"])
+    with pytest.raises(ValueError, match="unknown result format"):
+        save_result(lugre_result, tmp_path / "trace.xlsx")
+
+
+def test_metrics_json_has_null_not_nan(tmp_path):
+    path = write_metrics_json({"itae": 1.0, "a_c_hat_settling_time": None}, tmp_path / "m.json")
+    assert json.loads(path.read_text()) == {"itae": 1.0, "a_c_hat_settling_time": None}
+    with pytest.raises(ValueError, match="not finite"):
+        write_metrics_json({"itae": float("nan")}, tmp_path / "bad.json")
+    assert not (tmp_path / "bad.json").exists()
+
+
+def test_failed_write_leaves_the_old_file(tmp_path):
+    target = tmp_path / "data.txt"
+    target.write_text("old")
+    with pytest.raises(RuntimeError), atomic_path(target) as tmp:
+        tmp.write_text("half")
+        raise RuntimeError("disk full")
+    assert target.read_text() == "old"
+    assert [p.name for p in tmp_path.iterdir()] == ["data.txt"]
+
+
+def test_failed_directory_write_leaves_the_old_folder(tmp_path):
+    folder = tmp_path / "results"
+    with atomic_directory(folder) as staging:
+        (staging / "a.txt").write_text("first")
+    with pytest.raises(RuntimeError), atomic_directory(folder) as staging:
+        (staging / "a.txt").write_text("second")
+        raise RuntimeError("crash half-way")
+    assert (folder / "a.txt").read_text() == "first"
+    with atomic_directory(folder) as staging:
+        (staging / "b.txt").write_text("third")
+    assert sorted(p.name for p in folder.iterdir()) == ["b.txt"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["results"]

@@ -1,0 +1,62 @@
+"""The paper's adaptive observer on the Coulomb plant: convergence and Lyapunov (7)."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import frictionlab as fl
+
+
+def test_estimate_reaches_fc_over_j_by_5_s(paper_coulomb_adaptive_5s):
+    result = paper_coulomb_adaptive_5s
+    target = 0.285 / 3.8623e-4  # Fc / J of Table 2 = 737.90 rad/s^2
+    assert result.coulomb_target == pytest.approx(target, rel=1e-12)
+    assert target == pytest.approx(737.9, abs=0.05)
+    assert result.metrics.final_a_c_hat == pytest.approx(target, rel=1e-3)  # issue: 0.1 %
+    late = result.t >= 4.0
+    assert np.all(np.abs(result["a_c_hat"][late] / target - 1) < 1e-3)
+
+
+PAPER_OBSERVER = fl.AdaptiveObserver(K=72.0, L=1296.0)
+
+
+def _lyapunov_growth(dt, compensator=PAPER_OBSERVER, t_end=2.0):
+    """Sum of the increases of V (7) between 10 kHz samples, and V(0)."""
+    scenario = fl.get_scenario("paper-coulomb-62.8-adaptive").model_copy(
+        update={"compensator": compensator}
+    )
+    V = fl.simulate(scenario, t_end=t_end, dt=dt, output_rate=1e4).lyapunov()
+    increments = np.diff(V)
+    return increments[increments > 0].sum(), V[0], V[-1]
+
+
+def test_lyapunov_function_grows_only_by_integration_error():
+    # (11): V' = -K e_w^2 <= 0 holds in continuous time, also in stick (Filippov). Fixed-step
+    # RK4 across the sgn(w) switches of the stuck axis is first order, so V may rise by an
+    # amount that halves with dt. Measured: 1.1e-3 at dt = 1 us, 2.7e-3 at 2 us (V(0) = 210).
+    growth_1, V0, V_end = _lyapunov_growth(1e-6)
+    growth_2, _, _ = _lyapunov_growth(2e-6)
+    assert V0 == pytest.approx(737.9022862**2 / (2 * 1296), rel=1e-9)  # e_a(0)^2 / (2L)
+    assert growth_1 < 1e-5 * V0
+    assert 1.6 < growth_2 / growth_1 < 3.0  # first-order: it is integration error
+    assert V_end < 1e-6 * V0
+
+
+@settings(max_examples=10, deadline=None)
+@given(K=st.floats(5.0, 400.0), L=st.floats(50.0, 40_000.0))
+def test_lyapunov_nonincreasing_for_any_gains(K, L):
+    observer = fl.AdaptiveObserver(K=K, L=L)
+    growth_1, V0, _ = _lyapunov_growth(1e-6, observer, t_end=0.3)
+    growth_2, _, _ = _lyapunov_growth(2e-6, observer, t_end=0.3)
+    # Any rise of V is integration error: tiny, or first order in dt (halves with dt).
+    assert growth_1 < 1e-3 * V0
+    assert growth_1 < 1e-12 * V0 or 1.4 < growth_2 / growth_1 < 3.0
+
+
+def test_settling_and_overshoot_metrics_of_the_estimate(paper_coulomb_adaptive_5s):
+    m = paper_coulomb_adaptive_5s.metrics
+    # zeta = 1 by (62)-(63): no overshoot in theory; the switching adds little.
+    assert m.a_c_hat_overshoot_percent < 1.0
+    # (66) promises 6/36 = 0.167 s; switching slows it (paper fig. 3), but not tenfold.
+    assert 0.1 < m.a_c_hat_settling_time < 1.7
