@@ -64,25 +64,21 @@ def test_unknown_parameter_is_an_error():
 
 
 def test_kernel_friction_matches_model_formulas():
-    lugre = LuGre(**TABLE_2)
-    codes = [
-        (Coulomb(Fc=0.285, Fv=0.018), 0),
-        (StribeckViscous(**{k: v for k, v in TABLE_2.items() if not k.startswith("sigma")}), 1),
-        (lugre, 2),
-    ]
+    import frictionlab as fl
+    from frictionlab.sim.engine import kernel_inputs
+
+    static = {k: v for k, v in TABLE_2.items() if not k.startswith("sigma")}
+    models = [Coulomb(Fc=0.285, Fv=0.018), StribeckViscous(**static), LuGre(**TABLE_2)]
     rng = np.random.default_rng(3)
-    for model, code in codes:
+    for code, model in enumerate(models):
         assert model.kernel_code() == code
-        Fc, Fs, ws, Fv, s0, s1 = model.kernel_params()
-        p = [0.0] * kernel.N_PARAMS
-        p[kernel.P_FC], p[kernel.P_FS], p[kernel.P_WS], p[kernel.P_FV] = Fc, Fs, ws, Fv
-        p[kernel.P_S0], p[kernel.P_S1], p[kernel.P_INV_WS] = s0, s1, 1.0 / ws
-        p = tuple(p)
+        scenario = fl.get_scenario("paper-lugre-62.8-none").model_copy(update={"friction": model})
+        inputs = kernel_inputs(scenario)
         for w, z in zip(rng.normal(0, 0.05, 50), rng.normal(0, 5e-6, 50), strict=True):
-            F, dz = kernel.friction_torque(code, p, w, z)
+            F, dz = kernel.friction_torque(code, inputs["p"], w, z, inputs["gtab"])
             if code == 2:
-                assert F == pytest.approx(lugre.dynamic_force(w, z), rel=1e-12, abs=1e-15)
-                assert dz == pytest.approx(lugre.bristle_rate(w, z), rel=1e-12, abs=1e-15)
+                assert F == pytest.approx(model.dynamic_force(w, z), rel=1e-12, abs=1e-15)
+                assert dz == pytest.approx(model.bristle_rate(w, z), rel=1e-12, abs=1e-15)
             else:
                 assert F == pytest.approx(float(model.force(w)), rel=1e-12)
                 assert dz == 0.0

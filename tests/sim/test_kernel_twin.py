@@ -91,14 +91,8 @@ def _params(scenario):
 def test_evaluate_and_rk4_step_match_py_func(scenario):
     inputs = _params(scenario)
     rng = np.random.default_rng(7)
-    args = (
-        inputs["p"],
-        inputs["fcode"],
-        inputs["ccode"],
-        inputs["rcode"],
-        inputs["prefilter"],
-        inputs["ts"],
-        inputs["rs"],
+    args = tuple(
+        inputs[k] for k in ("p", "fcode", "ccode", "rcode", "prefilter", "ts", "rs", "gtab")
     )
     for _ in range(20):
         x = tuple(rng.normal(0, 1, kernel.N_STATES) * [0.01, 0.5, 1e-6, 0.01, 0.1, 1e-3, 0.5, 500])

@@ -163,7 +163,9 @@ class LuGre(_StribeckParams):
 
     Parameters
     ----------
-    Fc, Fs, ws, Fv : float
+    Fc : float
+        Coulomb torque, N·m, ``Fc > 0`` (``h(w)`` of (76) divides in (74)).
+    Fs, ws, Fv : float
         As in :class:`StribeckViscous`.
     sigma0 : float
         Bristle stiffness, N·m/rad, ``sigma0 > 0``. Table 2: 3.5e4.
@@ -180,6 +182,7 @@ class LuGre(_StribeckParams):
     """
 
     model: Literal["lugre"] = "lugre"
+    Fc: float = Field(gt=0, description="Coulomb torque, N·m (> 0: h(w) of (76) must not vanish)")
     sigma0: float = Field(gt=0, description="bristle stiffness, N·m/rad (> 0)")
     sigma1: float = Field(ge=0, description="bristle damping, N·m·s/rad (>= 0)")
     z0: float = Field(default=0.0, description="initial bristle deflection, rad")

@@ -9,6 +9,7 @@ from frictionlab.observers.compensators import AdaptiveObserver, FriedlandPark
 from frictionlab.sim import kernel
 from frictionlab.sim.result import SimulationResult
 from frictionlab.sim.scenario import Scenario
+from frictionlab.sim.tables import inverse_stribeck_table
 
 __all__ = ["SimulationError", "kernel_inputs", "simulate"]
 
@@ -24,7 +25,8 @@ def kernel_inputs(scenario: Scenario) -> dict:
     -------
     dict
         Keys ``x0`` (ndarray, shape (8,)), ``p`` (tuple of ``kernel.N_PARAMS`` floats),
-        ``fcode``, ``ccode``, ``rcode``, ``prefilter`` (int), ``ts``, ``rs`` (ndarray).
+        ``fcode``, ``ccode``, ``rcode``, ``prefilter`` (int), ``ts``, ``rs``, ``gtab``
+        (ndarray).
     """
     plant = scenario.plant
     J = plant.J
@@ -40,6 +42,7 @@ def kernel_inputs(scenario: Scenario) -> dict:
         rA, rF, rO, rP,
         1.0 / J, 1.0 / ws, 1.0 / pid.Kd if pid.Kd > 0 else 0.0, 1.0 / cJ,
         1.0 / c2 if c2 > 0 else 0.0,
+        *_lugre_table_params(scenario.friction),
     )  # fmt: skip
     assert len(p) == kernel.N_PARAMS
     p = tuple(float(v) for v in p)
@@ -63,7 +66,25 @@ def kernel_inputs(scenario: Scenario) -> dict:
         "prefilter": int(pid.prefilter),
         "ts": np.ascontiguousarray(ts, dtype=float),
         "rs": np.ascontiguousarray(rs, dtype=float),
+        "gtab": _lugre_table(scenario.friction)[0],
     }
+
+
+_NO_TABLE = (np.zeros((1, 6)), 0.0, 0)
+
+
+def _lugre_table(friction) -> tuple[np.ndarray, float, int]:
+    if isinstance(friction, LuGre):
+        return inverse_stribeck_table(friction.Fc, friction.Fs)
+    return _NO_TABLE
+
+
+def _lugre_table_params(friction) -> tuple[float, float, float]:
+    """``(P_TAB_SCALE, P_TAB_N, P_INV_FC)``: table units per rad/s, intervals, 1/Fc."""
+    if not isinstance(friction, LuGre):
+        return (0.0, 0.0, 0.0)
+    _, per_unit_v, n = _lugre_table(friction)
+    return (per_unit_v / friction.ws, float(n), 1.0 / friction.Fc)
 
 
 def simulate(
@@ -102,7 +123,8 @@ def simulate(
     last_state = np.zeros(kernel.N_STATES)
     status, n_done = kernel.simulate_kernel(
         inputs["x0"], inputs["p"], inputs["fcode"], inputs["ccode"], inputs["rcode"],
-        inputs["prefilter"], inputs["ts"], inputs["rs"], settings.dt, n_steps, decimation,
+        inputs["prefilter"], inputs["ts"], inputs["rs"], inputs["gtab"], settings.dt, n_steps,
+        decimation,
         out, metrics, last_state,
     )  # fmt: skip
     if status != kernel.STATUS_OK:

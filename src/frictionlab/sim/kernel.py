@@ -7,7 +7,7 @@ State vector, shape (8,)::
     2 z       LuGre bristle deflection, rad    6 obs0    w_hat (adaptive) or z (Friedland–Park)
     3 rf      pre-filtered reference, rad      7 obs1    a_c_hat (adaptive)
 
-Parameter tuple ``p``, 24 floats (see ``P_*`` below). The integer codes select the
+Parameter tuple ``p``, 27 floats (see ``P_*`` below). The integer codes select the
 friction model, the compensator and the reference; ``prefilter`` is 0 or 1. Unused
 states keep a zero derivative, so one kernel serves every combination.
 
@@ -30,7 +30,9 @@ P_C0, P_C1, P_C2, P_C3, P_CJ = 10, 11, 12, 13, 14
 P_RA, P_RF, P_RO, P_RP = 15, 16, 17, 18
 # Reciprocals, so that the stage's critical path holds one data-dependent division (z/h).
 P_INV_J, P_INV_WS, P_INV_KD, P_INV_CJ, P_INV_CWS = 19, 20, 21, 22, 23
-N_PARAMS = 24
+# LuGre's 1/h(w) table (frictionlab.sim.tables): intervals per unit |w|, count, 1/Fc.
+P_TAB_SCALE, P_TAB_N, P_INV_FC = 24, 25, 26
+N_PARAMS = 27
 N_STATES = 8
 
 STATE_NAMES = ("theta", "w", "z", "r_f", "r_f_dot", "pid_integral", "observer_0", "observer_1")
@@ -97,18 +99,33 @@ def stribeck_torque(w: float, Fc: float, Fs: float, inv_ws: float) -> float:
 
 
 @njit(cache=_CACHE, error_model="numpy", fastmath=_FASTMATH, inline="always")
-def friction_torque(code: int, p: tuple, w: float, z: float) -> tuple[float, float]:
-    """Plant friction ``(F, z')`` for model ``code`` at velocity ``w``, bristle state ``z``."""
+def friction_torque(code: int, p: tuple, w: float, z: float, gtab) -> tuple[float, float]:
+    """Plant friction ``(F, z')`` for model ``code`` at velocity ``w``, bristle state ``z``.
+
+    LuGre reads ``1/h(w)`` from the table ``gtab`` (shape (n, 6), see
+    :mod:`frictionlab.sim.tables`); beyond the table ``1/h = 1/Fc``.
+    """
     Fc = p[P_FC]
     Fv = p[P_FV]
     if code == 0:  # Coulomb + viscous
         return Fc * sgn(w) + Fv * w, 0.0
-    h = stribeck_torque(w, Fc, p[P_FS], p[P_INV_WS])
     if code == 1:  # static map (77)
+        h = stribeck_torque(w, Fc, p[P_FS], p[P_INV_WS])
         return h * sgn(w) + Fv * w, 0.0
     # LuGre (74)-(75)
+    aw = abs(w)
+    x = aw * p[P_TAB_SCALE]
+    if x < p[P_TAB_N]:
+        i = int(x)
+        s = x - i
+        s2 = s * s
+        inv_h = (gtab[i, 0] + gtab[i, 1] * s) + s2 * (
+            (gtab[i, 2] + gtab[i, 3] * s) + s2 * (gtab[i, 4] + gtab[i, 5] * s)
+        )
+    else:
+        inv_h = p[P_INV_FC]
     s0 = p[P_S0]
-    zdot = w - s0 * abs(w) * z / h
+    zdot = w - s0 * aw * z * inv_h
     return s0 * z + p[P_S1] * zdot + Fv * w, zdot
 
 
@@ -168,7 +185,7 @@ def reference(code: int, p: tuple, t: float, t_mid: float, ts, rs) -> tuple[floa
 
 
 @njit(cache=_CACHE, error_model="numpy", fastmath=_FASTMATH, inline="always")
-def evaluate(x, t, t_mid, p, fcode, ccode, rcode, prefilter, ts, rs):
+def evaluate(x, t, t_mid, p, fcode, ccode, rcode, prefilter, ts, rs, gtab):
     """Closed-loop derivatives and signals at state ``x`` and time ``t``.
 
     Returns
@@ -189,7 +206,7 @@ def evaluate(x, t, t_mid, p, fcode, ccode, rcode, prefilter, ts, rs):
         drf = 0.0
         drfd = 0.0
     e = rf - theta
-    F, dz = friction_torque(fcode, p, w, z)
+    F, dz = friction_torque(fcode, p, w, z, gtab)
     F_hat = compensator_torque(ccode, p, w, obs0, obs1)
     u = Kp * e + Ki * xi + Kd * (rfd - w) + F_hat
     dobs0 = 0.0
@@ -227,13 +244,16 @@ def _axpy(x, k, h):
 
 
 @njit(cache=_CACHE, error_model="numpy", fastmath=_FASTMATH)
-def rk4_step(x, t, dt, p, fcode, ccode, rcode, prefilter, ts, rs):
+def rk4_step(x, t, dt, p, fcode, ccode, rcode, prefilter, ts, rs, gtab):
     """One classical RK4 step of the closed loop from ``t`` to ``t + dt``."""
     tm = t + 0.5 * dt
-    k1 = evaluate(x, t, tm, p, fcode, ccode, rcode, prefilter, ts, rs)[0]
-    k2 = evaluate(_axpy(x, k1, 0.5 * dt), tm, tm, p, fcode, ccode, rcode, prefilter, ts, rs)[0]
-    k3 = evaluate(_axpy(x, k2, 0.5 * dt), tm, tm, p, fcode, ccode, rcode, prefilter, ts, rs)[0]
-    k4 = evaluate(_axpy(x, k3, dt), t + dt, tm, p, fcode, ccode, rcode, prefilter, ts, rs)[0]
+    k1 = evaluate(x, t, tm, p, fcode, ccode, rcode, prefilter, ts, rs, gtab)[0]
+    x2 = _axpy(x, k1, 0.5 * dt)
+    k2 = evaluate(x2, tm, tm, p, fcode, ccode, rcode, prefilter, ts, rs, gtab)[0]
+    x3 = _axpy(x, k2, 0.5 * dt)
+    k3 = evaluate(x3, tm, tm, p, fcode, ccode, rcode, prefilter, ts, rs, gtab)[0]
+    x4 = _axpy(x, k3, dt)
+    k4 = evaluate(x4, t + dt, tm, p, fcode, ccode, rcode, prefilter, ts, rs, gtab)[0]
     h6 = dt / 6.0
     return (
         x[0] + h6 * (k1[0] + 2.0 * (k2[0] + k3[0]) + k4[0]),
@@ -248,8 +268,10 @@ def rk4_step(x, t, dt, p, fcode, ccode, rcode, prefilter, ts, rs):
 
 
 @njit(cache=_CACHE, error_model="numpy", fastmath=_FASTMATH)
-def _record(out, row, x, t, dt, p, fcode, ccode, rcode, prefilter, ts, rs):
-    _, r, rf, F, F_hat, u = evaluate(x, t, t + 0.5 * dt, p, fcode, ccode, rcode, prefilter, ts, rs)
+def _record(out, row, x, t, dt, p, fcode, ccode, rcode, prefilter, ts, rs, gtab):
+    _, r, rf, F, F_hat, u = evaluate(
+        x, t, t + 0.5 * dt, p, fcode, ccode, rcode, prefilter, ts, rs, gtab
+    )
     out[row, 0] = t
     out[row, 1] = r
     out[row, 2] = rf
@@ -273,7 +295,21 @@ def _tracking_error(x, t, dt, p, rcode, prefilter, ts, rs):
 
 @njit(cache=_CACHE, error_model="numpy", fastmath=_FASTMATH)
 def simulate_kernel(
-    x0, p, fcode, ccode, rcode, prefilter, ts, rs, dt, n_steps, decimation, out, metrics, last_state
+    x0,
+    p,
+    fcode,
+    ccode,
+    rcode,
+    prefilter,
+    ts,
+    rs,
+    gtab,
+    dt,
+    n_steps,
+    decimation,
+    out,
+    metrics,
+    last_state,
 ):
     """Integrate ``n_steps`` RK4 steps from ``t = 0``; record every ``decimation``-th state.
 
@@ -287,6 +323,8 @@ def simulate_kernel(
         Friction-model, compensator and reference codes; pre-filter flag.
     ts, rs : ndarray, shape (m,)
         Samples of a sampled reference (unused otherwise).
+    gtab : ndarray, shape (n, 6)
+        LuGre's ``1/h`` table (:mod:`frictionlab.sim.tables`; unused otherwise).
     dt : float
         Step, s.
     n_steps : int
@@ -314,13 +352,13 @@ def simulate_kernel(
     maxabs = abs(e_prev)
     maxw = abs(x[1])
     row = 0
-    _record(out, row, x, 0.0, dt, p, fcode, ccode, rcode, prefilter, ts, rs)
+    _record(out, row, x, 0.0, dt, p, fcode, ccode, rcode, prefilter, ts, rs, gtab)
     status = STATUS_OK
     n_done = n_steps
     countdown = decimation
     for n in range(n_steps):
         t = n * dt
-        x_new = rk4_step(x, t, dt, p, fcode, ccode, rcode, prefilter, ts, rs)
+        x_new = rk4_step(x, t, dt, p, fcode, ccode, rcode, prefilter, ts, rs, gtab)
         total = x_new[0] + x_new[1] + x_new[2] + x_new[3] + x_new[4] + x_new[5] + x_new[6]
         total += x_new[7]
         if not math.isfinite(total):
@@ -344,7 +382,7 @@ def simulate_kernel(
         if countdown == 0:
             countdown = decimation
             row += 1
-            _record(out, row, x, t_next, dt, p, fcode, ccode, rcode, prefilter, ts, rs)
+            _record(out, row, x, t_next, dt, p, fcode, ccode, rcode, prefilter, ts, rs, gtab)
     for i in range(N_STATES):
         last_state[i] = x[i]
     metrics[M_ITAE] = itae

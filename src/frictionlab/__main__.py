@@ -1,0 +1,5 @@
+"""``python -m frictionlab`` runs the command line."""
+
+from frictionlab.cli import main
+
+main()
