@@ -14,6 +14,18 @@ Examples
 """
 
 from frictionlab._params import ParameterError
+from frictionlab.analysis import (
+    DesignSpecificationError,
+    ObserverDesign,
+    StabilityAnalysis,
+    analyse_stability,
+    design_from_damping,
+    design_from_gains,
+    design_from_specs,
+    dwell_time_statistics,
+    periodic_decay_rate,
+    random_dwell_decay_rate,
+)
 from frictionlab.control import GRAHAM_LATHROP_STEP, ITAEPID, PID, itae_pid_gains, itae_polynomial
 from frictionlab.friction import FRICTION_MODELS, Coulomb, LuGre, StribeckViscous
 from frictionlab.observers import (
@@ -55,6 +67,16 @@ __all__ = [
     "PID",
     "SCENARIOS",
     "AdaptiveObserver",
+    "DesignSpecificationError",
+    "ObserverDesign",
+    "StabilityAnalysis",
+    "analyse_stability",
+    "design_from_damping",
+    "design_from_gains",
+    "design_from_specs",
+    "dwell_time_statistics",
+    "periodic_decay_rate",
+    "random_dwell_decay_rate",
     "ConvergenceReport",
     "Coulomb",
     "FixedCompensation",

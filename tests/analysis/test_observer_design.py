@@ -1,0 +1,131 @@
+"""Gain design (62)–(66), its inverse and the exact second-order settling time."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy import signal
+
+from frictionlab.analysis import (
+    DesignSpecificationError,
+    damping_from_overshoot,
+    design_from_damping,
+    design_from_gains,
+    design_from_specs,
+    exact_settling_time,
+    paper_settling_time,
+    second_order_overshoot,
+)
+
+
+def _step(zeta: float, wn: float, t: np.ndarray) -> np.ndarray:
+    """Step response of wn²/(s² + 2ζωn s + ωn²) by scipy.signal, independent of our formulas."""
+    _, y = signal.step(signal.lti([wn * wn], [1.0, 2.0 * zeta * wn, wn * wn]), T=t)
+    return y
+
+
+@settings(max_examples=60, deadline=None)
+@given(zeta=st.floats(0.05, 3.0), wn=st.floats(1.0, 1000.0))
+def test_design_then_inverse_returns_the_specification(zeta, wn):
+    d = design_from_damping(zeta, wn)
+    back = design_from_gains(d.K, d.L)
+    assert back.zeta == pytest.approx(zeta, rel=1e-12)
+    assert back.wn == pytest.approx(wn, rel=1e-12)
+    assert back.settling_time_rule == d.settling_time_rule
+    assert back.settling_time == pytest.approx(d.settling_time, rel=1e-6)
+    assert back.overshoot_percent == pytest.approx(d.overshoot_percent, rel=1e-9, abs=1e-12)
+
+
+@settings(max_examples=60, deadline=None)
+@given(ts=st.floats(1e-3, 100.0), po=st.floats(0.01, 90.0))
+def test_design_from_specs_meets_them_by_the_paper_formulas(ts, po):
+    d = design_from_specs(ts, po)
+    back = design_from_gains(d.K, d.L)
+    assert back.settling_time == pytest.approx(ts, rel=1e-9)
+    assert back.overshoot_percent == pytest.approx(po, rel=1e-9)
+    # (65) written with K and L, as printed in the paper.
+    assert 100 * math.exp(-d.K * math.pi / math.sqrt(4 * d.L - d.K**2)) == pytest.approx(po)
+
+
+def test_paper_gains_K72_L1296():
+    # Paper section 4: K = 72, L = 1296 "correspond to ζ = 1"; (62) gives ωn = sqrt(1296) = 36.
+    d = design_from_gains(72.0, 1296.0)
+    assert d.zeta == 1.0
+    assert d.wn == 36.0
+    assert d.settling_time_rule == "(66)"
+    assert d.settling_time == pytest.approx(6.0 / 36.0)  # (66): 6/ωn
+    assert round(d.settling_time, 3) == 0.167  # the paper's "0.17 s"
+    assert d.overshoot_percent == 0.0
+    # The paper prints "ωn = 226.19 rad/s": that is 36·2π, to the printed digits.
+    assert round(d.wn * 2 * math.pi, 2) == 226.19
+
+
+def test_zero_overshoot_design_is_critically_damped_with_rule_66():
+    # The CLI example of the issue: Ts = 0.17 s, PO = 0 -> ζ = 1, ωn = 6/0.17 (66).
+    d = design_from_specs(0.17, 0.0)
+    assert d.zeta == 1.0
+    assert d.wn == pytest.approx(6.0 / 0.17)
+    assert d.K == pytest.approx(2 * 6.0 / 0.17)
+    assert d.L == pytest.approx((6.0 / 0.17) ** 2)
+
+
+def test_exact_settling_time_critical_solves_its_equation():
+    # ζ = 1: 1 − y = e^{−x}(1 + x) with x = ωn t; the 2 % time is the root of it.
+    x = exact_settling_time(1.0, 1.0)
+    assert math.exp(-x) * (1 + x) == pytest.approx(0.02, rel=1e-12)
+    assert x == pytest.approx(5.834, abs=5e-4)  # textbook value 5.834/ωn
+
+
+@pytest.mark.parametrize("zeta", [0.2, 0.5, 0.7, 0.9, 1.0, 1.5, 3.0])
+def test_exact_settling_time_matches_a_dense_simulated_step(zeta):
+    wn = 10.0
+    ts = exact_settling_time(zeta, wn)
+    t = np.linspace(0.0, 3 * ts, 60_001)
+    outside = np.abs(_step(zeta, wn, t) - 1.0) >= 0.02
+    last = t[np.flatnonzero(outside)[-1]]
+    assert ts == pytest.approx(last, abs=2 * (t[1] - t[0]))
+
+
+@pytest.mark.parametrize("zeta", [0.1, 0.4691, 0.8])
+def test_overshoot_65_matches_simulated_peak(zeta):
+    t = np.linspace(0.0, 20.0, 40_001)
+    peak = _step(zeta, 1.0, t).max()
+    assert second_order_overshoot(zeta) == pytest.approx(100 * (peak - 1), rel=1e-6)
+
+
+def test_overshoot_inverse():
+    assert damping_from_overshoot(second_order_overshoot(0.3)) == pytest.approx(0.3, rel=1e-12)
+    assert damping_from_overshoot(0.0) == 1.0
+
+
+def test_rules_by_damping():
+    assert paper_settling_time(0.5, 1.0)[1] == "(64)"
+    assert paper_settling_time(1.0, 1.0) == (6.0, "(66)")
+    ts, rule = paper_settling_time(2.0, 1.0)
+    assert rule == "exact" and ts == exact_settling_time(2.0, 1.0)
+
+
+@pytest.mark.parametrize(
+    ("call", "parameter"),
+    [
+        (lambda: design_from_specs(1.0, 100.0), "overshoot_percent"),
+        (lambda: design_from_specs(1.0, -1.0), "overshoot_percent"),
+        (lambda: design_from_specs(1.0, math.nan), "overshoot_percent"),
+        (lambda: design_from_specs(0.0, 5.0), "settling_time"),
+        (lambda: design_from_specs(-2.0, 5.0), "settling_time"),
+        (lambda: design_from_damping(0.0, 36.0), "zeta"),
+        (lambda: design_from_damping(math.inf, 36.0), "zeta"),
+        (lambda: design_from_damping(1.0, math.nan), "wn"),
+        (lambda: design_from_gains(-72.0, 1296.0), "K"),
+        (lambda: design_from_gains(72.0, 0.0), "L"),
+    ],
+)
+def test_impossible_requests_name_the_parameter_and_range(call, parameter):
+    with pytest.raises(DesignSpecificationError) as info:
+        call()
+    assert isinstance(info.value, ValueError)
+    assert info.value.parameter == parameter
+    assert str(info.value).startswith(parameter)
+    assert info.value.allowed in str(info.value)
