@@ -39,6 +39,7 @@ from frictionlab.plant import Plant
 from frictionlab.sim import (
     PAPER_REFERENCE,
     SCENARIOS,
+    BatchError,
     ConvergenceReport,
     Metrics,
     Sampled,
@@ -53,6 +54,7 @@ from frictionlab.sim import (
     get_scenario,
     load_scenario,
     paper_scenario,
+    run_batch,
     simulate,
 )
 
@@ -67,6 +69,8 @@ __all__ = [
     "PID",
     "SCENARIOS",
     "AdaptiveObserver",
+    "BatchError",
+    "run_batch",
     "DesignSpecificationError",
     "ObserverDesign",
     "StabilityAnalysis",

@@ -1,5 +1,6 @@
 """Closed-loop simulation: scenarios, the compiled RK4 engine, results, metrics."""
 
+from frictionlab.sim.batch import BatchError, run_batch
 from frictionlab.sim.convergence import ConvergenceReport, check_convergence
 from frictionlab.sim.engine import SimulationError, simulate
 from frictionlab.sim.metrics import percent_overshoot, settling_time
@@ -11,6 +12,7 @@ from frictionlab.sim.scenario import PAPER_REFERENCE, Scenario, SimulationSettin
 __all__ = [
     "PAPER_REFERENCE",
     "SCENARIOS",
+    "BatchError",
     "SERIES",
     "UNITS",
     "ConvergenceReport",
@@ -27,6 +29,7 @@ __all__ = [
     "get_scenario",
     "load_scenario",
     "paper_scenario",
+    "run_batch",
     "percent_overshoot",
     "settling_time",
     "simulate",

@@ -143,6 +143,10 @@ class SimulationResult:
     def __getitem__(self, name: str) -> NDArray[np.float64]:
         return self.series[name]
 
+    def __reduce__(self) -> tuple:
+        # The read-only mapping proxy does not pickle; rebuild it (for process pools).
+        return (_rebuild, (self.scenario, dict(self.series), self.metrics))
+
     @property
     def t(self) -> NDArray[np.float64]:
         """Sample times, s."""
@@ -157,7 +161,10 @@ class SimulationResult:
         """The observer's Lyapunov function (7), ``V = e_w²/2 + e_a²/(2L)``, per sample.
 
         Only for the adaptive observer; ``e_a = Fc/J - a_c_hat`` uses the plant's
-        Coulomb level, so ``V`` is non-increasing on the pure Coulomb plant (11).
+        Coulomb level. On the pure Coulomb plant ``V' = -K e_w² <= 0`` (11) in continuous
+        time; numerically ``V`` may rise by RK4's first-order error across the ``sgn(w)``
+        switches (O(dt): about 1e-3 over 2 s at dt = 1 µs against ``V(0) = 210``),
+        largest where the axis sticks and ``w`` chatters around 0 at the step rate.
         """
         comp = self.scenario.compensator
         if not isinstance(comp, AdaptiveObserver):
@@ -207,6 +214,13 @@ class SimulationResult:
         from frictionlab.io.results import save_result
 
         return save_result(self, path)
+
+
+def _rebuild(
+    scenario: Scenario, series: dict[str, NDArray[np.float64]], metrics: Metrics
+) -> SimulationResult:
+    frozen = {name: _readonly(values) for name, values in series.items()}
+    return SimulationResult(scenario=scenario, series=MappingProxyType(frozen), metrics=metrics)
 
 
 def _metrics(

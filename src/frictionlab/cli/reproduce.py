@@ -1,0 +1,53 @@
+"""CLI command ``reproduce`` (the paper's section 4)."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+__all__ = ["register"]
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``reproduce`` to ``app``."""
+
+    @app.command()
+    def reproduce(
+        out: Annotated[
+            Path, typer.Option(help="Output folder (replaced whole on success).")
+        ] = Path("frictionlab-reproduction"),
+        dt: Annotated[
+            float | None,
+            typer.Option(help="RK4 step, s (default 1e-6, the paper's; 5e-6 with --quick)."),
+        ] = None,
+        quick: Annotated[
+            bool, typer.Option("--quick", help="Coarse, faster pass (dt = 5e-6 s).")
+        ] = False,
+        jobs: Annotated[
+            int | None, typer.Option(help="Worker processes (default: one per core).", min=1)
+        ] = None,
+    ) -> None:
+        """Regenerate figures 2-5, the design table, the metrics and a report of section 4."""
+        from frictionlab.report.reproduce import reproduce as run
+        from frictionlab.sim.batch import BatchError
+
+        if dt is not None and not dt > 0:
+            typer.echo(f"error: --dt must be > 0 s, got {dt}", err=True)
+            raise typer.Exit(code=2)
+        try:
+            summary = run(out, dt=dt, quick=quick, jobs=jobs)
+        except BatchError as exc:
+            typer.echo(f"error: {exc}", err=True)
+            typer.echo(f"{out} was left unchanged.", err=True)
+            raise typer.Exit(code=1) from None
+        typer.echo(
+            f"reproduced section 4 at dt = {summary.settings.dt:g} s in "
+            f"{summary.wall_seconds:.1f} s ({summary.simulation_seconds:.1f} s simulating)"
+        )
+        for claim in summary.claims:
+            typer.echo(f"  {claim.verdict:17s} {claim.key}")
+        typer.echo(f"wrote {summary.out / 'report.html'} and {summary.out / 'report.md'}")
+        sys.stdout.flush()

@@ -1,0 +1,205 @@
+"""``reproduce``: every result of the paper's section 4 into one folder, atomically.
+
+The folder is built beside its destination and swapped in whole
+(:func:`frictionlab.io.atomic.atomic_directory`): a reproduction that fails half-way
+leaves the previous complete results in place.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+from frictionlab.io.atomic import atomic_directory, write_text_atomic
+from frictionlab.report.claims import Claim, TraceMeasures, evaluate_claims, measure_traces
+from frictionlab.report.document import ReportTables, build_document, step_check_table
+from frictionlab.report.figures import plot_case, plot_designs, plot_friedland_park, save_both
+from frictionlab.report.render import render_html, render_markdown
+from frictionlab.report.runs import CASES, Reproduction, ReproductionSettings, run_reproduction
+from frictionlab.report.tables import (
+    design_table,
+    friedland_park_table,
+    metrics_table,
+    pid_table,
+    write_csv,
+)
+
+__all__ = ["ReproductionSummary", "reproduce", "write_outputs"]
+
+_TITLES = {
+    "coulomb-62.8": "Figure 2: Coulomb plant, ITAE PID ωn = 62.8 rad/s",
+    "lugre-62.8": "Figure 4: LuGre plant (Table 2), ITAE PID ωn = 62.8 rad/s",
+    "lugre-220": "Figure 5: LuGre plant (Table 2), ITAE PID ωn = 220 rad/s",
+}
+_FIGURES = {"coulomb-62.8": "fig2", "lugre-62.8": "fig4", "lugre-220": "fig5"}
+_FIG_MODES = ("none", "fixed", "adaptive")
+
+
+@dataclass(frozen=True)
+class ReproductionSummary:
+    """What one reproduction produced.
+
+    Attributes
+    ----------
+    out : Path
+        The output folder.
+    settings : ReproductionSettings
+    claims : list of Claim
+    simulation_seconds, wall_seconds : float
+        Wall time of the simulations and of the whole reproduction, s.
+    """
+
+    out: Path
+    settings: ReproductionSettings
+    claims: list[Claim]
+    simulation_seconds: float
+    wall_seconds: float
+
+
+def _clean(value):
+    """JSON-safe: non-finite floats become None, tuples lists, keys strings."""
+    if isinstance(value, dict):
+        return {str(k): _clean(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_clean(v) for v in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def _metrics_json(rep: Reproduction, measures: TraceMeasures, claims: list[Claim]) -> dict:
+    cases: dict = {}
+    for case in CASES:
+        none_itae = rep.results[(case, "none")].metrics.itae
+        cases[case] = {}
+        for (c, mode), result in rep.results.items():
+            if c != case:
+                continue
+            hold = measures.steady[(c, mode)]
+            cases[case][mode] = {
+                **result.metrics.as_dict(),
+                "coulomb_target": result.coulomb_target,
+                "itae_improvement_over_none": none_itae / result.metrics.itae,
+                "hold_reversals_per_s": hold.reversal_rate,
+                "hold_slips_per_s": hold.slip_rate,
+                "hold_error_peak_to_peak": hold.max_peak_to_peak,
+                "reversal_overshoot_percent": measures.overshoot[(c, mode)],
+            }
+    refined = {
+        f"{c}/{m}": {"dt": r.scenario.settings.dt, **r.metrics.as_dict()}
+        for (c, m), r in rep.refined.items()
+    }
+    return _clean(
+        {
+            "settings": asdict(rep.settings),
+            "units": {
+                "itae": "rad s^2",
+                "iae": "rad s",
+                "rms_error": "rad",
+                "max_abs_error": "rad",
+                "final_a_c_hat": "rad/s^2",
+                "coulomb_target": "rad/s^2",
+                "a_c_hat_settling_time": "s",
+                "hold_error_peak_to_peak": "rad",
+            },
+            "cases": cases,
+            "half_step": refined,
+            "claims": [asdict(c) for c in claims],
+        }
+    )
+
+
+def write_outputs(
+    rep: Reproduction, folder: str | Path, *, started: float | None = None
+) -> list[Claim]:
+    """Evaluate the claims and write figures, tables, metrics and the report into ``folder``.
+
+    Parameters
+    ----------
+    rep : Reproduction
+        The runs.
+    folder : str or Path
+        An existing folder (normally the staging folder of :func:`reproduce`).
+    started : float, optional
+        ``time.perf_counter()`` at the start of the reproduction, for the reported wall
+        time; default: the simulations' time only.
+    """
+    folder = Path(folder)
+    measures = measure_traces(rep)
+    claims = evaluate_claims(rep, measures)
+    for case in CASES:
+        results = [rep.results[(case, mode)] for mode in _FIG_MODES]
+        save_both(plot_case(results, _FIG_MODES, title=_TITLES[case]), folder / _FIGURES[case])
+    save_both(plot_designs(rep.designs), folder / "fig3")
+    pairs = [(rep.results[(c, "adaptive")], rep.results[(c, "friedland-park")]) for c in CASES]
+    save_both(plot_friedland_park(CASES, pairs), folder / "fig_friedland_park")
+    tables = ReportTables(
+        pid=pid_table(),
+        metrics=metrics_table(rep),
+        design=design_table(rep),
+        friedland_park=friedland_park_table(rep),
+        step_check=step_check_table(rep, measures),
+    )
+    write_csv(tables.design, folder / "design_table.csv")
+    write_csv(tables.metrics, folder / "metrics.csv")
+    write_csv(tables.pid, folder / "pid_table.csv")
+    payload = _metrics_json(rep, measures, claims)
+    write_text_atomic(
+        folder / "metrics.json", json.dumps(payload, indent=2, allow_nan=False) + "\n"
+    )
+    wall = time.perf_counter() - started if started is not None else rep.simulation_seconds
+    blocks = build_document(rep, claims, tables, wall_seconds=wall)
+    write_text_atomic(folder / "report.md", render_markdown(blocks))
+    title = "frictionlab: reproduction of the friction-observer paper, section 4"
+    write_text_atomic(folder / "report.html", render_html(blocks, folder, title=title))
+    return claims
+
+
+def reproduce(
+    out: str | Path = "frictionlab-reproduction",
+    *,
+    dt: float | None = None,
+    quick: bool = False,
+    jobs: int | None = None,
+    progress: bool = True,
+) -> ReproductionSummary:
+    """Regenerate every result of section 4 into the folder ``out``.
+
+    Parameters
+    ----------
+    out : str or Path
+        Output folder; replaced whole, and only when the reproduction succeeds.
+    dt : float, optional
+        RK4 step, s. Default 1e-6 (the paper's), with ``quick`` 5e-6.
+    quick : bool
+        The coarse pass (larger default step).
+    jobs : int, optional
+        Worker processes (default: one per core).
+    progress : bool
+        Progress bar on stderr (when it is a terminal).
+
+    Returns
+    -------
+    ReproductionSummary
+
+    Raises
+    ------
+    frictionlab.sim.batch.BatchError
+        A run failed (for instance a step too large for the LuGre plant); ``out`` is
+        left as it was.
+    """
+    started = time.perf_counter()
+    settings = ReproductionSettings.make(dt=dt, quick=quick, jobs=jobs)
+    with atomic_directory(out) as staging:
+        rep = run_reproduction(settings, progress=progress)
+        claims = write_outputs(rep, staging, started=started)
+    return ReproductionSummary(
+        out=Path(out).resolve(),
+        settings=settings,
+        claims=claims,
+        simulation_seconds=rep.simulation_seconds,
+        wall_seconds=time.perf_counter() - started,
+    )

@@ -1,0 +1,187 @@
+"""Which runs reproduce the paper's section 4, and running them all in parallel.
+
+* Figures 2, 4, 5 and the Friedland–Park comparison: the three paper cases
+  (``coulomb-62.8``, ``lugre-62.8``, ``lugre-220``) × the four compensation modes
+  (``none``, ``fixed``, ``adaptive``, ``friedland-park``), 20 s each.
+* Figure 3: the Coulomb plant at ωn = 62.8 rad/s with the adaptive observer for the
+  designs of :data:`FIG3_DESIGNS`, over the first ``design_horizon`` seconds (the
+  estimate converges within the first hold, before the first direction change).
+* A step-size check: the two runs whose hold behaviour is most sensitive to the step
+  (the Coulomb plant without compensation, the LuGre plant with the adaptive observer)
+  again at ``dt / 2``.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+from frictionlab.analysis.design import ObserverDesign, design_from_damping
+from frictionlab.observers.compensators import AdaptiveObserver
+from frictionlab.sim.batch import run_batch
+from frictionlab.sim.paper import paper_scenario
+from frictionlab.sim.result import SimulationResult
+from frictionlab.sim.scenario import Scenario
+
+__all__ = [
+    "CASES",
+    "FIG3_DESIGNS",
+    "MODES",
+    "QUICK_DT",
+    "REFINED_RUNS",
+    "Reproduction",
+    "ReproductionSettings",
+    "plan_runs",
+    "run_reproduction",
+]
+
+CASES = ("coulomb-62.8", "lugre-62.8", "lugre-220")
+MODES = ("none", "fixed", "adaptive", "friedland-park")
+
+#: (ζ, ωn in rad/s) of the figure-3 observer designs, turned into (K, L) by (62)–(63).
+#: ζ = 1, ωn = 36 rad/s is the paper's K = 72, L = 1296.
+FIG3_DESIGNS: tuple[tuple[float, float], ...] = (
+    (0.3, 36.0),
+    (0.5, 36.0),
+    (0.7, 36.0),
+    (1.0, 36.0),
+    (1.5, 36.0),
+    (2.0, 36.0),
+    (1.0, 18.0),
+    (1.0, 72.0),
+)
+
+#: Runs repeated at half the step, for the step-size check.
+REFINED_RUNS = (("coulomb-62.8", "none"), ("lugre-62.8", "adaptive"))
+
+#: Step of ``--quick``, s. The LuGre plant at ωn = 220 rad/s diverges with RK4 at
+#: 1e-5 s (the bristle state's rate σ0|w|/h(w) reaches ~3e5 1/s at the reversals).
+QUICK_DT = 5e-6
+
+
+@dataclass(frozen=True)
+class ReproductionSettings:
+    """How the reproduction runs.
+
+    Attributes
+    ----------
+    dt : float
+        RK4 step, s. The paper's is 1e-6 (0.001 ms).
+    t_end : float
+        Length of the figure 2, 4, 5 runs, s (the paper's figures span 20 s).
+    design_horizon : float
+        Length of the figure-3 runs, s.
+    output_rate : float
+        Rate of the recorded traces, Hz; the claims count velocity reversals on them.
+    quick : bool
+        Whether this is the coarse ``--quick`` pass.
+    jobs : int or None
+        Worker processes (None: one per core).
+    """
+
+    dt: float = 1e-6
+    t_end: float = 20.0
+    design_horizon: float = 2.0
+    output_rate: float = 10_000.0
+    quick: bool = False
+    jobs: int | None = None
+
+    @classmethod
+    def make(
+        cls, *, dt: float | None = None, quick: bool = False, jobs: int | None = None
+    ) -> ReproductionSettings:
+        """Default settings, or the ``--quick`` ones (dt = :data:`QUICK_DT`); ``dt`` wins."""
+        if dt is None:
+            dt = QUICK_DT if quick else 1e-6
+        if not dt > 0:
+            raise ValueError(f"dt must be > 0 s, got {dt!r}")
+        return cls(dt=dt, quick=quick, jobs=jobs)
+
+
+@dataclass(frozen=True)
+class Reproduction:
+    """Every run of one reproduction.
+
+    Attributes
+    ----------
+    settings : ReproductionSettings
+    results : dict
+        ``(case, mode) -> SimulationResult``.
+    designs : list of (ObserverDesign, SimulationResult)
+        Figure 3, in the order of :data:`FIG3_DESIGNS`.
+    refined : dict
+        ``(case, mode) -> SimulationResult`` at ``dt / 2`` (:data:`REFINED_RUNS`).
+    simulation_seconds : float
+        Wall time of all simulations, s.
+    """
+
+    settings: ReproductionSettings
+    results: dict[tuple[str, str], SimulationResult]
+    designs: list[tuple[ObserverDesign, SimulationResult]]
+    refined: dict[tuple[str, str], SimulationResult]
+    simulation_seconds: float = field(default=0.0)
+
+
+def design_scenario(design: ObserverDesign, settings: ReproductionSettings) -> Scenario:
+    """The figure-3 run of ``design``: Coulomb plant, ωn = 62.8 rad/s, adaptive observer."""
+    base = paper_scenario("coulomb-62.8", "adaptive")
+    return base.model_copy(
+        update={
+            "compensator": AdaptiveObserver(K=design.K, L=design.L),
+            "name": f"fig3-zeta{design.zeta:g}-wn{design.wn:g}",
+        }
+    ).with_settings(dt=settings.dt, t_end=settings.design_horizon, output_rate=settings.output_rate)
+
+
+def plan_runs(settings: ReproductionSettings) -> tuple[list[str], list[Scenario]]:
+    """Keys and scenarios of every run, in a fixed order (see the module docstring).
+
+    Keys: ``"main/<case>/<mode>"``, ``"design/<i>"``, ``"refined/<case>/<mode>"``.
+    """
+    keys: list[str] = []
+    scenarios: list[Scenario] = []
+    for case in CASES:
+        for mode in MODES:
+            keys.append(f"main/{case}/{mode}")
+            scenarios.append(
+                paper_scenario(case, mode).with_settings(
+                    dt=settings.dt, t_end=settings.t_end, output_rate=settings.output_rate
+                )
+            )
+    for i, (zeta, wn) in enumerate(FIG3_DESIGNS):
+        keys.append(f"design/{i}")
+        scenarios.append(design_scenario(design_from_damping(zeta, wn), settings))
+    for case, mode in REFINED_RUNS:
+        keys.append(f"refined/{case}/{mode}")
+        base = paper_scenario(case, mode)
+        scenarios.append(
+            base.model_copy(update={"name": f"{base.name}-half-dt"}).with_settings(
+                dt=settings.dt / 2, t_end=settings.t_end, output_rate=settings.output_rate
+            )
+        )
+    return keys, scenarios
+
+
+def run_reproduction(settings: ReproductionSettings, *, progress: bool = True) -> Reproduction:
+    """Run every simulation of the reproduction in parallel and collect the results."""
+    keys, scenarios = plan_runs(settings)
+    cost = [s.settings.n_steps * (2 if s.friction.model == "lugre" else 1) for s in scenarios]
+    # Longest runs first, so that the pool's last jobs are short ones.
+    order = sorted(range(len(scenarios)), key=lambda i: -cost[i])
+    start = time.perf_counter()
+    ran = run_batch([scenarios[i] for i in order], jobs=settings.jobs, progress=progress)
+    seconds = time.perf_counter() - start
+    by_key = {keys[i]: result for i, result in zip(order, ran, strict=True)}
+    results = {(c, m): by_key[f"main/{c}/{m}"] for c in CASES for m in MODES}
+    designs = [
+        (design_from_damping(zeta, wn), by_key[f"design/{i}"])
+        for i, (zeta, wn) in enumerate(FIG3_DESIGNS)
+    ]
+    refined = {(c, m): by_key[f"refined/{c}/{m}"] for c, m in REFINED_RUNS}
+    return Reproduction(
+        settings=settings,
+        results=results,
+        designs=designs,
+        refined=refined,
+        simulation_seconds=seconds,
+    )

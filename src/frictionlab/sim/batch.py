@@ -1,0 +1,130 @@
+"""Run many scenarios in parallel over the local cores, results in input order.
+
+The compiled kernel is warmed in the parent process (one tiny simulation, which also
+writes numba's on-disk cache) before the worker processes start, so the workers load
+the compiled kernel instead of each compiling it.
+
+Workers return :class:`~frictionlab.sim.result.SimulationResult` objects, which pickle
+through their ``__reduce__`` (read-only arrays and mapping rebuilt on arrival).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from collections.abc import Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+
+from frictionlab.sim.engine import simulate
+from frictionlab.sim.result import SimulationResult
+from frictionlab.sim.scenario import Scenario
+
+__all__ = ["BatchError", "run_batch", "warm_kernel"]
+
+
+class BatchError(RuntimeError):
+    """One scenario of a batch failed; ``scenario_name`` says which.
+
+    The original exception is chained as ``__cause__``.
+    """
+
+    def __init__(self, scenario_name: str, message: str) -> None:
+        super().__init__(f"scenario {scenario_name!r} failed: {message}")
+        self.scenario_name = scenario_name
+
+
+def warm_kernel() -> None:
+    """Compile (or load from numba's disk cache) the kernel with one tiny run."""
+    from frictionlab.sim.paper import paper_scenario
+
+    simulate(paper_scenario("lugre-62.8", "adaptive"), dt=1e-5, t_end=1e-3)
+
+
+def _progress_bar(enabled: bool):
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    console = Console(file=sys.stderr)
+    return Progress(
+        TextColumn("[bold]simulating"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        TextColumn("{task.description}"),
+        console=console,
+        disable=not (enabled and console.is_terminal),
+        transient=False,
+    )
+
+
+def run_batch(
+    scenarios: Sequence[Scenario],
+    *,
+    jobs: int | None = None,
+    progress: bool = True,
+) -> list[SimulationResult]:
+    """Simulate every scenario (each with its own settings), in parallel.
+
+    Parameters
+    ----------
+    scenarios : sequence of Scenario
+        The runs; each uses its ``settings`` (``dt``, ``t_end``, ``output_rate``).
+    jobs : int, optional
+        Worker processes; default ``os.cpu_count()``. ``1`` runs everything in this
+        process, one after the other (no pool).
+    progress : bool
+        Show a progress bar on stderr (only when stderr is a terminal).
+
+    Returns
+    -------
+    list of SimulationResult
+        In the order of ``scenarios``.
+
+    Raises
+    ------
+    BatchError
+        A run failed (e.g. :class:`~frictionlab.sim.engine.SimulationError`); the
+        message names the scenario, the cause is chained. Runs not yet started are
+        cancelled.
+    ValueError
+        ``jobs`` is below 1.
+    """
+    scenarios = list(scenarios)
+    if jobs is None:
+        jobs = os.cpu_count() or 1
+    if jobs < 1:
+        raise ValueError(f"jobs must be >= 1, got {jobs!r}")
+    if not scenarios:
+        return []
+    jobs = min(jobs, len(scenarios))
+    warm_kernel()
+    results: list[SimulationResult | None] = [None] * len(scenarios)
+    with _progress_bar(progress) as bar:
+        task = bar.add_task("", total=len(scenarios))
+        if jobs == 1:
+            for i, scenario in enumerate(scenarios):
+                bar.update(task, description=scenario.name)
+                try:
+                    results[i] = simulate(scenario)
+                except Exception as exc:
+                    raise BatchError(scenario.name, str(exc)) from exc
+                bar.advance(task)
+            return results  # type: ignore[return-value]
+        with ProcessPoolExecutor(max_workers=jobs) as pool:
+            futures: dict[Future, int] = {
+                pool.submit(simulate, scenario): i for i, scenario in enumerate(scenarios)
+            }
+            pending = set(futures)
+            while pending:
+                done, pending = wait(pending, return_when=FIRST_COMPLETED)
+                for future in done:
+                    i = futures[future]
+                    exc = future.exception()
+                    if exc is not None:
+                        for other in pending:
+                            other.cancel()
+                        pool.shutdown(wait=True, cancel_futures=True)
+                        raise BatchError(scenarios[i].name, str(exc)) from exc
+                    results[i] = future.result()
+                    bar.update(task, advance=1, description=scenarios[i].name)
+    return results  # type: ignore[return-value]

@@ -1,0 +1,192 @@
+"""The ``--quick`` reproduction: the paper's qualitative claims, the files, atomicity.
+
+One quick reproduction (dt = 5e-6 s) runs once for the module; the reference numbers in
+the comments are those of the full run at the paper's dt = 1e-6 s (docs/reproduction.md).
+"""
+
+import importlib
+import json
+import math
+import os
+import re
+import stat
+
+import pytest
+from typer.testing import CliRunner
+
+from frictionlab.cli import app
+from frictionlab.report import reproduce
+from frictionlab.report.claims import NOT_SUPPORTED, PARTLY, SUPPORTED
+from frictionlab.report.runs import CASES, FIG3_DESIGNS, MODES
+from frictionlab.sim.batch import BatchError
+
+# The package re-exports the function ``reproduce``, which hides the module's name.
+reproduce_module = importlib.import_module("frictionlab.report.reproduce")
+
+
+@pytest.fixture(scope="module")
+def quick(tmp_path_factory):
+    out = tmp_path_factory.mktemp("repro") / "out"
+    summary = reproduce(out, quick=True, jobs=2, progress=False)
+    return summary, json.loads((out / "metrics.json").read_text())
+
+
+def claim(summary, key):
+    (found,) = [c for c in summary.claims if c.key == key]
+    return found
+
+
+def test_quick_pass_uses_its_step_and_says_so(quick):
+    summary, data = quick
+    assert summary.settings.dt == 5e-6
+    assert data["settings"]["dt"] == 5e-6
+    assert "dt = 5e-06 s" in (summary.out / "report.md").read_text()
+
+
+def test_every_claim_has_a_verdict_and_numbers(quick):
+    summary, _ = quick
+    assert len(summary.claims) == 11
+    for c in summary.claims:
+        assert c.verdict in (SUPPORTED, PARTLY, NOT_SUPPORTED)
+        assert re.search(r"\d", c.evidence), c.key
+
+
+def test_adaptive_observer_tracks_best_by_a_wide_margin(quick):
+    _, data = quick
+    for case in CASES:
+        itae = {m: data["cases"][case][m]["itae"] for m in ("none", "fixed", "adaptive")}
+        # Full run: the adaptive ITAE is 12-27x below the next best mode in every case.
+        assert itae["adaptive"] * 5 < min(itae["none"], itae["fixed"]), case
+
+
+def test_misidentified_fixed_compensation_chatters(quick):
+    summary, data = quick
+    lugre = data["cases"]["lugre-62.8"]
+    # Full run: 24 velocity reversals per second beyond ±ws with fixed compensation,
+    # 0.75/s without; error peak-to-peak 16 mrad against 0.15 mrad adaptive.
+    assert lugre["fixed"]["hold_reversals_per_s"] > 10
+    assert lugre["none"]["hold_reversals_per_s"] < 3
+    assert (
+        lugre["fixed"]["hold_error_peak_to_peak"]
+        > 30 * lugre["adaptive"]["hold_error_peak_to_peak"]
+    )
+    # Coulomb plant, full run: ITAE 0.90 fixed against 0.24 none.
+    coulomb = data["cases"]["coulomb-62.8"]
+    assert coulomb["fixed"]["itae"] > 1.5 * coulomb["none"]["itae"]
+    assert claim(summary, "lugre-fixed-chatters").verdict == SUPPORTED
+
+
+def test_hunting_at_62_8_shrinks_at_220(quick):
+    summary, data = quick
+    low = data["cases"]["lugre-62.8"]["none"]["hold_error_peak_to_peak"]
+    high = data["cases"]["lugre-220"]["none"]["hold_error_peak_to_peak"]
+    # Full run: 16.5 mrad at 62.8 rad/s (82 % of the 20 mrad amplitude), 1.37 mrad at 220.
+    assert low > 0.5 * 0.02
+    assert high < 0.2 * low
+    assert claim(summary, "lugre-hunting").verdict == SUPPORTED
+    # Slips remain at 220 rad/s (full run: 4.2/s), so the limit cycle is smaller, not gone.
+    assert data["cases"]["lugre-220"]["none"]["hold_slips_per_s"] > 1
+    assert claim(summary, "hunting-fades").verdict == PARTLY
+
+
+def test_fixed_compensation_at_220_is_not_worse_by_itae(quick):
+    summary, data = quick
+    case = data["cases"]["lugre-220"]
+    # Full run: ITAE 0.108 fixed against 0.128 none; the paper says it deteriorates.
+    assert case["fixed"]["itae"] < case["none"]["itae"]
+    assert claim(summary, "fixed-220-deteriorates").verdict == NOT_SUPPORTED
+
+
+def test_coulomb_adaptive_estimate_converges_to_fc_over_j(quick):
+    _, data = quick
+    run = data["cases"]["coulomb-62.8"]["adaptive"]
+    # Table 2: Fc / J = 0.285 / 3.8623e-4 = 737.9 rad/s².
+    assert run["coulomb_target"] == pytest.approx(737.902, rel=1e-5)
+    assert run["final_a_c_hat"] == pytest.approx(run["coulomb_target"], rel=1e-4)
+
+
+def test_design_table_has_every_design_and_paper_design_settles_late(quick):
+    summary, _ = quick
+    lines = (summary.out / "design_table.csv").read_text().splitlines()
+    assert lines[0].startswith("ζ,ωn (rad/s),K (1/s),L (1/s²)")
+    assert len(lines) == 1 + len(FIG3_DESIGNS)
+    rows = [line.split(",") for line in lines[1:]]
+    paper = [r for r in rows if float(r[2]) == 72.0 and float(r[3]) == 1296.0]
+    assert len(paper) == 1
+    ts_theory, ts_sim = float(paper[0][4]), float(paper[0][7])
+    # (66): Ts = 6/36 = 0.167 s; simulated Ts* = 0.34 s in the full run (switching).
+    assert ts_theory == pytest.approx(6 / 36)
+    assert 1.2 * ts_theory < ts_sim < 4 * ts_theory
+    assert claim(summary, "design-trends").verdict == SUPPORTED
+
+
+def test_metrics_json_covers_every_case_and_mode(quick):
+    _, data = quick
+    assert set(data["cases"]) == set(CASES)
+    for case in CASES:
+        assert set(data["cases"][case]) == set(MODES)
+        for values in data["cases"][case].values():
+            assert math.isfinite(values["itae"]) and values["itae"] > 0
+    assert len(data["claims"]) == 11
+
+
+def test_report_renders_self_contained_with_figures_and_tables(quick):
+    summary, _ = quick
+    out = summary.out
+    for stem in ("fig2", "fig3", "fig4", "fig5", "fig_friedland_park"):
+        assert (out / f"{stem}.png").stat().st_size > 10_000
+        assert (out / f"{stem}.svg").read_text().lstrip().startswith("<?xml")
+    page = (out / "report.html").read_text()
+    assert not re.search(r'(src|href)\s*=\s*["\']?https?:', page)
+    assert page.count("data:image/png;base64,") == 5
+    assert page.count("<table>") >= 6
+    md = (out / "report.md").read_text()
+    for word in ("Figure 2", "Figure 3", "Figure 4", "Figure 5", "Friedland–Park", "226.19"):
+        assert word in md
+    assert "not supported" in md
+    # The files get the usual modes, not the 0600 of their temporary names.
+    umask = os.umask(0)
+    os.umask(umask)
+    assert stat.S_IMODE((out / "report.html").stat().st_mode) == 0o666 & ~umask
+    assert stat.S_IMODE(out.stat().st_mode) == 0o777 & ~umask
+
+
+def test_failed_reproduction_leaves_the_previous_results(quick, tmp_path):
+    out = tmp_path / "results"
+    out.mkdir()
+    (out / "report.md").write_text("previous complete results\n")
+    # RK4 on the LuGre plant diverges at dt = 1e-4 s: the batch fails part-way.
+    with pytest.raises(BatchError, match="lugre"):
+        reproduce(out, dt=1e-4, jobs=1, progress=False)
+    assert (out / "report.md").read_text() == "previous complete results\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["results"]
+
+
+def test_failure_while_writing_leaves_the_previous_results(quick, tmp_path, monkeypatch):
+    out = tmp_path / "results"
+    out.mkdir()
+    (out / "marker").write_text("old")
+    summary, _ = quick
+
+    def half_written(rep, folder, *, started=None):
+        (folder / "report.md").write_text("half")
+        raise RuntimeError("disk full")
+
+    monkeypatch.setattr(reproduce_module, "write_outputs", half_written)
+    monkeypatch.setattr(reproduce_module, "run_reproduction", lambda settings, progress: None)
+    with pytest.raises(RuntimeError, match="disk full"):
+        reproduce(out, quick=True, progress=False)
+    assert [p.name for p in out.iterdir()] == ["marker"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["results"]
+
+
+def test_cli_reports_a_failed_run_and_keeps_the_folder(tmp_path):
+    out = tmp_path / "r"
+    out.mkdir()
+    (out / "keep").write_text("x")
+    result = CliRunner().invoke(
+        app, ["reproduce", "--out", str(out), "--dt", "1e-4", "--jobs", "1"]
+    )
+    assert result.exit_code == 1
+    assert "lugre" in result.output and "left unchanged" in result.output
+    assert (out / "keep").exists()

@@ -1,0 +1,59 @@
+"""The parallel batch runner: order, equality with ``simulate``, errors named."""
+
+import numpy as np
+import pytest
+
+import frictionlab as fl
+from frictionlab.sim.batch import BatchError, run_batch
+from frictionlab.sim.engine import SimulationError
+
+
+def _short(case: str, mode: str, t_end: float) -> fl.Scenario:
+    return fl.paper_scenario(case, mode).with_settings(dt=1e-5, t_end=t_end)
+
+
+@pytest.fixture(scope="module")
+def scenarios():
+    # Different lengths, so that the runs finish out of submission order.
+    return [
+        _short("lugre-62.8", "adaptive", 0.6),
+        _short("coulomb-62.8", "none", 0.1),
+        _short("coulomb-62.8", "fixed", 0.3),
+        _short("lugre-220", "friedland-park", 0.2),
+    ]
+
+
+@pytest.mark.parametrize("jobs", [1, 2])
+def test_results_come_back_in_input_order_equal_to_simulate(scenarios, jobs):
+    results = run_batch(scenarios, jobs=jobs, progress=False)
+    assert [r.scenario.name for r in results] == [s.name for s in scenarios]
+    for scenario, result in zip(scenarios, results, strict=True):
+        direct = fl.simulate(scenario)
+        # The kernel is deterministic: a worker process gives the same numbers bit for bit.
+        assert result.metrics == direct.metrics
+        assert set(result.series) == set(direct.series)
+        np.testing.assert_array_equal(result["theta"], direct["theta"])
+        assert not result["theta"].flags.writeable
+
+
+def test_rebuilt_result_keeps_the_result_api(scenarios):
+    (result,) = run_batch(scenarios[:1], jobs=1, progress=False)
+    assert result.coulomb_target == pytest.approx(0.285 / 3.8623e-4)  # Table 2: Fc / J
+    assert result.to_pandas().shape[0] == result.t.size
+
+
+@pytest.mark.parametrize("jobs", [1, 2])
+def test_a_failing_run_is_reraised_with_its_scenario_name(jobs):
+    # RK4 on the LuGre plant diverges at dt = 1e-4 s (stable only below about 5e-5 s).
+    bad = fl.paper_scenario("lugre-62.8", "none").with_settings(dt=1e-4, t_end=1.0)
+    good = _short("coulomb-62.8", "none", 0.05)
+    with pytest.raises(BatchError, match="paper-lugre-62.8-none") as info:
+        run_batch([good, bad], jobs=jobs, progress=False)
+    assert info.value.scenario_name == "paper-lugre-62.8-none"
+    assert isinstance(info.value.__cause__, SimulationError)
+
+
+def test_empty_batch_and_bad_jobs():
+    assert run_batch([], progress=False) == []
+    with pytest.raises(ValueError, match="jobs"):
+        run_batch([_short("coulomb-62.8", "none", 0.01)], jobs=0)
