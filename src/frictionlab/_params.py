@@ -46,7 +46,7 @@ def format_validation_error(exc: ValidationError, owner: str) -> str:
     for err in exc.errors(include_url=False):
         loc = ".".join(str(part) for part in err["loc"])
         where = f"{owner}.{loc}" if loc else owner
-        msg = err["msg"]
+        msg = err["msg"].removeprefix("Value error, ")
         if err["type"] == "extra_forbidden":
             msg = "unknown parameter"
         elif err["type"] == "finite_number":

@@ -69,7 +69,7 @@ def test_user_scenario_file_runs(tmp_path):
         (("J = 3.8623e-4", "J = 3.8623e-4\nmass = 2.0"), "plant.mass: unknown parameter"),
         (("Fc = 0.285", 'Fc = "a lot"'), "friction.lugre.Fc: Input should be a valid number"),
         (("K = 72.0", "K = -72.0"), "compensator.adaptive.K: Input should be greater than 0"),
-        (("dt = 1e-6", "dt = 30.0"), "settings: Value error, dt (30.0 s) must be <= t_end"),
+        (("dt = 1e-6", "dt = 30.0"), "settings: dt (30.0 s) must be <= t_end"),
         (('model = "lugre"', 'model = "dahl"'), "friction: Input tag 'dahl'"),
         (("wn = 62.8  ", "wn = nan  "), "controller.itae.wn: must be a finite number"),
         (("[plant]", "[plant"), "invalid TOML"),

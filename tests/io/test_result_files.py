@@ -76,3 +76,20 @@ def test_failed_directory_write_leaves_the_old_folder(tmp_path):
         (staging / "b.txt").write_text("third")
     assert sorted(p.name for p in folder.iterdir()) == ["b.txt"]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["results"]
+
+
+def test_written_files_get_the_usual_modes(tmp_path):
+    import os
+    import stat
+
+    umask = os.umask(0o022)
+    try:
+        with atomic_path(tmp_path / "f.txt") as tmp:
+            tmp.write_text("x")
+        with atomic_directory(tmp_path / "d") as staging:
+            (staging / "g.txt").write_text("y")
+    finally:
+        os.umask(umask)
+    # mkstemp/mkdtemp would leave 0600/0700; a plain open()/mkdir() gives 0644/0755.
+    assert stat.S_IMODE((tmp_path / "f.txt").stat().st_mode) == 0o644
+    assert stat.S_IMODE((tmp_path / "d").stat().st_mode) == 0o755

@@ -41,13 +41,15 @@ def register(app: typer.Typer) -> None:
         t_end: Annotated[
             float | None, typer.Option("--t-end", help="Simulated time, s (default 20).")
         ] = None,
+        jobs: Annotated[
+            int | None, typer.Option(min=1, help="Worker processes (default: one per core).")
+        ] = None,
     ) -> None:
         """Simulate one paper case in several compensation modes; write figure and metrics."""
         from frictionlab._params import ParameterError
         from frictionlab.io.atomic import write_text_atomic
         from frictionlab.plotting import plot_comparison, save_figure
-        from frictionlab.sim.engine import SimulationError
-        from frictionlab.sim.engine import simulate as run
+        from frictionlab.sim.batch import BatchError, run_batch
         from frictionlab.sim.paper import paper_scenario
 
         try:
@@ -57,13 +59,12 @@ def register(app: typer.Typer) -> None:
             ]
         except (KeyError, ParameterError) as exc:
             raise _fail(str(exc).strip("'\"")) from None
-        results = []
-        for scenario in chosen:
-            try:
-                results.append(run(scenario))
-            except SimulationError as exc:
-                raise _fail(str(exc), code=1) from None
-            m = results[-1].metrics
+        try:
+            results = run_batch(chosen, jobs=jobs)
+        except BatchError as exc:
+            raise _fail(str(exc), code=1) from None
+        for scenario, result in zip(chosen, results, strict=True):
+            m = result.metrics
             typer.echo(
                 f"{scenario.name:36s} ITAE {m.itae:.4e} rad·s²  IAE {m.iae:.4e} rad·s  "
                 f"max|e| {m.max_abs_error:.3e} rad"
@@ -95,6 +96,10 @@ def register(app: typer.Typer) -> None:
         t_end: Annotated[
             float | None, typer.Option("--t-end", help="Simulated time, s (default: scenario's).")
         ] = None,
+        output_rate: Annotated[
+            float | None,
+            typer.Option("--output-rate", help="Trace rate, Hz (default: scenario's)."),
+        ] = None,
         check_convergence: Annotated[
             bool,
             typer.Option(
@@ -121,7 +126,7 @@ def register(app: typer.Typer) -> None:
                 if not scenario_file.is_file():
                     raise _fail(f"scenario file {scenario_file} does not exist")
                 chosen = load_scenario(scenario_file)
-            chosen = chosen.with_settings(dt=dt, t_end=t_end)
+            chosen = chosen.with_settings(dt=dt, t_end=t_end, output_rate=output_rate)
         except (KeyError, ParameterError) as exc:
             raise _fail(str(exc).strip("'\"")) from None
         try:
@@ -132,6 +137,8 @@ def register(app: typer.Typer) -> None:
                 result = run(chosen)
         except SimulationError as exc:
             raise _fail(str(exc), code=1) from None
+        except ValueError as exc:  # ParameterError included: e.g. dt/2 off the step grid
+            raise _fail(str(exc)) from None
         out.mkdir(parents=True, exist_ok=True)
         metrics = result.metrics.as_dict()
         write_metrics_json(metrics, out / "metrics.json")

@@ -43,7 +43,11 @@ def itae_polynomial(order: int, wn: float) -> NDArray[np.float64]:
     if not (np.isfinite(wn) and wn > 0):
         raise ValueError(f"wn must be a finite number > 0 rad/s, got {wn!r}")
     normalised = np.array(GRAHAM_LATHROP_STEP[order])
-    return normalised * wn ** np.arange(order + 1)
+    with np.errstate(over="ignore"):
+        coefficients = normalised * float(wn) ** np.arange(order + 1)
+    if not np.all(np.isfinite(coefficients)):
+        raise ValueError(f"wn = {wn!r} rad/s is too large: wn^{order} overflows")
+    return coefficients
 
 
 def itae_pid_gains(J: float, wn: float) -> tuple[float, float, float]:
@@ -66,4 +70,7 @@ def itae_pid_gains(J: float, wn: float) -> tuple[float, float, float]:
     if not (np.isfinite(J) and J > 0):
         raise ValueError(f"J must be a finite number > 0 kg·m², got {J!r}")
     _, c2, c1, c0 = itae_polynomial(3, wn)
-    return (J * c1, J * c0, J * c2)
+    gains = (float(J * c1), float(J * c0), float(J * c2))
+    if not all(np.isfinite(gains)):
+        raise ValueError(f"the gains for J = {J!r} kg·m² and wn = {wn!r} rad/s overflow")
+    return gains

@@ -119,7 +119,8 @@ class _StribeckParams(FrictionModel):
     def stribeck_curve(self, w: ArrayLike) -> NDArray[np.float64]:
         """``h(w) = Fc + (Fs - Fc) exp(-(w/ws)^2)``, N·m (paper eq. 76)."""
         w = np.asarray(w, dtype=float)
-        return self.Fc + (self.Fs - self.Fc) * np.exp(-((w / self.ws) ** 2))
+        with np.errstate(over="ignore"):  # (w/ws)^2 -> inf gives exp(-inf) = 0, correctly
+            return self.Fc + (self.Fs - self.Fc) * np.exp(-((w / self.ws) ** 2))
 
     def force(self, w: ArrayLike) -> NDArray[np.float64]:
         """Static map (77): ``h(w)·sgn(w) + Fv·w``, N·m."""
@@ -178,7 +179,8 @@ class LuGre(_StribeckParams):
     -----
     In steady sliding (``z' = 0``) the model reduces to the static map (77), which
     :meth:`force` returns. The bristle stiffness makes the closed loop stiff: explicit
-    RK4 needs a step below about 5e-5 s.
+    RK4 needs a step below about 2.5 h(w)/(sigma0 |w|): 1e-5 s for the paper's ωn = 62.8 rad/s
+    case and 5e-6 s at 220 rad/s (the bristle mode stiffens with speed).
     """
 
     model: Literal["lugre"] = "lugre"

@@ -18,6 +18,18 @@ from pathlib import Path
 __all__ = ["atomic_directory", "atomic_path", "write_text_atomic"]
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def _usual_mode(path: Path, *, directory: bool) -> None:
+    # mkstemp and mkdtemp create 0600 / 0700; give the result the modes a plain
+    # open() or mkdir() would have.
+    os.chmod(path, (0o777 if directory else 0o666) & ~_umask())
+
+
 @contextlib.contextmanager
 def atomic_path(path: str | Path) -> Iterator[Path]:
     """Yield a temporary path to write; on success it replaces ``path``, else it is removed.
@@ -34,10 +46,21 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     tmp = Path(tmp_name)
     try:
         yield tmp
+        _usual_mode(tmp, directory=False)
+        _fsync(tmp)
         os.replace(tmp, path)
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise
+
+
+def _fsync(path: Path) -> None:
+    """Flush ``path``'s data to disk, so that the rename cannot expose an empty file."""
+    fd = os.open(path, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
 
 
 def write_text_atomic(path: str | Path, text: str) -> Path:
@@ -53,11 +76,15 @@ def atomic_directory(path: str | Path) -> Iterator[Path]:
 
     If the block raises, the staging folder is deleted and ``path`` keeps its previous
     complete contents. The swap renames the old folder aside, renames the new one into
-    place, then deletes the old one, so ``path`` is never a mix of two runs.
+    place, then deletes the old one, so ``path`` is never a mix of two runs (between the
+    two renames it is briefly absent; if the second fails, the old folder is put back).
     """
     path = Path(path).resolve()
+    if path.exists() and not path.is_dir():
+        raise NotADirectoryError(f"{path} exists and is not a folder")
     path.parent.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(prefix=f".{path.name}.new.", dir=path.parent))
+    _usual_mode(staging, directory=True)
     try:
         yield staging
     except BaseException:
@@ -68,6 +95,12 @@ def atomic_directory(path: str | Path) -> Iterator[Path]:
         old = Path(tempfile.mkdtemp(prefix=f".{path.name}.old.", dir=path.parent))
         old.rmdir()
         os.replace(path, old)
-    os.replace(staging, path)
+    try:
+        os.replace(staging, path)
+    except BaseException:
+        if old is not None:
+            os.replace(old, path)  # put the previous results back
+        shutil.rmtree(staging, ignore_errors=True)
+        raise
     if old is not None:
         shutil.rmtree(old, ignore_errors=True)

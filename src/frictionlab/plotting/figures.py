@@ -92,12 +92,12 @@ def plot_comparison(
         ax_pos.plot(res.t, res["theta"], color=colour, lw=1.1, label=lab)
         ax_err.plot(res.t, res["e"] * 1e3, color=colour, lw=1.0, label=lab)
     ax_pos.set_ylabel("position θ (rad)")
-    ax_pos.legend(loc="upper right", fontsize=8, ncol=2)
+    ax_pos.legend(loc="best", fontsize=8, ncol=2, framealpha=0.85)
     ax_pos.set_title("A: position response", loc="left", fontsize=9)
     ax_err.set_ylabel("tracking error e (mrad)")
     ax_err.axhline(0.0, color="0.7", lw=0.6)
     ax_err.set_title("B: tracking error $e = r_f - θ$", loc="left", fontsize=9)
-    ax_err.legend(loc="upper right", fontsize=8, ncol=3)
+    ax_err.legend(loc="best", fontsize=8, ncol=3, framealpha=0.85)
     if n_panels == 3:
         ax_est = axes[2]
         for i, (res, lab) in enumerate(zip(results, labels, strict=True)):
@@ -108,7 +108,7 @@ def plot_comparison(
         ax_est.axhline(first.coulomb_target, color="k", lw=0.8, ls="--", label="true $F_c/J$")
         ax_est.set_ylabel("$\\hat a_c$ (rad/s²)")
         ax_est.set_title("C: Coulomb coefficient estimate", loc="left", fontsize=9)
-        ax_est.legend(loc="lower right", fontsize=8)
+        ax_est.legend(loc="best", fontsize=8, framealpha=0.85)
     axes[-1].set_xlabel("time t (s)")
     for ax in axes:
         ax.grid(True, lw=0.4, alpha=0.5)

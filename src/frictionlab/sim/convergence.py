@@ -31,10 +31,12 @@ class ConvergenceReport:
     coarse, fine : SimulationResult
         Runs at ``dt`` and ``dt / 2``.
     relative_change : dict[str, float | None]
-        ``|m(dt) - m(dt/2)| / |m(dt/2)|`` per metric (None where a metric is missing in
-        either run; absolute change where ``m(dt/2) = 0``).
+        ``|m(dt) - m(dt/2)| / |m(dt/2)|`` per metric (absolute change where
+        ``m(dt/2) = 0``; None where the metric applies to neither run; infinity where it
+        has a value in one run only, e.g. a settling time reached at one step only).
     max_position_difference : float
-        ``max |theta(dt) - theta(dt/2)|`` over the common samples, rad.
+        ``max |theta(dt) - theta(dt/2)|`` at the coarse run's sample times (the fine run
+        linearly interpolated there), rad.
     tolerance : float
         Relative change below which a metric counts as converged.
     """
@@ -58,6 +60,10 @@ class ConvergenceReport:
         for name, change in self.relative_change.items():
             if change is None:
                 lines.append(f"  {name:28s} n/a")
+            elif math.isinf(change):
+                lines.append(
+                    f"  {name:28s} {c[name]!s:<14} {f[name]!s:<14} defined in one run only"
+                )
             else:
                 lines.append(
                     f"  {name:28s} {c[name]:<14.8g} {f[name]:<14.8g} rel. change {change:.2e}"
@@ -97,18 +103,20 @@ def check_convergence(
     changes: dict[str, float | None] = {}
     for name, a in coarse.metrics.as_dict().items():
         b = fine.metrics.as_dict()[name]
-        if a is None or b is None:
+        if a is None and b is None:
             changes[name] = None
+        elif a is None or b is None:
+            changes[name] = math.inf  # defined at one step only: not converged
         else:
             changes[name] = abs(a - b) / abs(b) if b != 0 else abs(a - b)
-    n = min(coarse.t.size, fine.t.size)
-    common = np.isclose(coarse.t[:n], fine.t[:n], rtol=0, atol=dt / 4)
-    dtheta = np.abs(coarse["theta"][:n] - fine["theta"][:n])[common]
+    # Compare positions at the coarse run's sample times (the fine run's grid may differ).
+    theta_fine = np.interp(coarse.t, fine.t, fine["theta"])
+    dtheta = np.abs(coarse["theta"] - theta_fine)
     return ConvergenceReport(
         dt=dt,
         coarse=coarse,
         fine=fine,
         relative_change=changes,
-        max_position_difference=float(dtheta.max()) if dtheta.size else math.nan,
+        max_position_difference=float(dtheta.max()),
         tolerance=tolerance,
     )

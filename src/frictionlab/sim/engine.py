@@ -118,7 +118,7 @@ def simulate(
     inputs = kernel_inputs(scenario)
     n_steps = settings.n_steps
     decimation = settings.decimation
-    out = np.empty((n_steps // decimation + 1, kernel.N_OUT))
+    out = np.empty((kernel.trace_rows(n_steps, decimation), kernel.N_OUT))
     metrics = np.zeros(kernel.N_METRICS)
     last_state = np.zeros(kernel.N_STATES)
     status, n_done = kernel.simulate_kernel(
@@ -134,9 +134,15 @@ def simulate(
         raise SimulationError(
             f"scenario {scenario.name!r}: the state became non-finite in the RK4 step from "
             f"t = {n_done * settings.dt:.9g} s (step {n_done} of {n_steps}, "
-            f"dt = {settings.dt:g} s); "
-            f"state at the start of that step: {state}. A smaller dt may help "
-            "(LuGre needs dt below about 5e-5 s)."
+            f"dt = {settings.dt:g} s); state at the start of that step: {state}."
+            + _step_hint(scenario)
+        )
+    bad = [name for name, v in zip(("ITAE", "IAE", "ISE"), metrics[:3], strict=True)
+           if not np.isfinite(v)]  # fmt: skip
+    if bad:
+        raise SimulationError(
+            f"scenario {scenario.name!r}: {', '.join(bad)} overflowed (the loop is unstable: "
+            f"max |theta| reached {abs(out[:, 3]).max():.3g} rad by t = {settings.t_end:g} s)."
         )
     _check_bristle_stiffness(scenario, float(metrics[kernel.M_MAXW]))
     return SimulationResult.from_kernel(scenario, out, metrics)
@@ -146,6 +152,18 @@ def simulate(
 # a margin. Below it RK4's amplification of a decaying mode is positive, so the bristle
 # state cannot overshoot its bound Fs/sigma0.
 BRISTLE_STIFFNESS_LIMIT = 2.5
+
+
+def _step_hint(scenario: Scenario) -> str:
+    """What to try after a blow-up."""
+    if isinstance(scenario.friction, LuGre):
+        return (
+            " LuGre's bristle mode, of rate sigma0|w|/h(w), limits explicit RK4 to dt below "
+            "about 2.5 h(w)/(sigma0 |w|) at the run's peak speed; the paper's LuGre cases "
+            "need dt <= 1e-5 s at wn = 62.8 rad/s and 5e-6 s at 220. Otherwise the loop "
+            "itself may be unstable."
+        )
+    return " The loop may be unstable, or dt too large for its fastest mode."
 
 
 def _check_bristle_stiffness(scenario: Scenario, max_speed: float) -> None:

@@ -268,10 +268,9 @@ def rk4_step(x, t, dt, p, fcode, ccode, rcode, prefilter, ts, rs, gtab):
 
 
 @njit(cache=_CACHE, error_model="numpy", fastmath=_FASTMATH)
-def _record(out, row, x, t, dt, p, fcode, ccode, rcode, prefilter, ts, rs, gtab):
-    _, r, rf, F, F_hat, u = evaluate(
-        x, t, t + 0.5 * dt, p, fcode, ccode, rcode, prefilter, ts, rs, gtab
-    )
+def _record(out, row, x, t, t_mid, p, fcode, ccode, rcode, prefilter, ts, rs, gtab):
+    """Write the signals at time ``t`` into ``out[row]``; jumps use the step midpoint ``t_mid``."""
+    _, r, rf, F, F_hat, u = evaluate(x, t, t_mid, p, fcode, ccode, rcode, prefilter, ts, rs, gtab)
     out[row, 0] = t
     out[row, 1] = r
     out[row, 2] = rf
@@ -287,10 +286,16 @@ def _record(out, row, x, t, dt, p, fcode, ccode, rcode, prefilter, ts, rs, gtab)
 
 
 @njit(cache=_CACHE, error_model="numpy", fastmath=_FASTMATH)
-def _tracking_error(x, t, dt, p, rcode, prefilter, ts, rs):
+def _tracking_error(x, t, t_mid, p, rcode, prefilter, ts, rs):
+    """``e = r_f - theta`` at ``t``; without pre-filter, ``r`` held over the step at ``t_mid``."""
     if prefilter == 1:
         return x[3] - x[0]
-    return reference(rcode, p, t, t + 0.5 * dt, ts, rs)[0] - x[0]
+    return reference(rcode, p, t, t_mid, ts, rs)[0] - x[0]
+
+
+def trace_rows(n_steps: int, decimation: int) -> int:
+    """Rows of the trace: ``t = 0``, every ``decimation``-th step, and always ``t_end``."""
+    return n_steps // decimation + 1 + (1 if n_steps % decimation else 0)
 
 
 @njit(cache=_CACHE, error_model="numpy", fastmath=_FASTMATH)
@@ -313,11 +318,14 @@ def simulate_kernel(
 ):
     """Integrate ``n_steps`` RK4 steps from ``t = 0``; record every ``decimation``-th state.
 
+    Internal: :func:`frictionlab.sim.engine.simulate` sizes ``out`` and checks the inputs;
+    this function trusts them.
+
     Parameters
     ----------
     x0 : ndarray, shape (8,)
         Initial state.
-    p : tuple of 19 float
+    p : tuple of N_PARAMS float
         Parameters (layout ``P_*``).
     fcode, ccode, rcode, prefilter : int
         Friction-model, compensator and reference codes; pre-filter flag.
@@ -330,11 +338,13 @@ def simulate_kernel(
     n_steps : int
         Number of steps.
     decimation : int
-        Steps between recorded samples; ``out`` has ``n_steps // decimation + 1`` rows.
+        Steps between recorded samples; ``out`` has ``trace_rows(n_steps, decimation)``
+        rows: ``t = 0``, every ``decimation``-th step, and the final state at ``t_end``.
     out : ndarray, shape (n_out, 12)
         Trace, written in place (columns ``OUT_COLUMNS``).
     metrics : ndarray, shape (5,)
-        ITAE, IAE, ISE (trapezoid on the step grid), max |e| and max |w|, written in place.
+        ITAE, IAE, ISE (trapezoid on the step grid, each step with the reference held
+        over it), max |e| and max |w|, written in place.
     last_state : ndarray, shape (8,)
         The last finite state, written in place.
 
@@ -348,11 +358,12 @@ def simulate_kernel(
     itae = 0.0
     iae = 0.0
     ise = 0.0
-    e_prev = _tracking_error(x, 0.0, dt, p, rcode, prefilter, ts, rs)
-    maxabs = abs(e_prev)
+    half = 0.5 * dt
+    e_start = _tracking_error(x, 0.0, half, p, rcode, prefilter, ts, rs)
+    maxabs = abs(e_start)
     maxw = abs(x[1])
     row = 0
-    _record(out, row, x, 0.0, dt, p, fcode, ccode, rcode, prefilter, ts, rs, gtab)
+    _record(out, row, x, 0.0, half, p, fcode, ccode, rcode, prefilter, ts, rs, gtab)
     status = STATUS_OK
     n_done = n_steps
     countdown = decimation
@@ -367,22 +378,35 @@ def simulate_kernel(
             break
         x = x_new
         t_next = (n + 1) * dt
-        e = _tracking_error(x, t_next, dt, p, rcode, prefilter, ts, rs)
-        ae = abs(e)
-        ae_prev = abs(e_prev)
-        iae += 0.5 * dt * (ae_prev + ae)
-        itae += 0.5 * dt * (t * ae_prev + t_next * ae)
-        ise += 0.5 * dt * (e_prev * e_prev + e * e)
-        if ae > maxabs:
-            maxabs = ae
+        # Trapezoid over this step with the reference it held (left limit at t_next).
+        e_end = _tracking_error(x, t_next, t + half, p, rcode, prefilter, ts, rs)
+        a0 = abs(e_start)
+        a1 = abs(e_end)
+        iae += half * (a0 + a1)
+        itae += half * (t * a0 + t_next * a1)
+        ise += half * (e_start * e_start + e_end * e_end)
+        if a1 > maxabs:
+            maxabs = a1
         if abs(x[1]) > maxw:
             maxw = abs(x[1])
-        e_prev = e
+        # The next step starts with the reference it will hold; after the last step
+        # there is none, and the samples at t_end keep the last step's reference.
+        t_mid_next = t_next + half if n + 1 < n_steps else t_next - half
+        e_start = _tracking_error(x, t_next, t_mid_next, p, rcode, prefilter, ts, rs)
+        if abs(e_start) > maxabs:
+            maxabs = abs(e_start)
         countdown -= 1
         if countdown == 0:
             countdown = decimation
             row += 1
-            _record(out, row, x, t_next, dt, p, fcode, ccode, rcode, prefilter, ts, rs, gtab)
+            _record(out, row, x, t_next, t_mid_next, p, fcode, ccode, rcode, prefilter,
+                    ts, rs, gtab)  # fmt: skip
+    if status == STATUS_OK and n_steps % decimation != 0:
+        # The final state, with the reference of the last step (no step follows it).
+        row += 1
+        t_end = n_steps * dt
+        _record(out, row, x, t_end, t_end - half, p, fcode, ccode, rcode, prefilter, ts, rs,
+                gtab)  # fmt: skip
     for i in range(N_STATES):
         last_state[i] = x[i]
     metrics[M_ITAE] = itae

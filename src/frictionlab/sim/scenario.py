@@ -28,6 +28,7 @@ tables mirror the fields below (see ``scenarios/*.toml``)::
 
 from __future__ import annotations
 
+import math
 import tomllib
 from pathlib import Path
 
@@ -42,6 +43,11 @@ from frictionlab.sim.reference import AnyReference, SquareWave
 
 __all__ = ["PAPER_REFERENCE", "Scenario", "SimulationSettings", "load_scenario"]
 
+MAX_STEPS = 1e10
+"""Most RK4 steps of one run (about 15 minutes at 75 ns per step)."""
+MAX_SAMPLES = 2e7
+"""Most trace samples of one run (12 columns of float64: about 2 GB)."""
+
 PAPER_REFERENCE = SquareWave(amplitude=0.02, frequency=0.1)
 """The paper's reference: zero-mean square wave, 0.02 rad, 0.1 Hz (section 4)."""
 
@@ -54,10 +60,12 @@ class SimulationSettings(Params):
     t_end : float
         Simulated time, s, ``t_end > 0``. The paper's figures span 20 s.
     dt : float
-        RK4 step, s, ``0 < dt <= t_end``. Paper: 1e-6 (0.001 ms).
+        RK4 step, s, ``0 < dt <= t_end``, with ``t_end / dt`` a whole number of steps
+        (at most 1e10). Paper: 1e-6 (0.001 ms).
     output_rate : float
-        Rate of the recorded trace, Hz, ``> 0``; the trace keeps every
-        ``round(1 / (output_rate dt))``-th step (at least every step).
+        Rate of the recorded trace, Hz, ``> 0``, at most 2e7 samples a run; the trace
+        keeps every ``round(1 / (output_rate dt))``-th step (at least every step) and
+        always the final state at ``t_end``.
     """
 
     t_end: float = Field(default=20.0, gt=0, description="simulated time, s (> 0)")
@@ -68,19 +76,36 @@ class SimulationSettings(Params):
     def _step_fits(self) -> SimulationSettings:
         if self.dt > self.t_end:
             raise ValueError(f"dt ({self.dt} s) must be <= t_end ({self.t_end} s)")
-        if self.t_end / self.dt > 1e10:
-            raise ValueError(f"t_end / dt = {self.t_end / self.dt:.3g} steps is over 1e10")
+        steps = self.t_end / self.dt
+        if steps > MAX_STEPS:
+            raise ValueError(f"t_end / dt = {steps:.3g} steps; at most {MAX_STEPS:.0e}")
+        n = round(steps)
+        if abs(steps - n) > 1e-6 * n:
+            raise ValueError(
+                f"t_end ({self.t_end} s) must be a whole number of steps dt ({self.dt} s); "
+                f"the nearest are {max(1, math.floor(steps)) * self.dt:.10g} s and "
+                f"{math.ceil(steps) * self.dt:.10g} s"
+            )
+        samples = self.t_end * self.output_rate
+        if samples > MAX_SAMPLES:
+            raise ValueError(
+                f"output_rate x t_end = {samples:.3g} trace samples; at most {MAX_SAMPLES:.0e} "
+                f"(output_rate <= {MAX_SAMPLES / self.t_end:.3g} Hz for this t_end)"
+            )
         return self
 
     @property
     def n_steps(self) -> int:
-        """Number of RK4 steps, ``round(t_end / dt)``."""
+        """Number of RK4 steps, ``t_end / dt`` (a whole number, checked)."""
         return max(1, round(self.t_end / self.dt))
 
     @property
     def decimation(self) -> int:
-        """Steps between two recorded samples."""
-        return max(1, round(1.0 / (self.output_rate * self.dt)))
+        """Steps between two recorded samples, ``round(1 / (output_rate dt))``, in [1, n_steps]."""
+        per_sample = self.output_rate * self.dt
+        if per_sample * self.n_steps <= 1.0:
+            return self.n_steps  # fewer than one sample in the run: keep start and end
+        return max(1, round(1.0 / per_sample))
 
 
 class Scenario(Params):
@@ -108,6 +133,16 @@ class Scenario(Params):
     compensator: AnyCompensator = NoCompensation()
     reference: AnyReference = PAPER_REFERENCE
     settings: SimulationSettings = SimulationSettings()
+
+    @model_validator(mode="after")
+    def _controller_gains_finite(self) -> Scenario:
+        try:
+            self.controller.resolve(self.plant.J)
+        except (ParameterError, ValueError) as exc:
+            raise ValueError(
+                f"controller: the gains derived for J = {self.plant.J} kg·m² are invalid: {exc}"
+            ) from None
+        return self
 
     def with_settings(self, **changes: float | None) -> Scenario:
         """A copy with some settings changed (``None`` values are ignored), validated."""

@@ -1,0 +1,32 @@
+"""The README's Python example runs as printed (with a shorter horizon)."""
+
+import re
+from pathlib import Path
+
+README = Path(__file__).resolve().parents[1] / "README.md"
+
+
+def _python_blocks() -> list[str]:
+    return re.findall(r"```python\n(.*?)```", README.read_text(encoding="utf-8"), flags=re.S)
+
+
+def test_quick_start_has_exactly_two_commands():
+    text = README.read_text(encoding="utf-8")
+    quick = text.split("## Quick start", 1)[1].split("\n## ", 1)[0]
+    commands = re.findall(r"```bash\n(.*?)```", quick, flags=re.S)
+    assert len(commands) == 2
+    assert all(len(c.strip().splitlines()) == 1 for c in commands)
+    assert "<!-- test-command -->" in quick
+    assert "pytest" in commands[1]
+
+
+def test_api_example_runs(tmp_path, monkeypatch):
+    (example,) = _python_blocks()
+    assert "t_end=20.0" in example
+    monkeypatch.chdir(tmp_path)
+    namespace: dict = {}
+    exec(compile(example.replace("t_end=20.0", "t_end=0.3"), "README.md", "exec"), namespace)
+    result = namespace["result"]
+    assert result.t[-1] == 0.3
+    assert result.metrics.itae > 0
+    assert (tmp_path / "lugre-adaptive.png").stat().st_size > 10_000
