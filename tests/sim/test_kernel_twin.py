@@ -118,3 +118,11 @@ def test_leaf_functions_match_py_func():
         for a in (0.0, 1.0, 2.0, 1.5):
             assert kernel._power(abs(w), a) == pytest.approx(kernel._power.py_func(abs(w), a))
     assert kernel.sgn(0.0) == 0.0
+
+
+def test_one_compiled_signature_serves_every_combination():
+    # A second signature (e.g. a read-only table for LuGre only) would compile the kernel
+    # again, in every worker of a batch: about 10 s each.
+    for scenario in _scenarios():
+        fl.simulate(scenario)
+    assert len(kernel.simulate_kernel.signatures) == 1

@@ -64,9 +64,12 @@ def kernel_inputs(scenario: Scenario) -> dict:
         "ccode": comp.kernel_code(),
         "rcode": scenario.reference.kernel_code(),
         "prefilter": int(pid.prefilter),
-        "ts": np.ascontiguousarray(ts, dtype=float),
-        "rs": np.ascontiguousarray(rs, dtype=float),
-        "gtab": _lugre_table(scenario.friction)[0],
+        # Fresh, writeable, C-contiguous float64 copies: numba types a read-only array
+        # differently, and one more array type would mean one more compilation of the
+        # kernel (in every worker of a batch).
+        "ts": np.array(ts, dtype=np.float64, order="C"),
+        "rs": np.array(rs, dtype=np.float64, order="C"),
+        "gtab": np.array(_lugre_table(scenario.friction)[0], dtype=np.float64, order="C"),
     }
 
 
