@@ -74,8 +74,33 @@ def test_failed_directory_write_leaves_the_old_folder(tmp_path):
     assert (folder / "a.txt").read_text() == "first"
     with atomic_directory(folder) as staging:
         (staging / "b.txt").write_text("third")
-    assert sorted(p.name for p in folder.iterdir()) == ["b.txt"]
+    assert sorted(p.name for p in folder.iterdir()) == [".frictionlab-output", "b.txt"]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["results"]
+
+
+def test_directory_swap_refuses_a_foreign_folder(tmp_path, monkeypatch):
+    foreign = tmp_path / "thesis"
+    (foreign / "chapters").mkdir(parents=True)
+    (foreign / "notes.txt").write_text("precious")
+    with pytest.raises(FileExistsError, match="not written by frictionlab"):
+        with atomic_directory(foreign) as staging:
+            (staging / "a.txt").write_text("x")
+    assert (foreign / "notes.txt").read_text() == "precious"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["thesis"]  # no staging left
+    monkeypatch.chdir(foreign / "chapters")
+    for folder in (foreign / "chapters", foreign, tmp_path / "."):
+        with pytest.raises(ValueError, match="current folder or one above"):
+            with atomic_directory(folder):
+                pass
+    (tmp_path / "file").write_text("x")
+    with pytest.raises(NotADirectoryError):
+        with atomic_directory(tmp_path / "file"):
+            pass
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    with atomic_directory(empty) as staging:  # an empty folder may be replaced
+        (staging / "a.txt").write_text("x")
+    assert (empty / "a.txt").exists()
 
 
 def test_written_files_get_the_usual_modes(tmp_path):

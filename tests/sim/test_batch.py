@@ -44,7 +44,7 @@ def test_rebuilt_result_keeps_the_result_api(scenarios):
 
 @pytest.mark.parametrize("jobs", [1, 2])
 def test_a_failing_run_is_reraised_with_its_scenario_name(jobs):
-    # RK4 on the LuGre plant diverges at dt = 1e-4 s (stable only below about 5e-5 s).
+    # RK4 on the LuGre plant diverges at dt = 1e-4 s (stable up to about 1e-5 s here).
     bad = fl.paper_scenario("lugre-62.8", "none").with_settings(dt=1e-4, t_end=1.0)
     good = _short("coulomb-62.8", "none", 0.05)
     with pytest.raises(BatchError, match="paper-lugre-62.8-none") as info:
@@ -57,3 +57,24 @@ def test_empty_batch_and_bad_jobs():
     assert run_batch([], progress=False) == []
     with pytest.raises(ValueError, match="jobs"):
         run_batch([_short("coulomb-62.8", "none", 0.01)], jobs=0)
+
+
+def test_abort_ends_running_workers_and_drops_queued_runs():
+    import time
+    from concurrent.futures import ProcessPoolExecutor
+
+    from frictionlab.sim.batch import _abort, _ignore_interrupts
+
+    pool = ProcessPoolExecutor(max_workers=2, initializer=_ignore_interrupts)
+    futures = [pool.submit(time.sleep, 60) for _ in range(4)]  # 2 running, 2 queued
+    while not any(f.running() for f in futures):
+        time.sleep(0.01)
+    processes = list(pool._processes.values())
+    _abort(pool)
+    assert processes and not any(p.is_alive() for p in processes)
+    assert any(f.cancelled() for f in futures)  # the queued ones never start
+
+
+def test_batch_error_names_the_scenario_once():
+    error = BatchError("paper-x", "scenario 'paper-x': the state became non-finite")
+    assert str(error) == "scenario 'paper-x' failed: the state became non-finite"

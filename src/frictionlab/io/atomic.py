@@ -15,7 +15,7 @@ import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
-__all__ = ["atomic_directory", "atomic_path", "write_text_atomic"]
+__all__ = ["OUTPUT_MARKER", "atomic_directory", "atomic_path", "write_text_atomic"]
 
 
 def _umask() -> int:
@@ -70,23 +70,58 @@ def write_text_atomic(path: str | Path, text: str) -> Path:
     return Path(path)
 
 
+OUTPUT_MARKER = ".frictionlab-output"
+"""File that marks a folder written by :func:`atomic_directory` (and so replaceable)."""
+
+
+def _check_replaceable(path: Path, marker: str) -> None:
+    """Refuse to replace a folder that is not an earlier output, or that holds the caller."""
+    if path.exists() and not path.is_dir():
+        raise NotADirectoryError(f"{path} exists and is not a folder")
+    cwd = Path.cwd().resolve()
+    if path == cwd or path in cwd.parents:
+        raise ValueError(
+            f"refusing to replace {path}: it is the current folder or one above it; "
+            "choose an output folder of its own"
+        )
+    if path.is_dir() and any(path.iterdir()) and not (path / marker).is_file():
+        raise FileExistsError(
+            f"refusing to replace {path}: it is not empty and was not written by frictionlab "
+            f"(no {marker} in it); choose another output folder or empty it"
+        )
+
+
 @contextlib.contextmanager
-def atomic_directory(path: str | Path) -> Iterator[Path]:
+def atomic_directory(path: str | Path, *, marker: str = OUTPUT_MARKER) -> Iterator[Path]:
     """Yield an empty staging folder; on success it replaces the folder ``path`` whole.
 
     If the block raises, the staging folder is deleted and ``path`` keeps its previous
     complete contents. The swap renames the old folder aside, renames the new one into
     place, then deletes the old one, so ``path`` is never a mix of two runs (between the
     two renames it is briefly absent; if the second fails, the old folder is put back).
+
+    Only a missing or empty folder, or one an earlier call wrote (it holds the file
+    ``marker``), is replaced; the staging folder gets that file too. Anything else, and
+    the current working folder or one above it, is refused before any work is done.
+
+    Raises
+    ------
+    NotADirectoryError, FileExistsError, ValueError
+        ``path`` is a file; a foreign non-empty folder; the current folder or an
+        ancestor of it.
     """
     path = Path(path).resolve()
-    if path.exists() and not path.is_dir():
-        raise NotADirectoryError(f"{path} exists and is not a folder")
+    _check_replaceable(path, marker)
     path.parent.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(prefix=f".{path.name}.new.", dir=path.parent))
     _usual_mode(staging, directory=True)
     try:
+        (staging / marker).write_text(
+            "Written by frictionlab. The next run into this folder replaces it whole.\n",
+            encoding="utf-8",
+        )
         yield staging
+        _check_replaceable(path, marker)  # nothing foreign appeared meanwhile
     except BaseException:
         shutil.rmtree(staging, ignore_errors=True)
         raise

@@ -11,6 +11,7 @@ through their ``__reduce__`` (read-only arrays and mapping rebuilt on arrival).
 from __future__ import annotations
 
 import os
+import signal
 import sys
 from collections.abc import Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
@@ -29,6 +30,8 @@ class BatchError(RuntimeError):
     """
 
     def __init__(self, scenario_name: str, message: str) -> None:
+        # The engine's messages already start with the scenario's name.
+        message = message.removeprefix(f"scenario {scenario_name!r}: ")
         super().__init__(f"scenario {scenario_name!r} failed: {message}")
         self.scenario_name = scenario_name
 
@@ -38,6 +41,22 @@ def warm_kernel() -> None:
     from frictionlab.sim.paper import paper_scenario
 
     simulate(paper_scenario("lugre-62.8", "adaptive"), dt=1e-5, t_end=1e-3)
+
+
+def _ignore_interrupts() -> None:
+    """Workers leave Ctrl-C to the parent, which then stops them (see :func:`_abort`)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _abort(pool: ProcessPoolExecutor) -> None:
+    """Cancel the queued runs and end the running ones at once."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        if process.is_alive():
+            process.terminate()
+    for process in processes:
+        process.join(timeout=5)
 
 
 def _progress_bar(enabled: bool):
@@ -110,7 +129,8 @@ def run_batch(
                     raise BatchError(scenario.name, str(exc)) from exc
                 bar.advance(task)
             return results  # type: ignore[return-value]
-        with ProcessPoolExecutor(max_workers=jobs) as pool:
+        pool = ProcessPoolExecutor(max_workers=jobs, initializer=_ignore_interrupts)
+        try:
             futures: dict[Future, int] = {
                 pool.submit(simulate, scenario): i for i, scenario in enumerate(scenarios)
             }
@@ -121,10 +141,12 @@ def run_batch(
                     i = futures[future]
                     exc = future.exception()
                     if exc is not None:
-                        for other in pending:
-                            other.cancel()
-                        pool.shutdown(wait=True, cancel_futures=True)
                         raise BatchError(scenarios[i].name, str(exc)) from exc
                     results[i] = future.result()
                     bar.update(task, advance=1, description=scenarios[i].name)
+        except BaseException:
+            # A failed run or Ctrl-C: stop now, not after the queued runs.
+            _abort(pool)
+            raise
+        pool.shutdown(wait=True)
     return results  # type: ignore[return-value]
