@@ -15,6 +15,7 @@ import pytest
 from typer.testing import CliRunner
 
 from frictionlab.cli import app
+from frictionlab.io.atomic import OUTPUT_MARKER
 from frictionlab.report import reproduce
 from frictionlab.report.claims import NOT_SUPPORTED, PARTLY, SUPPORTED
 from frictionlab.report.runs import CASES, FIG3_DESIGNS, MODES
@@ -49,6 +50,30 @@ def test_every_claim_has_a_verdict_and_numbers(quick):
     for c in summary.claims:
         assert c.verdict in (SUPPORTED, PARTLY, NOT_SUPPORTED)
         assert re.search(r"\d", c.evidence), c.key
+
+
+#: The verdicts measured by the full run at dt = 1e-6 s (docs/reproduction.md) and by
+#: the quick run at dt = 5e-6 s: the same eleven, in the paper's order.
+MEASURED_VERDICTS = {
+    "coulomb-growing-error": PARTLY,
+    "coulomb-fixed-degrades": SUPPORTED,
+    "coulomb-adaptive-eliminates": SUPPORTED,
+    "design-trends": SUPPORTED,
+    "lugre-fixed-chatters": SUPPORTED,
+    "lugre-hunting": SUPPORTED,
+    "adaptive-best": SUPPORTED,
+    "hunting-fades": PARTLY,
+    "fixed-220-deteriorates": NOT_SUPPORTED,
+    "observer-redundant-220": NOT_SUPPORTED,
+    "overshoot-220": SUPPORTED,
+}
+
+
+def test_quick_pass_gives_the_measured_verdicts(quick):
+    summary, data = quick
+    assert {c.key: c.verdict for c in summary.claims} == MEASURED_VERDICTS
+    assert [c.key for c in summary.claims] == list(MEASURED_VERDICTS)
+    assert {c["key"]: c["verdict"] for c in data["claims"]} == MEASURED_VERDICTS
 
 
 def test_adaptive_observer_tracks_best_by_a_wide_margin(quick):
@@ -151,9 +176,15 @@ def test_report_renders_self_contained_with_figures_and_tables(quick):
     assert stat.S_IMODE(out.stat().st_mode) == 0o777 & ~umask
 
 
+def previous_output(folder):
+    """A folder that looks like an earlier reproduction's (which may be replaced)."""
+    folder.mkdir()
+    (folder / OUTPUT_MARKER).write_text("")
+    return folder
+
+
 def test_failed_reproduction_leaves_the_previous_results(quick, tmp_path):
-    out = tmp_path / "results"
-    out.mkdir()
+    out = previous_output(tmp_path / "results")
     (out / "report.md").write_text("previous complete results\n")
     # RK4 on the LuGre plant diverges at dt = 1e-4 s: the batch fails part-way.
     with pytest.raises(BatchError, match="lugre"):
@@ -163,8 +194,7 @@ def test_failed_reproduction_leaves_the_previous_results(quick, tmp_path):
 
 
 def test_failure_while_writing_leaves_the_previous_results(quick, tmp_path, monkeypatch):
-    out = tmp_path / "results"
-    out.mkdir()
+    out = previous_output(tmp_path / "results")
     (out / "marker").write_text("old")
     summary, _ = quick
 
@@ -176,17 +206,48 @@ def test_failure_while_writing_leaves_the_previous_results(quick, tmp_path, monk
     monkeypatch.setattr(reproduce_module, "run_reproduction", lambda settings, progress: None)
     with pytest.raises(RuntimeError, match="disk full"):
         reproduce(out, quick=True, progress=False)
-    assert [p.name for p in out.iterdir()] == ["marker"]
+    assert sorted(p.name for p in out.iterdir()) == sorted([OUTPUT_MARKER, "marker"])
     assert sorted(p.name for p in tmp_path.iterdir()) == ["results"]
 
 
 def test_cli_reports_a_failed_run_and_keeps_the_folder(tmp_path):
-    out = tmp_path / "r"
-    out.mkdir()
+    out = previous_output(tmp_path / "r")
     (out / "keep").write_text("x")
     result = CliRunner().invoke(
         app, ["reproduce", "--out", str(out), "--dt", "1e-4", "--jobs", "1"]
     )
     assert result.exit_code == 1
     assert "lugre" in result.output and "left unchanged" in result.output
+    # The scenario's name once, not again at the head of the engine's message.
+    assert re.search(r"scenario '([^']+)' failed: (?!scenario )", result.output)
     assert (out / "keep").exists()
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--dt", "inf"], "--dt must be a finite number"),
+        (["--dt", "nan"], "--dt must be a finite number"),
+        (["--dt", "0"], "--dt must be a finite number"),
+        (["--dt", "-1e-6"], "--dt must be a finite number"),
+        (["--jobs", "0"], "--jobs"),
+    ],
+)
+def test_cli_refuses_bad_options_without_a_traceback(tmp_path, args, message):
+    out = tmp_path / "never"
+    result = CliRunner().invoke(app, ["reproduce", "--out", str(out), *args])
+    assert result.exit_code == 2, result.output
+    assert isinstance(result.exception, SystemExit)  # not an uncaught error
+    assert message in result.output
+    assert "Traceback" not in result.output
+    assert not out.exists()
+
+
+def test_cli_refuses_an_output_path_that_is_a_file(tmp_path):
+    out = tmp_path / "a-file"
+    out.write_text("not a folder\n")
+    result = CliRunner().invoke(app, ["reproduce", "--out", str(out), "--quick"])
+    assert result.exit_code == 2, result.output
+    assert isinstance(result.exception, SystemExit)
+    assert result.output.startswith("error: ") and str(out) in result.output
+    assert out.read_text() == "not a folder\n"

@@ -7,6 +7,7 @@ from frictionlab.report.traces import (
     hold_stats,
     hold_windows,
     jump_times,
+    reversal_overshoot_percent,
     slip_events,
     velocity_reversals,
 )
@@ -74,3 +75,31 @@ def test_hold_stats_of_a_growing_error():
     )
     assert stats.reversal_rate == 0.0
     assert stats.duration == pytest.approx(16.0, abs=2e-3)
+
+
+def test_reversal_overshoot_of_a_trace_with_known_overshoots():
+    t = np.arange(0, 20.0, 1e-3)
+    r = square(t)  # +20 mrad from rest, then jumps of 40 mrad at 5, 10, 15 s
+    since_jump = t % 5.0
+    bump = np.exp(-(((since_jump - 0.5) / 0.1) ** 2))  # peaks at 1, 0.5 s after each jump
+    direction = np.sign(np.diff(np.concatenate(([0.0], r[::5000]))))[(t // 5).astype(int)]
+    # Beyond r⁺ by 30 % of the 20 mrad first step; 10 % and 25 % of the 40 mrad jumps;
+    # at 10 s the response stays short of r⁺ (no overshoot).
+    beyond = np.array([0.3 * 0.02, 0.1 * 0.04, -0.1 * 0.04, 0.25 * 0.04])[(t // 5).astype(int)]
+    theta = r + direction * beyond * bump
+    theta[0] = 0.0  # from rest
+    got = reversal_overshoot_percent(FakeResult({"t": t, "r": r, "theta": theta}))
+    assert got == pytest.approx([30.0, 10.0, 0.0, 25.0], rel=1e-6)
+    # A non-finite trace reads as NaN, not as "no overshoot".
+    theta[12_000] = np.nan
+    assert np.isnan(reversal_overshoot_percent(FakeResult({"t": t, "r": r, "theta": theta}))[2])
+
+
+def test_hold_stats_refuse_a_window_without_samples():
+    # One sample in the hold window [0.3, 5) s, at 3 s: its first half [0.3, 2.65) is empty.
+    t = np.array([0.0, 3.0, 5.0, 8.0, 10.0, 13.0, 15.0, 18.0])
+    r = square(t)
+    zeros = np.zeros_like(t)
+    result = FakeResult({"t": t, "r": r, "e": zeros, "w": zeros})
+    with pytest.raises(ValueError, match="too few samples"):
+        hold_stats(result, skip=0.3, threshold=0.01)

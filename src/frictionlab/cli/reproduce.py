@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import sys
 from pathlib import Path
 from typing import Annotated
@@ -9,6 +10,15 @@ from typing import Annotated
 import typer
 
 __all__ = ["register"]
+
+
+def _batch_message(exc: Exception) -> str:
+    """The batch error's text, without the scenario's name repeated after "failed: "."""
+    text = str(exc)
+    name = getattr(exc, "scenario_name", None)
+    if name is not None:
+        text = text.replace(f"failed: scenario {name!r}: ", "failed: ", 1)
+    return text
 
 
 def register(app: typer.Typer) -> None:
@@ -30,19 +40,28 @@ def register(app: typer.Typer) -> None:
             int | None, typer.Option(help="Worker processes (default: one per core).", min=1)
         ] = None,
     ) -> None:
-        """Regenerate figures 2-5, the design table, the metrics and a report of section 4."""
+        """Regenerate figures 2-5, the design table, the metrics and a report of section 4.
+
+        Exit status 0 on success, 1 when a simulation fails, 2 on bad input (a step that
+        is not a finite positive number, an output folder that may not be replaced).
+        """
         from frictionlab.report.reproduce import reproduce as run
         from frictionlab.sim.batch import BatchError
 
-        if dt is not None and not dt > 0:
-            typer.echo(f"error: --dt must be > 0 s, got {dt}", err=True)
+        if dt is not None and not (math.isfinite(dt) and dt > 0):
+            typer.echo(f"error: --dt must be a finite number > 0 s, got {dt}", err=True)
             raise typer.Exit(code=2)
         try:
             summary = run(out, dt=dt, quick=quick, jobs=jobs)
         except BatchError as exc:
-            typer.echo(f"error: {exc}", err=True)
+            typer.echo(f"error: {_batch_message(exc)}", err=True)
             typer.echo(f"{out} was left unchanged.", err=True)
             raise typer.Exit(code=1) from None
+        except (ValueError, OSError) as exc:
+            # ParameterError is a ValueError; the output folder's checks raise
+            # NotADirectoryError / FileExistsError (OSError) or ValueError.
+            typer.echo(f"error: {exc}", err=True)
+            raise typer.Exit(code=2) from None
         typer.echo(
             f"reproduced section 4 at dt = {summary.settings.dt:g} s in "
             f"{summary.wall_seconds:.1f} s ({summary.simulation_seconds:.1f} s simulating)"

@@ -13,10 +13,16 @@ Constants (chosen before looking at verdicts, stated in the report):
   1 s after each jump, where no transient of the jump is left;
 * :data:`VELOCITY_THRESHOLD` — a velocity reversal or slip counts only beyond the
   Stribeck velocity ``ws = 0.01 rad/s`` of Table 2 (real sliding, not pre-sliding).
+
+Degenerate input is an error, never a verdict: a run without hold windows (too short),
+a non-finite or missing measure (NaN ITAE, NaN overshoot), a zero where a ratio needs
+a denominator. Each raises :class:`ValueError` naming the claim, the case, the mode and
+the measure, so that a broken run cannot read as "supported" (nor as "not supported").
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -26,6 +32,7 @@ from frictionlab.report.runs import CASES, Reproduction
 from frictionlab.report.traces import HoldStats, hold_stats, reversal_overshoot_percent
 
 __all__ = [
+    "INITIAL_OVERSHOOT_MIN",
     "STEADY_SKIP",
     "TRANSIENT_SKIP",
     "VELOCITY_THRESHOLD",
@@ -100,18 +107,77 @@ class TraceMeasures:
     overshoot: dict[tuple[str, str], list[float]]
 
 
+def _named(key: tuple[str, str], what: str, compute):
+    """``compute()``, with a ValueError from it re-raised naming the run and the measure."""
+    try:
+        return compute()
+    except ValueError as exc:
+        raise ValueError(f"{key[0]} {key[1]}, {what}: {exc}") from exc
+
+
 def measure_traces(rep: Reproduction) -> TraceMeasures:
     """Compute the hold-window measures of every run of ``rep``."""
-    kw = {"threshold": VELOCITY_THRESHOLD}
+
+    def stats(runs: dict, skip: float, what: str) -> dict:
+        return {
+            k: _named(k, what, lambda r=r: hold_stats(r, skip=skip, threshold=VELOCITY_THRESHOLD))
+            for k, r in runs.items()
+        }
+
     return TraceMeasures(
-        steady={k: hold_stats(r, skip=STEADY_SKIP, **kw) for k, r in rep.results.items()},
-        growth={k: hold_stats(r, skip=TRANSIENT_SKIP, **kw) for k, r in rep.results.items()},
-        refined_growth={
-            k: hold_stats(r, skip=TRANSIENT_SKIP, **kw) for k, r in rep.refined.items()
-        },
-        refined_steady={k: hold_stats(r, skip=STEADY_SKIP, **kw) for k, r in rep.refined.items()},
+        steady=stats(rep.results, STEADY_SKIP, "hold measures"),
+        growth=stats(rep.results, TRANSIENT_SKIP, "hold growth measures"),
+        refined_growth=stats(rep.refined, TRANSIENT_SKIP, "hold growth measures at dt/2"),
+        refined_steady=stats(rep.refined, STEADY_SKIP, "hold measures at dt/2"),
         overshoot={k: reversal_overshoot_percent(r) for k, r in rep.results.items()},
     )
+
+
+def _undecidable(claim: str, what: str, detail: str) -> ValueError:
+    return ValueError(f"claim {claim!r} cannot be decided: {what} {detail}")
+
+
+def _finite(claim: str, what: str, value: float | None, *, positive: bool = False) -> float:
+    """``value`` as a float; ValueError (naming ``claim`` and ``what``) if it is unusable."""
+    if value is None or not math.isfinite(value):
+        raise _undecidable(claim, what, f"is {value!r}")
+    if positive and not value > 0:
+        raise _undecidable(claim, what, f"is {value!r}, not > 0")
+    return float(value)
+
+
+def _holds(claim: str, table: dict, key: tuple[str, str], which: str) -> HoldStats:
+    """The hold measures of run ``key``; ValueError when there are none or one is NaN."""
+    what = f"{key[0]} {key[1]} {which}"
+    stats = table.get(key)
+    if stats is None:
+        raise _undecidable(claim, what, "are missing")
+    if not stats.windows:
+        raise _undecidable(claim, what, "have no hold window (is the run too short?)")
+    for name in (
+        "abs_error_start",
+        "abs_error_max",
+        "abs_error_end",
+        "mean_abs_error_first_half",
+        "mean_abs_error_second_half",
+        "error_peak_to_peak",
+    ):
+        if not all(math.isfinite(v) for v in getattr(stats, name)):
+            raise _undecidable(claim, what, f"have a non-finite {name}")
+    return stats
+
+
+def _itae_of(claim: str, rep: Reproduction, case: str, mode: str) -> float:
+    return _finite(claim, f"{case} {mode} ITAE", _itae(rep, case, mode), positive=True)
+
+
+def _overshoots(claim: str, m: TraceMeasures, key: tuple[str, str], n: int = 2) -> list[float]:
+    """Position overshoots of run ``key`` (at least ``n`` of them, all finite), percent."""
+    values = m.overshoot.get(key)
+    what = f"{key[0]} {key[1]} position overshoot"
+    if values is None or len(values) < n:
+        raise _undecidable(claim, what, f"has {len(values or [])} jumps, fewer than {n}")
+    return [_finite(claim, f"{what} at jump {i}", v) for i, v in enumerate(values)]
 
 
 def _mrad(x: float) -> str:
@@ -119,8 +185,9 @@ def _mrad(x: float) -> str:
 
 
 def _span(values: list, fmt=str) -> str:
-    lo, hi = min(values), max(values)
-    return fmt(lo) if lo == hi else f"{fmt(lo)}–{fmt(hi)}"
+    """``"lo–hi"`` of ``values`` formatted by ``fmt``; one value where both read the same."""
+    lo, hi = fmt(min(values)), fmt(max(values))
+    return lo if lo == hi else f"{lo}–{hi}"
 
 
 def _itae(rep: Reproduction, case: str, mode: str) -> float:
@@ -128,8 +195,9 @@ def _itae(rep: Reproduction, case: str, mode: str) -> float:
 
 
 def _growing_error(rep: Reproduction, m: TraceMeasures) -> Claim:
+    name = "coulomb-growing-error"
     key = ("coulomb-62.8", "none")
-    g = m.growth[key]
+    g = _holds(name, m.growth, key, "hold growth measures")
     rise = [
         hi / lo if lo > 0 else np.inf
         for hi, lo in zip(g.abs_error_max, g.abs_error_start, strict=True)
@@ -149,19 +217,19 @@ def _growing_error(rep: Reproduction, m: TraceMeasures) -> Claim:
         "end_over_max": kept,
     }
     text = (
-        f"Over the holds, |e| goes from {_mrad(min(g.abs_error_start))}–"
-        f"{_mrad(max(g.abs_error_start))} at {TRANSIENT_SKIP:g} s after the jump to a maximum of "
-        f"{_mrad(min(g.abs_error_max))}–{_mrad(max(g.abs_error_max))} (×{min(rise):.2f}–"
-        f"×{max(rise):.2f}) at {min(g.time_of_max):.2f}–{max(g.time_of_max):.2f} s into the hold, "
-        f"and ends the hold at {min(kept) * 100:.0f}–{max(kept) * 100:.0f} % of that maximum."
+        f"Over the holds, |e| goes from {_span(g.abs_error_start, _mrad)} at "
+        f"{TRANSIENT_SKIP:g} s after the jump to a maximum of {_span(g.abs_error_max, _mrad)} "
+        f"(×{min(rise):.2f}–×{max(rise):.2f}) at {min(g.time_of_max):.2f}–"
+        f"{max(g.time_of_max):.2f} s into the hold, and ends the hold at "
+        f"{min(kept) * 100:.0f}–{max(kept) * 100:.0f} % of that maximum."
     )
-    refined = m.refined_growth.get(key)
-    if refined is not None:
-        growth = np.mean(np.subtract(g.abs_error_max, g.abs_error_start))
-        growth_half = np.mean(np.subtract(refined.abs_error_max, refined.abs_error_start))
+    if key in m.refined_growth:
+        refined = _holds(name, m.refined_growth, key, "hold growth measures at dt/2")
+        growth = float(np.mean(np.subtract(g.abs_error_max, g.abs_error_start)))
+        growth_half = float(np.mean(np.subtract(refined.abs_error_max, refined.abs_error_start)))
         change = growth_half / growth - 1.0 if growth > 0 else 0.0
-        numbers["mean_growth_rad"] = float(growth)
-        numbers["mean_growth_half_dt_rad"] = float(growth_half)
+        numbers["mean_growth_rad"] = growth
+        numbers["mean_growth_half_dt_rad"] = growth_half
         text += (
             f" At dt/2 the mean growth is {_mrad(growth_half)} against {_mrad(growth)} "
             f"({change * 100:+.0f} %)"
@@ -176,7 +244,7 @@ def _growing_error(rep: Reproduction, m: TraceMeasures) -> Claim:
             text += "."
     verdict = SUPPORTED if grows and until_reversal else PARTLY if grows else NOT_SUPPORTED
     return Claim(
-        key="coulomb-growing-error",
+        key=name,
         figure="Figure 2",
         paper=(
             "Without friction cancellation an increasing steady-state error occurs until the "
@@ -195,11 +263,14 @@ def _growing_error(rep: Reproduction, m: TraceMeasures) -> Claim:
 
 
 def _coulomb_fixed(rep: Reproduction, m: TraceMeasures) -> Claim:
-    none, fixed = _itae(rep, "coulomb-62.8", "none"), _itae(rep, "coulomb-62.8", "fixed")
-    s_fixed, s_none = m.steady[("coulomb-62.8", "fixed")], m.steady[("coulomb-62.8", "none")]
+    name = "coulomb-fixed-degrades"
+    case = "coulomb-62.8"
+    none, fixed = _itae_of(name, rep, case, "none"), _itae_of(name, rep, case, "fixed")
+    s_fixed = _holds(name, m.steady, (case, "fixed"), "hold measures")
+    s_none = _holds(name, m.steady, (case, "none"), "hold measures")
     ok = fixed > 2 * none and s_fixed.reversal_rate >= 2.0
     return Claim(
-        key="coulomb-fixed-degrades",
+        key=name,
         figure="Figure 2",
         paper=(
             "Fixed compensation with a 5 % misidentified F̂c = 0.299 degrades the performance "
@@ -225,15 +296,31 @@ def _coulomb_fixed(rep: Reproduction, m: TraceMeasures) -> Claim:
     )
 
 
+#: An initial position overshoot counts when the first step's exceeds this, percent.
+INITIAL_OVERSHOOT_MIN = 1.0
+
+
 def _coulomb_adaptive(rep: Reproduction, m: TraceMeasures) -> Claim:
-    s_ad, s_none = m.steady[("coulomb-62.8", "adaptive")], m.steady[("coulomb-62.8", "none")]
-    res = rep.results[("coulomb-62.8", "adaptive")]
-    final, target = res.metrics.final_a_c_hat, res.coulomb_target
+    name = "coulomb-adaptive-eliminates"
+    key = ("coulomb-62.8", "adaptive")
+    s_ad = _holds(name, m.steady, key, "hold measures")
+    s_none = _holds(name, m.steady, ("coulomb-62.8", "none"), "hold measures")
+    res = rep.results[key]
+    target = _finite(name, "Fc/J", res.coulomb_target, positive=True)
+    final = _finite(name, "coulomb-62.8 adaptive final â_c", res.metrics.final_a_c_hat)
     rel = abs(final - target) / target
-    ratio = s_ad.mean_abs_error / s_none.mean_abs_error
-    ok = ratio < 0.01 and rel < 1e-3
+    none_error = _finite(
+        name, "coulomb-62.8 none mean hold |e|", s_none.mean_abs_error, positive=True
+    )
+    ratio = s_ad.mean_abs_error / none_error
+    eliminated = ratio < 0.01 and rel < 1e-3
+    first, *later = _overshoots(name, m, key)
+    initial = first >= INITIAL_OVERSHOOT_MIN and first > max(later)
+    verdict = SUPPORTED if eliminated and initial else PARTLY if eliminated else NOT_SUPPORTED
+    po = res.metrics.a_c_hat_overshoot_percent
+    po_text = "not measured" if po is None else f"{_finite(name, 'â_c overshoot', po):.3g} %"
     return Claim(
-        key="coulomb-adaptive-eliminates",
+        key=name,
         figure="Figure 2",
         paper=(
             "The proposed observer with K = 72, L = 1296 eliminates this tracking error; there "
@@ -241,67 +328,108 @@ def _coulomb_adaptive(rep: Reproduction, m: TraceMeasures) -> Claim:
         ),
         criterion=(
             f"Mean |e| in the holds (from {STEADY_SKIP:g} s after each jump) below 1 % of the "
-            "uncompensated run's, and the final â_c within 0.1 % of Fc/J."
+            "uncompensated run's, and the final â_c within 0.1 % of Fc/J (the error is "
+            "eliminated); the initial overshoot is the position overshoot at the first step, "
+            f"≥ {INITIAL_OVERSHOOT_MIN:g} % of the step and larger than at every later "
+            "reversal. Both: supported; elimination only: partly supported."
         ),
-        verdict=SUPPORTED if ok else NOT_SUPPORTED,
+        verdict=verdict,
         evidence=(
             f"Mean hold |e| {s_ad.mean_abs_error * 1e6:.3g} µrad against "
-            f"{s_none.mean_abs_error * 1e6:.3g} µrad without compensation ({ratio * 100:.2g} %); "
+            f"{none_error * 1e6:.3g} µrad without compensation ({ratio * 100:.2g} %); "
             f"final â_c = {final:.6g} rad/s² against Fc/J = {target:.6g} rad/s² "
-            f"({rel * 100:.2g} % off); initial â_c overshoot "
-            f"{res.metrics.a_c_hat_overshoot_percent or 0.0:.3g} %, position overshoot at the "
-            f"first step {m.overshoot[('coulomb-62.8', 'adaptive')][0]:.3g} %."
+            f"({rel * 100:.2g} % off). Position overshoot {first:.3g} % at the first step "
+            f"against {_span(later, lambda x: f'{x:.3g}')} % at the later reversals"
+            + (" — an initial overshoot" if initial else " — no initial overshoot")
+            + f"; the estimate â_c itself overshoots Fc/J by {po_text}."
         ),
-        numbers={"hold_error_ratio": ratio, "final_a_c_hat_relative_error": rel},
+        numbers={
+            "hold_error_ratio": ratio,
+            "final_a_c_hat_relative_error": rel,
+            "first_step_overshoot_percent": first,
+            "later_overshoot_percent": later,
+        },
     )
 
 
 def _design_trends(rep: Reproduction) -> Claim:
-    ts = [d.settling_time for d, _ in rep.designs]
-    po = [d.overshoot_percent for d, _ in rep.designs]
+    name = "design-trends"
+    ts = [
+        _finite(name, f"design {i} theoretical Ts", d.settling_time)
+        for i, (d, _) in enumerate(rep.designs)
+    ]
+    po = [
+        _finite(name, f"design {i} theoretical PO", d.overshoot_percent)
+        for i, (d, _) in enumerate(rep.designs)
+    ]
     ts_sim = [r.metrics.a_c_hat_settling_time for _, r in rep.designs]
-    po_sim = [r.metrics.a_c_hat_overshoot_percent for _, r in rep.designs]
+    po_sim = [
+        _finite(name, f"design {i} simulated PO*", r.metrics.a_c_hat_overshoot_percent)
+        for i, (_, r) in enumerate(rep.designs)
+    ]
+    if len(ts) < 3:
+        raise _undecidable(name, "the design sweep", f"has {len(ts)} designs, fewer than 3")
     settled = [i for i, v in enumerate(ts_sim) if v is not None]
-    rho_ts = float(spearmanr([ts[i] for i in settled], [ts_sim[i] for i in settled])[0])
-    rho_po = float(spearmanr(po, po_sim)[0])
-    ok = rho_ts >= 0.5 and rho_po >= 0.5 and len(settled) == len(ts)
-    ratios = [ts_sim[i] / ts[i] for i in settled]
+    numbers: dict = {"designs_settled": float(len(settled)), "designs": float(len(ts))}
+    if len(settled) < len(ts):
+        return Claim(
+            key=name,
+            figure="Figure 3",
+            paper=_DESIGN_PAPER,
+            criterion=_DESIGN_CRITERION,
+            verdict=NOT_SUPPORTED,
+            evidence=f"Only {len(settled)} of {len(ts)} designs settle within the horizon.",
+            numbers=numbers,
+        )
+    rho_ts = _finite(name, "Spearman ρ (Ts)", float(spearmanr(ts, ts_sim)[0]))
+    rho_po = _finite(name, "Spearman ρ (PO)", float(spearmanr(po, po_sim)[0]))
+    ok = rho_ts >= 0.5 and rho_po >= 0.5
+    ratios = [b / a for a, b in zip(ts, ts_sim, strict=True)]
+    numbers.update({"spearman_settling": rho_ts, "spearman_overshoot": rho_po})
     return Claim(
-        key="design-trends",
+        key=name,
         figure="Figure 3",
-        paper=(
-            "Simulated settling time Ts* and overshoot PO* of â_c differ from (64)–(66), mainly "
-            "because of the switching, but theory and simulation show similar trends "
-            "(section 4, on Figure 3)."
-        ),
-        criterion=(
-            "Every design settles within the horizon, and the Spearman rank correlation between "
-            "theoretical and simulated values is ≥ 0.5 for the settling time and for the "
-            "overshoot."
-        ),
+        paper=_DESIGN_PAPER,
+        criterion=_DESIGN_CRITERION,
         verdict=SUPPORTED if ok else NOT_SUPPORTED,
         evidence=(
             f"{len(settled)} of {len(ts)} designs settle; rank correlation {rho_ts:.2f} for "
             f"Ts against Ts*, {rho_po:.2f} for PO against PO*; Ts*/Ts ranges "
-            f"{min(ratios):.2f}–{max(ratios):.2f}, so the trends agree while the values "
-            "differ."
+            f"{min(ratios):.2f}–{max(ratios):.2f}"
+            + (
+                ", so the trends agree while the values differ."
+                if ok
+                else ", so the trends do not agree."
+            )
         ),
-        numbers={"spearman_settling": rho_ts, "spearman_overshoot": rho_po},
+        numbers=numbers,
     )
+
+
+_DESIGN_PAPER = (
+    "Simulated settling time Ts* and overshoot PO* of â_c differ from (64)–(66), mainly "
+    "because of the switching, but theory and simulation show similar trends "
+    "(section 4, on Figure 3)."
+)
+_DESIGN_CRITERION = (
+    "Every design settles within the horizon, and the Spearman rank correlation between "
+    "theoretical and simulated values is ≥ 0.5 for the settling time and for the overshoot."
+)
 
 
 def _lugre_chattering(rep: Reproduction, m: TraceMeasures) -> Claim:
+    name = "lugre-fixed-chatters"
     case = "lugre-62.8"
-    fixed, ad, none = (m.steady[(case, k)] for k in ("fixed", "adaptive", "none"))
-    every_hold = min(n / (b - a) for n, (a, b) in zip(fixed.reversals, fixed.windows, strict=True))
-    sustained = all(
-        n >= 2 * (b - a) for n, (a, b) in zip(fixed.reversals, fixed.windows, strict=True)
+    fixed, ad, none = (
+        _holds(name, m.steady, (case, k), "hold measures") for k in ("fixed", "adaptive", "none")
     )
+    every_hold = min(n / (b - a) for n, (a, b) in zip(fixed.reversals, fixed.windows, strict=True))
+    sustained = every_hold >= 2.0
     bigger = fixed.max_peak_to_peak >= 10 * ad.max_peak_to_peak
     faster = fixed.reversal_rate >= 2 * none.reversal_rate
     ok = sustained and bigger and faster
     return Claim(
-        key="lugre-fixed-chatters",
+        key=name,
         figure="Figure 4",
         paper=(
             "Fixed compensation with misidentified F̂c = 0.299, F̂s = 0.352 results in "
@@ -332,17 +460,21 @@ def _lugre_chattering(rep: Reproduction, m: TraceMeasures) -> Claim:
     )
 
 
-def _amplitude(rep: Reproduction) -> float:
-    return rep.results[("lugre-62.8", "none")].scenario.reference.amplitude
+def _reference(rep: Reproduction, claim: str):
+    """The square-wave reference of the paper's runs (amplitude, rad; frequency, Hz)."""
+    ref = rep.results[("lugre-62.8", "none")].scenario.reference
+    _finite(claim, "the reference amplitude", getattr(ref, "amplitude", None), positive=True)
+    return ref
 
 
 def _hunting(rep: Reproduction, m: TraceMeasures) -> Claim:
-    s = m.steady[("lugre-62.8", "none")]
-    ad = m.steady[("lugre-62.8", "adaptive")]
-    amplitude = _amplitude(rep)
+    name = "lugre-hunting"
+    s = _holds(name, m.steady, ("lugre-62.8", "none"), "hold measures")
+    ad = _holds(name, m.steady, ("lugre-62.8", "adaptive"), "hold measures")
+    amplitude = _reference(rep, name).amplitude
     ok = min(s.slips) >= 2 and min(s.error_peak_to_peak) >= 0.1 * amplitude
     return Claim(
-        key="lugre-hunting",
+        key=name,
         figure="Figure 4",
         paper=(
             "Without compensation the LuGre plant shows stick-slip aggravated by the integral "
@@ -357,8 +489,9 @@ def _hunting(rep: Reproduction, m: TraceMeasures) -> Claim:
         evidence=(
             f"{_span(s.slips)} slips per hold ({s.slip_rate:.2f}/s), error "
             f"peak-to-peak {_span(s.error_peak_to_peak, _mrad)} "
-            f"({s.max_peak_to_peak / amplitude * 100:.0f} % of the {amplitude * 1e3:g} mrad "
-            f"amplitude); with the adaptive observer {_mrad(ad.max_peak_to_peak)}."
+            f"({_span([x / amplitude * 100 for x in s.error_peak_to_peak], lambda x: f'{x:.0f}')}"
+            + f" % of the {amplitude * 1e3:g} mrad amplitude); with the adaptive observer "
+            f"{_mrad(ad.max_peak_to_peak)}."
         ),
         numbers={
             "slips_per_hold": [float(x) for x in s.slips],
@@ -368,19 +501,26 @@ def _hunting(rep: Reproduction, m: TraceMeasures) -> Claim:
 
 
 def _best_tracking(rep: Reproduction) -> Claim:
+    name = "adaptive-best"
     lines, ok, numbers = [], True, {}
     for case in CASES:
-        itae = {mode: _itae(rep, case, mode) for mode in ("none", "fixed", "adaptive")}
+        itae = {mode: _itae_of(name, rep, case, mode) for mode in ("none", "fixed", "adaptive")}
         best = min(itae, key=itae.get)
         ok &= best == "adaptive"
         runner = min(v for k, v in itae.items() if k != "adaptive")
         lines.append(
             f"{case}: adaptive {itae['adaptive']:.4g}, none {itae['none']:.4g}, fixed "
-            f"{itae['fixed']:.4g} rad·s² (×{runner / itae['adaptive']:.1f} better than the next)"
+            f"{itae['fixed']:.4g} rad·s² ("
+            + (
+                f"×{runner / itae['adaptive']:.1f} better than the next"
+                if best == "adaptive"
+                else f"{best} is best, ×{itae['adaptive'] / itae[best]:.2f} below adaptive"
+            )
+            + ")"
         )
         numbers.update({f"itae_{case}_{k}": v for k, v in itae.items()})
     return Claim(
-        key="adaptive-best",
+        key=name,
         figure="Figures 2, 4, 5",
         paper=(
             "The best tracking performance is achieved with the proposed adaptive observer "
@@ -396,13 +536,44 @@ def _best_tracking(rep: Reproduction) -> Claim:
     )
 
 
+def _compare(a: float, b: float, *, more: str, less: str, same: str, tol: float) -> str:
+    """``more`` when ``a > b (1 + tol)``, ``less`` when ``a < b / (1 + tol)``, else ``same``."""
+    if a > b * (1 + tol):
+        return more
+    if a * (1 + tol) < b:
+        return less
+    return same
+
+
 def _hunting_fades(rep: Reproduction, m: TraceMeasures) -> Claim:
-    low, high = m.steady[("lugre-62.8", "none")], m.steady[("lugre-220", "none")]
-    ratio = high.max_peak_to_peak / low.max_peak_to_peak
+    name = "hunting-fades"
+    low = _holds(name, m.steady, ("lugre-62.8", "none"), "hold measures")
+    high = _holds(name, m.steady, ("lugre-220", "none"), "hold measures")
+    base = _finite(name, "lugre-62.8 none hold peak-to-peak", low.max_peak_to_peak, positive=True)
+    ratio = high.max_peak_to_peak / base
+    diminishes = ratio < 0.5
     gone = high.slip_rate == 0
-    verdict = SUPPORTED if ratio < 0.5 and gone else PARTLY if ratio < 0.5 else NOT_SUPPORTED
+    verdict = SUPPORTED if diminishes and gone else PARTLY if diminishes else NOT_SUPPORTED
+    size = (
+        "gets smaller"
+        if diminishes
+        else "gets somewhat smaller"
+        if ratio < 1
+        else "does not get smaller"
+    )
+    if gone:
+        cycle = "no slips remain: the stick-slip cycle vanishes"
+    else:
+        cycle = "slips remain: the stick-slip cycle does not vanish" + _compare(
+            high.slip_rate,
+            low.slip_rate,
+            more=", and it slips more often",
+            less=", though it slips less often",
+            same=", and it slips about as often",
+            tol=0.1,
+        )
     return Claim(
-        key="hunting-fades",
+        key=name,
         figure="Figure 5",
         paper=(
             "Without compensation, the limit cycle due to hunting diminishes when the "
@@ -417,15 +588,8 @@ def _hunting_fades(rep: Reproduction, m: TraceMeasures) -> Claim:
         evidence=(
             f"Peak-to-peak {_mrad(high.max_peak_to_peak)} at 220 against "
             f"{_mrad(low.max_peak_to_peak)} at 62.8 (×{ratio:.3f}); slips "
-            f"{high.slip_rate:.2f}/s at 220 against {low.slip_rate:.2f}/s at 62.8 — the "
-            "stick-slip cycle does not vanish, it gets smaller"
-            + (
-                " but does not vanish, and gets more frequent."
-                if high.slip_rate > low.slip_rate
-                else "."
-                if gone
-                else " but does not vanish."
-            )
+            f"{high.slip_rate:.2f}/s at 220 against {low.slip_rate:.2f}/s at 62.8. The limit "
+            f"cycle's amplitude {size}; {cycle}."
         ),
         numbers={
             "peak_to_peak_ratio": ratio,
@@ -436,18 +600,39 @@ def _hunting_fades(rep: Reproduction, m: TraceMeasures) -> Claim:
 
 
 def _fixed_220(rep: Reproduction, m: TraceMeasures) -> Claim:
+    name = "fixed-220-deteriorates"
     case = "lugre-220"
     r_none, r_fixed = rep.results[(case, "none")].metrics, rep.results[(case, "fixed")].metrics
-    s_none, s_fixed = m.steady[(case, "none")], m.steady[(case, "fixed")]
-    worse = {
-        "ITAE": r_fixed.itae > r_none.itae,
-        "IAE": r_fixed.iae > r_none.iae,
-        "RMS": r_fixed.rms_error > r_none.rms_error,
+    values = {
+        label: (
+            _finite(name, f"{case} fixed {label}", getattr(r_fixed, attr)),
+            _finite(name, f"{case} none {label}", getattr(r_none, attr)),
+        )
+        for label, attr in (("ITAE", "itae"), ("IAE", "iae"), ("RMS", "rms_error"))
     }
-    n_worse = sum(worse.values())
+    s_none = _holds(name, m.steady, (case, "none"), "hold measures")
+    s_fixed = _holds(name, m.steady, (case, "fixed"), "hold measures")
+    worse = [label for label, (f, n) in values.items() if f > n]
+    n_worse = len(worse)
     verdict = SUPPORTED if n_worse == 3 else PARTLY if n_worse else NOT_SUPPORTED
+    oscillates = _compare(
+        s_fixed.reversal_rate,
+        s_none.reversal_rate,
+        more="oscillates more",
+        less="oscillates less",
+        same="oscillates about as much",
+        tol=0.2,
+    )
+    tracks = (
+        "worse by all three integral error measures"
+        if n_worse == 3
+        else "better or equally well by all three integral error measures"
+        if n_worse == 0
+        else f"worse by {' and '.join(worse)} only"
+    )
+    (itae_f, itae_n), (iae_f, iae_n), (rms_f, rms_n) = values.values()
     return Claim(
-        key="fixed-220-deteriorates",
+        key=name,
         figure="Figure 5",
         paper=(
             "At ωn = 220 rad/s the performance deteriorates when the misidentified fixed "
@@ -460,17 +645,15 @@ def _fixed_220(rep: Reproduction, m: TraceMeasures) -> Claim:
         ),
         verdict=verdict,
         evidence=(
-            f"Fixed against none: ITAE {r_fixed.itae:.4g} vs {r_none.itae:.4g} rad·s², IAE "
-            f"{r_fixed.iae:.4g} vs {r_none.iae:.4g} rad·s, RMS {_mrad(r_fixed.rms_error)} vs "
-            f"{_mrad(r_none.rms_error)}. The fixed run does oscillate more — "
-            f"{s_fixed.reversal_rate:.1f} vs {s_none.reversal_rate:.1f} reversals/s, hold "
-            f"peak-to-peak {_mrad(s_fixed.max_peak_to_peak)} vs "
-            f"{_mrad(s_none.max_peak_to_peak)} — but by the integral error measures it tracks "
-            + ("worse." if n_worse == 3 else "better or equally well.")
+            f"Fixed against none: ITAE {itae_f:.4g} vs {itae_n:.4g} rad·s², IAE "
+            f"{iae_f:.4g} vs {iae_n:.4g} rad·s, RMS {_mrad(rms_f)} vs {_mrad(rms_n)}. The fixed "
+            f"run {oscillates} ({s_fixed.reversal_rate:.1f} vs {s_none.reversal_rate:.1f} "
+            f"reversals/s, hold peak-to-peak {_mrad(s_fixed.max_peak_to_peak)} vs "
+            f"{_mrad(s_none.max_peak_to_peak)}) and tracks {tracks}."
         ),
         numbers={
-            "itae_fixed": r_fixed.itae,
-            "itae_none": r_none.itae,
+            "itae_fixed": itae_f,
+            "itae_none": itae_n,
             "reversal_rate_fixed": s_fixed.reversal_rate,
             "reversal_rate_none": s_none.reversal_rate,
         },
@@ -478,13 +661,26 @@ def _fixed_220(rep: Reproduction, m: TraceMeasures) -> Claim:
 
 
 def _redundant_220(rep: Reproduction) -> Claim:
-    gain = {
-        c: _itae(rep, c, "none") / _itae(rep, c, "adaptive") for c in ("lugre-62.8", "lugre-220")
+    name = "observer-redundant-220"
+    cases = ("lugre-62.8", "lugre-220")
+    gain = {c: _itae_of(name, rep, c, "none") / _itae_of(name, rep, c, "adaptive") for c in cases}
+    rms = {
+        c: _finite(name, f"{c} none RMS", rep.results[(c, "none")].metrics.rms_error) for c in cases
     }
-    rms = {c: rep.results[(c, "none")].metrics.rms_error for c in ("lugre-62.8", "lugre-220")}
     ok = gain["lugre-220"] < 0.5 * gain["lugre-62.8"]
+    if ok:
+        factor = "so the observer's improvement at 220 is less than half of that at 62.8"
+    else:
+        factor = "but the observer still improves the ITAE " + _compare(
+            gain["lugre-220"],
+            gain["lugre-62.8"],
+            more="by a larger factor at 220 than at 62.8",
+            less="by a factor only somewhat smaller at 220 than at 62.8",
+            same="by about the same factor at both bandwidths",
+            tol=0.2,
+        )
     return Claim(
-        key="observer-redundant-220",
+        key=name,
         figure="Figure 5",
         paper=(
             "At ωn = 220 rad/s the uncompensated loop tracks well enough that the observer may "
@@ -497,37 +693,43 @@ def _redundant_220(rep: Reproduction) -> Claim:
         verdict=SUPPORTED if ok else NOT_SUPPORTED,
         evidence=(
             f"Improvement ×{gain['lugre-220']:.1f} at 220 against ×{gain['lugre-62.8']:.1f} at "
-            f"62.8. In absolute terms the uncompensated RMS error falls from "
-            f"{_mrad(rms['lugre-62.8'])} to {_mrad(rms['lugre-220'])}, but the observer still "
-            "improves the ITAE by the same factor."
+            f"62.8. In absolute terms the uncompensated RMS error goes from "
+            f"{_mrad(rms['lugre-62.8'])} to {_mrad(rms['lugre-220'])}, {factor}."
         ),
         numbers={"improvement_220": gain["lugre-220"], "improvement_62.8": gain["lugre-62.8"]},
     )
 
 
 def _overshoot_220(rep: Reproduction, m: TraceMeasures) -> Claim:
-    mean = {k: float(np.mean(v[1:])) for k, v in m.overshoot.items() if len(v) > 1}
-    rows, lower = [], []
+    name = "overshoot-220"
+    jump = 2 * _reference(rep, name).amplitude
+    rows, lower, numbers = [], [], {}
     for mode in ("none", "fixed", "adaptive"):
-        lo, hi = mean[("lugre-62.8", mode)], mean[("lugre-220", mode)]
+        # The reversals only: the first entry is the step from rest.
+        lo, hi = (
+            float(np.mean(_overshoots(name, m, (case, mode))[1:]))
+            for case in ("lugre-62.8", "lugre-220")
+        )
         lower.append(hi < lo)
         rows.append(f"{mode} {lo:.3g} % → {hi:.3g} %")
+        numbers[f"overshoot_lugre-62.8_{mode}"] = lo
+        numbers[f"overshoot_lugre-220_{mode}"] = hi
     verdict = SUPPORTED if all(lower) else PARTLY if any(lower) else NOT_SUPPORTED
     return Claim(
-        key="overshoot-220",
+        key=name,
         figure="Figure 5",
         paper=(
             "Large controller bandwidth may help to reduce the overshoot of the position "
             "response at the direction reversals (section 4, on Figure 5)."
         ),
         criterion=(
-            "Mean position overshoot at the direction reversals (percent of the 40 mrad jump) "
-            "lower at ωn = 220 than at 62.8 for each of none, fixed, adaptive (all: supported; "
-            "some: partly)."
+            "Mean position overshoot at the direction reversals (percent of the "
+            f"{jump * 1e3:g} mrad jump) lower at ωn = 220 than at 62.8 for each of none, fixed, "
+            "adaptive (all: supported; some: partly)."
         ),
         verdict=verdict,
         evidence="Mean overshoot at the reversals, ωn 62.8 → 220: " + "; ".join(rows) + ".",
-        numbers={f"overshoot_{c}_{k}": v for (c, k), v in mean.items()},
+        numbers=numbers,
     )
 
 

@@ -13,7 +13,7 @@ from frictionlab.report.claims import (
     TraceMeasures,
 )
 from frictionlab.report.render import Block, Bullets, Figure, Heading, Paragraph, TableBlock
-from frictionlab.report.runs import FIG3_DESIGNS, REFINED_RUNS, Reproduction
+from frictionlab.report.runs import CASES, FIG3_DESIGNS, REFINED_RUNS, Reproduction
 from frictionlab.report.tables import Table
 from frictionlab.sim.paper import PAPER_LUGRE, PAPER_PLANT
 
@@ -45,17 +45,54 @@ def step_check_table(rep: Reproduction, measures: TraceMeasures) -> Table:
             ("max_abs_error", "max |e| (mrad)", 1e3),
         ):
             a, b = getattr(coarse, name) * scale, getattr(fine, name) * scale
-            rows.append([f"{key[0]} {key[1]}", label, a, b, (b - a) / a * 100.0])
+            rows.append([f"{key[0]} {key[1]}", label, a, b, _change_percent(a, b)])
         a, b = measures.steady[key].reversal_rate, measures.refined_steady[key].reversal_rate
-        rows.append(
-            [f"{key[0]} {key[1]}", "hold reversals/s", a, b, (b - a) / a * 100.0 if a else None]
-        )
+        rows.append([f"{key[0]} {key[1]}", "hold reversals/s", a, b, _change_percent(a, b)])
     dt = rep.settings.dt
     return Table(
         title=f"Step-size check: the same run at dt = {dt:g} s and dt/2 = {dt / 2:g} s",
         header=["run", "measure", f"dt = {dt:g} s", f"dt = {dt / 2:g} s", "change (%)"],
         rows=rows,
     )
+
+
+def _change_percent(a: float, b: float) -> float | None:
+    """Relative change from ``a`` to ``b``, percent; None where ``a`` is 0."""
+    return (b - a) / a * 100.0 if a else None
+
+
+#: The integral metrics compared in the step-size check's summary.
+_INTEGRAL_METRICS = (("itae", "ITAE"), ("iae", "IAE"), ("rms_error", "RMS e"))
+
+
+def _largest_change(rep: Reproduction, key: tuple[str, str]) -> tuple[float, str]:
+    """The largest relative change of ``key``'s integral metrics from dt to dt/2, percent."""
+    coarse, fine = rep.results[key].metrics, rep.refined[key].metrics
+    changes = [
+        (abs(_change_percent(getattr(coarse, attr), getattr(fine, attr)) or 0.0), label)
+        for attr, label in _INTEGRAL_METRICS
+    ]
+    return max(changes)
+
+
+def _step_check_text(rep: Reproduction) -> str:
+    """What the step-size check shows, from its numbers."""
+    parts = []
+    for key in REFINED_RUNS:
+        change, label = _largest_change(rep, key)
+        parts.append(f"{key[0]} {key[1]} by at most {change:.2g} % ({label})")
+    text = (
+        "Between dt and dt/2 the integral metrics (ITAE, IAE, RMS e) change: "
+        + "; ".join(parts)
+        + "."
+    )
+    coulomb = ("coulomb-62.8", "none")
+    if coulomb in rep.refined and _largest_change(rep, coulomb)[0] > 1.0:
+        text += (
+            " The uncompensated Coulomb case is not converged in the step, because its hold "
+            "behaviour depends on the step (see the list below)."
+        )
+    return text
 
 
 def _verdict(claim: Claim) -> str:
@@ -103,8 +140,8 @@ def _inconsistencies(rep: Reproduction) -> list[str]:
         "the paper gives no k, μ: we take μ = 1, k = 36 1/s, so its error decays at the "
         "adaptive design's ωn = 36 rad/s.",
         "Fixed-step RK4 is fourth-order only where the right-hand side is smooth; across the "
-        "sgn(w) switches it is first order, so late trajectories drift between step sizes "
-        "while the metrics agree closely (step-size check above). The paper's step is "
+        "sgn(w) switches it is first order, so late trajectories drift between step sizes; "
+        "compare metrics, not trajectories (step-size check above). The paper's step is "
         f"0.001 ms; this reproduction used dt = {dt:g} s.",
         "The pure Coulomb plant F = Fc sgn(w), sgn(0) = 0, has no stick model: where it should "
         "stick, RK4 dithers around w = 0 and the position creeps, by an amount that depends on "
@@ -127,6 +164,8 @@ def build_document(
     """The whole report, in the order of the paper's section 4."""
     s = rep.settings
     lugre = PAPER_LUGRE
+    reference = rep.results[(CASES[0], "none")].scenario.reference
+    half_period = 0.5 / reference.frequency
     n_runs = len(rep.results) + len(rep.designs) + len(rep.refined)
     counts = {v: sum(c.verdict == v for c in claims) for v in {c.verdict for c in claims}}
     blocks: list[Block] = [
@@ -139,7 +178,7 @@ def build_document(
             + (" (the coarse `--quick` pass)" if s.quick else "")
             + f"; figures 2, 4, 5 and the Friedland–Park runs span {s.t_end:g} s, the figure-3 "
             f"runs the first {s.design_horizon:g} s (â_c converges within the first hold, "
-            "before the first direction change at 5 s). Traces recorded at "
+            f"before the first direction change at {half_period:g} s). Traces recorded at "
             f"{s.output_rate:g} Hz; metrics accumulated on the full step grid. {n_runs} runs in "
             f"parallel took {rep.simulation_seconds:.1f} s of wall time, the whole reproduction "
             f"{wall_seconds:.1f} s."
@@ -148,8 +187,9 @@ def build_document(
             "Set-up (Table 2): J = "
             f"{PAPER_PLANT.J:g} kg·m², Fc = {lugre.Fc:g} N·m, Fs = {lugre.Fs:g} N·m, "
             f"ws = {lugre.ws:g} rad/s, Fv = {lugre.Fv:g} N·m·s/rad, σ0 = {lugre.sigma0:g} N·m/rad, "
-            f"σ1 = {lugre.sigma1:g} N·m·s/rad; zero-mean square-wave reference of 0.02 rad at "
-            "0.1 Hz through the pre-filter (73); ITAE PID (72) at ωn = 62.8 or 220 rad/s; "
+            f"σ1 = {lugre.sigma1:g} N·m·s/rad; square-wave reference of ±{reference.amplitude:g} "
+            f"rad about {reference.offset:g} rad at {reference.frequency:g} Hz through the "
+            "pre-filter (73); ITAE PID (72) at ωn = 62.8 or 220 rad/s; "
             "adaptive observer K = 72 1/s, L = 1296 1/s²; misidentified fixed compensation "
             "F̂c = 0.299 N·m (and F̂s = 0.352 N·m on the LuGre plant)."
         ),
@@ -232,11 +272,7 @@ def build_document(
         ),
         Heading(2, "Step-size check"),
         TableBlock(tables.step_check),
-        Paragraph(
-            "Integral metrics of the LuGre case agree between the steps to 0.1 %; the "
-            "uncompensated Coulomb case does not converge as fast, because its hold behaviour "
-            "depends on the step (see the list below)."
-        ),
+        Paragraph(_step_check_text(rep)),
         Heading(2, "Where the paper is inconsistent or silent, and what we chose"),
         Bullets(_inconsistencies(rep)),
         Heading(2, "Files"),
@@ -252,18 +288,51 @@ def build_document(
     return blocks
 
 
+#: A final estimate counts as converged within this fraction of Fc/J.
+CONVERGED_WITHIN = 0.01
+
+_OBSERVERS = {"adaptive": "adaptive", "friedland-park": "Friedland–Park"}
+
+
 def _friedland_park_text(rep: Reproduction) -> str:
-    parts = []
-    for case in ("coulomb-62.8", "lugre-62.8", "lugre-220"):
-        a = rep.results[(case, "adaptive")].metrics.itae
-        f = rep.results[(case, "friedland-park")].metrics.itae
-        better = "adaptive" if a < f else "Friedland–Park"
-        parts.append(f"{case}: {better} lower (adaptive {a:.4g}, Friedland–Park {f:.4g} rad·s²)")
+    """The Remark 2.6 comparison, in words derived from the table's numbers."""
+    parts, lower = [], []
+    for case in CASES:
+        itae = {mode: rep.results[(case, mode)].metrics.itae for mode in _OBSERVERS}
+        better = min(itae, key=itae.get)
+        lower.append(better)
+        parts.append(
+            f"{case}: {_OBSERVERS[better]} lower (adaptive {itae['adaptive']:.4g}, "
+            f"Friedland–Park {itae['friedland-park']:.4g} rad·s²)"
+        )
+    if len(set(lower)) > 1:
+        overall = "Neither observer is uniformly better on tracking"
+    else:
+        overall = f"The {_OBSERVERS[lower[0]]} observer has the lower ITAE in every case"
+    converged, off = [], []
+    for case in CASES:
+        for mode, label in _OBSERVERS.items():
+            res = rep.results[(case, mode)]
+            final, target = res.metrics.final_a_c_hat, res.coulomb_target
+            name = f"{label} on {case} ({final:.4g} rad/s²)"
+            if abs(final - target) <= CONVERGED_WITHIN * target:
+                converged.append(name)
+            else:
+                off.append(name)
+    target = rep.results[(CASES[0], "adaptive")].coulomb_target
+    within = f"within {CONVERGED_WITHIN * 100:g} % of Fc/J = {target:.4g} rad/s²"
+    if not off:
+        estimates = f"Every final â_c is {within}."
+    elif not converged:
+        estimates = f"No final â_c is {within}: " + ", ".join(off) + "."
+    else:
+        estimates = (
+            f"Final â_c {within}: " + ", ".join(converged) + "; not: " + ", ".join(off) + "."
+        )
     return (
         "By ITAE: "
         + "; ".join(parts)
-        + ". Neither observer is uniformly better on tracking; the paper claims only that the "
-        "new observer's gains follow from settling-time and overshoot specifications while "
-        "Friedland–Park's k, μ are chosen heuristically. On the LuGre plant neither estimate "
-        "converges to Fc/J: both settle where they best cancel the dynamic friction."
+        + f". {overall}; the paper claims only that the new observer's gains follow from "
+        "settling-time and overshoot specifications while Friedland–Park's k, μ are chosen "
+        "heuristically. " + estimates
     )

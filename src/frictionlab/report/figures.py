@@ -183,6 +183,50 @@ def _scaled(pair: tuple[NDArray, NDArray]) -> tuple[NDArray, NDArray]:
     return pair[0], pair[1] * 1e3
 
 
+def _is_paper_design(design: ObserverDesign) -> bool:
+    return abs(design.K - 72.0) < 1e-9 and abs(design.L - 1296.0) < 1e-9
+
+
+#: Line styles of the designs at another ωn than the paper's: distinct hues (Okabe–Ito,
+#: not on the ζ series' colour map) and dash patterns, so they read apart from the ζ series.
+_OTHER_WN_STYLES = (
+    ("#009E73", (0, (6, 2))),
+    ("#0072B2", (0, (5, 1.5, 1, 1.5))),
+    ("#56B4E9", (0, (2, 1.5))),
+    ("#CC79A7", (0, (8, 2, 2, 2))),
+)
+
+
+def _design_styles(
+    designs: Sequence[tuple[ObserverDesign, SimulationResult]],
+) -> list[tuple[object, object, float]]:
+    """(colour, line style, width) of each design of figure 3.
+
+    The paper's design is black and thick. The others at the paper's ωn form a ζ series:
+    solid lines along a sequential map (plasma, cut before its pale yellow end), dark to
+    light with growing ζ. Designs at another ωn get the dashed styles of
+    :data:`_OTHER_WN_STYLES`, in the order of ωn.
+    """
+    plt = _pyplot()
+    cmap = plt.get_cmap("plasma")
+    paper_wn = next((d.wn for d, _ in designs if _is_paper_design(d)), designs[0][0].wn)
+    series = sorted(
+        (i for i, (d, _) in enumerate(designs) if d.wn == paper_wn and not _is_paper_design(d)),
+        key=lambda i: designs[i][0].zeta,
+    )
+    others = sorted(
+        (i for i, (d, _) in enumerate(designs) if d.wn != paper_wn),
+        key=lambda i: designs[i][0].wn,
+    )
+    styles: list[tuple[object, object, float]] = [("k", "-", 1.8)] * len(designs)
+    for rank, i in enumerate(series):
+        styles[i] = (cmap(0.75 * rank / max(1, len(series) - 1)), "-", 1.1)
+    for rank, i in enumerate(others):
+        colour, dashes = _OTHER_WN_STYLES[rank % len(_OTHER_WN_STYLES)]
+        styles[i] = (colour, dashes, 1.4)
+    return styles
+
+
 def plot_designs(
     designs: Sequence[tuple[ObserverDesign, SimulationResult]], *, t_max: float = 1.2
 ) -> Figure:
@@ -196,11 +240,9 @@ def plot_designs(
     """
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(7.0, 4.2))
-    cmap = plt.get_cmap("viridis")
     target = designs[0][1].coulomb_target
-    for i, (design, res) in enumerate(designs):
-        paper = abs(design.K - 72.0) < 1e-9 and abs(design.L - 1296.0) < 1e-9
-        colour = "k" if paper else cmap(i / max(1, len(designs) - 1))
+    for (design, res), (colour, dashes, lw) in zip(designs, _design_styles(designs), strict=True):
+        paper = _is_paper_design(design)
         label = (
             f"ζ = {design.zeta:g}, ωn = {design.wn:g} rad/s (K = {design.K:g}, L = {design.L:g})"
         )
@@ -208,7 +250,7 @@ def plot_designs(
             label += ", paper"
         t, a = np.asarray(res.t), np.asarray(res["a_c_hat"])
         keep = t <= t_max
-        ax.plot(t[keep], a[keep], color=colour, lw=1.8 if paper else 1.1, label=label)
+        ax.plot(t[keep], a[keep], color=colour, lw=lw, ls=dashes, label=label)
     ax.axhline(target, color="0.3", lw=0.9, ls="--", label=f"true Fc/J = {target:.1f} rad/s²")
     ax.set_xlim(0.0, t_max)
     ax.set_xlabel("time t (s)")

@@ -190,6 +190,12 @@ def reproduce(
     frictionlab.sim.batch.BatchError
         A run failed (for instance a step too large for the LuGre plant); ``out`` is
         left as it was.
+    ValueError
+        ``dt`` is not a finite number > 0; a claim cannot be decided on the runs
+        (:mod:`frictionlab.report.claims`); ``out`` may not be replaced (the current
+        folder or one above it). ``out`` is left as it was.
+    OSError
+        ``out`` is a file or a foreign non-empty folder, or writing failed.
     """
     started = time.perf_counter()
     settings = ReproductionSettings.make(dt=dt, quick=quick, jobs=jobs)

@@ -13,6 +13,7 @@
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 
@@ -93,8 +94,8 @@ class ReproductionSettings:
         """Default settings, or the ``--quick`` ones (dt = :data:`QUICK_DT`); ``dt`` wins."""
         if dt is None:
             dt = QUICK_DT if quick else 1e-6
-        if not dt > 0:
-            raise ValueError(f"dt must be > 0 s, got {dt!r}")
+        if not (math.isfinite(dt) and dt > 0):
+            raise ValueError(f"dt must be a finite number > 0 s, got {dt!r}")
         return cls(dt=dt, quick=quick, jobs=jobs)
 
 

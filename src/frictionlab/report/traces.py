@@ -121,9 +121,14 @@ class HoldStats:
     slips: list[int]
     threshold: float
 
+    def _require_windows(self, measure: str) -> None:
+        if not self.windows:
+            raise ValueError(f"{measure}: there is no hold window (the run is too short)")
+
     @property
     def duration(self) -> float:
-        """Total length of the windows, s."""
+        """Total length of the windows, s; ValueError when there is none."""
+        self._require_windows("hold duration")
         return float(sum(b - a for a, b in self.windows))
 
     @property
@@ -139,11 +144,13 @@ class HoldStats:
     @property
     def max_peak_to_peak(self) -> float:
         """Largest error peak-to-peak over the windows, rad."""
+        self._require_windows("error peak-to-peak")
         return max(self.error_peak_to_peak)
 
     @property
     def mean_abs_error(self) -> float:
         """Mean ``|e|`` over all windows (halves weighted equally), rad."""
+        self._require_windows("mean |e|")
         both = self.mean_abs_error_first_half + self.mean_abs_error_second_half
         return float(np.mean(both))
 
@@ -159,6 +166,11 @@ def hold_stats(result: SimulationResult, *, skip: float, threshold: float) -> Ho
         Time after each jump left out (the transient), s.
     threshold : float
         Velocity threshold of reversals and slips, rad/s (e.g. the Stribeck velocity).
+
+    Raises
+    ------
+    ValueError
+        A hold window holds fewer than two samples of each half (traces too coarse).
     """
     t = np.asarray(result.t)
     e = np.asarray(result["e"])
@@ -183,6 +195,10 @@ def hold_stats(result: SimulationResult, *, skip: float, threshold: float) -> Ho
         ti, ei, wi = t[inside], e[inside], w[inside]
         ae = np.abs(ei)
         half = ti < 0.5 * (start + end)
+        if not (half.any() and (~half).any()):
+            raise ValueError(
+                f"the hold window [{start:g}, {end:g}) s has too few samples for its measures"
+            )
         k = int(np.argmax(ae))
         fields["abs_error_start"].append(float(ae[0]))
         fields["abs_error_max"].append(float(ae[k]))
@@ -200,7 +216,8 @@ def reversal_overshoot_percent(result: SimulationResult) -> list[float]:
     """Position overshoot after each reference jump, percent of the jump.
 
     For the jump from ``r⁻`` to ``r⁺`` at ``t_j``, ``max (θ − r⁺) sgn(r⁺ − r⁻)`` until the
-    next jump, over ``|r⁺ − r⁻|``, in percent (0 when ``θ`` never passes ``r⁺``).
+    next jump, over ``|r⁺ − r⁻|``, in percent (0 when ``θ`` never passes ``r⁺``; NaN
+    when ``θ`` is not finite there, so that a broken trace cannot read as no overshoot).
     The first step from rest (``r⁻ = θ(0)``) is included.
     """
     t = np.asarray(result.t)
@@ -217,5 +234,7 @@ def reversal_overshoot_percent(result: SimulationResult) -> list[float]:
         if step == 0:
             continue
         beyond = (theta[inside] - after) * np.sign(step)
-        out.append(float(max(0.0, beyond.max()) / abs(step) * 100.0))
+        peak = float(beyond.max())
+        # max(0.0, nan) would be 0.0: a non-finite trace must not read as "no overshoot".
+        out.append(max(0.0, peak) / abs(step) * 100.0 if np.isfinite(peak) else np.nan)
     return out
