@@ -66,13 +66,27 @@ def test_abort_ends_running_workers_and_drops_queued_runs():
     from frictionlab.sim.batch import _abort, _ignore_interrupts
 
     pool = ProcessPoolExecutor(max_workers=2, initializer=_ignore_interrupts)
-    futures = [pool.submit(time.sleep, 60) for _ in range(4)]  # 2 running, 2 queued
+    futures = [pool.submit(time.sleep, 60) for _ in range(8)]  # 2 run, 6 wait
     while not any(f.running() for f in futures):
         time.sleep(0.01)
     processes = list(pool._processes.values())
+    started = time.monotonic()
     _abort(pool)
+
+    # The pool's manager thread joins the same processes and settles the futures after
+    # _abort returns: when it wins the waitpid race, Process.is_alive() reads True for an
+    # instant after the process has died (ECHILD in Popen.poll), and the waiting futures
+    # are cancelled or failed with BrokenProcessPool depending on which it sees first. So
+    # give it a moment; 5 s is far below the 60 s sleeps, so a worker that was not ended,
+    # or a waiting run that started, still fails the test.
+    def settled():
+        return not any(p.is_alive() for p in processes) and all(f.done() for f in futures)
+
+    while not settled() and time.monotonic() - started < 5.0:
+        time.sleep(0.01)
     assert processes and not any(p.is_alive() for p in processes)
-    assert any(f.cancelled() for f in futures)  # the queued ones never start
+    for f in futures:  # none ran to the end: each was cancelled or broken off
+        assert f.done() and (f.cancelled() or f.exception() is not None)
 
 
 def test_batch_error_names_the_scenario_once():
