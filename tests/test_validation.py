@@ -29,7 +29,10 @@ NAN = float("nan")
             r"FriedlandPark\.mu: .*greater than or equal to 1",
         ),
         (lambda: fl.PID(Kp=1.0, Ki=NAN, Kd=1.0), r"PID\.Ki: must be a finite"),
-        (lambda: fl.AdaptiveObserver(K=72.0, L=1296.0, gain=3.0), r"gain: unknown parameter"),
+        (
+            lambda: fl.AdaptiveObserver(K=72.0, L=1296.0, gain=3.0),
+            r"gain: unknown parameter; allowed: kind, K, L, w_hat0, a_c_hat0, J ",
+        ),
         (lambda: fl.Plant(J="heavy"), r"Plant\.J: Input should be a valid number"),
     ],
 )

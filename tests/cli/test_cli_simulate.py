@@ -66,7 +66,15 @@ def test_user_scenario_file_runs(tmp_path):
 @pytest.mark.parametrize(
     ("edit", "message"),
     [
-        (("J = 3.8623e-4", "J = 3.8623e-4\nmass = 2.0"), "plant.mass: unknown parameter"),
+        (
+            ("J = 3.8623e-4", "J = 3.8623e-4\nmass = 2.0"),
+            "plant.mass: unknown parameter; allowed: J, theta0, w0 ",
+        ),
+        # Inside a discriminated union the allowed keys are those of the tagged member.
+        (
+            ("sigma0 = 3.5e4", "sigma_0 = 3.5e4"),
+            "friction.lugre.sigma_0: unknown parameter; allowed: Fc, Fs, ws, Fv, model, sigma0,",
+        ),
         (("Fc = 0.285", 'Fc = "a lot"'), "friction.lugre.Fc: Input should be a valid number"),
         (("K = 72.0", "K = -72.0"), "compensator.adaptive.K: Input should be greater than 0"),
         (("dt = 1e-6", "dt = 30.0"), "settings: dt (30.0 s) must be <= t_end"),
