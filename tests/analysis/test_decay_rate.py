@@ -1,5 +1,7 @@
 """Decay rate against dwell time: monodromy vs simulation of (13), bounds (30)–(32), (55)."""
 
+import decimal
+
 import numpy as np
 import pytest
 
@@ -91,3 +93,74 @@ def test_paper_bound_55_is_below_the_injected_operator_rate(lam):
     ok = np.isfinite(mu_hat)
     assert ok.any()
     assert np.all(mu_hat[ok] <= exact[ok] + 1e-9)
+
+
+def _reference_periodic_rate(K: float, L: float, tau: float, digits: int = 120) -> float:
+    """−ln ρ(S e^{A_1τ} S e^{A_1τ})/(2τ) in decimal arithmetic with ``digits`` digits.
+
+    Independent of the closed form in the module: e^{A_1τ} by its Taylor series with
+    scaling and squaring, the eigenvalues of the 2×2 product from trace and determinant.
+    """
+    D = decimal.Decimal
+
+    def mul(X, Y):
+        return [[X[i][0] * Y[0][j] + X[i][1] * Y[1][j] for j in (0, 1)] for i in (0, 1)]
+
+    with decimal.localcontext(decimal.Context(prec=digits, Emin=-(10**9), Emax=10**9)):
+        k, l_, t = D(float(K)), D(float(L)), D(float(tau))  # the exact binary inputs
+        A = [[-k, D(-1)], [l_, D(0)]]
+        h, squarings = t, 0
+        while max(k, l_, D(1)) * h > D("0.01"):
+            h /= 2
+            squarings += 1
+        Ah = [[x * h for x in row] for row in A]
+        E = [[D(1), D(0)], [D(0), D(1)]]
+        term = E
+        for n in range(1, 400):
+            term = [[x / n for x in row] for row in mul(term, Ah)]
+            E = [[E[i][j] + term[i][j] for j in (0, 1)] for i in (0, 1)]
+            if max(abs(x) for row in term for x in row) < D(10) ** (5 - digits):
+                break
+        for _ in range(squarings):
+            E = mul(E, E)
+        P = mul([[E[0][0], -E[0][1]], [-E[1][0], E[1][1]]], E)  # S E S E, S = diag(1, −1)
+        tr = P[0][0] + P[1][1]
+        disc = tr * tr / 4 - (P[0][0] * P[1][1] - P[0][1] * P[1][0])
+        assert disc >= 0  # real eigenvalues
+        rho = abs(tr) / 2 + disc.sqrt()
+        return float(-rho.ln() / (2 * t))
+
+
+# Gains: the paper's ζ = 1 (72, 1296), ζ = 0.5 (36, 1296), ζ = 2.78 (200, 1296),
+# ζ = 5000 (1e4, 1), ζ = 2.12 (3, 0.5), ζ = 0.5 at ωn = 72 (72, 5184).
+REFERENCE_GAINS = [
+    (72.0, 1296.0),
+    (36.0, 1296.0),
+    (200.0, 1296.0),
+    (1e4, 1.0),
+    (3.0, 0.5),
+    (72.0, 5184.0),
+]
+
+
+@pytest.mark.parametrize(("K", "L"), REFERENCE_GAINS)
+@pytest.mark.parametrize("tau", [1e-30, 1e-12, 1e-9, 1e-7, 1e-5, 1e-3, 1e-2, 0.1, 1.0, 5.0])
+def test_periodic_rate_matches_a_120_digit_reference(K, L, tau):
+    # The old formula α − ln ρ/(2τ) (shifted product) gave 0.66 instead of 7.8e-15 at
+    # τ = 1e-9 and 36 instead of 0 at τ ≤ 1e-12 for the paper's gains. 1e-13: rounding
+    # of the inputs and of q² = K²/4 − L (docs/analysis.md), with margin.
+    expected = _reference_periodic_rate(K, L, tau)
+    assert periodic_decay_rate(K, L, tau)[0] == pytest.approx(expected, rel=1e-13)
+
+
+@pytest.mark.parametrize(("K", "L"), REFERENCE_GAINS + [(1e8, 1.0), (1e6, 1e-6)])
+def test_periodic_rate_is_nonnegative_and_quadratic_for_short_dwell(K, L):
+    # (21) makes V non-increasing, so ρ <= 1 and the rate is >= 0 (exactly, no tolerance:
+    # the closed form is a ratio of non-negative terms). Small τ: the leading term of the
+    # series in docs/analysis.md, rate = K L τ²/12 (1 + O(τ² max(K²/4, |K²/4 − L|))).
+    tau = np.geomspace(1e-150, 1e-6, 200)
+    rate = periodic_decay_rate(K, L, tau)
+    assert np.all(rate >= 0.0)
+    small = tau * tau * max(K * K / 4, abs(K * K / 4 - L)) < 1e-8
+    np.testing.assert_allclose(rate[small], K * L * tau[small] ** 2 / 12, rtol=1e-7)
+    assert np.all(periodic_decay_rate(K, L, np.geomspace(1e-6, 1e4, 300)) >= 0.0)

@@ -51,24 +51,101 @@ __all__ = [
 ]
 
 
-def _spectral_radius(Phi: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Spectral radius of a stack of real 2×2 matrices, from ``λ² − tr λ + det``."""
-    tr = Phi[..., 0, 0] + Phi[..., 1, 1]
-    det = Phi[..., 0, 0] * Phi[..., 1, 1] - Phi[..., 0, 1] * Phi[..., 1, 0]
-    disc = 0.25 * tr * tr - det
-    real_roots = 0.5 * np.abs(tr) + np.sqrt(np.maximum(disc, 0.0))
-    complex_roots = np.sqrt(np.maximum(det, 0.0))
-    return np.where(disc >= 0.0, real_roots, complex_roots)
+# Above this a·τ (a = K/2) the rate is evaluated in logarithms, so nothing overflows.
+_LOG_REGIME = 30.0
 
 
-def _periodic_rate(A1: NDArray[np.float64], tau: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Exact rate of ``A_1`` for ``τ``, ``S A_1 S`` for ``τ``, repeated."""
-    eig = np.linalg.eigvals(A1)
-    alpha = -float(np.max(eig.real))
-    # e^{Aτ} = e^{−ατ} e^{(A + αI)τ}: the shift keeps ρ away from underflow at long τ.
-    E1 = expm2(A1 + alpha * np.eye(2), tau)
-    Phi = SIGN_FLIP @ E1 @ SIGN_FLIP @ E1
-    return alpha - np.log(_spectral_radius(Phi)) / (2.0 * tau)
+def _sinh_over(q2: float, t: float) -> float:
+    """``sinh(qt)/q`` for ``q² = q2`` (``sin(wt)/w`` for ``q2 < 0``, ``t`` for 0)."""
+    if q2 > 0.0:
+        q = math.sqrt(q2)
+        return math.sinh(q * t) / q
+    if q2 < 0.0:
+        w = math.sqrt(-q2)
+        return math.sin(w * t) / w
+    return t
+
+
+def _excess_over_tau(a: float, L: float, q2: float, t: float, s: float) -> float:
+    """``D/t`` with ``D = sinh(at)/a − |s|``, ``s = sinh(qt)/q``, without cancellation.
+
+    For ``t² max(a², |q²|) <= 1`` the series ``D = Σ_{n>=1} t^{2n+1}/(2n+1)! (a^{2n} −
+    q^{2n})`` with ``a^{2n} − q^{2n} = L h_n``, ``h_1 = 1``, ``h_{n+1} = a² h_n + q^{2n}``
+    (as ``a² − q² = L``); its first term ``L t³/6`` dominates. Beyond, the difference is
+    taken directly (the two terms differ by a factor >= 1.1), or, for ``q > a/2``
+    (over-damped), as ``2 cosh((a+q)t/2) sinh((a−q)t/2)/a − sinh(qt)(a−q)/(aq)``.
+    """
+    if t * t * max(a * a, abs(q2)) <= 1.0:
+        h, qpow, t2, power, fact, total = 1.0, q2, t * t, t * t, 6.0, 0.0
+        for n in range(1, 40):
+            term = L * h * power / fact
+            total += term
+            if abs(term) <= 1e-18 * abs(total):
+                break
+            h = a * a * h + qpow
+            qpow *= q2
+            power *= t2
+            fact *= (2 * n + 2) * (2 * n + 3)
+        return total
+    if q2 > 0.0 and q2 > 0.25 * a * a:
+        q = math.sqrt(q2)
+        a_minus_q = L / (a + q)
+        D = 2.0 * math.cosh(0.5 * (a + q) * t) * math.sinh(0.5 * a_minus_q * t) / a - math.sinh(
+            q * t
+        ) * a_minus_q / (a * q)
+        return D / t
+    return (math.sinh(a * t) / a - abs(s)) / t
+
+
+def _periodic_rate_scalar(K: float, L: float, t: float) -> float:
+    a = 0.5 * K
+    q2 = a * a - L
+    at = a * t
+    if at > _LOG_REGIME:
+        if q2 <= 0.0:
+            # asinh(a|s|) <= asinh(at) <= 0.12 at here: no cancellation.
+            return (at - math.asinh(a * abs(_sinh_over(q2, t)))) / t
+        # Over-damped: asinh(y), y = (a/q) sinh(qt), in logarithms; a − q = L/(a + q).
+        q = math.sqrt(q2)
+        qt = q * t
+        a_minus_q = L / (a + q)
+        log_a_over_q = math.log1p(a_minus_q / q)
+        if qt > 1.0:
+            log1m = math.log1p(-math.exp(-2.0 * qt))
+            log_y = log_a_over_q + qt + log1m - math.log(2.0)
+        else:
+            log_y = log_a_over_q + math.log(math.sinh(qt))
+        w = math.exp(-2.0 * log_y)  # 1/y²; asinh(y) = ln(2y) + log1p(w/(2(sqrt(1+w)+1)))
+        corr = math.log1p(w / (2.0 * (math.sqrt(1.0 + w) + 1.0)))
+        if qt > 1.0:
+            f = a_minus_q * t - log_a_over_q - log1m - corr
+        else:
+            f = at - math.log(2.0) - log_y - corr
+        return f / t
+    s = _sinh_over(q2, t)
+    Y, y = math.sinh(at), a * abs(s)
+    # f = at − asinh(y) = asinh(Y) − asinh(y) = asinh((Y² − y²)/(Y√(1+y²) + y√(1+Y²))),
+    # Y² − y² = a D (Y + y): no difference of nearly equal numbers is formed.
+    R = (
+        a
+        * _excess_over_tau(a, L, q2, t, s)
+        * ((Y + y) / (Y * math.hypot(1.0, y) + y * math.hypot(1.0, Y)))
+    )
+    arg = R * t
+    return R * (math.asinh(arg) / arg) if arg > 0.0 else R
+
+
+def _periodic_rate(K: float, L: float, tau: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Exact rate of ``A = [[−K, −1], [L, 0]]`` for ``τ``, ``S A S`` for ``τ``, repeated.
+
+    Closed form (derived in ``docs/analysis.md``): with ``a = K/2``, ``q² = a² − L``
+    and ``s = sinh(qτ)/q``, the monodromy ``Φ = S e^{Aτ} S e^{Aτ}`` has
+    ``det Φ = e^{−2Kτ}`` and ``tr(e^{Kτ}Φ) = 2 + K²s²``, so
+    ``ρ(Φ) = e^{−Kτ} e^{2 asinh(a|s|)}`` and the rate is ``a − asinh(a|s|)/τ``,
+    evaluated without cancellation (``_excess_over_tau``) and without overflow.
+    It is ``>= 0`` (``|s| <= sinh(aτ)/a``) and ``≈ K L τ²/12`` for small ``τ``.
+    """
+    return np.array([_periodic_rate_scalar(K, L, float(t)) for t in tau])
 
 
 def periodic_decay_rate(K: float, L: float, tau: ArrayLike) -> NDArray[np.float64]:
@@ -92,11 +169,12 @@ def periodic_decay_rate(K: float, L: float, tau: ArrayLike) -> NDArray[np.float6
     ----------
     Paper eqs. (27)–(29) and Remark 2.3.
     """
-    A1, _ = error_system_matrices(K, L)
+    K = check_range("K", K)
+    L = check_range("L", L)
     tau = np.atleast_1d(np.asarray(tau, dtype=float))
     if not np.all(np.isfinite(tau) & (tau > 0.0)):
         raise ValueError("tau must hold finite dwell times > 0 s")
-    return _periodic_rate(A1, tau)
+    return _periodic_rate(K, L, tau)
 
 
 @dataclass(frozen=True)
@@ -376,4 +454,5 @@ def injected_periodic_decay_rate(
     """
     B1, _ = _injected_matrices(K, L, lam, ratio)
     tau = np.atleast_1d(np.asarray(tau, dtype=float))
-    return _periodic_rate(B1, tau)
+    # B1 = [[−(1+r)λ, −1], [rλ², 0]]: the form of A_1, and B2 = S B1 S.
+    return _periodic_rate(-float(B1[0, 0]), float(B1[1, 0]), tau)
