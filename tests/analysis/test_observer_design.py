@@ -1,6 +1,8 @@
 """Gain design (62)–(66), its inverse and the exact second-order settling time."""
 
 import math
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -129,3 +131,92 @@ def test_impossible_requests_name_the_parameter_and_range(call, parameter):
     assert info.value.parameter == parameter
     assert str(info.value).startswith(parameter)
     assert info.value.allowed in str(info.value)
+
+
+@pytest.mark.parametrize(
+    ("args", "option"),
+    [
+        # The reviewer's inputs: hang (ζ² overflow in the doubling loop), NaN into Brent,
+        # "f(a) and f(b) must have different signs", math domain error, "L": null.
+        (["--zeta", "1e200", "--wn", "1"], "--zeta"),
+        (["--zeta", "1e300", "--wn", "1e300"], "--zeta"),
+        (["--zeta", "1e10", "--wn", "1"], "--zeta"),
+        (["--zeta", "1e-20", "--wn", "1"], "--zeta"),
+        (["--K", "1e-200", "--L", "1e-200"], "--K"),
+        (["--zeta", "1", "--wn", "1e200", "--json"], "--wn"),
+        (["--settling-time", "1e-300", "--overshoot", "5"], "--settling-time"),
+        (["--settling-time", "1", "--overshoot", "99.9999"], "--overshoot"),
+    ],
+)
+def test_design_cli_refuses_extreme_input_without_hanging(args, option):
+    # A subprocess with a timeout, so that a regression to an endless loop fails.
+    proc = subprocess.run(
+        [sys.executable, "-m", "frictionlab", "design", *args],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert proc.returncode == 2, proc.stdout + proc.stderr
+    assert proc.stderr.startswith(f"error: {option} must be a finite number in [")
+    assert "Traceback" not in proc.stderr and proc.stdout == ""
+
+
+def test_design_from_specs_with_subnormal_overshoot():
+    # PO = 1e-310 (was a math domain error): ℓ = ln 100 − ln PO = 718.4, ζ = ℓ/sqrt(π² + ℓ²).
+    d = design_from_specs(1.0, 1e-310)
+    ell = math.log(100.0) + 310 * math.log(10.0)
+    assert d.zeta == pytest.approx(ell / math.hypot(math.pi, ell), rel=1e-14)
+    assert d.settling_time == pytest.approx(1.0, rel=1e-12)
+    assert all(math.isfinite(v) for v in (d.K, d.L, d.wn, d.exact_settling_time))
+
+
+@pytest.mark.parametrize("zeta", [1e-6, 0.3, 1.0, 7.0, 1e6])
+@pytest.mark.parametrize("wn", [1e-100, 1.0, 1e100])
+def test_design_is_finite_over_the_whole_documented_range(zeta, wn):
+    # The corners of ZETA_RANGE × WN_RANGE (docs/analysis.md) and points inside.
+    d = design_from_damping(zeta, wn)
+    values = (d.K, d.L, d.settling_time, d.exact_settling_time, d.overshoot_percent)
+    assert all(math.isfinite(v) for v in values)
+    assert d.K > 0 and d.L > 0 and d.settling_time > 0 and d.exact_settling_time > 0
+
+
+def test_exact_settling_time_of_a_heavily_overdamped_step():
+    # ζ = 1e6: the slow pole is ωn(ζ − sqrt(ζ² − 1)) = ωn/(ζ + sqrt(ζ² − 1)); with
+    # 1 − y ≈ (1 + ζ/s)/2 · e^{−slow·t}, (1 + ζ/s)/2 = 1 + O(ζ⁻²), the 2 % time is
+    # ln(50)(ζ + sqrt(ζ² − 1))/ωn to 1e-12 (the old form gave ζ − s = 0: an endless loop).
+    zeta = 1e6
+    expected = math.log(50.0) * (zeta + math.sqrt(zeta * zeta - 1.0))
+    assert exact_settling_time(zeta, 1.0) == pytest.approx(expected, rel=1e-12)
+
+
+def test_settling_time_64_by_hand():
+    # (64) as printed in the paper: Ts = −2 ln(0.02 sqrt(1 − ζ²))/K, K = 2ζωn.
+    # ζ = 0.5, ωn = 1: K = 1, sqrt(0.75) = 0.8660254, 0.02·0.8660254 = 0.017320508,
+    # ln(0.017320508) = −4.055864, Ts = 8.111728 s (hand computation, 7 digits; the
+    # reviewer's 8.112 s).
+    ts, rule = paper_settling_time(0.5, 1.0)
+    assert rule == "(64)"
+    assert ts == pytest.approx(8.111728, abs=1e-6)
+    # ζ = 0.8, ωn = 10: K = 16, sqrt(0.36) = 0.6, ln(0.012) = −4.42285, Ts = 0.552856 s.
+    assert paper_settling_time(0.8, 10.0)[0] == pytest.approx(0.552856, abs=1e-6)
+    # (66) at ζ = 1: Ts = 6/ωn, ωn = 36 -> 1/6 s.
+    assert paper_settling_time(1.0, 36.0)[0] == pytest.approx(1 / 6, rel=1e-15)
+
+
+def test_overshoot_65_by_hand():
+    # (65) as printed: PO = 100 exp(−Kπ/sqrt(4L − K²)). K = 1, L = 1 (ζ = 0.5):
+    # sqrt(3) = 1.7320508, π/1.7320508 = 1.8137994, e^{−1.8137994} = 0.1630335 -> 16.30335 %.
+    assert design_from_gains(1.0, 1.0).overshoot_percent == pytest.approx(16.30335, abs=1e-5)
+    assert second_order_overshoot(0.5) == pytest.approx(16.30335, abs=1e-5)
+    # K = 36, L = 1296 (ζ = 0.5, ωn = 36): same ζ, same 16.30335 %; Ts by (64):
+    # −2 ln(0.017320508)/36 = 8.111728/36 = 0.225326 s.
+    d = design_from_gains(36.0, 1296.0)
+    assert d.overshoot_percent == pytest.approx(16.30335, abs=1e-5)
+    assert d.settling_time == pytest.approx(0.225326, abs=1e-6)
+    # The inverse of (65): PO = 16.30335 % -> ℓ = ln(100/16.30335) = 1.8137994,
+    # ζ = ℓ/sqrt(π² + ℓ²) = 1.8137994/3.6275987 = 0.5000000.
+    assert damping_from_overshoot(16.30335) == pytest.approx(0.5, abs=1e-6)
+    # design_from_specs(Ts = 8.111728 s, PO = 16.30335 %) -> ζ = 0.5, K = 1, ωn = 1
+    # (to the 7 digits of the inputs).
+    spec = design_from_specs(8.111728, 16.30335)
+    assert spec.K == pytest.approx(1.0, abs=1e-6) and spec.wn == pytest.approx(1.0, abs=1e-6)

@@ -34,6 +34,8 @@ from frictionlab.analysis._validate import DesignSpecificationError, check_range
 
 __all__ = [
     "CRITICAL_DAMPING_RTOL",
+    "WN_RANGE",
+    "ZETA_RANGE",
     "DesignSpecificationError",
     "ObserverDesign",
     "damping_from_overshoot",
@@ -50,6 +52,26 @@ CRITICAL_DAMPING_RTOL = 1e-9
 
 # Settling band of (64) and (66): 2 % of the final value.
 _BAND = 0.02
+
+#: Supported damping ratios, closed interval. Below 1e-6 the step response oscillates
+#: more than 10⁶ half periods before it settles and the phase of ``cos(ωd t)`` is no
+#: longer known to double precision; above 1e6 the slow pole ``≈ ωn/(2ζ)`` is ``1e-12``
+#: of ``ωn``. Both are far outside any observer design.
+ZETA_RANGE = (1e-6, 1e6)
+
+#: Supported natural frequencies, rad/s, closed interval: ``L = ωn²``, ``K = 2ζωn`` and
+#: the settling times stay finite, normal floating-point numbers for every ζ in
+#: ``ZETA_RANGE``.
+WN_RANGE = (1e-100, 1e100)
+
+
+def _check_closed(parameter: str, value: object, bounds: tuple[float, float]) -> float:
+    """``value`` as a float in the closed interval ``bounds``, else the module's error."""
+    x = check_range(parameter, value)
+    lo, hi = bounds
+    if not lo <= x <= hi:
+        raise DesignSpecificationError(parameter, f"[{lo:g}, {hi:g}]", x)
+    return x
 
 
 @dataclass(frozen=True)
@@ -166,9 +188,9 @@ def exact_settling_time(zeta: float, wn: float, tolerance: float = _BAND) -> flo
     ----------
     Paper eqs. (64), (66) give the approximations of this quantity.
     """
-    zeta = check_range("zeta", zeta)
-    wn = check_range("wn", wn)
-    tol = check_range("tolerance", tolerance, upper=1.0)
+    zeta = _check_closed("zeta", zeta, ZETA_RANGE)
+    wn = _check_closed("wn", wn, WN_RANGE)
+    tol = _check_closed("tolerance", tolerance, (1e-12, 0.5))
     if zeta < 1.0:
         r = math.sqrt(1.0 - zeta * zeta)
         sigma_over_wd = zeta / r
@@ -182,21 +204,23 @@ def exact_settling_time(zeta: float, wn: float, tolerance: float = _BAND) -> flo
         x_zero = beta + 0.5 * math.pi + k * math.pi
         x = brentq(lambda x: abs(err(x)) - tol, x_peak, x_zero, xtol=1e-14, rtol=1e-15)
         return x / (wn * r)
-    s2 = zeta * zeta - 1.0
-    s = math.sqrt(s2)
+    s = math.sqrt((zeta - 1.0) * (zeta + 1.0))
+    slow = 1.0 / (zeta + s)  # ζ − s, the slow pole over ωn, without cancellation
 
     def one_minus_y(x: float) -> float:
         if s == 0.0:
             return math.exp(-x) * (1.0 + x)
         if s * x < 20.0:
             return math.exp(-zeta * x) * (math.cosh(s * x) + zeta * math.sinh(s * x) / s)
+        # 1 − ζ/s = −1/(s(ζ + s)), again without cancellation.
         return 0.5 * (
-            (1.0 + zeta / s) * math.exp(-(zeta - s) * x)
-            + (1.0 - zeta / s) * math.exp(-(zeta + s) * x)
+            (1.0 + zeta / s) * math.exp(-slow * x) - math.exp(-(zeta + s) * x) / (s * (zeta + s))
         )
 
     hi = 1.0
-    while one_minus_y(hi) >= tol:
+    for _ in range(2100):  # 2**2100 > any finite x: the loop cannot run forever
+        if one_minus_y(hi) < tol:
+            break
         hi *= 2.0
     x = brentq(lambda x: one_minus_y(x) - tol, 0.0, hi, xtol=1e-14, rtol=1e-15)
     return x / wn
@@ -224,8 +248,8 @@ def paper_settling_time(zeta: float, wn: float) -> tuple[float, str]:
     ----------
     Paper eqs. (64), (66).
     """
-    zeta = check_range("zeta", zeta)
-    wn = check_range("wn", wn)
+    zeta = _check_closed("zeta", zeta, ZETA_RANGE)
+    wn = _check_closed("wn", wn, WN_RANGE)
     if abs(zeta - 1.0) <= CRITICAL_DAMPING_RTOL:
         return 6.0 / wn, "(66)"
     if zeta < 1.0:
@@ -254,9 +278,9 @@ def design_from_damping(zeta: float, wn: float) -> ObserverDesign:
     Parameters
     ----------
     zeta : float
-        Damping ratio, in ``(0, inf)``.
+        Damping ratio, in ``ZETA_RANGE`` = ``[1e-6, 1e6]``.
     wn : float
-        Natural frequency, rad/s, in ``(0, inf)``.
+        Natural frequency, rad/s, in ``WN_RANGE`` = ``[1e-100, 1e100]``.
 
     Returns
     -------
@@ -266,7 +290,7 @@ def design_from_damping(zeta: float, wn: float) -> ObserverDesign:
     Raises
     ------
     DesignSpecificationError
-        If ``zeta`` or ``wn`` is not a finite positive number.
+        If ``zeta`` or ``wn`` is not a finite number in its range.
 
     References
     ----------
@@ -278,8 +302,8 @@ def design_from_damping(zeta: float, wn: float) -> ObserverDesign:
     >>> d.K, d.L, round(d.settling_time, 4)
     (72.0, 1296.0, 0.1667)
     """
-    zeta = check_range("zeta", zeta)
-    wn = check_range("wn", wn)
+    zeta = _check_closed("zeta", zeta, ZETA_RANGE)
+    wn = _check_closed("wn", wn, WN_RANGE)
     return _build(2.0 * zeta * wn, wn * wn, zeta, wn)
 
 
@@ -292,9 +316,11 @@ def design_from_specs(settling_time: float, overshoot_percent: float) -> Observe
     Parameters
     ----------
     settling_time : float
-        Desired 2 % settling time (paper's rule), s, in ``(0, inf)``.
+        Desired 2 % settling time (paper's rule), s, ``> 0``, such that ``ωn`` lies in
+        ``WN_RANGE``.
     overshoot_percent : float
-        Desired percent overshoot, in ``[0, 100)``.
+        Desired percent overshoot, in ``[0, 100)``, with ``ζ`` of (65) in ``ZETA_RANGE``
+        (``PO <= 99.99969``).
 
     Returns
     -------
@@ -318,15 +344,23 @@ def design_from_specs(settling_time: float, overshoot_percent: float) -> Observe
     ts = check_range("settling_time", settling_time)
     po = check_range("overshoot_percent", overshoot_percent, lower_closed=True, upper=100.0)
     if po == 0.0:
-        wn = 6.0 / ts
-        return _build(2.0 * wn, wn * wn, 1.0, wn)
-    ell = math.log(100.0 / po)
-    zeta = ell / math.hypot(math.pi, ell)
-    # sqrt(1 − ζ²) = π/sqrt(π² + ℓ²), without the cancellation of 1 − ζ² near ζ = 1.
-    root = math.pi / math.hypot(math.pi, ell)
-    K = -2.0 * math.log(_BAND * root) / ts
-    wn = K / (2.0 * zeta)
-    return _build(K, wn * wn, zeta, wn)
+        zeta, wn_ts = 1.0, 6.0  # (66): ωn Ts = 6
+    else:
+        ell = math.log(100.0) - math.log(po)  # ln(100/PO); no overflow for subnormal PO
+        zeta = ell / math.hypot(math.pi, ell)
+        if zeta < ZETA_RANGE[0]:
+            po_max = second_order_overshoot(ZETA_RANGE[0])
+            raise DesignSpecificationError("overshoot_percent", f"[0, {po_max!r}]", po)
+        # sqrt(1 − ζ²) = π/sqrt(π² + ℓ²), without the cancellation of 1 − ζ² near ζ = 1.
+        root = math.pi / math.hypot(math.pi, ell)
+        wn_ts = -math.log(_BAND * root) / zeta  # (64) with K = 2ζωn: ωn Ts = −ln(…)/ζ
+    lo, hi = wn_ts / WN_RANGE[1], wn_ts / WN_RANGE[0]
+    if not lo <= ts <= hi:
+        raise DesignSpecificationError(
+            "settling_time", f"[{lo:.6g}, {hi:.6g}] s for this overshoot", ts
+        )
+    wn = wn_ts / ts
+    return _build(2.0 * zeta * wn, wn * wn, zeta, wn)
 
 
 def design_from_gains(K: float, L: float) -> ObserverDesign:
@@ -335,9 +369,9 @@ def design_from_gains(K: float, L: float) -> ObserverDesign:
     Parameters
     ----------
     K : float
-        Velocity-error gain, 1/s, in ``(0, inf)``.
+        Velocity-error gain, 1/s, with ``ζ = K/(2 sqrt(L))`` in ``ZETA_RANGE``.
     L : float
-        Adaptation gain, 1/s², in ``(0, inf)``.
+        Adaptation gain, 1/s², in ``[1e-200, 1e200]`` (``ωn`` in ``WN_RANGE``).
 
     Returns
     -------
@@ -357,6 +391,11 @@ def design_from_gains(K: float, L: float) -> ObserverDesign:
     (1.0, 36.0, '(66)')
     """
     K = check_range("K", K)
-    L = check_range("L", L)
+    L = _check_closed("L", L, (WN_RANGE[0] ** 2, WN_RANGE[1] ** 2))
     wn = math.sqrt(L)
+    lo, hi = 2.0 * ZETA_RANGE[0] * wn, 2.0 * ZETA_RANGE[1] * wn
+    if not lo <= K <= hi:
+        raise DesignSpecificationError(
+            "K", f"[{lo:.6g}, {hi:.6g}] (ζ = K/(2 sqrt(L)) in [1e-06, 1e+06])", K
+        )
     return _build(K, L, K / (2.0 * wn), wn)

@@ -30,7 +30,7 @@ _OPTION = {
 
 
 def _fail(message: str) -> None:
-    typer.echo(f"Error: {message}", err=True)
+    typer.echo(f"error: {message}", err=True)
     raise typer.Exit(code=2)
 
 
