@@ -33,12 +33,30 @@ NAN = float("nan")
             lambda: fl.AdaptiveObserver(K=72.0, L=1296.0, gain=3.0),
             r"gain: unknown parameter; allowed: kind, K, L, w_hat0, a_c_hat0, J ",
         ),
-        (lambda: fl.Plant(J="heavy"), r"Plant\.J: Input should be a valid number"),
+        (lambda: fl.Plant(J="heavy"), r"Plant\.J: must be a number, not a string"),
+        # Pydantic would convert these quietly; a parameter file with them is a mistake.
+        (lambda: fl.Plant(J="1e-3"), r"Plant\.J: must be a number, not a string"),
+        (lambda: fl.Plant(J=True), r"Plant\.J: must be a number, not a boolean"),
+        (lambda: fl.PID(Kp=1.0, Ki=1.0, Kd=1.0, prefilter=1), r"prefilter: must be true or false"),
+        (lambda: fl.PID(Kp=1.0, Ki=1.0, Kd=1.0, prefilter="no"), r"must be true or false"),
+        (
+            lambda: fl.Sampled(t=(0.0, 1.0), r=(0.0, "0.1")),
+            r"Sampled\.r: must be a number, not a string",
+        ),
     ],
 )
 def test_bad_input_is_a_clear_error(build, pattern):
     with pytest.raises(fl.ParameterError, match=pattern):
         build()
+
+
+def test_numbers_of_any_real_type_are_accepted():
+    import numpy as np
+
+    assert fl.Plant(J=1).J == 1.0
+    assert fl.Plant(J=np.int64(2)).J == 2.0
+    assert fl.Plant(J=np.float32(0.5)).J == 0.5
+    assert fl.PID(Kp=1.0, Ki=1.0, Kd=1.0, prefilter=np.bool_(False)).prefilter is False
 
 
 def test_parameter_error_is_a_value_error():

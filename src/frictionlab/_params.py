@@ -11,7 +11,8 @@ from __future__ import annotations
 import types
 import typing
 
-from pydantic import BaseModel, ConfigDict, ValidationError
+import numpy as np
+from pydantic import BaseModel, ConfigDict, ValidationError, model_validator
 
 __all__ = ["Params", "ParameterError", "format_validation_error"]
 
@@ -39,6 +40,29 @@ class Params(BaseModel):
                 format_validation_error(exc, type(self).__name__, type(self))
             ) from None
 
+    @model_validator(mode="before")
+    @classmethod
+    def _no_silent_conversion(cls, data: object) -> object:
+        """Refuse what pydantic would quietly convert: ``true`` or ``"0.6"`` for a number,
+        ``1`` or ``"no"`` for a switch. A number may be any real (int, float, numpy scalar).
+
+        (A model validator, not a field validator on ``"*"``: pydantic allows no before
+        validator on the discriminator fields ``model`` and ``kind``.)
+        """
+        if not isinstance(data, dict):
+            return data
+        for name, value in data.items():
+            field = cls.model_fields.get(name) if isinstance(name, str) else None
+            kind = _value_kind(field.annotation) if field is not None else None
+            if kind == "number":
+                _require_number(name, value)
+            elif kind == "numbers" and isinstance(value, list | tuple):
+                for item in value:
+                    _require_number(name, item)
+            elif kind == "bool" and not isinstance(value, bool | np.bool_):
+                raise _FieldError(name, value, f"must be true or false, not {_kind_of(value)}")
+        return data
+
     # This __init__ only rewords BaseModel's errors. The marker tells pydantic so, and
     # nested objects (a Plant inside a Scenario read from TOML) are then validated by
     # pydantic's core directly, which reports the full path of an error (plant.J).
@@ -55,9 +79,14 @@ def format_validation_error(
     """
     lines = []
     for err in exc.errors(include_url=False):
-        loc = ".".join(str(part) for part in err["loc"])
-        where = f"{owner}.{loc}" if loc else owner
+        parts = [str(part) for part in err["loc"]]
         msg = err["msg"].removeprefix("Value error, ")
+        got = err.get("input")
+        cause = (err.get("ctx") or {}).get("error")
+        if isinstance(cause, _FieldError):  # a field's error, raised by a model validator
+            parts.append(cause.name)
+            msg, got = cause.message, cause.value
+        where = ".".join([owner, *parts] if owner else parts)
         if err["type"] == "extra_forbidden":
             msg = "unknown parameter"
             allowed = _allowed_keys(model, err["loc"][:-1]) if model is not None else None
@@ -65,12 +94,47 @@ def format_validation_error(
                 msg += "; allowed: " + ", ".join(allowed)
         elif err["type"] == "finite_number":
             msg = "must be a finite number (NaN and infinity are not allowed)"
-        got = err.get("input")
         detail = f"{where}: {msg}"
         if err["type"] not in ("missing",) and not isinstance(got, dict):
             detail += f" (got {got!r})"
         lines.append(detail)
     return "; ".join(lines)
+
+
+def _value_kind(annotation: object) -> str | None:
+    """``"number"``, ``"numbers"`` (a tuple of numbers), ``"bool"`` or None for others."""
+    args = [a for a in typing.get_args(annotation) if a is not type(None)]
+    if isinstance(annotation, types.UnionType) or typing.get_origin(annotation) is typing.Union:
+        return _value_kind(args[0]) if len(args) == 1 else None
+    if annotation is bool:
+        return "bool"
+    if annotation in (float, int):
+        return "number"
+    if typing.get_origin(annotation) is tuple and args and args[0] in (float, int):
+        return "numbers"
+    return None
+
+
+def _kind_of(value: object) -> str:
+    if isinstance(value, bool | np.bool_):
+        return "a boolean"
+    if isinstance(value, str | bytes):
+        return "a string"
+    name = type(value).__name__
+    return f"{'an' if name[0] in 'aeiou' else 'a'} {name}"
+
+
+def _require_number(name: str, value: object) -> None:
+    if isinstance(value, bool | np.bool_ | str | bytes):
+        raise _FieldError(name, value, f"must be a number, not {_kind_of(value)}")
+
+
+class _FieldError(ValueError):
+    """A wrong value of field ``name``, raised where pydantic's location is the model."""
+
+    def __init__(self, name: str, value: object, message: str) -> None:
+        super().__init__(message)
+        self.name, self.value, self.message = name, value, message
 
 
 def _models_in(annotation: object) -> list[type[BaseModel]]:

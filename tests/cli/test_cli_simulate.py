@@ -75,12 +75,15 @@ def test_user_scenario_file_runs(tmp_path):
             ("sigma0 = 3.5e4", "sigma_0 = 3.5e4"),
             "friction.lugre.sigma_0: unknown parameter; allowed: Fc, Fs, ws, Fv, model, sigma0,",
         ),
-        (("Fc = 0.285", 'Fc = "a lot"'), "friction.lugre.Fc: Input should be a valid number"),
+        (("Fc = 0.285", 'Fc = "a lot"'), "friction.lugre.Fc: must be a number, not a string"),
         (("K = 72.0", "K = -72.0"), "compensator.adaptive.K: Input should be greater than 0"),
         (("dt = 1e-6", "dt = 30.0"), "settings: dt (30.0 s) must be <= t_end"),
         (('model = "lugre"', 'model = "dahl"'), "friction: Input tag 'dahl'"),
         (("wn = 62.8  ", "wn = nan  "), "controller.itae.wn: must be a finite number"),
         (("[plant]", "[plant"), "invalid TOML"),
+        # Values pydantic would quietly convert are refused.
+        (("J = 3.8623e-4", "J = true"), "plant.J: must be a number, not a boolean (got True)"),
+        (("Fs = 0.335", 'Fs = "0.335"'), "friction.lugre.Fs: must be a number, not a string"),
     ],
 )
 def test_bad_scenario_file_names_the_key(tmp_path, edit, message):
@@ -93,6 +96,17 @@ def test_bad_scenario_file_names_the_key(tmp_path, edit, message):
     assert message in result.output
     assert "Traceback" not in result.output
     assert not (tmp_path / "o").exists()
+
+
+def test_error_line_is_the_one_the_readme_shows(tmp_path, monkeypatch):
+    readme = (ROOT / "README.md").read_text()
+    shown = next(line for line in readme.splitlines() if line.startswith("error: bad.toml: "))
+    text = (ROOT / "scenarios" / "paper-lugre-62.8-adaptive.toml").read_text()
+    monkeypatch.chdir(tmp_path)
+    Path("bad.toml").write_text(text.replace("K = 72.0", "K = -72.0", 1))
+    result = runner.invoke(app, ["simulate", "bad.toml", "--out", "o"])
+    assert result.exit_code == 2
+    assert result.output.strip() == shown
 
 
 def test_unknown_scenario_and_bad_options_fail_cleanly(tmp_path):

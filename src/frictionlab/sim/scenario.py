@@ -161,7 +161,7 @@ class Scenario(Params):
         try:
             return cls.model_validate(data)
         except ValidationError as exc:
-            raise ParameterError(format_validation_error(exc, source, cls)) from None
+            raise ParameterError(f"{source}: {format_validation_error(exc, '', cls)}") from None
 
 
 def load_scenario(path: str | Path) -> Scenario:
