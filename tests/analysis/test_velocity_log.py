@@ -36,3 +36,30 @@ def test_missing_file_and_columns(tmp_path):
     savemat(mat, {"t": np.arange(3.0)})
     with pytest.raises(VelocityLogError, match="missing variable.*w"):
         read_velocity_log(mat)
+
+
+@pytest.mark.parametrize(
+    "content",
+    [
+        "t,w\n0,1\n".encode("utf-16"),  # UTF-16 with its BOM ff fe
+        bytes(range(128, 256)) * 4,  # bytes that are no UTF-8 text
+    ],
+    ids=["utf-16", "binary"],
+)
+def test_non_utf8_csv_is_a_velocity_log_error(tmp_path, content):
+    path = tmp_path / "log.csv"
+    path.write_bytes(content)
+    with pytest.raises(VelocityLogError, match="not a UTF-8 text file"):
+        read_velocity_log(path)
+
+
+def test_utf8_bom_is_accepted(tmp_path):
+    path = tmp_path / "log.csv"
+    path.write_bytes(b"\xef\xbb\xbft,w\n0,1\n1,-1\n")  # UTF-8 BOM, as spreadsheet programs write
+    t, w = read_velocity_log(path)
+    np.testing.assert_array_equal(w, [1.0, -1.0])
+
+
+def test_a_folder_is_not_called_missing(tmp_path):
+    with pytest.raises(VelocityLogError, match="is a directory"):
+        read_velocity_log(tmp_path)

@@ -22,7 +22,16 @@ class VelocityLogError(ValueError):
 
 
 def _read_csv(path: Path) -> dict[str, NDArray[np.float64]]:
-    with path.open(newline="") as fh:
+    try:
+        return _parse_csv(path)
+    except UnicodeDecodeError as exc:
+        raise VelocityLogError(
+            f"{path}: not a UTF-8 text file (byte {exc.start}: {exc.reason}); save the CSV as UTF-8"
+        ) from None
+
+
+def _parse_csv(path: Path) -> dict[str, NDArray[np.float64]]:
+    with path.open(newline="", encoding="utf-8-sig") as fh:  # a UTF-8 BOM is allowed
         reader = csv.reader(fh)
         try:
             header = [name.strip() for name in next(reader)]
@@ -81,10 +90,13 @@ def read_velocity_log(path: str | Path) -> tuple[NDArray[np.float64], NDArray[np
     Raises
     ------
     VelocityLogError
-        Missing file, missing columns or variables, non-numeric cells, fewer than two
+        Missing file, a folder, a CSV that is not UTF-8 text, missing columns or
+        variables, non-numeric cells, fewer than two
         samples, unequal lengths, or ``t`` not strictly increasing.
     """
     path = Path(path)
+    if path.is_dir():
+        raise VelocityLogError(f"{path}: is a directory, not a file")
     if not path.is_file():
         raise VelocityLogError(f"{path}: no such file")
     data = _read_mat(path) if path.suffix.lower() == ".mat" else _read_csv(path)
