@@ -78,3 +78,17 @@ def test_bad_signals_rejected():
         switching_instants([0, 2, 1], [1, -1, 1])
     with pytest.raises(ValueError, match="deadband"):
         switching_instants([0, 1], [1, -1], deadband=-1)
+
+
+def test_proposition_22_is_strict_at_equality():
+    # Prop. 2.2 asks τ_D > ln M/δ. Samples at binary-exact times with w = 0 on a sample:
+    # σ: 1 (w = 1), 1 (w = 0), 2 (w = −1) -> switch at the zero sample t = 0.25 exactly;
+    # 2 -> 1 between t = 0.5 (w = −1) and 0.75 (w = 0): chord zero at 0.75 exactly.
+    # The interval is 0.5 s exactly, equal to the required 0.5 s: not satisfied.
+    t = np.array([0.0, 0.25, 0.5, 0.75, 1.0])
+    w = np.array([1.0, 0.0, -1.0, 0.0, 1.0])
+    s = dwell_time_statistics(t, w, required_dwell_time=0.5)
+    np.testing.assert_array_equal(s.switching_times, [0.25, 0.75])
+    assert s.minimum == 0.5
+    assert s.satisfies_dwell_condition is False
+    assert dwell_time_statistics(t, w, required_dwell_time=0.4999).satisfies_dwell_condition

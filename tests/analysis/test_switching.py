@@ -9,6 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from frictionlab.analysis import (
+    DesignSpecificationError,
     analyse_stability,
     common_lyapunov_residual,
     default_exponential_bound,
@@ -21,6 +22,7 @@ from frictionlab.analysis import (
     lyapunov_matrix,
     output_matrix,
     spectral_abscissa,
+    switching,
 )
 
 gains = st.floats(1e-3, 1e4)
@@ -45,12 +47,34 @@ def test_common_lyapunov_equation_21_holds_to_machine_precision(K, L):
         np.testing.assert_allclose(lhs, -C.T @ C, atol=1e-14 * (K + 1))  # (23)
 
 
-def test_lyapunov_residual_detects_a_wrong_P():
-    # With P = diag(1, L) instead of diag(1, 1/L), (21) fails unless L = 1.
+def test_lyapunov_residual_detects_a_wrong_P(monkeypatch):
+    # With P = diag(1, L) instead of diag(1, 1/L), (21) fails unless L = 1. By hand:
+    # A_1ᵀP + P A_1 + diag(2K, 0) = [[0, L² − 1], [L² − 1, 0]], Frobenius norm
+    # sqrt(2)(L² − 1); the scale is 2‖A_1‖_F‖P‖_F + 2K = 2 sqrt(K² + 1 + L²) sqrt(1 + L²) + 2K
+    # (A_2 gives the same).
     K, L = 72.0, 1296.0
-    A1, _ = error_system_matrices(K, L)
-    P = np.diag([1.0, L])
-    assert np.linalg.norm(A1.T @ P + P @ A1 + np.diag([2 * K, 0])) > 1.0
+    monkeypatch.setattr(switching, "lyapunov_matrix", lambda L: np.diag([1.0, L]))
+    expected = (
+        math.sqrt(2) * (L**2 - 1) / (2 * math.sqrt(K**2 + 1 + L**2) * math.sqrt(1 + L**2) + 2 * K)
+    )
+    assert expected > 0.5  # 0.7068: far from the 1e-14 of the true P
+    assert common_lyapunov_residual(K, L) == pytest.approx(expected, rel=1e-12)
+
+
+def test_spectral_abscissa_of_heavily_overdamped_gains():
+    # α = K/2 − sqrt(K²/4 − L) = L/(K/2 + sqrt(K²/4 − L)). K = 1e8, L = 1:
+    # 1/(5e7 + sqrt(2.5e15 − 1)) = 1e-8 (1 + 1e-16); the difference form gave −7.45e-9.
+    assert spectral_abscissa(1e8, 1.0) == pytest.approx(1e-8, rel=1e-15)
+    np.testing.assert_allclose(error_system_eigenvalues(1e8, 1.0).real, [-1e8, -1e-8], rtol=1e-15)
+    # K = 1e6, L = 1e-6: 1e-6/(5e5 + sqrt(2.5e11 − 1e-6)) = 1e-12 (the difference gave 0).
+    assert spectral_abscissa(1e6, 1e-6) == pytest.approx(1e-12, rel=1e-15)
+
+
+def test_gains_too_overdamped_to_analyse_are_refused():
+    # ζ = K/(2 sqrt(L)) = 5e8 > 1e6 (ZETA_RANGE): a clear error, not ZeroDivisionError.
+    with pytest.raises(DesignSpecificationError) as info:
+        analyse_stability(1e6, 1e-6)
+    assert info.value.parameter == "K" and "1e+06" in info.value.allowed
 
 
 @settings(max_examples=50, deadline=None)

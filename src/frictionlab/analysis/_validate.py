@@ -4,7 +4,14 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["DesignSpecificationError", "check_range"]
+__all__ = [
+    "WN_RANGE",
+    "ZETA_RANGE",
+    "DesignSpecificationError",
+    "check_closed",
+    "check_gains",
+    "check_range",
+]
 
 
 class DesignSpecificationError(ValueError):
@@ -47,3 +54,40 @@ def check_range(
     if not ok:
         raise DesignSpecificationError(parameter, allowed, x)
     return x
+
+
+#: Supported damping ratios, closed interval. Below 1e-6 the step response oscillates
+#: more than 10⁶ half periods before it settles and the phase of ``cos(ωd t)`` is no
+#: longer known to double precision; above 1e6 the slow pole ``≈ ωn/(2ζ)`` is ``1e-12``
+#: of ``ωn`` and the subsystems are too stiff for the bound (30). Both are far outside
+#: any observer design.
+ZETA_RANGE = (1e-6, 1e6)
+
+#: Supported natural frequencies, rad/s, closed interval: ``L = ωn²``, ``K = 2ζωn`` and
+#: the settling times stay finite, normal floating-point numbers for every ζ in
+#: ``ZETA_RANGE``.
+WN_RANGE = (1e-100, 1e100)
+
+
+def check_closed(parameter: str, value: object, bounds: tuple[float, float]) -> float:
+    """``value`` as a float in the closed interval ``bounds``, else the module's error."""
+    x = check_range(parameter, value)
+    lo, hi = bounds
+    if not lo <= x <= hi:
+        raise DesignSpecificationError(parameter, f"[{lo:g}, {hi:g}]", x)
+    return x
+
+
+def check_gains(K: object, L: object) -> tuple[float, float]:
+    """``(K, L)`` as floats with ``ωn = sqrt(L)`` in ``WN_RANGE``, ``ζ = K/(2ωn)`` in
+    ``ZETA_RANGE``; the error names ``K`` with its range for this ``L``."""
+    K = check_range("K", K)
+    L = check_closed("L", L, (WN_RANGE[0] ** 2, WN_RANGE[1] ** 2))
+    wn = math.sqrt(L)
+    lo, hi = 2.0 * ZETA_RANGE[0] * wn, 2.0 * ZETA_RANGE[1] * wn
+    if not lo <= K <= hi:
+        allowed = (
+            f"[{lo:.6g}, {hi:.6g}] (ζ = K/(2 sqrt(L)) in [{ZETA_RANGE[0]:g}, {ZETA_RANGE[1]:g}])"
+        )
+        raise DesignSpecificationError("K", allowed, K)
+    return K, L

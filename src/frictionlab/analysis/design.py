@@ -30,7 +30,14 @@ from dataclasses import dataclass
 
 from scipy.optimize import brentq
 
-from frictionlab.analysis._validate import DesignSpecificationError, check_range
+from frictionlab.analysis._validate import (
+    WN_RANGE,
+    ZETA_RANGE,
+    DesignSpecificationError,
+    check_closed,
+    check_gains,
+    check_range,
+)
 
 __all__ = [
     "CRITICAL_DAMPING_RTOL",
@@ -52,26 +59,6 @@ CRITICAL_DAMPING_RTOL = 1e-9
 
 # Settling band of (64) and (66): 2 % of the final value.
 _BAND = 0.02
-
-#: Supported damping ratios, closed interval. Below 1e-6 the step response oscillates
-#: more than 10⁶ half periods before it settles and the phase of ``cos(ωd t)`` is no
-#: longer known to double precision; above 1e6 the slow pole ``≈ ωn/(2ζ)`` is ``1e-12``
-#: of ``ωn``. Both are far outside any observer design.
-ZETA_RANGE = (1e-6, 1e6)
-
-#: Supported natural frequencies, rad/s, closed interval: ``L = ωn²``, ``K = 2ζωn`` and
-#: the settling times stay finite, normal floating-point numbers for every ζ in
-#: ``ZETA_RANGE``.
-WN_RANGE = (1e-100, 1e100)
-
-
-def _check_closed(parameter: str, value: object, bounds: tuple[float, float]) -> float:
-    """``value`` as a float in the closed interval ``bounds``, else the module's error."""
-    x = check_range(parameter, value)
-    lo, hi = bounds
-    if not lo <= x <= hi:
-        raise DesignSpecificationError(parameter, f"[{lo:g}, {hi:g}]", x)
-    return x
 
 
 @dataclass(frozen=True)
@@ -188,9 +175,9 @@ def exact_settling_time(zeta: float, wn: float, tolerance: float = _BAND) -> flo
     ----------
     Paper eqs. (64), (66) give the approximations of this quantity.
     """
-    zeta = _check_closed("zeta", zeta, ZETA_RANGE)
-    wn = _check_closed("wn", wn, WN_RANGE)
-    tol = _check_closed("tolerance", tolerance, (1e-12, 0.5))
+    zeta = check_closed("zeta", zeta, ZETA_RANGE)
+    wn = check_closed("wn", wn, WN_RANGE)
+    tol = check_closed("tolerance", tolerance, (1e-12, 0.5))
     if zeta < 1.0:
         r = math.sqrt(1.0 - zeta * zeta)
         sigma_over_wd = zeta / r
@@ -248,8 +235,8 @@ def paper_settling_time(zeta: float, wn: float) -> tuple[float, str]:
     ----------
     Paper eqs. (64), (66).
     """
-    zeta = _check_closed("zeta", zeta, ZETA_RANGE)
-    wn = _check_closed("wn", wn, WN_RANGE)
+    zeta = check_closed("zeta", zeta, ZETA_RANGE)
+    wn = check_closed("wn", wn, WN_RANGE)
     if abs(zeta - 1.0) <= CRITICAL_DAMPING_RTOL:
         return 6.0 / wn, "(66)"
     if zeta < 1.0:
@@ -302,8 +289,8 @@ def design_from_damping(zeta: float, wn: float) -> ObserverDesign:
     >>> d.K, d.L, round(d.settling_time, 4)
     (72.0, 1296.0, 0.1667)
     """
-    zeta = _check_closed("zeta", zeta, ZETA_RANGE)
-    wn = _check_closed("wn", wn, WN_RANGE)
+    zeta = check_closed("zeta", zeta, ZETA_RANGE)
+    wn = check_closed("wn", wn, WN_RANGE)
     return _build(2.0 * zeta * wn, wn * wn, zeta, wn)
 
 
@@ -390,12 +377,6 @@ def design_from_gains(K: float, L: float) -> ObserverDesign:
     >>> d.zeta, d.wn, d.settling_time_rule
     (1.0, 36.0, '(66)')
     """
-    K = check_range("K", K)
-    L = _check_closed("L", L, (WN_RANGE[0] ** 2, WN_RANGE[1] ** 2))
+    K, L = check_gains(K, L)
     wn = math.sqrt(L)
-    lo, hi = 2.0 * ZETA_RANGE[0] * wn, 2.0 * ZETA_RANGE[1] * wn
-    if not lo <= K <= hi:
-        raise DesignSpecificationError(
-            "K", f"[{lo:.6g}, {hi:.6g}] (ζ = K/(2 sqrt(L)) in [1e-06, 1e+06])", K
-        )
     return _build(K, L, K / (2.0 * wn), wn)

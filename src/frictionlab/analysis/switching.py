@@ -24,7 +24,7 @@ from numpy.typing import NDArray
 from scipy.optimize import minimize_scalar
 
 from frictionlab.analysis._linalg2 import sup_weighted_norm
-from frictionlab.analysis._validate import check_range
+from frictionlab.analysis._validate import check_gains, check_range
 
 __all__ = [
     "StabilityAnalysis",
@@ -150,7 +150,8 @@ def error_system_eigenvalues(K: float, L: float) -> NDArray[np.complex128]:
     disc = 0.25 * K * K - L
     if disc >= 0.0:
         r = math.sqrt(disc)
-        return np.array([-0.5 * K - r, -0.5 * K + r], dtype=complex)
+        # The root nearer 0 as L/(−K/2 − r): no cancellation for heavily over-damped gains.
+        return np.array([-0.5 * K - r, -L / (0.5 * K + r)], dtype=complex)
     w = math.sqrt(-disc)
     return np.array([complex(-0.5 * K, -w), complex(-0.5 * K, w)])
 
@@ -158,12 +159,14 @@ def error_system_eigenvalues(K: float, L: float) -> NDArray[np.complex128]:
 def spectral_abscissa(K: float, L: float) -> float:
     """Decay rate ``α = −max Re λ(A_i)`` of the time-invariant subsystems, 1/s.
 
-    ``α = K/2`` for ``K² <= 4L`` (ζ <= 1), ``K/2 − sqrt(K²/4 − L)`` otherwise.
+    ``α = K/2`` for ``K² <= 4L`` (ζ <= 1), ``K/2 − sqrt(K²/4 − L)`` otherwise, computed
+    as ``L/(K/2 + sqrt(K²/4 − L))`` (no cancellation for heavily over-damped gains).
     """
     K = check_range("K", K)
     L = check_range("L", L)
     disc = 0.25 * K * K - L
-    return 0.5 * K if disc <= 0.0 else 0.5 * K - math.sqrt(disc)
+    # K/2 − sqrt(K²/4 − L) = L/(K/2 + sqrt(K²/4 − L)), without the cancellation.
+    return 0.5 * K if disc <= 0.0 else L / (0.5 * K + math.sqrt(disc))
 
 
 def exponential_bound_constant(K: float, L: float, delta: float) -> float:
@@ -309,16 +312,23 @@ def analyse_stability(K: float, L: float) -> StabilityAnalysis:
     Parameters
     ----------
     K, L : float
-        Observer gains, 1/s and 1/s², both ``> 0``.
+        Observer gains, 1/s and 1/s²: ``L`` in ``[1e-200, 1e200]`` and
+        ``ζ = K/(2 sqrt(L))`` in ``[1e-6, 1e6]`` (the ranges of the gain design).
 
     Returns
     -------
     StabilityAnalysis
 
+    Raises
+    ------
+    DesignSpecificationError
+        Gains outside those ranges (e.g. ``K = 1e6, L = 1e-6``, ``α = 1e-12`` 1/s).
+
     References
     ----------
     Paper eqs. (14), (21), (22), (30), (32).
     """
+    K, L = check_gains(K, L)
     A1, A2 = error_system_matrices(K, L)
     C = output_matrix(K)
     eig = error_system_eigenvalues(K, L)
