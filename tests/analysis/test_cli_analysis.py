@@ -2,13 +2,15 @@
 
 import json
 import math
+import os
 
 import numpy as np
 import pytest
 import typer
 from typer.testing import CliRunner
 
-from frictionlab.analysis import periodic_decay_rate
+from frictionlab import analysis as an
+from frictionlab.analysis import periodic_decay_rate, plots
 from frictionlab.cli.analysis import register
 
 runner = CliRunner()
@@ -157,3 +159,132 @@ def test_stability_bad_log(app, tmp_path, content, name, message):
 def test_stability_bad_gain(app):
     result = runner.invoke(app, ["stability", "--K", "-1", "--L", "1296"])
     assert result.exit_code == 2 and "--K" in result.output
+
+
+def _sine_log(path, frequency=1.0):
+    """w = sin(2π f t + 0.1) on [0, 2] s: sign changes every 1/(2f) s."""
+    t = np.linspace(0.0, 2.0, 2001)
+    w = np.sin(2 * np.pi * frequency * t + 0.1)
+    path.write_text("t,w\n" + "".join(f"{a},{b}\n" for a, b in zip(t, w, strict=True)))
+    return path
+
+
+@pytest.mark.parametrize("kind", ["file", "foreign folder"])
+def test_stability_out_is_checked_before_computing(app, tmp_path, monkeypatch, kind):
+    out = tmp_path / "target"
+    if kind == "file":
+        out.write_text("not a folder")
+    else:
+        out.mkdir()
+        (out / "notes.txt").write_text("mine")
+
+    def must_not_run(*args, **kwargs):
+        raise AssertionError("the Monte Carlo ran before --out was checked")
+
+    monkeypatch.setattr(an, "decay_rate_curve", must_not_run)
+    result = runner.invoke(app, ["stability", "--K", "72", "--L", "1296", "--out", str(out)])
+    assert result.exit_code == 2, result.output
+    assert result.output.startswith("error: --out: ")
+    assert "Traceback" not in result.output
+    assert (
+        (out.read_text() == "not a folder")
+        if kind == "file"
+        else (sorted(p.name for p in out.iterdir()) == ["notes.txt"])
+    )
+
+
+def test_stability_figures_have_the_umask_mode_and_are_replaced_as_a_set(
+    app, tmp_path, monkeypatch
+):
+    old_mask = os.umask(0o022)  # the mode a plain open() gives is then 0o644
+    try:
+        out = tmp_path / "figs"
+        log = _sine_log(tmp_path / "trace.csv")
+        args = ["stability", "--K", "72", "--L", "1296", "--n-tau", "4", "--out", str(out)]
+        first = runner.invoke(app, [*args, "--velocity-log", str(log)])
+        assert first.exit_code == 0, first.output
+        names = sorted(p.name for p in out.iterdir())
+        assert names == [
+            ".frictionlab-output",
+            "decay_rate.png",
+            "decay_rate.svg",
+            "dwell_time.png",
+            "dwell_time.svg",
+            "exponential_bound.png",
+            "exponential_bound.svg",
+        ]
+        assert all((out / n).stat().st_mode & 0o777 == 0o644 for n in names)
+        before = {n: (out / n).read_bytes() for n in names}
+
+        # A second run whose second figure fails leaves the first run's set untouched.
+        def broken(*a, **k):
+            raise RuntimeError("disk full")
+
+        monkeypatch.setattr(plots, "plot_exponential_bound_tradeoff", broken)
+        second = runner.invoke(app, [*args, "--seed", "5"])
+        assert isinstance(second.exception, RuntimeError)
+        assert {n: (out / n).read_bytes() for n in names} == before
+        assert sorted(p.name for p in tmp_path.iterdir()) == ["figs", "trace.csv"]  # no staging
+    finally:
+        os.umask(old_mask)
+
+
+def test_stability_prints_and_plots_the_dwell_time_distribution(app, tmp_path):
+    # Sign changes every 0.5 s (f = 1 Hz) and every 0.1 s (f = 5 Hz); ln M/δ = 0.1456 s
+    # (docs/analysis.md), so the condition holds for the first and fails for the second.
+    log = _sine_log(tmp_path / "slow.csv", 1.0)
+    out = tmp_path / "figs"
+    s = _json(
+        app,
+        "stability",
+        "--K",
+        "72",
+        "--L",
+        "1296",
+        "--n-tau",
+        "3",
+        "--velocity-log",
+        str(log),
+        "--out",
+        str(out),
+    )
+    dist = s["dwell_time"]["distribution"]
+    assert dist["quantiles"]["q0"] == s["dwell_time"]["minimum"]
+    assert dist["quantiles"]["q50"] == s["dwell_time"]["median"]
+    assert dist["quantiles"]["q100"] == max(s["dwell_time"]["intervals_sorted"])
+    assert sum(dist["histogram_counts"]) == len(s["dwell_time"]["intervals_sorted"])
+    assert len(dist["histogram_edges"]) == len(dist["histogram_counts"]) + 1
+    assert str(out / "dwell_time.png") in s["figures"]
+    assert (out / "dwell_time.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+    fast = _sine_log(tmp_path / "fast.csv", 5.0)
+    text = runner.invoke(
+        app, ["stability", "--K", "72", "--L", "1296", "--n-tau", "3", "--velocity-log", str(fast)]
+    )
+    assert text.exit_code == 0
+    assert "quantiles" in text.stdout and "histogram" in text.stdout
+    assert "only sufficient: stability may still hold" in text.stdout
+
+
+def test_stability_refuses_gains_too_overdamped_to_analyse(app):
+    # K = 1e6, L = 1e-6: ζ = 5e8, α = 1e-12 1/s (was a ZeroDivisionError traceback).
+    result = runner.invoke(app, ["stability", "--K", "1e6", "--L", "1e-6"])
+    assert result.exit_code == 2
+    assert result.output.startswith("error: --K must be a finite number in [")
+    assert result.exception is None or isinstance(result.exception, SystemExit)
+
+
+@pytest.mark.parametrize(
+    ("content", "message"),
+    [(b"\xff\xfet\x00,\x00w\x00\n\x00", "not a UTF-8 text file"), (None, "is a directory")],
+)
+def test_stability_log_that_is_no_text_or_a_folder(app, tmp_path, content, message):
+    path = tmp_path
+    if content is not None:
+        path = tmp_path / "log.csv"
+        path.write_bytes(content)
+    result = runner.invoke(
+        app, ["stability", "--K", "72", "--L", "1296", "--velocity-log", str(path)]
+    )
+    assert result.exit_code == 2
+    assert result.output.startswith("error: --velocity-log: ") and message in result.output

@@ -17,6 +17,7 @@ from frictionlab.analysis.decay import (
     UniformDwell,
     dwell_time_decay_lower_bound,
     injected_decay_bound,
+    injected_periodic_decay_rate,
     periodic_decay_rate,
     random_dwell_decay_rate,
 )
@@ -44,7 +45,10 @@ class DecayRateCurve:
     lower_bound : ndarray, shape (n,)
         Guaranteed rate ``max_δ (δ − ln M(δ)/τ)`` from (30)–(32), ``nan`` where none.
     injected_bound : ndarray, shape (n,)
-        The paper's (55) for the injected operator at ``λ = injected_lambda``.
+        The paper's (55) for the injected operator ``A_σ + L_σC`` at
+        ``λ = injected_lambda``: a rate of that operator, not a bound on the rate of ``e``.
+    injected_periodic : ndarray, shape (n,)
+        Exact periodic-switching rate of the injected operator, which (55) bounds, 1/s.
     injected_lambda : float
         ``λ`` of ``injected_bound``, 1/s (the time-invariant rate ``α``).
     time_invariant_rate : float
@@ -63,6 +67,7 @@ class DecayRateCurve:
     periodic: NDArray[np.float64]
     lower_bound: NDArray[np.float64]
     injected_bound: NDArray[np.float64]
+    injected_periodic: NDArray[np.float64]
     injected_lambda: float
     time_invariant_rate: float
     dwell_time_bound: float
@@ -130,6 +135,7 @@ def decay_rate_curve(
         periodic=periodic_decay_rate(K, L, tau),
         lower_bound=dwell_time_decay_lower_bound(K, L, tau),
         injected_bound=injected_decay_bound(K, L, tau, alpha),
+        injected_periodic=injected_periodic_decay_rate(K, L, tau, alpha),
         injected_lambda=alpha,
         time_invariant_rate=alpha,
         dwell_time_bound=dwell_time_bound(M, delta),

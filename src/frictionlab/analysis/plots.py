@@ -1,23 +1,33 @@
 """Figures of the stability analysis. Matplotlib is imported here, lazily, with Agg.
 
-Files are written atomically: to a temporary file in the target folder, then
-``os.replace``, so a reader never sees half a figure.
+Files are written with :func:`frictionlab.io.atomic.atomic_path` (a temporary file in
+the target folder, the umask's usual mode, then ``os.replace``), so a reader never sees
+half a figure. The PNG and SVG of one figure are both rendered before either replaces
+an old file, so a failure leaves neither new. ``frictionlab stability --out`` writes
+the whole set of figures into an :func:`~frictionlab.io.atomic.atomic_directory`.
 """
 
 from __future__ import annotations
 
-import os
-import tempfile
+import contextlib
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
+from frictionlab.io.atomic import atomic_path
+
 if TYPE_CHECKING:
     from frictionlab.analysis.curves import DecayRateCurve
+    from frictionlab.analysis.dwell import DwellTimeStatistics
 
-__all__ = ["plot_decay_rate_curve", "plot_exponential_bound_tradeoff"]
+__all__ = [
+    "decay_rate_figure",
+    "plot_decay_rate_curve",
+    "plot_dwell_time_histogram",
+    "plot_exponential_bound_tradeoff",
+]
 
 
 def _new_figure(width: float = 7.0, height: float = 4.5):
@@ -32,20 +42,14 @@ def _new_figure(width: float = 7.0, height: float = 4.5):
 
 def _save(fig, out_dir: str | Path, stem: str) -> list[Path]:
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    written = []
-    for fmt in ("png", "svg"):
-        target = out / f"{stem}.{fmt}"
-        fd, tmp = tempfile.mkstemp(prefix=f".{stem}.", suffix=f".{fmt}.tmp", dir=out)
-        try:
-            with os.fdopen(fd, "wb") as fh:
-                fig.savefig(fh, format=fmt, dpi=150)
-            os.replace(tmp, target)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
-        written.append(target)
-    return written
+    targets = [out / f"{stem}.{fmt}" for fmt in ("png", "svg")]
+    # Both files are rendered before either is moved into place (the contexts replace
+    # on exit), and an error in either removes both temporary files.
+    with contextlib.ExitStack() as stack:
+        for target in targets:
+            tmp = stack.enter_context(atomic_path(target))
+            fig.savefig(tmp, format=target.suffix[1:], dpi=150)
+    return targets
 
 
 def plot_decay_rate_curve(
@@ -66,8 +70,18 @@ def plot_decay_rate_curve(
     list of Path
         The PNG and SVG written.
     """
-    fig = _new_figure()
-    ax = fig.add_subplot()
+    return _save(decay_rate_figure(curve), out_dir, stem)
+
+
+def decay_rate_figure(curve: DecayRateCurve):
+    """The figure of ``plot_decay_rate_curve``, unsaved (a ``matplotlib.figure.Figure``).
+
+    Two panels: the rates of ``e`` (exact periodic, Monte Carlo, the guaranteed lower
+    bound of (30)–(32)); below, the paper's (55) with the exact rate of the injected
+    operator ``A_σ + L_σC`` it bounds, which is not a bound on the rate of ``e``.
+    """
+    fig = _new_figure(7.0, 6.5)
+    ax, ax55 = fig.subplots(2, 1, sharex=True, height_ratios=[2.2, 1.0])
     ax.semilogx(curve.tau, curve.periodic, "C0-", lw=2, label="periodic switching (monodromy)")
     if curve.random_tau.size:
         ax.errorbar(
@@ -90,29 +104,50 @@ def plot_decay_rate_curve(
         curve.lower_bound,
         "C2:",
         lw=2,
-        label="guaranteed: max_δ (δ − ln M(δ)/τ), (30)–(32)",
+        label="guaranteed lower bound: max_δ (δ − ln M(δ)/τ), (30)–(32)",
     )
-    ax.semilogx(
-        curve.tau,
-        curve.injected_bound,
-        "C3-.",
-        lw=1.5,
-        label=f"paper (55) μ̂ for A_σ+L_σC, λ = {curve.injected_lambda:.4g} 1/s",
-    )
-    ax.axvline(
-        curve.dwell_time_bound,
-        color="0.5",
-        lw=1,
-        label=f"dwell-time bound (32) ln M/δ = {curve.dwell_time_bound:.3g} s",
-    )
-    ax.set_xlabel("dwell time τ (s)")
+    for a in (ax, ax55):
+        a.axvline(
+            curve.dwell_time_bound,
+            color="0.5",
+            lw=1,
+            label=f"dwell-time bound (32) ln M/δ = {curve.dwell_time_bound:.3g} s",
+        )
+        a.grid(True, which="both", alpha=0.3)
     ax.set_ylabel("decay rate of ‖e(t)‖ (1/s)")
     ax.set_title(f"Observer error system (13), K = {curve.K:g} 1/s, L = {curve.L:g} 1/s²")
     finite = np.concatenate([curve.periodic, [curve.time_invariant_rate]])
     ax.set_ylim(0.0, 1.15 * float(np.nanmax(finite)))
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(loc="upper left", fontsize=8)
-    return _save(fig, out_dir, stem)
+    ax.legend(loc="center left", fontsize=8)  # clear of the α line and of the curves
+    # (55) is a rate of the injected operator, not of e: its own panel, with the exact
+    # rate of that operator it bounds.
+    lam = curve.injected_lambda
+    ax55.semilogx(
+        curve.tau,
+        curve.injected_periodic,
+        "C3-",
+        lw=1.5,
+        alpha=0.6,
+        label=f"exact periodic rate of A_σ + L_σC, λ = {lam:.4g} 1/s",
+    )
+    ax55.semilogx(
+        curve.tau,
+        curve.injected_bound,
+        "C3-.",
+        lw=1.5,
+        label="paper (55) μ̂ = λ − ln(Mλ²)/τ, bound for A_σ + L_σC",
+    )
+    ax55.set_title(
+        "Injected operator A_σ + L_σC of (46), not the error e: (55) is not a bound "
+        "on the rate of e",
+        fontsize=9,
+    )
+    ax55.set_ylabel("decay rate (1/s)")
+    ax55.set_xlabel("dwell time τ (s)")
+    top = np.concatenate([curve.injected_periodic, curve.injected_bound, [lam]])
+    ax55.set_ylim(0.0, 1.15 * float(np.nanmax(top)))
+    ax55.legend(loc="upper left", fontsize=8)
+    return fig
 
 
 def plot_exponential_bound_tradeoff(
@@ -150,6 +185,61 @@ def plot_exponential_bound_tradeoff(
     ax.grid(True, which="both", alpha=0.3)
     lines = ax.get_legend_handles_labels()
     lines2 = ax2.get_legend_handles_labels()
-    ax.legend(lines[0] + lines2[0], lines[1] + lines2[1], loc="upper left", fontsize=8)
+    ax.legend(lines[0] + lines2[0], lines[1] + lines2[1], loc="upper center", fontsize=8)
     ax.set_title("Exponential bound (30) of the subsystems (14)")
+    return _save(fig, out_dir, stem)
+
+
+def plot_dwell_time_histogram(
+    stats: DwellTimeStatistics, out_dir: str | Path, *, stem: str = "dwell_time"
+) -> list[Path]:
+    """Histogram of the intervals between sign changes of ``w`` against the bound (32).
+
+    Parameters
+    ----------
+    stats : DwellTimeStatistics
+        From ``dwell_time_statistics`` with ``required_dwell_time`` set to ``ln M/δ``.
+    out_dir : str or Path
+    stem : str, optional
+
+    Returns
+    -------
+    list of Path
+        The PNG and SVG written.
+    """
+    fig = _new_figure(7.0, 4.0)
+    ax = fig.add_subplot()
+    if stats.intervals.size:
+        edges, counts = stats.histogram_edges, stats.histogram_counts
+        ax.stairs(
+            counts,
+            edges,
+            fill=True,
+            color="C0",
+            alpha=0.7,
+            label=f"intervals between sign changes of w ({stats.intervals.size})",
+        )
+        ax.axvline(
+            stats.minimum, color="C0", lw=1, ls=":", label=f"minimum = {stats.minimum:.4g} s"
+        )
+    else:
+        ax.text(0.5, 0.5, "fewer than two sign changes of w", ha="center", transform=ax.transAxes)
+    if stats.required_dwell_time is not None:
+        ax.axvline(
+            stats.required_dwell_time,
+            color="C3",
+            lw=1.5,
+            label=f"dwell-time bound (32) ln M/δ = {stats.required_dwell_time:.4g} s",
+        )
+    verdict = {
+        True: "Prop. 2.2 condition holds",
+        False: "Prop. 2.2 condition fails (it is only sufficient: stability may still hold)",
+        None: "Prop. 2.2 condition undetermined",
+    }[stats.satisfies_dwell_condition]
+    ax.set_title(f"Dwell time of the velocity log, deadband {stats.deadband:g} rad/s\n{verdict}")
+    ax.set_xlabel("interval between sign changes τ (s)")
+    ax.set_ylabel("count (–)")
+    ax.set_xlim(left=0.0)
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
     return _save(fig, out_dir, stem)

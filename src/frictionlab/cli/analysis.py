@@ -6,6 +6,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 from pathlib import Path
@@ -15,6 +16,7 @@ import numpy as np
 import typer
 
 from frictionlab import analysis as an
+from frictionlab.io.atomic import atomic_directory
 
 __all__ = ["register"]
 
@@ -59,6 +61,29 @@ def _design_dict(d: an.ObserverDesign) -> dict[str, Any]:
         "settling_time_rule": d.settling_time_rule,
         "exact_settling_time": d.exact_settling_time,
     }
+
+
+_QUANTILES = (0.0, 0.1, 0.25, 0.5, 0.75, 0.9, 1.0)
+
+
+def _distribution(stats: an.DwellTimeStatistics) -> dict[str, Any]:
+    """Quantiles (keys ``"q0"`` … ``"q100"``, s) and the histogram of the intervals."""
+    if stats.intervals.size:
+        values = np.quantile(stats.intervals, _QUANTILES)
+        quantiles = {
+            f"q{round(100 * p)}": float(v) for p, v in zip(_QUANTILES, values, strict=True)
+        }
+    else:
+        quantiles = {}
+    return {
+        "quantiles": quantiles,
+        "histogram_edges": stats.histogram_edges.tolist(),
+        "histogram_counts": stats.histogram_counts.tolist(),
+    }
+
+
+def _edge(stats: an.DwellTimeStatistics, k: int) -> str:
+    return f"{stats.histogram_edges[k]:.4g}" if stats.histogram_edges.size else "–"
 
 
 def _print_table(title: str, rows: list[tuple[str, str]]) -> None:
@@ -161,7 +186,12 @@ def register(app: typer.Typer) -> None:
             float, typer.Option("--deadband", help="Ignore sign changes below |w|, rad/s.")
         ] = 0.0,
         out: Annotated[
-            Path | None, typer.Option("--out", help="Folder for the figures (PNG and SVG).")
+            Path | None,
+            typer.Option(
+                "--out",
+                help="Folder for the figures (PNG and SVG), replaced whole on success; it "
+                "must be missing, empty or an earlier frictionlab output.",
+            ),
         ] = None,
         tau_min: Annotated[
             float | None, typer.Option("--tau-min", help="Smallest dwell time, s.")
@@ -174,9 +204,12 @@ def register(app: typer.Typer) -> None:
         as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
     ) -> None:
         """Switching-system analysis of section 2.2 for gains K, L; figures with --out."""
-        for name, value in (("--K", K), ("--L", L)):
-            if not (math.isfinite(value) and value > 0.0):
-                _fail(f"{name} must be a finite number in (0, inf); got {value!r}")
+        try:
+            # Cheap (well under a second); checks K, L and their ranges first.
+            result = an.analyse_stability(K, L)
+        except an.DesignSpecificationError as exc:
+            option = _OPTION.get(exc.parameter, exc.parameter)
+            _fail(f"{option} must be a finite number in {exc.allowed}; got {exc.value!r}")
         if not (math.isfinite(deadband) and deadband >= 0.0):
             _fail(f"--deadband must be a finite number >= 0 rad/s; got {deadband!r}")
         if n_tau < 2:
@@ -197,22 +230,37 @@ def register(app: typer.Typer) -> None:
             except an.VelocityLogError as exc:
                 _fail(f"--velocity-log: {exc}")
 
-        result = an.analyse_stability(K, L)
-        rates = an.periodic_decay_rate(K, L, tau)
-        if velocity_log is not None:
-            stats = an.dwell_time_statistics(
-                t, w, deadband=deadband, required_dwell_time=result.dwell_time_bound
-            )
-        figures: list[str] = []
-        if out is not None:
-            curve = an.decay_rate_curve(K, L, tau, seed=seed)
-            figures += [str(p) for p in curve.plot(out)]
-            from frictionlab.analysis.plots import plot_exponential_bound_tradeoff
+        with contextlib.ExitStack() as stack:
+            staging = None
+            if out is not None:
+                # Checked before any computing: a file, a foreign non-empty folder or the
+                # current folder is refused (io.atomic.atomic_directory).
+                try:
+                    staging = stack.enter_context(atomic_directory(out))
+                except (OSError, ValueError) as exc:
+                    _fail(f"--out: {exc}")
+            rates = an.periodic_decay_rate(K, L, tau)
+            if velocity_log is not None:
+                stats = an.dwell_time_statistics(
+                    t, w, deadband=deadband, required_dwell_time=result.dwell_time_bound
+                )
+            names: list[str] = []
+            if staging is not None:
+                from frictionlab.analysis.plots import (
+                    plot_dwell_time_histogram,
+                    plot_exponential_bound_tradeoff,
+                )
 
-            deltas, M = an.exponential_bound_tradeoff(K, L)
-            figures += [
-                str(p) for p in plot_exponential_bound_tradeoff(deltas, M, result.delta, out)
-            ]
+                curve = an.decay_rate_curve(K, L, tau, seed=seed)
+                names += [p.name for p in curve.plot(staging)]
+                deltas, M = an.exponential_bound_tradeoff(K, L)
+                names += [
+                    p.name
+                    for p in plot_exponential_bound_tradeoff(deltas, M, result.delta, staging)
+                ]
+                if stats is not None:
+                    names += [p.name for p in plot_dwell_time_histogram(stats, staging)]
+        figures = [str(out / name) for name in names]
 
         payload: dict[str, Any] = {
             "K": result.K,
@@ -238,6 +286,7 @@ def register(app: typer.Typer) -> None:
                 "required_dwell_time": stats.required_dwell_time,
                 "satisfies_dwell_condition": stats.satisfies_dwell_condition,
                 "intervals_sorted": stats.intervals.tolist(),
+                "distribution": _distribution(stats),
             }
         if as_json:
             typer.echo(json.dumps(_finite(payload)))
@@ -255,7 +304,11 @@ def register(app: typer.Typer) -> None:
         for k in sorted({0, len(tau) // 4, len(tau) // 2, 3 * len(tau) // 4, len(tau) - 1}):
             rows.append((f"periodic decay rate at τ = {tau[k]:.4g} s (1/s)", f"{rates[k]:.6g}"))
         if stats is not None:
-            verdict = {True: "holds", False: "does not hold", None: "undetermined (< 2 switches)"}
+            verdict = {
+                True: "holds",
+                False: "does not hold (only sufficient: stability may still hold)",
+                None: "undetermined (< 2 switches)",
+            }
             rows += [
                 (
                     f"switches in {velocity_log.name} (deadband {deadband:g} rad/s)",
@@ -263,6 +316,16 @@ def register(app: typer.Typer) -> None:
                 ),
                 ("minimum interval between switches (s)", f"{stats.minimum:.6g}"),
                 ("median interval (s)", f"{stats.median:.6g}"),
+                (
+                    "interval quantiles 0/10/25/50/75/90/100 % (s)",
+                    " / ".join(f"{v:.4g}" for v in _distribution(stats)["quantiles"].values())
+                    or "–",
+                ),
+                (
+                    f"histogram, {stats.histogram_counts.size} bins "
+                    f"[{_edge(stats, 0)}, {_edge(stats, -1)}] s",
+                    " ".join(str(c) for c in stats.histogram_counts) or "–",
+                ),
                 ("Prop. 2.2 condition τ_D > ln M/δ", verdict[stats.satisfies_dwell_condition]),
             ]
         rows += [("figure", f) for f in figures]
