@@ -136,6 +136,42 @@ def test_check_convergence_reports_every_metric(tmp_path):
     for name in ("itae", "iae", "rms_error", "max_abs_error", "final_a_c_hat"):
         assert name in report
     assert "max |theta(dt) - theta(dt/2)|" in report
+    assert "convergence check of paper-lugre-62.8-adaptive" in report
+
+
+def test_simulate_replaces_its_folder_whole_and_refuses_a_foreign_one(tmp_path):
+    out = tmp_path / "run"
+    args = ["simulate", "--out", str(out), "--t-end", "0.1", "--dt", "1e-5"]
+    first = runner.invoke(app, [*args, "-s", "paper-lugre-62.8-adaptive", "--check-convergence"])
+    assert first.exit_code == 0, first.output
+    assert (out / "convergence.txt").exists()
+    second = runner.invoke(app, [*args, "-s", "paper-coulomb-62.8-none"])
+    assert second.exit_code == 0, second.output
+    # No file of the first run is left beside the second's (the old convergence.txt).
+    assert sorted(p.name for p in out.iterdir()) == sorted(
+        [".frictionlab-output", "figure.png", "metrics.json", "trace.csv"]
+    )
+    foreign = tmp_path / "mine"
+    foreign.mkdir()
+    (foreign / "notes.txt").write_text("keep")
+    result = runner.invoke(
+        app, ["simulate", "-s", "paper-coulomb-62.8-none", "--out", str(foreign)]
+    )
+    assert result.exit_code == 2
+    assert "--out: refusing to replace" in result.output and "Traceback" not in result.output
+    assert [p.name for p in foreign.iterdir()] == ["notes.txt"]
+    result = runner.invoke(app, ["compare", "lugre-62.8", "--out", str(foreign)])
+    assert result.exit_code == 2 and "--out: refusing to replace" in result.output
+
+
+def test_unknown_friction_model_message_is_whole(tmp_path):
+    text = (ROOT / "scenarios" / "paper-lugre-62.8-adaptive.toml").read_text()
+    path = tmp_path / "bad.toml"
+    path.write_text(text.replace('model = "lugre"', 'model = "dahl"', 1))
+    result = runner.invoke(app, ["simulate", str(path), "--out", str(tmp_path / "o")])
+    assert result.exit_code == 2
+    # The message ends with the last expected tag in both its quotes.
+    assert result.output.rstrip().endswith("expected tags: 'coulomb', 'stribeck', 'lugre'")
 
 
 def test_compare_writes_one_figure_for_three_modes(tmp_path):

@@ -69,3 +69,22 @@ def test_convergence_check_compares_positions_on_mismatched_grids():
     report = fl.check_convergence(scenario.with_settings(t_end=0.3, dt=6e-6, output_rate=1e3))
     assert report.max_position_difference > 0
     assert report.relative_change["itae"] < 0.05
+
+
+def test_convergence_summary_says_what_the_numbers_support():
+    import dataclasses
+
+    scenario = fl.get_scenario("paper-lugre-62.8-adaptive").with_settings(t_end=0.1, dt=1e-5)
+    report = fl.check_convergence(scenario)
+    amplitude = 0.02  # the paper's square wave, rad
+    # The same runs, read with made-up drifts and changes on each side of the thresholds.
+    close = dataclasses.replace(report, max_position_difference=1e-4 * amplitude)
+    assert "trajectories agree to 1.0e-04 of the amplitude" in close.summary()
+    drifting = dataclasses.replace(report, max_position_difference=0.5 * amplitude)
+    assert "trajectories drift apart (5.0e-01" in drifting.summary()
+    assert "compare metrics, not late trajectories" in drifting.summary()
+    changes = {**report.relative_change, "iae": 0.2}
+    coarse = dataclasses.replace(drifting, relative_change=changes)
+    text = coarse.summary()
+    assert "metrics NOT converged at tolerance 0.01 (largest change: iae, 2.00e-01)" in text
+    assert "try dt = 2.5e-06 s" in text and "compare metrics" not in text

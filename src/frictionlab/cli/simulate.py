@@ -17,6 +17,23 @@ def _fail(message: str, code: int = 2) -> typer.Exit:
     return typer.Exit(code=code)
 
 
+def _message(exc: Exception) -> str:
+    """The text of ``exc``; a KeyError's own quotes around it removed, nothing else."""
+    if isinstance(exc, KeyError) and len(exc.args) == 1 and isinstance(exc.args[0], str):
+        return exc.args[0]
+    return str(exc)
+
+
+def _check_out(out: Path) -> None:
+    """Refuse an ``--out`` that may not be replaced, before any simulating."""
+    from frictionlab.io.atomic import check_output_folder
+
+    try:
+        check_output_folder(out)
+    except (OSError, ValueError) as exc:
+        raise _fail(f"--out: {exc}") from None
+
+
 def register(app: typer.Typer) -> None:
     """Add ``scenarios`` and ``simulate`` to ``app``."""
 
@@ -47,7 +64,7 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Simulate one paper case in several compensation modes; write figure and metrics."""
         from frictionlab._params import ParameterError
-        from frictionlab.io.atomic import write_text_atomic
+        from frictionlab.io.atomic import atomic_directory, write_text_atomic
         from frictionlab.plotting import plot_comparison, save_figure
         from frictionlab.sim.batch import BatchError, run_batch
         from frictionlab.sim.paper import paper_scenario
@@ -58,7 +75,8 @@ def register(app: typer.Typer) -> None:
                 for mode in modes.split(",")
             ]
         except (KeyError, ParameterError) as exc:
-            raise _fail(str(exc).strip("'\"")) from None
+            raise _fail(_message(exc)) from None
+        _check_out(out)
         try:
             results = run_batch(chosen, jobs=jobs)
         except BatchError as exc:
@@ -69,19 +87,19 @@ def register(app: typer.Typer) -> None:
                 f"{scenario.name:36s} ITAE {m.itae:.4e} rad·s²  IAE {m.iae:.4e} rad·s  "
                 f"max|e| {m.max_abs_error:.3e} rad"
             )
-        out.mkdir(parents=True, exist_ok=True)
         metrics = {s.name: r.metrics.as_dict() for s, r in zip(chosen, results, strict=True)}
-        path = out / "metrics.json"
-        write_text_atomic(path, json.dumps(metrics, indent=2, allow_nan=False) + "\n")
         settings = chosen[0].settings
         fig = plot_comparison(
             results,
             [s.compensator.kind for s in chosen],
             title=f"paper case {case}: dt = {settings.dt:g} s",
         )
-        save_figure(fig, out / "figure.png")
-        save_figure(fig, out / "figure.svg")
-        typer.echo(f"wrote {path}, {out / 'figure.png'}, {out / 'figure.svg'}")
+        with atomic_directory(out) as staging:
+            text = json.dumps(metrics, indent=2, allow_nan=False) + "\n"
+            write_text_atomic(staging / "metrics.json", text)
+            save_figure(fig, staging / "figure.png")
+            save_figure(fig, staging / "figure.svg")
+        typer.echo(f"wrote {out / 'metrics.json'}, {out / 'figure.png'}, {out / 'figure.svg'}")
 
     @app.command()
     def simulate(
@@ -107,9 +125,14 @@ def register(app: typer.Typer) -> None:
             ),
         ] = False,
     ) -> None:
-        """Simulate one scenario; write metrics.json, trace.csv and figure.png into OUT."""
+        """Simulate one scenario; write metrics.json, trace.csv and figure.png into OUT.
+
+        OUT is replaced whole (a new folder, or one an earlier frictionlab run wrote);
+        a folder of other files is refused. Exit status 0, 1 when the simulation fails,
+        2 on bad input.
+        """
         from frictionlab._params import ParameterError
-        from frictionlab.io.atomic import write_text_atomic
+        from frictionlab.io.atomic import atomic_directory, write_text_atomic
         from frictionlab.io.results import save_result, write_metrics_json
         from frictionlab.sim.convergence import check_convergence as run_check
         from frictionlab.sim.engine import SimulationError
@@ -128,7 +151,8 @@ def register(app: typer.Typer) -> None:
                 chosen = load_scenario(scenario_file)
             chosen = chosen.with_settings(dt=dt, t_end=t_end, output_rate=output_rate)
         except (KeyError, ParameterError) as exc:
-            raise _fail(str(exc).strip("'\"")) from None
+            raise _fail(_message(exc)) from None
+        _check_out(out)
         try:
             if check_convergence:
                 report = run_check(chosen)
@@ -139,19 +163,21 @@ def register(app: typer.Typer) -> None:
             raise _fail(str(exc), code=1) from None
         except ValueError as exc:  # ParameterError included: e.g. dt/2 off the step grid
             raise _fail(str(exc)) from None
-        out.mkdir(parents=True, exist_ok=True)
         metrics = result.metrics.as_dict()
-        write_metrics_json(metrics, out / "metrics.json")
-        save_result(result, out / "trace.csv")
-        result.plot(path=out / "figure.png")
+        with atomic_directory(out) as staging:
+            write_metrics_json(metrics, staging / "metrics.json")
+            save_result(result, staging / "trace.csv")
+            result.plot(path=staging / "figure.png")
+            if check_convergence:
+                write_text_atomic(staging / "convergence.txt", report.summary() + "\n")
         typer.echo(
             f"{chosen.name}: dt = {chosen.settings.dt:g} s, t_end = {chosen.settings.t_end:g} s"
         )
         for key, value in metrics.items():
             typer.echo(f"  {key:28s} {'n/a' if value is None else f'{value:.8g}'}")
+        written = [out / "metrics.json", out / "trace.csv", out / "figure.png"]
         if check_convergence:
-            text = report.summary()
-            typer.echo(text)
-            write_text_atomic(out / "convergence.txt", text + "\n")
-        typer.echo(f"wrote {out / 'metrics.json'}, {out / 'trace.csv'}, {out / 'figure.png'}")
+            typer.echo(report.summary())
+            written.append(out / "convergence.txt")
+        typer.echo(f"wrote {', '.join(map(str, written))}")
         sys.stdout.flush()

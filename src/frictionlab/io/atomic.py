@@ -15,7 +15,13 @@ import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
-__all__ = ["OUTPUT_MARKER", "atomic_directory", "atomic_path", "write_text_atomic"]
+__all__ = [
+    "OUTPUT_MARKER",
+    "atomic_directory",
+    "atomic_path",
+    "check_output_folder",
+    "write_text_atomic",
+]
 
 
 def _umask() -> int:
@@ -74,6 +80,17 @@ OUTPUT_MARKER = ".frictionlab-output"
 """File that marks a folder written by :func:`atomic_directory` (and so replaceable)."""
 
 
+def check_output_folder(path: str | Path, *, marker: str = OUTPUT_MARKER) -> Path:
+    """Check before any work that :func:`atomic_directory` may replace ``path``.
+
+    Returns the resolved path. Raises as :func:`atomic_directory` would, so that a
+    command can refuse a wrong ``--out`` before it spends time computing.
+    """
+    path = Path(path).resolve()
+    _check_replaceable(path, marker)
+    return path
+
+
 def _check_replaceable(path: Path, marker: str) -> None:
     """Refuse to replace a folder that is not an earlier output, or that holds the caller."""
     if path.exists() and not path.is_dir():
@@ -110,8 +127,7 @@ def atomic_directory(path: str | Path, *, marker: str = OUTPUT_MARKER) -> Iterat
         ``path`` is a file; a foreign non-empty folder; the current folder or an
         ancestor of it.
     """
-    path = Path(path).resolve()
-    _check_replaceable(path, marker)
+    path = check_output_folder(path, marker=marker)
     path.parent.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(prefix=f".{path.name}.new.", dir=path.parent))
     _usual_mode(staging, directory=True)

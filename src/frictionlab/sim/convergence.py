@@ -55,31 +55,56 @@ class ConvergenceReport:
 
     def summary(self) -> str:
         """Plain-text report, one metric a line, and a verdict."""
-        lines = [f"convergence check: dt = {self.dt:g} s against dt/2 = {self.dt / 2:g} s"]
+        name = self.coarse.scenario.name
+        lines = [
+            f"convergence check of {name}: dt = {self.dt:g} s against dt/2 = {self.dt / 2:g} s"
+        ]
         c, f = self.coarse.metrics.as_dict(), self.fine.metrics.as_dict()
-        for name, change in self.relative_change.items():
+        for metric, change in self.relative_change.items():
             if change is None:
-                lines.append(f"  {name:28s} n/a")
+                lines.append(f"  {metric:28s} n/a")
             elif math.isinf(change):
                 lines.append(
-                    f"  {name:28s} {c[name]!s:<14} {f[name]!s:<14} defined in one run only"
+                    f"  {metric:28s} {c[metric]!s:<14} {f[metric]!s:<14} defined in one run only"
                 )
             else:
                 lines.append(
-                    f"  {name:28s} {c[name]:<14.8g} {f[name]:<14.8g} rel. change {change:.2e}"
+                    f"  {metric:28s} {c[metric]:<14.8g} {f[metric]:<14.8g} rel. change {change:.2e}"
                 )
         amplitude = float(np.max(np.abs(self.fine["r"]))) or 1.0
+        drift = self.max_position_difference / amplitude
         lines.append(
             f"  max |theta(dt) - theta(dt/2)| = {self.max_position_difference:.3e} rad "
-            f"({self.max_position_difference / amplitude:.2e} of the reference amplitude)"
+            f"({drift:.2e} of the reference amplitude)"
         )
-        verdict = "converged" if self.metrics_converged else "NOT converged"
-        lines.append(
-            f"  metrics {verdict} at tolerance {self.tolerance:g}; trajectories of a switching "
-            "loop drift apart slowly between step sizes, compare metrics rather than late "
-            "trajectories."
-        )
+        lines.append("  " + self._verdict(drift))
         return "\n".join(lines)
+
+    #: Position drift, as a fraction of the reference amplitude, read as "agree".
+    TRAJECTORY_AGREEMENT = 1e-2
+
+    def _verdict(self, drift: float) -> str:
+        """One sentence: which conclusions the step supports, from the numbers above."""
+        if not self.metrics_converged:
+            worst = max(
+                (k for k, v in self.relative_change.items() if v is not None),
+                key=lambda k: self.relative_change[k],  # type: ignore[arg-type, return-value]
+            )
+            return (
+                f"metrics NOT converged at tolerance {self.tolerance:g} (largest change: "
+                f"{worst}, {self.relative_change[worst]:.2e}): the step is too coarse for "
+                f"these metrics; try dt = {self.dt / 4:g} s and check again."
+            )
+        if drift <= self.TRAJECTORY_AGREEMENT:
+            return (
+                f"metrics converged at tolerance {self.tolerance:g}, and the trajectories agree "
+                f"to {drift:.1e} of the amplitude."
+            )
+        return (
+            f"metrics converged at tolerance {self.tolerance:g}, but the trajectories drift "
+            f"apart ({drift:.1e} of the amplitude): fixed-step RK4 is first-order across the "
+            "sgn(w) switches, so compare metrics, not late trajectories."
+        )
 
 
 def check_convergence(
