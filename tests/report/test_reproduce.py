@@ -169,6 +169,10 @@ def test_report_renders_self_contained_with_figures_and_tables(quick):
     for word in ("Figure 2", "Figure 3", "Figure 4", "Figure 5", "Friedland–Park", "226.19"):
         assert word in md
     assert "not supported" in md
+    # The printed gains (78)-(81) against (72), computed (docs/paper-notes.md): Kp at 62.8
+    # is 0.15 % off, the "220" gains are (72) at 70π to 0.003 %.
+    assert "printed Kp = 3.28 is +0.15 % off (72)" in md
+    assert "ωn = 70π ≈ 219.91 rad/s" in md and "at most 0.003 % there" in md
     # The files get the usual modes, not the 0600 of their temporary names.
     umask = os.umask(0)
     os.umask(umask)

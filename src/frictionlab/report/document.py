@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from frictionlab import __version__
+from frictionlab.control.pid import PID
 from frictionlab.report.claims import (
     STEADY_SKIP,
     TRANSIENT_SKIP,
@@ -14,7 +16,7 @@ from frictionlab.report.claims import (
 )
 from frictionlab.report.render import Block, Bullets, Figure, Heading, Paragraph, TableBlock
 from frictionlab.report.runs import CASES, FIG3_DESIGNS, REFINED_RUNS, Reproduction
-from frictionlab.report.tables import Table
+from frictionlab.report.tables import PRINTED_PID, Table
 from frictionlab.sim.paper import PAPER_LUGRE, PAPER_PLANT
 
 __all__ = ["ReportTables", "build_document", "step_check_table"]
@@ -117,6 +119,30 @@ def _claim_blocks(claims: list[Claim], figure: str) -> list[Block]:
     return blocks
 
 
+def _printed_gains_text() -> str:
+    """How the printed (78)–(81) relate to (72), from the numbers (docs/paper-notes.md)."""
+
+    def off(wn: float, printed: dict[str, float]) -> dict[str, float]:
+        """Printed minus derived at ``wn``, percent of derived, per gain."""
+        derived = PID.itae(J=PAPER_PLANT.J, wn=wn)
+        return {name: (v / getattr(derived, name) - 1.0) * 100.0 for name, v in printed.items()}
+
+    low = off(62.8, PRINTED_PID[62.8])
+    high, seventy_pi = off(220.0, PRINTED_PID[220.0]), off(70.0 * math.pi, PRINTED_PID[220.0])
+    return (
+        "The printed PID coefficients (78)–(81) are not all (72) with J = 3.8623e-4 kg·m² "
+        "rounded: at 62.8 rad/s the printed Kp = "
+        f"{PRINTED_PID[62.8]['Kp']:g} is {low['Kp']:+.2f} % off (72), more than its rounding "
+        f"(Kd = {PRINTED_PID[62.8]['Kd']:g} is {low['Kd']:+.1f} %, one significant digit); "
+        'the printed values for "220 rad/s" are (72) at ωn = 70π ≈ 219.91 rad/s (Kp and Ki, '
+        "printed to four or more digits, differ by at most "
+        f"{max(abs(seventy_pi['Kp']), abs(seventy_pi['Ki'])):.3f} % there, against "
+        f"{max(abs(high['Kp']), abs(high['Ki'])):.2f} % at 220). We derive the gains at the ωn the "
+        "paper states, we do not copy them. (80) is printed twice; the second should be the "
+        "pre-filter (81)."
+    )
+
+
 def _inconsistencies(rep: Reproduction) -> list[str]:
     dt = rep.settings.dt
     return [
@@ -127,10 +153,7 @@ def _inconsistencies(rep: Reproduction) -> list[str]:
         "we. For ζ > 1 the paper gives no rule; the design table uses the exact 2 % settling "
         "time of the over-damped second-order step (rule `exact`, from "
         "`frictionlab.analysis.design`).",
-        "The printed PID coefficients (78)–(81) follow from (72) with J = 3.8623e-4 kg·m² only "
-        "up to the paper's rounding (table above: Kd = 0.04 is 6 % below 0.0425 at 62.8 rad/s). "
-        "We derive the gains, we do not copy them. (80) is printed twice; the second should "
-        "be the pre-filter (81).",
+        _printed_gains_text(),
         "The fixed compensation of the LuGre plant is the static map (77) with the 5 % "
         "misidentified F̂c = 0.299, F̂s = 0.352; the paper does not say which viscous term and "
         "Stribeck velocity it keeps. We keep the true Fv = 0.018 N·m·s/rad and ws = 0.01 rad/s.",
