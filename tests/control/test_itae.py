@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+import frictionlab as fl
 from frictionlab import GRAHAM_LATHROP_STEP, PID, itae_pid_gains, itae_polynomial
 
 J = 3.8623e-4  # Table 2
@@ -26,6 +27,11 @@ def test_itae_polynomial_scales_with_wn():
         itae_polynomial(6, wn)
     with pytest.raises(ValueError, match="wn"):
         itae_polynomial(3, -1.0)
+    # From PID.itae too, as the package's ParameterError (a ValueError), naming the range.
+    with pytest.raises(fl.ParameterError, match=r"J must be a finite number > 0 kg·m², got -1"):
+        fl.PID.itae(J=-1.0, wn=62.8)
+    with pytest.raises(fl.ParameterError, match=r"wn must be a finite number > 0 rad/s"):
+        fl.PID.itae(J=1e-3, wn=float("nan"))
 
 
 def test_gains_match_printed_78_to_0_2_percent():

@@ -22,6 +22,8 @@ def test_series_and_containers(lugre_result):
     frame = lugre_result.to_pandas()
     assert list(frame.columns) == [*SERIES, "z"]
     assert len(frame) == 201  # 0.2 s at 1 kHz, both ends
+    assert frame.attrs["units"]["theta"] == "rad" and frame.attrs["units"]["u"] == "N m"
+    assert frame.attrs["metrics"]["itae"] == lugre_result.metrics.itae
     ds = lugre_result.to_xarray()
     assert ds["theta"].attrs["units"] == "rad"
     assert ds.attrs["metric_itae"] == pytest.approx(lugre_result.metrics.itae)
@@ -42,6 +44,8 @@ def test_file_round_trips(lugre_result, tmp_path):
         np.testing.assert_array_equal(ds["a_c_hat"].values, lugre_result["a_c_hat"])
     mat = scipy.io.loadmat(save_result(lugre_result, tmp_path / "trace.mat"))
     np.testing.assert_array_equal(mat["w"].ravel(), lugre_result["w"])
+    units = mat["units"][0, 0]
+    assert str(units["w"][0]) == "rad/s" and str(units["z"][0]) == "rad"
     with pytest.raises(ValueError, match="unknown result format"):
         save_result(lugre_result, tmp_path / "trace.xlsx")
 

@@ -10,6 +10,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from frictionlab._params import ParameterError
+
 __all__ = ["GRAHAM_LATHROP_STEP", "itae_pid_gains", "itae_polynomial"]
 
 # Graham & Lathrop (1953), step input; the paper's Table 1. Each tuple lists the
@@ -39,14 +41,14 @@ def itae_polynomial(order: int, wn: float) -> NDArray[np.float64]:
         ``[1, c_{n-1} wn, ..., wn^n]``.
     """
     if order not in GRAHAM_LATHROP_STEP:
-        raise ValueError(f"order must be one of 1..5 (Table 1), got {order!r}")
+        raise ParameterError(f"order must be one of 1..5 (Table 1), got {order!r}")
     if not (np.isfinite(wn) and wn > 0):
-        raise ValueError(f"wn must be a finite number > 0 rad/s, got {wn!r}")
+        raise ParameterError(f"wn must be a finite number > 0 rad/s, got {wn!r}")
     normalised = np.array(GRAHAM_LATHROP_STEP[order])
     with np.errstate(over="ignore"):
         coefficients = normalised * float(wn) ** np.arange(order + 1)
     if not np.all(np.isfinite(coefficients)):
-        raise ValueError(f"wn = {wn!r} rad/s is too large: wn^{order} overflows")
+        raise ParameterError(f"wn = {wn!r} rad/s is too large: wn^{order} overflows")
     return coefficients
 
 
@@ -68,9 +70,9 @@ def itae_pid_gains(J: float, wn: float) -> tuple[float, float, float]:
         N·m/rad, N·m/(rad·s), N·m·s/rad.
     """
     if not (np.isfinite(J) and J > 0):
-        raise ValueError(f"J must be a finite number > 0 kg·m², got {J!r}")
+        raise ParameterError(f"J must be a finite number > 0 kg·m², got {J!r}")
     _, c2, c1, c0 = itae_polynomial(3, wn)
     gains = (float(J * c1), float(J * c0), float(J * c2))
     if not all(np.isfinite(gains)):
-        raise ValueError(f"the gains for J = {J!r} kg·m² and wn = {wn!r} rad/s overflow")
+        raise ParameterError(f"the gains for J = {J!r} kg·m² and wn = {wn!r} rad/s overflow")
     return gains

@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from frictionlab.io.atomic import atomic_path, write_text_atomic
+from frictionlab.sim.result import DESCRIPTIONS, UNITS
 
 if TYPE_CHECKING:
     from frictionlab.sim.result import SimulationResult
@@ -35,6 +36,8 @@ def _mat(result: SimulationResult, path: Path) -> None:
     data["metrics"] = {
         k: (math.nan if v is None else v) for k, v in result.metrics.as_dict().items()
     }
+    data["units"] = {name: UNITS[name] for name in result.series}
+    data["descriptions"] = {name: DESCRIPTIONS[name] for name in result.series}
     data["scenario_json"] = result.scenario.model_dump_json()
     savemat(path, data, do_compression=True)
 
@@ -50,7 +53,9 @@ def save_result(result: SimulationResult, path: str | Path) -> Path:
     result : SimulationResult
     path : str or Path
         ``*.csv`` (one column per series, header row), ``*.nc`` (netCDF3 with units and
-        metrics as attributes) or ``*.mat`` (MATLAB v5, one column vector per series).
+        metrics as attributes) or ``*.mat`` (MATLAB v5, one column vector per series,
+        structs ``metrics``, ``units`` and ``descriptions``, and the scenario as JSON).
+        CSV holds SI units (:data:`frictionlab.sim.result.UNITS`) without a units row.
 
     Returns
     -------

@@ -260,7 +260,7 @@ def plot_designs(
         fontsize=9,
     )
     ax.grid(True, lw=0.4, alpha=0.5)
-    ax.legend(loc="lower right", fontsize=7, framealpha=0.9)
+    ax.legend(loc="lower right", fontsize=8, framealpha=0.9)
     fig.tight_layout()
     return fig
 
@@ -304,7 +304,7 @@ def plot_friedland_park(
             ax.grid(True, lw=0.4, alpha=0.5)
     axes[0, 0].set_ylabel("â_c (rad/s²)")
     axes[1, 0].set_ylabel("error e (mrad), holds detail")
-    axes[0, 0].legend(loc="lower right", fontsize=7, framealpha=0.9)
+    axes[0, 0].legend(loc="lower right", fontsize=8, framealpha=0.9)
     fig.suptitle(
         "Remark 2.6: adaptive observer (K = 72, L = 1296) against Friedland–Park (g = 36|w|)",
         fontsize=10,

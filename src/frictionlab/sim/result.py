@@ -204,10 +204,17 @@ class SimulationResult:
         )
 
     def to_pandas(self) -> pandas.DataFrame:
-        """The trace as a :class:`pandas.DataFrame`, one column per series (``t`` included)."""
+        """The trace as a :class:`pandas.DataFrame`, one column per series (``t`` included).
+
+        ``frame.attrs`` holds ``units`` and ``descriptions`` (per column) and ``metrics``.
+        """
         import pandas as pd
 
-        return pd.DataFrame({name: np.asarray(v) for name, v in self.series.items()})
+        frame = pd.DataFrame({name: np.asarray(v) for name, v in self.series.items()})
+        frame.attrs["units"] = {name: UNITS[name] for name in self.series}
+        frame.attrs["descriptions"] = {name: DESCRIPTIONS[name] for name in self.series}
+        frame.attrs["metrics"] = self.metrics.as_dict()
+        return frame
 
     def save(self, path: str | Path) -> Path:
         """Save the trace; the format follows the suffix: ``.csv``, ``.nc``, ``.mat``."""
