@@ -164,6 +164,18 @@ def test_simulate_replaces_its_folder_whole_and_refuses_a_foreign_one(tmp_path):
     assert result.exit_code == 2 and "--out: refusing to replace" in result.output
 
 
+def test_simulate_says_the_trace_rate_it_used(tmp_path):
+    args = ["simulate", "-s", "paper-coulomb-62.8-none", "--t-end", "0.01", "--dt", "1e-5"]
+    exact = runner.invoke(app, [*args, "--out", str(tmp_path / "a"), "--output-rate", "5e3"])
+    assert "trace at 5000 Hz" in exact.output and "rounded" not in exact.output
+    # 1 / (3e4 Hz * 1e-5 s) = 3.33 steps per sample: every 3rd step, 33 333 Hz.
+    rounded = runner.invoke(app, [*args, "--out", str(tmp_path / "b"), "--output-rate", "3e4"])
+    assert "trace at 33333.3 Hz (--output-rate 30000 Hz rounded" in rounded.output
+    # Above 1 / dt: every step, 1e5 Hz.
+    capped = runner.invoke(app, [*args, "--out", str(tmp_path / "c"), "--output-rate", "2e6"])
+    assert "trace at 100000 Hz (--output-rate 2e+06 Hz rounded" in capped.output
+
+
 def test_unknown_friction_model_message_is_whole(tmp_path):
     text = (ROOT / "scenarios" / "paper-lugre-62.8-adaptive.toml").read_text()
     path = tmp_path / "bad.toml"

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import sys
 from pathlib import Path
 from typing import Annotated
@@ -170,9 +171,14 @@ def register(app: typer.Typer) -> None:
             result.plot(path=staging / "figure.png")
             if check_convergence:
                 write_text_atomic(staging / "convergence.txt", report.summary() + "\n")
-        typer.echo(
-            f"{chosen.name}: dt = {chosen.settings.dt:g} s, t_end = {chosen.settings.t_end:g} s"
-        )
+        settings = chosen.settings
+        rate = f"trace at {settings.trace_rate:.6g} Hz"
+        if not math.isclose(settings.trace_rate, settings.output_rate, rel_tol=1e-9):
+            rate += (
+                f" (--output-rate {settings.output_rate:g} Hz rounded to a whole number of "
+                "steps per sample)"
+            )
+        typer.echo(f"{chosen.name}: dt = {settings.dt:g} s, t_end = {settings.t_end:g} s, {rate}")
         for key, value in metrics.items():
             typer.echo(f"  {key:28s} {'n/a' if value is None else f'{value:.8g}'}")
         written = [out / "metrics.json", out / "trace.csv", out / "figure.png"]

@@ -107,6 +107,15 @@ class SimulationSettings(Params):
             return self.n_steps  # fewer than one sample in the run: keep start and end
         return max(1, round(1.0 / per_sample))
 
+    @property
+    def trace_rate(self) -> float:
+        """The rate the trace is recorded at, Hz: ``1 / (decimation dt)``.
+
+        It differs from ``output_rate`` where ``1 / (output_rate dt)`` is not a whole
+        number of steps, and is at most ``1 / dt`` (every step).
+        """
+        return 1.0 / (self.decimation * self.dt)
+
 
 class Scenario(Params):
     """One closed loop: plant, friction, PID, compensator, reference and settings.
