@@ -60,3 +60,38 @@ def test_settling_and_overshoot_metrics_of_the_estimate(paper_coulomb_adaptive_5
     assert m.a_c_hat_overshoot_percent < 1.0
     # (66) promises 6/36 = 0.167 s; switching slows it (paper fig. 3), but not tenfold.
     assert 0.1 < m.a_c_hat_settling_time < 1.7
+
+
+@pytest.mark.parametrize("mode", ["adaptive", "friedland-park"])
+def test_estimate_metrics_are_taken_on_the_step_grid(mode):
+    from frictionlab.sim.metrics import percent_overshoot, settling_time
+
+    # An under-damped design (zeta = 0.3 at 36 rad/s by (62)-(63): K = 21.6, L = 1296), so
+    # that a_c_hat overshoots and settles (Ts* = 1.015 s in the design table, docs/reproduction.md);
+    # 1.5 s at dt = 1e-5 s, 150 001 grid points.
+    scenario = fl.paper_scenario("coulomb-62.8", mode)
+    if mode == "adaptive":
+        scenario = scenario.model_copy(
+            update={"compensator": fl.AdaptiveObserver(K=21.6, L=1296.0)}
+        )
+    dense = fl.simulate(scenario, t_end=1.5, dt=1e-5, output_rate=1e5)  # every step
+    coarse = fl.simulate(scenario, t_end=1.5, dt=1e-5, output_rate=50.0)  # every 20 ms
+    target = dense.coulomb_target
+    t, a = dense.t, dense["a_c_hat"]
+    # The kernel's metrics are those of the trace of every step, whatever the trace rate.
+    for run in (dense, coarse):
+        assert run.metrics.a_c_hat_overshoot_percent == pytest.approx(
+            percent_overshoot(a, target), rel=1e-12, abs=1e-12
+        )
+        expected = settling_time(t, a, target)
+        if expected is None:
+            assert run.metrics.a_c_hat_settling_time is None
+        else:
+            assert run.metrics.a_c_hat_settling_time == pytest.approx(expected, abs=1e-12)
+    if mode == "adaptive":
+        assert dense.metrics.a_c_hat_overshoot_percent > 5.0  # it does overshoot
+        assert dense.metrics.a_c_hat_settling_time is not None
+        # The 20 ms trace alone would have missed part of the peak.
+        assert (
+            percent_overshoot(coarse["a_c_hat"], target) < dense.metrics.a_c_hat_overshoot_percent
+        )

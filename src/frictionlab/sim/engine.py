@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from frictionlab.friction.models import LuGre
@@ -123,6 +125,7 @@ def simulate(
     decimation = settings.decimation
     out = np.empty((kernel.trace_rows(n_steps, decimation), kernel.N_OUT))
     metrics = np.zeros(kernel.N_METRICS)
+    metrics[kernel.M_AC_TARGET] = _estimate_target(scenario)
     last_state = np.zeros(kernel.N_STATES)
     status, n_done = kernel.simulate_kernel(
         inputs["x0"], inputs["p"], inputs["fcode"], inputs["ccode"], inputs["rcode"],
@@ -149,6 +152,16 @@ def simulate(
         )
     _check_bristle_stiffness(scenario, float(metrics[kernel.M_MAXW]))
     return SimulationResult.from_kernel(scenario, out, metrics)
+
+
+def _estimate_target(scenario: Scenario) -> float:
+    """Fc/J, the value the estimating compensators' a_c_hat approaches; NaN for others."""
+    from frictionlab.observers.compensators import AdaptiveObserver, FriedlandPark
+
+    target = scenario.friction.coulomb_level / scenario.plant.J
+    if isinstance(scenario.compensator, AdaptiveObserver | FriedlandPark) and target > 0:
+        return target
+    return math.nan
 
 
 # RK4's stability interval on the negative real axis is (-2.785, 0); stay inside it with

@@ -54,9 +54,15 @@ OUT_COLUMNS = (
 )
 N_OUT = len(OUT_COLUMNS)
 
-# Fine-grid metrics accumulated by the kernel.
+# Fine-grid metrics accumulated by the kernel. M_AC_TARGET is an input: the value Fc/J the
+# estimate a_c_hat is measured against (NaN: not measured); the kernel then writes the
+# estimate's percent overshoot past it (M_AC_OVERSHOOT) and the last step index at which
+# it lay outside the settling band (M_AC_LAST_OUT; -1: never), both on the step grid.
 M_ITAE, M_IAE, M_ISE, M_MAXABS, M_MAXW = 0, 1, 2, 3, 4
-N_METRICS = 5
+M_AC_TARGET, M_AC_OVERSHOOT, M_AC_LAST_OUT = 5, 6, 7
+N_METRICS = 8
+AC_SETTLING_BAND = 0.02
+"""Half-width of the settling band of ``a_c_hat``, relative to its initial distance."""
 
 STATUS_OK = 0
 STATUS_NONFINITE = 1
@@ -342,9 +348,11 @@ def simulate_kernel(
         rows: ``t = 0``, every ``decimation``-th step, and the final state at ``t_end``.
     out : ndarray, shape (n_out, 12)
         Trace, written in place (columns ``OUT_COLUMNS``).
-    metrics : ndarray, shape (5,)
+    metrics : ndarray, shape (N_METRICS,)
         ITAE, IAE, ISE (trapezoid on the step grid, each step with the reference held
-        over it), max |e| and max |w|, written in place.
+        over it), max |e| and max |w|, written in place; on entry ``metrics[M_AC_TARGET]``
+        is the target of ``a_c_hat`` (NaN: none), and the kernel writes its overshoot and
+        last step outside the band (``M_AC_*``).
     last_state : ndarray, shape (8,)
         The last finite state, written in place.
 
@@ -362,6 +370,15 @@ def simulate_kernel(
     e_start = _tracking_error(x, 0.0, half, p, rcode, prefilter, ts, rs)
     maxabs = abs(e_start)
     maxw = abs(x[1])
+    # The estimate's step response towards the target, on the step grid.
+    target = metrics[M_AC_TARGET]
+    track = target == target  # not NaN
+    a0 = coulomb_estimate(ccode, p, x[1], x[6], x[7])
+    distance = target - a0
+    toward = 1.0 if distance > 0 else -1.0 if distance < 0 else 0.0
+    band = AC_SETTLING_BAND * (abs(distance) if distance != 0 else abs(target))
+    beyond = 0.0
+    last_out = 0 if track and abs(a0 - target) > band else -1
     row = 0
     _record(out, row, x, 0.0, half, p, fcode, ccode, rcode, prefilter, ts, rs, gtab)
     status = STATUS_OK
@@ -389,6 +406,12 @@ def simulate_kernel(
             maxabs = a1
         if abs(x[1]) > maxw:
             maxw = abs(x[1])
+        if track:
+            a = coulomb_estimate(ccode, p, x[1], x[6], x[7])
+            if (a - target) * toward > beyond:
+                beyond = (a - target) * toward
+            if abs(a - target) > band:
+                last_out = n + 1
         # The next step starts with the reference it will hold; after the last step
         # there is none, and the samples at t_end keep the last step's reference.
         t_mid_next = t_next + half if n + 1 < n_steps else t_next - half
@@ -414,4 +437,7 @@ def simulate_kernel(
     metrics[M_ISE] = ise
     metrics[M_MAXABS] = maxabs
     metrics[M_MAXW] = maxw
+    if track:
+        metrics[M_AC_OVERSHOOT] = beyond / abs(distance) * 100.0 if distance != 0 else 0.0
+        metrics[M_AC_LAST_OUT] = last_out
     return status, n_done

@@ -15,11 +15,9 @@ from numpy.typing import NDArray
 from frictionlab.friction.models import LuGre
 from frictionlab.observers.compensators import (
     AdaptiveObserver,
-    FriedlandPark,
     NoCompensation,
 )
 from frictionlab.sim import kernel
-from frictionlab.sim.metrics import percent_overshoot, settling_time
 
 if TYPE_CHECKING:
     import pandas
@@ -86,7 +84,10 @@ class Metrics:
         estimating compensators (adaptive, Friedland–Park); None where it does not
         apply or the estimate has not settled by ``t_end``.
     a_c_hat_overshoot_percent : float or None
-        Percent overshoot of ``a_c_hat`` past ``Fc / J``, same conditions.
+        Percent overshoot of ``a_c_hat`` past ``Fc / J``, same conditions. Both on the
+        full step grid, as :func:`frictionlab.sim.metrics.settling_time` and
+        :func:`~frictionlab.sim.metrics.percent_overshoot` define them on a trace, so
+        they do not depend on the trace's rate.
     """
 
     itae: float
@@ -240,10 +241,12 @@ def _metrics(
     a_c_hat = series["a_c_hat"]
     final = None if isinstance(comp, NoCompensation) else float(a_c_hat[-1])
     ts = po = None
-    target = scenario.friction.coulomb_level / scenario.plant.J
-    if isinstance(comp, AdaptiveObserver | FriedlandPark) and target > 0:
-        ts = settling_time(series["t"], a_c_hat, target)
-        po = percent_overshoot(a_c_hat, target)
+    if math.isfinite(fine[kernel.M_AC_TARGET]):  # an estimating compensator (engine)
+        # On the step grid, as settling_time / percent_overshoot define them on a trace.
+        n_steps, dt = scenario.settings.n_steps, scenario.settings.dt
+        last_out = int(fine[kernel.M_AC_LAST_OUT])
+        ts = None if last_out >= n_steps else 0.0 if last_out < 0 else (last_out + 1) * dt
+        po = float(fine[kernel.M_AC_OVERSHOOT])
     return Metrics(
         itae=float(fine[kernel.M_ITAE]),
         iae=float(fine[kernel.M_IAE]),
