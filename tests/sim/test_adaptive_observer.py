@@ -95,3 +95,27 @@ def test_estimate_metrics_are_taken_on_the_step_grid(mode):
         assert (
             percent_overshoot(coarse["a_c_hat"], target) < dense.metrics.a_c_hat_overshoot_percent
         )
+
+
+def test_observer_states_obey_2_and_12_with_the_papers_gains():
+    # An independent check of the implemented laws (the kernel twin shares their code):
+    # while w > 0 holds sgn(w) = 1, so by (12) a_c_hat' = -L (w - w_hat) and by (2)
+    # w_hat' = u/J - a_c_hat + K (w - w_hat). Integrate the right-hand sides of the
+    # recorded trace (every step, trapezoid) over the longest stretch with w > 0.01 rad/s
+    # and compare with the change of the states. Measured: 3e-11 and 8e-11 relative.
+    J, K, L = 3.8623e-4, 72.0, 1296.0  # Table 2; the paper's design
+    result = fl.simulate(
+        fl.get_scenario("paper-coulomb-62.8-adaptive"), t_end=0.2, dt=1e-6, output_rate=1e6
+    )
+    t, w, w_hat, a_c_hat, u = (result[k] for k in ("t", "w", "w_hat", "a_c_hat", "u"))
+    moving = np.concatenate(([0], (w > 0.01).astype(int), [0]))
+    edges = np.flatnonzero(np.diff(moving))
+    start, stop = max(zip(edges[::2], edges[1::2], strict=True), key=lambda e: e[1] - e[0])
+    assert t[stop - 1] - t[start] > 0.03  # a long enough stretch (0.106-0.166 s here)
+    s = slice(start, stop)
+    change_a = a_c_hat[s][-1] - a_c_hat[s][0]
+    assert abs(change_a) > 100.0  # the estimate moves a lot here (380 rad/s^2)
+    assert change_a == pytest.approx(-L * np.trapezoid(w[s] - w_hat[s], t[s]), rel=1e-6)
+    change_w = w_hat[s][-1] - w_hat[s][0]
+    rhs = u[s] / J - a_c_hat[s] + K * (w[s] - w_hat[s])
+    assert change_w == pytest.approx(np.trapezoid(rhs, t[s]), rel=1e-6)
