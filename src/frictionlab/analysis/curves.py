@@ -20,6 +20,7 @@ from frictionlab.analysis.decay import (
     injected_periodic_decay_rate,
     periodic_decay_rate,
     random_dwell_decay_rate,
+    smallest_mean_dwell,
 )
 from frictionlab.analysis.switching import (
     default_exponential_bound,
@@ -56,7 +57,8 @@ class DecayRateCurve:
     dwell_time_bound : float
         ``ln M/δ`` of (32), s.
     random_tau : ndarray, shape (m,)
-        Mean dwell times of the Monte-Carlo points, s (dwell ~ U[τ/2, 3τ/2]).
+        Mean dwell times of the Monte-Carlo points, s (dwell ~ U[τ/2, 3τ/2]); only grid
+        points with ``τ >= smallest_mean_dwell(K)``, where the estimate is affordable.
     random_rate, random_stderr : ndarray, shape (m,)
         Lyapunov-exponent estimates and their standard errors, 1/s.
     """
@@ -94,7 +96,7 @@ def decay_rate_curve(
     tau: ArrayLike | None = None,
     *,
     n_random: int = 8,
-    n_intervals: int = 4000,
+    n_intervals: int | None = None,
     seed: int = 0,
 ) -> DecayRateCurve:
     """Compute the decay-rate curve for gains ``K``, ``L``.
@@ -107,9 +109,11 @@ def decay_rate_curve(
         Dwell times, s; default ``default_dwell_grid(K, L)``.
     n_random : int, optional
         Number of Monte-Carlo points (random dwell ``U[τ/2, 3τ/2]``), spread over the
-        grid; 0 for none.
+        grid points with ``τ >= smallest_mean_dwell(K)`` (below it the estimate would
+        need more than ``max_intervals`` intervals and is refused); 0 for none.
     n_intervals : int, optional
-        Intervals per Monte-Carlo point.
+        Intervals per replicate of each Monte-Carlo point; default automatic
+        (``random_dwell_decay_rate``).
     seed : int, optional
         Seed of the first Monte-Carlo point (point ``k`` uses ``seed + k``).
 
@@ -120,8 +124,12 @@ def decay_rate_curve(
     tau = default_dwell_grid(K, L) if tau is None else np.asarray(tau, dtype=float)
     alpha = spectral_abscissa(K, L)
     M, delta = default_exponential_bound(K, L)
-    idx = np.unique(np.linspace(0, tau.size - 1, n_random).round().astype(int)) if n_random else []
-    random_tau = tau[idx] if n_random else np.empty(0)
+    affordable = tau[tau >= smallest_mean_dwell(K)]
+    if n_random and affordable.size:
+        idx = np.unique(np.linspace(0, affordable.size - 1, n_random).round().astype(int))
+        random_tau = affordable[idx]
+    else:
+        random_tau = np.empty(0)
     estimates = [
         random_dwell_decay_rate(
             K, L, UniformDwell(0.5 * tk, 1.5 * tk), n_intervals=n_intervals, seed=seed + k
