@@ -50,6 +50,29 @@ def test_bad_input_is_a_clear_error(build, pattern):
         build()
 
 
+def test_every_wrongly_typed_field_is_reported_at_once():
+    import numpy as np
+
+    with pytest.raises(fl.ParameterError) as info:
+        fl.PID(Kp="20", Ki=1.0, Kd=True, prefilter=0)
+    assert str(info.value) == (
+        "PID.Kp: must be a number, not a string (got '20'); "
+        "PID.Kd: must be a number, not a boolean (got True); "
+        "PID.prefilter: must be true or false, not an int (got 0)"
+    )
+    # A boolean numpy array is not a list of numbers either.
+    with pytest.raises(fl.ParameterError, match=r"Sampled\.r: must be numbers, not bool"):
+        fl.Sampled(t=np.array([0.0, 1.0]), r=np.array([True, False]))
+
+
+def test_scenario_error_without_a_field_has_no_empty_location():
+    data = fl.get_scenario("paper-lugre-62.8-adaptive").model_dump()
+    data["controller"] = {"kind": "itae", "wn": 1e200}
+    with pytest.raises(fl.ParameterError) as info:
+        fl.Scenario.from_dict(data, source="x.toml")
+    assert str(info.value).startswith("x.toml: controller: the gains derived")
+
+
 def test_numbers_of_any_real_type_are_accepted():
     import numpy as np
 

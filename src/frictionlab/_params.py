@@ -51,16 +51,22 @@ class Params(BaseModel):
         """
         if not isinstance(data, dict):
             return data
+        problems = []
         for name, value in data.items():
             field = cls.model_fields.get(name) if isinstance(name, str) else None
             kind = _value_kind(field.annotation) if field is not None else None
             if kind == "number":
-                _require_number(name, value)
+                problems += _not_a_number(name, value)
+            elif kind == "numbers" and isinstance(value, np.ndarray):
+                if value.dtype.kind not in "iuf":
+                    problems.append((name, value, f"must be numbers, not {value.dtype} values"))
             elif kind == "numbers" and isinstance(value, list | tuple):
                 for item in value:
-                    _require_number(name, item)
+                    problems += _not_a_number(name, item)
             elif kind == "bool" and not isinstance(value, bool | np.bool_):
-                raise _FieldError(name, value, f"must be true or false, not {_kind_of(value)}")
+                problems.append((name, value, f"must be true or false, not {_kind_of(value)}"))
+        if problems:
+            raise _FieldError(problems)
         return data
 
     # This __init__ only rewords BaseModel's errors. The marker tells pydantic so, and
@@ -80,12 +86,14 @@ def format_validation_error(
     lines = []
     for err in exc.errors(include_url=False):
         parts = [str(part) for part in err["loc"]]
+        cause = (err.get("ctx") or {}).get("error")
+        if isinstance(cause, _FieldError):  # fields' errors, raised by a model validator
+            for name, got, why in cause.problems:
+                where = ".".join([owner, *parts, name] if owner else [*parts, name])
+                lines.append(f"{where}: {why} (got {got!r})")
+            continue
         msg = err["msg"].removeprefix("Value error, ")
         got = err.get("input")
-        cause = (err.get("ctx") or {}).get("error")
-        if isinstance(cause, _FieldError):  # a field's error, raised by a model validator
-            parts.append(cause.name)
-            msg, got = cause.message, cause.value
         where = ".".join([owner, *parts] if owner else parts)
         if err["type"] == "extra_forbidden":
             msg = "unknown parameter"
@@ -94,7 +102,7 @@ def format_validation_error(
                 msg += "; allowed: " + ", ".join(allowed)
         elif err["type"] == "finite_number":
             msg = "must be a finite number (NaN and infinity are not allowed)"
-        detail = f"{where}: {msg}"
+        detail = f"{where}: {msg}" if where else msg
         if err["type"] not in ("missing",) and not isinstance(got, dict):
             detail += f" (got {got!r})"
         lines.append(detail)
@@ -124,17 +132,20 @@ def _kind_of(value: object) -> str:
     return f"{'an' if name[0] in 'aeiou' else 'a'} {name}"
 
 
-def _require_number(name: str, value: object) -> None:
+def _not_a_number(name: str, value: object) -> list[tuple[str, object, str]]:
+    """``[(name, value, why)]`` when ``value`` is a boolean or a string, else ``[]``."""
     if isinstance(value, bool | np.bool_ | str | bytes):
-        raise _FieldError(name, value, f"must be a number, not {_kind_of(value)}")
+        return [(name, value, f"must be a number, not {_kind_of(value)}")]
+    return []
 
 
 class _FieldError(ValueError):
-    """A wrong value of field ``name``, raised where pydantic's location is the model."""
+    """Wrong values of fields, ``[(name, value, why)]``, raised by a model validator
+    (where pydantic's location is the model, not the field)."""
 
-    def __init__(self, name: str, value: object, message: str) -> None:
-        super().__init__(message)
-        self.name, self.value, self.message = name, value, message
+    def __init__(self, problems: list[tuple[str, object, str]]) -> None:
+        super().__init__("; ".join(f"{name}: {why}" for name, _, why in problems))
+        self.problems = problems
 
 
 def _models_in(annotation: object) -> list[type[BaseModel]]:

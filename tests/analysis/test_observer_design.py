@@ -133,6 +133,14 @@ def test_impossible_requests_name_the_parameter_and_range(call, parameter):
     assert info.value.allowed in str(info.value)
 
 
+@pytest.mark.parametrize("zeta", [0.0, -1.0, math.nan, 1e-7, 2e6])
+def test_zeta_out_of_range_states_the_supported_range(zeta):
+    # The same range whether ζ is out of (0, inf) or only out of the supported interval.
+    with pytest.raises(DesignSpecificationError) as info:
+        design_from_damping(zeta, 36.0)
+    assert info.value.allowed == "[1e-06, 1e+06]"
+
+
 @pytest.mark.parametrize(
     ("args", "option"),
     [

@@ -176,6 +176,20 @@ def test_simulate_says_the_trace_rate_it_used(tmp_path):
     assert "trace at 100000 Hz (--output-rate 2e+06 Hz rounded" in capped.output
 
 
+def test_out_below_a_file_is_refused_before_simulating(tmp_path, monkeypatch):
+    import frictionlab.sim.engine as engine
+
+    (tmp_path / "afile").write_text("x")
+    ran = []
+    monkeypatch.setattr(engine, "simulate", lambda *a, **k: ran.append(1))
+    result = runner.invoke(
+        app, ["simulate", "-s", "paper-coulomb-62.8-none", "--out", str(tmp_path / "afile" / "s")]
+    )
+    assert result.exit_code == 2, result.output
+    assert "--out: cannot create" in result.output and "is not a folder" in result.output
+    assert not ran  # refused before any simulating
+
+
 def test_unknown_friction_model_message_is_whole(tmp_path):
     text = (ROOT / "scenarios" / "paper-lugre-62.8-adaptive.toml").read_text()
     path = tmp_path / "bad.toml"

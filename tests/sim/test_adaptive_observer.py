@@ -119,3 +119,19 @@ def test_observer_states_obey_2_and_12_with_the_papers_gains():
     change_w = w_hat[s][-1] - w_hat[s][0]
     rhs = u[s] / J - a_c_hat[s] + K * (w[s] - w_hat[s])
     assert change_w == pytest.approx(np.trapezoid(rhs, t[s]), rel=1e-6)
+
+
+def test_estimate_starting_at_the_target_uses_a_band_of_the_target():
+    # With a_c_hat(0) = Fc/J there is no initial distance; the 2 % band is then 2 % of
+    # Fc/J (frictionlab.sim.metrics.settling_time). An observer inertia 1 % or 5 % too
+    # large makes a_c_hat settle at Fc/J_obs, 1 % or 4.8 % below Fc/J (measured): inside
+    # the band from the start (settled at 0 s), or never inside it (not settled).
+    scenario = fl.get_scenario("paper-coulomb-62.8-adaptive")
+    target = 0.285 / 3.8623e-4  # Fc / J of Table 2
+    for factor, settled in ((1.01, 0.0), (1.05, None)):
+        observer = fl.AdaptiveObserver(K=72.0, L=1296.0, a_c_hat0=target, J=3.8623e-4 * factor)
+        result = fl.simulate(
+            scenario.model_copy(update={"compensator": observer}), t_end=1.0, dt=1e-5
+        )
+        assert result.metrics.a_c_hat_settling_time == settled
+        assert result.metrics.a_c_hat_overshoot_percent == 0.0

@@ -71,10 +71,14 @@ WN_RANGE = (1e-100, 1e100)
 
 def check_closed(parameter: str, value: object, bounds: tuple[float, float]) -> float:
     """``value`` as a float in the closed interval ``bounds``, else the module's error."""
-    x = check_range(parameter, value)
     lo, hi = bounds
-    if not lo <= x <= hi:
-        raise DesignSpecificationError(parameter, f"[{lo:g}, {hi:g}]", x)
+    allowed = f"[{lo:g}, {hi:g}]"
+    try:
+        x = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        raise DesignSpecificationError(parameter, allowed, value) from None
+    if not (math.isfinite(x) and lo <= x <= hi):
+        raise DesignSpecificationError(parameter, allowed, x)
     return x
 
 

@@ -95,11 +95,14 @@ def register(app: typer.Typer) -> None:
             [s.compensator.kind for s in chosen],
             title=f"paper case {case}: dt = {settings.dt:g} s",
         )
-        with atomic_directory(out) as staging:
-            text = json.dumps(metrics, indent=2, allow_nan=False) + "\n"
-            write_text_atomic(staging / "metrics.json", text)
-            save_figure(fig, staging / "figure.png")
-            save_figure(fig, staging / "figure.svg")
+        try:
+            with atomic_directory(out) as staging:
+                text = json.dumps(metrics, indent=2, allow_nan=False) + "\n"
+                write_text_atomic(staging / "metrics.json", text)
+                save_figure(fig, staging / "figure.png")
+                save_figure(fig, staging / "figure.svg")
+        except OSError as exc:
+            raise _fail(f"--out: writing {out} failed, nothing was changed: {exc}") from None
         typer.echo(f"wrote {out / 'metrics.json'}, {out / 'figure.png'}, {out / 'figure.svg'}")
 
     @app.command()
@@ -165,12 +168,15 @@ def register(app: typer.Typer) -> None:
         except ValueError as exc:  # ParameterError included: e.g. dt/2 off the step grid
             raise _fail(str(exc)) from None
         metrics = result.metrics.as_dict()
-        with atomic_directory(out) as staging:
-            write_metrics_json(metrics, staging / "metrics.json")
-            save_result(result, staging / "trace.csv")
-            result.plot(path=staging / "figure.png")
-            if check_convergence:
-                write_text_atomic(staging / "convergence.txt", report.summary() + "\n")
+        try:
+            with atomic_directory(out) as staging:
+                write_metrics_json(metrics, staging / "metrics.json")
+                save_result(result, staging / "trace.csv")
+                result.plot(path=staging / "figure.png")
+                if check_convergence:
+                    write_text_atomic(staging / "convergence.txt", report.summary() + "\n")
+        except OSError as exc:
+            raise _fail(f"--out: writing {out} failed, nothing was changed: {exc}") from None
         settings = chosen.settings
         rate = f"trace at {settings.trace_rate:.6g} Hz"
         if not math.isclose(settings.trace_rate, settings.output_rate, rel_tol=1e-9):

@@ -88,7 +88,20 @@ def check_output_folder(path: str | Path, *, marker: str = OUTPUT_MARKER) -> Pat
     """
     path = Path(path).resolve()
     _check_replaceable(path, marker)
+    _check_creatable(path.parent)
     return path
+
+
+def _check_creatable(folder: Path) -> None:
+    """Refuse when ``folder`` (which holds the output and its staging copy) cannot be made
+    or written: its nearest existing ancestor must be a folder this process may write."""
+    existing = folder
+    while not existing.exists():
+        existing = existing.parent
+    if not existing.is_dir():
+        raise NotADirectoryError(f"cannot create {folder}: {existing} is not a folder")
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise PermissionError(f"cannot write in {existing}")
 
 
 def _check_replaceable(path: Path, marker: str) -> None:
