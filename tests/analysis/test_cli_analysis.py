@@ -288,3 +288,20 @@ def test_stability_log_that_is_no_text_or_a_folder(app, tmp_path, content, messa
     )
     assert result.exit_code == 2
     assert result.output.startswith("error: --velocity-log: ") and message in result.output
+
+
+def test_stability_warns_when_the_log_is_too_coarse(app, tmp_path):
+    # Sign changes every 0.5 s sampled every 1 ms: resolved. A sign change at every 1 ms
+    # sample: the log cannot resolve the switching.
+    slow = _sine_log(tmp_path / "slow.csv", 1.0)
+    d = _json(app, "stability", "--K", "72", "--L", "1296", "--n-tau", "3", "--velocity-log",
+              str(slow))["dwell_time"]  # fmt: skip
+    assert d["resolved"] is True and d["sample_interval"] == pytest.approx(1e-3)
+    t = np.arange(0.0, 0.2, 1e-3)
+    fast = tmp_path / "fast.csv"
+    fast.write_text("t,w\n" + "".join(f"{a},{(-1) ** k}\n" for k, a in enumerate(t)))
+    args = ["stability", "--K", "72", "--L", "1296", "--n-tau", "3", "--velocity-log", str(fast)]
+    assert _json(app, *args)["dwell_time"]["resolved"] is False
+    result = runner.invoke(app, args)
+    assert result.exit_code == 0, result.output
+    assert "resolution" in result.output and "hide" in result.output  # (rich wraps lines)

@@ -92,3 +92,19 @@ def test_proposition_22_is_strict_at_equality():
     assert s.minimum == 0.5
     assert s.satisfies_dwell_condition is False
     assert dwell_time_statistics(t, w, required_dwell_time=0.4999).satisfies_dwell_condition
+
+
+def test_resolution_flag_tells_a_log_too_coarse_for_its_switching():
+    # Shortest interval 0.05 s (CROSSINGS): resolved at 0.7 ms sampling (71 samples);
+    # at 30 ms sampling it is within 2 samples, so faster switching could hide.
+    fine = np.arange(0.0, 1.3, 0.0007)
+    s = dwell_time_statistics(fine, _zigzag(fine))
+    assert s.sample_interval == pytest.approx(0.0007)
+    assert s.resolved is True
+    coarse = np.arange(0.0, 1.3, 0.03)
+    assert dwell_time_statistics(coarse, _zigzag(coarse)).resolved is False
+    # Chatter at every sample, as a 1 kHz log of the LuGre adaptive run shows.
+    t = np.arange(0.0, 0.1, 1e-3)
+    chatter = dwell_time_statistics(t, (-1.0) ** np.arange(t.size))
+    assert chatter.minimum == pytest.approx(1e-3) and chatter.resolved is False
+    assert dwell_time_statistics(t, np.ones_like(t)).resolved is None  # no switch

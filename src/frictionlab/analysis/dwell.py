@@ -111,6 +111,8 @@ class DwellTimeStatistics:
         ``ln M / δ`` of (32) tested against, s.
     satisfies_dwell_condition : bool or None
         ``minimum > required_dwell_time``; ``None`` without a bound or an interval.
+    sample_interval : float
+        Median spacing of the samples, s.
     """
 
     switching_times: NDArray[np.float64]
@@ -123,11 +125,25 @@ class DwellTimeStatistics:
     deadband: float
     required_dwell_time: float | None
     satisfies_dwell_condition: bool | None
+    sample_interval: float
+
+    #: An interval within this many sample spacings is at the log's resolution.
+    RESOLUTION_SAMPLES = 2.0
 
     @property
     def count(self) -> int:
         """Number of switching instants."""
         return int(self.switching_times.size)
+
+    @property
+    def resolved(self) -> bool | None:
+        """False when the shortest interval is within :attr:`RESOLUTION_SAMPLES` sample
+        spacings: the velocity switches about as fast as it was sampled, so faster
+        switching may be hidden and ``minimum`` overstates the true dwell time (record at
+        a higher rate). None with fewer than two switches."""
+        if not self.intervals.size:
+            return None
+        return bool(self.minimum > self.RESOLUTION_SAMPLES * self.sample_interval)
 
 
 def dwell_time_statistics(
@@ -188,4 +204,5 @@ def dwell_time_statistics(
         deadband=float(deadband),
         required_dwell_time=required_dwell_time,
         satisfies_dwell_condition=holds,
+        sample_interval=float(np.median(np.diff(np.asarray(t, dtype=float)))),
     )

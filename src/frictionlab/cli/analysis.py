@@ -285,6 +285,8 @@ def register(app: typer.Typer) -> None:
                 "mean": stats.mean,
                 "required_dwell_time": stats.required_dwell_time,
                 "satisfies_dwell_condition": stats.satisfies_dwell_condition,
+                "sample_interval": stats.sample_interval,
+                "resolved": stats.resolved,
                 "intervals_sorted": stats.intervals.tolist(),
                 "distribution": _distribution(stats),
             }
@@ -328,5 +330,14 @@ def register(app: typer.Typer) -> None:
                 ),
                 ("Prop. 2.2 condition τ_D > ln M/δ", verdict[stats.satisfies_dwell_condition]),
             ]
+            if stats.resolved is False:
+                rows.append(
+                    (
+                        "resolution",
+                        f"the shortest interval is within {stats.RESOLUTION_SAMPLES:g} samples "
+                        f"({stats.sample_interval:.4g} s apart): the log may hide faster "
+                        "switching; record it at a higher rate",
+                    )
+                )
         rows += [("figure", f) for f in figures]
         _print_table(f"Switching error system (13), K = {K:g}, L = {L:g}", rows)
