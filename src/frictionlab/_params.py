@@ -85,16 +85,16 @@ def format_validation_error(
     """
     lines = []
     for err in exc.errors(include_url=False):
-        parts = [str(part) for part in err["loc"]]
+        parts = [owner] if owner else []
+        parts += [str(part) for part in err["loc"]]
         cause = (err.get("ctx") or {}).get("error")
         if isinstance(cause, _FieldError):  # fields' errors, raised by a model validator
             for name, got, why in cause.problems:
-                where = ".".join([owner, *parts, name] if owner else [*parts, name])
-                lines.append(f"{where}: {why} (got {got!r})")
+                lines.append(f"{'.'.join([*parts, name])}: {why} (got {got!r})")
             continue
         msg = err["msg"].removeprefix("Value error, ")
         got = err.get("input")
-        where = ".".join([owner, *parts] if owner else parts)
+        where = ".".join(parts)
         if err["type"] == "extra_forbidden":
             msg = "unknown parameter"
             allowed = _allowed_keys(model, err["loc"][:-1]) if model is not None else None

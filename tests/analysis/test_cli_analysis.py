@@ -15,6 +15,9 @@ from frictionlab.cli.analysis import register
 
 runner = CliRunner()
 
+#: `stability` for the paper's observer design K = 72 1/s, L = 1296 1/s² (section 4).
+PAPER_STABILITY = ["stability", "--K", "72", "--L", "1296"]
+
 
 @pytest.fixture(scope="module")
 def app():
@@ -69,7 +72,7 @@ def test_design_bad_input(app, args, name):
 
 
 def test_stability_json(app, tmp_path):
-    s = _json(app, "stability", "--K", "72", "--L", "1296", "--n-tau", "6")
+    s = _json(app, *PAPER_STABILITY, "--n-tau", "6")
     for key in (
         "eigenvalues",
         "common_lyapunov_residual",
@@ -96,11 +99,7 @@ def test_stability_with_velocity_log_and_figures(app, tmp_path):
     out = tmp_path / "figs"
     s = _json(
         app,
-        "stability",
-        "--K",
-        "72",
-        "--L",
-        "1296",
+        *PAPER_STABILITY,
         "--velocity-log",
         str(log),
         "--out",
@@ -112,9 +111,7 @@ def test_stability_with_velocity_log_and_figures(app, tmp_path):
     assert dwell["minimum"] == pytest.approx(0.5, abs=1e-4)
     assert dwell["satisfies_dwell_condition"] is True  # 0.5 s > ln M/δ ≈ 0.146 s
     assert (out / "decay_rate.png").is_file() and (out / "decay_rate.svg").is_file()
-    text = runner.invoke(
-        app, ["stability", "--K", "72", "--L", "1296", "--velocity-log", str(log), "--n-tau", "5"]
-    )
+    text = runner.invoke(app, [*PAPER_STABILITY, "--velocity-log", str(log), "--n-tau", "5"])
     assert text.exit_code == 0 and "Prop. 2.2" in text.stdout
 
 
@@ -124,11 +121,7 @@ def test_stability_json_has_no_nan(app, tmp_path):
     result = runner.invoke(
         app,
         [
-            "stability",
-            "--K",
-            "72",
-            "--L",
-            "1296",
+            *PAPER_STABILITY,
             "--n-tau",
             "3",
             "--velocity-log",
@@ -149,9 +142,7 @@ def test_stability_bad_log(app, tmp_path, content, name, message):
     path = tmp_path / "log.csv"
     if content is not None:
         path.write_text(content)
-    result = runner.invoke(
-        app, ["stability", "--K", "72", "--L", "1296", "--velocity-log", str(path)]
-    )
+    result = runner.invoke(app, [*PAPER_STABILITY, "--velocity-log", str(path)])
     assert result.exit_code == 2
     assert name in result.output and message in result.output
 
@@ -182,7 +173,7 @@ def test_stability_out_is_checked_before_computing(app, tmp_path, monkeypatch, k
         raise AssertionError("the Monte Carlo ran before --out was checked")
 
     monkeypatch.setattr(an, "decay_rate_curve", must_not_run)
-    result = runner.invoke(app, ["stability", "--K", "72", "--L", "1296", "--out", str(out)])
+    result = runner.invoke(app, [*PAPER_STABILITY, "--out", str(out)])
     assert result.exit_code == 2, result.output
     assert result.output.startswith("error: --out: ")
     assert "Traceback" not in result.output
@@ -200,7 +191,7 @@ def test_stability_figures_have_the_umask_mode_and_are_replaced_as_a_set(
     try:
         out = tmp_path / "figs"
         log = _sine_log(tmp_path / "trace.csv")
-        args = ["stability", "--K", "72", "--L", "1296", "--n-tau", "4", "--out", str(out)]
+        args = [*PAPER_STABILITY, "--n-tau", "4", "--out", str(out)]
         first = runner.invoke(app, [*args, "--velocity-log", str(log)])
         assert first.exit_code == 0, first.output
         names = sorted(p.name for p in out.iterdir())
@@ -236,11 +227,7 @@ def test_stability_prints_and_plots_the_dwell_time_distribution(app, tmp_path):
     out = tmp_path / "figs"
     s = _json(
         app,
-        "stability",
-        "--K",
-        "72",
-        "--L",
-        "1296",
+        *PAPER_STABILITY,
         "--n-tau",
         "3",
         "--velocity-log",
@@ -258,9 +245,7 @@ def test_stability_prints_and_plots_the_dwell_time_distribution(app, tmp_path):
     assert (out / "dwell_time.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
     fast = _sine_log(tmp_path / "fast.csv", 5.0)
-    text = runner.invoke(
-        app, ["stability", "--K", "72", "--L", "1296", "--n-tau", "3", "--velocity-log", str(fast)]
-    )
+    text = runner.invoke(app, [*PAPER_STABILITY, "--n-tau", "3", "--velocity-log", str(fast)])
     assert text.exit_code == 0
     assert "quantiles" in text.stdout and "histogram" in text.stdout
     assert "only sufficient: stability may still hold" in text.stdout
@@ -283,9 +268,7 @@ def test_stability_log_that_is_no_text_or_a_folder(app, tmp_path, content, messa
     if content is not None:
         path = tmp_path / "log.csv"
         path.write_bytes(content)
-    result = runner.invoke(
-        app, ["stability", "--K", "72", "--L", "1296", "--velocity-log", str(path)]
-    )
+    result = runner.invoke(app, [*PAPER_STABILITY, "--velocity-log", str(path)])
     assert result.exit_code == 2
     assert result.output.startswith("error: --velocity-log: ") and message in result.output
 
@@ -294,13 +277,12 @@ def test_stability_warns_when_the_log_is_too_coarse(app, tmp_path):
     # Sign changes every 0.5 s sampled every 1 ms: resolved. A sign change at every 1 ms
     # sample: the log cannot resolve the switching.
     slow = _sine_log(tmp_path / "slow.csv", 1.0)
-    d = _json(app, "stability", "--K", "72", "--L", "1296", "--n-tau", "3", "--velocity-log",
-              str(slow))["dwell_time"]  # fmt: skip
+    d = _json(app, *PAPER_STABILITY, "--n-tau", "3", "--velocity-log", str(slow))["dwell_time"]
     assert d["resolved"] is True and d["sample_interval"] == pytest.approx(1e-3)
     t = np.arange(0.0, 0.2, 1e-3)
     fast = tmp_path / "fast.csv"
     fast.write_text("t,w\n" + "".join(f"{a},{(-1) ** k}\n" for k, a in enumerate(t)))
-    args = ["stability", "--K", "72", "--L", "1296", "--n-tau", "3", "--velocity-log", str(fast)]
+    args = [*PAPER_STABILITY, "--n-tau", "3", "--velocity-log", str(fast)]
     assert _json(app, *args)["dwell_time"]["resolved"] is False
     result = runner.invoke(app, args)
     assert result.exit_code == 0, result.output

@@ -12,15 +12,6 @@ import typer
 __all__ = ["register"]
 
 
-def _batch_message(exc: Exception) -> str:
-    """The batch error's text, without the scenario's name repeated after "failed: "."""
-    text = str(exc)
-    name = getattr(exc, "scenario_name", None)
-    if name is not None:
-        text = text.replace(f"failed: scenario {name!r}: ", "failed: ", 1)
-    return text
-
-
 def register(app: typer.Typer) -> None:
     """Add ``reproduce`` to ``app``."""
 
@@ -54,7 +45,7 @@ def register(app: typer.Typer) -> None:
         try:
             summary = run(out, dt=dt, quick=quick, jobs=jobs)
         except BatchError as exc:
-            typer.echo(f"error: {_batch_message(exc)}", err=True)
+            typer.echo(f"error: {exc}", err=True)
             typer.echo(f"{out} was left unchanged.", err=True)
             raise typer.Exit(code=1) from None
         except (ValueError, OSError) as exc:

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import sys
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Annotated
 
@@ -33,6 +35,18 @@ def _check_out(out: Path) -> None:
         check_output_folder(out)
     except (OSError, ValueError) as exc:
         raise _fail(f"--out: {exc}") from None
+
+
+@contextlib.contextmanager
+def _staged_out(out: Path) -> Iterator[Path]:
+    """``atomic_directory(out)``; a failed write is ``error: --out: ...``, exit 2."""
+    from frictionlab.io.atomic import atomic_directory
+
+    try:
+        with atomic_directory(out) as staging:
+            yield staging
+    except OSError as exc:
+        raise _fail(f"--out: writing {out} failed, nothing was changed: {exc}") from None
 
 
 def register(app: typer.Typer) -> None:
@@ -65,7 +79,7 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Simulate one paper case in several compensation modes; write figure and metrics."""
         from frictionlab._params import ParameterError
-        from frictionlab.io.atomic import atomic_directory, write_text_atomic
+        from frictionlab.io.atomic import write_text_atomic
         from frictionlab.plotting import plot_comparison, save_figure
         from frictionlab.sim.batch import BatchError, run_batch
         from frictionlab.sim.paper import paper_scenario
@@ -95,14 +109,11 @@ def register(app: typer.Typer) -> None:
             [s.compensator.kind for s in chosen],
             title=f"paper case {case}: dt = {settings.dt:g} s",
         )
-        try:
-            with atomic_directory(out) as staging:
-                text = json.dumps(metrics, indent=2, allow_nan=False) + "\n"
-                write_text_atomic(staging / "metrics.json", text)
-                save_figure(fig, staging / "figure.png")
-                save_figure(fig, staging / "figure.svg")
-        except OSError as exc:
-            raise _fail(f"--out: writing {out} failed, nothing was changed: {exc}") from None
+        with _staged_out(out) as staging:
+            text = json.dumps(metrics, indent=2, allow_nan=False) + "\n"
+            write_text_atomic(staging / "metrics.json", text)
+            save_figure(fig, staging / "figure.png")
+            save_figure(fig, staging / "figure.svg")
         typer.echo(f"wrote {out / 'metrics.json'}, {out / 'figure.png'}, {out / 'figure.svg'}")
 
     @app.command()
@@ -136,7 +147,7 @@ def register(app: typer.Typer) -> None:
         2 on bad input.
         """
         from frictionlab._params import ParameterError
-        from frictionlab.io.atomic import atomic_directory, write_text_atomic
+        from frictionlab.io.atomic import write_text_atomic
         from frictionlab.io.results import save_result, write_metrics_json
         from frictionlab.sim.convergence import check_convergence as run_check
         from frictionlab.sim.engine import SimulationError
@@ -168,15 +179,12 @@ def register(app: typer.Typer) -> None:
         except ValueError as exc:  # ParameterError included: e.g. dt/2 off the step grid
             raise _fail(str(exc)) from None
         metrics = result.metrics.as_dict()
-        try:
-            with atomic_directory(out) as staging:
-                write_metrics_json(metrics, staging / "metrics.json")
-                save_result(result, staging / "trace.csv")
-                result.plot(path=staging / "figure.png")
-                if check_convergence:
-                    write_text_atomic(staging / "convergence.txt", report.summary() + "\n")
-        except OSError as exc:
-            raise _fail(f"--out: writing {out} failed, nothing was changed: {exc}") from None
+        with _staged_out(out) as staging:
+            write_metrics_json(metrics, staging / "metrics.json")
+            save_result(result, staging / "trace.csv")
+            result.plot(path=staging / "figure.png")
+            if check_convergence:
+                write_text_atomic(staging / "convergence.txt", report.summary() + "\n")
         settings = chosen.settings
         rate = f"trace at {settings.trace_rate:.6g} Hz"
         if not math.isclose(settings.trace_rate, settings.output_rate, rel_tol=1e-9):

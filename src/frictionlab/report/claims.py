@@ -168,7 +168,8 @@ def _holds(claim: str, table: dict, key: tuple[str, str], which: str) -> HoldSta
 
 
 def _itae_of(claim: str, rep: Reproduction, case: str, mode: str) -> float:
-    return _finite(claim, f"{case} {mode} ITAE", _itae(rep, case, mode), positive=True)
+    itae = rep.results[(case, mode)].metrics.itae
+    return _finite(claim, f"{case} {mode} ITAE", itae, positive=True)
 
 
 def _overshoots(claim: str, m: TraceMeasures, key: tuple[str, str], n: int = 2) -> list[float]:
@@ -188,10 +189,6 @@ def _span(values: list, fmt=str) -> str:
     """``"lo–hi"`` of ``values`` formatted by ``fmt``; one value where both read the same."""
     lo, hi = fmt(min(values)), fmt(max(values))
     return lo if lo == hi else f"{lo}–{hi}"
-
-
-def _itae(rep: Reproduction, case: str, mode: str) -> float:
-    return rep.results[(case, mode)].metrics.itae
 
 
 def _growing_error(rep: Reproduction, m: TraceMeasures) -> Claim:

@@ -6,7 +6,6 @@ import math
 from dataclasses import dataclass
 
 from frictionlab import __version__
-from frictionlab.control.pid import PID
 from frictionlab.report.claims import (
     STEADY_SKIP,
     TRANSIENT_SKIP,
@@ -16,7 +15,7 @@ from frictionlab.report.claims import (
 )
 from frictionlab.report.render import Block, Bullets, Figure, Heading, Paragraph, TableBlock
 from frictionlab.report.runs import CASES, FIG3_DESIGNS, REFINED_RUNS, Reproduction
-from frictionlab.report.tables import PRINTED_PID, Table
+from frictionlab.report.tables import PRINTED_PID, Table, printed_gain_differences
 from frictionlab.sim.paper import PAPER_LUGRE, PAPER_PLANT
 
 __all__ = ["ReportTables", "build_document", "step_check_table"]
@@ -124,8 +123,7 @@ def _printed_gains_text() -> str:
 
     def off(wn: float, printed: dict[str, float]) -> dict[str, float]:
         """Printed minus derived at ``wn``, percent of derived, per gain."""
-        derived = PID.itae(J=PAPER_PLANT.J, wn=wn)
-        return {name: (v / getattr(derived, name) - 1.0) * 100.0 for name, v in printed.items()}
+        return {name: d[2] for name, d in printed_gain_differences(wn, printed).items()}
 
     low = off(62.8, PRINTED_PID[62.8])
     high, seventy_pi = off(220.0, PRINTED_PID[220.0]), off(70.0 * math.pi, PRINTED_PID[220.0])

@@ -24,6 +24,7 @@ __all__ = [
     "friedland_park_table",
     "metrics_table",
     "pid_table",
+    "printed_gain_differences",
     "write_csv",
 ]
 
@@ -80,6 +81,22 @@ def write_csv(table: Table, path: str | Path) -> Path:
     return write_text_atomic(path, buffer.getvalue())
 
 
+def printed_gain_differences(
+    wn: float, printed: dict[str, float]
+) -> dict[str, tuple[float, float, float]]:
+    """Per gain, ``(derived by (72) at wn, printed, printed − derived in % of derived)``."""
+    Kp, Ki, Kd = itae_pid_gains(PAPER_PLANT.J, wn)
+    derived = {"Kp": Kp, "Kd": Kd, "Ki": Ki}
+    return {
+        name: (
+            derived[name],
+            printed[name],
+            (printed[name] - derived[name]) / derived[name] * 100.0,
+        )
+        for name in ("Kp", "Kd", "Ki")
+    }
+
+
 def pid_table() -> Table:
     """PID and pre-filter coefficients by (72)–(73) beside the printed (78)–(81).
 
@@ -87,10 +104,8 @@ def pid_table() -> Table:
     """
     rows: list[list] = []
     for wn, printed in PRINTED_PID.items():
-        Kp, Ki, Kd = itae_pid_gains(PAPER_PLANT.J, wn)
-        for name, value in (("Kp", Kp), ("Kd", Kd), ("Ki", Ki)):
-            paper = printed[name]
-            rows.append([wn, name, value, paper, (paper - value) / value * 100.0])
+        for name, (value, paper, off) in printed_gain_differences(wn, printed).items():
+            rows.append([wn, name, value, paper, off])
     return Table(
         title="PID and pre-filter coefficients: derived by (72)–(73) against printed (78)–(81)",
         header=["ωn (rad/s)", "gain", "derived (72)", "printed", "printed − derived (%)"],

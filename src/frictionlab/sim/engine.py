@@ -158,7 +158,7 @@ def _estimate_target(scenario: Scenario) -> float:
     """Fc/J, the value the estimating compensators' a_c_hat approaches; NaN for others."""
     from frictionlab.observers.compensators import AdaptiveObserver, FriedlandPark
 
-    target = scenario.friction.coulomb_level / scenario.plant.J
+    target = scenario.coulomb_target
     if isinstance(scenario.compensator, AdaptiveObserver | FriedlandPark) and target > 0:
         return target
     return math.nan

@@ -156,7 +156,7 @@ class SimulationResult:
     @property
     def coulomb_target(self) -> float:
         """The plant's Coulomb coefficient ``Fc / J``, rad/s² (what ``a_c_hat`` aims at)."""
-        return self.scenario.friction.coulomb_level / self.scenario.plant.J
+        return self.scenario.coulomb_target
 
     def lyapunov(self) -> NDArray[np.float64]:
         """The observer's Lyapunov function (7), ``V = e_w²/2 + e_a²/(2L)``, per sample.

@@ -153,6 +153,11 @@ class Scenario(Params):
             ) from None
         return self
 
+    @property
+    def coulomb_target(self) -> float:
+        """The plant's Coulomb coefficient ``Fc / J``, rad/s² (what ``a_c_hat`` aims at)."""
+        return self.friction.coulomb_level / self.plant.J
+
     def with_settings(self, **changes: float | None) -> Scenario:
         """A copy with some settings changed (``None`` values are ignored), validated."""
         values = self.settings.model_dump()
