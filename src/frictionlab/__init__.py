@@ -30,10 +30,16 @@ from frictionlab.control import GRAHAM_LATHROP_STEP, ITAEPID, PID, itae_pid_gain
 from frictionlab.friction import FRICTION_MODELS, Coulomb, LuGre, StribeckViscous
 from frictionlab.observers import (
     COMPENSATORS,
+    REGRESSOR_TERMS,
     AdaptiveObserver,
     FixedCompensation,
     FriedlandPark,
     NoCompensation,
+    ObserverState,
+    ObserverTrace,
+    StreamingAdaptiveObserver,
+    StreamingFriedlandPark,
+    StreamingMultiParameterObserver,
 )
 from frictionlab.plant import Plant
 from frictionlab.sim import (
@@ -67,6 +73,7 @@ __all__ = [
     "ITAEPID",
     "PAPER_REFERENCE",
     "PID",
+    "REGRESSOR_TERMS",
     "SCENARIOS",
     "AdaptiveObserver",
     "BatchError",
@@ -88,6 +95,8 @@ __all__ = [
     "LuGre",
     "Metrics",
     "NoCompensation",
+    "ObserverState",
+    "ObserverTrace",
     "ParameterError",
     "Plant",
     "Sampled",
@@ -98,6 +107,9 @@ __all__ = [
     "Sine",
     "SquareWave",
     "Step",
+    "StreamingAdaptiveObserver",
+    "StreamingFriedlandPark",
+    "StreamingMultiParameterObserver",
     "StribeckViscous",
     "__version__",
     "check_convergence",

@@ -1,4 +1,5 @@
-"""Friction compensators: none, fixed model, the paper's adaptive observer, Friedland–Park."""
+"""Friction compensators (none, fixed model, the paper's adaptive observer, Friedland–Park)
+and their discrete-time streaming forms, with the multi-parameter adaptive observer."""
 
 from frictionlab.observers.compensators import (
     COMPENSATORS,
@@ -8,12 +9,26 @@ from frictionlab.observers.compensators import (
     FriedlandPark,
     NoCompensation,
 )
+from frictionlab.observers.streaming import (
+    REGRESSOR_TERMS,
+    ObserverState,
+    ObserverTrace,
+    StreamingAdaptiveObserver,
+    StreamingFriedlandPark,
+    StreamingMultiParameterObserver,
+)
 
 __all__ = [
     "COMPENSATORS",
+    "REGRESSOR_TERMS",
     "AdaptiveObserver",
     "AnyCompensator",
     "FixedCompensation",
     "FriedlandPark",
     "NoCompensation",
+    "ObserverState",
+    "ObserverTrace",
+    "StreamingAdaptiveObserver",
+    "StreamingFriedlandPark",
+    "StreamingMultiParameterObserver",
 ]

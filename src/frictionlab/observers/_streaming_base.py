@@ -1,0 +1,259 @@
+"""Building blocks of the streaming observers: state snapshot, trace, settings, shared class.
+
+Private: the public names are re-exported by :mod:`frictionlab.observers.streaming`.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+from pydantic import Field, model_validator
+
+from frictionlab._params import ParameterError, Params
+from frictionlab.observers import _streaming_kernels as kern
+
+REGRESSOR_TERMS = ("coulomb", "coulomb_positive", "coulomb_negative", "viscous", "offset")
+"""Regressor terms: ``sgn(w)``, ``[w > 0]``, ``-[w < 0]``, ``w``, ``1``."""
+
+CODES = {
+    "coulomb": kern.CODE_COULOMB,
+    "coulomb_positive": kern.CODE_COULOMB_POSITIVE,
+    "coulomb_negative": kern.CODE_COULOMB_NEGATIVE,
+    "viscous": kern.CODE_VISCOUS,
+    "offset": kern.CODE_OFFSET,
+}
+
+K_TS_LIMIT = 2.0
+"""Largest ``K·Ts``: beyond it the discrete pole of the ``e_w`` mode turns negative real."""
+GAMMA_TS2_LIMIT = 4.0
+"""Largest ``phi'Gamma phi·Ts²`` (``L·Ts²`` for the paper's observer): beyond it the
+discrete error poles leave the right half of the unit disc (see the docs page)."""
+
+
+@dataclass(frozen=True, eq=False)
+class ObserverState:
+    """Immutable snapshot of a streaming observer's state.
+
+    Attributes
+    ----------
+    observer : str
+        ``"multi-parameter"``, ``"adaptive"`` or ``"friedland-park"``.
+    names : tuple of str
+        Names of ``values``: ``w_prev``, ``u_prev`` (the previous sample, rad/s or m/s and
+        N·m or N), ``started`` (0 before the first sample, else 1), then the observer's
+        states: ``w_hat`` and ``theta_<term>`` (parameters divided by ``J``), or ``a_c_hat``.
+    values : ndarray, shape (len(names),)
+        The numbers, a read-only copy.
+    """
+
+    observer: str
+    names: tuple[str, ...]
+    values: np.ndarray
+
+    def __post_init__(self) -> None:
+        values = np.array(self.values, dtype=np.float64, copy=True)
+        if values.shape != (len(self.names),) or not np.all(np.isfinite(values)):
+            raise ParameterError(
+                f"ObserverState.values: must be {len(self.names)} finite numbers, one per "
+                f"name {list(self.names)} (got {self.values!r})"
+            )
+        values.flags.writeable = False
+        object.__setattr__(self, "names", tuple(self.names))
+        object.__setattr__(self, "values", values)
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, ObserverState):
+            return NotImplemented
+        return (
+            self.observer == other.observer
+            and self.names == other.names
+            and np.array_equal(self.values, other.values)
+        )
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-able dict; floats round-trip exactly through ``json`` (shortest repr)."""
+        return {
+            "observer": self.observer,
+            "names": list(self.names),
+            "values": [float(v) for v in self.values],
+        }
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> ObserverState:
+        """Inverse of :meth:`to_dict`; a missing or unknown key is a ParameterError."""
+        keys = {"observer", "names", "values"}
+        if not isinstance(data, Mapping) or set(data) != keys:
+            got = sorted(data) if isinstance(data, Mapping) else type(data).__name__
+            raise ParameterError(
+                f"ObserverState: needs exactly the keys {sorted(keys)} (got {got})"
+            )
+        values = data["values"]
+        if not isinstance(values, Sequence) or any(
+            isinstance(v, bool) or not isinstance(v, int | float) for v in values
+        ):
+            raise ParameterError(
+                f"ObserverState.values: must be a list of numbers (got {values!r})"
+            )
+        return cls(str(data["observer"]), tuple(str(n) for n in data["names"]), np.array(values))
+
+
+@dataclass(frozen=True)
+class ObserverTrace:
+    """Result of :meth:`run`: one value per sample.
+
+    Attributes
+    ----------
+    F_hat : ndarray, shape (n,)
+        Friction estimate at each sample, N·m or N.
+    w_hat : ndarray, shape (n,) or None
+        Velocity estimate, rad/s or m/s; None for Friedland–Park (it has none).
+    parameters : mapping of str to ndarray, shape (n,)
+        Each estimated term in force units: coulomb levels N·m or N, viscous N·m·s/rad or
+        N·s/m, offset N·m or N.
+    """
+
+    F_hat: np.ndarray
+    w_hat: np.ndarray | None
+    parameters: Mapping[str, np.ndarray]
+
+
+class MultiParameterSettings(Params):
+    J: float = Field(gt=0, description="observer inertia, kg·m² or kg (> 0)")
+    K: float = Field(gt=0, description="velocity-observer gain, 1/s (> 0)")
+    gamma: tuple[float, ...] = Field(description="adaptation gains, one per term (> 0)")
+    Ts: float = Field(gt=0, description="sample time, s (> 0)")
+    terms: tuple[str, ...]
+    theta0: tuple[float, ...] = Field(description="initial estimates, force units")
+    w_hat0: float = Field(description="initial velocity estimate, rad/s or m/s")
+
+    @model_validator(mode="after")
+    def _check(self) -> MultiParameterSettings:
+        allowed = ", ".join(REGRESSOR_TERMS)
+        terms = self.terms
+        unknown = [t for t in terms if t not in CODES]
+        if not terms or unknown or len(set(terms)) != len(terms):
+            why = "unknown " + ", ".join(unknown) if unknown else "empty or repeated"
+            raise ValueError(f"terms: {why} (got {terms!r}); allowed, each once: {allowed}")
+        if "coulomb" in terms and ({"coulomb_positive", "coulomb_negative"} & set(terms)):
+            raise ValueError(
+                f"terms: coulomb cannot be combined with coulomb_positive/coulomb_negative, "
+                f"they are not separable (got {terms!r}); allowed, each once: {allowed}"
+            )
+        for name, values in (("gamma", self.gamma), ("theta0", self.theta0)):
+            if len(values) != len(terms):
+                raise ValueError(f"{name}: needs one value per term {terms!r} (got {values!r})")
+        if any(g <= 0 for g in self.gamma):
+            raise ValueError(f"gamma: every gain must be > 0 (got {self.gamma!r})")
+        return self
+
+
+class FriedlandParkSettings(Params):
+    J: float = Field(gt=0, description="observer inertia, kg·m² or kg (> 0)")
+    k: float = Field(gt=0, description="gain of g(w) = k|w|^mu (> 0)")
+    mu: float = Field(ge=1, description="exponent of g(w) = k|w|^mu (>= 1)")
+    Ts: float = Field(gt=0, description="sample time, s (> 0)")
+    a_c_hat0: float = Field(description="initial estimate, rad/s² or m/s²")
+
+
+def build_settings(
+    cls: type[Params], owner: str, rename: Mapping[str, str] | None = None, **values: Any
+) -> Any:
+    """Build a settings object; its errors name the public class and its argument
+    (``owner.field``; ``rename`` maps a settings field to the argument's name)."""
+    try:
+        return cls(**values)
+    except ParameterError as exc:
+        message = str(exc).replace(cls.__name__, owner)
+        # A model validator's error reads "owner: field: why"; make it "owner.field: why".
+        message = re.sub(rf"{owner}: (\w+): ", rf"{owner}.\1: ", message)
+        for field, argument in (rename or {}).items():
+            message = message.replace(f"{owner}.{field}", f"{owner}.{argument}")
+        raise ParameterError(message) from None
+
+
+def per_term(value: Any, n: int) -> tuple[Any, ...]:
+    """A scalar repeated once per term, or a sequence (length checked by the settings)."""
+    if isinstance(value, str | bytes) or not np.iterable(value):
+        return (value,) * n
+    return tuple(np.asarray(value, dtype=object).ravel().tolist())
+
+
+class StreamingObserverBase:
+    """Shared machinery: state array, step, run, save/restore (not public)."""
+
+    observer: ClassVar[str]
+    _state_names: tuple[str, ...]
+    _state: np.ndarray
+    _initial: np.ndarray
+    _speed_limit: float
+
+    def reset(self) -> None:
+        """Back to the initial state (before the first sample)."""
+        self._state = self._initial.copy()
+
+    @property
+    def state(self) -> ObserverState:
+        """Snapshot of the state; assign one back to restore it exactly."""
+        return ObserverState(self.observer, self._state_names, self._state)
+
+    @state.setter
+    def state(self, value: ObserverState) -> None:
+        if not isinstance(value, ObserverState):
+            raise ParameterError(f"state: must be an ObserverState (got {type(value).__name__})")
+        if value.observer != self.observer or value.names != self._state_names:
+            raise ParameterError(
+                f"state: belongs to a {value.observer} observer with {list(value.names)}; this "
+                f"{self.observer} observer needs {list(self._state_names)}"
+            )
+        self._state = np.array(value.values, dtype=np.float64)
+
+    @property
+    def speed_limit(self) -> float:
+        """Largest ``|w|`` a sample may have (rad/s or m/s) for the discretisation's limit;
+        ``inf`` where the limit does not depend on the speed."""
+        return self._speed_limit
+
+    def _check_sample(self, w: float, u: float, where: str) -> None:
+        for name, value in (("w", w), ("u", u)):
+            if not math.isfinite(value):
+                raise ParameterError(f"{name}: must be finite{where} (got {value!r})")
+        if abs(w) > self._speed_limit:
+            raise ParameterError(
+                f"w: |w| = {abs(w):.6g}{where} exceeds the speed limit {self._speed_limit:.6g} "
+                f"of the discretisation: {self._speed_limit_reason(abs(w))}"
+            )
+
+    def _speed_limit_reason(self, speed: float) -> str:
+        raise NotImplementedError
+
+    def _arrays(self, w: Any, u: Any) -> tuple[np.ndarray, np.ndarray]:
+        w = np.ascontiguousarray(w, dtype=np.float64)
+        u = np.ascontiguousarray(u, dtype=np.float64)
+        if w.ndim != 1 or u.shape != w.shape:
+            raise ParameterError(
+                f"w, u: must be 1-D arrays of the same length (got shapes {w.shape}, {u.shape})"
+            )
+        return w, u
+
+    def _refused(self, w: np.ndarray, u: np.ndarray, index: int) -> ParameterError:
+        try:
+            self._check_sample(float(w[index]), float(u[index]), f" at sample {index}")
+        except ParameterError as exc:
+            return exc
+        raise AssertionError("the kernel refused a sample the Python check accepts")
+
+
+def check_K(owner: str, K: float, Ts: float) -> None:
+    if K * Ts > K_TS_LIMIT:
+        raise ParameterError(
+            f"{owner}.K: K·Ts = {K * Ts:.6g} exceeds {K_TS_LIMIT:g}, the limit of the "
+            f"discretisation (the discrete pole of the velocity-error mode turns negative "
+            f"real); use Ts <= {K_TS_LIMIT / K:.6g} s or K <= {K_TS_LIMIT / Ts:.6g}"
+        )
