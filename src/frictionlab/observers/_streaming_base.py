@@ -15,18 +15,9 @@ import numpy as np
 from pydantic import Field, model_validator
 
 from frictionlab._params import ParameterError, Params
-from frictionlab.observers import _streaming_kernels as kern
 
 REGRESSOR_TERMS = ("coulomb", "coulomb_positive", "coulomb_negative", "viscous", "offset")
 """Regressor terms: ``sgn(w)``, ``[w > 0]``, ``-[w < 0]``, ``w``, ``1``."""
-
-CODES = {
-    "coulomb": kern.CODE_COULOMB,
-    "coulomb_positive": kern.CODE_COULOMB_POSITIVE,
-    "coulomb_negative": kern.CODE_COULOMB_NEGATIVE,
-    "viscous": kern.CODE_VISCOUS,
-    "offset": kern.CODE_OFFSET,
-}
 
 K_TS_LIMIT = 2.0
 """Largest ``K·Ts``: beyond it the discrete pole of the ``e_w`` mode turns negative real."""
@@ -137,7 +128,7 @@ class MultiParameterSettings(Params):
     def _check(self) -> MultiParameterSettings:
         allowed = ", ".join(REGRESSOR_TERMS)
         terms = self.terms
-        unknown = [t for t in terms if t not in CODES]
+        unknown = [t for t in terms if t not in REGRESSOR_TERMS]
         if not terms or unknown or len(set(terms)) != len(terms):
             why = "unknown " + ", ".join(unknown) if unknown else "empty or repeated"
             raise ValueError(f"terms: {why} (got {terms!r}); allowed, each once: {allowed}")
@@ -192,6 +183,7 @@ class StreamingObserverBase:
     _state_names: tuple[str, ...]
     _state: np.ndarray
     _initial: np.ndarray
+    _snapshot_index: np.ndarray
     _speed_limit: float
 
     def reset(self) -> None:
@@ -201,7 +193,7 @@ class StreamingObserverBase:
     @property
     def state(self) -> ObserverState:
         """Snapshot of the state; assign one back to restore it exactly."""
-        return ObserverState(self.observer, self._state_names, self._state)
+        return ObserverState(self.observer, self._state_names, self._state[self._snapshot_index])
 
     @state.setter
     def state(self, value: ObserverState) -> None:
@@ -212,7 +204,9 @@ class StreamingObserverBase:
                 f"state: belongs to a {value.observer} observer with {list(value.names)}; this "
                 f"{self.observer} observer needs {list(self._state_names)}"
             )
-        self._state = np.array(value.values, dtype=np.float64)
+        state = np.zeros_like(self._initial)
+        state[self._snapshot_index] = value.values
+        self._state = state
 
     @property
     def speed_limit(self) -> float:

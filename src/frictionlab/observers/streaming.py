@@ -25,7 +25,6 @@ import numpy as np
 from frictionlab._params import ParameterError
 from frictionlab.observers import _streaming_kernels as kern
 from frictionlab.observers._streaming_base import (
-    CODES,
     GAMMA_TS2_LIMIT,
     K_TS_LIMIT,
     REGRESSOR_TERMS,
@@ -117,8 +116,11 @@ class StreamingMultiParameterObserver(StreamingObserverBase):
 
     def _setup(self, owner, J, K, gamma, Ts, terms, theta0_accel, w_hat0, gamma_name="gamma"):
         self._J, self._K, self._Ts, self._terms = float(J), float(K), float(Ts), tuple(terms)
-        self._gamma = np.array(gamma, dtype=np.float64)
-        self._codes = np.array([CODES[t] for t in terms], dtype=np.int64)
+        self._term_gamma = dict(zip(self._terms, map(float, gamma), strict=True))
+        # The kernel's five slots in REGRESSOR_TERMS order; absent terms have gain 0.
+        self._slots = np.array([REGRESSOR_TERMS.index(t) for t in terms], dtype=np.int64)
+        self._gamma = np.zeros(kern.N_SLOTS)
+        self._gamma[self._slots] = gamma
         self._inv_J = 1.0 / self._J
         self._gamma_name = gamma_name
         check_K(owner, K, Ts)
@@ -132,21 +134,22 @@ class StreamingMultiParameterObserver(StreamingObserverBase):
                 f"or {label} <= {GAMMA_TS2_LIMIT / Ts**2:.6g}"
             )
         if "viscous" in terms:
-            g_v = self._gamma[terms.index("viscous")]
+            g_v = self._term_gamma["viscous"]
             self._speed_limit = math.sqrt((GAMMA_TS2_LIMIT / Ts**2 - bounded) / g_v)
         else:
             self._speed_limit = math.inf
-        names = ["w_prev", "u_prev", "started", "w_hat"]
-        names += self._theta_names()
-        self._state_names = tuple(names)
-        self._initial = np.array([0.0, 0.0, 0.0, w_hat0, *theta0_accel], dtype=np.float64)
+        self._state_names = ("w_prev", "u_prev", "started", "w_hat", *self._theta_names())
+        self._snapshot_index = np.concatenate([np.arange(kern.S_THETA), kern.S_THETA + self._slots])
+        self._initial = np.zeros(kern.N_MULTI_STATE)
+        self._initial[kern.S_W_HAT] = w_hat0
+        self._initial[kern.S_THETA + self._slots] = theta0_accel
         self.reset()
 
     def _theta_names(self) -> list[str]:
         return [f"theta_{t}" for t in self._terms]
 
     def _bounded_gamma_sum(self) -> float:
-        g = dict(zip(self._terms, self._gamma, strict=True))
+        g = self._term_gamma
         level = max(
             g.get("coulomb", 0.0), g.get("coulomb_positive", 0.0), g.get("coulomb_negative", 0.0)
         )
@@ -160,7 +163,7 @@ class StreamingMultiParameterObserver(StreamingObserverBase):
 
     def _speed_limit_reason(self, speed: float) -> str:
         bounded = self._bounded_gamma_sum()
-        g_v = self._gamma[self._terms.index("viscous")]
+        g_v = self._term_gamma["viscous"]
         s = bounded + g_v * speed**2
         return (
             f"phi'Gamma phi·Ts² = {s * self._Ts**2:.6g} > {GAMMA_TS2_LIMIT:g}; at this speed "
@@ -176,13 +179,13 @@ class StreamingMultiParameterObserver(StreamingObserverBase):
     @property
     def estimates(self) -> dict[str, float]:
         """Current estimates in force units (N·m or N; viscous N·m·s/rad or N·s/m)."""
-        theta = self._state[kern.S_X + 1 :]
+        theta = self._state[kern.S_THETA + self._slots]
         return {t: float(self._J * v) for t, v in zip(self._terms, theta, strict=True)}
 
     @property
     def w_hat(self) -> float:
         """Current velocity estimate, rad/s or m/s."""
-        return float(self._state[kern.S_X])
+        return float(self._state[kern.S_W_HAT])
 
     def step(self, w: float, u: float) -> float:
         """Take one sample: velocity ``w`` (rad/s or m/s), input ``u`` (N·m or N).
@@ -195,7 +198,7 @@ class StreamingMultiParameterObserver(StreamingObserverBase):
         w, u = float(w), float(u)
         self._check_sample(w, u, "")
         return kern.multi_parameter_step(
-            self._state, self._codes, self._gamma, self._K, self._J, self._inv_J, self._Ts, w, u
+            self._state, self._gamma, self._K, self._J, self._inv_J, self._Ts, w, u
         )
 
     def run(self, w: Any, u: Any) -> ObserverTrace:
@@ -210,8 +213,8 @@ class StreamingMultiParameterObserver(StreamingObserverBase):
         F, w_hat, theta = np.empty(n), np.empty(n), np.empty((m, n))
         state = self._state.copy()
         bad = kern.multi_parameter_run(
-            state, self._codes, self._gamma, self._K, self._J, self._inv_J, self._Ts,
-            self._speed_limit, w, u, F, w_hat, theta,
+            state, self._gamma, self._K, self._J, self._inv_J, self._Ts, self._speed_limit,
+            self._slots, w, u, F, w_hat, theta,
         )  # fmt: skip
         if bad >= 0:
             raise self._refused(w, u, bad)
@@ -273,7 +276,7 @@ class StreamingAdaptiveObserver(StreamingMultiParameterObserver):
     @property
     def a_c_hat(self) -> float:
         """Current estimate of the Coulomb coefficient ``a_c = Fc/J``, rad/s² or m/s²."""
-        return float(self._state[kern.S_X + 1])
+        return float(self._state[kern.S_THETA])  # slot 0: coulomb
 
 
 class StreamingFriedlandPark(StreamingObserverBase):
@@ -319,6 +322,7 @@ class StreamingFriedlandPark(StreamingObserverBase):
         else:
             self._speed_limit = (K_TS_LIMIT / (s.k * s.mu * s.Ts)) ** (1.0 / (s.mu - 1.0))
         self._state_names = ("w_prev", "u_prev", "started", "a_c_hat")
+        self._snapshot_index = np.arange(4)
         self._initial = np.array([0.0, 0.0, 0.0, s.a_c_hat0], dtype=np.float64)
         self.reset()
 
@@ -337,12 +341,12 @@ class StreamingFriedlandPark(StreamingObserverBase):
     @property
     def estimates(self) -> dict[str, float]:
         """Current estimate ``{"coulomb": J a_c_hat}``, N·m or N."""
-        return {"coulomb": float(self._J * self._state[kern.S_X])}
+        return {"coulomb": float(self._J * self._state[kern.S_A_C_HAT])}
 
     @property
     def a_c_hat(self) -> float:
         """Current estimate of ``a_c = Fc/J``, rad/s² or m/s²."""
-        return float(self._state[kern.S_X])
+        return float(self._state[kern.S_A_C_HAT])
 
     def step(self, w: float, u: float) -> float:
         """Take one sample ``w`` (rad/s or m/s), ``u`` (N·m or N); returns ``F_hat``, N·m or N."""
