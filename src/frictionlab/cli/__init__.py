@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import typer
 
-from frictionlab.cli import analysis, reproduce, simulate
+from frictionlab.cli import analysis, estimate, reproduce, simulate
 
 __all__ = ["app", "main"]
 
@@ -22,6 +22,7 @@ app = typer.Typer(
 simulate.register(app)
 analysis.register(app)
 reproduce.register(app)
+estimate.register(app)
 
 
 def main() -> None:

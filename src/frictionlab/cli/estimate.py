@@ -1,0 +1,194 @@
+"""CLI command ``estimate``: friction from a measured log (least squares and observers)."""
+
+from __future__ import annotations
+
+import warnings
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from frictionlab.cli.simulate import _check_out, _fail, _staged_out
+
+__all__ = ["register"]
+
+
+def _parse_gamma(text: str | None) -> dict[str, float] | None:
+    if text is None:
+        return None
+    out = {}
+    for item in (s.strip() for s in text.split(",") if s.strip()):
+        term, sep, value = item.partition("=")
+        try:
+            out[term.strip()] = float(value)
+        except ValueError:
+            sep = ""
+        if not sep:
+            raise _fail(f"--gamma: {item!r} is not TERM=NUMBER (e.g. coulomb=25,viscous=3000)")
+    return out
+
+
+def _print_summary(result, out: Path) -> None:
+    axis = result.log.axis
+    log = result.log
+    typer.echo(
+        f"{log.path.name}: {log.n_samples} samples, Ts = {log.sample_time:.6g} s, "
+        f"{axis.kind} axis; {result.derivatives.method} derivatives, cut-off "
+        f"{result.derivatives.cutoff:.4g} Hz"
+    )
+    for repair in log.repairs:
+        typer.echo(f"  repair: {repair}")
+    terms = ["inertia", "coulomb", "coulomb_positive", "coulomb_negative", "viscous", "offset"]
+    estimates = result.estimates
+    shown = [t for t in terms if any(t in e for e in estimates.values())]
+    typer.echo(
+        f"{'method':18s}"
+        + "".join(f"{t + ' [' + axis.unit(t) + ']':>26s}" for t in shown)
+        + f"{'force error':>13s}"
+    )
+    for method, values in estimates.items():
+        cells = []
+        for t in shown:
+            e = values.get(t)
+            if e is None:
+                cells.append(f"{'–':>26s}")
+            else:
+                std = "n/a" if e.std is None else f"{e.std:.3g}"
+                cells.append(f"{f'{e.value:.6g} ± {std}':>26s}")
+        typer.echo(f"{method:18s}" + "".join(cells) + f"{100 * result.errors[method]:>12.2f}%")
+    ls = result.least_squares
+    typer.echo(
+        f"least squares: condition number {ls.condition_number:.4g}, {ls.samples} rows "
+        f"(decimation {ls.decimation}); observers' J = {result.inertia:.6g} {axis.inertia}"
+    )
+    typer.echo(
+        "(least squares: ± 1 std; observers: mean ± std over the last "
+        f"{100 * result.settings['observers']['tail_fraction']:.0f} % of the log)"
+    )
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``estimate`` to ``app``."""
+
+    @app.command()
+    def estimate(
+        log_file: Annotated[Path, typer.Argument(metavar="LOG", help="CSV (header row) or .mat.")],
+        columns: Annotated[
+            str,
+            typer.Option(
+                "--columns",
+                help="time=NAME,position=NAME|velocity=NAME,input=NAME (the log's names).",
+            ),
+        ],
+        input_gain: Annotated[
+            float, typer.Option("--input-gain", help="u = gain · input column (e.g. N/V).")
+        ] = 1.0,
+        inertia: Annotated[
+            float | None,
+            typer.Option("--inertia", help="Known J (kg·m² or kg); default: identified."),
+        ] = None,
+        observers: Annotated[
+            str,
+            typer.Option(
+                "--observers",
+                help="Comma-separated: adaptive,multi-parameter,friedland-park, or none.",
+            ),
+        ] = "adaptive,multi-parameter,friedland-park",
+        axis: Annotated[str, typer.Option("--axis", help="rotary (rad, N·m) or linear (m, N).")] = (
+            "rotary"
+        ),
+        terms: Annotated[
+            str,
+            typer.Option(
+                "--terms",
+                help="Friction terms: coulomb (or coulomb_positive,coulomb_negative), viscous, "
+                "offset.",
+            ),
+        ] = "coulomb,viscous,offset",
+        differentiation: Annotated[
+            str, typer.Option("--differentiation", help="butterworth or savgol.")
+        ] = "butterworth",
+        cutoff: Annotated[
+            float | None, typer.Option("--cutoff", help="Low-pass cut-off, Hz (default fs/10).")
+        ] = None,
+        window: Annotated[
+            int | None, typer.Option("--window", help="Savitzky–Golay window (odd), samples.")
+        ] = None,
+        polyorder: Annotated[int, typer.Option("--polyorder", help="Savitzky–Golay degree.")] = 3,
+        decimation: Annotated[
+            int | None,
+            typer.Option("--decimation", help="Least-squares decimation (default fs/cut-off)."),
+        ] = None,
+        deadband: Annotated[
+            float, typer.Option("--deadband", help="Least squares ignores |q'| <= this.")
+        ] = 0.0,
+        settling_time: Annotated[
+            float | None,
+            typer.Option(
+                "--settling-time", help="Observers' settling time, s (default 5 % of the log)."
+            ),
+        ] = None,
+        K: Annotated[float | None, typer.Option("--K", help="Observer gain K, 1/s.")] = None,
+        L: Annotated[float | None, typer.Option("--L", help="Adaptation gain L, 1/s².")] = None,
+        gamma: Annotated[
+            str | None,
+            typer.Option("--gamma", help="Multi-parameter gains, e.g. coulomb=25,viscous=3000."),
+        ] = None,
+        fp_k: Annotated[float | None, typer.Option("--fp-k", help="Friedland–Park k.")] = None,
+        fp_mu: Annotated[float, typer.Option("--fp-mu", help="Friedland–Park μ (>= 1).")] = 1.0,
+        drop_duplicates: Annotated[
+            bool, typer.Option("--drop-duplicates", help="Drop rows that repeat the previous one.")
+        ] = False,
+        time_tolerance: Annotated[
+            float,
+            typer.Option("--time-tolerance", help="Allowed time-step deviation, fraction of Ts."),
+        ] = 0.01,
+        out: Annotated[Path, typer.Option("--out", help="Output folder.")] = Path(
+            "frictionlab-estimate"
+        ),
+        as_json: Annotated[bool, typer.Option("--json", help="Print estimates.json.")] = False,
+    ) -> None:
+        """Estimate friction from a measured log: least squares and the observers.
+
+        Writes into OUT (replaced whole): estimates.json, estimates_over_time.csv and .nc,
+        estimates_over_time.png/.svg and friction_vs_velocity.png/.svg. Exit status 0,
+        2 on bad input.
+        """
+        from frictionlab._params import ParameterError
+        from frictionlab.estimation import ExcitationWarning, estimate_friction
+        from frictionlab.io.estimates import write_estimate_files
+        from frictionlab.io.logs import LogError, read_log
+        from frictionlab.plotting.estimates import save_estimate_figures
+
+        chosen = [] if observers.strip() == "none" else [
+            o.strip() for o in observers.split(",") if o.strip()
+        ]  # fmt: skip
+        gains = _parse_gamma(gamma)
+        _check_out(out)
+        try:
+            log = read_log(
+                log_file, columns, input_gain=input_gain, axis=axis,
+                drop_duplicates=drop_duplicates, time_tolerance=time_tolerance,
+            )  # fmt: skip
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always", ExcitationWarning)
+                result = estimate_friction(
+                    log, inertia=inertia, terms=tuple(t.strip() for t in terms.split(",")),
+                    observers=tuple(chosen), method=differentiation, cutoff=cutoff,
+                    window=window, polyorder=polyorder, decimation=decimation,
+                    deadband=deadband, settling_time=settling_time, K=K, L=L, gamma=gains,
+                    fp_k=fp_k, fp_mu=fp_mu,
+                )  # fmt: skip
+        except (LogError, ParameterError) as exc:
+            raise _fail(str(exc)) from None
+        for w in caught:
+            if issubclass(w.category, ExcitationWarning):
+                typer.echo(f"warning: {w.message}", err=True)
+        with _staged_out(out) as staging:
+            files = write_estimate_files(result, staging)
+            files += save_estimate_figures(result, staging)
+        if as_json:
+            typer.echo((out / "estimates.json").read_text(encoding="utf-8"), nl=False)
+            return
+        _print_summary(result, out)
+        typer.echo(f"wrote {', '.join(str(out / p.name) for p in files)}")

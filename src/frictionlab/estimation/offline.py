@@ -1,0 +1,262 @@
+"""The streaming observers run offline over a log, with gains derived from the log.
+
+Default gains (each can be overridden):
+
+* a settling time ``T = 5 %`` of the log's duration, ``ζ = 1`` and ``ωn = 6/T`` by
+  (66), then ``K = 2ζωn`` (63) and ``L = ωn²`` (62) for the paper's observer;
+* the multi-parameter observer gets the same ``K``, and per term
+  ``Γ_j = L / mean(φ_j(w)²)`` over the log: the error system of term ``j`` alone,
+  ``e'' + K e' + Γ_j φ_j² e = 0``, then has on average the paper's characteristic
+  polynomial ``s² + K s + L`` (for ``sgn`` and the offset ``φ² = 1`` and ``Γ = L``; the
+  viscous gain is scaled by the mean square speed);
+* Friedland–Park with ``μ = 1`` (its error ``e' = −k e`` (59) then decays at a rate
+  independent of the speed and has no speed limit) and ``k = 4/T`` (2 % in ``T``).
+
+Why 5 %: on EMPS (24.8 s, 7 reversals) it is the shortest settling time at which the
+multi-parameter estimates are steady over the last 20 % of the log; shorter settling
+times follow the force ripple, longer ones have not converged by then
+(``docs/measured-data.md``). Each observer's estimate is summarised over the last
+``tail_fraction`` (20 %) of the log: ``value`` the mean, ``std`` the standard deviation.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from frictionlab._params import ParameterError
+from frictionlab.estimation.least_squares import friction_regressor
+
+__all__ = [
+    "OBSERVER_KEYS",
+    "OBSERVERS",
+    "ObserverGains",
+    "ObserverRun",
+    "default_gains",
+    "run_observer",
+]
+
+OBSERVERS = ("adaptive", "multi-parameter", "friedland-park")
+"""Observer names as the command line takes them."""
+OBSERVER_KEYS = {
+    "adaptive": "adaptive",
+    "multi-parameter": "multi_parameter",
+    "friedland-park": "friedland_park",
+}
+"""Observer name -> key in ``estimates.json``."""
+SETTLING_FRACTION = 0.05
+"""Default settling time of the observers as a fraction of the log's duration."""
+
+
+@dataclass(frozen=True)
+class ObserverGains:
+    """Gains of the three observers (see the module docs for the defaults).
+
+    Attributes
+    ----------
+    settling_time : float
+        s; the design target of (62)–(63), (66).
+    K : float
+        1/s.
+    L : float
+        1/s².
+    gamma : dict
+        Term -> adaptation gain of the multi-parameter observer (1/s² over the square of
+        the regressor's unit).
+    fp_k : float
+        Friedland–Park gain ``k``.
+    fp_mu : float
+        Friedland–Park exponent ``μ``.
+    """
+
+    settling_time: float
+    K: float
+    L: float
+    gamma: dict[str, float]
+    fp_k: float
+    fp_mu: float
+
+    def as_dict(self) -> dict:
+        """Plain dict for the outputs."""
+        return {
+            "settling_time_s": self.settling_time,
+            "K_per_s": self.K,
+            "L_per_s2": self.L,
+            "gamma": dict(self.gamma),
+            "friedland_park_k": self.fp_k,
+            "friedland_park_mu": self.fp_mu,
+        }
+
+
+def default_gains(
+    duration: float,
+    velocity: NDArray[np.float64],
+    terms: tuple[str, ...],
+    *,
+    settling_time: float | None = None,
+    K: float | None = None,
+    L: float | None = None,
+    gamma: dict[str, float] | None = None,
+    fp_k: float | None = None,
+    fp_mu: float = 1.0,
+) -> ObserverGains:
+    """Observer gains for a log; every argument given overrides its default.
+
+    Parameters
+    ----------
+    duration : float
+        Length of the log, s.
+    velocity : ndarray, shape (n,)
+        The velocity the observers will see (for the mean squares of the regressors).
+    terms : tuple of str
+        The multi-parameter observer's terms.
+    settling_time : float, optional
+        s, > 0; default 5 % of ``duration``.
+    K, L, gamma, fp_k, fp_mu : optional
+        Overrides (K 1/s, L 1/s², gamma per term, Friedland–Park k and μ).
+
+    Raises
+    ------
+    ParameterError
+        A non-finite or non-positive settling time, or a gamma for a term not in ``terms``.
+    """
+    if settling_time is None:
+        settling_time = SETTLING_FRACTION * duration
+    if not (math.isfinite(settling_time) and settling_time > 0):
+        raise ParameterError(
+            f"--settling-time must be a finite number > 0 s; got {settling_time!r}"
+        )
+    wn = 6.0 / settling_time  # (66) with zeta = 1
+    K = 2.0 * wn if K is None else float(K)
+    L = wn**2 if L is None else float(L)
+    chosen = {}
+    for term in terms:
+        mean_square = float(np.mean(friction_regressor(velocity, term) ** 2))
+        chosen[term] = L / mean_square if mean_square > 0 else L
+    for term, value in (gamma or {}).items():
+        if term not in terms:
+            raise ParameterError(
+                f"--gamma: {term!r} is not a term of the model ({', '.join(terms)})"
+            )
+        chosen[term] = float(value)
+    fp_k = 4.0 / settling_time if fp_k is None else float(fp_k)
+    return ObserverGains(settling_time, K, L, chosen, fp_k, float(fp_mu))
+
+
+@dataclass(frozen=True, eq=False)
+class ObserverRun:
+    """What is kept of one observer's run over a log.
+
+    Attributes
+    ----------
+    name : str
+        ``"adaptive"``, ``"multi-parameter"`` or ``"friedland-park"``.
+    values, spread : dict
+        Term -> mean and standard deviation of the estimate over the tail, force units.
+    final : dict
+        Term -> the estimate at the last sample.
+    series : dict
+        Term -> estimate every ``stride``-th sample, shape (ceil(n/stride),); and
+        ``"F_hat"``, the friction estimate.
+    online_error : float
+        Relative RMS of ``u − (J q'' + F_hat)`` over the samples used, the estimate as it
+        evolved.
+    settings : dict
+    """
+
+    name: str
+    values: dict[str, float]
+    spread: dict[str, float]
+    final: dict[str, float]
+    series: dict[str, NDArray[np.float64]]
+    online_error: float
+    settings: dict = field(default_factory=dict)
+
+    def friction(self, velocity: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Friction of the observer's final model (the tail means) at ``velocity``."""
+        v = np.asarray(velocity, dtype=np.float64)
+        out = np.zeros_like(v)
+        for term, value in self.values.items():
+            out += value * friction_regressor(v, term)
+        return out
+
+
+def run_observer(
+    name: str,
+    velocity: NDArray[np.float64],
+    acceleration: NDArray[np.float64],
+    u: NDArray[np.float64],
+    sample_time: float,
+    inertia: float,
+    gains: ObserverGains,
+    *,
+    terms: tuple[str, ...],
+    window: slice,
+    stride: int,
+    tail_fraction: float = 0.2,
+) -> ObserverRun:
+    """Run one streaming observer over the whole log and summarise it.
+
+    Parameters
+    ----------
+    name : str
+        One of :data:`OBSERVERS`.
+    velocity, acceleration, u : ndarray, shape (n,)
+    sample_time : float
+        s.
+    inertia : float
+        The observers' ``J``.
+    gains : ObserverGains
+    terms : tuple of str
+        The multi-parameter observer's terms.
+    window : slice
+        The samples free of filter transients (for the tail and the errors).
+    stride : int
+        Keep every ``stride``-th sample of the estimates.
+    tail_fraction : float
+        Fraction of the log, at its end, over which the estimates are summarised.
+
+    Raises
+    ------
+    ParameterError
+        Unknown observer, or gains the discretisation refuses (from the observer).
+    """
+    from frictionlab.observers import (
+        StreamingAdaptiveObserver,
+        StreamingFriedlandPark,
+        StreamingMultiParameterObserver,
+    )
+
+    if name == "adaptive":
+        observer = StreamingAdaptiveObserver(J=inertia, K=gains.K, L=gains.L, Ts=sample_time)
+        settings = {"J": inertia, "K": gains.K, "L": gains.L}
+    elif name == "multi-parameter":
+        gamma = [gains.gamma[t] for t in terms]
+        observer = StreamingMultiParameterObserver(
+            J=inertia, K=gains.K, gamma=gamma, Ts=sample_time, terms=terms
+        )
+        settings = {"J": inertia, "K": gains.K, "gamma": dict(gains.gamma), "terms": list(terms)}
+    elif name == "friedland-park":
+        observer = StreamingFriedlandPark(J=inertia, k=gains.fp_k, mu=gains.fp_mu, Ts=sample_time)
+        settings = {"J": inertia, "k": gains.fp_k, "mu": gains.fp_mu}
+    else:
+        raise ParameterError(
+            f"--observers: unknown observer {name!r}; allowed: {', '.join(OBSERVERS)}"
+        )
+    trace = observer.run(velocity, u)
+    n = len(u)
+    tail = slice(max(window.start, int(round((1.0 - tail_fraction) * n))), window.stop)
+    values, spread, final, series = {}, {}, {}, {}
+    for term, estimate in trace.parameters.items():
+        values[term] = float(np.mean(estimate[tail]))
+        spread[term] = float(np.std(estimate[tail]))
+        final[term] = float(estimate[-1])
+        series[term] = estimate[::stride].copy()
+    series["F_hat"] = trace.F_hat[::stride].copy()
+    residual = u[window] - inertia * acceleration[window] - trace.F_hat[window]
+    online = float(np.sqrt(np.mean(residual**2)) / np.sqrt(np.mean(u[window] ** 2)))
+    settings["tail_fraction"] = tail_fraction
+    return ObserverRun(name, values, spread, final, series, online, settings)

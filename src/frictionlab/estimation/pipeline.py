@@ -1,0 +1,322 @@
+"""Friction from a measured log: derivatives, least squares, the observers, side by side.
+
+:func:`estimate_friction` is what ``frictionlab estimate`` runs:
+
+1. velocity and acceleration from the log (:func:`differentiate`, Butterworth by default);
+2. inverse-model least squares (:func:`identify_least_squares`) with parallel
+   decimation, ``J`` fixed when given;
+3. each requested streaming observer over the whole log, at the log's sample time, with
+   ``J`` the given inertia or the least-squares one and gains from
+   :func:`frictionlab.estimation.offline.default_gains`;
+4. for every method the relative force reconstruction error
+   ``‖u − û‖ / ‖u‖`` with ``û = J q'' + F̂(q')`` and ``F̂`` its final model, on the
+   samples free of filter transients.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from frictionlab._params import ParameterError
+from frictionlab.estimation.derivatives import Derivatives, differentiate
+from frictionlab.estimation.least_squares import (
+    LeastSquaresResult,
+    check_terms,
+    identify_least_squares,
+)
+from frictionlab.estimation.offline import (
+    OBSERVER_KEYS,
+    OBSERVERS,
+    ObserverGains,
+    ObserverRun,
+    default_gains,
+    run_observer,
+)
+from frictionlab.io.logs import MeasuredLog
+
+__all__ = ["MAX_SERIES_POINTS", "MIN_SAMPLES", "Estimate", "FrictionEstimate", "estimate_friction"]
+
+MAX_SERIES_POINTS = 50_000
+"""The estimates over time are kept at most this often (every ``stride``-th sample)."""
+MIN_SAMPLES = 100
+"""Fewest samples :func:`estimate_friction` accepts (filter padding, then the fit)."""
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """One estimated quantity: ``value``, ``std`` (``None``: not determined), ``unit``."""
+
+    value: float
+    std: float | None
+    unit: str
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"value": self.value, "std": self.std, "unit": self.unit}
+
+
+@dataclass(frozen=True, eq=False)
+class FrictionEstimate:
+    """Everything :func:`estimate_friction` found.
+
+    Attributes
+    ----------
+    log : MeasuredLog
+    derivatives : Derivatives
+    least_squares : LeastSquaresResult
+    observers : dict
+        Observer name -> :class:`~frictionlab.estimation.offline.ObserverRun`.
+    inertia : float
+        The ``J`` the observers used (given, or identified).
+    gains : ObserverGains
+    errors : dict
+        Method key -> relative force reconstruction error of its final model.
+    stride : int
+        The estimates over time are every ``stride``-th sample.
+    window : slice
+        Samples used for fitting and errors (the filters' transients left out).
+    warnings : tuple of str
+    settings : dict
+    """
+
+    log: MeasuredLog
+    derivatives: Derivatives
+    least_squares: LeastSquaresResult
+    observers: dict[str, ObserverRun]
+    inertia: float
+    gains: ObserverGains
+    errors: dict[str, float]
+    stride: int
+    window: slice
+    warnings: tuple[str, ...] = ()
+    settings: dict = field(default_factory=dict)
+
+    @property
+    def estimates(self) -> dict[str, dict[str, Estimate]]:
+        """Method key (``least_squares``, ``adaptive``, ...) -> term -> :class:`Estimate`."""
+        axis = self.log.axis
+        ls = self.least_squares
+        out = {
+            "least_squares": {
+                term: Estimate(ls.values[term], _finite_or_none(ls.std[term]), axis.unit(term))
+                for term in ls.values
+            }
+        }
+        for name, run in self.observers.items():
+            out[OBSERVER_KEYS[name]] = {
+                term: Estimate(run.values[term], run.spread[term], axis.unit(term))
+                for term in run.values
+            }
+        return out
+
+    def series(self) -> dict[str, tuple[NDArray[np.float64], str]]:
+        """Name -> (values every ``stride``-th sample, unit): time, motion, input, estimates."""
+        axis, s = self.log.axis, self.stride
+        out = {"t": (self.log.t[::s], "s")}
+        if self.log.position is not None:
+            out["position"] = (self.log.position[::s], axis.position)
+        out["velocity"] = (self.derivatives.velocity[::s], axis.velocity)
+        out["acceleration"] = (self.derivatives.acceleration[::s], axis.acceleration)
+        out["input"] = (self.log.input[::s], axis.force)
+        for name, run in self.observers.items():
+            key = OBSERVER_KEYS[name]
+            for term, values in run.series.items():
+                unit = axis.force if term == "F_hat" else axis.unit(term)
+                out[f"{key}_{term}"] = (values, unit)
+        return out
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-able summary: the log, units, one object per method, diagnostics, settings."""
+        log, axis = self.log, self.log.axis
+        out: dict[str, Any] = {
+            "log": {
+                "file": str(log.path),
+                "samples": log.n_samples,
+                "sample_time_s": log.sample_time,
+                "duration_s": float(log.t[-1] - log.t[0]),
+                "axis": axis.kind,
+                "columns": dict(log.columns),
+                "input_gain": log.input_gain,
+                "repairs": list(log.repairs),
+            },
+            "units": {
+                "inertia": axis.inertia,
+                "coulomb": axis.force,
+                "coulomb_positive": axis.force,
+                "coulomb_negative": axis.force,
+                "viscous": axis.viscous,
+                "offset": axis.force,
+                "position": axis.position,
+                "velocity": axis.velocity,
+                "force": axis.force,
+            },
+        }
+        for method, terms in self.estimates.items():
+            out[method] = {term: e.as_dict() for term, e in terms.items()}
+        ls = self.least_squares
+        out["diagnostics"] = {
+            "least_squares": {
+                "condition_number": _finite_or_none(ls.condition_number),
+                "relative_error_decimated": _finite_or_none(ls.relative_error),
+                "residual_std": ls.residual_std,
+                "rows": ls.samples,
+                "force_reconstruction_error": self.errors["least_squares"],
+            },
+            **{
+                OBSERVER_KEYS[name]: {
+                    "force_reconstruction_error": self.errors[OBSERVER_KEYS[name]],
+                    "force_reconstruction_error_online": run.online_error,
+                    "final": run.final,
+                }
+                for name, run in self.observers.items()
+            },
+        }
+        out["warnings"] = list(self.warnings)
+        out["settings"] = self.settings
+        return out
+
+
+def _finite_or_none(x: float) -> float | None:
+    return float(x) if math.isfinite(x) else None
+
+
+def _relative_rms(residual: NDArray[np.float64], reference: NDArray[np.float64]) -> float:
+    return float(np.sqrt(np.mean(residual**2)) / np.sqrt(np.mean(reference**2)))
+
+
+def estimate_friction(
+    log: MeasuredLog,
+    *,
+    inertia: float | None = None,
+    terms: tuple[str, ...] = ("coulomb", "viscous", "offset"),
+    observers: tuple[str, ...] = OBSERVERS,
+    method: str = "butterworth",
+    cutoff: float | None = None,
+    window: int | None = None,
+    polyorder: int = 3,
+    decimation: int | None = None,
+    deadband: float = 0.0,
+    settling_time: float | None = None,
+    K: float | None = None,
+    L: float | None = None,
+    gamma: dict[str, float] | None = None,
+    fp_k: float | None = None,
+    fp_mu: float = 1.0,
+    tail_fraction: float = 0.2,
+) -> FrictionEstimate:
+    """Identify the friction of a measured log by least squares and by the observers.
+
+    Parameters
+    ----------
+    log : MeasuredLog
+        With an ``input`` column, and a position or a velocity.
+    inertia : float, optional
+        Known ``J`` (kg·m² or kg); ``None`` identifies it by least squares.
+    terms : tuple of str
+        Friction terms of least squares and the multi-parameter observer.
+    observers : tuple of str
+        From :data:`OBSERVERS`; may be empty.
+    method, cutoff, window, polyorder
+        Differentiation (:func:`differentiate`).
+    decimation : int, optional
+        Least-squares parallel decimation; default ``round(fs / fc)`` (10 at 1 kHz and
+        100 Hz, the EMPS authors' factor).
+    deadband : float
+        Least squares leaves out rows with ``|q'|`` at most this.
+    settling_time, K, L, gamma, fp_k, fp_mu
+        Observer gains (:func:`default_gains`).
+    tail_fraction : float
+        In ``(0, 1)``: the observers are summarised over this last part of the log.
+
+    Returns
+    -------
+    FrictionEstimate
+
+    Raises
+    ------
+    ParameterError
+        No input column, too few samples, an out-of-range setting (each message names
+        it and its range), or gains an observer's discretisation refuses.
+    """
+    if log.input is None:
+        raise ParameterError("--columns: input=NAME is required (the drive's input)")
+    if log.n_samples < MIN_SAMPLES:
+        raise ParameterError(
+            f"too few samples: {log.n_samples}; estimation needs at least {MIN_SAMPLES}"
+        )
+    if not (math.isfinite(tail_fraction) and 0 < tail_fraction < 1):
+        raise ParameterError(f"tail fraction must be in (0, 1); got {tail_fraction!r}")
+    terms = check_terms(terms)
+    unknown = [o for o in observers if o not in OBSERVERS]
+    if unknown:
+        raise ParameterError(
+            f"--observers: unknown observer(s) {', '.join(unknown)}; "
+            f"allowed: {', '.join(OBSERVERS)}"
+        )
+    Ts = log.sample_time
+    of = "position" if log.position is not None else "velocity"
+    signal = log.position if log.position is not None else log.velocity
+    d = differentiate(signal, Ts, of=of, method=method, cutoff=cutoff, window=window,
+                      polyorder=polyorder)  # fmt: skip
+    if decimation is None:
+        decimation = max(1, round(1.0 / (d.cutoff * Ts)))
+    n = log.n_samples
+    if 2 * d.border >= n - MIN_SAMPLES // 2:
+        raise ParameterError(
+            f"too few samples: {n}; the filters' transients take {d.border} at each end "
+            f"(raise --cutoff or give a longer log)"
+        )
+    used = slice(d.border, n - d.border)
+    ls = identify_least_squares(
+        d.velocity, d.acceleration, log.input, terms=terms, inertia=inertia,
+        decimation=decimation, border=d.border, deadband=deadband,
+    )  # fmt: skip
+    J = ls.values["inertia"]
+    if not (math.isfinite(J) and J > 0):
+        raise ParameterError(
+            f"least squares found the inertia {J!r}, not > 0: the log does not determine it; "
+            "give --inertia"
+        )
+    duration = float(log.t[-1] - log.t[0])
+    gains = default_gains(duration, d.velocity, terms, settling_time=settling_time, K=K, L=L,
+                          gamma=gamma, fp_k=fp_k, fp_mu=fp_mu)  # fmt: skip
+    stride = max(1, math.ceil(n / MAX_SERIES_POINTS))
+    runs = {}
+    for name in observers:
+        runs[name] = run_observer(
+            name, d.velocity, d.acceleration, log.input, Ts, J, gains, terms=terms,
+            window=used, stride=stride, tail_fraction=tail_fraction,
+        )  # fmt: skip
+    u_used, a_used, v_used = log.input[used], d.acceleration[used], d.velocity[used]
+    errors = {"least_squares": _relative_rms(u_used - ls.predict(v_used, a_used), u_used)}
+    for name, run in runs.items():
+        residual = u_used - J * a_used - run.friction(v_used)
+        errors[OBSERVER_KEYS[name]] = _relative_rms(residual, u_used)
+    settings = {
+        "differentiation": dict(d.settings),
+        "least_squares": {
+            "terms": list(terms),
+            "inertia_fixed": ls.inertia_fixed,
+            "decimation": decimation,
+            "decimation_filter": "Chebyshev I, order 8, 0.05 dB, at 0.8 of the new Nyquist, "
+            "zero phase",
+            "border_samples": d.border,
+            "deadband": deadband,
+        },
+        "observers": {
+            "names": [OBSERVER_KEYS[o] for o in observers],
+            "J": J,
+            "J_source": "given (--inertia)" if inertia is not None else "least squares",
+            "tail_fraction": tail_fraction,
+            "gains": gains.as_dict(),
+        },
+        "series_stride": stride,
+    }
+    return FrictionEstimate(
+        log=log, derivatives=d, least_squares=ls, observers=runs, inertia=J, gains=gains,
+        errors=errors, stride=stride, window=used, warnings=ls.warnings, settings=settings,
+    )  # fmt: skip

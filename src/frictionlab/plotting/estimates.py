@@ -1,0 +1,217 @@
+"""Figures of a friction estimate on a measured log (matplotlib imported lazily).
+
+* :func:`plot_estimates_over_time` — one panel per friction term: every observer's
+  estimate against time, the least-squares value with its ±3σ band, and reference
+  values when given;
+* :func:`plot_friction_map` — friction force against velocity: the measured points
+  ``u − J q''`` (a 2-D histogram above :data:`SCATTER_LIMIT` points), the identified
+  model and each observer's final model.
+
+Every drawn estimate or model line carries a ``gid`` (``estimate-<method>-<term>``,
+``model-<method>``, ``reference-<term>``), which SVG output keeps as the element id, so
+that a figure's content can be checked from its file; SVG text is kept as text.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from frictionlab.plotting.figures import MODE_COLOURS, _pyplot, save_figure
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from frictionlab.estimation.pipeline import FrictionEstimate
+
+__all__ = [
+    "SCATTER_LIMIT",
+    "plot_estimates_over_time",
+    "plot_friction_map",
+    "save_estimate_figures",
+]
+
+SCATTER_LIMIT = 30_000
+"""Above this many samples the measured points are drawn as a 2-D histogram."""
+
+_LABELS = {
+    "least_squares": "least squares",
+    "adaptive": "adaptive (paper)",
+    "multi_parameter": "multi-parameter",
+    "friedland_park": "Friedland–Park",
+}
+_COLOUR = {
+    "adaptive": MODE_COLOURS[1],
+    "multi_parameter": MODE_COLOURS[2],
+    "friedland_park": MODE_COLOURS[3],
+}
+_TERM_NAMES = {
+    "coulomb": "Coulomb level",
+    "coulomb_positive": "Coulomb level, q' > 0",
+    "coulomb_negative": "Coulomb level, q' < 0",
+    "viscous": "viscous coefficient",
+    "offset": "offset",
+}
+
+
+def _terms(result: FrictionEstimate) -> list[str]:
+    seen: list[str] = []
+    for terms in result.estimates.values():
+        seen += [t for t in terms if t != "inertia" and t not in seen]
+    order = list(_TERM_NAMES)
+    return sorted(seen, key=order.index)
+
+
+def plot_estimates_over_time(
+    result: FrictionEstimate, *, reference: Mapping[str, float] | None = None
+) -> Figure:
+    """Each friction term's estimates against time (one panel per term).
+
+    Parameters
+    ----------
+    result : FrictionEstimate
+    reference : mapping, optional
+        Term -> a reference value (e.g. a published identification), drawn dotted.
+    """
+    plt = _pyplot()
+    from frictionlab.estimation.offline import OBSERVER_KEYS
+
+    terms = _terms(result)
+    axis = result.log.axis
+    fig, axes = plt.subplots(len(terms), 1, figsize=(8.0, 2.3 * len(terms) + 0.8), sharex=True,
+                             squeeze=False)  # fmt: skip
+    t = result.log.t[:: result.stride]
+    ls = result.least_squares
+    tail = result.settings["observers"]["tail_fraction"]
+    t_tail = result.log.t[int(round((1.0 - tail) * (result.log.n_samples - 1)))]
+    for ax, term in zip(axes[:, 0], terms, strict=True):
+        if result.observers:
+            ax.axvspan(t_tail, t[-1], color=MODE_COLOURS[4], alpha=0.12, lw=0,
+                       label=f"last {100 * tail:.0f} %: observers' mean, std")  # fmt: skip
+        for name, run in result.observers.items():
+            key = OBSERVER_KEYS[name]
+            if term in run.series:
+                (line,) = ax.plot(t, run.series[term], lw=1.0, color=_COLOUR[key],
+                                  label=_LABELS[key])  # fmt: skip
+                line.set_gid(f"estimate-{key}-{term}")
+        if term in ls.values:
+            value, std = ls.values[term], ls.std[term]
+            (line,) = ax.plot(t[[0, -1]], [value, value], color="black", ls="--", lw=1.2,
+                              label=f"least squares {value:.4g}")  # fmt: skip
+            line.set_gid(f"estimate-least_squares-{term}")
+            if np.isfinite(std):
+                ax.axhspan(value - 3 * std, value + 3 * std, color="0.8", alpha=0.6, lw=0)
+        if reference and term in reference:
+            (line,) = ax.plot(t[[0, -1]], [reference[term]] * 2, color=MODE_COLOURS[0], ls=":",
+                              lw=1.5, label=f"reference {reference[term]:.4g}")  # fmt: skip
+            line.set_gid(f"reference-{term}")
+        ax.set_ylabel(f"{_TERM_NAMES[term]} [{axis.unit(term)}]")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="best", ncol=2)
+        _clip_to_estimates(ax, result, term)
+    axes[-1, 0].set_xlabel("time [s]")
+    fig.suptitle(
+        f"Friction estimates against time: {result.log.path.name}, {axis.kind} axis "
+        f"(observers' J = {result.inertia:.5g} {axis.inertia})",
+        fontsize=10,
+    )
+    fig.tight_layout()
+    return fig
+
+
+def _clip_to_estimates(ax, result: FrictionEstimate, term: str) -> None:
+    """Keep the observers' start-up transient from flattening the picture: y limits from
+    the second half of each estimate and the least-squares value."""
+    values = []
+    for run in result.observers.values():
+        if term in run.series:
+            s = run.series[term]
+            values.append(s[s.size // 2 :])
+    if term in result.least_squares.values:
+        values.append(np.array([result.least_squares.values[term]]))
+    if not values:
+        return
+    stacked = np.concatenate(values)
+    lo, hi = float(stacked.min()), float(stacked.max())
+    pad = 0.25 * (hi - lo) + 0.05 * max(abs(lo), abs(hi), 1e-12)
+    ax.set_ylim(lo - pad, hi + pad)
+
+
+def plot_friction_map(result: FrictionEstimate) -> Figure:
+    """Friction force against velocity: measured points, identified and observers' models."""
+    plt = _pyplot()
+    from frictionlab.estimation.offline import OBSERVER_KEYS
+
+    axis = result.log.axis
+    used = result.window
+    v = result.derivatives.velocity[used]
+    measured = result.log.input[used] - result.inertia * result.derivatives.acceleration[used]
+    fig, ax = plt.subplots(figsize=(7.5, 5.0))
+    if v.size <= SCATTER_LIMIT:
+        ax.plot(v, measured, ".", ms=1.5, color="0.55", alpha=0.5, rasterized=True,
+                label=f"measured u − J q'' ({v.size} samples)", gid="measured-points")  # fmt: skip
+    else:
+        from matplotlib.colors import LogNorm
+
+        lo, hi = np.percentile(measured, [0.1, 99.9])
+        *_, image = ax.hist2d(v, measured, bins=(300, 200), range=[[v.min(), v.max()], [lo, hi]],
+                              cmap="Greys", norm=LogNorm(), rasterized=True)  # fmt: skip
+        image.set_gid("measured-histogram")
+        fig.colorbar(image, ax=ax, label="samples per bin")
+        ax.plot(
+            [], [], "s", color="0.5", label=f"measured u − J q'' ({v.size} samples, 2-D histogram)"
+        )
+    grid = np.concatenate([np.linspace(v.min(), 0.0, 400), np.linspace(0.0, v.max(), 400)])
+    ls = result.least_squares
+    (line,) = ax.plot(grid, ls.friction(grid), color="black", lw=2.0,
+                      label="least squares: " + _model_text(ls.values, axis))  # fmt: skip
+    line.set_gid("model-least_squares")
+    for name, run in result.observers.items():
+        key = OBSERVER_KEYS[name]
+        (line,) = ax.plot(
+            grid,
+            run.friction(grid),
+            color=_COLOUR[key],
+            lw=1.5,
+            ls="--",
+            label=f"{_LABELS[key]} (final): " + _model_text(run.values, axis),
+        )
+        line.set_gid(f"model-{key}")
+    ax.set_xlabel(f"velocity q' [{axis.velocity}]")
+    ax.set_ylabel(f"friction {axis.force_name} [{axis.force}]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="upper left")
+    ax.set_title(
+        f"Friction against velocity: {result.log.path.name}, {axis.kind} axis", fontsize=10
+    )
+    fig.tight_layout()
+    return fig
+
+
+def _model_text(values: Mapping[str, float], axis) -> str:
+    short = {"coulomb": "Fc", "coulomb_positive": "Fc+", "coulomb_negative": "Fc−",
+             "viscous": "Fv", "offset": "off"}  # fmt: skip
+    parts = [f"{short[t]} = {v:.4g}" for t, v in values.items() if t in short]
+    return ", ".join(parts)
+
+
+def save_estimate_figures(
+    result: FrictionEstimate, folder: str | Path, *, reference: Mapping[str, float] | None = None
+) -> list[Path]:
+    """Write ``estimates_over_time`` and ``friction_vs_velocity`` as PNG and SVG into
+    ``folder`` (each file atomically); SVG keeps text as text and the lines' gids."""
+    plt = _pyplot()
+    folder = Path(folder)
+    written = []
+    with plt.rc_context({"svg.fonttype": "none"}):
+        for name, fig in (
+            ("estimates_over_time", plot_estimates_over_time(result, reference=reference)),
+            ("friction_vs_velocity", plot_friction_map(result)),
+        ):
+            for suffix in ("png", "svg"):
+                written.append(save_figure(fig, folder / f"{name}.{suffix}"))
+            plt.close(fig)
+    return written
