@@ -109,7 +109,11 @@ def multi_parameter_update(w_hat, th, g, K, inv_J, Ts, w_m, u_m):
     phi_theta = (th[0] * sg + th[1] * pos) + (th[2] * neg + th[3] * w_m) + th[4]
     s = (g[0] * (sg * sg) + g[1] * pos) + (g[2] * (neg * neg) + g[3] * (w_m * w_m)) + g[4]
     hhs = h * h * s
-    e_m = (w_m - w_hat - h * (u_m * inv_J - phi_theta)) / (1.0 + h * K + hhs)
+    # The reciprocal depends on the inputs only, so it leaves the loop-carried chain
+    # (w_hat, theta) -> e_m -> (w_hat, theta) free of a division; likewise the terms of
+    # the numerator that do not hold the state are summed first.
+    r = 1.0 / (1.0 + h * K + hhs)
+    e_m = ((w_m - h * (u_m * inv_J)) - w_hat + h * phi_theta) * r
     c = Ts * e_m
     th = (
         th[0] - c * (g[0] * sg),
@@ -236,7 +240,7 @@ def friedland_park_update(a_c_hat, k, mu, inv_J, Ts, w_prev, w, u_m):
         G_m = 0.0
     hG = h * G_m
     z = a_c_hat + g_prev
-    z = (z * (1.0 - hG) + Ts * G_m * sg * (u_m * inv_J + g_m * sg)) / (1.0 + hG)
+    z = (z * (1.0 - hG) + Ts * G_m * sg * (u_m * inv_J + g_m * sg)) * (1.0 / (1.0 + hG))
     g_new, _ = _fp_g(k, mu, abs(w))
     return z - g_new, hG
 
