@@ -81,6 +81,8 @@ def read_csv_columns(path: Path, names: list[str]) -> dict[str, NDArray[np.float
         raise LogError(
             f"{path}: missing column(s) {', '.join(missing)} in the header (found: {shown})"
         )
+    if sep is not None:
+        _check_field_counts(path, sep, len(header))
     index = {n: header.index(n) for n in names}
     wanted = sorted(set(index.values()))
     kwargs = {
@@ -103,6 +105,37 @@ def read_csv_columns(path: Path, names: list[str]) -> dict[str, NDArray[np.float
     for name, j in index.items():
         out[name] = frame.iloc[:, wanted.index(j)].to_numpy(dtype=np.float64, copy=True)
     return out
+
+
+def _check_field_counts(path: Path, sep: str, n_fields: int) -> None:
+    """Refuse a row with more or fewer fields than the header (its values would shift).
+
+    pandas does not check rows when it reads only some columns; a count of delimiters and
+    line ends in binary chunks (fast) says whether every line has ``n_fields`` fields, and
+    only when it does not (or blank lines or quotes blur the count) are the lines read one
+    by one to find the first wrong one.
+    """
+    import csv
+
+    delimiter, newline = sep.encode(), b"\n"
+    seps = lines = 0
+    last = b""
+    with path.open("rb") as fh:
+        while chunk := fh.read(1 << 24):
+            seps += chunk.count(delimiter)
+            lines += chunk.count(newline)
+            last = chunk[-1:]
+    if last not in (b"\n", b""):
+        lines += 1  # a last line without its line end
+    if seps == (n_fields - 1) * lines:
+        return
+    with path.open(encoding="utf-8-sig", newline="") as fh:
+        for lineno, row in enumerate(csv.reader(fh, delimiter=sep), start=1):
+            if row and any(cell.strip() for cell in row) and len(row) != n_fields:
+                raise LogError(
+                    f"{path}:{lineno}: {len(row)} fields, the header has {n_fields}; a "
+                    "missing or extra delimiter would shift the values"
+                )
 
 
 def _locate_non_number(path: Path, kwargs: dict, header: list[str], wanted: list[int]) -> LogError:

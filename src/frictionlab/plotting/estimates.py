@@ -152,14 +152,13 @@ def plot_friction_map(result: FrictionEstimate) -> Figure:
     fig, ax = plt.subplots(figsize=(7.5, 5.0))
     if v.size <= SCATTER_LIMIT:
         ax.plot(v, measured, ".", ms=1.5, color="0.55", alpha=0.5, rasterized=True,
-                label=f"measured u − J q'' ({v.size} samples)", gid="measured-points")  # fmt: skip
+                label=f"measured u − J q'' ({v.size} samples)")  # fmt: skip
     else:
         from matplotlib.colors import LogNorm
 
         lo, hi = np.percentile(measured, [0.1, 99.9])
         *_, image = ax.hist2d(v, measured, bins=(300, 200), range=[[v.min(), v.max()], [lo, hi]],
                               cmap="Greys", norm=LogNorm(), rasterized=True)  # fmt: skip
-        image.set_gid("measured-histogram")
         fig.colorbar(image, ax=ax, label="samples per bin")
         ax.plot(
             [], [], "s", color="0.5", label=f"measured u − J q'' ({v.size} samples, 2-D histogram)"
