@@ -123,6 +123,7 @@ def test_first_sample_returns_the_initial_estimate():
     [
         (("coulomb", "coulomb_positive"), "cannot be combined"),
         (("coulomb", "coulomb_negative", "offset"), "cannot be combined"),
+        (("coulomb_positive", "coulomb_negative", "offset"), "offset cannot be combined"),
         (("viscous", "viscous"), "empty or repeated"),
         ((), "empty or repeated"),
         (("stribeck",), "unknown stribeck"),

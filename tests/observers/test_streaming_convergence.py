@@ -293,3 +293,31 @@ def test_friedland_park_follows_its_error_dynamics(coulomb_plant, k, mu):
     # (Measured: 3.5e-5 and 4.3e-5.)
     assert np.max(np.abs(e_a - predicted)) < 2e-4 * (FC / M)
     assert abs(e_a[-1]) < 0.02 * FC / M  # and it did decay
+
+
+def test_offset_and_coulomb_are_not_separated_by_motion_one_way():
+    # The excitation the docs state: with w > 0 throughout, sgn(w) = 1 and the offset's
+    # regressor 1 coincide, so only Fc + offset is observable. With equal gains the
+    # update moves both estimates by the same amount each sample (theta' = -Gamma phi e_w
+    # with phi = (1, 1)): their difference keeps its initial value, here exactly.
+    t = np.arange(150_000) * TS
+    w = 0.2 + 0.15 * np.sin(np.pi * t)
+    u = M * 0.15 * np.pi * np.cos(np.pi * t) + FC + FV * w + OFFSET  # inverse dynamics
+    # wn = 3 rad/s, near the excitation's pi rad/s: the slow (separating) mode has about
+    # the averaged rate lambda_min(Gamma R)/K of the docs' gain guidance, 0.27 1/s here
+    # (coulomb and offset acting as one term of gain 2 wn²); measured 0.15 1/s.
+    wn, w_typ = 3.0, 0.2
+    obs = StreamingMultiParameterObserver(
+        J=M, K=2 * wn, gamma=(wn**2, wn**2 / w_typ**2, wn**2), Ts=TS,
+        terms=("coulomb", "viscous", "offset"), theta0=(5.0, 0.0, 1.0),
+    )  # fmt: skip
+    p = obs.run(w, u).parameters
+    difference = p["coulomb"] - p["offset"]
+    assert np.max(np.abs(difference - 4.0)) < 1e-9  # 5 - 1, to round-off of 1.5e5 updates
+    # The sum and the viscous term are excited (speeds 0.05-0.35 m/s) and converge: after
+    # 120 s at >= 0.15 1/s the initial error (100 %) is below 2e-8. No crossings, and the
+    # samples are exact (inverse dynamics), so what is left is the scheme's bias from the
+    # input's trapezoid error, Ts² |u''| / (12 M) = 1e-6 · 743 / 1141 = 6.5e-7 m/s², 4e-6
+    # of (Fc + offset)/M: tolerance 1e-4 (measured 2.2e-6 and 1.1e-6).
+    assert _late_mean(p["coulomb"] + p["offset"]) == pytest.approx(FC + OFFSET, rel=1e-4)
+    assert _late_mean(p["viscous"]) == pytest.approx(FV, rel=1e-4)

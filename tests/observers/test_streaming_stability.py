@@ -28,7 +28,8 @@ TERM_SETS = [
     ("coulomb",),
     ("coulomb", "viscous", "offset"),
     ("coulomb_positive", "coulomb_negative"),
-    ("coulomb_positive", "coulomb_negative", "viscous", "offset"),
+    ("coulomb_positive", "coulomb_negative", "viscous"),
+    ("coulomb_positive", "viscous", "offset"),
     ("viscous", "offset"),
 ]
 

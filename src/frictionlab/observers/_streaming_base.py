@@ -137,6 +137,14 @@ class MultiParameterSettings(Params):
                 f"terms: coulomb cannot be combined with coulomb_positive/coulomb_negative, "
                 f"they are not separable (got {terms!r}); allowed, each once: {allowed}"
             )
+        if {"coulomb_positive", "coulomb_negative", "offset"} <= set(terms):
+            # While w != 0, [w > 0] + [w < 0] = 1: the offset is the difference of the two
+            # per-direction regressors, so no log separates the three.
+            raise ValueError(
+                f"terms: offset cannot be combined with both coulomb_positive and "
+                f"coulomb_negative, they are not separable (the levels absorb the offset; "
+                f"got {terms!r}); allowed, each once: {allowed}"
+            )
         for name, values in (("gamma", self.gamma), ("theta0", self.theta0)):
             if len(values) != len(terms):
                 raise ValueError(f"{name}: needs one value per term {terms!r} (got {values!r})")
