@@ -89,19 +89,20 @@ def _kernel_call(obs, w, u, buffers):
 
 def _buffers(obs, n):
     if isinstance(obs, fl.StreamingFriedlandPark):
-        return (np.zeros(n), np.zeros(n))
-    return (np.zeros(n), np.zeros(n), np.zeros((len(obs.parameter_names), n)))
+        return (np.full(n, 0.0), np.full(n, 0.0))  # np.full touches every page
+    return (np.full(n, 0.0), np.full(n, 0.0), np.full((len(obs.parameter_names), n), 0.0))
 
 
 def _best(fn, repeats):
-    """Best of ``repeats`` in CPU seconds of this process (user + system, page faults
-    included): on a shared machine wall time also counts other jobs' time slices."""
-    best = np.inf
+    """Best of ``repeats``: (CPU seconds of this process, user + system with page faults,
+    wall seconds). On a shared machine wall time also counts other jobs' time slices."""
+    cpu = wall = np.inf
     for _ in range(repeats):
-        start = time.process_time()
+        start, start_wall = time.process_time(), time.perf_counter()
         fn()
-        best = min(best, time.process_time() - start)
-    return best
+        cpu = min(cpu, time.process_time() - start)
+        wall = min(wall, time.perf_counter() - start_wall)
+    return cpu, wall
 
 
 def main() -> None:
@@ -122,12 +123,14 @@ def main() -> None:
         obs.step(w[0], u[0])
         first = time.perf_counter() - start  # wall: includes reading the disk cache
         obs.reset()
-        end_to_end = _best(lambda obs=obs: (obs.reset(), obs.run(w, u)), args.repeats)
+        end_to_end, end_to_end_wall = _best(
+            lambda obs=obs: (obs.reset(), obs.run(w, u)), args.repeats
+        )
         buffers = _buffers(obs, n)
-        kernel = _best(lambda obs=obs, b=buffers: _kernel_call(obs, w, u, b), args.repeats)
-        outs = np.zeros((sum(b.size for b in buffers) // n, n))  # as many output rows
+        kernel, _ = _best(lambda obs=obs, b=buffers: _kernel_call(obs, w, u, b), args.repeats)
+        outs = np.full((sum(b.size for b in buffers) // n, n), 0.0)  # as many output rows
         _floor(w[:10], u[:10], outs[:, :10])
-        floor = _best(lambda outs=outs: _floor(w, u, outs), args.repeats)
+        floor, _ = _best(lambda outs=outs: _floor(w, u, outs), args.repeats)
         del buffers, outs
 
         def steps(obs=obs):
@@ -136,13 +139,15 @@ def main() -> None:
             for a, b in zip(w_step, u_step, strict=True):
                 step(a, b)
 
-        step_time = _best(steps, args.repeats)
+        step_time, step_wall = _best(steps, args.repeats)
         row = {
             "first_call_s": first,
             "run_samples_per_s": n / end_to_end,
+            "run_samples_per_wall_s": n / end_to_end_wall,
             "kernel_samples_per_s": n / kernel,
             "memory_floor_samples_per_s": n / floor,
             "step_calls_per_s": len(w_step) / step_time,
+            "step_calls_per_wall_s": len(w_step) / step_wall,
         }
         row["compiled_over_python"] = row["run_samples_per_s"] / row["step_calls_per_s"]
         numbers[name] = row
@@ -151,6 +156,9 @@ def main() -> None:
         print(
             f"  run(), end to end                    {row['run_samples_per_s']:.3g} samples/s"
             f"   (target >= {RUN_TARGET:.0e})"
+        )
+        print(
+            f"  run(), end to end, wall clock        {row['run_samples_per_wall_s']:.3g} samples/s"
         )
         print(f"  compiled loop, buffers preallocated  {row['kernel_samples_per_s']:.3g} samples/s")
         print(
@@ -161,6 +169,7 @@ def main() -> None:
             f"  step() from Python                   {row['step_calls_per_s']:.3g} calls/s"
             f"   (target >= {STEP_TARGET:.0e})"
         )
+        print(f"  step() from Python, wall clock       {row['step_calls_per_wall_s']:.3g} calls/s")
         print(f"  run() / step() per sample            {row['compiled_over_python']:.0f}x")
     if args.json:
         write_text_atomic(args.json, json.dumps(numbers, indent=2))
