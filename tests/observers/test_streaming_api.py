@@ -177,3 +177,9 @@ def test_restoring_a_state_of_another_observer_is_refused():
         multi.state = paper.state
     with pytest.raises(fl.ParameterError, match="ObserverState: needs exactly the keys"):
         ObserverState.from_dict({"observer": "adaptive", "values": [0.0]})
+    with pytest.raises(fl.ParameterError, match="ObserverState.values: must be"):
+        ObserverState.from_dict({"observer": "adaptive", "names": ["w_prev"], "values": ["0"]})
+    with pytest.raises(fl.ParameterError, match="ObserverState.names: must be a list"):
+        ObserverState.from_dict({"observer": "adaptive", "names": "w_prev", "values": [0.0]})
+    with pytest.raises(fl.ParameterError, match="ObserverState.values: must be 2 finite"):
+        ObserverState.from_dict({"observer": "adaptive", "names": ["a", "b"], "values": [0.0]})

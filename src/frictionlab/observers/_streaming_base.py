@@ -92,7 +92,14 @@ class ObserverState:
             raise ParameterError(
                 f"ObserverState.values: must be a list of numbers (got {values!r})"
             )
-        return cls(str(data["observer"]), tuple(str(n) for n in data["names"]), np.array(values))
+        names, observer = data["names"], data["observer"]
+        if isinstance(names, str) or not isinstance(names, Sequence):
+            raise ParameterError(f"ObserverState.names: must be a list of names (got {names!r})")
+        if not isinstance(observer, str) or not all(isinstance(n, str) for n in names):
+            raise ParameterError(
+                f"ObserverState: observer and names must be strings (got {observer!r}, {names!r})"
+            )
+        return cls(observer, tuple(names), np.array(values, dtype=np.float64))
 
 
 @dataclass(frozen=True)
