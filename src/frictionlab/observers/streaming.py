@@ -69,7 +69,8 @@ class StreamingMultiParameterObserver(StreamingObserverBase):
         Sample time, s, ``> 0``.
     terms : sequence of str
         Regressor terms, each once, from :data:`REGRESSOR_TERMS`; ``coulomb`` excludes
-        ``coulomb_positive``/``coulomb_negative``.
+        ``coulomb_positive``/``coulomb_negative``, and ``offset`` excludes having both
+        of them (not separable).
     theta0 : sequence of float or None
         Initial estimates in force units (one per term); None is zeros.
     w_hat0 : float
@@ -84,6 +85,16 @@ class StreamingMultiParameterObserver(StreamingObserverBase):
     References
     ----------
     Paper (2), (3), (7)–(12) for one term; ``docs/multi-parameter-observer.md``.
+
+    Examples
+    --------
+    >>> obs = StreamingMultiParameterObserver(
+    ...     J=95.1089, K=20.0, gamma=(100.0, 100.0 / 0.15**2, 100.0), Ts=1e-3,
+    ...     terms=("coulomb", "viscous", "offset"))
+    >>> obs.step(0.1, 30.0)  # the first sample returns the initial estimate
+    0.0
+    >>> trace = obs.run(w, u)  # doctest: +SKIP
+    >>> trace.parameters["viscous"][-1]  # doctest: +SKIP
     """
 
     observer = "multi-parameter"
