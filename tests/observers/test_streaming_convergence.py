@@ -321,3 +321,34 @@ def test_offset_and_coulomb_are_not_separated_by_motion_one_way():
     # of (Fc + offset)/M: tolerance 1e-4 (measured 2.2e-6 and 1.1e-6).
     assert _late_mean(p["coulomb"] + p["offset"]) == pytest.approx(FC + OFFSET, rel=1e-4)
     assert _late_mean(p["viscous"]) == pytest.approx(FV, rel=1e-4)
+
+
+def _separation_rate(wn: float) -> tuple[float, float]:
+    """Measured and averaged decay rates (1/s) of the viscous error, coulomb + viscous,
+    on w = 0.2 + 0.1 sin(pi t) m/s (one way: the Coulomb/viscous split is the slow mode)."""
+    t = np.arange(200_000) * TS
+    w = 0.2 + 0.1 * np.sin(np.pi * t)
+    u = M * 0.1 * np.pi * np.cos(np.pi * t) + FC + FV * w  # inverse dynamics, exact
+    gamma = np.array([wn**2, wn**2 / 0.2**2])
+    obs = StreamingMultiParameterObserver(
+        J=M, K=2 * wn, gamma=gamma, Ts=TS, terms=("coulomb", "viscous"), theta0=(5.0, 0.0)
+    )
+    error = np.abs(obs.run(w, u).parameters["viscous"] - FV)
+    measured = float(np.log(error[20_000] / error[100_000]) / 80.0)  # from 20 s to 100 s
+    phi = np.stack([np.ones_like(w), w])
+    averaged = float(np.min(np.linalg.eigvals(np.diag(gamma) @ (phi @ phi.T / w.size)).real))
+    return measured, averaged / (2 * wn)
+
+
+def test_high_gains_slow_the_separation_of_terms():
+    # The docs' caution: averaging gives the slow (separating) mode the rate
+    # lambda_min(Gamma R)/K while wn is below the motion's frequency (pi rad/s here), and
+    # raising the gains beyond it makes the separation slower, not faster.
+    slow_measured, slow_averaged = _separation_rate(2.0)
+    fast_measured, fast_averaged = _separation_rate(36.0)
+    # wn = 2: measured 0.0604 against the averaged 0.0605 1/s; 10 % allows for the
+    # error of averaging, which is not small at wn/omega = 0.64.
+    assert slow_measured == pytest.approx(slow_averaged, rel=0.1)
+    # wn = 36: averaging promises 18x more (1.09 1/s), the observer does 5x less (0.011).
+    assert fast_averaged > 10 * slow_averaged
+    assert fast_measured < slow_measured / 3
