@@ -183,3 +183,22 @@ def test_restoring_a_state_of_another_observer_is_refused():
         ObserverState.from_dict({"observer": "adaptive", "names": "w_prev", "values": [0.0]})
     with pytest.raises(fl.ParameterError, match="ObserverState.values: must be 2 finite"):
         ObserverState.from_dict({"observer": "adaptive", "names": ["a", "b"], "values": [0.0]})
+
+
+def test_another_kernel_can_call_the_per_sample_step():
+    # The sampled closed loop (issue 8) will call the step from its own compiled loop.
+    from numba import njit
+
+    from frictionlab.observers import _streaming_kernels as kern
+
+    @njit
+    def loop(state, gamma, K, J, Ts, w, u, out):
+        for k in range(w.shape[0]):
+            out[k] = kern.multi_parameter_step(state, gamma, K, J, 1.0 / J, Ts, w[k], u[k])
+
+    obs = _observers()[0]
+    w, u = _signals()
+    state, out = obs._state.copy(), np.empty_like(w)  # the initial state
+    loop(state, obs._gamma, obs._K, obs._J, obs._Ts, w, u, out)
+    assert np.array_equal(out, obs.run(w, u).F_hat)
+    assert np.array_equal(state, obs._state)
