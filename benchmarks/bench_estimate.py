@@ -11,10 +11,11 @@ is its own (``os.wait4``: the kernel's high-water mark of that child's resident 
    floor of any reader of this file;
 2. ``frictionlab estimate LOG --columns ... --out DIR`` with all three observers.
 
-It prints the wall time and the peak RSS of each, their ratios, and the data's own size
-(three float64 columns). Targets (issue 7): ``estimate`` ≤ 30 s and ≤ 2 GB.
+It prints the wall time, the CPU time (user + system: on a shared machine the wall time
+grows with the load, the CPU time much less) and the peak RSS of each, their ratios, and
+the data's own size (three float64 columns). Targets (issue 7): ``estimate`` ≤ 30 s and ≤ 2 GB.
 
-Run: ``python benchmarks/bench_estimate.py [--rows N] [--keep DIR]``.
+Run: ``python benchmarks/bench_estimate.py [--rows N] [--keep DIR] [--log PATH]``.
 """
 
 from __future__ import annotations
@@ -55,9 +56,9 @@ def write_log(path: Path, rows: int, chunk: int = 1_000_000) -> None:
             frame.to_csv(fh, header=False, index=False, float_format="%.9g")
 
 
-def run_child(args: list[str]) -> tuple[float, float, str]:
-    """Wall time (s) and peak RSS (MiB) of one child process (``os.wait4``: that child's
-    own resource usage), and its stdout."""
+def run_child(args: list[str]) -> tuple[float, float, float, str]:
+    """Wall time (s), CPU time (user + system, s) and peak RSS (MiB) of one child process
+    (``os.wait4``: that child's own resource usage), and its stdout."""
     with tempfile.TemporaryFile("w+") as out, tempfile.TemporaryFile("w+") as err:
         start = time.perf_counter()
         proc = subprocess.Popen(args, stdout=out, stderr=err, text=True)
@@ -68,7 +69,8 @@ def run_child(args: list[str]) -> tuple[float, float, str]:
         err.seek(0)
         if proc.returncode != 0:
             raise SystemExit(f"{args[:4]} failed ({proc.returncode}):\n{err.read()}")
-        return wall, usage.ru_maxrss / 1024.0, out.read()  # ru_maxrss in KiB on Linux
+        cpu = usage.ru_utime + usage.ru_stime
+        return wall, cpu, usage.ru_maxrss / 1024.0, out.read()  # ru_maxrss: KiB on Linux
 
 
 BASELINE = (
@@ -82,15 +84,22 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rows", type=int, default=10_000_000)
     parser.add_argument("--keep", type=Path, default=None, help="folder for the log and output")
+    parser.add_argument(
+        "--log", type=Path, default=None, help="reuse a log an earlier run wrote (--keep)"
+    )
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         folder = args.keep or Path(tmp)
         folder.mkdir(parents=True, exist_ok=True)
-        log = folder / "big.csv"
-        start = time.perf_counter()
-        write_log(log, args.rows)
-        size = log.stat().st_size / 2**20
-        print(f"wrote {args.rows} rows, {size:.0f} MiB in {time.perf_counter() - start:.1f} s")
+        log = args.log or folder / "big.csv"
+        if args.log is None:
+            start = time.perf_counter()
+            write_log(log, args.rows)
+            took = f"in {time.perf_counter() - start:.1f} s"
+        else:
+            args.rows = sum(1 for _ in log.open("rb")) - 1
+            took = "(reused)"
+        print(f"log: {args.rows} rows, {log.stat().st_size / 2**20:.0f} MiB {took}")
         # Warm: imports and the observers' compile cache, on a small log of the same kind.
         small = folder / "small.csv"
         write_log(small, 20_000)
@@ -98,16 +107,18 @@ def main() -> None:
         cols = ["--columns", "time=t,position=qm,input=force", "--axis", "linear"]
         run_child([*cli, str(small), *cols, "--out", str(folder / "warm")])
 
-        base_wall, base_rss, _ = run_child([sys.executable, "-c", BASELINE, str(log)])
-        wall, rss, _ = run_child([*cli, str(log), *cols, "--out", str(folder / "out")])
+        base_wall, base_cpu, base_rss, _ = run_child([sys.executable, "-c", BASELINE, str(log)])
+        wall, cpu, rss, _ = run_child([*cli, str(log), *cols, "--out", str(folder / "out")])
         data = json.loads((folder / "out" / "estimates.json").read_text(encoding="utf-8"))
         floor = 3 * args.rows * 8 / 2**20
         print(f"three float64 columns                         {floor:8.0f} MiB")
-        print(f"baseline pandas.read_csv (3 columns)   {base_wall:7.1f} s  {base_rss:8.0f} MiB")
-        print(f"frictionlab estimate (3 observers)     {wall:7.1f} s  {rss:8.0f} MiB   "
-              "(targets <= 30 s, <= 2048 MiB)")  # fmt: skip
-        print(f"ratio estimate / read_csv: time {wall / base_wall:.2f}, memory "
-              f"{rss / base_rss:.2f}")  # fmt: skip
+        print("                                         wall s   CPU s   peak RSS")
+        print(f"baseline pandas.read_csv (3 columns)   {base_wall:7.1f} {base_cpu:7.1f}  "
+              f"{base_rss:6.0f} MiB")  # fmt: skip
+        print(f"frictionlab estimate (3 observers)     {wall:7.1f} {cpu:7.1f}  {rss:6.0f} MiB"
+              "   (targets <= 30 s, <= 2048 MiB)")  # fmt: skip
+        print(f"ratio estimate / read_csv: wall {wall / base_wall:.2f}, CPU {cpu / base_cpu:.2f},"
+              f" memory {rss / base_rss:.2f}")  # fmt: skip
         ls = data["least_squares"]
         print(
             "least squares: "

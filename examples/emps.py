@@ -65,7 +65,7 @@ def table(results: list[tuple[str, dict, float]], markdown: bool) -> str:
     if markdown:
         lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     else:
-        lines.append(f"{head[0]:62s}" + "".join(f"{h:>14s}" for h in head[1:]))
+        lines.append(f"{head[0]:62s}" + "".join(f"{h:>18s}" for h in head[1:]))
     for label, values, error in results:
         cells = []
         for term in TERMS:
@@ -80,7 +80,7 @@ def table(results: list[tuple[str, dict, float]], markdown: bool) -> str:
         if markdown:
             lines.append("| " + " | ".join([label, *cells]) + " |")
         else:
-            lines.append(f"{label:62s}" + "".join(f"{c:>14s}" for c in cells))
+            lines.append(f"{label:62s}" + "".join(f"{c:>18s}" for c in cells))
     return "\n".join(lines)
 
 

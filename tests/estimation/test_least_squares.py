@@ -91,12 +91,6 @@ def test_a_single_speed_warns_that_viscous_is_not_identifiable():
         identify_least_squares(v, a, u)
 
 
-def test_per_direction_coulomb_with_offset_warns():
-    v, a, u = exact_data()
-    with pytest.warns(ExcitationWarning, match=r"offset is separable from coulomb_positive"):
-        identify_least_squares(v, a, u, terms=("coulomb_positive", "coulomb_negative", "offset"))
-
-
 def test_well_excited_data_give_no_warning():
     v, a, u = exact_data()
     with warnings.catch_warnings():
@@ -109,6 +103,7 @@ def test_well_excited_data_give_no_warning():
     [
         ({"terms": ("coulomb", "coulomb_positive", "coulomb_negative")}, "exclude each other"),
         ({"terms": ("coulomb_positive",)}, "go together"),
+        ({"terms": ("coulomb_positive", "coulomb_negative", "offset")}, "not identifiable"),
         ({"terms": ("stribeck",)}, r"unknown term\(s\) stribeck"),
         ({"inertia": 0.0}, r"--inertia must be a finite number > 0"),
         ({"decimation": 0}, r"--decimation must be an integer >= 1"),

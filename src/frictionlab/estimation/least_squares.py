@@ -104,6 +104,14 @@ def check_terms(terms: tuple[str, ...] | list[str]) -> tuple[str, ...]:
         raise ParameterError("--terms: coulomb and coulomb_positive/negative exclude each other")
     if len(directional) == 1:
         raise ParameterError("--terms: coulomb_positive and coulomb_negative go together")
+    if directional and "offset" in terms:
+        # While moving, [v > 0] + [v < 0] = 1: the offset is φ₊ − φ₋ and no log of motion
+        # separates the three (the observers refuse the same set).
+        raise ParameterError(
+            "--terms: offset with coulomb_positive and coulomb_negative is not identifiable "
+            "(while moving, [v > 0] + [v < 0] = 1); use coulomb with offset, or the two "
+            "levels without offset"
+        )
     return tuple(t for t in FRICTION_TERMS if t in terms)
 
 
@@ -232,11 +240,16 @@ def identify_least_squares(
         y = y - inertia * a
     columns = []
     for name in names:
+        if name == "offset":  # a constant passes the zero-phase filter unchanged
+            columns.append(np.ones(len(range(0, v.size, decimation))))
+            continue
         columns.append(
             _decimate(a if name == "inertia" else friction_regressor(v, name), decimation)
         )
     y_d = _decimate(y, decimation)
-    v_d = _decimate(v, decimation)
+    # The speed at the kept samples, for the deadband and the excitation checks (plain
+    # samples: these only classify rows, they enter no column).
+    v_d = v[::decimation] if decimation > 1 else v
     X = np.column_stack(columns)
     del columns
     rows = np.abs(v_d) > deadband if deadband > 0 else np.ones(y_d.size, dtype=bool)
@@ -314,13 +327,6 @@ def _excitation(
         other = "coulomb_negative" if direction == "positive" else "coulomb_positive"
         found[other] = (
             f"{other} is not excited: the log moves in the {direction} direction only ({share})"
-        )
-    if {"coulomb_positive", "coulomb_negative", "offset"} <= set(names):
-        found.setdefault(
-            "offset",
-            "offset is separable from coulomb_positive and coulomb_negative only through the "
-            "samples at rest ([v > 0] + [v < 0] = 1 while moving); drop offset or use the "
-            "symmetric coulomb term",
         )
     coulomb_like = {"coulomb", "coulomb_positive", "coulomb_negative", "offset"} & set(names)
     spread = float(np.std(speed[moving]) / np.mean(speed[moving]))

@@ -197,6 +197,7 @@ def run_observer(
     window: slice,
     stride: int,
     tail_fraction: float = 0.2,
+    measured_friction: NDArray[np.float64] | None = None,
 ) -> ObserverRun:
     """Run one streaming observer over the whole log and summarise it.
 
@@ -218,6 +219,8 @@ def run_observer(
         Keep every ``stride``-th sample of the estimates.
     tail_fraction : float
         Fraction of the log, at its end, over which the estimates are summarised.
+    measured_friction : ndarray, shape (len(u[window]),), optional
+        ``u − J q''`` over ``window``, when the caller has it already.
 
     Raises
     ------
@@ -256,7 +259,10 @@ def run_observer(
         final[term] = float(estimate[-1])
         series[term] = estimate[::stride].copy()
     series["F_hat"] = trace.F_hat[::stride].copy()
-    residual = u[window] - inertia * acceleration[window] - trace.F_hat[window]
+    if measured_friction is None:
+        measured_friction = u[window] - inertia * acceleration[window]
+    residual = measured_friction - trace.F_hat[window]
     online = float(np.sqrt(np.mean(residual**2)) / np.sqrt(np.mean(u[window] ** 2)))
+    del trace, residual
     settings["tail_fraction"] = tail_fraction
     return ObserverRun(name, values, spread, final, series, online, settings)

@@ -285,17 +285,20 @@ def estimate_friction(
     gains = default_gains(duration, d.velocity, terms, settling_time=settling_time, K=K, L=L,
                           gamma=gamma, fp_k=fp_k, fp_mu=fp_mu)  # fmt: skip
     stride = max(1, math.ceil(n / MAX_SERIES_POINTS))
+    u_used, v_used = log.input[used], d.velocity[used]
+    measured = u_used - J * d.acceleration[used]  # the friction force the log shows
     runs = {}
     for name in observers:
         runs[name] = run_observer(
             name, d.velocity, d.acceleration, log.input, Ts, J, gains, terms=terms,
-            window=used, stride=stride, tail_fraction=tail_fraction,
+            window=used, stride=stride, tail_fraction=tail_fraction, measured_friction=measured,
         )  # fmt: skip
-    u_used, a_used, v_used = log.input[used], d.acceleration[used], d.velocity[used]
-    errors = {"least_squares": _relative_rms(u_used - ls.predict(v_used, a_used), u_used)}
+    # û = J q'' + F̂(q') of each method's final model; with the least-squares J for the
+    # observers (they were given it), so u − û = measured − F̂.
+    errors = {"least_squares": _relative_rms(measured - ls.friction(v_used), u_used)}
     for name, run in runs.items():
-        residual = u_used - J * a_used - run.friction(v_used)
-        errors[OBSERVER_KEYS[name]] = _relative_rms(residual, u_used)
+        errors[OBSERVER_KEYS[name]] = _relative_rms(measured - run.friction(v_used), u_used)
+    del measured
     settings = {
         "differentiation": dict(d.settings),
         "least_squares": {

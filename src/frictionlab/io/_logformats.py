@@ -103,7 +103,7 @@ def read_csv_columns(path: Path, names: list[str]) -> dict[str, NDArray[np.float
         raise _locate_non_number(path, kwargs, header, wanted) from None
     out = {}
     for name, j in index.items():
-        out[name] = frame.iloc[:, wanted.index(j)].to_numpy(dtype=np.float64, copy=True)
+        out[name] = frame.iloc[:, wanted.index(j)].to_numpy(dtype=np.float64)
     return out
 
 

@@ -36,6 +36,8 @@ __all__ = [
 
 SCATTER_LIMIT = 30_000
 """Above this many samples the measured points are drawn as a 2-D histogram."""
+HISTOGRAM_POINTS = 1_000_000
+"""The 2-D histogram counts every k-th sample, at most this many."""
 
 _LABELS = {
     "least_squares": "least squares",
@@ -156,8 +158,12 @@ def plot_friction_map(result: FrictionEstimate) -> Figure:
     else:
         from matplotlib.colors import LogNorm
 
-        lo, hi = np.percentile(measured, [0.1, 99.9])
-        *_, image = ax.hist2d(v, measured, bins=(300, 200), range=[[v.min(), v.max()], [lo, hi]],
+        # At most HISTOGRAM_POINTS evenly spaced samples: the density is the same and a
+        # 10⁷-sample log costs a second, not ten.
+        step = max(1, v.size // HISTOGRAM_POINTS)
+        vs, ms = v[::step], measured[::step]
+        lo, hi = np.percentile(ms, [0.1, 99.9])
+        *_, image = ax.hist2d(vs, ms, bins=(300, 200), range=[[vs.min(), vs.max()], [lo, hi]],
                               cmap="Greys", norm=LogNorm(), rasterized=True)  # fmt: skip
         fig.colorbar(image, ax=ax, label="samples per bin")
         ax.plot(
