@@ -202,3 +202,20 @@ def test_another_kernel_can_call_the_per_sample_step():
     loop(state, obs._gamma, obs._K, obs._J, obs._Ts, w, u, out)
     assert np.array_equal(out, obs.run(w, u).F_hat)
     assert np.array_equal(state, obs._state)
+
+
+@pytest.mark.parametrize("obs", _observers()[2:4], ids=lambda o: o.observer)
+def test_strings_and_booleans_are_refused_not_converted(obs):
+    for w, u in (("0.1", 1.0), (0.1, True), (None, 1.0)):
+        with pytest.raises(fl.ParameterError, match="must be a number"):
+            obs.step(w, u)
+    with pytest.raises(fl.ParameterError, match="w: must be numbers"):
+        obs.run(["0.1", "0.2"], [1.0, 1.0])
+    with pytest.raises(fl.ParameterError, match="u: must be numbers"):
+        obs.run([0.1, 0.2], [True, False])
+    obs.reset()  # numbers of any kind are taken
+    obs.step(0.2, 1.0)
+    first = obs.step(np.float32(0.5), 3)
+    obs.reset()
+    obs.step(0.2, 1.0)
+    assert obs.step(0.5, 3.0) == first  # 0.5 is exact in float32

@@ -229,6 +229,18 @@ class StreamingObserverBase:
         ``inf`` where the limit does not depend on the speed."""
         return self._speed_limit
 
+    @staticmethod
+    def _sample(w: Any, u: Any) -> tuple[float, float]:
+        """``(w, u)`` as floats; a string or a boolean is refused, not converted."""
+        if type(w) is float and type(u) is float:  # the usual case, kept cheap
+            return w, u
+        for name, value in (("w", w), ("u", u)):
+            if isinstance(value, bool | np.bool_ | str | bytes) or not isinstance(
+                value, int | float | np.integer | np.floating
+            ):
+                raise ParameterError(f"{name}: must be a number (got {value!r})")
+        return float(w), float(u)
+
     def _check_sample(self, w: float, u: float, where: str) -> None:
         for name, value in (("w", w), ("u", u)):
             if not math.isfinite(value):
@@ -243,8 +255,13 @@ class StreamingObserverBase:
         raise NotImplementedError
 
     def _arrays(self, w: Any, u: Any) -> tuple[np.ndarray, np.ndarray]:
-        w = np.ascontiguousarray(w, dtype=np.float64)
-        u = np.ascontiguousarray(u, dtype=np.float64)
+        arrays = []
+        for name, value in (("w", w), ("u", u)):
+            a = np.asarray(value)
+            if a.dtype.kind not in "iuf":  # no silent conversion of strings or booleans
+                raise ParameterError(f"{name}: must be numbers (got an array of {a.dtype})")
+            arrays.append(np.ascontiguousarray(a, dtype=np.float64))
+        w, u = arrays
         if w.ndim != 1 or u.shape != w.shape:
             raise ParameterError(
                 f"w, u: must be 1-D arrays of the same length (got shapes {w.shape}, {u.shape})"

@@ -206,7 +206,7 @@ class StreamingMultiParameterObserver(StreamingObserverBase):
         float
             ``F_hat = J phi(w)'theta_hat`` at this sample, N·m or N.
         """
-        w, u = float(w), float(u)
+        w, u = self._sample(w, u)
         self._check_sample(w, u, "")
         return kern.multi_parameter_step(
             self._state, self._gamma, self._K, self._J, self._inv_J, self._Ts, w, u
@@ -361,7 +361,7 @@ class StreamingFriedlandPark(StreamingObserverBase):
 
     def step(self, w: float, u: float) -> float:
         """Take one sample ``w`` (rad/s or m/s), ``u`` (N·m or N); returns ``F_hat``, N·m or N."""
-        w, u = float(w), float(u)
+        w, u = self._sample(w, u)
         self._check_sample(w, u, "")
         return kern.friedland_park_step(
             self._state, self._k, self._mu, self._J, self._inv_J, self._Ts, w, u
