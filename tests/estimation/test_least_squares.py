@@ -156,3 +156,36 @@ def test_decimation_default_is_the_emps_authors_factor(synthetic_axis_log):
     assert result.least_squares.decimation == 10
     d = differentiate(synthetic_axis_log["position"], 1e-3)
     assert result.settings["least_squares"]["border_samples"] == d.border == 50
+
+
+def test_a_velocity_log_is_differentiated_once(synthetic_axis_log):
+    # A log with the velocity (the simulator's own, exact) instead of the position: the
+    # acceleration is its one derivative; least squares then meets the truth as closely
+    # as from the 16-bit position (same 1 %/3 % tolerances as above).
+    d, truth = synthetic_axis_log, synthetic_axis_log["truth"]
+    log = MeasuredLog(Path("velocity.csv"), d["t"], 1e-3, None, d["w"], d["input"], {}, 1.0,
+                      AXES["rotary"])  # fmt: skip
+    result = estimate_friction(log, observers=())
+    assert result.settings["differentiation"]["differentiated"] == "velocity"
+    ls = result.least_squares.values
+    assert ls["inertia"] == pytest.approx(truth["J"], rel=0.01)
+    assert ls["coulomb"] == pytest.approx(truth["Fc"], rel=0.01)
+    assert ls["viscous"] == pytest.approx(truth["Fv"], rel=0.01)
+    assert ls["offset"] == pytest.approx(truth["offset"], rel=0.03)
+
+
+def test_the_offset_column_is_decimated_like_the_others():
+    # The offset's constant column is not filtered (it needs no filter) but must carry the
+    # filter pair's DC gain like every other column, or the offset estimate is off by it
+    # (0.05 dB ripple, squared: 1.15 %). Compare with decimating an explicit ones column.
+    from frictionlab.estimation.least_squares import _dc_gain, _decimate
+
+    ones = np.ones(5000)
+    np.testing.assert_allclose(_decimate(ones, 10), _dc_gain(10), rtol=1e-12)
+    # Noise-free u, exactly linear in the columns: filtering is linear, so the decimated
+    # system is still exact and least squares must return the parameters to rounding.
+    v, a, _ = exact_data()
+    u = 2.0 * a + 0.3 * np.sign(v) + 0.1 * v - 0.05
+    r = identify_least_squares(v, a, u, decimation=10)
+    assert r.values["offset"] == pytest.approx(-0.05, rel=1e-9)
+    assert r.values["coulomb"] == pytest.approx(0.3, rel=1e-9)

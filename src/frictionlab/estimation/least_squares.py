@@ -179,6 +179,17 @@ def _decimate(x: NDArray[np.float64], q: int) -> NDArray[np.float64]:
     return sps.sosfiltfilt(sos, x)[::q].copy()
 
 
+def _dc_gain(q: int) -> float:
+    """Gain at 0 Hz of :func:`_decimate`'s filter run forwards and backwards: an even-order
+    Chebyshev I is ``1/sqrt(1 + ε²)`` at DC (0.05 dB below 1), squared by the two passes."""
+    if q == 1:
+        return 1.0
+    from scipy import signal as sps
+
+    sos = sps.cheby1(8, 0.05, 0.8 / q, output="sos")
+    return float(np.prod(sos[:, :3].sum(axis=1) / sos[:, 3:].sum(axis=1)) ** 2)
+
+
 def identify_least_squares(
     velocity: NDArray[np.float64],
     acceleration: NDArray[np.float64],
@@ -240,8 +251,8 @@ def identify_least_squares(
         y = y - inertia * a
     columns = []
     for name in names:
-        if name == "offset":  # a constant passes the zero-phase filter unchanged
-            columns.append(np.ones(len(range(0, v.size, decimation))))
+        if name == "offset":  # a constant comes out of the filter pair times its DC gain
+            columns.append(np.full(len(range(0, v.size, decimation)), _dc_gain(decimation)))
             continue
         columns.append(
             _decimate(a if name == "inertia" else friction_regressor(v, name), decimation)

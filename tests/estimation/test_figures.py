@@ -1,0 +1,58 @@
+"""The figures of an estimate: labels with units, one line per method, both point styles."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from frictionlab.estimation import estimate_friction
+from frictionlab.io.logs import AXES, MeasuredLog
+from frictionlab.plotting import estimates as figures
+
+
+@pytest.fixture(scope="module")
+def result(synthetic_axis_log):
+    d = synthetic_axis_log
+    log = MeasuredLog(Path("synthetic.csv"), d["t"], 1e-3, d["position"], None, d["input"],
+                      {}, 1.0, AXES["rotary"])  # fmt: skip
+    return estimate_friction(log)
+
+
+def test_estimates_over_time_has_a_panel_per_term_and_a_line_per_method(result):
+    fig = figures.plot_estimates_over_time(result, reference={"coulomb": 0.5})
+    by_label = {ax.get_ylabel(): ax for ax in fig.axes}
+    assert set(by_label) == {"Coulomb level [N·m]", "viscous coefficient [N·m·s/rad]",
+                             "offset [N·m]"}  # fmt: skip
+    gids = {line.get_gid() for line in by_label["Coulomb level [N·m]"].get_lines()}
+    assert gids == {"estimate-adaptive-coulomb", "estimate-multi_parameter-coulomb",
+                    "estimate-friedland_park-coulomb", "estimate-least_squares-coulomb",
+                    "reference-coulomb"}  # fmt: skip
+    assert fig.axes[-1].get_xlabel() == "time [s]"
+    # The estimates are drawn as they are (here: every sample, 20 001 of them).
+    (mp,) = [ln for ln in fig.axes[1].get_lines() if ln.get_gid().startswith("estimate-multi")]
+    np.testing.assert_array_equal(
+        mp.get_ydata(), result.observers["multi-parameter"].series["viscous"]
+    )
+
+
+def test_friction_map_points_and_models(result):
+    fig = figures.plot_friction_map(result)
+    (ax,) = fig.axes
+    assert ax.get_xlabel() == "velocity q' [rad/s]" and ax.get_ylabel() == "friction torque [N·m]"
+    models = sorted(
+        ln.get_gid() for ln in ax.get_lines() if (ln.get_gid() or "").startswith("model")
+    )
+    assert models == ["model-adaptive", "model-friedland_park", "model-least_squares",
+                      "model-multi_parameter"]  # fmt: skip
+    points = [ln for ln in ax.get_lines() if ln.get_linestyle() == "None"]
+    assert len(points) == 1 and points[0].get_xdata().size == result.window.stop - 50
+
+
+def test_big_logs_get_a_histogram(result, monkeypatch):
+    monkeypatch.setattr(figures, "SCATTER_LIMIT", 1000)
+    fig = figures.plot_friction_map(result)
+    ax = fig.axes[0]
+    assert len(ax.collections) == 1  # the 2-D histogram (QuadMesh), and its colour bar:
+    assert fig.axes[1].get_ylabel() == "samples per bin"
+    assert not any(ln.get_linestyle() == "None" and ln.get_xdata().size > 0
+                   for ln in ax.get_lines())  # fmt: skip
