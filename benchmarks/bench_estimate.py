@@ -9,7 +9,8 @@ is its own (``os.wait4``: the kernel's high-water mark of that child's resident 
 
 1. the baseline: ``pandas.read_csv`` of the three mapped columns into float64 — the
    floor of any reader of this file;
-2. ``frictionlab estimate LOG --columns ... --out DIR`` with all three observers.
+2. ``frictionlab.io.read_log`` alone (the same columns, with every check of the log);
+3. ``frictionlab estimate LOG --columns ... --out DIR`` with all three observers.
 
 It prints the wall time, the CPU time (user + system: on a shared machine the wall time
 grows with the load, the CPU time much less) and the peak RSS of each, their ratios, and
@@ -80,6 +81,13 @@ BASELINE = (
 )
 
 
+READER = (
+    "import sys; from frictionlab.io.logs import read_log;"
+    "log = read_log(sys.argv[1], 'time=t,position=qm,input=force', axis='linear');"
+    "print(log.n_samples)"
+)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rows", type=int, default=10_000_000)
@@ -108,6 +116,7 @@ def main() -> None:
         run_child([*cli, str(small), *cols, "--out", str(folder / "warm")])
 
         base_wall, base_cpu, base_rss, _ = run_child([sys.executable, "-c", BASELINE, str(log)])
+        read_wall, read_cpu, read_rss, _ = run_child([sys.executable, "-c", READER, str(log)])
         wall, cpu, rss, _ = run_child([*cli, str(log), *cols, "--out", str(folder / "out")])
         data = json.loads((folder / "out" / "estimates.json").read_text(encoding="utf-8"))
         floor = 3 * args.rows * 8 / 2**20
@@ -115,6 +124,8 @@ def main() -> None:
         print("                                         wall s   CPU s   peak RSS")
         print(f"baseline pandas.read_csv (3 columns)   {base_wall:7.1f} {base_cpu:7.1f}  "
               f"{base_rss:6.0f} MiB")  # fmt: skip
+        print(f"frictionlab.io.read_log (checked)      {read_wall:7.1f} {read_cpu:7.1f}  "
+              f"{read_rss:6.0f} MiB")  # fmt: skip
         print(f"frictionlab estimate (3 observers)     {wall:7.1f} {cpu:7.1f}  {rss:6.0f} MiB"
               "   (targets <= 30 s, <= 2048 MiB)")  # fmt: skip
         print(f"ratio estimate / read_csv: wall {wall / base_wall:.2f}, CPU {cpu / base_cpu:.2f},"

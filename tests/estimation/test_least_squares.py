@@ -73,10 +73,14 @@ def test_per_direction_coulomb_levels():
 def test_motion_in_one_direction_warns_that_offset_and_coulomb_are_not_separable():
     v, a, u = exact_data()
     v = np.abs(v) + 0.1  # always forwards: sgn(v) = 1 = the offset's regressor
-    with pytest.warns(ExcitationWarning, match=r"coulomb is not excited: the log moves in the "
-                                               r"positive direction only"):  # fmt: skip
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", ExcitationWarning)
         r = identify_least_squares(v, a, u)
-    assert any(m.startswith("offset is not excited") for m in r.warnings)
+    issued = [str(w.message) for w in caught if w.category is ExcitationWarning]
+    assert issued == list(r.warnings) and len(issued) == 2  # one per term, as warnings too
+    assert issued[0].startswith("coulomb is not excited: the log moves in the positive "
+                                "direction only")  # fmt: skip
+    assert issued[1].startswith("offset is not excited")
     assert r.std["coulomb"] == np.inf and r.std["offset"] == np.inf  # undetermined
     assert np.isfinite(r.std["viscous"]) and np.isfinite(r.std["inertia"])
 
@@ -86,9 +90,16 @@ def test_a_single_speed_warns_that_viscous_is_not_identifiable():
     v = np.where(np.sin(2 * np.pi * 0.5 * t) >= 0, 0.2, -0.2)  # ±0.2 only: v = 0.2 sgn(v)
     a = np.random.default_rng(RNG_SEED).standard_normal(t.size)
     u = a + 0.3 * np.sign(v) + 0.1 * v
-    with pytest.warns(ExcitationWarning, match=r"viscous is not excited: the log runs at a "
-                                               r"single speed"):  # fmt: skip
-        identify_least_squares(v, a, u)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", ExcitationWarning)
+        r = identify_least_squares(v, a, u)
+    assert [str(w.message) for w in caught] == list(r.warnings)
+    # In the model's term order: the Coulomb level, the other side of the same
+    # collinearity (v = 0.2 sgn(v)), by the general test; viscous by its cause.
+    assert r.warnings[0].startswith("coulomb is not excited: its regressor is nearly a "
+                                    "combination")  # fmt: skip
+    assert r.warnings[1].startswith("viscous is not excited: the log runs at a single speed")
+    assert len(r.warnings) == 2
 
 
 def test_well_excited_data_give_no_warning():
