@@ -147,12 +147,13 @@ def test_recovers_the_simulated_axis(synthetic_axis_log, method):
     assert ls.values["viscous"] == pytest.approx(truth["Fv"], rel=0.01)
     assert ls.values["offset"] == pytest.approx(truth["offset"], rel=0.03)
     assert ls.warnings == ()
-    # The multi-parameter observer on the same log (default gains: settling time 1 s),
-    # its tail mean: fed the simulator's true velocity it ends 0.8 % (Fc) and 0.4 % (Fv)
-    # from the truth (slow convergence along the sgn/v direction the two sines barely
-    # separate); with the filtered, quantised velocity 1.5 % (Fc) and 0.7 % (Fv).
-    # Tolerances 4 % (Fc), 3 % (Fv) and, for the offset, whose tail spread is 3 % of its
-    # value, 8 %.
+    # The multi-parameter observer on the same log (default gains: settling time 0.44 s,
+    # the time between the log's 44 reversals), its tail mean: fed the simulator's true
+    # velocity it ends 0.4 % (Fc) and 0.3 % (Fv) from the truth; with the filtered,
+    # quantised velocity 1.2 % (Fc) and 0.8 % (Fv) (the filter rounds the velocity at
+    # each reversal, where the Coulomb force jumps). Tolerances 4 % (Fc), 3 % (Fv) and,
+    # for the offset, whose tail spread is up to 4.4 % of its value (its mean is
+    # within 0.1 %), 8 %.
     mp = result.observers["multi-parameter"].values
     assert mp["coulomb"] == pytest.approx(truth["Fc"], rel=0.04)
     assert mp["viscous"] == pytest.approx(truth["Fv"], rel=0.03)

@@ -2,8 +2,9 @@
 
 Default gains (each can be overridden):
 
-* a settling time ``T = 5 %`` of the log's duration, ``ζ = 1`` and ``ωn = 6/T`` by
-  (66), then ``K = 2ζωn`` (63) and ``L = ωn²`` (62) for the paper's observer;
+* a settling time ``T`` = the shorter of 5 % of the log's duration and the mean time
+  between velocity reversals, ``ζ = 1`` and ``ωn = 6/T`` by (66), then ``K = 2ζωn``
+  (63) and ``L = ωn²`` (62) for the paper's observer;
 * the multi-parameter observer gets the same ``K``, and per term
   ``Γ_j = L / mean(φ_j(w)²)`` over the log: the error system of term ``j`` alone,
   ``e'' + K e' + Γ_j φ_j² e = 0``, then has on average the paper's characteristic
@@ -12,11 +13,17 @@ Default gains (each can be overridden):
 * Friedland–Park with ``μ = 1`` (its error ``e' = −k e`` (59) then decays at a rate
   independent of the speed and has no speed limit) and ``k = 4/T`` (2 % in ``T``).
 
-Why 5 %: on EMPS (24.8 s, 7 reversals) it is the shortest settling time at which the
-multi-parameter estimates are steady over the last 20 % of the log; shorter settling
-times follow the force ripple, longer ones have not converged by then
-(``docs/measured-data.md``). Each observer's estimate is summarised over the last
-``tail_fraction`` (20 %) of the log: ``value`` the mean, ``std`` the standard deviation.
+Why: on EMPS (24.8 s, 7 reversals, 3.1 s apart) 5 % is the shortest settling time at
+which the multi-parameter estimates are steady over the last 20 % of the log; shorter
+ones follow the force ripple, longer ones have not separated Coulomb from viscous
+friction by then. On a long log 5 % alone would be far slower than the motion, and the
+direction in which ``sgn(w)`` and ``w`` are alike (the Coulomb/viscous split) then
+converges too slowly to finish within the log (a 1000 s log with reversals every 3.8 s:
+Fc 30 % off at ``T = 50 s``, 0.2 % at ``T = 3.8 s``): the settling time is capped at
+the time between reversals (``docs/measured-data.md``).
+
+Each observer's estimate is summarised over the last ``tail_fraction`` (20 %) of the
+log: ``value`` the mean, ``std`` the standard deviation.
 """
 
 from __future__ import annotations
@@ -32,6 +39,7 @@ from frictionlab.estimation.least_squares import friction_regressor
 
 __all__ = [
     "OBSERVER_KEYS",
+    "count_reversals",
     "OBSERVERS",
     "ObserverGains",
     "ObserverRun",
@@ -48,7 +56,20 @@ OBSERVER_KEYS = {
 }
 """Observer name -> key in ``estimates.json``."""
 SETTLING_FRACTION = 0.05
-"""Default settling time of the observers as a fraction of the log's duration."""
+"""Default settling time of the observers as a fraction of the log's duration (at most)."""
+REVERSAL_HYSTERESIS = 0.05
+"""A reversal is a change of sign between speeds above this fraction of the largest."""
+
+
+def count_reversals(velocity: NDArray[np.float64]) -> int:
+    """Sign changes of ``velocity`` between samples faster than 5 % of its peak speed
+    (noise around standstill is not counted)."""
+    v = np.asarray(velocity, dtype=np.float64)
+    peak = float(np.max(np.abs(v), initial=0.0))
+    if peak == 0.0:
+        return 0
+    signs = np.sign(v[np.abs(v) > REVERSAL_HYSTERESIS * peak])
+    return int(np.count_nonzero(signs[1:] != signs[:-1]))
 
 
 @dataclass(frozen=True)
@@ -59,6 +80,8 @@ class ObserverGains:
     ----------
     settling_time : float
         s; the design target of (62)–(63), (66).
+    rule : str
+        How the settling time was chosen, in words.
     K : float
         1/s.
     L : float
@@ -73,6 +96,7 @@ class ObserverGains:
     """
 
     settling_time: float
+    rule: str
     K: float
     L: float
     gamma: dict[str, float]
@@ -83,6 +107,7 @@ class ObserverGains:
         """Plain dict for the outputs."""
         return {
             "settling_time_s": self.settling_time,
+            "settling_time_rule": self.rule,
             "K_per_s": self.K,
             "L_per_s2": self.L,
             "gamma": dict(self.gamma),
@@ -114,7 +139,8 @@ def default_gains(
     terms : tuple of str
         The multi-parameter observer's terms.
     settling_time : float, optional
-        s, > 0; default 5 % of ``duration``.
+        s, > 0; default the shorter of 5 % of ``duration`` and the mean time between
+        velocity reversals (:func:`count_reversals`).
     K, L, gamma, fp_k, fp_mu : optional
         Overrides (K 1/s, L 1/s², gamma per term, Friedland–Park k and μ).
 
@@ -124,7 +150,16 @@ def default_gains(
         A non-finite or non-positive settling time, or a gamma for a term not in ``terms``.
     """
     if settling_time is None:
-        settling_time = SETTLING_FRACTION * duration
+        reversals = count_reversals(velocity)
+        fraction = SETTLING_FRACTION * duration
+        between = duration / (reversals + 1)
+        settling_time = min(fraction, between)
+        rule = (
+            f"min(5 % of the log = {fraction:.6g} s, mean time between its {reversals} "
+            f"velocity reversals = {between:.6g} s)"
+        )
+    else:
+        rule = "given (--settling-time)"
     if not (math.isfinite(settling_time) and settling_time > 0):
         raise ParameterError(
             f"--settling-time must be a finite number > 0 s; got {settling_time!r}"
@@ -143,7 +178,7 @@ def default_gains(
             )
         chosen[term] = float(value)
     fp_k = 4.0 / settling_time if fp_k is None else float(fp_k)
-    return ObserverGains(settling_time, K, L, chosen, fp_k, float(fp_mu))
+    return ObserverGains(settling_time, rule, K, L, chosen, fp_k, float(fp_mu))
 
 
 @dataclass(frozen=True, eq=False)
