@@ -4,11 +4,14 @@ from __future__ import annotations
 
 import warnings
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
 from frictionlab.cli.simulate import _check_out, _fail, _staged_out
+
+if TYPE_CHECKING:
+    from frictionlab.estimation import FrictionEstimate
 
 __all__ = ["register"]
 
@@ -28,7 +31,8 @@ def _parse_gamma(text: str | None) -> dict[str, float] | None:
     return out
 
 
-def _print_summary(result, out: Path) -> None:
+def _print_summary(result: FrictionEstimate) -> None:
+    """The estimates as a table, one row per method, with the force errors."""
     axis = result.log.axis
     log = result.log
     typer.echo(
@@ -184,11 +188,13 @@ def register(app: typer.Typer) -> None:
         for w in caught:
             if issubclass(w.category, ExcitationWarning):
                 typer.echo(f"warning: {w.message}", err=True)
+            else:  # not ours to word: pass it on as it came
+                warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
         with _staged_out(out) as staging:
             files = write_estimate_files(result, staging)
             files += save_estimate_figures(result, staging)
         if as_json:
             typer.echo((out / "estimates.json").read_text(encoding="utf-8"), nl=False)
             return
-        _print_summary(result, out)
+        _print_summary(result)
         typer.echo(f"wrote {', '.join(str(out / p.name) for p in files)}")
