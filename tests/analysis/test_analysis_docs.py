@@ -4,7 +4,7 @@ import re
 from pathlib import Path
 
 import frictionlab.analysis as an
-from frictionlab.analysis import plots
+from frictionlab import plotting
 
 DOC = Path(__file__).resolve().parents[2] / "docs" / "analysis.md"
 
@@ -19,7 +19,7 @@ def test_every_tool_in_the_theory_table_exists():
     missing = []
     for name in sorted(names):
         module, _, attr = name.rpartition(".")
-        owner = plots if module == "plots" else an
-        if module not in ("", "plots") or not hasattr(owner, attr):
+        owner = plotting if module == "plotting" else an
+        if module not in ("", "plotting") or not hasattr(owner, attr):
             missing.append(name)
     assert missing == []

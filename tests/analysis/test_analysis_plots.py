@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from frictionlab.analysis import decay_rate_curve, exponential_bound_tradeoff
-from frictionlab.analysis.plots import decay_rate_figure, plot_exponential_bound_tradeoff
+from frictionlab.plotting.analysis import decay_rate_figure, plot_exponential_bound_tradeoff
 
 
 def test_decay_figure_files(tmp_path):

@@ -10,8 +10,9 @@ import typer
 from typer.testing import CliRunner
 
 from frictionlab import analysis as an
-from frictionlab.analysis import periodic_decay_rate, plots
+from frictionlab.analysis import periodic_decay_rate
 from frictionlab.cli.analysis import register
+from frictionlab.plotting import analysis as plots
 
 runner = CliRunner()
 

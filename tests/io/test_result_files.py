@@ -9,7 +9,8 @@ import xarray as xr
 
 import frictionlab as fl
 from frictionlab.io import atomic_directory, atomic_path, save_result, write_metrics_json
-from frictionlab.sim.result import SERIES
+from frictionlab.io.results import read_trace
+from frictionlab.sim.series import SERIES, UNITS
 
 
 @pytest.fixture(scope="module")
@@ -20,8 +21,15 @@ def lugre_result():
 def test_series_and_containers(lugre_result):
     assert list(lugre_result.series) == [*SERIES, "z"]
     frame = lugre_result.to_pandas()
-    assert list(frame.columns) == [*SERIES, "z"]
+    # Indexed by time (issue 10, item 7): t is the index, the other series the columns.
+    assert list(frame.columns) == [*SERIES[1:], "z"]
+    assert frame.index.name == "t"
+    np.testing.assert_array_equal(frame.index.to_numpy(), lugre_result.t)
     assert len(frame) == 201  # 0.2 s at 1 kHz, both ends
+    # Selecting by seconds: samples 100..150 of a 1 kHz trace lie in [0.0995, 0.1505] s
+    # (half a sample either side, clear of the rounding of k * 1e-3).
+    assert len(frame.loc[0.0995:0.1505]) == 51
+    assert frame.attrs["units"]["t"] == "s"
     assert frame.attrs["units"]["theta"] == "rad" and frame.attrs["units"]["u"] == "N m"
     assert frame.attrs["metrics"]["itae"] == lugre_result.metrics.itae
     ds = lugre_result.to_xarray()
@@ -48,6 +56,45 @@ def test_file_round_trips(lugre_result, tmp_path):
     assert str(units["w"][0]) == "rad/s" and str(units["z"][0]) == "rad"
     with pytest.raises(ValueError, match="unknown result format"):
         save_result(lugre_result, tmp_path / "trace.xlsx")
+
+
+@pytest.mark.parametrize("fmt", ["csv", "nc", "mat", "parquet"])
+def test_each_format_reads_back_with_units(lugre_result, tmp_path, fmt):
+    path = lugre_result.save(tmp_path / f"trace.{fmt}")
+    stored = read_trace(path)
+    names = [*SERIES, "z"]
+    assert list(stored.series) == names
+    # Units: from the file for nc, mat and parquet; CSV has no units row, its columns
+    # carry the schema's SI units by contract.
+    assert stored.units == {n: UNITS[n] for n in names}
+    for name in names:
+        # CSV holds 10 significant digits (%.10g); the binary formats are exact.
+        if fmt == "csv":
+            np.testing.assert_allclose(
+                stored.series[name], lugre_result[name], rtol=1e-9, atol=1e-300
+            )
+        else:
+            np.testing.assert_array_equal(stored.series[name], lugre_result[name])
+    if fmt != "csv":
+        assert stored.metrics["itae"] == lugre_result.metrics.itae
+        assert stored.metrics["a_c_hat_settling_time"] is None  # not settled by 0.2 s
+
+
+def test_format_argument_overrides_the_suffix(lugre_result, tmp_path):
+    path = save_result(lugre_result, tmp_path / "trace.dat", format="nc")
+    assert path.read_bytes()[:3] == b"CDF"  # netCDF classic magic number
+    with pytest.raises(ValueError, match="unknown result format 'xls'"):
+        save_result(lugre_result, tmp_path / "trace.xls", format="xls")
+
+
+def test_netcdf_is_the_default_above_the_stated_size():
+    from frictionlab.io.results import CSV_MAX_VALUES, default_format
+
+    # 20 s at 1 kHz, 12 series: 240 012 values -> CSV; 20 s at 100 kHz: 2.4e7 -> netCDF.
+    assert default_format(20_001, 12) == "csv"
+    assert default_format(2_000_001, 12) == "nc"
+    assert default_format(CSV_MAX_VALUES, 1) == "csv"
+    assert default_format(CSV_MAX_VALUES + 1, 1) == "nc"
 
 
 def test_metrics_json_has_null_not_nan(tmp_path):

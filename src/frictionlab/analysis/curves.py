@@ -79,7 +79,7 @@ class DecayRateCurve:
 
     def plot(self, out_dir: str | Path, *, stem: str = "decay_rate") -> list[Path]:
         """Write the figure as ``<stem>.png`` and ``<stem>.svg`` into ``out_dir``."""
-        from frictionlab.analysis.plots import plot_decay_rate_curve
+        from frictionlab.plotting.analysis import plot_decay_rate_curve
 
         return plot_decay_rate_curve(self, out_dir, stem=stem)
 

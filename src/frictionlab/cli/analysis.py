@@ -12,11 +12,11 @@ import math
 from pathlib import Path
 from typing import Annotated, Any
 
-import numpy as np
 import typer
 
+# A lazy package (frictionlab._lazy): its modules, numpy and scipy load when a command
+# calls into them, not when ``--help`` is shown.
 from frictionlab import analysis as an
-from frictionlab.io.atomic import atomic_directory
 
 __all__ = ["register"]
 
@@ -68,6 +68,8 @@ _QUANTILES = (0.0, 0.1, 0.25, 0.5, 0.75, 0.9, 1.0)
 
 def _distribution(stats: an.DwellTimeStatistics) -> dict[str, Any]:
     """Quantiles (keys ``"q0"`` … ``"q100"``, s) and the histogram of the intervals."""
+    import numpy as np
+
     if stats.intervals.size:
         values = np.quantile(stats.intervals, _QUANTILES)
         quantiles = {
@@ -204,6 +206,10 @@ def register(app: typer.Typer) -> None:
         as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
     ) -> None:
         """Switching-system analysis of section 2.2 for gains K, L; figures with --out."""
+        import numpy as np
+
+        from frictionlab.io.atomic import atomic_directory
+
         try:
             # Cheap (well under a second); checks K, L and their ranges first.
             result = an.analyse_stability(K, L)
@@ -246,7 +252,7 @@ def register(app: typer.Typer) -> None:
                 )
             names: list[str] = []
             if staging is not None:
-                from frictionlab.analysis.plots import (
+                from frictionlab.plotting.analysis import (
                     plot_dwell_time_histogram,
                     plot_exponential_bound_tradeoff,
                 )

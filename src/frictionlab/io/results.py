@@ -1,21 +1,54 @@
-"""Results out: trace as CSV, netCDF or MATLAB .mat; metrics as JSON. All writes atomic."""
+"""Results out (and back in): the trace as CSV, netCDF, MATLAB .mat or Parquet; metrics as
+JSON. Every write is atomic (:mod:`frictionlab.io.atomic`).
+
+The writers are functions over a result (anything with ``series``, ``metrics`` and
+``scenario`` as :class:`~frictionlab.sim.result.SimulationResult` has them); the names and
+units of the series come from :mod:`frictionlab.sim.series`, so this module does not
+import the result's module, nor the result this one (``result.save`` delegates here).
+"""
 
 from __future__ import annotations
 
 import json
 import math
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from frictionlab.io.atomic import atomic_path, write_text_atomic
-from frictionlab.sim.result import DESCRIPTIONS, UNITS
+from frictionlab.sim.series import DESCRIPTIONS, UNITS
 
 if TYPE_CHECKING:
     from frictionlab.sim.result import SimulationResult
 
-__all__ = ["save_result", "write_metrics_json"]
+__all__ = [
+    "CSV_MAX_VALUES",
+    "FORMATS",
+    "StoredTrace",
+    "default_format",
+    "read_trace",
+    "save_result",
+    "write_metrics_json",
+]
+
+FORMATS = {"csv": ".csv", "nc": ".nc", "mat": ".mat", "parquet": ".parquet"}
+"""The trace formats by name (as ``--format`` takes them) and their file suffixes."""
+
+CSV_MAX_VALUES = 4_000_000
+"""Most values (samples × series) a trace holds for CSV to be the default format.
+
+About 50 MB of text at ``%.10g`` (some 13 bytes a value): 20 s of the 12 LuGre series at
+16 kHz. Above it netCDF is the default; it writes the same numbers about six times faster
+(binary float64, no formatting; issue 10 measured 1.2 s against 7.1 s for 2·10⁶ samples).
+"""
+
+
+def default_format(n_samples: int, n_series: int) -> str:
+    """``"csv"`` up to :data:`CSV_MAX_VALUES` values, ``"nc"`` above."""
+    return "csv" if n_samples * n_series <= CSV_MAX_VALUES else "nc"
 
 
 def _csv(result: SimulationResult, path: Path) -> None:
@@ -32,7 +65,7 @@ def _netcdf(result: SimulationResult, path: Path) -> None:
 def _mat(result: SimulationResult, path: Path) -> None:
     from scipy.io import savemat
 
-    data = {name: np.asarray(v).reshape(-1, 1) for name, v in result.series.items()}
+    data: dict[str, Any] = {name: np.asarray(v).reshape(-1, 1) for name, v in result.series.items()}
     data["metrics"] = {
         k: (math.nan if v is None else v) for k, v in result.metrics.as_dict().items()
     }
@@ -42,33 +75,155 @@ def _mat(result: SimulationResult, path: Path) -> None:
     savemat(path, data, do_compression=True)
 
 
-_WRITERS = {".csv": _csv, ".nc": _netcdf, ".mat": _mat}
+def _pyarrow():
+    try:
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+    except ImportError:
+        raise ValueError(
+            "the parquet format needs pyarrow (pip install 'frictionlab[parquet]'); "
+            "csv, nc and mat need nothing more"
+        ) from None
+    return pa, pq
 
 
-def save_result(result: SimulationResult, path: str | Path) -> Path:
-    """Write ``result``'s trace to ``path``; the suffix picks the format.
+def _parquet(result: SimulationResult, path: Path) -> None:
+    pa, pq = _pyarrow()
+    fields = [
+        pa.field(
+            name,
+            pa.float64(),
+            metadata={"units": UNITS[name], "description": DESCRIPTIONS[name]},
+        )
+        for name in result.series
+    ]
+    metadata = {
+        "frictionlab.metrics": json.dumps(result.metrics.as_dict()),
+        "frictionlab.scenario": result.scenario.model_dump_json(),
+    }
+    table = pa.table(
+        [pa.array(np.asarray(v)) for v in result.series.values()],
+        schema=pa.schema(fields, metadata=metadata),
+    )
+    pq.write_table(table, path)
+
+
+_WRITERS = {"csv": _csv, "nc": _netcdf, "mat": _mat, "parquet": _parquet}
+
+
+def save_result(result: SimulationResult, path: str | Path, *, format: str | None = None) -> Path:
+    """Write ``result``'s trace to ``path``.
 
     Parameters
     ----------
     result : SimulationResult
     path : str or Path
-        ``*.csv`` (one column per series, header row), ``*.nc`` (netCDF3 with units and
-        metrics as attributes) or ``*.mat`` (MATLAB v5, one column vector per series,
-        structs ``metrics``, ``units`` and ``descriptions``, and the scenario as JSON).
-        CSV holds SI units (:data:`frictionlab.sim.result.UNITS`) without a units row.
+        Where to write. Without ``format`` the suffix picks it: ``*.csv`` (one column per
+        series, a header row of names, SI units of :data:`frictionlab.sim.series.UNITS`,
+        no units row), ``*.nc`` (netCDF3, units and descriptions as variable attributes,
+        metrics and the scenario as global attributes), ``*.mat`` (MATLAB v5, one column
+        vector per series, structs ``metrics``, ``units``, ``descriptions``, the scenario
+        as JSON) or ``*.parquet`` (one float64 column per series with ``units`` and
+        ``description`` field metadata, metrics and scenario as file metadata; needs
+        pyarrow).
+    format : {"csv", "nc", "mat", "parquet"}, optional
+        The format, whatever the suffix.
 
     Returns
     -------
     Path
         ``path``, written completely or not at all.
+
+    Raises
+    ------
+    ValueError
+        An unknown format or suffix, or parquet without pyarrow.
     """
     path = Path(path)
-    writer = _WRITERS.get(path.suffix.lower())
+    name = format if format is not None else _format_of(path)
+    writer = _WRITERS.get(name)
     if writer is None:
-        raise ValueError(f"unknown result format {path.suffix!r}; use one of {sorted(_WRITERS)}")
+        raise ValueError(f"unknown result format {name!r}; use one of {', '.join(FORMATS)}")
     with atomic_path(path) as tmp:
         writer(result, tmp)
     return path
+
+
+def _format_of(path: Path) -> str:
+    suffix = path.suffix.lower()
+    for name, ext in FORMATS.items():
+        if ext == suffix:
+            return name
+    raise ValueError(
+        f"unknown result format {path.suffix!r}; use one of {', '.join(FORMATS.values())}"
+    )
+
+
+@dataclass(frozen=True)
+class StoredTrace:
+    """A trace read back from a file of :func:`save_result`.
+
+    Attributes
+    ----------
+    series : dict of str to ndarray
+        Each series, shape (n,), in the file's column order.
+    units : dict of str to str
+        Unit of each series; read from the file (netCDF, .mat, Parquet) or, for CSV, which
+        has no units row, the schema's SI units of the names found.
+    metrics : dict
+        The run's metrics (None where one does not apply); empty for CSV.
+    """
+
+    series: dict[str, NDArray[np.float64]]
+    units: dict[str, str]
+    metrics: dict[str, float | None] = field(default_factory=dict)
+
+
+def read_trace(path: str | Path) -> StoredTrace:
+    """Read a trace written by :func:`save_result`; the suffix picks the format."""
+    path = Path(path)
+    name = _format_of(path)
+    if name == "csv":
+        table = np.genfromtxt(path, delimiter=",", names=True)
+        names = list(table.dtype.names or ())
+        series = {n: np.asarray(table[n], dtype=float) for n in names}
+        return StoredTrace(series, {n: UNITS[n] for n in names if n in UNITS})
+    if name == "nc":
+        from scipy.io import netcdf_file
+
+        with netcdf_file(path, "r", mmap=False) as nc:
+            series = {n: np.array(v.data, dtype=float) for n, v in nc.variables.items()}
+            units = {n: _text(v.units) for n, v in nc.variables.items()}
+            metrics = {
+                k.removeprefix("metric_"): _none_if_nan(float(v))
+                for k, v in nc._attributes.items()
+                if k.startswith("metric_")
+            }
+        series = {"t": series.pop("t"), **series}
+        return StoredTrace(series, {"t": units["t"], **units}, metrics)
+    if name == "mat":
+        from scipy.io import loadmat
+
+        data = loadmat(path, squeeze_me=True, struct_as_record=False)
+        units = {k: str(getattr(data["units"], k)) for k in data["units"]._fieldnames}
+        series = {k: np.atleast_1d(np.asarray(data[k], dtype=float)) for k in units}
+        m = data["metrics"]
+        metrics = {k: _none_if_nan(float(getattr(m, k))) for k in m._fieldnames}
+        return StoredTrace(series, units, metrics)
+    _, pq = _pyarrow()
+    table = pq.read_table(path)
+    series = {n: table.column(n).to_numpy() for n in table.column_names}
+    units = {f.name: f.metadata[b"units"].decode() for f in table.schema}
+    metrics = json.loads(table.schema.metadata[b"frictionlab.metrics"])
+    return StoredTrace(series, units, metrics)
+
+
+def _text(value: Any) -> str:
+    return value.decode() if isinstance(value, bytes) else str(value)
+
+
+def _none_if_nan(x: float) -> float | None:
+    return None if math.isnan(x) else x
 
 
 def write_metrics_json(metrics: dict[str, float | None], path: str | Path) -> Path:

@@ -1,5 +1,34 @@
-"""Figures (matplotlib imported lazily, when a figure is made)."""
+"""Figures, all of them: simulation results, the stability analysis, the paper's
+reproduction. matplotlib is imported only when a figure is made (no pyplot at all).
 
-from frictionlab.plotting.figures import plot_comparison, plot_result, save_figure
+The shared conventions (angle unit, min/max envelope, the modes' style and legend order,
+saving as a set) live in :mod:`frictionlab.plotting._style`.
+"""
 
-__all__ = ["plot_comparison", "plot_result", "save_figure"]
+from frictionlab.plotting._style import MODE_ORDER, MODE_STYLE, angle_unit, envelope, save_figure
+from frictionlab.plotting.analysis import (
+    decay_rate_figure,
+    plot_decay_rate_curve,
+    plot_dwell_time_histogram,
+    plot_exponential_bound_tradeoff,
+)
+from frictionlab.plotting.report import plot_case, plot_designs, plot_friedland_park, save_both
+from frictionlab.plotting.simulation import plot_comparison, plot_result
+
+__all__ = [
+    "MODE_ORDER",
+    "MODE_STYLE",
+    "angle_unit",
+    "decay_rate_figure",
+    "envelope",
+    "plot_case",
+    "plot_comparison",
+    "plot_decay_rate_curve",
+    "plot_designs",
+    "plot_dwell_time_histogram",
+    "plot_exponential_bound_tradeoff",
+    "plot_friedland_park",
+    "plot_result",
+    "save_both",
+    "save_figure",
+]

@@ -14,9 +14,9 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from frictionlab.io.atomic import atomic_directory, write_text_atomic
+from frictionlab.plotting.report import plot_case, plot_designs, plot_friedland_park, save_both
 from frictionlab.report.claims import Claim, TraceMeasures, evaluate_claims, measure_traces
 from frictionlab.report.document import ReportTables, build_document, step_check_table
-from frictionlab.report.figures import plot_case, plot_designs, plot_friedland_park, save_both
 from frictionlab.report.render import render_html, render_markdown
 from frictionlab.report.runs import CASES, Reproduction, ReproductionSettings, run_reproduction
 from frictionlab.report.tables import (

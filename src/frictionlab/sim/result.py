@@ -1,4 +1,10 @@
-"""The immutable result of one simulation: trace, metrics, plots and file formats."""
+"""The immutable result of one simulation: trace, metrics, and conversions.
+
+The names and units of the series are :mod:`frictionlab.sim.series`'s; files are written
+by :mod:`frictionlab.io.results` and figures drawn by :mod:`frictionlab.plotting`, as
+functions over the result (``result.save`` and ``result.plot`` only delegate), so neither
+layer imports this module at run time, nor this module them.
+"""
 
 from __future__ import annotations
 
@@ -17,7 +23,7 @@ from frictionlab.observers.compensators import (
     AdaptiveObserver,
     NoCompensation,
 )
-from frictionlab.sim import kernel
+from frictionlab.sim.series import DESCRIPTIONS, SERIES, UNITS
 
 if TYPE_CHECKING:
     import pandas
@@ -26,40 +32,7 @@ if TYPE_CHECKING:
 
     from frictionlab.sim.scenario import Scenario
 
-__all__ = ["SERIES", "UNITS", "Metrics", "SimulationResult"]
-
-SERIES = ("t", "r", "r_f", "theta", "w", "w_hat", "a_c_hat", "friction", "friction_hat", "u", "e")
-"""Names of the recorded series, in the column order of ``trace.csv``."""
-
-UNITS = {
-    "t": "s",
-    "r": "rad",
-    "r_f": "rad",
-    "theta": "rad",
-    "w": "rad/s",
-    "w_hat": "rad/s",
-    "a_c_hat": "rad/s^2",
-    "friction": "N m",
-    "friction_hat": "N m",
-    "u": "N m",
-    "e": "rad",
-    "z": "rad",
-}
-
-DESCRIPTIONS = {
-    "t": "time",
-    "r": "reference position",
-    "r_f": "pre-filtered reference (73)",
-    "theta": "position",
-    "w": "angular velocity",
-    "w_hat": "observer velocity estimate (2); NaN where the compensator has none",
-    "a_c_hat": "compensator's Coulomb coefficient Fc/J estimate",
-    "friction": "plant friction torque F",
-    "friction_hat": "compensation torque F_hat",
-    "u": "control torque u = u_p + F_hat",
-    "e": "tracking error e = r_f - theta",
-    "z": "LuGre bristle deflection",
-}
+__all__ = ["Metrics", "SimulationResult"]
 
 
 @dataclass(frozen=True)
@@ -118,8 +91,8 @@ class SimulationResult:
     scenario : Scenario
         What was simulated, with the settings used.
     series : Mapping[str, ndarray]
-        Each series of :data:`SERIES` (plus ``z`` for LuGre), shape (n,), SI units
-        (:data:`UNITS`).
+        Each series of :data:`frictionlab.sim.series.SERIES` (plus ``z`` for LuGre),
+        shape (n,), SI units (:data:`frictionlab.sim.series.UNITS`).
     metrics : Metrics
     """
 
@@ -132,6 +105,8 @@ class SimulationResult:
         cls, scenario: Scenario, out: NDArray[np.float64], fine_metrics: NDArray[np.float64]
     ) -> SimulationResult:
         """Wrap the kernel's trace array and fine-grid metrics."""
+        from frictionlab.sim import kernel
+
         names = list(SERIES)
         if isinstance(scenario.friction, LuGre):
             names.append("z")
@@ -177,9 +152,9 @@ class SimulationResult:
     def plot(self, path: str | Path | None = None, **kwargs: Any) -> Figure:
         """Figure of position, error, friction estimate; saved to ``path`` if given.
 
-        See :func:`frictionlab.plotting.plot_result` for the keywords.
+        Delegates to :func:`frictionlab.plotting.plot_result`; see it for the keywords.
         """
-        from frictionlab.plotting import plot_result
+        from frictionlab.plotting.simulation import plot_result
 
         return plot_result(self, path=path, **kwargs)
 
@@ -205,23 +180,32 @@ class SimulationResult:
         )
 
     def to_pandas(self) -> pandas.DataFrame:
-        """The trace as a :class:`pandas.DataFrame`, one column per series (``t`` included).
+        """The trace as a :class:`pandas.DataFrame` indexed by time.
 
-        ``frame.attrs`` holds ``units`` and ``descriptions`` (per column) and ``metrics``.
+        The index is a float index named ``t`` (s; a float index rather than a
+        ``TimedeltaIndex``, so that ``frame.loc[0.5:1.0]`` selects by seconds, as the
+        plots and the metrics count time); one column per other series, in the order of
+        :data:`~frictionlab.sim.series.SERIES`. ``frame.attrs`` holds ``units`` and
+        ``descriptions`` (per column and for ``t``) and ``metrics``.
         """
         import pandas as pd
 
-        frame = pd.DataFrame({name: np.asarray(v) for name, v in self.series.items()})
+        index = pd.Index(np.asarray(self.t), name="t")
+        frame = pd.DataFrame(
+            {name: np.asarray(v) for name, v in self.series.items() if name != "t"},
+            index=index,
+        )
         frame.attrs["units"] = {name: UNITS[name] for name in self.series}
         frame.attrs["descriptions"] = {name: DESCRIPTIONS[name] for name in self.series}
         frame.attrs["metrics"] = self.metrics.as_dict()
         return frame
 
-    def save(self, path: str | Path) -> Path:
-        """Save the trace; the format follows the suffix: ``.csv``, ``.nc``, ``.mat``."""
+    def save(self, path: str | Path, *, format: str | None = None) -> Path:
+        """Save the trace; the format follows the suffix (``.csv``, ``.nc``, ``.mat``,
+        ``.parquet``) or ``format``. Delegates to :func:`frictionlab.io.save_result`."""
         from frictionlab.io.results import save_result
 
-        return save_result(self, path)
+        return save_result(self, path, format=format)
 
 
 def _rebuild(
@@ -237,6 +221,8 @@ def _metrics(
     fine: NDArray[np.float64],
     t_end: float,
 ) -> Metrics:
+    from frictionlab.sim import kernel
+
     comp = scenario.compensator
     a_c_hat = series["a_c_hat"]
     final = None if isinstance(comp, NoCompensation) else float(a_c_hat[-1])

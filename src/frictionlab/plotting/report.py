@@ -1,8 +1,11 @@
-"""Figures 2–5 and the Friedland–Park comparison. matplotlib is imported lazily.
+"""Figures of the paper's reproduction (``frictionlab reproduce``): figures 2–5 and the
+Friedland–Park comparison.
 
-The traces are recorded at 10 kHz; for plotting each line is reduced to the minimum and
-maximum of short bins (:func:`envelope`), which keeps the chattering's envelope without
-aliasing it and keeps the SVG files small.
+The traces are recorded at 10 kHz; every line is drawn as its min/max envelope
+(:func:`frictionlab.plotting._style.envelope`), which keeps the chattering's extent
+without aliasing it and bounds the points (and the SVG's size) whatever the rate. Angles
+share one unit per figure (mrad for the paper's ±20 mrad), the modes their style and the
+paper's legend order (:mod:`frictionlab.plotting._style`).
 """
 
 from __future__ import annotations
@@ -14,7 +17,15 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from frictionlab.plotting import save_figure
+from frictionlab.plotting._style import MODE_STYLE as MODE_STYLE
+from frictionlab.plotting._style import (
+    angle_unit,
+    envelope,
+    mode_rank,
+    new_figure,
+    outside_legend,
+    save_formats,
+)
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -22,82 +33,17 @@ if TYPE_CHECKING:
     from frictionlab.analysis.design import ObserverDesign
     from frictionlab.sim.result import SimulationResult
 
-__all__ = [
-    "MODE_STYLE",
-    "envelope",
-    "plot_case",
-    "plot_designs",
-    "plot_friedland_park",
-    "save_both",
-]
-
-#: Colour, label and line width of each compensation mode (colour-blind safe palette).
-MODE_STYLE: dict[str, tuple[str, str, float]] = {
-    "none": ("#0072B2", "no compensation", 1.0),
-    "fixed": ("#D55E00", "fixed, misidentified", 0.8),
-    "adaptive": ("#009E73", "adaptive observer", 1.2),
-    "friedland-park": ("#CC79A7", "Friedland–Park", 1.1),
-}
-
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg", force=True)
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def envelope(
-    t: ArrayLike, y: ArrayLike, *, points_per_second: float = 500.0
-) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Min/max reduction of ``y(t)`` to about ``2 × points_per_second`` samples per second.
-
-    Parameters
-    ----------
-    t, y : array_like, shape (n,)
-        Uniformly sampled series (s, any unit).
-    points_per_second : float
-        Bins per second; each bin contributes its minimum and its maximum, in time order.
-
-    Returns
-    -------
-    (t, y) : ndarrays
-        The reduced series; the input itself when it is already coarser.
-    """
-    t = np.asarray(t, dtype=float)
-    y = np.asarray(y, dtype=float)
-    if t.size < 4:
-        return t, y
-    rate = (t.size - 1) / (t[-1] - t[0])
-    size = int(rate // points_per_second)
-    if size < 3:
-        return t, y
-    n = (t.size // size) * size
-    tb, yb = t[:n].reshape(-1, size), y[:n].reshape(-1, size)
-    i_min, i_max = yb.argmin(axis=1), yb.argmax(axis=1)
-    first = np.minimum(i_min, i_max)
-    second = np.maximum(i_min, i_max)
-    rows = np.arange(tb.shape[0])
-    t_out = np.column_stack([tb[rows, first], tb[rows, second]]).ravel()
-    y_out = np.column_stack([yb[rows, first], yb[rows, second]]).ravel()
-    return np.concatenate([t_out, t[n:]]), np.concatenate([y_out, y[n:]])
+__all__ = ["plot_case", "plot_designs", "plot_friedland_park", "save_both"]
 
 
 def save_both(fig: Figure, stem: str | Path) -> list[Path]:
-    """Save ``fig`` as ``stem.png`` (200 dpi) and ``stem.svg``; close it."""
-    stem = Path(stem)
-    paths = [
-        save_figure(fig, stem.with_suffix(".png"), dpi=200),
-        save_figure(fig, stem.with_suffix(".svg")),
-    ]
-    _pyplot().close(fig)
-    return paths
+    """Save ``fig`` as ``stem.png`` (200 dpi) and ``stem.svg``, as a set."""
+    return save_formats(fig, stem, ("png", "svg"), dpi=200)
 
 
-def _detail_limit(results: Sequence[SimulationResult], skip: float = 1.0) -> float:
-    """A y-range (mrad) that shows the hold behaviour: 1.3 × the largest hold |e|."""
+def _detail_limit(results: Sequence[SimulationResult], scale: float, skip: float = 1.0) -> float:
+    """A y-range (in the figure's unit, ``scale`` per rad) that shows the hold behaviour:
+    1.3 × the largest |e| in the holds, at least 0.05 mrad."""
     from frictionlab.report.traces import hold_windows
 
     largest = 0.0
@@ -106,7 +52,7 @@ def _detail_limit(results: Sequence[SimulationResult], skip: float = 1.0) -> flo
         for a, b in hold_windows(t, res["r"], skip=skip):
             inside = (t >= a) & (t < b)
             largest = max(largest, float(np.abs(e[inside]).max()))
-    return max(1.3 * largest * 1e3, 0.05)
+    return max(1.3 * largest, 5e-5) * scale
 
 
 def plot_case(
@@ -122,37 +68,46 @@ def plot_case(
     results : sequence of SimulationResult
         The runs of one case, one per mode.
     modes : sequence of str
-        Their modes (keys of :data:`MODE_STYLE`).
+        Their modes (keys of :data:`frictionlab.plotting._style.MODE_STYLE`).
     title : str
         Figure title.
     """
-    plt = _pyplot()
-    fig, axes = plt.subplots(3, 1, figsize=(7.0, 7.8), sharex=True)
+    fig = new_figure(7.0, 8.0)
+    axes = fig.subplots(3, 1, sharex=True)
     ax_pos, ax_err, ax_det = axes
     first = results[0]
-    # The chattering fixed compensation is drawn first (underneath) and left out of the
-    # detail panel's range, so that the other modes' hold behaviour stays visible.
-    order = sorted(range(len(modes)), key=lambda i: modes[i] != "fixed")
+    scale, unit = angle_unit(first["r"], *(r["theta"] for r in results))
+    # The chattering fixed compensation is drawn first (underneath, thinner, lighter) and
+    # left out of the detail panel's range, so that the other modes' hold behaviour stays
+    # visible; the legend lists the modes in the paper's order whatever the drawing order.
+    order = sorted(range(len(modes)), key=lambda i: (modes[i] != "fixed", mode_rank(modes[i])))
     calm = [results[i] for i in order if modes[i] != "fixed"] or list(results)
-    limit = _detail_limit(calm)
+    limit = _detail_limit(calm, scale)
+    handles = {}
     for i in order:
         res, mode = results[i], modes[i]
         colour, label, lw = MODE_STYLE[mode]
-        alpha = 0.55 if mode == "fixed" else 1.0
-        ax_pos.plot(
-            *_scaled(envelope(res.t, res["theta"])), color=colour, lw=lw, alpha=alpha, label=label
-        )
-        te, ee = _scaled(envelope(res.t, res["e"]))
-        ax_err.plot(te, ee, color=colour, lw=lw, alpha=alpha)
+        under = mode == "fixed"
+        kw = {
+            "color": colour,
+            "lw": lw,
+            "alpha": 0.6 if under else 1.0,
+            "zorder": 1 if under else 2,
+        }
+        t, theta = envelope(res.t, res["theta"])
+        (handles[i],) = ax_pos.plot(t, theta * scale, label=label, **kw)
+        te, ee = envelope(res.t, res["e"])
+        ax_err.plot(te, ee * scale, **kw)
         if mode != "fixed" or len(calm) == len(results):
-            ax_det.plot(te, ee, color=colour, lw=lw)
-    ax_pos.plot(first.t, first["r"] * 1e3, color="k", lw=0.9, ls=(0, (4, 3)), label="reference r")
-    ax_pos.set_ylabel("position θ (mrad)")
+            ax_det.plot(te, ee * scale, color=colour, lw=lw)
+    t, r = envelope(first.t, first["r"])
+    (ref,) = ax_pos.plot(t, r * scale, color="k", lw=0.9, ls=(0, (4, 3)), zorder=3)
+    ax_pos.set_ylabel(f"position θ ({unit})")
     ax_pos.set_title("A: square-wave position response", loc="left", fontsize=9)
-    ax_err.set_ylabel("error e (mrad)")
+    ax_err.set_ylabel(f"error e ({unit})")
     ax_err.set_title("B: tracking error e = r_f − θ", loc="left", fontsize=9)
     ax_det.set_ylim(-limit, limit)
-    ax_det.set_ylabel("error e (mrad)")
+    ax_det.set_ylabel(f"error e ({unit})")
     ax_det.set_title(
         "C: error in the holds, enlarged (spikes at the reversals clipped; fixed "
         "compensation left out, see B)",
@@ -165,22 +120,14 @@ def plot_case(
         ax.axhline(0.0, color="0.75", lw=0.5, zorder=0)
     ax_det.set_xlim(float(first.t[0]), float(first.t[-1]))
     fig.suptitle(title, fontsize=10)
-    handles, labels = ax_pos.get_legend_handles_labels()
-    fig.tight_layout(rect=(0, 0, 1, 0.955))
-    fig.legend(
-        handles,
-        labels,
-        loc="upper center",
+    legend = sorted(handles, key=lambda i: mode_rank(modes[i]))
+    outside_legend(
+        fig,
+        [handles[i] for i in legend] + [ref],
+        [MODE_STYLE[modes[i]][1] for i in legend] + ["reference r"],
         ncol=4,
-        fontsize=7.5,
-        bbox_to_anchor=(0.5, 0.968),
-        frameon=False,
     )
     return fig
-
-
-def _scaled(pair: tuple[NDArray, NDArray]) -> tuple[NDArray, NDArray]:
-    return pair[0], pair[1] * 1e3
 
 
 def _is_paper_design(design: ObserverDesign) -> bool:
@@ -207,8 +154,9 @@ def _design_styles(
     light with growing ζ. Designs at another ωn get the dashed styles of
     :data:`_OTHER_WN_STYLES`, in the order of ωn.
     """
-    plt = _pyplot()
-    cmap = plt.get_cmap("plasma")
+    from matplotlib import colormaps
+
+    cmap = colormaps["plasma"]
     paper_wn = next((d.wn for d, _ in designs if _is_paper_design(d)), designs[0][0].wn)
     series = sorted(
         (i for i, (d, _) in enumerate(designs) if d.wn == paper_wn and not _is_paper_design(d)),
@@ -238,8 +186,8 @@ def plot_designs(
     t_max : float
         Right end of the time axis, s.
     """
-    plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(7.0, 4.2))
+    fig = new_figure(7.0, 4.2)
+    ax = fig.add_subplot()
     target = designs[0][1].coulomb_target
     for (design, res), (colour, dashes, lw) in zip(designs, _design_styles(designs), strict=True):
         paper = _is_paper_design(design)
@@ -248,7 +196,7 @@ def plot_designs(
         )
         if paper:
             label += ", paper"
-        t, a = np.asarray(res.t), np.asarray(res["a_c_hat"])
+        t, a = envelope(*_until(res.t, res["a_c_hat"], t_max))
         keep = t <= t_max
         ax.plot(t[keep], a[keep], color=colour, lw=lw, ls=dashes, label=label)
     ax.axhline(target, color="0.3", lw=0.9, ls="--", label=f"true Fc/J = {target:.1f} rad/s²")
@@ -261,8 +209,13 @@ def plot_designs(
     )
     ax.grid(True, lw=0.4, alpha=0.5)
     ax.legend(loc="lower right", fontsize=8, framealpha=0.9)
-    fig.tight_layout()
     return fig
+
+
+def _until(t: ArrayLike, y: ArrayLike, t_max: float) -> tuple[NDArray, NDArray]:
+    t, y = np.asarray(t), np.asarray(y)
+    keep = t <= t_max
+    return t[keep], y[keep]
 
 
 def plot_friedland_park(
@@ -282,19 +235,18 @@ def plot_friedland_park(
     t_max : float
         Right end of the time axis, s.
     """
-    plt = _pyplot()
-    fig, axes = plt.subplots(2, len(cases), figsize=(3.3 * len(cases), 5.4), squeeze=False)
+    fig = new_figure(3.3 * len(cases), 5.6)
+    axes = fig.subplots(2, len(cases), squeeze=False)
+    scale, unit = angle_unit(*(res["r"] for pair in runs for res in pair))
     for j, (case, pair) in enumerate(zip(cases, runs, strict=True)):
         ax_a, ax_e = axes[0, j], axes[1, j]
-        limit = _detail_limit(pair, skip=1.0)
+        limit = _detail_limit(pair, scale, skip=1.0)
         for res, mode in zip(pair, ("adaptive", "friedland-park"), strict=True):
             colour, label, lw = MODE_STYLE[mode]
-            t, a = envelope(res.t, res["a_c_hat"])
-            keep = t <= t_max
-            ax_a.plot(t[keep], a[keep], color=colour, lw=lw, label=label)
-            te, ee = _scaled(envelope(res.t, res["e"]))
-            keep = te <= t_max
-            ax_e.plot(te[keep], ee[keep], color=colour, lw=lw, label=label)
+            t, a = envelope(*_until(res.t, res["a_c_hat"], t_max))
+            ax_a.plot(t, a, color=colour, lw=lw, label=label)
+            te, ee = envelope(*_until(res.t, res["e"], t_max))
+            ax_e.plot(te, ee * scale, color=colour, lw=lw, label=label)
         ax_a.axhline(pair[0].coulomb_target, color="0.3", lw=0.9, ls="--", label="true Fc/J")
         ax_a.set_title(case, fontsize=9)
         ax_e.set_ylim(-limit, limit)
@@ -303,11 +255,10 @@ def plot_friedland_park(
             ax.set_xlim(0.0, t_max)
             ax.grid(True, lw=0.4, alpha=0.5)
     axes[0, 0].set_ylabel("â_c (rad/s²)")
-    axes[1, 0].set_ylabel("error e (mrad), holds detail")
+    axes[1, 0].set_ylabel(f"error e ({unit}), holds detail")
     axes[0, 0].legend(loc="lower right", fontsize=8, framealpha=0.9)
     fig.suptitle(
         "Remark 2.6: adaptive observer (K = 72, L = 1296) against Friedland–Park (g = 36|w|)",
         fontsize=10,
     )
-    fig.tight_layout()
     return fig

@@ -1,22 +1,22 @@
-"""Figures of the stability analysis. Matplotlib is imported here, lazily, with Agg.
+"""Figures of the stability analysis (``frictionlab stability --out``).
 
-Files are written with :func:`frictionlab.io.atomic.atomic_path` (a temporary file in
-the target folder, the umask's usual mode, then ``os.replace``), so a reader never sees
-half a figure. The PNG and SVG of one figure are both rendered before either replaces
-an old file, so a failure leaves neither new. ``frictionlab stability --out`` writes
+Drawn on :func:`frictionlab.plotting._style.new_figure` (Agg, no pyplot) and saved with
+:func:`~frictionlab.plotting._style.save_formats`: each file is a temporary file in the
+target folder, the umask's usual mode, then ``os.replace``, so a reader never sees half a
+figure, and the PNG and SVG of one figure are both rendered before either replaces an old
+file, so a failure leaves neither new. ``frictionlab stability --out`` writes
 the whole set of figures into an :func:`~frictionlab.io.atomic.atomic_directory`.
 """
 
 from __future__ import annotations
 
-import contextlib
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
-from frictionlab.io.atomic import atomic_path
+from frictionlab.plotting._style import new_figure, save_formats
 
 if TYPE_CHECKING:
     from frictionlab.analysis.curves import DecayRateCurve
@@ -30,26 +30,8 @@ __all__ = [
 ]
 
 
-def _new_figure(width: float = 7.0, height: float = 4.5):
-    # Figure + the Agg canvas: no pyplot, no global state, no display needed.
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(width, height), layout="constrained")
-    FigureCanvasAgg(fig)
-    return fig
-
-
 def _save(fig, out_dir: str | Path, stem: str) -> list[Path]:
-    out = Path(out_dir)
-    targets = [out / f"{stem}.{fmt}" for fmt in ("png", "svg")]
-    # Both files are rendered before either is moved into place (the contexts replace
-    # on exit), and an error in either removes both temporary files.
-    with contextlib.ExitStack() as stack:
-        for target in targets:
-            tmp = stack.enter_context(atomic_path(target))
-            fig.savefig(tmp, format=target.suffix[1:], dpi=150)
-    return targets
+    return save_formats(fig, Path(out_dir) / stem, ("png", "svg"), dpi=150)
 
 
 def plot_decay_rate_curve(
@@ -80,7 +62,7 @@ def decay_rate_figure(curve: DecayRateCurve):
     bound of (30)–(32)); below, the paper's (55) with the exact rate of the injected
     operator ``A_σ + L_σC`` it bounds, which is not a bound on the rate of ``e``.
     """
-    fig = _new_figure(7.0, 6.5)
+    fig = new_figure(7.0, 6.5)
     ax, ax55 = fig.subplots(2, 1, sharex=True, height_ratios=[2.2, 1.0])
     ax.semilogx(curve.tau, curve.periodic, "C0-", lw=2, label="periodic switching (monodromy)")
     if curve.random_tau.size:
@@ -173,7 +155,7 @@ def plot_exponential_bound_tradeoff(
     -------
     list of Path
     """
-    fig = _new_figure(7.0, 4.0)
+    fig = new_figure(7.0, 4.0)
     ax = fig.add_subplot()
     ax.semilogy(deltas, M, "C0-", lw=2, label="M(δ) = sup_t ‖e^{A_i t}‖₂ e^{δt}")
     ax.set_xlabel("δ (1/s)")
@@ -207,7 +189,7 @@ def plot_dwell_time_histogram(
     list of Path
         The PNG and SVG written.
     """
-    fig = _new_figure(7.0, 4.0)
+    fig = new_figure(7.0, 4.0)
     ax = fig.add_subplot()
     if stats.intervals.size:
         edges, counts = stats.histogram_edges, stats.histogram_counts

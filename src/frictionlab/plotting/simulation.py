@@ -1,0 +1,134 @@
+"""Figures of simulation results (``frictionlab simulate``, ``compare``, ``result.plot``).
+
+Functions over :class:`~frictionlab.sim.result.SimulationResult`; the shared conventions
+(unit, envelope, modes' style and order, legend outside the axes) are
+:mod:`frictionlab.plotting._style`'s.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from frictionlab.plotting._style import (
+    angle_unit,
+    envelope,
+    mode_rank,
+    mode_style,
+    new_figure,
+    outside_legend,
+    save_figure,
+)
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from frictionlab.sim.result import SimulationResult
+
+__all__ = ["plot_comparison", "plot_result"]
+
+
+def plot_comparison(
+    results: Sequence[SimulationResult],
+    labels: Sequence[str] | None = None,
+    *,
+    title: str | None = None,
+    path: str | Path | None = None,
+    show_estimate: bool = True,
+) -> Figure:
+    """Position (A), tracking error (B) and, optionally, ``a_c_hat`` (C) of several runs.
+
+    Position and error share one unit, chosen from the position's size and named on the
+    axes (mrad for the paper's ±20 mrad). Each line is the min/max envelope of its series
+    (at most about 4000 points, whatever the trace rate). The fixed compensation's dense
+    chattering band is drawn beneath the other modes, thinner and lighter, so that it
+    hides none of them; the legend, in the paper's order none, fixed, adaptive, sits above
+    the panels, clear of the data.
+
+    Parameters
+    ----------
+    results : sequence of SimulationResult
+        Runs on the same time axis, e.g. the three compensation modes of one case.
+    labels : sequence of str, optional
+        Legend entries; default: each mode's label (``no compensation``, ...).
+    title : str, optional
+        Figure title.
+    path : str or Path, optional
+        Save the figure there (PNG, SVG, PDF by suffix), atomically.
+    show_estimate : bool
+        Add panel C with each compensator's ``a_c_hat`` (rad/s²) against ``Fc / J``.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    modes = [r.scenario.compensator.kind for r in results]
+    styles = [mode_style(m, i) for i, m in enumerate(modes)]
+    labels = list(labels) if labels is not None else [s[1] for s in styles]
+    if len(labels) != len(results):
+        raise ValueError(f"{len(labels)} labels for {len(results)} results")
+    estimating = [i for i, r in enumerate(results) if r.metrics.final_a_c_hat is not None]
+    n_panels = 3 if show_estimate and estimating else 2
+    fig = new_figure(7.5, 1.2 + 2.3 * n_panels)
+    axes = fig.subplots(n_panels, 1, sharex=True)
+    ax_pos, ax_err = axes[0], axes[1]
+    first = results[0]
+    scale, unit = angle_unit(first["r"], *(r["theta"] for r in results))
+    handles: dict[int, object] = {}
+    # Beneath first: the fixed compensation's chattering, then the others by the paper's
+    # order; the legend lists them in that order whatever the drawing order.
+    for i in sorted(range(len(results)), key=lambda i: (modes[i] != "fixed", mode_rank(modes[i]))):
+        res, (colour, _, lw) = results[i], styles[i]
+        under = modes[i] == "fixed" and len(results) > 1
+        kw = {
+            "color": colour,
+            "lw": lw,
+            "alpha": 0.6 if under else 1.0,
+            "zorder": 1 if under else 2,
+        }
+        t, theta = envelope(res.t, res["theta"])
+        (handles[i],) = ax_pos.plot(t, theta * scale, label=labels[i], **kw)
+        t, e = envelope(res.t, res["e"])
+        ax_err.plot(t, e * scale, **kw)
+        if n_panels == 3 and i in estimating:
+            t, a = envelope(res.t, res["a_c_hat"])
+            axes[2].plot(t, a, **kw)
+    t, r = envelope(first.t, first["r"])
+    (ref,) = ax_pos.plot(t, r * scale, color="k", lw=0.9, ls=(0, (4, 3)), zorder=3)
+    t, rf = envelope(first.t, first["r_f"])
+    (ref_f,) = ax_pos.plot(t, rf * scale, color="0.35", lw=0.9, ls=":", zorder=3)
+    ax_pos.set_ylabel(f"position θ ({unit})")
+    ax_pos.set_title("A: position response", loc="left", fontsize=9)
+    ax_err.set_ylabel(f"tracking error e ({unit})")
+    ax_err.axhline(0.0, color="0.7", lw=0.6, zorder=0)
+    ax_err.set_title("B: tracking error $e = r_f - θ$", loc="left", fontsize=9)
+    order = sorted(handles, key=lambda i: (mode_rank(modes[i]), i))
+    entries = [handles[i] for i in order] + [ref, ref_f]
+    names = [labels[i] for i in order] + ["reference r", "pre-filtered $r_f$"]
+    if n_panels == 3:
+        ax_est = axes[2]
+        (target,) = ax_est.plot(
+            [first.t[0], first.t[-1]], [first.coulomb_target] * 2, color="k", lw=0.8, ls="--"
+        )
+        ax_est.set_ylabel("$\\hat a_c$ (rad/s²)")
+        ax_est.set_title("C: Coulomb coefficient estimate", loc="left", fontsize=9)
+        entries.append(target)
+        names.append("true $F_c/J$")
+    axes[-1].set_xlabel("time t (s)")
+    axes[-1].set_xlim(float(first.t[0]), float(first.t[-1]))
+    for ax in axes:
+        ax.grid(True, lw=0.4, alpha=0.5)
+    if title:
+        fig.suptitle(title, fontsize=10)
+    outside_legend(fig, entries, names, ncol=min(len(entries), 3))
+    if path is not None:
+        save_figure(fig, path)
+    return fig
+
+
+def plot_result(
+    result: SimulationResult, *, path: str | Path | None = None, title: str | None = None
+) -> Figure:
+    """Position, tracking error and friction estimate of one run (see :func:`plot_comparison`)."""
+    return plot_comparison([result], title=title or result.scenario.name, path=path)

@@ -1,0 +1,63 @@
+"""The schema of a simulation trace: the names, units and meanings of its series.
+
+One module that the result (:mod:`frictionlab.sim.result`), the file writers
+(:mod:`frictionlab.io.results`) and the figures (:mod:`frictionlab.plotting`) all read,
+so that none of them imports another to learn what a column is.
+"""
+
+from __future__ import annotations
+
+__all__ = ["DESCRIPTIONS", "METRIC_UNITS", "SERIES", "UNITS", "pretty_unit"]
+
+SERIES = ("t", "r", "r_f", "theta", "w", "w_hat", "a_c_hat", "friction", "friction_hat", "u", "e")
+"""Names of the recorded series, in the column order of ``trace.csv`` (``z``, the LuGre
+bristle deflection, follows on a LuGre plant)."""
+
+UNITS = {
+    "t": "s",
+    "r": "rad",
+    "r_f": "rad",
+    "theta": "rad",
+    "w": "rad/s",
+    "w_hat": "rad/s",
+    "a_c_hat": "rad/s^2",
+    "friction": "N m",
+    "friction_hat": "N m",
+    "u": "N m",
+    "e": "rad",
+    "z": "rad",
+}
+"""SI unit of each series."""
+
+DESCRIPTIONS = {
+    "t": "time",
+    "r": "reference position",
+    "r_f": "pre-filtered reference (73)",
+    "theta": "position",
+    "w": "angular velocity",
+    "w_hat": "observer velocity estimate (2); NaN where the compensator has none",
+    "a_c_hat": "compensator's Coulomb coefficient Fc/J estimate",
+    "friction": "plant friction torque F",
+    "friction_hat": "compensation torque F_hat",
+    "u": "control torque u = u_p + F_hat",
+    "e": "tracking error e = r_f - theta",
+    "z": "LuGre bristle deflection",
+}
+"""One line on each series, with the paper's equation where it has one."""
+
+METRIC_UNITS = {
+    "itae": "rad s^2",
+    "iae": "rad s",
+    "rms_error": "rad",
+    "max_abs_error": "rad",
+    "final_a_c_hat": "rad/s^2",
+    "a_c_hat_settling_time": "s",
+    "a_c_hat_overshoot_percent": "%",
+}
+"""SI unit of each metric of :class:`frictionlab.sim.result.Metrics`, as :data:`UNITS`
+writes units (ASCII: ``rad s^2`` is rad·s²)."""
+
+
+def pretty_unit(unit: str) -> str:
+    """A unit of :data:`UNITS` or :data:`METRIC_UNITS` for print: ``rad s^2`` -> ``rad·s²``."""
+    return unit.replace("^2", "²").replace(" ", "·")
