@@ -1,36 +1,36 @@
 """Closed-loop simulation: scenarios, the compiled RK4 engine, results, metrics."""
 
-from frictionlab.sim.batch import BatchError, run_batch
-from frictionlab.sim.convergence import ConvergenceReport, check_convergence
-from frictionlab.sim.engine import SimulationError, simulate
-from frictionlab.sim.metrics import percent_overshoot, settling_time
-from frictionlab.sim.paper import SCENARIOS, get_scenario, paper_scenario
-from frictionlab.sim.reference import Sampled, Sine, SquareWave, Step
-from frictionlab.sim.result import SERIES, UNITS, Metrics, SimulationResult
-from frictionlab.sim.scenario import PAPER_REFERENCE, Scenario, SimulationSettings, load_scenario
+from frictionlab._lazy import lazy_exports
 
-__all__ = [
-    "PAPER_REFERENCE",
-    "SCENARIOS",
-    "BatchError",
-    "SERIES",
-    "UNITS",
-    "ConvergenceReport",
-    "Metrics",
-    "Sampled",
-    "Scenario",
-    "SimulationError",
-    "SimulationResult",
-    "SimulationSettings",
-    "Sine",
-    "SquareWave",
-    "Step",
-    "check_convergence",
-    "get_scenario",
-    "load_scenario",
-    "paper_scenario",
-    "run_batch",
-    "percent_overshoot",
-    "settling_time",
-    "simulate",
-]
+# Public name -> defining module, imported on first use (frictionlab._lazy): importing
+# frictionlab.sim.series or .scenario does not load numba and the kernel.
+_EXPORTS = {
+    "BatchError": "frictionlab.sim.batch",
+    "run_batch": "frictionlab.sim.batch",
+    "ConvergenceReport": "frictionlab.sim.convergence",
+    "check_convergence": "frictionlab.sim.convergence",
+    "SimulationError": "frictionlab.sim.engine",
+    "simulate": "frictionlab.sim.engine",
+    "percent_overshoot": "frictionlab.sim.metrics",
+    "settling_time": "frictionlab.sim.metrics",
+    "SCENARIOS": "frictionlab.sim.paper",
+    "get_scenario": "frictionlab.sim.paper",
+    "paper_scenario": "frictionlab.sim.paper",
+    "Sampled": "frictionlab.sim.reference",
+    "Sine": "frictionlab.sim.reference",
+    "SquareWave": "frictionlab.sim.reference",
+    "Step": "frictionlab.sim.reference",
+    "SERIES": "frictionlab.sim.series",
+    "UNITS": "frictionlab.sim.series",
+    "DESCRIPTIONS": "frictionlab.sim.series",
+    "Metrics": "frictionlab.sim.result",
+    "SimulationResult": "frictionlab.sim.result",
+    "PAPER_REFERENCE": "frictionlab.sim.scenario",
+    "Scenario": "frictionlab.sim.scenario",
+    "SimulationSettings": "frictionlab.sim.scenario",
+    "load_scenario": "frictionlab.sim.scenario",
+}
+
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
+
+__all__ = list(_EXPORTS)
