@@ -75,12 +75,16 @@ def mode_rank(mode: str) -> int:
     return MODE_ORDER.index(mode) if mode in MODE_ORDER else len(MODE_ORDER)
 
 
-def new_figure(width: float, height: float) -> Figure:
-    """An empty figure (inches) on an Agg canvas with constrained layout; no pyplot."""
+def new_figure(width: float, height: float, *, layout: str | None = "constrained") -> Figure:
+    """An empty figure (inches) on an Agg canvas; no pyplot.
+
+    ``layout="constrained"`` by default; ``None`` for a figure that places its axes
+    itself (cheaper to save: constrained layout measures every text before drawing).
+    """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=(width, height), layout="constrained")
+    fig = Figure(figsize=(width, height), layout=layout)
     FigureCanvasAgg(fig)
     return fig
 
@@ -179,20 +183,27 @@ def envelope(
     return t[index], y[index]
 
 
-def outside_legend(fig: Figure, handles: Sequence, labels: Sequence[str], *, ncol: int) -> None:
+def outside_legend(
+    fig: Figure, handles: Sequence, labels: Sequence[str], *, ncol: int, bottom: float | None = None
+) -> None:
     """One legend for the whole figure, below the axes, read row by row.
 
-    Constrained layout makes room for it outside every axes, so it covers no data (and
-    not the title above). matplotlib fills a legend's columns first; the entries are
-    reordered so that the first row holds the first ``ncol`` entries.
+    With constrained layout the layout makes room for it outside every axes; a figure
+    without a layout engine passes ``bottom``, the height (inches) of the strip below its
+    axes' labels that the legend fills. Either way it covers no data (nor the title
+    above). matplotlib fills a legend's columns first; the entries are reordered so that
+    the first row holds the first ``ncol`` entries.
     """
     ncol = max(1, min(ncol, len(handles)))
     rows = -(-len(handles) // ncol)
     order = [r * ncol + c for c in range(ncol) for r in range(rows) if r * ncol + c < len(handles)]
+    where = {"loc": "outside lower center"}
+    if bottom is not None:
+        where = {"loc": "lower center", "bbox_to_anchor": (0.5, 0.04 / fig.get_figheight())}
     fig.legend(
         [handles[i] for i in order],
         [labels[i] for i in order],
-        loc="outside lower center",
+        **where,
         ncol=ncol,
         fontsize=8,
         frameon=False,

@@ -28,6 +28,11 @@ if TYPE_CHECKING:
 
 __all__ = ["plot_comparison", "plot_result"]
 
+# Margins of the fixed layout, inches: the title and panel A's title above, the time
+# axis's label and the two-row legend below.
+_TOP = 0.65
+_BOTTOM = 1.05
+
 
 def plot_comparison(
     results: Sequence[SimulationResult],
@@ -70,8 +75,24 @@ def plot_comparison(
         raise ValueError(f"{len(labels)} labels for {len(results)} results")
     estimating = [i for i, r in enumerate(results) if r.metrics.final_a_c_hat is not None]
     n_panels = 3 if show_estimate and estimating else 2
-    fig = new_figure(7.5, 1.2 + 2.3 * n_panels)
-    axes = fig.subplots(n_panels, 1, sharex=True)
+    # A fixed layout, in inches: constrained layout would measure every text first and
+    # cost a tenth of a second more per figure (issue 10: the figure was the largest
+    # share of `simulate`'s time outside the kernel).
+    height = _TOP + _BOTTOM + 2.3 * n_panels
+    fig = new_figure(7.5, height, layout=None)
+    axes = fig.subplots(
+        n_panels,
+        1,
+        sharex=True,
+        gridspec_kw={
+            "left": 0.85 / 7.5,
+            "right": 1 - 0.2 / 7.5,
+            "top": 1 - _TOP / height,
+            "bottom": _BOTTOM / height,
+            # A 0.5 in gap for each panel's title; hspace is a fraction of an axes' height.
+            "hspace": 0.5 / ((2.3 * n_panels - 0.5 * (n_panels - 1)) / n_panels),
+        },
+    )
     ax_pos, ax_err = axes[0], axes[1]
     first = results[0]
     scale, unit = angle_unit(first["r"], *(r["theta"] for r in results))
@@ -121,7 +142,7 @@ def plot_comparison(
         ax.grid(True, lw=0.4, alpha=0.5)
     if title:
         fig.suptitle(title, fontsize=10)
-    outside_legend(fig, entries, names, ncol=min(len(entries), 3))
+    outside_legend(fig, entries, names, ncol=min(len(entries), 3), bottom=_BOTTOM)
     if path is not None:
         save_figure(fig, path)
     return fig
