@@ -11,6 +11,7 @@ __all__ = [
     "check_closed",
     "check_gains",
     "check_range",
+    "format_interval",
 ]
 
 
@@ -34,6 +35,20 @@ class DesignSpecificationError(ValueError):
         super().__init__(f"{parameter} must be a finite number in {allowed}; got {value!r}")
 
 
+def format_interval(
+    lower: float, upper: float, *, lower_closed: bool = True, upper_closed: bool = True
+) -> str:
+    """The one way ranges are written in messages: ``[1e-06, 1e+06]``, ``(0, inf)``.
+
+    Bounds are printed with ``%g`` (``inf`` for an infinite one, which is always open).
+    """
+    lo = "-inf" if lower == -math.inf else f"{lower:g}"
+    hi = "inf" if upper == math.inf else f"{upper:g}"
+    left = "[" if lower_closed and math.isfinite(lower) else "("
+    right = "]" if upper_closed and math.isfinite(upper) else ")"
+    return f"{left}{lo}, {hi}{right}"
+
+
 def check_range(
     parameter: str, value: object, *, lower_closed: bool = False, upper: float = math.inf
 ) -> float:
@@ -44,8 +59,7 @@ def check_range(
     DesignSpecificationError
         For NaN, infinities, non-numbers and values out of range.
     """
-    upper_text = "inf" if upper == math.inf else f"{upper:g}"
-    allowed = f"{'[' if lower_closed else '('}0, {upper_text})"
+    allowed = format_interval(0.0, upper, lower_closed=lower_closed, upper_closed=False)
     try:
         x = float(value)  # type: ignore[arg-type]
     except (TypeError, ValueError):
@@ -72,7 +86,7 @@ WN_RANGE = (1e-100, 1e100)
 def check_closed(parameter: str, value: object, bounds: tuple[float, float]) -> float:
     """``value`` as a float in the closed interval ``bounds``, else the module's error."""
     lo, hi = bounds
-    allowed = f"[{lo:g}, {hi:g}]"
+    allowed = format_interval(lo, hi)
     try:
         x = float(value)  # type: ignore[arg-type]
     except (TypeError, ValueError):
@@ -84,14 +98,13 @@ def check_closed(parameter: str, value: object, bounds: tuple[float, float]) -> 
 
 def check_gains(K: object, L: object) -> tuple[float, float]:
     """``(K, L)`` as floats with ``ωn = sqrt(L)`` in ``WN_RANGE``, ``ζ = K/(2ωn)`` in
-    ``ZETA_RANGE``; the error names ``K`` with its range for this ``L``."""
-    K = check_range("K", K)
+    ``ZETA_RANGE``; the error names ``L`` or ``K`` with its closed range (``K``'s for this
+    ``L``), written as every range is (:func:`format_interval`)."""
     L = check_closed("L", L, (WN_RANGE[0] ** 2, WN_RANGE[1] ** 2))
     wn = math.sqrt(L)
     lo, hi = 2.0 * ZETA_RANGE[0] * wn, 2.0 * ZETA_RANGE[1] * wn
-    if not lo <= K <= hi:
-        allowed = (
-            f"[{lo:.6g}, {hi:.6g}] (ζ = K/(2 sqrt(L)) in [{ZETA_RANGE[0]:g}, {ZETA_RANGE[1]:g}])"
-        )
-        raise DesignSpecificationError("K", allowed, K)
-    return K, L
+    try:
+        return check_closed("K", K, (lo, hi)), L
+    except DesignSpecificationError as exc:
+        why = f" (ζ = K/(2 sqrt(L)) in {format_interval(*ZETA_RANGE)})"
+        raise DesignSpecificationError("K", exc.allowed + why, exc.value) from None

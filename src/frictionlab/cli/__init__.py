@@ -55,5 +55,6 @@ reproduce.register(app)
 
 
 def main() -> None:
-    """Entry point of the ``frictionlab`` script."""
-    app()
+    """Entry point of the ``frictionlab`` script (and of ``python -m frictionlab``, which
+    then names itself ``frictionlab`` in its help and completion script too)."""
+    app(prog_name="frictionlab")

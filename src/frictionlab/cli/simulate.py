@@ -49,6 +49,69 @@ def _staged_out(out: Path) -> Iterator[Path]:
         raise _fail(f"--out: writing {out} failed, nothing was changed: {exc}") from None
 
 
+def _metric_lines(metrics: dict[str, float | None]) -> list[str]:
+    """``name  value unit`` per metric, ``n/a`` where one does not apply."""
+    from frictionlab.sim.series import METRIC_UNITS, pretty_unit
+
+    lines = []
+    for key, value in metrics.items():
+        shown = "n/a" if value is None else f"{value:.8g} {pretty_unit(METRIC_UNITS[key])}"
+        lines.append(f"  {key:28s} {shown}")
+    return lines
+
+
+def _settings_dict(settings) -> dict[str, float]:
+    return {
+        "dt": settings.dt,
+        "t_end": settings.t_end,
+        "output_rate": settings.output_rate,
+        "trace_rate": settings.trace_rate,
+    }
+
+
+def _print_json(payload: dict) -> None:
+    """One JSON object on stdout; NaN and infinities become null (as ``design`` prints)."""
+    from frictionlab.cli.analysis import _finite
+
+    typer.echo(json.dumps(_finite(payload), allow_nan=False))
+
+
+_FORMATS = ("csv", "nc", "mat", "parquet")
+
+
+def _check_format(trace_format: str | None) -> str | None:
+    """The ``--format`` given, lower case, checked before any simulating."""
+    if trace_format is None:
+        return None
+    name = trace_format.lower()
+    if name not in _FORMATS:
+        raise _fail(f"--format must be one of {', '.join(_FORMATS)}; got {trace_format!r}")
+    if name == "parquet":
+        import importlib.util
+
+        if importlib.util.find_spec("pyarrow") is None:
+            raise _fail(
+                "--format parquet needs pyarrow (pip install 'frictionlab[parquet]'); "
+                "csv, nc and mat need nothing more"
+            )
+    return name
+
+
+def _trace_format(chosen: str | None, n_values: int) -> tuple[str, str]:
+    """``(format, why)``: the one given, or CSV up to ``CSV_MAX_VALUES`` and netCDF above."""
+    from frictionlab.io.results import CSV_MAX_VALUES, default_format
+
+    if chosen is not None:
+        return chosen, ""
+    name = default_format(n_values, 1)
+    if name == "csv":
+        return name, ""
+    return name, (
+        f"netCDF, the default for a trace of {n_values:.3g} values (above {CSV_MAX_VALUES:.0e}, "
+        "CSV is slow to write and to read); --format csv to have CSV"
+    )
+
+
 def register(app: typer.Typer) -> None:
     """Add ``scenarios`` and ``simulate`` to ``app``."""
 
@@ -76,6 +139,9 @@ def register(app: typer.Typer) -> None:
         jobs: Annotated[
             int | None, typer.Option(min=1, help="Worker processes (default: one per core).")
         ] = None,
+        as_json: Annotated[
+            bool, typer.Option("--json", help="Print one JSON object (metrics with units).")
+        ] = False,
     ) -> None:
         """Simulate one paper case in several compensation modes; write figure and metrics."""
         from frictionlab._params import ParameterError
@@ -96,25 +162,38 @@ def register(app: typer.Typer) -> None:
             results = run_batch(chosen, jobs=jobs)
         except BatchError as exc:
             raise _fail(str(exc), code=1) from None
-        for scenario, result in zip(chosen, results, strict=True):
-            m = result.metrics
-            typer.echo(
-                f"{scenario.name:36s} ITAE {m.itae:.4e} rad·s²  IAE {m.iae:.4e} rad·s  "
-                f"max|e| {m.max_abs_error:.3e} rad"
-            )
         metrics = {s.name: r.metrics.as_dict() for s, r in zip(chosen, results, strict=True)}
         settings = chosen[0].settings
-        fig = plot_comparison(
-            results,
-            [s.compensator.kind for s in chosen],
-            title=f"paper case {case}: dt = {settings.dt:g} s",
-        )
+        fig = plot_comparison(results, title=f"paper case {case}: dt = {settings.dt:g} s")
         with _staged_out(out) as staging:
             text = json.dumps(metrics, indent=2, allow_nan=False) + "\n"
             write_text_atomic(staging / "metrics.json", text)
             save_figure(fig, staging / "figure.png")
             save_figure(fig, staging / "figure.svg")
-        typer.echo(f"wrote {out / 'metrics.json'}, {out / 'figure.png'}, {out / 'figure.svg'}")
+        written = [out / "metrics.json", out / "figure.png", out / "figure.svg"]
+        if as_json:
+            from frictionlab.sim.series import METRIC_UNITS
+
+            _print_json(
+                {
+                    "case": case,
+                    "settings": _settings_dict(settings),
+                    "runs": metrics,
+                    "metric_units": METRIC_UNITS,
+                    "files": [str(p) for p in written],
+                }
+            )
+            return
+        from frictionlab.sim.series import METRIC_UNITS, pretty_unit
+
+        for scenario, result in zip(chosen, results, strict=True):
+            m = result.metrics
+            typer.echo(
+                f"{scenario.name:36s} ITAE {m.itae:.4e} {pretty_unit(METRIC_UNITS['itae'])}  "
+                f"IAE {m.iae:.4e} {pretty_unit(METRIC_UNITS['iae'])}  "
+                f"max|e| {m.max_abs_error:.3e} {METRIC_UNITS['max_abs_error']}"
+            )
+        typer.echo(f"wrote {', '.join(map(str, written))}")
 
     @app.command()
     def simulate(
@@ -139,16 +218,30 @@ def register(app: typer.Typer) -> None:
                 "--check-convergence", help="Rerun at dt/2 and report each metric's change."
             ),
         ] = False,
+        trace_format: Annotated[
+            str | None,
+            typer.Option(
+                "--format",
+                metavar="csv|nc|mat|parquet",
+                help="Format of the trace file (default: csv, or nc for a trace of more "
+                "than 4e6 values).",
+            ),
+        ] = None,
+        as_json: Annotated[
+            bool, typer.Option("--json", help="Print one JSON object (metrics with units).")
+        ] = False,
     ) -> None:
-        """Simulate one scenario; write metrics.json, trace.csv and figure.png into OUT.
+        """Simulate one scenario; write metrics.json, the trace and figure.png into OUT.
 
-        OUT is replaced whole (a new folder, or one an earlier frictionlab run wrote);
-        a folder of other files is refused. Exit status 0, 1 when the simulation fails,
-        2 on bad input.
+        OUT is replaced whole (a new folder, or one an earlier frictionlab run wrote); a
+        folder of other files is refused. The trace is trace.csv, or trace.nc (netCDF)
+        for a trace of more than 4e6 values, or the --format given.
+
+        Exit status: 0 on success, 1 when the simulation fails, 2 on bad input.
         """
         from frictionlab._params import ParameterError
         from frictionlab.io.atomic import write_text_atomic
-        from frictionlab.io.results import save_result, write_metrics_json
+        from frictionlab.io.results import FORMATS, save_result, write_metrics_json
         from frictionlab.sim.convergence import check_convergence as run_check
         from frictionlab.sim.engine import SimulationError
         from frictionlab.sim.engine import simulate as run
@@ -161,12 +254,17 @@ def register(app: typer.Typer) -> None:
             if scenario is not None:
                 chosen = get_scenario(scenario)
             else:
+                if scenario_file.is_dir():
+                    found = sorted(p.name for p in scenario_file.glob("*.toml"))
+                    hint = f"; its TOML files: {', '.join(found[:8])}" if found else ""
+                    raise _fail(f"scenario file {scenario_file} is a folder, not a TOML file{hint}")
                 if not scenario_file.is_file():
                     raise _fail(f"scenario file {scenario_file} does not exist")
                 chosen = load_scenario(scenario_file)
             chosen = chosen.with_settings(dt=dt, t_end=t_end, output_rate=output_rate)
         except (KeyError, ParameterError) as exc:
             raise _fail(_message(exc)) from None
+        chosen_format = _check_format(trace_format)
         _check_out(out)
         try:
             if check_convergence:
@@ -179,13 +277,39 @@ def register(app: typer.Typer) -> None:
         except ValueError as exc:  # ParameterError included: e.g. dt/2 off the step grid
             raise _fail(str(exc)) from None
         metrics = result.metrics.as_dict()
+        n_values = result.t.size * len(result.series)
+        fmt, why = _trace_format(chosen_format, n_values)
+        trace = f"trace{FORMATS[fmt]}"
         with _staged_out(out) as staging:
             write_metrics_json(metrics, staging / "metrics.json")
-            save_result(result, staging / "trace.csv")
+            save_result(result, staging / trace, format=fmt)
             result.plot(path=staging / "figure.png")
             if check_convergence:
                 write_text_atomic(staging / "convergence.txt", report.summary() + "\n")
         settings = chosen.settings
+        written = [out / "metrics.json", out / trace, out / "figure.png"]
+        if check_convergence:
+            written.append(out / "convergence.txt")
+        if as_json:
+            from frictionlab.sim.series import METRIC_UNITS
+
+            payload = {
+                "scenario": chosen.name,
+                "settings": _settings_dict(settings),
+                "metrics": metrics,
+                "metric_units": METRIC_UNITS,
+                "trace_format": fmt,
+                "files": [str(p) for p in written],
+            }
+            if check_convergence:
+                payload["convergence"] = {
+                    "relative_change": report.relative_change,
+                    "max_position_difference": report.max_position_difference,
+                    "tolerance": report.tolerance,
+                    "metrics_converged": report.metrics_converged,
+                }
+            _print_json(payload)
+            return
         rate = f"trace at {settings.trace_rate:.6g} Hz"
         if not math.isclose(settings.trace_rate, settings.output_rate, rel_tol=1e-9):
             rate += (
@@ -193,11 +317,11 @@ def register(app: typer.Typer) -> None:
                 "steps per sample)"
             )
         typer.echo(f"{chosen.name}: dt = {settings.dt:g} s, t_end = {settings.t_end:g} s, {rate}")
-        for key, value in metrics.items():
-            typer.echo(f"  {key:28s} {'n/a' if value is None else f'{value:.8g}'}")
-        written = [out / "metrics.json", out / "trace.csv", out / "figure.png"]
+        for line in _metric_lines(metrics):
+            typer.echo(line)
         if check_convergence:
             typer.echo(report.summary())
-            written.append(out / "convergence.txt")
+        if why:
+            typer.echo(f"{trace}: {why}")
         typer.echo(f"wrote {', '.join(map(str, written))}")
         sys.stdout.flush()
