@@ -1,12 +1,24 @@
-"""Files in and out: atomic writes, simulation results."""
+"""Files in and out: atomic writes, simulation results, column files."""
 
-from frictionlab.io.atomic import atomic_directory, atomic_path, write_text_atomic
-from frictionlab.io.results import save_result, write_metrics_json
+from frictionlab._lazy import lazy_exports
 
-__all__ = [
-    "atomic_directory",
-    "atomic_path",
-    "save_result",
-    "write_metrics_json",
-    "write_text_atomic",
-]
+# Public name -> defining module, imported on first use (frictionlab._lazy): a module
+# that only writes atomically does not load numpy, scipy or pydantic with it.
+_EXPORTS = {
+    "atomic_directory": "frictionlab.io.atomic",
+    "atomic_path": "frictionlab.io.atomic",
+    "write_text_atomic": "frictionlab.io.atomic",
+    "CSV_MAX_VALUES": "frictionlab.io.results",
+    "FORMATS": "frictionlab.io.results",
+    "StoredTrace": "frictionlab.io.results",
+    "default_format": "frictionlab.io.results",
+    "read_trace": "frictionlab.io.results",
+    "save_result": "frictionlab.io.results",
+    "write_metrics_json": "frictionlab.io.results",
+    "ColumnFileError": "frictionlab.io.columns",
+    "read_columns": "frictionlab.io.columns",
+}
+
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
+
+__all__ = list(_EXPORTS)

@@ -8,6 +8,7 @@ nearest its true time, and the result does not depend on floating-point rounding
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Annotated, Literal
 
 import numpy as np
@@ -129,6 +130,11 @@ class Sine(Params):
 class Sampled(Params):
     """A user-supplied sampled reference, linearly interpolated, held outside its span.
 
+    In a scenario file either the samples themselves (``t = [...]``, ``r = [...]``) or a
+    file and its columns: ``file = "ref.csv"``, ``column = "r"`` and optionally
+    ``time_column`` (default ``"t"``); a relative ``file`` is found beside the scenario
+    file (:meth:`from_file` reads it).
+
     Parameters
     ----------
     t : list of float
@@ -162,6 +168,33 @@ class Sampled(Params):
         t_arr = np.asarray(t, dtype=float).ravel()
         r_arr = np.asarray(r, dtype=float).ravel()
         return cls(t=tuple(t_arr.tolist()), r=tuple(r_arr.tolist()))
+
+    @classmethod
+    def from_file(cls, path: str | Path, column: str, *, time_column: str = "t") -> Sampled:
+        """Read the reference from a column of a CSV or MATLAB ``.mat`` file.
+
+        Parameters
+        ----------
+        path : str or Path
+            ``*.csv`` with a header row of names, or ``*.mat`` (v5/v7) with vector
+            variables (:func:`frictionlab.io.columns.read_columns`).
+        column : str
+            The positions, rad.
+        time_column : str
+            The sample times, s, strictly increasing (default ``t``, as in the
+            ``trace.csv`` of ``frictionlab simulate``).
+
+        Raises
+        ------
+        ParameterError
+            A missing or malformed file or column
+            (:class:`~frictionlab.io.columns.ColumnFileError`), or samples a sampled
+            reference refuses (fewer than two, times not increasing).
+        """
+        from frictionlab.io.columns import read_columns
+
+        columns = read_columns(path, [time_column, column])
+        return cls.from_arrays(columns[time_column], columns[column])
 
     def kernel_code(self) -> int:
         return CODE_SAMPLED

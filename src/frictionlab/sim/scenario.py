@@ -21,6 +21,8 @@ tables mirror the fields below (see ``scenarios/*.toml``)::
     kind = "square"            # square | step | sine | sampled
     amplitude = 0.02
     frequency = 0.1
+    # kind = "sampled" takes t = [...], r = [...], or a file beside this one:
+    # file = "ref.csv", column = "r" (time_column = "t" by default); .csv or .mat
     [settings]
     t_end = 20.0
     dt = 1e-6
@@ -30,7 +32,9 @@ from __future__ import annotations
 
 import math
 import tomllib
+from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
 from pydantic import Field, ValidationError, model_validator
 
@@ -158,6 +162,44 @@ class Scenario(Params):
         """The plant's Coulomb coefficient ``Fc / J``, rad/s² (what ``a_c_hat`` aims at)."""
         return self.friction.coulomb_level / self.plant.J
 
+    def with_values(self, values: Mapping[str, Any]) -> Scenario:
+        """A copy with parameters changed by their TOML paths, validated as a file is.
+
+        The one safe way to vary any parameter (``model_copy(update=...)`` skips
+        validation). The scenario is dumped to its TOML-shaped dict, each value set at
+        its dotted path, and the whole rebuilt by :meth:`from_dict`, so every range and
+        cross-check of a scenario file applies and an error names the path.
+
+        Parameters
+        ----------
+        values : mapping of str to object
+            ``{"plant.J": 2e-3, "compensator.K": 50.0, "settings.t_end": 5.0}``; a value
+            may be a whole table (``{"friction": {"model": "coulomb", "Fc": 0.3}}``),
+            which replaces the old one.
+
+        Returns
+        -------
+        Scenario
+
+        Raises
+        ------
+        ParameterError
+            A path that is not a key of the scenario, or a value out of its range, named
+            as a scenario file's errors are
+            (``with_values: compensator.adaptive.K: Input should be greater than 0``).
+
+        Examples
+        --------
+        >>> import frictionlab as fl
+        >>> s = fl.get_scenario("paper-lugre-62.8-adaptive")
+        >>> s.with_values({"plant.J": 2e-3, "compensator.K": 50.0}).compensator.K
+        50.0
+        """
+        data = self.model_dump()
+        for path, value in values.items():
+            _set_path(data, path, value)
+        return Scenario.from_dict(data, source="with_values")
+
     def with_settings(self, **changes: float | None) -> Scenario:
         """A copy with some settings changed (``None`` values are ignored), validated."""
         values = self.settings.model_dump()
@@ -170,12 +212,79 @@ class Scenario(Params):
         return load_scenario(path)
 
     @classmethod
-    def from_dict(cls, data: dict, *, source: str = "scenario") -> Scenario:
-        """Validate a nested dict (as parsed from TOML); errors name the offending key."""
+    def from_dict(
+        cls, data: dict, *, source: str = "scenario", base: str | Path | None = None
+    ) -> Scenario:
+        """Validate a nested dict (as parsed from TOML); errors name the offending key.
+
+        A ``sampled`` reference given as ``file`` and ``column`` is read here, the file
+        found relative to ``base`` (the scenario file's folder; default: the current
+        folder).
+        """
+        data = _resolve_reference_file(data, Path(base) if base is not None else None, source)
         try:
             return cls.model_validate(data)
         except ValidationError as exc:
             raise ParameterError(f"{source}: {format_validation_error(exc, '', cls)}") from None
+
+
+def _set_path(data: dict, path: str, value: Any) -> None:
+    """``data[a][b][c] = value`` for ``path = "a.b.c"``; every part but the last must exist."""
+    if not isinstance(path, str) or not path or any(not p for p in path.split(".")):
+        raise ParameterError(f"with_values: {path!r} is not a dotted path such as 'plant.J'")
+    *tables, key = path.split(".")
+    node = data
+    for depth, part in enumerate(tables):
+        if not isinstance(node, dict) or part not in node:
+            where = ".".join(tables[: depth + 1])
+            keys = ", ".join(node) if isinstance(node, dict) else ""
+            raise ParameterError(
+                f"with_values: {where}: unknown parameter" + (f"; allowed: {keys}" if keys else "")
+            )
+        node = node[part]
+    if not isinstance(node, dict):
+        raise ParameterError(f"with_values: {'.'.join(tables)} is a value, not a table")
+    # An unknown last key is kept: validation names it with the keys allowed there.
+    node[key] = value
+
+
+#: Keys of a sampled reference read from a file.
+_FILE_KEYS = ("kind", "file", "column", "time_column")
+
+
+def _resolve_reference_file(data: Any, base: Path | None, source: str) -> Any:
+    """``data`` with a ``[reference]`` ``file``/``column`` replaced by the samples read."""
+    ref = data.get("reference") if isinstance(data, dict) else None
+    if not (isinstance(ref, dict) and ref.get("kind") == "sampled" and "file" in ref):
+        return data
+    from frictionlab.sim.reference import Sampled
+
+    extra = [k for k in ref if k not in _FILE_KEYS]
+    if extra:
+        given = " and ".join(extra) if set(extra) <= {"t", "r"} else ", ".join(extra)
+        raise ParameterError(
+            f"{source}: reference.sampled.{extra[0]}: unknown parameter beside file "
+            f"(got {given}); allowed with a file: {', '.join(_FILE_KEYS)}"
+        )
+    for key in ("file", "column", "time_column"):
+        if key in ref and not isinstance(ref[key], str):
+            raise ParameterError(f"{source}: reference.{key}: must be a string (got {ref[key]!r})")
+    if "column" not in ref:
+        raise ParameterError(
+            f"{source}: reference.column: missing; the column of positions (rad) in {ref['file']}"
+        )
+    path = Path(ref["file"]).expanduser()
+    if not path.is_absolute() and base is not None:
+        path = base / path
+    from frictionlab.io.columns import ColumnFileError
+
+    try:
+        sampled = Sampled.from_file(path, ref["column"], time_column=ref.get("time_column", "t"))
+    except ColumnFileError as exc:  # names the file already
+        raise ParameterError(f"{source}: reference.file: {exc}") from None
+    except ParameterError as exc:  # the samples themselves, e.g. times not increasing
+        raise ParameterError(f"{source}: reference.file: {path}: {exc}") from None
+    return {**data, "reference": sampled}
 
 
 def load_scenario(path: str | Path) -> Scenario:
@@ -195,4 +304,4 @@ def load_scenario(path: str | Path) -> Scenario:
     except tomllib.TOMLDecodeError as exc:
         raise ParameterError(f"{path}: invalid TOML: {exc}") from None
     data.setdefault("name", path.stem)
-    return Scenario.from_dict(data, source=str(path))
+    return Scenario.from_dict(data, source=str(path), base=path.parent)
