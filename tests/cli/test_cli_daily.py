@@ -47,6 +47,13 @@ def test_netcdf_is_the_default_above_the_size_and_says_so(tmp_path, monkeypatch)
     assert forced.exit_code == 0 and (out / "trace.csv").exists()
 
 
+def test_help_states_the_size_netcdf_is_the_default_above():
+    from frictionlab.io.results import CSV_MAX_VALUES
+
+    text = runner.invoke(app, ["simulate", "--help"], terminal_width=200).output
+    assert f"more than {CSV_MAX_VALUES:.0e}".replace("e+0", "e") in text  # "more than 4e6"
+
+
 def test_unknown_format_is_refused_before_simulating(tmp_path, monkeypatch):
     import frictionlab.sim.engine as engine
 
@@ -159,3 +166,14 @@ def test_gain_ranges_are_written_one_way():
     assert lo.output == "error: --L must be a finite number in [1e-200, 1e+200]; got -5.0\n"
     st = runner.invoke(app, ["stability", "--K", "0", "--L", "1296"])
     assert st.output.startswith("error: --K must be a finite number in [7.2e-05, 7.2e+07] ")
+
+
+def test_json_with_the_convergence_check(tmp_path):
+    args = ["simulate", "-s", "paper-coulomb-62.8-adaptive", "--t-end", "0.1", "--dt", "2e-5"]
+    result = runner.invoke(app, [*args, "--check-convergence", "--json", "--out", str(tmp_path)])
+    assert result.exit_code == 0, result.output
+    payload = json.loads(result.output)
+    conv = payload["convergence"]
+    assert set(conv["relative_change"]) == set(payload["metrics"])
+    assert isinstance(conv["metrics_converged"], bool)
+    assert str(tmp_path / "convergence.txt") in payload["files"]

@@ -82,8 +82,9 @@ def test_public_names_load_only_what_they_need():
 )
 def test_result_files_and_figures_do_not_import_each_other(module, not_loaded):
     loaded = _loaded("import", module)
-    assert "frictionlab.sim.series" in loaded
     assert not loaded & not_loaded, sorted(loaded & not_loaded)
+    if module != "frictionlab.plotting":  # the figures read the series by name only
+        assert "frictionlab.sim.series" in loaded
 
 
 def test_lazy_names_are_the_documented_ones():

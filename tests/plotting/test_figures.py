@@ -122,3 +122,10 @@ def test_compare_order_layering_and_legend_clear_of_data(three_modes, draw):
         if line.get_color() in (fl.plotting.MODE_STYLE[m][0] for m in ("none", "adaptive"))
     ]
     assert max(z_fixed) < min(z_other)
+
+
+def test_runs_of_one_mode_get_one_colour_each(three_modes):
+    adaptive = three_modes[0]
+    fig = plot_comparison([adaptive, adaptive], labels=["K = 72", "K = 72 again"])
+    colours = {line.get_color() for line in fig.axes[0].get_lines()[:2]}
+    assert len(colours) == 2

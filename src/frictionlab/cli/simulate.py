@@ -76,16 +76,15 @@ def _print_json(payload: dict) -> None:
     typer.echo(json.dumps(_finite(payload), allow_nan=False))
 
 
-_FORMATS = ("csv", "nc", "mat", "parquet")
-
-
 def _check_format(trace_format: str | None) -> str | None:
     """The ``--format`` given, lower case, checked before any simulating."""
+    from frictionlab.io.results import FORMATS
+
     if trace_format is None:
         return None
     name = trace_format.lower()
-    if name not in _FORMATS:
-        raise _fail(f"--format must be one of {', '.join(_FORMATS)}; got {trace_format!r}")
+    if name not in FORMATS:
+        raise _fail(f"--format must be one of {', '.join(FORMATS)}; got {trace_format!r}")
     if name == "parquet":
         import importlib.util
 
@@ -223,6 +222,7 @@ def register(app: typer.Typer) -> None:
             typer.Option(
                 "--format",
                 metavar="csv|nc|mat|parquet",
+                # 4e6 is io.results.CSV_MAX_VALUES (not imported here: --help stays light).
                 help="Format of the trace file (default: csv, or nc for a trace of more "
                 "than 4e6 values).",
             ),

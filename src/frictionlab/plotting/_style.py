@@ -56,8 +56,10 @@ MODE_STYLE: dict[str, tuple[str, str, float]] = {
 #: Legend order of the modes, as in the paper's figures.
 MODE_ORDER = ("none", "fixed", "adaptive", "friedland-park")
 
-#: Colours of further runs that are not one of the modes above.
-_OTHER_COLOURS = ("#E69F00", "#56B4E9", "#000000", "#F0E442")
+#: Colours of runs told apart by index (several runs of one mode): Okabe–Ito.
+_OTHER_COLOURS = (
+    "#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000", "#F0E442"
+)  # fmt: skip
 
 #: Bins of :func:`envelope` by default: more than the pixels across a 7-inch axis at 200 dpi.
 ENVELOPE_BINS = 2000

@@ -17,8 +17,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from frictionlab.plotting._style import MODE_STYLE as MODE_STYLE
 from frictionlab.plotting._style import (
+    MODE_STYLE,
     angle_unit,
     envelope,
     mode_rank,

@@ -70,6 +70,9 @@ def plot_comparison(
     """
     modes = [r.scenario.compensator.kind for r in results]
     styles = [mode_style(m, i) for i, m in enumerate(modes)]
+    if len(set(modes)) < len(modes):
+        # Several runs of one mode (a sweep): one colour each, not one per mode.
+        styles = [(mode_style(f"run {i}", i)[0], m, 1.1) for i, m in enumerate(modes)]
     labels = list(labels) if labels is not None else [s[1] for s in styles]
     if len(labels) != len(results):
         raise ValueError(f"{len(labels)} labels for {len(results)} results")
