@@ -8,6 +8,7 @@ import pytest
 from frictionlab.estimation import estimate_friction
 from frictionlab.io.logs import AXES, MeasuredLog
 from frictionlab.plotting import estimates as figures
+from frictionlab.plotting._style import ENVELOPE_BINS, envelope
 
 
 @pytest.fixture(scope="module")
@@ -28,11 +29,15 @@ def test_estimates_over_time_has_a_panel_per_term_and_a_line_per_method(result):
                     "estimate-friedland_park-coulomb", "estimate-least_squares-coulomb",
                     "reference-coulomb"}  # fmt: skip
     assert fig.axes[-1].get_xlabel() == "time [s]"
-    # The estimates are drawn as they are (here: every sample, 20 001 of them).
+    # The estimates are drawn as their min/max envelope (the figures' convention, issue 10
+    # item 6): 20 001 samples become at most 2 * ENVELOPE_BINS + 2 points, each one a sample
+    # of the series, with its extremes kept.
     (mp,) = [ln for ln in fig.axes[1].get_lines() if ln.get_gid().startswith("estimate-multi")]
-    np.testing.assert_array_equal(
-        mp.get_ydata(), result.observers["multi-parameter"].series["viscous"]
-    )
+    series = result.observers["multi-parameter"].series["viscous"]
+    t = result.log.t[:: result.stride]
+    np.testing.assert_array_equal(mp.get_ydata(), envelope(t, series)[1])
+    assert series.size == 20_001 and mp.get_ydata().size <= 2 * ENVELOPE_BINS + 2
+    assert mp.get_ydata().max() == series.max() and mp.get_ydata().min() == series.min()
 
 
 def test_friction_map_points_and_models(result):

@@ -1,6 +1,11 @@
 """Friction compensators (none, fixed model, the paper's adaptive observer, Friedland–Park)
-and their discrete-time streaming forms, with the multi-parameter adaptive observer."""
+and their discrete-time streaming forms, with the multi-parameter adaptive observer.
 
+The streaming observers are numba kernels; they are imported on first use
+(:mod:`frictionlab._lazy`), so a scenario that names a compensator loads no compiler.
+"""
+
+from frictionlab._lazy import lazy_exports
 from frictionlab.observers.compensators import (
     COMPENSATORS,
     AdaptiveObserver,
@@ -9,14 +14,21 @@ from frictionlab.observers.compensators import (
     FriedlandPark,
     NoCompensation,
 )
-from frictionlab.observers.streaming import (
-    REGRESSOR_TERMS,
-    ObserverState,
-    ObserverTrace,
-    StreamingAdaptiveObserver,
-    StreamingFriedlandPark,
-    StreamingMultiParameterObserver,
-)
+
+_STREAMING = "frictionlab.observers.streaming"
+_EXPORTS = {
+    name: _STREAMING
+    for name in (
+        "REGRESSOR_TERMS",
+        "ObserverState",
+        "ObserverTrace",
+        "StreamingAdaptiveObserver",
+        "StreamingFriedlandPark",
+        "StreamingMultiParameterObserver",
+    )
+}
+
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 __all__ = [
     "COMPENSATORS",

@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from frictionlab.plotting.figures import MODE_COLOURS, _pyplot, save_figure
+from frictionlab.plotting._style import PALETTE, envelope, new_figure, save_formats
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -46,9 +46,9 @@ _LABELS = {
     "friedland_park": "Friedland–Park",
 }
 _COLOUR = {
-    "adaptive": MODE_COLOURS[1],
-    "multi_parameter": MODE_COLOURS[2],
-    "friedland_park": MODE_COLOURS[3],
+    "adaptive": PALETTE[1],
+    "multi_parameter": PALETTE[2],
+    "friedland_park": PALETTE[3],
 }
 _TERM_NAMES = {
     "coulomb": "Coulomb level",
@@ -78,25 +78,24 @@ def plot_estimates_over_time(
     reference : mapping, optional
         Term -> a reference value (e.g. a published identification), drawn dotted.
     """
-    plt = _pyplot()
     from frictionlab.estimation.offline import OBSERVER_KEYS
 
     terms = _terms(result)
     axis = result.log.axis
-    fig, axes = plt.subplots(len(terms), 1, figsize=(8.0, 2.3 * len(terms) + 0.8), sharex=True,
-                             squeeze=False)  # fmt: skip
+    fig = new_figure(8.0, 2.3 * len(terms) + 0.8)
+    axes = fig.subplots(len(terms), 1, sharex=True, squeeze=False)
     t = result.log.t[:: result.stride]
     ls = result.least_squares
     tail = result.settings["observers"]["tail_fraction"]
     t_tail = result.log.t[int(round((1.0 - tail) * (result.log.n_samples - 1)))]
     for ax, term in zip(axes[:, 0], terms, strict=True):
         if result.observers:
-            ax.axvspan(t_tail, t[-1], color=MODE_COLOURS[4], alpha=0.12, lw=0,
+            ax.axvspan(t_tail, t[-1], color=PALETTE[4], alpha=0.12, lw=0,
                        label=f"last {100 * tail:.0f} %: observers' mean, std")  # fmt: skip
         for name, run in result.observers.items():
             key = OBSERVER_KEYS[name]
             if term in run.series:
-                (line,) = ax.plot(t, run.series[term], lw=1.0, color=_COLOUR[key],
+                (line,) = ax.plot(*envelope(t, run.series[term]), lw=1.0, color=_COLOUR[key],
                                   label=_LABELS[key])  # fmt: skip
                 line.set_gid(f"estimate-{key}-{term}")
         if term in ls.values:
@@ -107,7 +106,7 @@ def plot_estimates_over_time(
             if np.isfinite(std):
                 ax.axhspan(value - 3 * std, value + 3 * std, color="0.8", alpha=0.6, lw=0)
         if reference and term in reference:
-            (line,) = ax.plot(t[[0, -1]], [reference[term]] * 2, color=MODE_COLOURS[0], ls=":",
+            (line,) = ax.plot(t[[0, -1]], [reference[term]] * 2, color=PALETTE[0], ls=":",
                               lw=1.5, label=f"reference {reference[term]:.4g}")  # fmt: skip
             line.set_gid(f"reference-{term}")
         ax.set_ylabel(f"{_TERM_NAMES[term]} [{axis.unit(term)}]")
@@ -120,7 +119,6 @@ def plot_estimates_over_time(
         f"(observers' J = {result.inertia:.5g} {axis.inertia})",
         fontsize=10,
     )
-    fig.tight_layout()
     return fig
 
 
@@ -144,14 +142,14 @@ def _clip_to_estimates(ax, result: FrictionEstimate, term: str) -> None:
 
 def plot_friction_map(result: FrictionEstimate) -> Figure:
     """Friction force against velocity: measured points, identified and observers' models."""
-    plt = _pyplot()
     from frictionlab.estimation.offline import OBSERVER_KEYS
 
     axis = result.log.axis
     used = result.window
     v = result.derivatives.velocity[used]
     measured = result.log.input[used] - result.inertia * result.derivatives.acceleration[used]
-    fig, ax = plt.subplots(figsize=(7.5, 5.0))
+    fig = new_figure(7.5, 5.0)
+    ax = fig.subplots()
     if v.size <= SCATTER_LIMIT:
         ax.plot(v, measured, ".", ms=1.5, color="0.55", alpha=0.5, rasterized=True,
                 label=f"measured u − J q'' ({v.size} samples)")  # fmt: skip
@@ -192,7 +190,6 @@ def plot_friction_map(result: FrictionEstimate) -> Figure:
     ax.set_title(
         f"Friction against velocity: {result.log.path.name}, {axis.kind} axis", fontsize=10
     )
-    fig.tight_layout()
     return fig
 
 
@@ -208,15 +205,14 @@ def save_estimate_figures(
 ) -> list[Path]:
     """Write ``estimates_over_time`` and ``friction_vs_velocity`` as PNG and SVG into
     ``folder`` (each file atomically); SVG keeps text as text and the lines' gids."""
-    plt = _pyplot()
+    import matplotlib
+
     folder = Path(folder)
-    written = []
-    with plt.rc_context({"svg.fonttype": "none"}):
+    written: list[Path] = []
+    with matplotlib.rc_context({"svg.fonttype": "none"}):
         for name, fig in (
             ("estimates_over_time", plot_estimates_over_time(result, reference=reference)),
             ("friction_vs_velocity", plot_friction_map(result)),
         ):
-            for suffix in ("png", "svg"):
-                written.append(save_figure(fig, folder / f"{name}.{suffix}"))
-            plt.close(fig)
+            written += save_formats(fig, folder / name, ("png", "svg"))
     return written
