@@ -3,6 +3,8 @@
 import re
 from pathlib import Path
 
+import pytest
+
 README = Path(__file__).resolve().parents[1] / "README.md"
 
 
@@ -21,7 +23,7 @@ def test_quick_start_has_exactly_two_commands():
 
 
 def test_api_example_runs(tmp_path, monkeypatch):
-    (example,) = _python_blocks()
+    example, _ = _python_blocks()
     assert "t_end=20.0" in example
     monkeypatch.chdir(tmp_path)
     namespace: dict = {}
@@ -30,3 +32,17 @@ def test_api_example_runs(tmp_path, monkeypatch):
     assert result.t[-1] == 0.3
     assert result.metrics.itae > 0
     assert (tmp_path / "lugre-adaptive.png").stat().st_size > 10_000
+
+
+def test_streaming_observer_example_estimates_what_its_comment_says():
+    _, example = _python_blocks()
+    namespace: dict = {}
+    exec(compile(example, "README.md", "exec"), namespace)
+    est = namespace["obs"].estimates
+    # The example's log is made with Fc = 20 N, Fv = 200 N·s/m, offset -3 N, and its
+    # comment promises them to about 1 %; 0.2 %, 0.03 %, 0.7 % measured when written.
+    assert est["coulomb"] == pytest.approx(20.0, rel=0.01)
+    assert est["viscous"] == pytest.approx(200.0, rel=0.01)
+    assert est["offset"] == pytest.approx(-3.0, rel=0.02)
+    trace = namespace["trace"]
+    assert trace.F_hat.shape == (namespace["t"].size - 1,)
