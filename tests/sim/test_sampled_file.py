@@ -2,6 +2,7 @@
 
 from pathlib import Path
 
+import h5py
 import numpy as np
 import pytest
 import scipy.io
@@ -37,6 +38,10 @@ def scenario_dir(tmp_path):
     folder.mkdir()
     _write_csv(folder / "ref.csv")
     scipy.io.savemat(folder / "ref.mat", {"time": np.array(T)[:, None], "pos": np.array(R)})
+    # MATLAB v7.3 is HDF5 with column-major n×1 vectors stored as (1, n) datasets.
+    with h5py.File(folder / "ref73.mat", "w") as fh:
+        fh["time"] = np.array(T)[None, :]
+        fh["pos"] = np.array(R)[None, :]
     return folder
 
 
@@ -45,6 +50,7 @@ def scenario_dir(tmp_path):
     [
         'kind = "sampled"\nfile = "ref.csv"\ncolumn = "pos"\n',
         'kind = "sampled"\nfile = "ref.mat"\ncolumn = "pos"\ntime_column = "time"\n',
+        'kind = "sampled"\nfile = "ref73.mat"\ncolumn = "pos"\ntime_column = "time"\n',
     ],
 )
 def test_file_reference_is_the_sampled_reference(scenario_dir, tmp_path, monkeypatch, reference):
@@ -80,15 +86,15 @@ def _fake_v73(path: Path) -> Path:
     ("setup", "reference", "message"),
     [
         (None, 'file = "missing.csv"\ncolumn = "pos"', "missing.csv does not exist"),
-        (None, 'file = "ref.csv"\ncolumn = "p"', "no column 'p' in the header (found: 't', 'pos')"),
+        (None, 'file = "ref.csv"\ncolumn = "p"', "missing column(s) p in the header (found: t, pos)"),
         (None, 'file = "ref.csv"', "reference.column: missing"),
         (None, 'file = "ref.csv"\ncolumn = 3', "reference.column: must be a string (got 3)"),
         (None, 'file = "ref.csv"\ncolumn = "pos"\nt = [0.0, 1.0]', "unknown parameter beside"),
-        (None, 'file = "ref.mat"\ncolumn = "pos"', "no variable 't' (found: 'time', 'pos')"),
+        (None, 'file = "ref.mat"\ncolumn = "pos"', "missing variable(s) t (found: time, pos)"),
         (lambda d: _write_csv(d / "bad.csv", rows=["0,0", "0.5,abc"]), 'file = "bad.csv"\n'
-         'column = "pos"', "bad.csv:3: column 'pos': not a number ('abc')"),
+         'column = "pos"', "bad.csv:3: column 'pos' holds 'abc', not a number"),
         (lambda d: _write_csv(d / "bad.csv", rows=["0,0", "0.5"]), 'file = "bad.csv"\n'
-         'column = "pos"', "bad.csv:3: 1 cells, no value for column 'pos'"),
+         'column = "pos"', "bad.csv:3: 1 fields, the header has 2"),
         (lambda d: _write_csv(d / "bad.csv", rows=["0,0", "0.5,nan"]), 'file = "bad.csv"\n'
          'column = "pos"', "column 'pos' holds a non-finite value (nan) at sample 2"),
         (lambda d: _write_csv(d / "bad.csv", rows=["0,0", "0,1"]), 'file = "bad.csv"\n'
@@ -100,9 +106,9 @@ def _fake_v73(path: Path) -> Path:
         (lambda d: (d / "bad.mat").write_text("t,pos\n"), 'file = "bad.mat"\n'
          'column = "pos"', "cannot read as a MATLAB .mat file"),
         (lambda d: _fake_v73(d / "bad.mat"), 'file = "bad.mat"\ncolumn = "pos"',
-         "a MATLAB v7.3 (HDF5) file"),
+         "cannot read as a MATLAB .mat file"),
         (lambda d: scipy.io.savemat(d / "bad.mat", {"t": np.eye(3), "pos": np.ones(3)}),
-         'file = "bad.mat"\ncolumn = "pos"', "variable 't' must be a real numeric vector"),
+         'file = "bad.mat"\ncolumn = "pos"', "variable 't' is a (3, 3) matrix, not a vector"),
         (lambda d: (d / "ref.xlsx").write_text(""), 'file = "ref.xlsx"\ncolumn = "pos"',
          "unknown format '.xlsx'; use a .csv or .mat file"),
     ],

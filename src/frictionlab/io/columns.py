@@ -1,14 +1,15 @@
 """Read named numeric columns from a CSV or MATLAB ``.mat`` file (a sampled reference).
 
-A CSV file has a header row of names and one number per cell (a UTF-8 byte-order mark is
-allowed, blank lines are skipped); a ``.mat`` file (MATLAB v5/v7, as ``scipy.io.loadmat``
-reads it) holds each column as a real numeric vector variable. Whatever is wrong with a
-file, the error names the file, and the line or the variable: :class:`ColumnFileError`.
+The files are read by the measured logs' readers (:mod:`frictionlab.io._logformats`): a
+CSV file has a header row of names (delimiter sniffed, a UTF-8 byte-order mark allowed)
+and one number per cell; a ``.mat`` file (v4–v7 through scipy, v7.3 through h5py) holds
+each column as a numeric vector variable. Whatever is wrong with a file, the error names
+the file, and the line or the variable: :class:`ColumnFileError`, a ``ParameterError``
+so that a scenario file's reference reports it as its own key's error.
 """
 
 from __future__ import annotations
 
-import csv
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -16,6 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from frictionlab._params import ParameterError
+from frictionlab.io._logformats import LogError, read_csv_columns, read_mat_columns
 
 __all__ = ["ColumnFileError", "read_columns"]
 
@@ -48,13 +50,14 @@ def read_columns(path: str | Path, names: Sequence[str]) -> dict[str, NDArray[np
     if not path.is_file():
         what = "is a folder" if path.is_dir() else "does not exist"
         raise ColumnFileError(f"{path} {what}")
-    suffix = path.suffix.lower()
-    if suffix == ".csv":
-        columns = _read_csv(path, names)
-    elif suffix == ".mat":
-        columns = _read_mat(path, names)
-    else:
+    readers = {".csv": read_csv_columns, ".mat": read_mat_columns}
+    reader = readers.get(path.suffix.lower())
+    if reader is None:
         raise ColumnFileError(f"{path}: unknown format {path.suffix!r}; use a .csv or .mat file")
+    try:
+        columns = reader(path, list(names))
+    except LogError as exc:  # the measured-log readers' own, already naming file and line
+        raise ColumnFileError(str(exc)) from None
     for name, values in columns.items():
         bad = np.flatnonzero(~np.isfinite(values))
         if bad.size:
@@ -65,81 +68,4 @@ def read_columns(path: str | Path, names: Sequence[str]) -> dict[str, NDArray[np
     lengths = {name: v.size for name, v in columns.items()}
     if len(set(lengths.values())) > 1:
         raise ColumnFileError(f"{path}: the columns differ in length {lengths}")
-    return columns
-
-
-def _read_csv(path: Path, names: Sequence[str]) -> dict[str, NDArray[np.float64]]:
-    try:
-        with path.open(newline="", encoding="utf-8-sig") as fh:
-            return _parse_csv(path, csv.reader(fh), names)
-    except UnicodeDecodeError as exc:
-        raise ColumnFileError(
-            f"{path}: not a UTF-8 text file (byte {exc.start}: {exc.reason}); save it as UTF-8"
-        ) from None
-    except csv.Error as exc:
-        raise ColumnFileError(f"{path}: not a CSV file ({exc})") from None
-
-
-def _parse_csv(path: Path, reader, names: Sequence[str]) -> dict[str, NDArray[np.float64]]:
-    header = None
-    for row in reader:
-        if any(cell.strip() for cell in row):
-            header = [cell.strip() for cell in row]
-            break
-    if header is None:
-        raise ColumnFileError(f"{path}: the file is empty")
-    missing = [n for n in names if n not in header]
-    if missing:
-        raise ColumnFileError(
-            f"{path}: no column {', '.join(map(repr, missing))} in the header "
-            f"(found: {', '.join(map(repr, header[:20]))})"
-        )
-    index = {n: header.index(n) for n in names}
-    values: dict[str, list[float]] = {n: [] for n in names}
-    for row in reader:
-        if not any(cell.strip() for cell in row):
-            continue
-        line = reader.line_num
-        for name, j in index.items():
-            if j >= len(row):
-                raise ColumnFileError(
-                    f"{path}:{line}: {len(row)} cells, no value for column {name!r}"
-                )
-            try:
-                values[name].append(float(row[j]))
-            except ValueError:
-                shown = row[j].strip()[:40]
-                raise ColumnFileError(
-                    f"{path}:{line}: column {name!r}: not a number ({shown!r})"
-                ) from None
-    return {n: np.asarray(v, dtype=float) for n, v in values.items()}
-
-
-def _read_mat(path: Path, names: Sequence[str]) -> dict[str, NDArray[np.float64]]:
-    from scipy.io import loadmat
-
-    try:
-        data = loadmat(path)
-    except NotImplementedError:  # scipy's answer to a v7.3 (HDF5) file
-        raise ColumnFileError(
-            f"{path}: a MATLAB v7.3 (HDF5) file; save it with save(..., '-v7')"
-        ) from None
-    except Exception as exc:  # scipy raises several types for a file that is not .mat
-        raise ColumnFileError(f"{path}: cannot read as a MATLAB .mat file ({exc})") from None
-    found = [k for k in data if not k.startswith("__")]
-    missing = [n for n in names if n not in data]
-    if missing:
-        raise ColumnFileError(
-            f"{path}: no variable {', '.join(map(repr, missing))} "
-            f"(found: {', '.join(map(repr, found[:20])) or 'none'})"
-        )
-    columns = {}
-    for name in names:
-        value = np.asarray(data[name])
-        if value.dtype.kind not in "iuf" or value.size < 1 or max(value.shape) != value.size:
-            raise ColumnFileError(
-                f"{path}: variable {name!r} must be a real numeric vector "
-                f"(it is {value.dtype} of shape {value.shape})"
-            )
-        columns[name] = value.astype(float).ravel()
     return columns

@@ -176,7 +176,7 @@ class Sampled(Params):
         Parameters
         ----------
         path : str or Path
-            ``*.csv`` with a header row of names, or ``*.mat`` (v5/v7) with vector
+            ``*.csv`` with a header row of names, or ``*.mat`` (v4–v7.3) with vector
             variables (:func:`frictionlab.io.columns.read_columns`).
         column : str
             The positions, rad.
