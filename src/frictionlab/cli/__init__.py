@@ -8,6 +8,7 @@ from __future__ import annotations
 import typer
 
 from frictionlab.cli import analysis, reproduce, simulate
+from frictionlab.cli import app as app_command
 
 __all__ = ["app", "main"]
 
@@ -22,6 +23,7 @@ app = typer.Typer(
 simulate.register(app)
 analysis.register(app)
 reproduce.register(app)
+app_command.register(app)
 
 
 def main() -> None:

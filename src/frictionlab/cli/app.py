@@ -1,0 +1,52 @@
+"""CLI command ``app``: the tuning page in the browser."""
+
+from __future__ import annotations
+
+import sys
+from typing import Annotated
+
+import typer
+
+__all__ = ["register"]
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``app`` to ``app``."""
+
+    @app.command(name="app")
+    def tuning_page(
+        port: Annotated[int, typer.Option(min=1, max=65535, help="TCP port on 127.0.0.1.")] = 5006,
+        no_browser: Annotated[
+            bool, typer.Option("--no-browser", help="Do not open a browser.")
+        ] = False,
+    ) -> None:
+        """Serve the tuning page on http://127.0.0.1:PORT/ (local only) until Ctrl-C.
+
+        Controls for the plant, friction model, PID, observer and compensation; each
+        change reruns the simulation at a coarse RK4 step (shown on the page) and
+        redraws position, error and estimate. Exports the set-up as a scenario TOML and
+        the traces as CSV. Exit status 2 when the port is taken or the app extra is
+        missing.
+        """
+        try:
+            from frictionlab.app.page import serve
+        except ImportError as exc:
+            typer.echo(
+                f"error: the tuning page needs the app extra (pip install "
+                f"'frictionlab[app]'): {exc}",
+                err=True,
+            )
+            raise typer.Exit(code=2) from None
+
+        def ready(url: str) -> None:
+            typer.echo(f"frictionlab app: serving {url} (Ctrl-C stops it)")
+            sys.stdout.flush()
+
+        typer.echo("frictionlab app: loading the simulation kernel ...")
+        try:
+            serve(port, open_browser=not no_browser, ready=ready)
+        except OSError as exc:
+            typer.echo(f"error: --port {port}: {exc}", err=True)
+            raise typer.Exit(code=2) from None
+        except KeyboardInterrupt:
+            typer.echo("frictionlab app: stopped")
