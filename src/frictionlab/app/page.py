@@ -9,6 +9,7 @@ a failed run is reported in the status line and the last good plots stay.
 
 from __future__ import annotations
 
+import functools
 import io
 import logging
 import time
@@ -33,6 +34,7 @@ from frictionlab.app.form import (
 )
 from frictionlab.sim.engine import SimulationError, simulate
 from frictionlab.sim.result import SimulationResult
+from frictionlab.sim.scenario import Scenario
 
 __all__ = ["TuningPage", "serve", "warm_kernel"]
 
@@ -64,10 +66,21 @@ _SLIDERS = {
 }
 
 
+@functools.lru_cache(maxsize=32)
+def _run(scenario: Scenario) -> tuple[SimulationResult, float]:
+    """``simulate(scenario)`` and its wall time, s. Results are immutable, so the recent
+    ones are shared by every session (going back to a setting costs no run)."""
+    start = time.perf_counter()
+    result = simulate(scenario)
+    return result, time.perf_counter() - start
+
+
 def warm_kernel() -> None:
-    """Load (or compile, the first time: about 10 s) the simulation kernel."""
+    """Load (or compile, the first time: about 10 s) the simulation kernel, and run the
+    page's starting set-up (the paper's LuGre case) once for every session to share."""
     scenario = check_form(DEFAULTS).scenario
     simulate(scenario, t_end=1e-3, dt=1e-5)
+    _run(scenario)
 
 
 class TuningPage:
@@ -221,13 +234,15 @@ class TuningPage:
             self._set_status("not simulated: correct the values marked in red", error=True)
             return
         scenario = check.scenario
-        start = time.perf_counter()
+        hits = _run.cache_info().hits
         try:
-            result = simulate(scenario)
+            result, seconds = _run(scenario)
         except SimulationError as exc:
             self._set_status(f"simulation failed: {exc}", error=True)
             return
-        seconds = time.perf_counter() - start
+        took = f"in {seconds:.2f} s"
+        if _run.cache_info().hits > hits:
+            took += " (an earlier run of this set-up)"
         self.result = result
         self.runs += 1
         s = result.series
@@ -247,7 +262,7 @@ class TuningPage:
         dt = scenario.settings.dt
         self._set_status(
             f"run {self.runs}: RK4 step dt = {dt:g} s (the paper's: {PAPER_DT:g} s), "
-            f"{scenario.settings.t_end:g} s simulated in {seconds:.2f} s. "
+            f"{scenario.settings.t_end:g} s simulated {took}. "
             f"ITAE = <span class='fl-itae'>{m.itae:.9e}</span> rad·s², "
             f"max |e| = {1e3 * m.max_abs_error:.4g} mrad, final â_c = {final} "
             f"(plant Fc/J = {scenario.coulomb_target:.6g} rad/s²)."

@@ -23,6 +23,7 @@ GRAHAM_LATHROP_STEP: dict[int, tuple[float, ...]] = {
     4: (1.0, 2.1, 3.4, 2.7, 1.0),
     5: (1.0, 2.8, 5.0, 5.5, 3.4, 1.0),
 }
+"""ITAE step prototypes, order -> normalised coefficients (s^n term first); Table 1."""
 
 
 def itae_polynomial(order: int, wn: float) -> NDArray[np.float64]:

@@ -33,6 +33,7 @@ __all__ = [
 ]
 
 FRICTION_MODELS: Registry[type[FrictionModel]] = Registry("friction model")
+"""Friction model classes by name (the ``model`` key of a scenario file)."""
 
 # Kernel codes; the kernel (frictionlab.sim.kernel) switches on these.
 CODE_COULOMB = 0
@@ -179,7 +180,7 @@ class LuGre(_StribeckParams):
     -----
     In steady sliding (``z' = 0``) the model reduces to the static map (77), which
     :meth:`force` returns. The bristle stiffness makes the closed loop stiff: explicit
-    RK4 needs a step below about 2.5 h(w)/(sigma0 |w|): 1e-5 s for the paper's ωn = 62.8 rad/s
+    RK4 needs a step below about ``2.5 h(w)/(sigma0 |w|)``: 1e-5 s for the paper's ωn = 62.8 rad/s
     case and 5e-6 s at 220 rad/s (the bristle mode stiffens with speed).
     """
 

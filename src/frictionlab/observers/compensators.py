@@ -30,6 +30,7 @@ __all__ = [
 ]
 
 COMPENSATORS: Registry[type[Params]] = Registry("compensator")
+"""Compensator classes by name (the ``kind`` key of a scenario's ``[compensator]``)."""
 
 CODE_NONE = 0
 CODE_FIXED = 1

@@ -56,6 +56,7 @@ PAPER_CASES = {
 MODES = ("none", "fixed", "adaptive", "friedland-park")
 
 SCENARIOS: Registry[Scenario] = Registry("scenario")
+"""The built-in scenarios by name (``frictionlab scenarios`` lists them)."""
 
 
 def paper_scenario(case: str, mode: str) -> Scenario:

@@ -1,0 +1,114 @@
+"""The tuning page's form without a browser: values -> scenario, errors, exports."""
+
+from __future__ import annotations
+
+import tomllib
+
+import numpy as np
+import pytest
+import tomli_w
+
+import frictionlab as fl
+from frictionlab.app.form import (
+    DEFAULTS,
+    INTERACTIVE_DT,
+    check_form,
+    scenario_table,
+    scenario_toml,
+    trace_csv,
+)
+
+
+def _form(**changes: object) -> dict[str, object]:
+    values = dict(DEFAULTS)
+    values.update(changes)
+    return values
+
+
+def test_the_defaults_are_the_papers_lugre_case():
+    scenario = check_form(DEFAULTS).scenario
+    paper = fl.get_scenario("paper-lugre-62.8-adaptive")  # section 4, Table 2
+    for part in ("plant", "friction", "controller", "compensator", "reference"):
+        assert getattr(scenario, part) == getattr(paper, part), part
+    assert scenario.settings.dt == INTERACTIVE_DT == 1e-5
+    assert scenario.settings.t_end == 20.0
+
+
+@pytest.mark.parametrize(
+    ("case", "mode"),
+    [("lugre-62.8", "fixed"), ("lugre-62.8", "friedland-park"), ("coulomb-62.8", "fixed")],
+)
+def test_the_compensation_modes_are_the_papers(case, mode):
+    # The paper's Coulomb plant has Fv = 0 (Coulomb(Fc=0.285)), so the form's Fv is set so.
+    changes = {"compensator": mode}
+    if case.startswith("coulomb"):
+        changes.update(friction_model="coulomb", Fv=0.0)
+    scenario = check_form(_form(**changes)).scenario
+    paper = fl.paper_scenario(case, mode)
+    assert scenario.compensator == paper.compensator
+    assert scenario.friction == paper.friction
+
+
+def test_gains_from_damping_and_natural_frequency_follow_62_63():
+    # (62)-(63): L = wn^2, K = 2 zeta wn; zeta = 0.5, wn = 40 -> K = 40, L = 1600.
+    scenario = check_form(_form(gains_by="ζ, ωn", zeta=0.5, observer_wn=40.0)).scenario
+    assert scenario.compensator == fl.AdaptiveObserver(K=40.0, L=1600.0)
+
+
+@pytest.mark.parametrize(
+    ("control", "value", "key"),
+    [
+        ("K", -72.0, "compensator.adaptive.K"),
+        ("L", 0.0, "compensator.adaptive.L"),
+        ("J", 0.0, "plant.J"),
+        ("Fc", -0.1, "friction.lugre.Fc"),
+        ("sigma0", 0.0, "friction.lugre.sigma0"),
+        ("pid_wn", -1.0, "controller.itae.wn"),
+        ("amplitude", -0.02, "reference.square.amplitude"),
+        ("dt", 0.0, "settings.dt"),
+        ("K", None, "compensator.adaptive.K"),  # an emptied box
+    ],
+)
+def test_a_bad_value_gets_the_scenario_files_message_at_its_control(tmp_path, control, value, key):
+    check = check_form(_form(**{control: value}))
+    assert check.scenario is None
+    assert list(check.errors) == [control]
+    assert check.errors[control].startswith(f"{key}: ")
+    if value is None:
+        return  # TOML has no null; a file cannot hold this value
+    path = tmp_path / "bad.toml"
+    path.write_text(tomli_w.dumps(scenario_table(_form(**{control: value}))), encoding="utf-8")
+    with pytest.raises(fl.ParameterError) as from_file:
+        fl.load_scenario(path)
+    assert str(from_file.value) == f"{path}: {check.errors[control]}"
+
+
+def test_errors_of_a_whole_table_land_on_a_control():
+    # Fs < Fc is an error of the friction table (the model validator), shown at Fs.
+    assert "Fs" in check_form(_form(Fs=0.1)).errors
+    # t_end that is no whole number of steps: an error of [settings], shown at t_end.
+    assert "whole number of steps" in check_form(_form(t_end=1.000003)).errors["t_end"]
+    # Two wrong controls: two messages, each at its control.
+    assert set(check_form(_form(K=-1.0, J=-1.0)).errors) == {"K", "J"}
+    # zeta outside the design's range: the design's message, at zeta.
+    errors = check_form(_form(gains_by="ζ, ωn", zeta=0.0)).errors
+    assert errors["zeta"].startswith("compensator: zeta must be a finite number in")
+
+
+def test_the_exported_toml_is_the_simulated_scenario(tmp_path):
+    check = check_form(_form(K=50.0, friction_model="stribeck", compensator="adaptive"))
+    text = scenario_toml(check.table)
+    assert tomllib.loads(text) == check.table
+    path = tmp_path / "exported.toml"
+    path.write_text(text, encoding="utf-8")
+    assert fl.load_scenario(path) == check.scenario
+
+
+def test_the_csv_export_is_simulates_trace_csv(tmp_path):
+    scenario = check_form(_form(t_end=0.5)).scenario
+    result = fl.simulate(scenario)
+    written = result.save(tmp_path / "trace.csv").read_bytes()
+    assert trace_csv(result) == written
+    header, first = written.decode().splitlines()[:2]
+    assert header.split(",") == list(result.series)
+    np.testing.assert_allclose([float(x) for x in first.split(",")][0], 0.0)
