@@ -95,6 +95,14 @@ def test_errors_of_a_whole_table_land_on_a_control():
     assert errors["zeta"].startswith("compensator: zeta must be a finite number in")
 
 
+def test_a_run_too_long_for_the_page_is_refused_before_simulating():
+    # 20 s at 1 us is 2e7 steps, the most (MAX_PAGE_STEPS); 21 s is 2.1e7 steps.
+    assert check_form(_form(dt=1e-6)).scenario is not None
+    check = check_form(_form(dt=1e-6, t_end=21.0))
+    assert check.scenario is None
+    assert check.errors["t_end"].startswith("settings: t_end / dt = 2.1e+07 RK4 steps")
+
+
 def test_the_exported_toml_is_the_simulated_scenario(tmp_path):
     check = check_form(_form(K=50.0, friction_model="stribeck", compensator="adaptive"))
     text = scenario_toml(check.table)

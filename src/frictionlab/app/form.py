@@ -25,6 +25,7 @@ from frictionlab.sim.scenario import Scenario
 __all__ = [
     "DEFAULTS",
     "INTERACTIVE_DT",
+    "MAX_PAGE_STEPS",
     "PAPER_DT",
     "STEP_CHOICES",
     "FormCheck",
@@ -42,6 +43,9 @@ INTERACTIVE_DT = 1e-5
 PAPER_DT = 1e-6
 #: Steps the page offers, s.
 STEP_CHOICES = (1e-5, 5e-6, 2e-6, 1e-6)
+#: Most RK4 steps of one run on the page: the paper's 20 s at 1 µs (about 2–4 s of
+#: computing). Longer runs block the page; they are for ``frictionlab simulate``.
+MAX_PAGE_STEPS = 20_000_000
 #: Most trace samples the page draws, about five per pixel of a plot 800 pixels wide
 #: (the metrics use every RK4 step regardless).
 MAX_PLOT_SAMPLES = 4_000
@@ -234,6 +238,13 @@ def check_form(values: Mapping[str, object]) -> FormCheck:
             control = _control_of(problem) or ""
             errors[control] = f"{errors[control]}; {problem}" if control in errors else problem
         return FormCheck(None, None, errors)
+    steps = scenario.settings.n_steps
+    if steps > MAX_PAGE_STEPS:
+        message = (
+            f"settings: t_end / dt = {steps:.3g} RK4 steps; the page runs at most "
+            f"{MAX_PAGE_STEPS:.0e} (export the scenario and run it with frictionlab simulate)"
+        )
+        return FormCheck(None, None, {"t_end": message})
     return FormCheck(scenario, table, {})
 
 
