@@ -16,11 +16,13 @@ no edit here.
 from __future__ import annotations
 
 import os
+import sys
 from pathlib import Path
 
 import frictionlab
 
 HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))  # gallery_scrapers
 
 project = "frictionlab"
 author = "frictionlab developers"
@@ -114,7 +116,8 @@ sphinx_gallery_conf = {
     "abort_on_example_error": True,
     "within_subsection_order": "FileNameSortKey",
     "show_memory": False,
-    "image_scrapers": ("matplotlib",),
+    # The Figures frictionlab.analysis builds without pyplot, then pyplot's figures.
+    "image_scrapers": ("gallery_scrapers.unmanaged_matplotlib_figures", "matplotlib"),
     "matplotlib_animations": False,
     "min_reported_time": 1,
 }

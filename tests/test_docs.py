@@ -62,3 +62,28 @@ def test_the_readme_documentation_command_fails_on_warnings():
     command = re.search(r"```bash\n(.*?)\n```", after, flags=re.S).group(1)
     assert "sphinx-build -W --keep-going" in command and " docs " in command
     assert "docs-command" in (ROOT / ".ci" / "run").read_text(encoding="utf-8")
+
+
+def test_the_gallery_saves_figures_built_without_pyplot(tmp_path):
+    # frictionlab.analysis.plots builds its figures this way (a Figure on an Agg canvas).
+    import matplotlib.pyplot as plt
+
+    spec = importlib.util.spec_from_file_location("scrapers", DOCS / "gallery_scrapers.py")
+    scrapers = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(scrapers)
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    unmanaged = Figure()
+    FigureCanvasAgg(unmanaged)
+    unmanaged.subplots().plot([0, 1])
+    managed = plt.figure()
+    paths = iter(tmp_path / f"image_{i}.png" for i in range(10))
+    block_vars = {"example_globals": {"a": unmanaged, "b": managed}, "image_path_iterator": paths}
+    rst = scrapers.unmanaged_matplotlib_figures(None, block_vars, {"src_dir": str(tmp_path)})
+    plt.close(managed)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["image_0.png"]  # pyplot's left out
+    assert "image_0.png" in rst
+    # A later block saves nothing again, not even pyplot's figure now that it is closed.
+    scrapers.unmanaged_matplotlib_figures(None, block_vars, {"src_dir": str(tmp_path)})
+    assert len(list(tmp_path.iterdir())) == 1
