@@ -109,9 +109,13 @@ class TuningPage:
             callback=self._csv_file, filename="trace.csv", label="Export traces (CSV)",
             css_classes=["fl-csv"],
         )  # fmt: skip
-        # Sliders report when released (value_throttled), not at every pixel of a drag.
-        for name, widget in self.widgets.items():
-            widget.param.watch(self._changed, "value_throttled" if name in _SLIDERS else "value")
+        for widget in self.widgets.values():
+            widget.param.watch(self._changed, "value")
+        # A slider moves its box when released (value_throttled), not at every pixel of a
+        # drag; a typed value within the slider's range moves the slider.
+        for name, slider in self.sliders.items():
+            slider.param.watch(functools.partial(self._slid, name), "value_throttled")
+            self.widgets[name].param.watch(functools.partial(self._typed, name), "value")
         self.update()
 
     # -- controls ---------------------------------------------------------------------
@@ -124,14 +128,17 @@ class TuningPage:
     def _make_controls(self) -> None:
         w = self.widgets
         for name, (label, unit) in _NUMBERS.items():
-            w[name] = pn.widgets.FloatInput(
-                name=f"{label} ({unit})", value=DEFAULTS[name], css_classes=[f"fl-{name}"]
-            )
+            w[name] = pn.widgets.FloatInput(name=f"{label} ({unit})", value=DEFAULTS[name])
+        # A slider and a number box per gain (Panel's EditableFloatSlider does the same at
+        # several times the cost of building a session). The box holds the value, so a
+        # typed value may leave the slider's range and get its error.
+        self.sliders: dict[str, pn.widgets.FloatSlider] = {}
         for name, (label, unit, lo, hi, step) in _SLIDERS.items():
-            w[name] = pn.widgets.EditableFloatSlider(
+            self.sliders[name] = pn.widgets.FloatSlider(
                 name=f"{label}, {unit}", start=lo, end=hi, step=step, value=DEFAULTS[name],
-                css_classes=[f"fl-{name}"],
+                show_value=False, width=210, margin=(5, 5, 5, 10),
             )  # fmt: skip
+            w[name] = pn.widgets.FloatInput(value=DEFAULTS[name], width=90, margin=(18, 5, 5, 0))
         w["friction_model"] = pn.widgets.Select(
             name="friction model", options=list(FRICTION_FIELDS), value=DEFAULTS["friction_model"]
         )
@@ -140,7 +147,6 @@ class TuningPage:
             name="compensation",
             options=["none", "fixed", "adaptive", "friedland-park"],
             value=DEFAULTS["compensator"],
-            css_classes=["fl-compensator"],
         )
         w["gains_by"] = pn.widgets.RadioButtonGroup(
             name="observer gains from", options=list(GAINS_BY), value=DEFAULTS["gains_by"]
@@ -149,13 +155,24 @@ class TuningPage:
             name="RK4 step dt (s)",
             options={f"{dt:g} s": dt for dt in STEP_CHOICES},
             value=DEFAULTS["dt"],
-            css_classes=["fl-dt"],
         )
         for name in w:
             self.notes[name] = self._note(name)
 
     def _row(self, name: str) -> pn.Column:
-        return pn.Column(self.widgets[name], self.notes[name], margin=0)
+        control = self.widgets[name]
+        if name in self.sliders:
+            control = pn.Row(self.sliders[name], control, margin=0)
+        return pn.Column(control, self.notes[name], margin=0, css_classes=[f"fl-{name}"])
+
+    def _slid(self, name: str, event: object) -> None:
+        self.widgets[name].value = self.sliders[name].value_throttled
+
+    def _typed(self, name: str, event: object) -> None:
+        slider, value = self.sliders[name], self.widgets[name].value
+        if isinstance(value, int | float) and slider.start <= value <= slider.end:
+            if slider.value != value:
+                slider.value = value
 
     def _layout_visibility(self) -> None:
         """Show the controls that the chosen model and compensator use."""
