@@ -39,7 +39,13 @@ def _runs(page) -> int:
 
 
 def _wait_for_run(page, n: int) -> None:
+    """Until the status line reports run ``n`` and the plots' source holds its data (the
+    two arrive as separate messages; the page tags the source with the run it holds)."""
     page.wait_for_selector(f".fl-status-text[data-runs='{n}']", timeout=TIMEOUT_MS)
+    page.wait_for_function(
+        f"() => {TRACE}.data.a_c_hat[0] !== undefined && {TRACE}.tags.includes('run-{n}')",
+        timeout=TIMEOUT_MS,
+    )
 
 
 def _expected(**changes: object) -> fl.SimulationResult:
@@ -138,7 +144,7 @@ def test_a_bad_value_shows_the_scenario_files_error(browser_page, app_url, tmp_p
     _set_number(page, "J", str(DEFAULTS["J"]))
     _set_number(page, "K", "72")
     _wait_for_run(page, 2)
-    assert page.locator(".fl-error-K .fl-message").count() == 0
+    page.locator(".fl-error-K .fl-message").wait_for(state="detached", timeout=TIMEOUT_MS)
     np.testing.assert_array_equal(_column(page, "a_c_hat"), before)
 
 

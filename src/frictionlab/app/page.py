@@ -272,6 +272,7 @@ class TuningPage:
             "a_c_hat": np.asarray(s["a_c_hat"]),
             "target": target,
         }
+        self.source.tags = [f"run-{self.runs}"]  # which run the plots show (for tests)
         self.figures[0].x_range.end = scenario.settings.t_end
         self.csv_button.disabled = False
         m = result.metrics
