@@ -14,6 +14,7 @@ from typing import Annotated
 import typer
 
 from frictionlab.cli import analysis, estimate, reproduce, simulate
+from frictionlab.cli import app as app_command
 
 __all__ = ["app", "main"]
 
@@ -53,6 +54,7 @@ simulate.register(app)
 analysis.register(app)
 reproduce.register(app)
 estimate.register(app)
+app_command.register(app)
 
 
 def main() -> None:
