@@ -116,7 +116,7 @@ sphinx_gallery_conf = {
     "abort_on_example_error": True,
     "within_subsection_order": "FileNameSortKey",
     "show_memory": False,
-    # The Figures frictionlab.analysis builds without pyplot, then pyplot's figures.
+    # The Figures frictionlab.plotting builds without pyplot, then pyplot's figures.
     "image_scrapers": ("gallery_scrapers.unmanaged_matplotlib_figures", "matplotlib"),
     "matplotlib_animations": False,
     "min_reported_time": 1,

@@ -1,6 +1,6 @@
 """A sphinx-gallery image scraper for figures that pyplot does not manage.
 
-``frictionlab.analysis`` builds its figures without pyplot (a ``Figure`` with an Agg
+``frictionlab.plotting`` builds its figures without pyplot (a ``Figure`` with an Agg
 canvas: no global state), so sphinx-gallery's matplotlib scraper, which collects
 pyplot's figures, does not see them. This one saves every such ``Figure`` that the
 example holds in a variable, once, after the block that made it. It runs before the

@@ -15,7 +15,7 @@ import numpy as np
 
 import frictionlab as fl
 from frictionlab.analysis import decay_rate_curve
-from frictionlab.analysis.plots import decay_rate_figure
+from frictionlab.plotting import decay_rate_figure
 
 K, L = 72.0, 1296.0
 
