@@ -14,7 +14,44 @@ import typing
 import numpy as np
 from pydantic import BaseModel, ConfigDict, ValidationError, model_validator
 
-__all__ = ["Params", "ParameterError", "format_validation_error"]
+__all__ = ["Params", "ParameterError", "bounded_repr", "format_validation_error"]
+
+MAX_ECHO = 80
+"""Most characters of a value echoed in an error message (the rest is elided)."""
+MAX_PROBLEMS = 10
+"""Most problems listed in one error message (the count of the others follows)."""
+
+
+def bounded_repr(value: object, limit: int = MAX_ECHO) -> str:
+    """``repr(value)``, cut to about ``limit`` characters for an error message.
+
+    A long value (a 100 kB string, an array of a million samples) is shown by its head and
+    its length, so that a message stays one readable line whatever the input.
+
+    Examples
+    --------
+    >>> bounded_repr("x" * 1000, limit=10)
+    "'xxxxxxxx… (1000 characters)"
+    """
+    if isinstance(value, list | tuple | dict) and len(value) > limit:
+        # Never build the repr of a huge container: its length says enough.
+        return f"a {type(value).__name__} of {len(value)} items"
+    try:
+        text = repr(value)
+    except RecursionError:
+        return f"a {type(value).__name__} nested too deeply to show"
+    if len(text) <= limit:
+        return text
+    size = len(value) if isinstance(value, str | bytes) else len(text)
+    return f"{text[: limit - 1]}… ({size} characters)"
+
+
+def _join_problems(lines: list[str]) -> str:
+    """``"; "``-joined problems, at most :data:`MAX_PROBLEMS` of them and the count of the rest."""
+    shown = lines[:MAX_PROBLEMS]
+    if len(lines) > MAX_PROBLEMS:
+        shown.append(f"and {len(lines) - MAX_PROBLEMS} more problems")
+    return "; ".join(shown)
 
 
 class ParameterError(ValueError):
@@ -90,7 +127,7 @@ def format_validation_error(
         cause = (err.get("ctx") or {}).get("error")
         if isinstance(cause, _FieldError):  # fields' errors, raised by a model validator
             for name, got, why in cause.problems:
-                lines.append(f"{'.'.join([*parts, name])}: {why} (got {got!r})")
+                lines.append(f"{'.'.join([*parts, name])}: {why} (got {bounded_repr(got)})")
             continue
         msg = err["msg"].removeprefix("Value error, ")
         got = err.get("input")
@@ -104,9 +141,9 @@ def format_validation_error(
             msg = "must be a finite number (NaN and infinity are not allowed)"
         detail = f"{where}: {msg}" if where else msg
         if err["type"] not in ("missing",) and not isinstance(got, dict):
-            detail += f" (got {got!r})"
+            detail += f" (got {bounded_repr(got)})"
         lines.append(detail)
-    return "; ".join(lines)
+    return _join_problems(lines)
 
 
 def _value_kind(annotation: object) -> str | None:

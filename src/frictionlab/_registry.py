@@ -5,6 +5,8 @@ from __future__ import annotations
 from collections.abc import Callable, Iterator
 from typing import Generic, TypeVar
 
+from frictionlab._params import bounded_repr
+
 __all__ = ["Registry"]
 
 T = TypeVar("T")
@@ -44,7 +46,7 @@ class Registry(Generic[T]):
             return self._items[name]
         except KeyError:
             known = ", ".join(sorted(self._items)) or "(none)"
-            raise KeyError(f"unknown {self._what} {name!r}; known: {known}") from None
+            raise KeyError(f"unknown {self._what} {bounded_repr(name)}; known: {known}") from None
 
     def names(self) -> list[str]:
         """Registered names, in registration order."""

@@ -7,7 +7,8 @@ from __future__ import annotations
 
 import typer
 
-from frictionlab.cli import analysis, reproduce, simulate
+from frictionlab.cli import analysis, clean, reproduce, simulate
+from frictionlab.cli._errors import StrictGroup, show_warnings
 
 __all__ = ["app", "main"]
 
@@ -17,13 +18,16 @@ app = typer.Typer(
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
+    cls=StrictGroup,
 )
 
 simulate.register(app)
 analysis.register(app)
 reproduce.register(app)
+clean.register(app)
 
 
 def main() -> None:
     """Entry point of the ``frictionlab`` script."""
+    show_warnings()
     app()

@@ -10,13 +10,13 @@ import contextlib
 import json
 import math
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Annotated, Any, NoReturn
 
 import numpy as np
 import typer
 
 from frictionlab import analysis as an
-from frictionlab.io.atomic import atomic_directory
+from frictionlab.cli._errors import check_out, fail, staged_out
 
 __all__ = ["register"]
 
@@ -31,9 +31,8 @@ _OPTION = {
 }
 
 
-def _fail(message: str) -> None:
-    typer.echo(f"error: {message}", err=True)
-    raise typer.Exit(code=2)
+def _fail(message: str) -> NoReturn:
+    raise fail(message)
 
 
 def _finite(x: Any) -> Any:
@@ -62,6 +61,10 @@ def _design_dict(d: an.ObserverDesign) -> dict[str, Any]:
         "exact_settling_time": d.exact_settling_time,
     }
 
+
+MAX_N_TAU = 1000
+"""Most dwell times in a decay-rate curve (about 15 s with --out on one core)."""
+MAX_SEED = 2**64 - 1
 
 _QUANTILES = (0.0, 0.1, 0.25, 0.5, 0.75, 0.9, 1.0)
 
@@ -199,8 +202,13 @@ def register(app: typer.Typer) -> None:
         tau_max: Annotated[
             float | None, typer.Option("--tau-max", help="Largest dwell time, s.")
         ] = None,
-        n_tau: Annotated[int, typer.Option("--n-tau", help="Dwell times in the curve.")] = 25,
-        seed: Annotated[int, typer.Option("--seed", help="Seed of the Monte Carlo.")] = 0,
+        n_tau: Annotated[
+            int,
+            typer.Option("--n-tau", min=2, max=MAX_N_TAU, help="Dwell times in the curve."),
+        ] = 25,
+        seed: Annotated[
+            int, typer.Option("--seed", min=0, max=MAX_SEED, help="Seed of the Monte Carlo.")
+        ] = 0,
         as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
     ) -> None:
         """Switching-system analysis of section 2.2 for gains K, L; figures with --out."""
@@ -212,8 +220,6 @@ def register(app: typer.Typer) -> None:
             _fail(f"{option} must be a finite number in {exc.allowed}; got {exc.value!r}")
         if not (math.isfinite(deadband) and deadband >= 0.0):
             _fail(f"--deadband must be a finite number >= 0 rad/s; got {deadband!r}")
-        if n_tau < 2:
-            _fail(f"--n-tau must be an integer >= 2; got {n_tau}")
         grid = an.default_dwell_grid(K, L, n_tau)
         lo = grid[0] if tau_min is None else tau_min
         hi = grid[-1] if tau_max is None else tau_max
@@ -230,15 +236,12 @@ def register(app: typer.Typer) -> None:
             except an.VelocityLogError as exc:
                 _fail(f"--velocity-log: {exc}")
 
+        if out is not None:
+            check_out(out)  # a file, a foreign folder, the current one: refused before computing
         with contextlib.ExitStack() as stack:
-            staging = None
-            if out is not None:
-                # Checked before any computing: a file, a foreign non-empty folder or the
-                # current folder is refused (io.atomic.atomic_directory).
-                try:
-                    staging = stack.enter_context(atomic_directory(out))
-                except (OSError, ValueError) as exc:
-                    _fail(f"--out: {exc}")
+            # A failure to write (a full disk, a read-only folder) is one line, exit 2,
+            # with --out unchanged (cli._errors.staged_out).
+            staging = None if out is None else stack.enter_context(staged_out(out))
             rates = an.periodic_decay_rate(K, L, tau)
             if velocity_log is not None:
                 stats = an.dwell_time_statistics(

@@ -2,51 +2,21 @@
 
 from __future__ import annotations
 
-import contextlib
 import json
 import math
 import sys
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Annotated
 
 import typer
 
+from frictionlab.cli._errors import check_out as _check_out
+from frictionlab.cli._errors import exit_code
+from frictionlab.cli._errors import fail as _fail
+from frictionlab.cli._errors import message as _message
+from frictionlab.cli._errors import staged_out as _staged_out
+
 __all__ = ["register"]
-
-
-def _fail(message: str, code: int = 2) -> typer.Exit:
-    typer.echo(f"error: {message}", err=True)
-    return typer.Exit(code=code)
-
-
-def _message(exc: Exception) -> str:
-    """The text of ``exc``; a KeyError's own quotes around it removed, nothing else."""
-    if isinstance(exc, KeyError) and len(exc.args) == 1 and isinstance(exc.args[0], str):
-        return exc.args[0]
-    return str(exc)
-
-
-def _check_out(out: Path) -> None:
-    """Refuse an ``--out`` that may not be replaced, before any simulating."""
-    from frictionlab.io.atomic import check_output_folder
-
-    try:
-        check_output_folder(out)
-    except (OSError, ValueError) as exc:
-        raise _fail(f"--out: {exc}") from None
-
-
-@contextlib.contextmanager
-def _staged_out(out: Path) -> Iterator[Path]:
-    """``atomic_directory(out)``; a failed write is ``error: --out: ...``, exit 2."""
-    from frictionlab.io.atomic import atomic_directory
-
-    try:
-        with atomic_directory(out) as staging:
-            yield staging
-    except OSError as exc:
-        raise _fail(f"--out: writing {out} failed, nothing was changed: {exc}") from None
 
 
 def register(app: typer.Typer) -> None:
@@ -94,8 +64,8 @@ def register(app: typer.Typer) -> None:
         _check_out(out)
         try:
             results = run_batch(chosen, jobs=jobs)
-        except BatchError as exc:
-            raise _fail(str(exc), code=1) from None
+        except (BatchError, ValueError) as exc:
+            raise _fail(str(exc), exit_code(exc)) from None
         for scenario, result in zip(chosen, results, strict=True):
             m = result.metrics
             typer.echo(
@@ -158,13 +128,16 @@ def register(app: typer.Typer) -> None:
         if (scenario is None) == (scenario_file is None):
             raise _fail("give exactly one of SCENARIO_FILE or --scenario NAME")
         try:
+            overrides = {"dt": dt, "t_end": t_end, "output_rate": output_rate}
+            overrides = {k: v for k, v in overrides.items() if v is not None}
             if scenario is not None:
-                chosen = get_scenario(scenario)
+                chosen = get_scenario(scenario).with_settings(**overrides)
             else:
                 if not scenario_file.is_file():
                     raise _fail(f"scenario file {scenario_file} does not exist")
-                chosen = load_scenario(scenario_file)
-            chosen = chosen.with_settings(dt=dt, t_end=t_end, output_rate=output_rate)
+                # The overrides replace the file's settings before it is validated, so a
+                # file dt that --dt replaces is not checked.
+                chosen = load_scenario(scenario_file, settings=overrides)
         except (KeyError, ParameterError) as exc:
             raise _fail(_message(exc)) from None
         _check_out(out)
@@ -174,10 +147,10 @@ def register(app: typer.Typer) -> None:
                 result = report.coarse
             else:
                 result = run(chosen)
-        except SimulationError as exc:
-            raise _fail(str(exc), code=1) from None
-        except ValueError as exc:  # ParameterError included: e.g. dt/2 off the step grid
-            raise _fail(str(exc)) from None
+        except (SimulationError, ValueError) as exc:
+            # ParameterError is a ValueError: e.g. dt/2 off the step grid (exit 2); a
+            # SimulationError is a failed run (exit 1).
+            raise _fail(str(exc), exit_code(exc)) from None
         metrics = result.metrics.as_dict()
         with _staged_out(out) as staging:
             write_metrics_json(metrics, staging / "metrics.json")

@@ -10,9 +10,11 @@ through their ``__reduce__`` (read-only arrays and mapping rebuilt on arrival).
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import sys
+import threading
 from collections.abc import Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 
@@ -44,19 +46,56 @@ def warm_kernel() -> None:
 
 
 def _ignore_interrupts() -> None:
-    """Workers leave Ctrl-C to the parent, which then stops them (see :func:`_abort`)."""
+    """Workers leave Ctrl-C to the parent, which then stops them (see :func:`_abort`).
+
+    A worker is forked with SIGINT blocked (see :func:`_interrupts_held`); it ignores it
+    first, then unblocks it.
+    """
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+
+
+@contextlib.contextmanager
+def _interrupts_held():
+    """Hold SIGINT back while the pool forks its workers and takes the runs.
+
+    A Ctrl-C that lands between the fork of a worker and the pool's record of it would
+    leave a worker nobody stops, and the interpreter would wait for it at exit for ever.
+    Held back, the interrupt arrives as soon as the pool is complete, in the wait loop,
+    where :func:`_abort` stops every worker.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+
+
+_ABORT_TIMEOUT = 5.0
+"""Seconds to wait for a killed worker, and for the pool's manager thread, to end."""
 
 
 def _abort(pool: ProcessPoolExecutor) -> None:
-    """Cancel the queued runs and end the running ones at once."""
+    """Cancel the queued runs and end the running ones at once.
+
+    The workers are killed (they ignore SIGINT and run compiled code that no signal
+    handler interrupts), then the pool's manager thread is let finish, so that nothing
+    of the pool is left running when the interpreter exits: that would make the exit
+    wait, or write to a pipe the manager already closed ("Bad file descriptor").
+    """
     processes = list((getattr(pool, "_processes", None) or {}).values())
     pool.shutdown(wait=False, cancel_futures=True)
     for process in processes:
         if process.is_alive():
-            process.terminate()
+            process.kill()
     for process in processes:
-        process.join(timeout=5)
+        process.join(timeout=_ABORT_TIMEOUT)
+    manager = getattr(pool, "_executor_manager_thread", None)
+    if manager is not None:
+        manager.join(timeout=_ABORT_TIMEOUT)
 
 
 def _progress_bar(enabled: bool):
@@ -129,11 +168,12 @@ def run_batch(
                     raise BatchError(scenario.name, str(exc)) from exc
                 bar.advance(task)
             return results  # type: ignore[return-value]
-        pool = ProcessPoolExecutor(max_workers=jobs, initializer=_ignore_interrupts)
-        try:
+        with _interrupts_held():
+            pool = ProcessPoolExecutor(max_workers=jobs, initializer=_ignore_interrupts)
             futures: dict[Future, int] = {
                 pool.submit(simulate, scenario): i for i, scenario in enumerate(scenarios)
             }
+        try:
             pending = set(futures)
             while pending:
                 done, pending = wait(pending, return_when=FIRST_COMPLETED)

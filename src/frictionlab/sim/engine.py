@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
+from pydantic import ValidationError
 
+from frictionlab._params import ParameterError, bounded_repr, format_validation_error
 from frictionlab.friction.models import LuGre
 from frictionlab.observers.compensators import AdaptiveObserver, FriedlandPark
 from frictionlab.sim import kernel
@@ -13,15 +16,81 @@ from frictionlab.sim.result import SimulationResult
 from frictionlab.sim.scenario import Scenario
 from frictionlab.sim.tables import inverse_stribeck_table
 
-__all__ = ["SimulationError", "kernel_inputs", "simulate"]
+__all__ = [
+    "ReferenceResolutionWarning",
+    "SimulationError",
+    "checked_scenario",
+    "kernel_inputs",
+    "simulate",
+]
 
 
 class SimulationError(RuntimeError):
     """The integration produced a non-finite state."""
 
 
+class ReferenceResolutionWarning(UserWarning):
+    """The trace is recorded too slowly to show the reference (the metrics are unaffected)."""
+
+
+# What each entry of the kernel's parameter tuple is (kernel.P_*), for error messages.
+_P_NAMES = (
+    "plant.J", "friction.Fc", "friction.Fs", "friction.ws", "friction.Fv", "friction.sigma0",
+    "friction.sigma1", "controller.Kp", "controller.Ki", "controller.Kd",
+    "compensator (1st)", "compensator (2nd)", "compensator (3rd)", "compensator (4th)",
+    "compensator.J", "reference.amplitude", "reference.frequency", "reference.offset",
+    "reference (4th)", "1/plant.J", "1/friction.ws", "1/controller.Kd", "1/compensator.J",
+    "1/compensator.friction.ws", "LuGre table scale", "LuGre table size", "1/friction.Fc",
+)  # fmt: skip
+
+
+def checked_scenario(scenario: object) -> Scenario:
+    """Validate ``scenario`` again, whole, at the door into the kernel; return the checked copy.
+
+    Every parameter object validates itself where it is built, but pydantic's
+    ``model_copy(update=...)`` (or assigning through ``object.__setattr__``) bypasses that.
+    This re-validates the dumped tree (about 0.1 ms; linear in a sampled reference's
+    length), so no unvalidated number reaches the compiled kernel, whoever built the
+    scenario.
+
+    Raises
+    ------
+    ParameterError
+        ``scenario`` is not a :class:`Scenario`, or a value is out of its range; the
+        message names the path (``plant.J``) and the allowed range.
+    """
+    if not isinstance(scenario, Scenario):
+        raise ParameterError(
+            f"simulate needs a frictionlab Scenario, not {type(scenario).__name__} "
+            f"({bounded_repr(scenario)}); build one with Scenario(...) or Scenario.from_dict"
+        )
+    name = scenario.__dict__.get("name", "?")
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # pydantic warns while dumping a wrong type
+            data = scenario.model_dump(warnings=False)
+        return Scenario.model_validate(data)
+    except ValidationError as exc:
+        raise ParameterError(
+            f"scenario {bounded_repr(name)}: {format_validation_error(exc, '', Scenario)}"
+        ) from None
+    except (TypeError, ValueError, AttributeError) as exc:  # a field holds a foreign object
+        raise ParameterError(
+            f"scenario {bounded_repr(name)}: cannot be validated: {bounded_repr(str(exc), 300)}"
+        ) from None
+
+
 def kernel_inputs(scenario: Scenario) -> dict:
     """The kernel's arguments for ``scenario``: initial state, parameter tuple, codes.
+
+    ``scenario`` is validated again first (:func:`checked_scenario`), and every number
+    handed to the kernel is checked to be finite (a reciprocal of a subnormal value
+    overflows).
+
+    Raises
+    ------
+    ParameterError
+        A value out of range, or one whose derived kernel parameter is not finite.
 
     Returns
     -------
@@ -30,6 +99,13 @@ def kernel_inputs(scenario: Scenario) -> dict:
         ``fcode``, ``ccode``, ``rcode``, ``prefilter`` (int), ``ts``, ``rs``, ``gtab``
         (ndarray).
     """
+    scenario = checked_scenario(scenario)
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # overflow: refused just below
+        return _kernel_inputs(scenario)
+
+
+def _kernel_inputs(scenario: Scenario) -> dict:
     plant = scenario.plant
     J = plant.J
     pid = scenario.controller.resolve(J)
@@ -46,8 +122,14 @@ def kernel_inputs(scenario: Scenario) -> dict:
         1.0 / c2 if c2 > 0 else 0.0,
         *_lugre_table_params(scenario.friction),
     )  # fmt: skip
-    assert len(p) == kernel.N_PARAMS
+    assert len(p) == kernel.N_PARAMS == len(_P_NAMES)
     p = tuple(float(v) for v in p)
+    for name, value in zip(_P_NAMES, p, strict=True):
+        if not math.isfinite(value):
+            raise ParameterError(
+                f"scenario {scenario.name!r}: the kernel parameter {name} is {value} (a value "
+                "too large or, for a reciprocal, too small to compute with in float64)"
+            )
     obs0, obs1 = comp.initial_state()
     if isinstance(comp, FriedlandPark):
         # z(0) = a_c_hat(0) + g(w(0)), so that a_c_hat(0) is the requested value.
@@ -59,6 +141,12 @@ def kernel_inputs(scenario: Scenario) -> dict:
     # function block with zero initial state does for theta0 = 0.
     x0 = np.array([plant.theta0, plant.w0, z0, plant.theta0, 0.0, 0.0, obs0, obs1], dtype=float)
     ts, rs = scenario.reference.samples()
+    gtab = _lugre_table(scenario.friction)[0]
+    if not (np.isfinite(x0).all() and np.isfinite(gtab).all()):
+        raise ParameterError(
+            f"scenario {scenario.name!r}: the initial state or LuGre's 1/h(w) table is not "
+            "finite (values too large or too small to compute with in float64)"
+        )
     return {
         "x0": x0,
         "p": p,
@@ -71,7 +159,7 @@ def kernel_inputs(scenario: Scenario) -> dict:
         # kernel (in every worker of a batch).
         "ts": np.array(ts, dtype=np.float64, order="C"),
         "rs": np.array(rs, dtype=np.float64, order="C"),
-        "gtab": np.array(_lugre_table(scenario.friction)[0], dtype=np.float64, order="C"),
+        "gtab": np.array(gtab, dtype=np.float64, order="C"),
     }
 
 
@@ -115,12 +203,22 @@ def simulate(
 
     Raises
     ------
+    ParameterError
+        A value out of range, however the scenario was built (:func:`checked_scenario`).
     SimulationError
         The state became non-finite; the message names the time and the state.
+
+    Warns
+    -----
+    ReferenceResolutionWarning
+        The trace rate is below two samples per period of a periodic reference, so the
+        recorded ``r`` aliases (the metrics, taken on every step, are right).
     """
-    scenario = scenario.with_settings(dt=dt, t_end=t_end, output_rate=output_rate)
+    scenario = checked_scenario(scenario).with_settings(dt=dt, t_end=t_end, output_rate=output_rate)
     settings = scenario.settings
     inputs = kernel_inputs(scenario)
+    _warn_unresolved_trace(scenario)
+    kernel.note_uncached()
     n_steps = settings.n_steps
     decimation = settings.decimation
     out = np.empty((kernel.trace_rows(n_steps, decimation), kernel.N_OUT))
@@ -152,6 +250,19 @@ def simulate(
         )
     _check_bristle_stiffness(scenario, float(metrics[kernel.M_MAXW]))
     return SimulationResult.from_kernel(scenario, out, metrics)
+
+
+def _warn_unresolved_trace(scenario: Scenario) -> None:
+    frequency = getattr(scenario.reference, "frequency", None)
+    rate = scenario.settings.trace_rate
+    if frequency is not None and rate < 2.0 * frequency:
+        warnings.warn(
+            f"scenario {scenario.name!r}: the trace at {rate:.6g} Hz has fewer than two samples "
+            f"per period of the {frequency:g} Hz reference, so the recorded r aliases (the "
+            f"metrics use every step); raise output_rate above {2.0 * frequency:.6g} Hz to see it",
+            ReferenceResolutionWarning,
+            stacklevel=3,
+        )
 
 
 def _estimate_target(scenario: Scenario) -> float:

@@ -18,6 +18,7 @@ against the compiled version.
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 from numba import njit
@@ -67,7 +68,54 @@ AC_SETTLING_BAND = 0.02
 STATUS_OK = 0
 STATUS_NONFINITE = 1
 
-_CACHE = True
+
+class NumbaCacheWarning(UserWarning):
+    """numba has nowhere to write its cache: the kernel is compiled on every run."""
+
+
+def _probe() -> int:  # pragma: no cover - compiled only to find numba's cache locator
+    return 0
+
+
+def _cache_available() -> bool:
+    """Whether numba finds a writable cache folder for this module.
+
+    numba looks in ``NUMBA_CACHE_DIR``, the package's ``__pycache__`` and the user's cache
+    folder; with none writable, ``njit(cache=True)`` raises at decoration time ("no
+    locator available"), which would make the whole package unimportable.
+    """
+    try:
+        njit(cache=True)(_probe)
+    except RuntimeError as exc:
+        if "no locator available" not in str(exc):
+            raise
+        return False
+    return True
+
+
+_CACHE = _cache_available()
+_CACHE_NOTED = False
+
+
+def note_uncached() -> None:
+    """Warn once per process (:class:`NumbaCacheWarning`) when the kernel has no disk cache.
+
+    Called by the simulating functions, not at import: commands that need no kernel
+    need no cache and say nothing.
+    """
+    global _CACHE_NOTED
+    if _CACHE or _CACHE_NOTED:
+        return
+    _CACHE_NOTED = True
+    warnings.warn(
+        "numba has no writable cache folder (NUMBA_CACHE_DIR, the package's __pycache__, "
+        "~/.cache): the kernel is compiled without a cache, about 10 s on every run; set "
+        "NUMBA_CACHE_DIR to a writable folder to keep it",
+        NumbaCacheWarning,
+        stacklevel=3,
+    )
+
+
 # Fused multiply-add and reciprocal arithmetic only: no assumption about NaN or infinity,
 # so the finiteness check of every step stays valid.
 _FASTMATH = {"contract", "arcp"}

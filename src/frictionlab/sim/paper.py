@@ -14,6 +14,7 @@ Choices where the paper is silent (see ``docs/paper-notes.md``):
 
 from __future__ import annotations
 
+from frictionlab._params import bounded_repr
 from frictionlab._registry import Registry
 from frictionlab.control.pid import ITAEPID
 from frictionlab.friction.models import Coulomb, LuGre, StribeckViscous
@@ -69,7 +70,7 @@ def paper_scenario(case: str, mode: str) -> Scenario:
         ``none``, ``fixed``, ``adaptive`` or ``friedland-park``.
     """
     if case not in PAPER_CASES:
-        raise KeyError(f"unknown paper case {case!r}; known: {', '.join(PAPER_CASES)}")
+        raise KeyError(f"unknown paper case {bounded_repr(case)}; known: {', '.join(PAPER_CASES)}")
     friction, wn = PAPER_CASES[case]
     compensators = {
         "none": NoCompensation(),
@@ -78,7 +79,7 @@ def paper_scenario(case: str, mode: str) -> Scenario:
         "friedland-park": PAPER_FRIEDLAND_PARK,
     }
     if mode not in compensators:
-        raise KeyError(f"unknown mode {mode!r}; known: {', '.join(MODES)}")
+        raise KeyError(f"unknown mode {bounded_repr(mode)}; known: {', '.join(MODES)}")
     model = "Coulomb" if isinstance(friction, Coulomb) else "LuGre"
     return Scenario(
         name=f"paper-{case}-{mode}",

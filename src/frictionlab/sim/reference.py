@@ -54,8 +54,13 @@ class SquareWave(Params):
         return _EMPTY, _EMPTY
 
     def __call__(self, t: ArrayLike) -> NDArray[np.float64]:
-        """``r(t)``, rad (high on ``[k/f, k/f + 1/(2f))``)."""
-        phase = np.mod(np.asarray(t, dtype=float) * self.frequency, 1.0)
+        """``r(t)``, rad (high on ``[k/f, k/f + 1/(2f))``).
+
+        The phase is computed as the kernel computes it (``x - floor(x)``), so that the two
+        agree to the bit wherever the step resolves the wave.
+        """
+        x = np.asarray(t, dtype=float) * self.frequency
+        phase = x - np.floor(x)
         return np.where(phase < 0.5, self.offset + self.amplitude, self.offset - self.amplitude)
 
 

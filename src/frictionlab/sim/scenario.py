@@ -41,12 +41,31 @@ from frictionlab.observers.compensators import AnyCompensator, NoCompensation
 from frictionlab.plant import Plant
 from frictionlab.sim.reference import AnyReference, SquareWave
 
-__all__ = ["PAPER_REFERENCE", "Scenario", "SimulationSettings", "load_scenario"]
+__all__ = [
+    "MIN_STEPS_PER_PERIOD",
+    "PAPER_REFERENCE",
+    "Scenario",
+    "SimulationSettings",
+    "load_scenario",
+]
 
 MAX_STEPS = 1e10
 """Most RK4 steps of one run (about 15 minutes at 75 ns per step)."""
 MAX_SAMPLES = 2e7
 """Most trace samples of one run (12 columns of float64: about 2 GB)."""
+
+MIN_STEPS_PER_PERIOD = 10
+"""Fewest RK4 steps per period of a periodic reference (square wave, sine).
+
+Below it the step does not resolve the reference: a square wave of period ``dt`` is held
+at one level for ever (its midpoint samples all fall on the same phase) and a sine of
+period ``dt / k`` is sampled at its zeros, so the run would answer a different question
+than the one asked. Such a scenario is refused.
+"""
+MAX_NAME_LENGTH = 120
+"""Most characters of a scenario's ``name`` (it titles figures and names files)."""
+MAX_FILE_BYTES = 64 * 2**20
+"""Largest scenario file read, bytes (a sampled reference of about a million points)."""
 
 PAPER_REFERENCE = SquareWave(amplitude=0.02, frequency=0.1)
 """The paper's reference: zero-mean square wave, 0.02 rad, 0.1 Hz (section 4)."""
@@ -134,7 +153,7 @@ class Scenario(Params):
     settings : SimulationSettings
     """
 
-    name: str = "custom"
+    name: str = Field(default="custom", max_length=MAX_NAME_LENGTH)
     description: str = ""
     plant: Plant
     friction: AnyFriction
@@ -153,16 +172,38 @@ class Scenario(Params):
             ) from None
         return self
 
+    @model_validator(mode="after")
+    def _reference_resolved(self) -> Scenario:
+        frequency = getattr(self.reference, "frequency", None)
+        if frequency is None:
+            return self
+        dt = self.settings.dt
+        steps = 1.0 / (frequency * dt)
+        if steps < MIN_STEPS_PER_PERIOD:
+            raise ValueError(
+                f"reference.frequency: {frequency:g} Hz has a period of {steps:.3g} steps of "
+                f"dt = {dt:g} s; the step resolves at most {1.0 / (MIN_STEPS_PER_PERIOD * dt):.6g}"
+                f" Hz ({MIN_STEPS_PER_PERIOD} steps per period): lower the frequency or dt"
+            )
+        return self
+
     @property
     def coulomb_target(self) -> float:
         """The plant's Coulomb coefficient ``Fc / J``, rad/s² (what ``a_c_hat`` aims at)."""
         return self.friction.coulomb_level / self.plant.J
 
     def with_settings(self, **changes: float | None) -> Scenario:
-        """A copy with some settings changed (``None`` values are ignored), validated."""
-        values = self.settings.model_dump()
-        values.update({k: v for k, v in changes.items() if v is not None})
-        return self.model_copy(update={"settings": SimulationSettings(**values)})
+        """A copy with some settings changed (``None`` values are ignored), validated.
+
+        The settings and the whole scenario are validated again (a reference the new
+        ``dt`` does not resolve is refused); errors name ``settings.<key>``.
+        """
+        changes = {k: v for k, v in changes.items() if v is not None}
+        if not changes:
+            return self
+        data = self.model_dump()
+        data["settings"].update(changes)
+        return Scenario.from_dict(data, source=self.name)
 
     @classmethod
     def from_toml(cls, path: str | Path) -> Scenario:
@@ -178,21 +219,52 @@ class Scenario(Params):
             raise ParameterError(f"{source}: {format_validation_error(exc, '', cls)}") from None
 
 
-def load_scenario(path: str | Path) -> Scenario:
+def load_scenario(path: str | Path, *, settings: dict[str, float] | None = None) -> Scenario:
     """Read a TOML scenario file.
+
+    Parameters
+    ----------
+    path : str or Path
+        A UTF-8 TOML file of at most :data:`MAX_FILE_BYTES` bytes.
+    settings : dict, optional
+        Values that replace the file's ``[settings]`` (``dt``, ``t_end``, ``output_rate``)
+        before it is validated, so that a ``dt`` the override replaces is not checked.
 
     Raises
     ------
     FileNotFoundError
         The file does not exist.
     ParameterError
-        Invalid TOML, an unknown key, a wrong type or a value out of range; the message
-        names the file and the key.
+        Not UTF-8 text, too large, invalid or too deeply nested TOML, an unknown key, a
+        wrong type or a value out of range; the message names the file and the key.
     """
     path = Path(path)
+    if path.is_file() and path.stat().st_size > MAX_FILE_BYTES:
+        raise ParameterError(
+            f"{path}: {path.stat().st_size} bytes; a scenario file has at most "
+            f"{MAX_FILE_BYTES} bytes"
+        )
+    raw = path.read_bytes()
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        utf16 = " (it looks like UTF-16)" if raw[:2] in (b"\xff\xfe", b"\xfe\xff") else ""
+        raise ParameterError(
+            f"{path}: not UTF-8 text{utf16}: byte {exc.start} is {raw[exc.start]:#04x}; "
+            "save the scenario file as UTF-8"
+        ) from None
+    try:
+        data = tomllib.loads(text.removeprefix("\ufeff"))
     except tomllib.TOMLDecodeError as exc:
         raise ParameterError(f"{path}: invalid TOML: {exc}") from None
+    except RecursionError:
+        raise ParameterError(f"{path}: invalid TOML: arrays or tables nested too deeply") from None
+    if settings:
+        table = data.setdefault("settings", {})
+        if isinstance(table, dict):
+            table.update(settings)
     data.setdefault("name", path.stem)
-    return Scenario.from_dict(data, source=str(path))
+    try:
+        return Scenario.from_dict(data, source=str(path))
+    except RecursionError:
+        raise ParameterError(f"{path}: values nested too deeply") from None
