@@ -121,10 +121,28 @@ dt = 1e-4
 }
 
 ODD_NUMBERS = [
-    "0", "-0.0", "-1", "1e308", "-1e308", "1e-320", "5e-324", "nan", "inf", "-inf",
-    "1e20", "1e-20", '"1"', "true", "[1, 2]", "{ a = 1 }", "9" * 400, "1_000", "0x10",
-    "1e6", "1.7e308",
-]  # fmt: skip
+    "0",
+    "-0.0",
+    "-1",
+    "1e308",
+    "-1e308",
+    "1e-320",
+    "5e-324",
+    "nan",
+    "inf",
+    "-inf",
+    "1e20",
+    "1e-20",
+    '"1"',
+    "true",
+    "[1, 2]",
+    "{ a = 1 }",
+    "9" * 400,
+    "1_000",
+    "0x10",
+    "1e6",
+    "1.7e308",
+]
 ODD_STRINGS = ["", "x" * 10, "x" * 2000, "x" * 100_000, "é/\\:*?", "\u202e", "a\nb", "../../x"]
 
 
@@ -172,7 +190,7 @@ def mutate_text(rng: random.Random, text: str) -> bytes:
     if choice == 9:
         return ("\ufeff" + text).encode("utf-8")
     if choice == 10:
-        return text.encode("latin-1", "replace") + b"\ndescription = \"\xe9\xe8\"\n"
+        return text.encode("latin-1", "replace") + b'\ndescription = "\xe9\xe8"\n'
     return (text + "\n" + "#" * rng.randrange(1, 10_000) + "\n").encode()
 
 
@@ -206,9 +224,18 @@ def settings_variant(rng: random.Random, text: str) -> str:
     """Small settings only (the fuzz bounds the work); some invalid on purpose."""
     head, _, _ = text.partition("[settings]")
     t_end, dt = rng.choice(
-        [(0.004, 1e-5), (0.01, 1e-4), (0.01, 3e-4), (0.0, 1e-5), (1e-3, 1e-2), (-1, 1e-5),
-         (0.002, 7e-6), (0.01, "nan"), (0.005, 5e-6)]
-    )  # fmt: skip
+        [
+            (0.004, 1e-5),
+            (0.01, 1e-4),
+            (0.01, 3e-4),
+            (0.0, 1e-5),
+            (1e-3, 1e-2),
+            (-1, 1e-5),
+            (0.002, 7e-6),
+            (0.01, "nan"),
+            (0.005, 5e-6),
+        ]
+    )
     rate = rng.choice(["", "output_rate = 10.0", "output_rate = 1e9", "output_rate = 0.001"])
     return f"{head}[settings]\nt_end = {t_end}\ndt = {dt}\n{rate}\n"
 
@@ -277,9 +304,7 @@ def campaign_files(rng: random.Random, n: int, work: Path, bound: float) -> Outc
         base = BASE_FILES[rng.choice(sorted(BASE_FILES))]
         text = settings_variant(rng, base)
         data = (
-            mutate_text(rng, text)
-            if rng.random() < 0.5
-            else mutate_tree(rng, text).encode("utf-8")
+            mutate_text(rng, text) if rng.random() < 0.5 else mutate_tree(rng, text).encode("utf-8")
         )
         path = work / f"case{k}.toml"
         path.write_bytes(data)
@@ -293,8 +318,25 @@ def campaign_files(rng: random.Random, n: int, work: Path, bound: float) -> Outc
 
 
 # ------------------------------------------------------------------------------ flags
-FLAG_VALUES = ["0", "-1", "1", "2", "1e-3", "nan", "inf", "-inf", "1e308", "abc", "", "3e7",
-               "-0", "72", "1296", "99999999999999999999", "0.5"]  # fmt: skip
+FLAG_VALUES = [
+    "0",
+    "-1",
+    "1",
+    "2",
+    "1e-3",
+    "nan",
+    "inf",
+    "-inf",
+    "1e308",
+    "abc",
+    "",
+    "3e7",
+    "-0",
+    "72",
+    "1296",
+    "99999999999999999999",
+    "0.5",
+]
 
 
 def campaign_flags(rng: random.Random, n: int, work: Path, bound: float) -> Outcome:
@@ -303,8 +345,10 @@ def campaign_flags(rng: random.Random, n: int, work: Path, bound: float) -> Outc
         out = work / f"flags{k}"
         command = rng.choice(["design", "stability", "simulate", "compare", "clean"])
         if command == "design":
-            pairs = rng.sample([("--zeta", "--wn"), ("--settling-time", "--overshoot"),
-                                ("--K", "--L")], rng.randint(0, 2))  # fmt: skip
+            pairs = rng.sample(
+                [("--zeta", "--wn"), ("--settling-time", "--overshoot"), ("--K", "--L")],
+                rng.randint(0, 2),
+            )
             args = ["design"]
             for pair in pairs:
                 for flag in pair:
@@ -312,18 +356,29 @@ def campaign_flags(rng: random.Random, n: int, work: Path, bound: float) -> Outc
             if rng.random() < 0.5:
                 args.append("--json")
         elif command == "stability":
-            args = ["stability", "--K", rng.choice(["72", "1", "1e4", "0", "nan"]),
-                    "--L", rng.choice(["1296", "1", "1e6", "-1"])]  # fmt: skip
-            for flag in rng.sample(["--seed", "--n-tau", "--tau-min", "--tau-max",
-                                    "--deadband"], rng.randint(0, 3)):  # fmt: skip
+            args = [
+                "stability",
+                "--K",
+                rng.choice(["72", "1", "1e4", "0", "nan"]),
+                "--L",
+                rng.choice(["1296", "1", "1e6", "-1"]),
+            ]
+            for flag in rng.sample(
+                ["--seed", "--n-tau", "--tau-min", "--tau-max", "--deadband"], rng.randint(0, 3)
+            ):
                 args += [flag, rng.choice(FLAG_VALUES + ["5", "10", "4294967296"])]
             if rng.random() < 0.3:
                 args += ["--out", str(out)]
             if rng.random() < 0.5:
                 args.append("--json")
         elif command == "simulate":
-            args = ["simulate", "--scenario", rng.choice(
-                ["paper-coulomb-62.8-none", "paper-lugre-62.8-adaptive", "nope", "x" * 5000])]
+            args = [
+                "simulate",
+                "--scenario",
+                rng.choice(
+                    ["paper-coulomb-62.8-none", "paper-lugre-62.8-adaptive", "nope", "x" * 5000]
+                ),
+            ]
             if rng.random() < 0.3:
                 args += ["--scenario", "paper-coulomb-62.8-adaptive"]
             args += ["--t-end", rng.choice(["0.002", "0.01", "0", "-1", "nan", "1e9"])]
@@ -332,11 +387,20 @@ def campaign_flags(rng: random.Random, n: int, work: Path, bound: float) -> Outc
                 args += ["--output-rate", rng.choice(FLAG_VALUES)]
             args += ["--out", str(out)]
         elif command == "compare":
-            args = ["compare", rng.choice(["coulomb-62.8", "lugre-62.8", "nope"]),
-                    "--modes", rng.choice(["none,adaptive", "none,,x", "fixed", ""]),
-                    "--t-end", rng.choice(["0.002", "0", "nan"]),
-                    "--dt", rng.choice(["1e-5", "0", "inf"]),
-                    "--jobs", rng.choice(["1", "0", "-3", "1000000"]), "--out", str(out)]  # fmt: skip
+            args = [
+                "compare",
+                rng.choice(["coulomb-62.8", "lugre-62.8", "nope"]),
+                "--modes",
+                rng.choice(["none,adaptive", "none,,x", "fixed", ""]),
+                "--t-end",
+                rng.choice(["0.002", "0", "nan"]),
+                "--dt",
+                rng.choice(["1e-5", "0", "inf"]),
+                "--jobs",
+                rng.choice(["1", "0", "-3", "1000000"]),
+                "--out",
+                str(out),
+            ]
         else:
             args = ["clean", rng.choice([str(out), str(work / "nothing"), "/", ""])]
         judge(outcome, command, args, bound, out)
@@ -366,39 +430,81 @@ def api_cases(rng: random.Random) -> list[tuple[str, object, str]]:
     odd = [0.0, -1e-3, -2e-3, 1e308, 1e-320, float("nan"), float("inf"), -0.0]
     for _ in range(rng.randint(30, 40)):
         scn = rng.choice([base, coul])
-        field, key = rng.choice([("plant", "J"), ("friction", "Fc"), ("friction", "Fv"),
-                                 ("compensator", "K"), ("compensator", "L"),
-                                 ("settings", "dt"), ("settings", "t_end")])  # fmt: skip
+        field, key = rng.choice(
+            [
+                ("plant", "J"),
+                ("friction", "Fc"),
+                ("friction", "Fv"),
+                ("compensator", "K"),
+                ("compensator", "L"),
+                ("settings", "dt"),
+                ("settings", "t_end"),
+            ]
+        )
         if field == "friction" and key not in type(scn.friction).model_fields:
             continue
         value = rng.choice(odd)
         label = f"bypass {field}.{key}={value!r}"
-        cases.append((label, lambda s=scn, f=field, k=key, v=value:
-                      fl.simulate(bypass(s, f, {k: v})), "refuse"))  # fmt: skip
+        cases.append(
+            (
+                label,
+                lambda s=scn, f=field, k=key, v=value: fl.simulate(bypass(s, f, {k: v})),
+                "refuse",
+            )
+        )
     for ws in (0.0, -1.0):
-        cases.append((f"bypass lugre ws={ws}", lambda w=ws: fl.simulate(
-            bypass(base, "friction", {"ws": w})), "refuse"))  # fmt: skip
+        cases.append(
+            (
+                f"bypass lugre ws={ws}",
+                lambda w=ws: fl.simulate(bypass(base, "friction", {"ws": w})),
+                "refuse",
+            )
+        )
     for field in ("plant", "friction", "controller", "settings", "reference"):
-        cases.append((f"bypass {field}=None", lambda f=field: fl.simulate(
-            bypass(base, f, None)), "refuse"))  # fmt: skip
+        cases.append(
+            (f"bypass {field}=None", lambda f=field: fl.simulate(bypass(base, f, None)), "refuse")
+        )
     empty = fl.Sampled(t=(0.0, 1.0), r=(0.0, 0.0)).model_copy(update={"t": (), "r": ()})
-    cases.append(("sampled empty", lambda: fl.simulate(
-        base.model_copy(update={"reference": empty})), "refuse"))  # fmt: skip
+    cases.append(
+        (
+            "sampled empty",
+            lambda: fl.simulate(base.model_copy(update={"reference": empty})),
+            "refuse",
+        )
+    )
     for gain in ("Kd", "Ki"):
         pid = fl.PID(Kp=20.0, Ki=300.0, Kd=0.5).model_copy(update={gain: 0.0})
-        cases.append((f"prefiltered PID {gain}=0", lambda c=pid: fl.simulate(
-            base.model_copy(update={"controller": c})), "refuse"))  # fmt: skip
+        cases.append(
+            (
+                f"prefiltered PID {gain}=0",
+                lambda c=pid: fl.simulate(base.model_copy(update={"controller": c})),
+                "refuse",
+            )
+        )
     for freq in (1e6, 1.7e308, 5e4, rng.choice([3e4, 2e5, 7e6])):
         for kind in (fl.SquareWave, fl.Sine):
             ref = kind(amplitude=0.02, frequency=freq)
-            cases.append((f"{kind.__name__} {freq:g} Hz at dt 1e-5", lambda r=ref: fl.simulate(
-                base.model_copy(update={"reference": r})), "refuse"))  # fmt: skip
+            cases.append(
+                (
+                    f"{kind.__name__} {freq:g} Hz at dt 1e-5",
+                    lambda r=ref: fl.simulate(base.model_copy(update={"reference": r})),
+                    "refuse",
+                )
+            )
     for value in (np.float32(1e-3), np.int64(3), np.array(2.0), "3e-4", True, [1e-3], None):
         cases.append((f"Plant(J={value!r})", lambda v=value: fl.Plant(J=v), "any"))
-    for tree in ({}, {"plant": []}, {"plant": {"J": {"J": 1}}}, [], "x", {"name": 5},
-                 {"settings": {"dt": 1e-5, "t_end": 1e-4, "output_rate": 1e30}}):  # fmt: skip
-        cases.append((f"from_dict({str(tree)[:30]})", lambda t=tree: fl.Scenario.from_dict(t),
-                      "any"))  # fmt: skip
+    for tree in (
+        {},
+        {"plant": []},
+        {"plant": {"J": {"J": 1}}},
+        [],
+        "x",
+        {"name": 5},
+        {"settings": {"dt": 1e-5, "t_end": 1e-4, "output_rate": 1e30}},
+    ):
+        cases.append(
+            (f"from_dict({str(tree)[:30]})", lambda t=tree: fl.Scenario.from_dict(t), "any")
+        )
     for args in ((0.0, 0.0), (-1.0, 5.0), (float("nan"), 1.0), (1e308, 1e308), (1e-300, 1e-300)):
         cases.append((f"analyse_stability{args}", lambda a=args: fl.analyse_stability(*a), "any"))
         cases.append((f"design_from_gains{args}", lambda a=args: fl.design_from_gains(*a), "any"))
@@ -458,12 +564,13 @@ def _sim_args(out: Path, name: str = "paper-coulomb-62.8-none") -> list[str]:
 
 
 def _cli(args: list[str], timeout: float, **kw) -> subprocess.CompletedProcess:
-    return subprocess.run([*FRICTIONLAB, *args], capture_output=True, text=True,
-                          timeout=timeout, **kw)  # fmt: skip
+    return subprocess.run(
+        [*FRICTIONLAB, *args], capture_output=True, text=True, timeout=timeout, **kw
+    )
 
 
 def _folder_state(out: Path) -> str:
-    """"missing", "complete" (marker + metrics + trace + figure) or "partial"."""
+    """ "missing", "complete" (marker + metrics + trace + figure) or "partial"."""
     if not out.exists():
         return "missing"
     names = {p.name for p in out.iterdir()}
@@ -472,7 +579,9 @@ def _folder_state(out: Path) -> str:
 
 
 def _leftovers(out: Path) -> list[str]:
-    return sorted(p.name for p in out.parent.glob(f".{out.name}.*") if p.name != f".{out.name}.lock")
+    return sorted(
+        p.name for p in out.parent.glob(f".{out.name}.*") if p.name != f".{out.name}.lock"
+    )
 
 
 def _mount(kind: str, where: Path, size: str) -> bool:
@@ -480,8 +589,12 @@ def _mount(kind: str, where: Path, size: str) -> bool:
     if os.geteuid() != 0:
         return False
     opts = f"size={size}" + (",ro" if kind == "ro" else "")
-    return subprocess.run(["mount", "-t", "tmpfs", "-o", opts, "tmpfs", str(where)],
-                          capture_output=True).returncode == 0  # fmt: skip
+    return (
+        subprocess.run(
+            ["mount", "-t", "tmpfs", "-o", opts, "tmpfs", str(where)], capture_output=True
+        ).returncode
+        == 0
+    )
 
 
 def campaign_faults(rng: random.Random, n: int, work: Path, bound: float) -> Outcome:
@@ -502,8 +615,11 @@ def campaign_faults(rng: random.Random, n: int, work: Path, bound: float) -> Out
         try:
             if kind == "kill":
                 first = _cli(_sim_args(out), bound)
-                proc = subprocess.Popen([*FRICTIONLAB, *_sim_args(out, "paper-coulomb-62.8-fixed")],
-                                        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)  # fmt: skip
+                proc = subprocess.Popen(
+                    [*FRICTIONLAB, *_sim_args(out, "paper-coulomb-62.8-fixed")],
+                    stdout=subprocess.DEVNULL,
+                    stderr=subprocess.PIPE,
+                )
                 time.sleep(rng.uniform(0.5, 4.0))
                 proc.kill()
                 proc.wait()
@@ -524,8 +640,9 @@ def campaign_faults(rng: random.Random, n: int, work: Path, bound: float) -> Out
                 if not _mount("rw", out.parent, "200k"):
                     continue
                 try:
-                    first = _cli(["stability", "--K", "72", "--L", "1296", "--out", str(out)],
-                                 bound)  # fmt: skip
+                    first = _cli(
+                        ["stability", "--K", "72", "--L", "1296", "--out", str(out)], bound
+                    )
                     sim = _cli(_sim_args(out), bound)
                     problem = None
                     if first.returncode not in (0, 2) or sim.returncode not in (0, 2):
@@ -547,14 +664,26 @@ def campaign_faults(rng: random.Random, n: int, work: Path, bound: float) -> Out
                     subprocess.run(["umount", str(out.parent)], check=False)
             elif kind == "race":
                 _cli(_sim_args(out), bound)
-                procs = [subprocess.Popen([*FRICTIONLAB, *_sim_args(out, name)],
-                                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-                         for name in ("paper-coulomb-62.8-fixed", "paper-coulomb-62.8-adaptive")]  # fmt: skip
+                procs = [
+                    subprocess.Popen(
+                        [*FRICTIONLAB, *_sim_args(out, name)],
+                        stdout=subprocess.PIPE,
+                        stderr=subprocess.PIPE,
+                        text=True,
+                    )
+                    for name in ("paper-coulomb-62.8-fixed", "paper-coulomb-62.8-adaptive")
+                ]
                 results = [(p.wait(timeout=bound), *p.communicate()) for p in procs]
                 problem = None
                 for code, _, err in results:
-                    if code != 0 and "nothing was changed" in err and _folder_state(out) != "complete":
-                        problem = "the loser says nothing was changed, but the folder is not complete"
+                    if (
+                        code != 0
+                        and "nothing was changed" in err
+                        and _folder_state(out) != "complete"
+                    ):
+                        problem = (
+                            "the loser says nothing was changed, but the folder is not complete"
+                        )
                     if code not in (0, 1, 2):
                         problem = f"exit {code}"
                 if _folder_state(out) != "complete":
@@ -562,13 +691,26 @@ def campaign_faults(rng: random.Random, n: int, work: Path, bound: float) -> Out
                 if _leftovers(out):
                     problem = f"left {_leftovers(out)}"
                 record(label, None, problem)
-                for code, _, err in results:
+                for _code, _, err in results:
                     if "Traceback" in err:
                         outcome.tracebacks.append(f"{label}: {err.strip().splitlines()[-1]}")
             else:
-                proc = subprocess.Popen([*FRICTIONLAB, "reproduce", "--quick", "--dt", "2e-5",
-                                         "--jobs", "2", "--out", str(out)],
-                                        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)  # fmt: skip
+                proc = subprocess.Popen(
+                    [
+                        *FRICTIONLAB,
+                        "reproduce",
+                        "--quick",
+                        "--dt",
+                        "2e-5",
+                        "--jobs",
+                        "2",
+                        "--out",
+                        str(out),
+                    ],
+                    stdout=subprocess.PIPE,
+                    stderr=subprocess.PIPE,
+                    text=True,
+                )
                 time.sleep(rng.uniform(1.5, 6.0))
                 proc.send_signal(signal.SIGINT)
                 start = time.perf_counter()
@@ -586,7 +728,9 @@ def campaign_faults(rng: random.Random, n: int, work: Path, bound: float) -> Out
                 if "Traceback" in err and proc.returncode not in (130, -2):
                     outcome.tracebacks.append(f"{label}: {err.strip().splitlines()[-1][:200]}")
                 elif "Traceback" in err:
-                    outcome.tracebacks.append(f"{label}: KeyboardInterrupt traceback ({seconds:.1f} s)")
+                    outcome.tracebacks.append(
+                        f"{label}: KeyboardInterrupt traceback ({seconds:.1f} s)"
+                    )
                 if problem:
                     outcome.wrong.append(f"{label}: {problem}")
         except subprocess.TimeoutExpired as exc:
@@ -627,7 +771,10 @@ def main() -> int:
             found += len(items)
             for item in items if opts.verbose else items[:5]:
                 print(f"    {kind}: {item}")
-    total = {k: sum(len(getattr(o, k)) for o in outcomes.values()) for k in ("tracebacks", "hangs", "wrong")}
+    total = {
+        k: sum(len(getattr(o, k)) for o in outcomes.values())
+        for k in ("tracebacks", "hangs", "wrong")
+    }
     print(json.dumps({"cases": sum(o.cases for o in outcomes.values()), **total}))
     return 1 if found else 0
 

@@ -71,7 +71,7 @@ def test_an_option_given_twice_is_refused(args):
 
 def test_dt_of_the_file_is_not_checked_when_dt_overrides_it(tmp_path):
     scenario = tmp_path / "s.toml"
-    text = (Path(__file__).resolve().parents[2] / "scenarios" / "my-axis-stribeck-fixed.toml")
+    text = Path(__file__).resolve().parents[2] / "scenarios" / "my-axis-stribeck-fixed.toml"
     # t_end = 4 s is not a whole number of 3 ms steps: the file alone is refused ...
     scenario.write_text(text.read_text().replace("dt = 1e-5", "dt = 3e-3"))
     alone = runner.invoke(app, ["simulate", str(scenario), "--out", str(tmp_path / "a")])
@@ -208,8 +208,10 @@ def test_without_a_writable_numba_cache_design_works_and_simulate_says_so_once(t
                "XDG_CACHE_HOME": str(ro / "home"), "NUMBA_CACHE_DIR": str(ro / "numba"),
                "PYTHONDONTWRITEBYTECODE": "1"}  # fmt: skip
         cli = [sys.executable, "-c", "from frictionlab.cli import main; main()"]
-        check = subprocess.run([sys.executable, "-c", "import frictionlab; print(frictionlab.__file__)"],
-                               env=env, capture_output=True, text=True)  # fmt: skip
+        where = "import frictionlab; print(frictionlab.__file__)"
+        check = subprocess.run(
+            [sys.executable, "-c", where], env=env, capture_output=True, text=True
+        )
         assert check.stdout.startswith(str(ro)), check.stdout + check.stderr
         design = subprocess.run([*cli, "design", "--K", "72", "--L", "1296", "--json"],
                                 env=env, capture_output=True, text=True, cwd=tmp_path)  # fmt: skip

@@ -61,7 +61,9 @@ def test_a_utf8_byte_order_mark_is_accepted(tmp_path):
     assert load_scenario(path).name == "robust"
 
 
-@pytest.mark.parametrize("nesting", ["x = " + "[" * 3000 + "]" * 3000, "y = " + "{a=" * 3000 + "1" + "}" * 3000])
+@pytest.mark.parametrize(
+    "nesting", ["x = " + "[" * 3000 + "]" * 3000, "y = " + "{a=" * 3000 + "1" + "}" * 3000]
+)
 def test_deeply_nested_toml_is_a_short_parameter_error(tmp_path, nesting):
     path = tmp_path / "deep.toml"
     path.write_text(TOML + nesting + "\n")
@@ -149,14 +151,23 @@ def test_the_checked_copy_equals_a_valid_scenario(small):
 @pytest.mark.parametrize(
     ("build", "match"),
     [
-        (lambda: fl.Scenario(plant=fl.Plant(J=1e308), friction=fl.Coulomb(Fc=0.3),
-                             controller=fl.ITAEPID(wn=62.8)), "overflow"),  # fmt: skip
-        (lambda: fl.simulate(fl.Scenario(
-            plant=fl.Plant(J=3.8623e-4),
-            friction=fl.LuGre(Fc=1e-320, Fs=0.335, ws=0.01, sigma0=3.5e4, sigma1=0.1),
-            controller=fl.ITAEPID(wn=62.8),
-            settings=fl.SimulationSettings(t_end=1e-3, dt=1e-5),
-        )), r"1/friction\.Fc"),  # fmt: skip
+        (
+            lambda: fl.Scenario(
+                plant=fl.Plant(J=1e308), friction=fl.Coulomb(Fc=0.3), controller=fl.ITAEPID(wn=62.8)
+            ),
+            "overflow",
+        ),  # fmt: skip
+        (
+            lambda: fl.simulate(
+                fl.Scenario(
+                    plant=fl.Plant(J=3.8623e-4),
+                    friction=fl.LuGre(Fc=1e-320, Fs=0.335, ws=0.01, sigma0=3.5e4, sigma1=0.1),
+                    controller=fl.ITAEPID(wn=62.8),
+                    settings=fl.SimulationSettings(t_end=1e-3, dt=1e-5),
+                )
+            ),
+            r"1/friction\.Fc",
+        ),  # fmt: skip
     ],
     ids=["J=1e308", "LuGre Fc=1e-320"],
 )
