@@ -313,8 +313,49 @@ def campaign_files(rng: random.Random, n: int, work: Path, bound: float) -> Outc
         if rng.random() < 0.3:
             args += rng.choice([["--dt", "1e-5"], ["--t-end", "0.002"], ["--dt", "2e-5"]])
         judge(outcome, "file", args, bound, out)
+        if (out / "trace.csv").exists():
+            problem = check_reference(path, args, out)
+            if problem:
+                outcome.wrong.append(f"file case{k}: {problem}")
         shutil.rmtree(out, ignore_errors=True)
     return outcome
+
+
+def check_reference(path: Path, args: list[str], out: Path) -> str | None:
+    """The trace's ``r`` must be the scenario's Python reference ``r(t)``.
+
+    Jumps are held over a step and sampled at its midpoint (``sim/reference.py``): the
+    sample at ``t_k`` is the reference of the step that starts there, ``r(t_k + dt/2)``,
+    and the last one that of the step ending there.
+    """
+    import numpy as np
+
+    from frictionlab.sim.scenario import load_scenario
+
+    overrides = {}
+    for flag, key in (("--dt", "dt"), ("--t-end", "t_end")):
+        if flag in args:
+            overrides[key] = float(args[args.index(flag) + 1])
+    try:
+        scenario = load_scenario(path, settings=overrides)
+    except Exception:  # noqa: BLE001 — an older version without the keyword
+        return None
+    data = np.atleast_2d(np.genfromtxt(out / "trace.csv", delimiter=",", skip_header=1))
+    t, r = data[:, 0], data[:, 1]
+    ref = scenario.reference
+    dt = scenario.settings.dt
+    if ref.kind in ("square", "step"):
+        shift = np.full_like(t, dt / 2)
+        shift[-1] = -dt / 2
+        expected = ref(t + shift)
+        close = expected == r
+    else:
+        expected = ref(t)
+        close = np.isclose(expected, r, rtol=1e-9, atol=1e-12 * (1 + abs(expected).max()))
+    if not close.all():
+        i = int(np.argmin(close))
+        return f"trace r({t[i]:.6g}) = {r[i]:.6g} but the reference says {expected[i]:.6g}"
+    return None
 
 
 # ------------------------------------------------------------------------------ flags
@@ -343,7 +384,7 @@ def campaign_flags(rng: random.Random, n: int, work: Path, bound: float) -> Outc
     outcome = Outcome()
     for k in range(n):
         out = work / f"flags{k}"
-        command = rng.choice(["design", "stability", "simulate", "compare", "clean"])
+        command = rng.choice(["design", "stability", "simulate", "compare", "clean", "velocity"])
         if command == "design":
             pairs = rng.sample(
                 [("--zeta", "--wn"), ("--settling-time", "--overshoot"), ("--K", "--L")],
@@ -401,8 +442,30 @@ def campaign_flags(rng: random.Random, n: int, work: Path, bound: float) -> Outc
                 "--out",
                 str(out),
             ]
-        else:
+        elif command == "clean":
             args = ["clean", rng.choice([str(out), str(work / "nothing"), "/", ""])]
+        else:
+            log = work / f"log{k}.csv"
+            log.write_bytes(
+                rng.choice(
+                    [
+                        b"",
+                        b"t,w\n",
+                        b"t,w\n0,1\n1,nan\n2,-1\n",
+                        b"t,w\n0,1\n0,-1\n0,1\n",
+                        b"t,w\n2,1\n1,-1\n0,1\n",
+                        os.urandom(300),
+                        "t,w\n".encode("utf-16"),
+                        b"x,y\n1,2\n",
+                        b"t,w\n" + b"".join(b"%d,%d\n" % (i, (-1) ** i) for i in range(5000)),
+                        b"t,w\n0,1e308\n1,-1e308\n2,inf\n",
+                    ]
+                )
+            )
+            args = ["stability", "--K", "72", "--L", "1296", "--velocity-log", str(log)]
+            args += rng.choice([[], ["--json"], ["--deadband", rng.choice(["0.5", "-1", "nan"])]])
+            if rng.random() < 0.3:
+                args += ["--out", rng.choice([str(out), str(log), "/proc/x"])]
         judge(outcome, command, args, bound, out)
         shutil.rmtree(out, ignore_errors=True)
     return outcome
@@ -427,6 +490,16 @@ def api_cases(rng: random.Random) -> list[tuple[str, object, str]]:
             return scn.model_copy(update={field: None})
         return scn.model_copy(update={field: obj.model_copy(update=obj_update)})
 
+    def constructors_refuse(scn, field, obj_update) -> bool:
+        """Whether building the same values through the constructors fails."""
+        data = scn.model_dump()
+        data[field] = None if obj_update is None else {**data[field], **obj_update}
+        try:
+            fl.Scenario.from_dict(data)
+        except ValueError:
+            return True
+        return False
+
     odd = [0.0, -1e-3, -2e-3, 1e308, 1e-320, float("nan"), float("inf"), -0.0]
     for _ in range(rng.randint(30, 40)):
         scn = rng.choice([base, coul])
@@ -445,11 +518,12 @@ def api_cases(rng: random.Random) -> list[tuple[str, object, str]]:
             continue
         value = rng.choice(odd)
         label = f"bypass {field}.{key}={value!r}"
+        expect = "refuse" if constructors_refuse(scn, field, {key: value}) else "any"
         cases.append(
             (
                 label,
                 lambda s=scn, f=field, k=key, v=value: fl.simulate(bypass(s, f, {k: v})),
-                "refuse",
+                expect,
             )
         )
     for ws in (0.0, -1.0):
@@ -508,10 +582,69 @@ def api_cases(rng: random.Random) -> list[tuple[str, object, str]]:
     for args in ((0.0, 0.0), (-1.0, 5.0), (float("nan"), 1.0), (1e308, 1e308), (1e-300, 1e-300)):
         cases.append((f"analyse_stability{args}", lambda a=args: fl.analyse_stability(*a), "any"))
         cases.append((f"design_from_gains{args}", lambda a=args: fl.design_from_gains(*a), "any"))
+    nan = float("nan")
+    for tau in ([nan], [], [-1.0], [0.0], [1e-300, 1e300], [[0.1, 0.2]]):
+        cases.append(
+            (
+                f"periodic_decay_rate(72, 1296, {tau})",
+                lambda t=tau: fl.analysis.periodic_decay_rate(72.0, 1296.0, np.asarray(t)),
+                "refuse" if tau and (not np.all(np.isfinite(tau)) or np.min(tau) <= 0) else "any",
+            )
+        )
+    for t, w in (
+        ([0.0, 1.0, 0.5], [1.0, -1.0, 1.0]),
+        ([0.0, nan, 2.0], [1.0, -1.0, 1.0]),
+        ([], []),
+        ([0.0, 1.0], [1.0]),
+        ([0.0, 1.0, 2.0], [nan, nan, nan]),
+    ):
+        cases.append(
+            (
+                f"dwell_time_statistics({t}, {w})",
+                lambda a=t, b=w: fl.analysis.dwell_time_statistics(np.asarray(a), np.asarray(b)),
+                "refuse"
+                if (
+                    len(t) != len(w)
+                    or not np.all(np.isfinite(t + w))
+                    or (len(t) > 1 and np.any(np.diff(t) <= 0))
+                )
+                else "any",
+            )
+        )
+    fine = fl.paper_scenario("coulomb-62.8", "adaptive").with_settings(t_end=1e-6 * 1000, dt=1e-9)
+    for freq in (1e7, 1e8 * rng.uniform(0.5, 1.0)):  # resolved by dt = 1 ns: kernel = Python?
+        ref = fl.SquareWave(amplitude=0.02, frequency=freq)
+        cases.append(
+            (
+                f"SquareWave {freq:.4g} Hz at dt 1e-9: trace r = r(t)",
+                lambda r=ref: _trace_matches_reference(
+                    fl.simulate(fine.model_copy(update={"reference": r}), output_rate=1e9), r
+                ),
+                "any",
+            )
+        )
     cases.append(("run_batch jobs=0", lambda: fl.run_batch([base], jobs=0), "any"))
     cases.append(("simulate(dict)", lambda: fl.simulate(base.model_dump()), "any"))
     cases.append(("simulate dt override odd", lambda: fl.simulate(base, dt=3e-5), "any"))
     return cases
+
+
+class WrongAnswer(Exception):
+    """A check inside an API case found a wrong number."""
+
+
+def _trace_matches_reference(result, ref) -> None:
+    import numpy as np
+
+    t = np.asarray(result.series["t"])
+    dt = result.scenario.settings.dt
+    shift = np.full_like(t, dt / 2)
+    shift[-1] = -dt / 2
+    expected = ref(t + shift)
+    bad = expected != np.asarray(result.series["r"])
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise WrongAnswer(f"r({t[i]:.9g}) = {result.series['r'][i]} but r(t) = {expected[i]}")
 
 
 def campaign_api(rng: random.Random, n: int, bound: float) -> Outcome:
@@ -534,6 +667,9 @@ def campaign_api(rng: random.Random, n: int, bound: float) -> Outcome:
             try:
                 value = thunk()
                 error = None
+            except WrongAnswer as exc:
+                outcome.wrong.append(f"{label} -> {exc}")
+                continue
             except allowed as exc:
                 error = exc
                 value = None
@@ -608,12 +744,12 @@ def campaign_faults(rng: random.Random, n: int, work: Path, bound: float) -> Out
             outcome.wrong.append(f"{label}: {problem}")
 
     for k in range(n):
-        kind = ["kill", "kill", "kill", "full", "readonly", "race", "sigint"][k % 7]
+        kind = ["kill", "term", "kill", "full", "readonly", "race", "sigint"][k % 7]
         out = work / f"fault{k}" / "out"
         out.parent.mkdir(parents=True, exist_ok=True)
         label = f"fault {kind} #{k}"
         try:
-            if kind == "kill":
+            if kind in ("kill", "term"):
                 first = _cli(_sim_args(out), bound)
                 proc = subprocess.Popen(
                     [*FRICTIONLAB, *_sim_args(out, "paper-coulomb-62.8-fixed")],
@@ -621,7 +757,7 @@ def campaign_faults(rng: random.Random, n: int, work: Path, bound: float) -> Out
                     stderr=subprocess.PIPE,
                 )
                 time.sleep(rng.uniform(0.5, 4.0))
-                proc.kill()
+                proc.send_signal(signal.SIGKILL if kind == "kill" else signal.SIGTERM)
                 proc.wait()
                 state = _folder_state(out)
                 after = _cli(_sim_args(out), bound)
@@ -700,8 +836,6 @@ def campaign_faults(rng: random.Random, n: int, work: Path, bound: float) -> Out
                         *FRICTIONLAB,
                         "reproduce",
                         "--quick",
-                        "--dt",
-                        "2e-5",
                         "--jobs",
                         "2",
                         "--out",
