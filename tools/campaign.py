@@ -270,12 +270,14 @@ def run_cli(args: list[str], bound: float) -> tuple[int, str, float, BaseExcepti
 
     runner = CliRunner()
     start = time.perf_counter()
-    with warnings.catch_warnings():
-        warnings.simplefilter("default")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
         result = runner.invoke(app, args, catch_exceptions=True)
     seconds = time.perf_counter() - start
     exc = result.exception if not isinstance(result.exception, SystemExit) else None
     stderr = result.stderr if hasattr(result, "stderr") else result.output
+    # What the installed command would print on stderr for each warning.
+    stderr += "".join(f"{w.category.__name__}: {w.message}\n" for w in caught)
     if exc is not None:
         stderr += "".join(traceback.format_exception(exc))
     return result.exit_code, stderr, seconds, exc

@@ -98,8 +98,11 @@ class Params(BaseModel):
                 if value.dtype.kind not in "iuf":
                     problems.append((name, value, f"must be numbers, not {value.dtype} values"))
             elif kind == "numbers" and isinstance(value, list | tuple):
-                for item in value:
-                    problems += _not_a_number(name, item)
+                # The types once, in C (a sampled reference may hold a million numbers);
+                # item by item only where one is not a plain float or int.
+                if not set(map(type, value)) <= {float, int}:
+                    for item in value:
+                        problems += _not_a_number(name, item)
             elif kind == "bool" and not isinstance(value, bool | np.bool_):
                 problems.append((name, value, f"must be true or false, not {_kind_of(value)}"))
         if problems:

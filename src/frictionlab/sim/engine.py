@@ -49,9 +49,9 @@ def checked_scenario(scenario: object) -> Scenario:
 
     Every parameter object validates itself where it is built, but pydantic's
     ``model_copy(update=...)`` (or assigning through ``object.__setattr__``) bypasses that.
-    This re-validates the dumped tree (about 0.1 ms; linear in a sampled reference's
-    length), so no unvalidated number reaches the compiled kernel, whoever built the
-    scenario.
+    This re-validates the dumped tree (0.6 ms for a paper scenario, 70 ms with a
+    100,000-point sampled reference, on the 2-core development machine), so no
+    unvalidated number reaches the compiled kernel, whoever built the scenario.
 
     Raises
     ------
