@@ -99,7 +99,11 @@ def kernel_inputs(scenario: Scenario) -> dict:
         ``fcode``, ``ccode``, ``rcode``, ``prefilter`` (int), ``ts``, ``rs``, ``gtab``
         (ndarray).
     """
-    scenario = checked_scenario(scenario)
+    return _inputs_of_checked(checked_scenario(scenario))
+
+
+def _inputs_of_checked(scenario: Scenario) -> dict:
+    """:func:`kernel_inputs` of a scenario :func:`checked_scenario` returned."""
     with np.errstate(all="ignore"), warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)  # overflow: refused just below
         return _kernel_inputs(scenario)
@@ -216,7 +220,7 @@ def simulate(
     """
     scenario = checked_scenario(scenario).with_settings(dt=dt, t_end=t_end, output_rate=output_rate)
     settings = scenario.settings
-    inputs = kernel_inputs(scenario)
+    inputs = _inputs_of_checked(scenario)  # with_settings validated the whole scenario
     _warn_unresolved_trace(scenario)
     kernel.note_uncached()
     n_steps = settings.n_steps
