@@ -136,7 +136,7 @@ def test_a_second_writer_waits_for_the_first(tmp_path):
             time.sleep(0.5)
             for name in FILES:
                 (staging / name).write_text("F")
-        order.append("first out")
+            order.append("first done")  # still holding the lock
 
     thread = threading.Thread(target=first)
     thread.start()
@@ -148,7 +148,7 @@ def test_a_second_writer_waits_for_the_first(tmp_path):
         for name in FILES:
             (staging / name).write_text("S")
     thread.join()
-    assert order == ["first in", "first out", "second in"]
+    assert order == ["first in", "first done", "second in"]
     assert state(out) == "S" and leftovers(out) == []
 
 

@@ -6,13 +6,13 @@ file or the new one, never half of one. A folder of results is built beside its
 destination and swapped in whole, under a per-folder lock; what a killed run leaves
 beside it is restored or removed by the next run (or ``frictionlab clean``).
 
-POSIX only (``fcntl.flock``), like the rest of the command line's output handling.
+The lock is POSIX ``fcntl.flock``; where it does not exist (Windows) runs into the same
+folder are not serialised, everything else holds.
 """
 
 from __future__ import annotations
 
 import contextlib
-import fcntl
 import glob
 import os
 import shutil
@@ -20,6 +20,11 @@ import tempfile
 import time
 from collections.abc import Callable, Iterator
 from pathlib import Path
+
+try:
+    import fcntl
+except ImportError:  # pragma: no cover - Windows: no flock; runs are not serialised
+    fcntl = None
 
 __all__ = [
     "LOCK_WAIT",
@@ -182,6 +187,9 @@ def output_lock(path: str | Path, *, wait: float = LOCK_WAIT) -> Iterator[None]:
         The lock file cannot be created (a read-only or missing parent folder).
     """
     path = Path(path)
+    if fcntl is None:  # pragma: no cover - Windows
+        yield
+        return
     lock_path = _lock_path(path)
     deadline = time.monotonic() + wait
     while True:
