@@ -152,6 +152,7 @@ class Outcome:
         self.tracebacks: list[str] = []
         self.hangs: list[str] = []
         self.wrong: list[str] = []
+        self.notes: list[str] = []
 
     def line(self, name: str) -> str:
         return (
@@ -294,6 +295,9 @@ def judge(outcome: Outcome, label: str, args: list[str], bound: float, out: Path
         outcome.tracebacks.append(f"{short} -> noise on stderr ({len(stderr)} chars)")
     if seconds > bound:
         outcome.hangs.append(f"{short} -> {seconds:.0f} s")
+    repeated = [a for a in args if a.startswith("--") and args.count(a) > 1]
+    if code == 0 and repeated:
+        outcome.wrong.append(f"{short} -> {repeated[0]} given twice, silently accepted")
     if code == 0 and out is not None and out.exists():
         problem = check_outputs(out)
         if problem:
@@ -409,7 +413,11 @@ def campaign_flags(rng: random.Random, n: int, work: Path, bound: float) -> Outc
             for flag in rng.sample(
                 ["--seed", "--n-tau", "--tau-min", "--tau-max", "--deadband"], rng.randint(0, 3)
             ):
-                args += [flag, rng.choice(FLAG_VALUES + ["5", "10", "4294967296"])]
+                values = {
+                    "--seed": ["-1", "0", "7", "4294967296", "-99"],
+                    "--n-tau": ["30000000", "1", "0", "-2", "3", "40"],
+                }.get(flag, FLAG_VALUES)
+                args += [flag, rng.choice(values)]
             if rng.random() < 0.3:
                 args += ["--out", str(out)]
             if rng.random() < 0.5:
@@ -846,26 +854,33 @@ def campaign_faults(rng: random.Random, n: int, work: Path, bound: float) -> Out
                     stdout=subprocess.PIPE,
                     stderr=subprocess.PIPE,
                     text=True,
+                    start_new_session=True,  # its own group, to find workers left behind
                 )
-                time.sleep(rng.uniform(1.5, 6.0))
-                proc.send_signal(signal.SIGINT)
+                time.sleep(rng.uniform(1.5, 8.0))
+                proc.send_signal(signal.SIGINT)  # the parent only
                 start = time.perf_counter()
                 try:
-                    _, err = proc.communicate(timeout=15)
+                    proc.wait(timeout=15)
                 except subprocess.TimeoutExpired:
-                    proc.kill()
-                    _, err = proc.communicate()
                     outcome.hangs.append(f"{label}: no exit 15 s after SIGINT")
+                time.sleep(0.5)
+                with contextlib.suppress(ProcessLookupError):
+                    os.killpg(proc.pid, 0)  # raises when nothing of the group is left
+                    outcome.hangs.append(f"{label}: workers still running after the parent")
+                with contextlib.suppress(ProcessLookupError):
+                    os.killpg(proc.pid, signal.SIGKILL)
+                _, err = proc.communicate()
                 seconds = time.perf_counter() - start
                 problem = None
                 if "Exception ignored" in err or "Bad file descriptor" in err:
                     problem = "Exception ignored / Bad file descriptor on stderr"
                 outcome.cases += 1
-                if "Traceback" in err and proc.returncode not in (130, -2):
-                    outcome.tracebacks.append(f"{label}: {err.strip().splitlines()[-1][:200]}")
+                if "Traceback" in err and "importlib._bootstrap" in err:
+                    # Ctrl-C while Python imports the package: the interpreter's report.
+                    outcome.notes.append(f"{label}: interrupted during the imports")
                 elif "Traceback" in err:
                     outcome.tracebacks.append(
-                        f"{label}: KeyboardInterrupt traceback ({seconds:.1f} s)"
+                        f"{label}: {err.strip().splitlines()[-1][:200]} ({seconds:.1f} s)"
                     )
                 if problem:
                     outcome.wrong.append(f"{label}: {problem}")
@@ -907,6 +922,8 @@ def main() -> int:
             found += len(items)
             for item in items if opts.verbose else items[:5]:
                 print(f"    {kind}: {item}")
+        for note in outcome.notes:
+            print(f"    not counted: {note}")
     total = {
         k: sum(len(getattr(o, k)) for o in outcomes.values())
         for k in ("tracebacks", "hangs", "wrong")
