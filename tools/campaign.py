@@ -292,7 +292,8 @@ def judge(outcome: Outcome, label: str, args: list[str], bound: float, out: Path
         last = stderr.strip().splitlines()[-1][:200] if stderr.strip() else ""
         outcome.tracebacks.append(f"{short} -> exit {code}: {last}")
     elif "RuntimeWarning" in stderr or len(stderr) > 20_000:
-        outcome.tracebacks.append(f"{short} -> noise on stderr ({len(stderr)} chars)")
+        noise = [line for line in stderr.splitlines() if "RuntimeWarning" in line][:1]
+        outcome.tracebacks.append(f"{short} -> noise on stderr ({len(stderr)} chars): {noise}")
     if seconds > bound:
         outcome.hangs.append(f"{short} -> {seconds:.0f} s")
     repeated = [a for a in args if a.startswith("--") and args.count(a) > 1]

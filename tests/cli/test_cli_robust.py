@@ -82,6 +82,19 @@ def test_dt_of_the_file_is_not_checked_when_dt_overrides_it(tmp_path):
     assert result.exit_code == 0, result.output
 
 
+def test_simulate_closes_its_figure(tmp_path):
+    """pyplot keeps figures until closed: a process running many commands (a test run, an
+    app) would otherwise grow, and matplotlib warns after 20 (found by the campaign)."""
+    import matplotlib.pyplot as plt
+
+    before = set(plt.get_fignums())
+    args = ["simulate", "--scenario", "paper-coulomb-62.8-none", *SMALL]
+    for k in range(2):
+        result = runner.invoke(app, [*args, "--out", str(tmp_path / f"o{k}")])
+        assert result.exit_code == 0, result.output
+    assert set(plt.get_fignums()) == before
+
+
 # --------------------------------------------------- items 4, 5: full disk, read-only, clean
 def _mount(where: Path, options: str) -> None:
     where.mkdir(parents=True, exist_ok=True)

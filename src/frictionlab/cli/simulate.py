@@ -19,6 +19,14 @@ from frictionlab.cli._errors import staged_out as _staged_out
 __all__ = ["register"]
 
 
+def _close(fig) -> None:
+    """Release a saved pyplot figure (pyplot keeps every figure until it is closed, so a
+    long-lived process running many commands would grow without bound)."""
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
+
+
 def register(app: typer.Typer) -> None:
     """Add ``scenarios`` and ``simulate`` to ``app``."""
 
@@ -84,6 +92,7 @@ def register(app: typer.Typer) -> None:
             write_text_atomic(staging / "metrics.json", text)
             save_figure(fig, staging / "figure.png")
             save_figure(fig, staging / "figure.svg")
+        _close(fig)
         typer.echo(f"wrote {out / 'metrics.json'}, {out / 'figure.png'}, {out / 'figure.svg'}")
 
     @app.command()
@@ -155,7 +164,7 @@ def register(app: typer.Typer) -> None:
         with _staged_out(out) as staging:
             write_metrics_json(metrics, staging / "metrics.json")
             save_result(result, staging / "trace.csv")
-            result.plot(path=staging / "figure.png")
+            _close(result.plot(path=staging / "figure.png"))
             if check_convergence:
                 write_text_atomic(staging / "convergence.txt", report.summary() + "\n")
         settings = chosen.settings
