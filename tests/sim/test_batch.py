@@ -92,3 +92,25 @@ def test_abort_ends_running_workers_and_drops_queued_runs():
 def test_batch_error_names_the_scenario_once():
     error = BatchError("paper-x", "scenario 'paper-x': the state became non-finite")
     assert str(error) == "scenario 'paper-x' failed: the state became non-finite"
+
+
+def test_a_ctrl_c_while_the_pool_forks_stops_every_worker(monkeypatch):
+    """A Ctrl-C is held back while the pool forks; it is raised as that block ends and
+    must still stop the pool (the campaign found workers left running, and the parent
+    waiting for them at exit, when it escaped the clean-up)."""
+    import multiprocessing
+    import os
+    import signal
+
+    from frictionlab.sim import batch
+
+    class InterruptedPool(batch.ProcessPoolExecutor):
+        def __init__(self, *args, **kwargs):
+            os.kill(os.getpid(), signal.SIGINT)  # noted, raised when the pool is complete
+            super().__init__(*args, **kwargs)
+
+    monkeypatch.setattr(batch, "ProcessPoolExecutor", InterruptedPool)
+    runs = [_short("coulomb-62.8", "none", 2.0), _short("coulomb-62.8", "fixed", 2.0)]
+    with pytest.raises(KeyboardInterrupt):
+        run_batch(runs, jobs=2, progress=False)
+    assert multiprocessing.active_children() == []  # killed and joined, none left

@@ -46,32 +46,34 @@ def warm_kernel() -> None:
 
 
 def _ignore_interrupts() -> None:
-    """Workers leave Ctrl-C to the parent, which then stops them (see :func:`_abort`).
-
-    A worker is forked with SIGINT blocked (see :func:`_interrupts_held`); it ignores it
-    first, then unblocks it.
-    """
+    """Workers leave Ctrl-C to the parent, which then stops them (see :func:`_abort`)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
 
 
 @contextlib.contextmanager
 def _interrupts_held():
-    """Hold SIGINT back while the pool forks its workers and takes the runs.
+    """Hold a Ctrl-C back while the pool forks its workers and takes the runs.
 
     A Ctrl-C that lands between the fork of a worker and the pool's record of it would
     leave a worker nobody stops, and the interpreter would wait for it at exit for ever.
-    Held back, the interrupt arrives as soon as the pool is complete, in the wait loop,
-    where :func:`_abort` stops every worker.
+    Held back (a handler that only notes it), the interrupt is raised as the block ends,
+    with the pool complete, where :func:`_abort` stops every worker. (A signal mask would
+    not do: the kernel may hand a process's SIGINT to another thread.)
     """
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    noted: list[int] = []
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: noted.append(signum))
     try:
         yield
     finally:
-        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+        signal.signal(signal.SIGINT, previous)
+    if noted:
+        if callable(previous):
+            previous(signal.SIGINT, None)  # Python's default handler raises KeyboardInterrupt
+        elif previous == signal.SIG_DFL:
+            raise KeyboardInterrupt
 
 
 _ABORT_TIMEOUT = 5.0
@@ -168,12 +170,15 @@ def run_batch(
                     raise BatchError(scenario.name, str(exc)) from exc
                 bar.advance(task)
             return results  # type: ignore[return-value]
-        with _interrupts_held():
-            pool = ProcessPoolExecutor(max_workers=jobs, initializer=_ignore_interrupts)
-            futures: dict[Future, int] = {
-                pool.submit(simulate, scenario): i for i, scenario in enumerate(scenarios)
-            }
+        pool: ProcessPoolExecutor | None = None
         try:
+            # A Ctrl-C held back here arrives as the block ends (while SIGINT is
+            # unblocked), so it must be inside the try that stops the pool.
+            with _interrupts_held():
+                pool = ProcessPoolExecutor(max_workers=jobs, initializer=_ignore_interrupts)
+                futures: dict[Future, int] = {
+                    pool.submit(simulate, scenario): i for i, scenario in enumerate(scenarios)
+                }
             pending = set(futures)
             while pending:
                 done, pending = wait(pending, return_when=FIRST_COMPLETED)
@@ -186,7 +191,8 @@ def run_batch(
                     bar.update(task, advance=1, description=scenarios[i].name)
         except BaseException:
             # A failed run or Ctrl-C: stop now, not after the queued runs.
-            _abort(pool)
+            if pool is not None:
+                _abort(pool)
             raise
         pool.shutdown(wait=True)
     return results  # type: ignore[return-value]
