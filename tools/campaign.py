@@ -28,6 +28,7 @@ import json
 import os
 import random
 import shutil
+import signal
 import sys
 import tempfile
 import time
@@ -374,6 +375,9 @@ def main() -> int:
     parser.add_argument("--bound", type=float, default=30.0, help="seconds before a hang")
     parser.add_argument("--verbose", action="store_true", help="list every finding")
     opts = parser.parse_args()
+    # A command started in the background (``cmd &``) ignores SIGINT, and its children
+    # inherit that: the Ctrl-C cases would then test nothing. Handle it as usual again.
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     rng = random.Random(opts.seed)
     outcomes = {}
     with tempfile.TemporaryDirectory(prefix="frictionlab-campaign-") as tmp:

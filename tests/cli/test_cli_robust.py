@@ -174,6 +174,9 @@ def test_sigint_to_the_parent_of_reproduce_ends_everything_cleanly(tmp_path, whe
         [sys.executable, "-c", "from frictionlab.cli import main; main()",
          "reproduce", "--quick", "--jobs", "2", "--out", str(out)],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path,
+        # A test run started in the background ignores SIGINT, and a child would inherit
+        # that: give the child the usual disposition.
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )  # fmt: skip
     workers: list[int] = []
     wanted = 1 if when == "pool starting" else 2
