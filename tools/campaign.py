@@ -372,6 +372,9 @@ def main() -> int:
     parser.add_argument("--flags", type=int, default=80)
     parser.add_argument("--api", type=int, default=100)
     parser.add_argument("--faults", type=int, default=14)
+    parser.add_argument(
+        "--fault-kinds", default=None, help="comma-separated: kill,term,full,readonly,race,sigint"
+    )
     parser.add_argument("--bound", type=float, default=30.0, help="seconds before a hang")
     parser.add_argument("--verbose", action="store_true", help="list every finding")
     opts = parser.parse_args()
@@ -388,7 +391,10 @@ def main() -> int:
             outcomes["files"] = campaign_files(rng, opts.files, work, opts.bound)
             outcomes["flags"] = campaign_flags(rng, opts.flags, work, opts.bound)
             outcomes["api"] = campaign_api(rng, opts.api, opts.bound)
-            outcomes["faults"] = campaign_faults(rng, opts.faults, work, opts.bound)
+            kinds = (
+                {} if opts.fault_kinds is None else {"kinds": tuple(opts.fault_kinds.split(","))}
+            )
+            outcomes["faults"] = campaign_faults(rng, opts.faults, work, opts.bound, **kinds)
         finally:
             os.chdir(cwd)
     found = 0

@@ -56,7 +56,12 @@ def _mount(kind: str, where: Path, size: str) -> bool:
     )
 
 
-def campaign_faults(rng: random.Random, n: int, work: Path, bound: float) -> Outcome:
+FAULT_KINDS = ("kill", "term", "kill", "full", "readonly", "race", "sigint")
+
+
+def campaign_faults(
+    rng: random.Random, n: int, work: Path, bound: float, kinds: tuple[str, ...] = FAULT_KINDS
+) -> Outcome:
     outcome = Outcome()
 
     def record(label: str, proc: subprocess.CompletedProcess | None, problem: str | None = None):
@@ -67,7 +72,7 @@ def campaign_faults(rng: random.Random, n: int, work: Path, bound: float) -> Out
             outcome.wrong.append(f"{label}: {problem}")
 
     for k in range(n):
-        kind = ["kill", "term", "kill", "full", "readonly", "race", "sigint"][k % 7]
+        kind = kinds[k % len(kinds)]
         out = work / f"fault{k}" / "out"
         out.parent.mkdir(parents=True, exist_ok=True)
         label = f"fault {kind} #{k}"
@@ -168,14 +173,18 @@ def campaign_faults(rng: random.Random, n: int, work: Path, bound: float) -> Out
                     stderr=subprocess.PIPE,
                     text=True,
                     start_new_session=True,  # its own group, to find workers left behind
+                    env={**os.environ, "PYTHONFAULTHANDLER": "1"},  # SIGABRT dumps stacks
                 )
                 time.sleep(rng.uniform(1.5, 8.0))
                 proc.send_signal(signal.SIGINT)  # the parent only
                 start = time.perf_counter()
+                hung = False
                 try:
                     proc.wait(timeout=15)
                 except subprocess.TimeoutExpired:
-                    outcome.hangs.append(f"{label}: no exit 15 s after SIGINT")
+                    hung = True
+                    proc.send_signal(signal.SIGABRT)  # faulthandler: every thread's stack
+                    time.sleep(1.0)
                 time.sleep(0.5)
                 with contextlib.suppress(ProcessLookupError):
                     os.killpg(proc.pid, 0)  # raises when nothing of the group is left
@@ -184,11 +193,17 @@ def campaign_faults(rng: random.Random, n: int, work: Path, bound: float) -> Out
                     os.killpg(proc.pid, signal.SIGKILL)
                 _, err = proc.communicate()
                 seconds = time.perf_counter() - start
+                if hung:
+                    stacks = " | ".join(err.strip().splitlines()[-25:])
+                    outcome.hangs.append(f"{label}: no exit 15 s after SIGINT; {stacks}")
                 problem = None
                 if "Exception ignored" in err or "Bad file descriptor" in err:
                     problem = "Exception ignored / Bad file descriptor on stderr"
                 outcome.cases += 1
-                if "Traceback" in err and "importlib._bootstrap" in err:
+                interrupted_import = "KeyboardInterrupt" in err and "in main" not in err
+                if hung:
+                    pass
+                elif "Traceback" in err and interrupted_import:
                     # Ctrl-C while Python imports the package: the interpreter's report.
                     outcome.notes.append(f"{label}: interrupted during the imports")
                 elif "Traceback" in err:

@@ -114,3 +114,28 @@ def test_a_ctrl_c_while_the_pool_forks_stops_every_worker(monkeypatch):
     with pytest.raises(KeyboardInterrupt):
         run_batch(runs, jobs=2, progress=False)
     assert multiprocessing.active_children() == []  # killed and joined, none left
+
+
+def test_a_ctrl_c_while_the_kernel_loads_is_raised_when_it_has_loaded(monkeypatch):
+    """numba's loading or compiling is not cut in half (llvmlite's half-built objects
+    print "Exception ignored ..." when collected; the campaign found one): the interrupt
+    is noted and raised once the kernel call returns."""
+    import os
+    import signal
+    import time
+
+    from frictionlab.sim import kernel
+
+    real = kernel.simulate_kernel
+    steps = []
+
+    def interrupted(*args):
+        os.kill(os.getpid(), signal.SIGINT)
+        time.sleep(0.05)  # Python code, as numba's loader is: a plain handler raises here
+        steps.append("loaded")
+        return real(*args)
+
+    monkeypatch.setattr(kernel, "simulate_kernel", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        fl.simulate(_short("coulomb-62.8", "none", 1e-3))
+    assert steps == ["loaded"]

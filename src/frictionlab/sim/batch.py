@@ -10,14 +10,13 @@ through their ``__reduce__`` (read-only arrays and mapping rebuilt on arrival).
 
 from __future__ import annotations
 
-import contextlib
 import os
 import signal
 import sys
-import threading
 from collections.abc import Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 
+from frictionlab.sim._interrupts import interrupts_held as _interrupts_held
 from frictionlab.sim.engine import simulate
 from frictionlab.sim.result import SimulationResult
 from frictionlab.sim.scenario import Scenario
@@ -48,32 +47,6 @@ def warm_kernel() -> None:
 def _ignore_interrupts() -> None:
     """Workers leave Ctrl-C to the parent, which then stops them (see :func:`_abort`)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-
-@contextlib.contextmanager
-def _interrupts_held():
-    """Hold a Ctrl-C back while the pool forks its workers and takes the runs.
-
-    A Ctrl-C that lands between the fork of a worker and the pool's record of it would
-    leave a worker nobody stops, and the interpreter would wait for it at exit for ever.
-    Held back (a handler that only notes it), the interrupt is raised as the block ends,
-    with the pool complete, where :func:`_abort` stops every worker. (A signal mask would
-    not do: the kernel may hand a process's SIGINT to another thread.)
-    """
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    noted: list[int] = []
-    previous = signal.signal(signal.SIGINT, lambda signum, frame: noted.append(signum))
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, previous)
-    if noted:
-        if callable(previous):
-            previous(signal.SIGINT, None)  # Python's default handler raises KeyboardInterrupt
-        elif previous == signal.SIG_DFL:
-            raise KeyboardInterrupt
 
 
 _ABORT_TIMEOUT = 5.0

@@ -12,6 +12,7 @@ from frictionlab._params import ParameterError, bounded_repr, format_validation_
 from frictionlab.friction.models import LuGre
 from frictionlab.observers.compensators import AdaptiveObserver, FriedlandPark
 from frictionlab.sim import kernel
+from frictionlab.sim._interrupts import interrupts_held
 from frictionlab.sim.result import SimulationResult
 from frictionlab.sim.scenario import Scenario
 from frictionlab.sim.tables import inverse_stribeck_table
@@ -229,12 +230,15 @@ def simulate(
     metrics = np.zeros(kernel.N_METRICS)
     metrics[kernel.M_AC_TARGET] = _estimate_target(scenario)
     last_state = np.zeros(kernel.N_STATES)
-    status, n_done = kernel.simulate_kernel(
-        inputs["x0"], inputs["p"], inputs["fcode"], inputs["ccode"], inputs["rcode"],
-        inputs["prefilter"], inputs["ts"], inputs["rs"], inputs["gtab"], settings.dt, n_steps,
-        decimation,
-        out, metrics, last_state,
-    )  # fmt: skip
+    # numba's loading or compiling must not be cut in half; a compiled run cannot be
+    # interrupted anyway (a Ctrl-C is raised as it returns).
+    with interrupts_held():
+        status, n_done = kernel.simulate_kernel(
+            inputs["x0"], inputs["p"], inputs["fcode"], inputs["ccode"], inputs["rcode"],
+            inputs["prefilter"], inputs["ts"], inputs["rs"], inputs["gtab"], settings.dt,
+            n_steps, decimation,
+            out, metrics, last_state,
+        )  # fmt: skip
     if status != kernel.STATUS_OK:
         state = ", ".join(
             f"{n}={v:.6g}" for n, v in zip(kernel.STATE_NAMES, last_state, strict=True)
