@@ -5,6 +5,9 @@ Each command group lives in its own module with a ``register(app)`` function.
 
 from __future__ import annotations
 
+import os
+import sys
+
 import typer
 
 from frictionlab.cli import analysis, clean, reproduce, simulate
@@ -30,4 +33,15 @@ clean.register(app)
 def main() -> None:
     """Entry point of the ``frictionlab`` script."""
     show_warnings()
-    app()
+    try:
+        app()
+    except SystemExit as exc:
+        batch = sys.modules.get("frictionlab.sim.batch")
+        if batch is not None and batch.pool_left_running():
+            # After a Ctrl-C, a process pool's manager thread may be stuck reading a
+            # result its killed worker never finished; the interpreter would wait for it
+            # at exit for ever. Everything else is cleaned up by now: end here.
+            sys.stdout.flush()
+            sys.stderr.flush()
+            os._exit(exc.code if isinstance(exc.code, int) else 1)
+        raise
