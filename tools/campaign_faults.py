@@ -194,7 +194,8 @@ def campaign_faults(
                 _, err = proc.communicate()
                 seconds = time.perf_counter() - start
                 if hung:
-                    stacks = " | ".join(err.strip().splitlines()[-25:])
+                    main_stack = err.split("Current thread", 1)[-1].split("Extension modules")[0]
+                    stacks = " | ".join(main_stack.strip().splitlines()[:25])
                     outcome.hangs.append(f"{label}: no exit 15 s after SIGINT; {stacks}")
                 problem = None
                 if "Exception ignored" in err or "Bad file descriptor" in err:
