@@ -94,7 +94,17 @@ def test_batch_error_names_the_scenario_once():
     assert str(error) == "scenario 'paper-x' failed: the state became non-finite"
 
 
-def test_a_ctrl_c_while_the_pool_forks_stops_every_worker(monkeypatch):
+@pytest.fixture
+def python_sigint():
+    """Python's own SIGINT handler (a test run started in the background ignores SIGINT)."""
+    import signal
+
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)
+
+
+def test_a_ctrl_c_while_the_pool_forks_stops_every_worker(monkeypatch, python_sigint):
     """A Ctrl-C is held back while the pool forks; it is raised as that block ends and
     must still stop the pool (the campaign found workers left running, and the parent
     waiting for them at exit, when it escaped the clean-up)."""
@@ -116,7 +126,7 @@ def test_a_ctrl_c_while_the_pool_forks_stops_every_worker(monkeypatch):
     assert multiprocessing.active_children() == []  # killed and joined, none left
 
 
-def test_a_ctrl_c_while_the_kernel_loads_is_raised_when_it_has_loaded(monkeypatch):
+def test_a_ctrl_c_while_the_kernel_loads_is_raised_when_it_has_loaded(monkeypatch, python_sigint):
     """numba's loading or compiling is not cut in half (llvmlite's half-built objects
     print "Exception ignored ..." when collected; the campaign found one): the interrupt
     is noted and raised once the kernel call returns."""
