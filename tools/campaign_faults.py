@@ -187,8 +187,9 @@ def campaign_faults(
                     time.sleep(1.0)
                 time.sleep(0.5)
                 with contextlib.suppress(ProcessLookupError):
-                    os.killpg(proc.pid, 0)  # raises when nothing of the group is left
-                    outcome.hangs.append(f"{label}: workers still running after the parent")
+                    if not hung:  # a hung parent is one hang, counted below
+                        os.killpg(proc.pid, 0)  # raises when nothing of the group is left
+                        outcome.hangs.append(f"{label}: workers still running after the parent")
                 with contextlib.suppress(ProcessLookupError):
                     os.killpg(proc.pid, signal.SIGKILL)
                 _, err = proc.communicate()

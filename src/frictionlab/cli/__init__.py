@@ -7,11 +7,12 @@ from __future__ import annotations
 
 import os
 import sys
+import threading
 
 import typer
 
 from frictionlab.cli import analysis, clean, reproduce, simulate
-from frictionlab.cli._errors import StrictGroup, show_warnings
+from frictionlab.cli._errors import EXIT_INTERRUPTED, StrictGroup, show_warnings
 
 __all__ = ["app", "main"]
 
@@ -36,12 +37,38 @@ def main() -> None:
     try:
         app()
     except SystemExit as exc:
-        batch = sys.modules.get("frictionlab.sim.batch")
-        if batch is not None and batch.pool_left_running():
-            # After a Ctrl-C, a process pool's manager thread may be stuck reading a
-            # result its killed worker never finished; the interpreter would wait for it
-            # at exit for ever. Everything else is cleaned up by now: end here.
-            sys.stdout.flush()
-            sys.stderr.flush()
-            os._exit(exc.code if isinstance(exc.code, int) else 1)
+        if exc.code == EXIT_INTERRUPTED:
+            _end_interrupted()
         raise
+    except KeyboardInterrupt:  # one that reached past the command's own handling
+        _end_interrupted()
+        raise SystemExit(EXIT_INTERRUPTED) from None
+
+
+_GRACE = 2.0
+"""Seconds an interrupted command's leftover threads get to end before the process does."""
+
+
+def _end_interrupted() -> None:
+    """After a Ctrl-C: kill the process's live worker processes; if another thread is still
+    running after a grace period, end the process at once (exit 130).
+
+    A process pool's manager thread may be stuck reading a result its killed worker never
+    finished, and the interpreter would wait for it at exit for ever. By now every output
+    folder has been left as it was (the interrupt unwound through ``atomic_directory``).
+    """
+    processes = sys.modules.get("multiprocessing")
+    if processes is not None:
+        for child in processes.active_children():
+            child.kill()
+    others = [
+        thread
+        for thread in threading.enumerate()
+        if thread is not threading.main_thread() and not thread.daemon
+    ]
+    for thread in others:
+        thread.join(timeout=_GRACE)
+    if any(thread.is_alive() for thread in others):
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(EXIT_INTERRUPTED)

@@ -29,6 +29,7 @@ __all__ = [
 
 EXIT_FAILED = 1
 EXIT_BAD_INPUT = 2
+EXIT_INTERRUPTED = 130
 
 
 def fail(text: str, code: int = EXIT_BAD_INPUT) -> typer.Exit:

@@ -21,7 +21,7 @@ from frictionlab.sim.engine import simulate
 from frictionlab.sim.result import SimulationResult
 from frictionlab.sim.scenario import Scenario
 
-__all__ = ["BatchError", "pool_left_running", "run_batch", "warm_kernel"]
+__all__ = ["BatchError", "run_batch", "warm_kernel"]
 
 
 class BatchError(RuntimeError):
@@ -70,20 +70,10 @@ def _abort(pool: ProcessPoolExecutor) -> None:
         process.join(timeout=_ABORT_TIMEOUT)
     manager = getattr(pool, "_executor_manager_thread", None)
     if manager is not None:
+        # It may not end: a worker killed while it wrote its result leaves the manager
+        # reading the rest of that message for ever (the command line then ends the
+        # process itself, see frictionlab.cli.main).
         manager.join(timeout=_ABORT_TIMEOUT)
-        if manager.is_alive():
-            # A worker killed while it wrote its result leaves the manager reading the
-            # rest of that message for ever, and the interpreter would join it at exit.
-            _STUCK_MANAGERS.append(manager)
-
-
-_STUCK_MANAGERS: list = []
-
-
-def pool_left_running() -> bool:
-    """Whether an aborted pool's manager thread did not end (the interpreter's exit would
-    wait for it for ever); the command line then ends the process at once."""
-    return any(thread.is_alive() for thread in _STUCK_MANAGERS)
 
 
 def _progress_bar(enabled: bool):
