@@ -9,12 +9,16 @@ pydantic (``tests/cli/test_startup_imports.py``).
 
 from __future__ import annotations
 
+import os
+import sys
+import threading
 from typing import Annotated
 
 import typer
 
-from frictionlab.cli import analysis, estimate, reproduce, simulate
+from frictionlab.cli import analysis, clean, estimate, reproduce, simulate
 from frictionlab.cli import app as app_command
+from frictionlab.cli._errors import EXIT_INTERRUPTED, StrictGroup, show_warnings
 
 __all__ = ["app", "main"]
 
@@ -27,6 +31,7 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
     rich_markup_mode=None,
     context_settings={"max_content_width": 100},
+    cls=StrictGroup,
 )
 
 
@@ -55,9 +60,48 @@ analysis.register(app)
 reproduce.register(app)
 estimate.register(app)
 app_command.register(app)
+clean.register(app)
 
 
 def main() -> None:
     """Entry point of the ``frictionlab`` script (and of ``python -m frictionlab``, which
     then names itself ``frictionlab`` in its help and completion script too)."""
-    app(prog_name="frictionlab")
+    show_warnings()
+    try:
+        app(prog_name="frictionlab")
+    except SystemExit as exc:
+        if exc.code == EXIT_INTERRUPTED:
+            _end_interrupted()
+        raise
+    except KeyboardInterrupt:  # one that reached past the command's own handling
+        _end_interrupted()
+        raise SystemExit(EXIT_INTERRUPTED) from None
+
+
+_GRACE = 2.0
+"""Seconds an interrupted command's leftover threads get to end before the process does."""
+
+
+def _end_interrupted() -> None:
+    """After a Ctrl-C: kill the process's live worker processes; if another thread is still
+    running after a grace period, end the process at once (exit 130).
+
+    A process pool's manager thread may be stuck reading a result its killed worker never
+    finished, and the interpreter would wait for it at exit for ever. By now every output
+    folder has been left as it was (the interrupt unwound through ``atomic_directory``).
+    """
+    processes = sys.modules.get("multiprocessing")
+    if processes is not None:
+        for child in processes.active_children():
+            child.kill()
+    others = [
+        thread
+        for thread in threading.enumerate()
+        if thread is not threading.main_thread() and not thread.daemon
+    ]
+    for thread in others:
+        thread.join(timeout=_GRACE)
+    if any(thread.is_alive() for thread in others):
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(EXIT_INTERRUPTED)

@@ -8,7 +8,9 @@ from typing import TYPE_CHECKING, Annotated
 
 import typer
 
-from frictionlab.cli.simulate import _check_out, _fail, _staged_out
+from frictionlab.cli._errors import check_out as _check_out
+from frictionlab.cli._errors import fail as _fail
+from frictionlab.cli._errors import staged_out as _staged_out
 
 if TYPE_CHECKING:
     from frictionlab.estimation import FrictionEstimate

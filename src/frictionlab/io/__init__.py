@@ -5,7 +5,9 @@ from frictionlab._lazy import lazy_exports
 # Public name -> defining module, imported on first use (frictionlab._lazy): a module
 # that only writes atomically does not load numpy, scipy or pydantic with it.
 _EXPORTS = {
+    "OutputLockedError": "frictionlab.io.atomic",
     "atomic_directory": "frictionlab.io.atomic",
+    "clean_output": "frictionlab.io.atomic",
     "atomic_path": "frictionlab.io.atomic",
     "write_text_atomic": "frictionlab.io.atomic",
     "CSV_MAX_VALUES": "frictionlab.io.results",

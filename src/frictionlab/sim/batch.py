@@ -16,6 +16,7 @@ import sys
 from collections.abc import Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 
+from frictionlab.sim._interrupts import interrupts_held as _interrupts_held
 from frictionlab.sim.engine import simulate
 from frictionlab.sim.result import SimulationResult
 from frictionlab.sim.scenario import Scenario
@@ -48,15 +49,31 @@ def _ignore_interrupts() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
+_ABORT_TIMEOUT = 5.0
+"""Seconds to wait for a killed worker, and for the pool's manager thread, to end."""
+
+
 def _abort(pool: ProcessPoolExecutor) -> None:
-    """Cancel the queued runs and end the running ones at once."""
+    """Cancel the queued runs and end the running ones at once.
+
+    The workers are killed (they ignore SIGINT and run compiled code that no signal
+    handler interrupts), then the pool's manager thread is let finish, so that nothing
+    of the pool is left running when the interpreter exits: that would make the exit
+    wait, or write to a pipe the manager already closed ("Bad file descriptor").
+    """
     processes = list((getattr(pool, "_processes", None) or {}).values())
     pool.shutdown(wait=False, cancel_futures=True)
     for process in processes:
         if process.is_alive():
-            process.terminate()
+            process.kill()
     for process in processes:
-        process.join(timeout=5)
+        process.join(timeout=_ABORT_TIMEOUT)
+    manager = getattr(pool, "_executor_manager_thread", None)
+    if manager is not None:
+        # It may not end: a worker killed while it wrote its result leaves the manager
+        # reading the rest of that message for ever (the command line then ends the
+        # process itself, see frictionlab.cli.main).
+        manager.join(timeout=_ABORT_TIMEOUT)
 
 
 def _progress_bar(enabled: bool):
@@ -129,11 +146,15 @@ def run_batch(
                     raise BatchError(scenario.name, str(exc)) from exc
                 bar.advance(task)
             return results  # type: ignore[return-value]
-        pool = ProcessPoolExecutor(max_workers=jobs, initializer=_ignore_interrupts)
+        pool: ProcessPoolExecutor | None = None
         try:
-            futures: dict[Future, int] = {
-                pool.submit(simulate, scenario): i for i, scenario in enumerate(scenarios)
-            }
+            # A Ctrl-C held back here arrives as the block ends (while SIGINT is
+            # unblocked), so it must be inside the try that stops the pool.
+            with _interrupts_held():
+                pool = ProcessPoolExecutor(max_workers=jobs, initializer=_ignore_interrupts)
+                futures: dict[Future, int] = {
+                    pool.submit(simulate, scenario): i for i, scenario in enumerate(scenarios)
+                }
             pending = set(futures)
             while pending:
                 done, pending = wait(pending, return_when=FIRST_COMPLETED)
@@ -146,7 +167,8 @@ def run_batch(
                     bar.update(task, advance=1, description=scenarios[i].name)
         except BaseException:
             # A failed run or Ctrl-C: stop now, not after the queued runs.
-            _abort(pool)
+            if pool is not None:
+                _abort(pool)
             raise
         pool.shutdown(wait=True)
     return results  # type: ignore[return-value]
