@@ -20,8 +20,8 @@ gives the measurement); ``frictionlab reproduce`` runs the paper's step.
 """
 
 import frictionlab as fl
-from frictionlab.report import QUICK_DT
 from frictionlab.plotting import plot_case
+from frictionlab.report import QUICK_DT
 
 DT = QUICK_DT  # 5e-6 s
 MODES = ("none", "fixed", "adaptive")

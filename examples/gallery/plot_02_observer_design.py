@@ -14,8 +14,8 @@ Coulomb plant (PID ωn = 62.8 rad/s) for 2 s. **Step used: dt = 5 µs.**
 """
 
 import frictionlab as fl
-from frictionlab.report import FIG3_DESIGNS
 from frictionlab.plotting import plot_designs
+from frictionlab.report import FIG3_DESIGNS
 
 DT = 5e-6
 

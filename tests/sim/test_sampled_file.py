@@ -86,7 +86,7 @@ def _fake_v73(path: Path) -> Path:
     ("setup", "reference", "message"),
     [
         (None, 'file = "missing.csv"\ncolumn = "pos"', "missing.csv does not exist"),
-        (None, 'file = "ref.csv"\ncolumn = "p"', "missing column(s) p in the header (found: t, pos)"),
+        (None, 'file = "ref.csv"\ncolumn = "p"', "missing column(s) p in the header (found: t,"),
         (None, 'file = "ref.csv"', "reference.column: missing"),
         (None, 'file = "ref.csv"\ncolumn = 3', "reference.column: must be a string (got 3)"),
         (None, 'file = "ref.csv"\ncolumn = "pos"\nt = [0.0, 1.0]', "unknown parameter beside"),

@@ -217,7 +217,6 @@ def register(app: typer.Typer) -> None:
         """Switching-system analysis of section 2.2 for gains K, L; figures with --out."""
         import numpy as np
 
-        from frictionlab.io.atomic import atomic_directory
 
         try:
             # Cheap (well under a second); checks K, L and their ranges first.
