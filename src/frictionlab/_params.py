@@ -14,11 +14,9 @@ import typing
 import numpy as np
 from pydantic import BaseModel, ConfigDict, ValidationError, model_validator
 
+from frictionlab.errors import ParameterError
+
 __all__ = ["Params", "ParameterError", "format_validation_error"]
-
-
-class ParameterError(ValueError):
-    """A parameter is out of its allowed range, of the wrong type, or unknown."""
 
 
 class Params(BaseModel):

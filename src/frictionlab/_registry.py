@@ -5,6 +5,8 @@ from __future__ import annotations
 from collections.abc import Callable, Iterator
 from typing import Generic, TypeVar
 
+from frictionlab.errors import ParameterError, UnknownNameError
+
 __all__ = ["Registry"]
 
 T = TypeVar("T")
@@ -35,7 +37,7 @@ class Registry(Generic[T]):
     def add(self, name: str, obj: T) -> None:
         """Register ``obj`` under ``name``; a name already taken is an error."""
         if name in self._items:
-            raise ValueError(f"{self._what} {name!r} is already registered")
+            raise ParameterError(f"{self._what} {name!r} is already registered")
         self._items[name] = obj
 
     def get(self, name: str) -> T:
@@ -44,7 +46,7 @@ class Registry(Generic[T]):
             return self._items[name]
         except KeyError:
             known = ", ".join(sorted(self._items)) or "(none)"
-            raise KeyError(f"unknown {self._what} {name!r}; known: {known}") from None
+            raise UnknownNameError(f"unknown {self._what} {name!r}; known: {known}") from None
 
     def names(self) -> list[str]:
         """Registered names, in registration order."""

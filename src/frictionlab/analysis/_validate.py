@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import math
 
+from frictionlab.errors import DesignSpecificationError
+
 __all__ = [
     "WN_RANGE",
     "ZETA_RANGE",
@@ -12,26 +14,6 @@ __all__ = [
     "check_gains",
     "check_range",
 ]
-
-
-class DesignSpecificationError(ValueError):
-    """A request that cannot be met; names the parameter and its allowed range.
-
-    Attributes
-    ----------
-    parameter : str
-        Name of the offending argument (``"zeta"``, ``"overshoot_percent"``, ...).
-    allowed : str
-        The allowed range, e.g. ``"[0, 100)"``.
-    value : object
-        The value given.
-    """
-
-    def __init__(self, parameter: str, allowed: str, value: object) -> None:
-        self.parameter = parameter
-        self.allowed = allowed
-        self.value = value
-        super().__init__(f"{parameter} must be a finite number in {allowed}; got {value!r}")
 
 
 def check_range(

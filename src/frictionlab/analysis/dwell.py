@@ -25,6 +25,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from frictionlab.errors import ParameterError
+
 __all__ = ["DwellTimeStatistics", "dwell_time_statistics", "switching_instants"]
 
 
@@ -32,13 +34,13 @@ def _validate(t: ArrayLike, w: ArrayLike) -> tuple[NDArray[np.float64], NDArray[
     t = np.asarray(t, dtype=float).ravel()
     w = np.asarray(w, dtype=float).ravel()
     if t.shape != w.shape:
-        raise ValueError(f"t and w must have the same length; got {t.size} and {w.size}")
+        raise ParameterError(f"t and w must have the same length; got {t.size} and {w.size}")
     if t.size < 2:
-        raise ValueError("need at least two samples of (t, w)")
+        raise ParameterError("need at least two samples of (t, w)")
     if not (np.all(np.isfinite(t)) and np.all(np.isfinite(w))):
-        raise ValueError("t and w must be finite (no NaN or inf)")
+        raise ParameterError("t and w must be finite (no NaN or inf)")
     if np.any(np.diff(t) <= 0.0):
-        raise ValueError("t must be strictly increasing")
+        raise ParameterError("t must be strictly increasing")
     return t, w
 
 
@@ -72,7 +74,7 @@ def switching_instants(t: ArrayLike, w: ArrayLike, *, deadband: float = 0.0) -> 
     """
     t, w = _validate(t, w)
     if not (math.isfinite(deadband) and deadband >= 0.0):
-        raise ValueError(f"deadband must be a finite number >= 0 rad/s; got {deadband!r}")
+        raise ParameterError(f"deadband must be a finite number >= 0 rad/s; got {deadband!r}")
     negative = w < 0.0
     raw = np.flatnonzero(negative[1:] != negative[:-1])
     if deadband == 0.0:

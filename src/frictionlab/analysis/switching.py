@@ -25,6 +25,7 @@ from scipy.optimize import minimize_scalar
 
 from frictionlab.analysis._linalg2 import sup_weighted_norm
 from frictionlab.analysis._validate import check_gains, check_range
+from frictionlab.errors import ParameterError
 
 __all__ = [
     "StabilityAnalysis",
@@ -265,7 +266,7 @@ def default_exponential_bound(K: float, L: float) -> tuple[float, float]:
 def dwell_time_bound(M: float, delta: float) -> float:
     """Sufficient dwell time of Proposition 2.2: ``τ_D > ln M / δ``, (32), in s."""
     if not (M >= 1.0 and delta > 0.0):
-        raise ValueError(f"need M >= 1 and delta > 0, got M={M!r}, delta={delta!r}")
+        raise ParameterError(f"need M >= 1 and delta > 0, got M={M!r}, delta={delta!r}")
     return math.log(M) / delta
 
 

@@ -14,10 +14,12 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
+from frictionlab.errors import FrictionLabError
+
 __all__ = ["VelocityLogError", "read_velocity_log"]
 
 
-class VelocityLogError(ValueError):
+class VelocityLogError(FrictionLabError, ValueError):
     """A velocity log that is missing, unreadable or lacks the columns ``t`` and ``w``."""
 
 

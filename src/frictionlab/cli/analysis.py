@@ -16,6 +16,7 @@ import numpy as np
 import typer
 
 from frictionlab import analysis as an
+from frictionlab.cli._errors import fail
 from frictionlab.io.atomic import atomic_directory
 
 __all__ = ["register"]
@@ -32,8 +33,7 @@ _OPTION = {
 
 
 def _fail(message: str) -> None:
-    typer.echo(f"error: {message}", err=True)
-    raise typer.Exit(code=2)
+    raise fail(message)
 
 
 def _finite(x: Any) -> Any:

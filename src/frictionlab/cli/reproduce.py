@@ -36,23 +36,22 @@ def register(app: typer.Typer) -> None:
         Exit status 0 on success, 1 when a simulation fails, 2 on bad input (a step that
         is not a finite positive number, an output folder that may not be replaced).
         """
+        from frictionlab.cli._errors import exit_code, fail
         from frictionlab.report.reproduce import reproduce as run
         from frictionlab.sim.batch import BatchError
 
         if dt is not None and not (math.isfinite(dt) and dt > 0):
-            typer.echo(f"error: --dt must be a finite number > 0 s, got {dt}", err=True)
-            raise typer.Exit(code=2)
+            raise fail(f"--dt must be a finite number > 0 s, got {dt}")
         try:
             summary = run(out, dt=dt, quick=quick, jobs=jobs)
         except BatchError as exc:
-            typer.echo(f"error: {exc}", err=True)
+            exit_now = fail(str(exc), exit_code(exc))
             typer.echo(f"{out} was left unchanged.", err=True)
-            raise typer.Exit(code=1) from None
+            raise exit_now from None
         except (ValueError, OSError) as exc:
             # ParameterError is a ValueError; the output folder's checks raise
             # NotADirectoryError / FileExistsError (OSError) or ValueError.
-            typer.echo(f"error: {exc}", err=True)
-            raise typer.Exit(code=2) from None
+            raise fail(str(exc), exit_code(exc)) from None
         typer.echo(
             f"reproduced section 4 at dt = {summary.settings.dt:g} s in "
             f"{summary.wall_seconds:.1f} s ({summary.simulation_seconds:.1f} s simulating)"

@@ -15,16 +15,9 @@ import typer
 __all__ = ["register"]
 
 
-def _fail(message: str, code: int = 2) -> typer.Exit:
-    typer.echo(f"error: {message}", err=True)
-    return typer.Exit(code=code)
-
-
-def _message(exc: Exception) -> str:
-    """The text of ``exc``; a KeyError's own quotes around it removed, nothing else."""
-    if isinstance(exc, KeyError) and len(exc.args) == 1 and isinstance(exc.args[0], str):
-        return exc.args[0]
-    return str(exc)
+from frictionlab.cli._errors import exit_code
+from frictionlab.cli._errors import fail as _fail
+from frictionlab.cli._errors import message as _message
 
 
 def _check_out(out: Path) -> None:
@@ -95,7 +88,7 @@ def register(app: typer.Typer) -> None:
         try:
             results = run_batch(chosen, jobs=jobs)
         except BatchError as exc:
-            raise _fail(str(exc), code=1) from None
+            raise _fail(str(exc), exit_code(exc)) from None
         for scenario, result in zip(chosen, results, strict=True):
             m = result.metrics
             typer.echo(
@@ -174,10 +167,9 @@ def register(app: typer.Typer) -> None:
                 result = report.coarse
             else:
                 result = run(chosen)
-        except SimulationError as exc:
-            raise _fail(str(exc), code=1) from None
-        except ValueError as exc:  # ParameterError included: e.g. dt/2 off the step grid
-            raise _fail(str(exc)) from None
+        except (SimulationError, ValueError) as exc:
+            # ParameterError is a ValueError: e.g. dt/2 off the step grid.
+            raise _fail(str(exc), exit_code(exc)) from None
         metrics = result.metrics.as_dict()
         with _staged_out(out) as staging:
             write_metrics_json(metrics, staging / "metrics.json")

@@ -15,6 +15,8 @@ import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
+from frictionlab.errors import ParameterError
+
 __all__ = [
     "OUTPUT_MARKER",
     "atomic_directory",
@@ -110,7 +112,7 @@ def _check_replaceable(path: Path, marker: str) -> None:
         raise NotADirectoryError(f"{path} exists and is not a folder")
     cwd = Path.cwd().resolve()
     if path == cwd or path in cwd.parents:
-        raise ValueError(
+        raise ParameterError(
             f"refusing to replace {path}: it is the current folder or one above it; "
             "choose an output folder of its own"
         )

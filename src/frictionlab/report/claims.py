@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.stats import spearmanr
 
+from frictionlab.errors import ParameterError
 from frictionlab.report.runs import CASES, Reproduction
 from frictionlab.report.traces import HoldStats, hold_stats, reversal_overshoot_percent
 
@@ -112,7 +113,7 @@ def _named(key: tuple[str, str], what: str, compute):
     try:
         return compute()
     except ValueError as exc:
-        raise ValueError(f"{key[0]} {key[1]}, {what}: {exc}") from exc
+        raise ParameterError(f"{key[0]} {key[1]}, {what}: {exc}") from exc
 
 
 def measure_traces(rep: Reproduction) -> TraceMeasures:

@@ -18,6 +18,7 @@ import time
 from dataclasses import dataclass, field
 
 from frictionlab.analysis.design import ObserverDesign, design_from_damping
+from frictionlab.errors import ParameterError
 from frictionlab.observers.compensators import AdaptiveObserver
 from frictionlab.sim.batch import run_batch
 from frictionlab.sim.paper import paper_scenario
@@ -95,7 +96,7 @@ class ReproductionSettings:
         if dt is None:
             dt = QUICK_DT if quick else 1e-6
         if not (math.isfinite(dt) and dt > 0):
-            raise ValueError(f"dt must be a finite number > 0 s, got {dt!r}")
+            raise ParameterError(f"dt must be a finite number > 0 s, got {dt!r}")
         return cls(dt=dt, quick=quick, jobs=jobs)
 
 

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from frictionlab.errors import ParameterError
 from frictionlab.sim.result import SimulationResult
 
 __all__ = [
@@ -123,7 +124,7 @@ class HoldStats:
 
     def _require_windows(self, measure: str) -> None:
         if not self.windows:
-            raise ValueError(f"{measure}: there is no hold window (the run is too short)")
+            raise ParameterError(f"{measure}: there is no hold window (the run is too short)")
 
     @property
     def duration(self) -> float:
@@ -196,7 +197,7 @@ def hold_stats(result: SimulationResult, *, skip: float, threshold: float) -> Ho
         ae = np.abs(ei)
         half = ti < 0.5 * (start + end)
         if not (half.any() and (~half).any()):
-            raise ValueError(
+            raise ParameterError(
                 f"the hold window [{start:g}, {end:g}) s has too few samples for its measures"
             )
         k = int(np.argmax(ae))

@@ -16,24 +16,12 @@ import sys
 from collections.abc import Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 
+from frictionlab.errors import BatchError, ParameterError
 from frictionlab.sim.engine import simulate
 from frictionlab.sim.result import SimulationResult
 from frictionlab.sim.scenario import Scenario
 
 __all__ = ["BatchError", "run_batch", "warm_kernel"]
-
-
-class BatchError(RuntimeError):
-    """One scenario of a batch failed; ``scenario_name`` says which.
-
-    The original exception is chained as ``__cause__``.
-    """
-
-    def __init__(self, scenario_name: str, message: str) -> None:
-        # The engine's messages already start with the scenario's name.
-        message = message.removeprefix(f"scenario {scenario_name!r}: ")
-        super().__init__(f"scenario {scenario_name!r} failed: {message}")
-        self.scenario_name = scenario_name
 
 
 def warm_kernel() -> None:
@@ -112,7 +100,7 @@ def run_batch(
     if jobs is None:
         jobs = os.cpu_count() or 1
     if jobs < 1:
-        raise ValueError(f"jobs must be >= 1, got {jobs!r}")
+        raise ParameterError(f"jobs must be >= 1, got {jobs!r}")
     if not scenarios:
         return []
     jobs = min(jobs, len(scenarios))

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from frictionlab.errors import ParameterError
 from frictionlab.sim.engine import simulate
 from frictionlab.sim.result import SimulationResult
 from frictionlab.sim.scenario import Scenario
@@ -121,7 +122,7 @@ def check_convergence(
         Relative change of a metric counted as converged, ``0 < tolerance``.
     """
     if not (tolerance > 0 and math.isfinite(tolerance)):
-        raise ValueError(f"tolerance must be a finite number > 0, got {tolerance!r}")
+        raise ParameterError(f"tolerance must be a finite number > 0, got {tolerance!r}")
     dt = scenario.settings.dt if dt is None else dt
     coarse = simulate(scenario, dt=dt)
     fine = simulate(scenario, dt=dt / 2)

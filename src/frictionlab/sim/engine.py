@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 
+from frictionlab.errors import SimulationError
 from frictionlab.friction.models import LuGre
 from frictionlab.observers.compensators import AdaptiveObserver, FriedlandPark
 from frictionlab.sim import kernel
@@ -14,10 +15,6 @@ from frictionlab.sim.scenario import Scenario
 from frictionlab.sim.tables import inverse_stribeck_table
 
 __all__ = ["SimulationError", "kernel_inputs", "simulate"]
-
-
-class SimulationError(RuntimeError):
-    """The integration produced a non-finite state."""
 
 
 def kernel_inputs(scenario: Scenario) -> dict:
@@ -52,8 +49,6 @@ def kernel_inputs(scenario: Scenario) -> dict:
     if isinstance(comp, FriedlandPark):
         # z(0) = a_c_hat(0) + g(w(0)), so that a_c_hat(0) is the requested value.
         obs0 += comp.k * abs(plant.w0) ** comp.mu
-    if isinstance(comp, AdaptiveObserver):
-        obs0, obs1 = comp.w_hat0, comp.a_c_hat0
     z0 = getattr(scenario.friction, "z0", 0.0)
     # The pre-filter starts at rest at the plant's initial position, as a transfer
     # function block with zero initial state does for theta0 = 0.
@@ -156,8 +151,6 @@ def simulate(
 
 def _estimate_target(scenario: Scenario) -> float:
     """Fc/J, the value the estimating compensators' a_c_hat approaches; NaN for others."""
-    from frictionlab.observers.compensators import AdaptiveObserver, FriedlandPark
-
     target = scenario.coulomb_target
     if isinstance(scenario.compensator, AdaptiveObserver | FriedlandPark) and target > 0:
         return target

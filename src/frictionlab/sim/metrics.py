@@ -9,6 +9,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
+from frictionlab.errors import ParameterError
+
 __all__ = ["percent_overshoot", "settling_time"]
 
 
@@ -36,9 +38,9 @@ def settling_time(t: ArrayLike, y: ArrayLike, target: float, *, band: float = 0.
     t = np.asarray(t, dtype=float)
     y = np.asarray(y, dtype=float)
     if t.shape != y.shape or t.ndim != 1 or t.size < 2:
-        raise ValueError("t and y must be 1-D arrays of the same length >= 2")
+        raise ParameterError("t and y must be 1-D arrays of the same length >= 2")
     if not 0 < band < 1:
-        raise ValueError(f"band must be in (0, 1), got {band!r}")
+        raise ParameterError(f"band must be in (0, 1), got {band!r}")
     scale = abs(target - y[0])
     if scale == 0:
         scale = abs(target)

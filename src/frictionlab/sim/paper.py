@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from frictionlab._registry import Registry
 from frictionlab.control.pid import ITAEPID
+from frictionlab.errors import UnknownNameError
 from frictionlab.friction.models import Coulomb, LuGre, StribeckViscous
 from frictionlab.observers.compensators import (
     AdaptiveObserver,
@@ -69,7 +70,7 @@ def paper_scenario(case: str, mode: str) -> Scenario:
         ``none``, ``fixed``, ``adaptive`` or ``friedland-park``.
     """
     if case not in PAPER_CASES:
-        raise KeyError(f"unknown paper case {case!r}; known: {', '.join(PAPER_CASES)}")
+        raise UnknownNameError(f"unknown paper case {case!r}; known: {', '.join(PAPER_CASES)}")
     friction, wn = PAPER_CASES[case]
     compensators = {
         "none": NoCompensation(),
@@ -78,7 +79,7 @@ def paper_scenario(case: str, mode: str) -> Scenario:
         "friedland-park": PAPER_FRIEDLAND_PARK,
     }
     if mode not in compensators:
-        raise KeyError(f"unknown mode {mode!r}; known: {', '.join(MODES)}")
+        raise UnknownNameError(f"unknown mode {mode!r}; known: {', '.join(MODES)}")
     model = "Coulomb" if isinstance(friction, Coulomb) else "LuGre"
     return Scenario(
         name=f"paper-{case}-{mode}",

@@ -24,6 +24,8 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import NDArray
 
+from frictionlab.errors import ParameterError
+
 __all__ = ["N_INTERVALS", "evaluate_table", "inverse_stribeck_table"]
 
 N_INTERVALS = 512
@@ -63,7 +65,7 @@ def inverse_stribeck_table(Fc: float, Fs: float) -> tuple[NDArray[np.float64], f
         Number of intervals (0 when ``Fs = Fc``: then ``g = 1/Fc`` everywhere).
     """
     if not (Fc > 0 and Fs >= Fc):
-        raise ValueError(f"need Fc > 0 and Fs >= Fc, got Fc={Fc!r}, Fs={Fs!r}")
+        raise ParameterError(f"need Fc > 0 and Fs >= Fc, got Fc={Fc!r}, Fs={Fs!r}")
     v_max = saturation_velocity(Fc, Fs)
     if v_max == 0.0:
         table = np.zeros((1, DEGREE + 1))

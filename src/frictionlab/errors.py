@@ -1,0 +1,139 @@
+"""The exceptions frictionlab raises: one family, so a caller catches one class.
+
+Every error the package raises on purpose derives from :class:`FrictionLabError`::
+
+    FrictionLabError
+    ├── ParameterError (also a ValueError)       a value out of range, of the wrong type,
+    │   │                                        or an unknown keyword or name
+    │   ├── DesignSpecificationError             an observer design that cannot be met
+    │   └── UnknownNameError (also a KeyError)   a name no registry knows (a scenario,
+    │                                            a friction model, a paper case)
+    ├── VelocityLogError (also a ValueError)     a velocity log that cannot be read
+    │                                            (frictionlab.analysis.velocity_log)
+    ├── SimulationError (also a RuntimeError)    the integration went non-finite, or a
+    │                                            LuGre run outran RK4's stability
+    └── BatchError (also a RuntimeError)         one scenario of a batch failed
+
+The second base keeps ``except ValueError`` and ``except RuntimeError`` of older code
+working. The command line maps the family to exit codes in one place
+(``frictionlab.cli._errors``): 1 for a failed simulation (``SimulationError``,
+``BatchError``), 2 for every other ``FrictionLabError`` (bad input).
+
+Examples
+--------
+>>> import frictionlab as fl
+>>> try:
+...     fl.Plant(J=-1.0)
+... except fl.FrictionLabError as exc:
+...     print(type(exc).__name__)
+ParameterError
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "BatchError",
+    "DesignSpecificationError",
+    "FrictionLabError",
+    "ParameterError",
+    "SimulationError",
+    "UnknownNameError",
+]
+
+
+class FrictionLabError(Exception):
+    """Base of every error frictionlab raises on purpose.
+
+    Examples
+    --------
+    >>> from frictionlab.errors import FrictionLabError, ParameterError
+    >>> issubclass(ParameterError, FrictionLabError)
+    True
+    """
+
+
+class ParameterError(FrictionLabError, ValueError):
+    """A parameter is out of its allowed range, of the wrong type, or unknown.
+
+    Examples
+    --------
+    >>> from frictionlab.analysis import dwell_time_bound
+    >>> dwell_time_bound(0.5, 1.0)
+    Traceback (most recent call last):
+    ...
+    frictionlab.errors.ParameterError: need M >= 1 and delta > 0, got M=0.5, delta=1.0
+    """
+
+
+class DesignSpecificationError(ParameterError):
+    """A request that cannot be met; names the parameter and its allowed range.
+
+    Attributes
+    ----------
+    parameter : str
+        Name of the offending argument (``"zeta"``, ``"overshoot_percent"``, ...).
+    allowed : str
+        The allowed range, e.g. ``"[0, 100)"``.
+    value : object
+        The value given.
+
+    Examples
+    --------
+    >>> from frictionlab.analysis import design_from_damping
+    >>> design_from_damping(-0.5, 10.0)
+    Traceback (most recent call last):
+    ...
+    frictionlab.errors.DesignSpecificationError: zeta must be a finite number in (0, inf); got -0.5
+    """
+
+    def __init__(self, parameter: str, allowed: str, value: object) -> None:
+        self.parameter = parameter
+        self.allowed = allowed
+        self.value = value
+        super().__init__(f"{parameter} must be a finite number in {allowed}; got {value!r}")
+
+
+class UnknownNameError(ParameterError, KeyError):
+    """A name that no registry knows; the message lists the known names.
+
+    Examples
+    --------
+    >>> import frictionlab as fl
+    >>> fl.get_scenario("paper-lugre")
+    Traceback (most recent call last):
+    ...
+    frictionlab.errors.UnknownNameError: unknown scenario 'paper-lugre'; known: ...
+    """
+
+    def __str__(self) -> str:
+        # KeyError's own str() quotes its message; this one is a sentence.
+        return str(self.args[0]) if len(self.args) == 1 else super().__str__()
+
+
+class SimulationError(FrictionLabError, RuntimeError):
+    """The integration produced a non-finite state, or a result that would be wrong.
+
+    The message names the scenario, the time and the state, and what to try.
+
+    References
+    ----------
+    ``docs/architecture.md``, "Why fixed-step RK4 and what it costs" (the LuGre bristle
+    mode and RK4's stability limit).
+    """
+
+
+class BatchError(FrictionLabError, RuntimeError):
+    """One scenario of a batch failed; ``scenario_name`` says which.
+
+    The original exception is chained as ``__cause__``.
+
+    References
+    ----------
+    :func:`frictionlab.sim.batch.run_batch`.
+    """
+
+    def __init__(self, scenario_name: str, message: str) -> None:
+        # The engine's messages already start with the scenario's name.
+        message = message.removeprefix(f"scenario {scenario_name!r}: ")
+        super().__init__(f"scenario {scenario_name!r} failed: {message}")
+        self.scenario_name = scenario_name
