@@ -72,7 +72,8 @@ def itae_pid_gains(J: float, wn: float) -> tuple[float, float, float]:
     if not (np.isfinite(J) and J > 0):
         raise ParameterError(f"J must be a finite number > 0 kg·m², got {J!r}")
     _, c2, c1, c0 = itae_polynomial(3, wn)
-    gains = (float(J * c1), float(J * c0), float(J * c2))
+    with np.errstate(over="ignore"):  # an overflow is refused below, with the values
+        gains = (float(J * c1), float(J * c0), float(J * c2))
     if not all(np.isfinite(gains)):
         raise ParameterError(f"the gains for J = {J!r} kg·m² and wn = {wn!r} rad/s overflow")
     return gains
