@@ -115,8 +115,10 @@ def test_closed_loop_poles_are_the_third_order_prototype():
 def test_pid_gain_ranges_and_prefilter_rule():
     # Gains >= 0; the pre-filter needs Kd > 0 and Ki > 0 (73).
     PID(Kp=0.0, Ki=0.0, Kd=0.0, prefilter=False)
-    with pytest.raises(fl.ParameterError, match="Kp"):
-        PID(Kp=-1e-9, Ki=1.0, Kd=1.0)
+    for name in ("Kp", "Ki", "Kd"):
+        gains = {"Kp": 1.0, "Ki": 1.0, "Kd": 1.0, name: -0.5}
+        with pytest.raises(fl.ParameterError, match=name):
+            PID(**gains, prefilter=False)
     for Kd, Ki in ((0.0, 1.0), (1.0, 0.0)):
         with pytest.raises(fl.ParameterError, match="pre-filter"):
             PID(Kp=1.0, Ki=Ki, Kd=Kd)
@@ -133,3 +135,4 @@ def test_itae_pid_resolves_with_the_plant_inertia():
     assert fixed.resolve(123.0) is fixed
     with pytest.raises(fl.ParameterError, match="wn"):
         ITAEPID(wn=0.0)
+    assert ITAEPID(wn=0.5).wn == 0.5  # open at 0 only
