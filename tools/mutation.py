@@ -91,22 +91,28 @@ TARGETS: dict[str, dict] = {
     },
     "design": {
         "module": "src/frictionlab/analysis/design.py",
-        "tests": ["tests/analysis/test_observer_design.py", "tests/analysis/test_independent.py"],
+        "tests": ["tests/analysis/test_observer_design.py", "tests/analysis/test_independent_design.py"],
+        # The CLI's subprocess tests (20 s) test the command line, not the design.
+        "pytest_args": ["-k", "'not design_cli_refuses_extreme_input'"],
         "timeout": 120,
     },
     "switching": {
         "module": "src/frictionlab/analysis/switching.py",
         "tests": [
             "tests/analysis/test_switching.py",
-            "tests/analysis/test_independent.py",
+            "tests/analysis/test_independent_stability.py",
         ],
         "timeout": 120,
     },
 }
 # Before the split of issue 11 (item 5), analysis/decay.py was one module.
+# The two slowest tests (20 s: determinism for a seed, the curve's cost rule) are left out
+# of the mutation command; they test reproducibility and cost, not the numbers.
+_DECAY_FAST = ["-k", "'not deterministic_for_a_seed and not only_where_affordable'"]
 TARGETS["decay"] = {
     "module": "src/frictionlab/analysis/decay.py",
     "tests": ["tests/analysis/test_decay_rate.py"],
+    "pytest_args": _DECAY_FAST,
     "timeout": 180,
 }
 # analysis/decay/ is split by topic (issue 11, item 5); each part is its own target.
@@ -114,6 +120,7 @@ for _name in ("periodic", "monte_carlo", "lower_bound", "injection", "dwell_mode
     TARGETS[f"decay.{_name}"] = {
         "module": f"src/frictionlab/analysis/decay/{_name}.py",
         "tests": ["tests/analysis/test_decay_rate.py"],
+        "pytest_args": _DECAY_FAST,
         "timeout": 180,
     }
 
@@ -177,15 +184,36 @@ def function_lines(path: Path, names: list[str]) -> list[tuple[int, int]]:
     return ranges
 
 
-def filter_session(db_path: Path, ranges: list[tuple[int, int]] | None) -> tuple[int, int]:
-    """Mark every mutant outside ``KEEP`` or outside ``ranges`` as skipped."""
+def filter_session(
+    db_path: Path, ranges: list[tuple[int, int]] | None, sample: int | None, seed: int
+) -> tuple[int, int, int]:
+    """Mark every mutant outside ``KEEP`` or outside ``ranges`` as skipped.
+
+    With ``sample``, keep only that many of the rest, drawn uniformly with ``seed`` (the
+    kill rate is then an estimate; ``docs/testing.md`` gives its binomial interval).
+    """
+    import random
+
     from cosmic_ray.work_db import WorkDB, use_db
     from cosmic_ray.work_item import WorkerOutcome, WorkResult
 
     kept = skipped = 0
     with use_db(str(db_path), WorkDB.Mode.open) as db:
-        for item in list(db.pending_work_items):
-            reason = None
+        items = sorted(db.pending_work_items, key=lambda item: item.job_id)
+        eligible = [
+            item.job_id
+            for item in items
+            if all(KEEP.match(m.operator_name) for m in item.mutations)
+            and (
+                ranges is None
+                or all(any(lo <= m.start_pos[0] <= hi for lo, hi in ranges) for m in item.mutations)
+            )
+        ]
+        chosen = set(eligible)
+        if sample is not None and sample < len(eligible):
+            chosen = set(random.Random(seed).sample(sorted(eligible), sample))
+        for item in items:
+            reason = None if item.job_id in chosen else "not sampled"
             for mutation in item.mutations:
                 if not KEEP.match(mutation.operator_name):
                     reason = "operator not in KEEP"
@@ -201,7 +229,7 @@ def filter_session(db_path: Path, ranges: list[tuple[int, int]] | None) -> tuple
                 )
             else:
                 kept += 1
-    return kept, skipped
+    return kept, skipped, len(eligible)
 
 
 def summarise(db_path: Path, tree: Path) -> dict:
@@ -241,7 +269,9 @@ def summarise(db_path: Path, tree: Path) -> dict:
     }
 
 
-def run_target(name: str, spec: dict, tree: Path, work: Path) -> dict:
+def run_target(
+    name: str, spec: dict, tree: Path, work: Path, sample: int | None = None, seed: int = 0
+) -> dict:
     module = tree / spec["module"]
     if not module.exists():
         print(f"{name}: {spec['module']} is not in this tree; skipped", flush=True)
@@ -250,7 +280,7 @@ def run_target(name: str, spec: dict, tree: Path, work: Path) -> dict:
     if not present:
         print(f"{name}: none of its tests {spec['tests']} is in this tree; skipped")
         return {}
-    tests = " ".join(present)
+    tests = " ".join(present + spec.get("pytest_args", []))
     config = work / f"{name}.toml"
     db_path = work / f"{name}.sqlite"
     config.write_text(
@@ -267,8 +297,8 @@ def run_target(name: str, spec: dict, tree: Path, work: Path) -> dict:
         db_path.unlink()
     subprocess.run([*cr, "init", str(config), str(db_path)], cwd=tree, env=env, check=True)
     ranges = function_lines(module, spec["functions"]) if "functions" in spec else None
-    kept, skipped = filter_session(db_path, ranges)
-    print(f"{name}: {kept} mutants ({skipped} filtered out)", flush=True)
+    kept, skipped, eligible = filter_session(db_path, ranges, sample, seed)
+    print(f"{name}: {kept} of {eligible} mutants ({skipped} skipped)", flush=True)
     # No stale bytecode: cosmic-ray runs the tests with PYTHONDONTWRITEBYTECODE=1, and a
     # .pyc of the original written in the same second as a same-size mutant would hide it.
     for pyc in (tree / "src").rglob("*.pyc"):
@@ -281,6 +311,9 @@ def run_target(name: str, spec: dict, tree: Path, work: Path) -> dict:
         module=spec["module"],
         tests=present,
         mutants=kept,
+        eligible=eligible,
+        sample=sample,
+        seed=seed,
         seconds=round(time.monotonic() - start),
     )
     (work / f"{name}.json").write_text(json.dumps(summary, indent=2))
@@ -300,6 +333,10 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("targets", nargs="*", help=f"some of {', '.join(TARGETS)}")
     parser.add_argument("--work", type=Path, default=Path("/tmp/frictionlab-mutation"))
+    parser.add_argument(
+        "--sample", type=int, help="mutate a random sample of this many mutants per target"
+    )
+    parser.add_argument("--seed", type=int, default=0, help="seed of --sample")
     parser.add_argument("--rev", help="mutate this commit's tree instead of the checkout")
     parser.add_argument("--list", action="store_true", help="print the targets and exit")
     args = parser.parse_args(argv)
@@ -314,7 +351,7 @@ def main(argv: list[str] | None = None) -> int:
     args.work.mkdir(parents=True, exist_ok=True)
     tree = copy_tree(args.work, args.rev)
     for name in args.targets or list(TARGETS):
-        run_target(name, TARGETS[name], tree, args.work)
+        run_target(name, TARGETS[name], tree, args.work, args.sample, args.seed)
     return 0
 
 
