@@ -91,7 +91,10 @@ TARGETS: dict[str, dict] = {
     },
     "design": {
         "module": "src/frictionlab/analysis/design.py",
-        "tests": ["tests/analysis/test_observer_design.py", "tests/analysis/test_independent_design.py"],
+        "tests": [
+            "tests/analysis/test_observer_design.py",
+            "tests/analysis/test_independent_design.py",
+        ],
         # The CLI's subprocess tests (20 s) test the command line, not the design.
         "pytest_args": ["-k", "'not design_cli_refuses_extreme_input'"],
         "timeout": 120,
@@ -176,9 +179,7 @@ def function_lines(path: Path, names: list[str]) -> list[tuple[int, int]]:
         for node in tree.body
         if isinstance(node, ast.FunctionDef) and node.name in names
     ]
-    missing = set(names) - {
-        node.name for node in tree.body if isinstance(node, ast.FunctionDef)
-    }
+    missing = set(names) - {node.name for node in tree.body if isinstance(node, ast.FunctionDef)}
     if missing:
         raise SystemExit(f"{path}: no function {sorted(missing)}")
     return ranges
@@ -321,7 +322,9 @@ def run_target(
     print(
         f"{name}: killed {summary['killed']} / {summary['killed'] + summary['survived']}"
         f" = {100 * rate:.1f} %  (incompetent {summary['incompetent']},"
-        f" {summary['seconds']} s)" if rate is not None else f"{name}: no mutants",
+        f" {summary['seconds']} s)"
+        if rate is not None
+        else f"{name}: no mutants",
         flush=True,
     )
     for s in summary["survivors"]:
