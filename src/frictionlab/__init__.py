@@ -11,13 +11,20 @@ Examples
 >>> result = fl.simulate(scenario)
 >>> round(result.metrics.final_a_c_hat / result.coulomb_target, 2)
 1.0
+
+Every error the package raises derives from :class:`FrictionLabError`
+(:mod:`frictionlab.errors`).
 """
 
-from frictionlab._params import ParameterError
+# The subpackages are namespaces: fl.analysis.periodic_decay_rate, fl.sim.kernel_inputs...
+# The names below are what a user of the package needs most; everything else is one
+# namespace down. frictionlab.report and frictionlab.plotting are not imported here
+# (matplotlib and the reproduction stay out of ``import frictionlab``).
+from frictionlab import analysis, control, errors, friction, io, observers, sim
 from frictionlab.analysis import (
-    DesignSpecificationError,
     ObserverDesign,
     StabilityAnalysis,
+    VelocityLogError,
     analyse_stability,
     design_from_damping,
     design_from_gains,
@@ -27,6 +34,14 @@ from frictionlab.analysis import (
     random_dwell_decay_rate,
 )
 from frictionlab.control import GRAHAM_LATHROP_STEP, ITAEPID, PID, itae_pid_gains, itae_polynomial
+from frictionlab.errors import (
+    BatchError,
+    DesignSpecificationError,
+    FrictionLabError,
+    ParameterError,
+    SimulationError,
+    UnknownNameError,
+)
 from frictionlab.friction import FRICTION_MODELS, Coulomb, LuGre, StribeckViscous
 from frictionlab.observers import (
     COMPENSATORS,
@@ -39,12 +54,10 @@ from frictionlab.plant import Plant
 from frictionlab.sim import (
     PAPER_REFERENCE,
     SCENARIOS,
-    BatchError,
     ConvergenceReport,
     Metrics,
     Sampled,
     Scenario,
-    SimulationError,
     SimulationResult,
     SimulationSettings,
     Sine,
@@ -60,6 +73,7 @@ from frictionlab.sim import (
 
 __version__ = "0.1.0"
 
+# Sorted (classes and constants first, as ruff's RUF022 sorts); the subpackages last.
 __all__ = [
     "COMPENSATORS",
     "FRICTION_MODELS",
@@ -70,24 +84,16 @@ __all__ = [
     "SCENARIOS",
     "AdaptiveObserver",
     "BatchError",
-    "run_batch",
-    "DesignSpecificationError",
-    "ObserverDesign",
-    "StabilityAnalysis",
-    "analyse_stability",
-    "design_from_damping",
-    "design_from_gains",
-    "design_from_specs",
-    "dwell_time_statistics",
-    "periodic_decay_rate",
-    "random_dwell_decay_rate",
     "ConvergenceReport",
     "Coulomb",
+    "DesignSpecificationError",
     "FixedCompensation",
+    "FrictionLabError",
     "FriedlandPark",
     "LuGre",
     "Metrics",
     "NoCompensation",
+    "ObserverDesign",
     "ParameterError",
     "Plant",
     "Sampled",
@@ -97,14 +103,33 @@ __all__ = [
     "SimulationSettings",
     "Sine",
     "SquareWave",
+    "StabilityAnalysis",
     "Step",
     "StribeckViscous",
+    "UnknownNameError",
+    "VelocityLogError",
     "__version__",
+    "analyse_stability",
     "check_convergence",
+    "design_from_damping",
+    "design_from_gains",
+    "design_from_specs",
+    "dwell_time_statistics",
     "get_scenario",
     "itae_pid_gains",
     "itae_polynomial",
     "load_scenario",
     "paper_scenario",
+    "periodic_decay_rate",
+    "random_dwell_decay_rate",
+    "run_batch",
     "simulate",
+    # namespaces
+    "analysis",
+    "control",
+    "errors",
+    "friction",
+    "io",
+    "observers",
+    "sim",
 ]

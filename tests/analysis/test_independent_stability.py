@@ -13,6 +13,7 @@ from scipy import linalg
 
 import frictionlab as fl
 from frictionlab import analysis as an
+from frictionlab.analysis.switching import _lyapunov_matrix
 
 # (K, L): the paper's ζ = 1 design (Remark after Fig. 2), under- and over-damped gains.
 GAINS = [(72.0, 1296.0), (20.0, 1296.0), (200.0, 1296.0)]
@@ -137,7 +138,7 @@ def test_eigenvalues_lyapunov_and_observability_against_numpy(K, L):
     P = np.diag([1.0, 1.0 / L])
     for A in (A1, A2):
         np.testing.assert_allclose(A.T @ P + P @ A, np.diag([-2.0 * K, 0.0]), atol=1e-12 * K)
-    np.testing.assert_allclose(an.lyapunov_matrix(L), P, rtol=1e-15)
+    np.testing.assert_allclose(_lyapunov_matrix(L), P, rtol=1e-15)
     assert an.common_lyapunov_residual(K, L) < 1e-15
     C = np.array([[math.sqrt(2 * K), 0.0]])  # (22)
     np.testing.assert_allclose(an.output_matrix(K), C, rtol=1e-15)

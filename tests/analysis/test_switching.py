@@ -19,11 +19,11 @@ from frictionlab.analysis import (
     exponential_bound_constant,
     exponential_bound_tradeoff,
     is_observable,
-    lyapunov_matrix,
     output_matrix,
     spectral_abscissa,
     switching,
 )
+from frictionlab.analysis.switching import _lyapunov_matrix as lyapunov_matrix
 
 gains = st.floats(1e-3, 1e4)
 S = np.diag([1.0, -1.0])
@@ -53,7 +53,7 @@ def test_lyapunov_residual_detects_a_wrong_P(monkeypatch):
     # sqrt(2)(L² − 1); the scale is 2‖A_1‖_F‖P‖_F + 2K = 2 sqrt(K² + 1 + L²) sqrt(1 + L²) + 2K
     # (A_2 gives the same).
     K, L = 72.0, 1296.0
-    monkeypatch.setattr(switching, "lyapunov_matrix", lambda L: np.diag([1.0, L]))
+    monkeypatch.setattr(switching, "_lyapunov_matrix", lambda L: np.diag([1.0, L]))
     expected = (
         math.sqrt(2) * (L**2 - 1) / (2 * math.sqrt(K**2 + 1 + L**2) * math.sqrt(1 + L**2) + 2 * K)
     )

@@ -12,7 +12,7 @@ import pytest
 from scipy import integrate, signal
 
 import frictionlab as fl
-from frictionlab.control import GRAHAM_LATHROP_STEP, PID, ITAEPID, itae_pid_gains, itae_polynomial
+from frictionlab.control import GRAHAM_LATHROP_STEP, ITAEPID, PID, itae_pid_gains, itae_polynomial
 
 # Graham, D. & Lathrop, R. C. (1953), "The synthesis of 'optimum' transient response:
 # criteria and standard forms", Trans. AIEE 72(II), 273-288, step-input ITAE forms;

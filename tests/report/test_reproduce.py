@@ -22,7 +22,7 @@ from frictionlab.report.runs import CASES, FIG3_DESIGNS, MODES
 from frictionlab.sim.batch import BatchError
 
 # The package re-exports the function ``reproduce``, which hides the module's name.
-reproduce_module = importlib.import_module("frictionlab.report.reproduce")
+reproduce_module = importlib.import_module("frictionlab.report.reproduction")
 
 
 @pytest.fixture(scope="module")

@@ -53,9 +53,7 @@ FRICTIONS = {
 }
 COMPENSATORS = {
     "none": fl.NoCompensation(),
-    "fixed": fl.FixedCompensation(
-        friction=fl.StribeckViscous(Fc=0.02, Fs=0.028, ws=0.5, Fv=2e-4)
-    ),
+    "fixed": fl.FixedCompensation(friction=fl.StribeckViscous(Fc=0.02, Fs=0.028, ws=0.5, Fv=2e-4)),
     "adaptive": fl.AdaptiveObserver(K=72.0, L=1296.0),
     "friedland-park": fl.FriedlandPark(k=36.0, mu=1.5),
 }

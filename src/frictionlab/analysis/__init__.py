@@ -3,6 +3,7 @@
 from frictionlab.analysis._validate import DesignSpecificationError
 from frictionlab.analysis.curves import DecayRateCurve, decay_rate_curve, default_dwell_grid
 from frictionlab.analysis.decay import (
+    DwellDistribution,
     RandomDwellDecay,
     ShiftedExponentialDwell,
     UniformDwell,
@@ -41,7 +42,6 @@ from frictionlab.analysis.switching import (
     exponential_bound_constant,
     exponential_bound_tradeoff,
     is_observable,
-    lyapunov_matrix,
     output_matrix,
     spectral_abscissa,
 )
@@ -50,6 +50,7 @@ from frictionlab.analysis.velocity_log import VelocityLogError, read_velocity_lo
 __all__ = [
     "DecayRateCurve",
     "DesignSpecificationError",
+    "DwellDistribution",
     "DwellTimeStatistics",
     "ErrorSimulation",
     "ObserverDesign",
@@ -81,7 +82,6 @@ __all__ = [
     "injected_periodic_decay_rate",
     "injection_gains",
     "is_observable",
-    "lyapunov_matrix",
     "output_matrix",
     "paper_settling_time",
     "second_order_overshoot",

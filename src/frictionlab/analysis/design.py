@@ -83,6 +83,10 @@ class ObserverDesign:
         ``"(64)"``, ``"(66)"`` or ``"exact"`` (ζ > 1).
     exact_settling_time : float
         Exact 2 % settling time of the linear second-order step response, s.
+
+    References
+    ----------
+    Paper eqs. (62)–(66).
     """
 
     K: float

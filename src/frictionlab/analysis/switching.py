@@ -38,7 +38,6 @@ __all__ = [
     "exponential_bound_constant",
     "exponential_bound_tradeoff",
     "is_observable",
-    "lyapunov_matrix",
     "output_matrix",
     "spectral_abscissa",
 ]
@@ -76,7 +75,7 @@ def output_matrix(K: float) -> NDArray[np.float64]:
     return np.array([[math.sqrt(2.0 * K), 0.0]])
 
 
-def lyapunov_matrix(L: float) -> NDArray[np.float64]:
+def _lyapunov_matrix(L: float) -> NDArray[np.float64]:
     """``P = diag(1, L_1)`` with ``L_1 = 1/L``, (19); ``V = eᵀPe/2`` (20)."""
     L = check_range("L", L)
     return np.diag([1.0, 1.0 / L])
@@ -100,7 +99,7 @@ def common_lyapunov_residual(K: float, L: float) -> float:
     ----------
     Paper eqs. (19), (21), (23).
     """
-    P = lyapunov_matrix(L)
+    P = _lyapunov_matrix(L)
     Q = np.diag([2.0 * K, 0.0])
     worst = 0.0
     for A in error_system_matrices(K, L):
@@ -292,6 +291,10 @@ class StabilityAnalysis:
         Constants of (30), chosen by ``default_exponential_bound``.
     dwell_time_bound : float
         ``ln M / δ`` of (32), s.
+
+    References
+    ----------
+    Paper, section 2.2, eqs. (14), (21), (22), (30), (32).
     """
 
     K: float

@@ -37,7 +37,7 @@ def register(app: typer.Typer) -> None:
         is not a finite positive number, an output folder that may not be replaced).
         """
         from frictionlab.cli._errors import exit_code, fail
-        from frictionlab.report.reproduce import reproduce as run
+        from frictionlab.report.reproduction import reproduce as run
         from frictionlab.sim.batch import BatchError
 
         if dt is not None and not (math.isfinite(dt) and dt > 0):

@@ -39,6 +39,10 @@ def itae_polynomial(order: int, wn: float) -> NDArray[np.float64]:
     -------
     ndarray, shape (order + 1,)
         ``[1, c_{n-1} wn, ..., wn^n]``.
+
+    References
+    ----------
+    Graham & Lathrop (1953); the paper's Table 1.
     """
     if order not in GRAHAM_LATHROP_STEP:
         raise ParameterError(f"order must be one of 1..5 (Table 1), got {order!r}")
@@ -68,6 +72,10 @@ def itae_pid_gains(J: float, wn: float) -> tuple[float, float, float]:
     -------
     (Kp, Ki, Kd) : tuple of float
         N·m/rad, N·m/(rad·s), N·m·s/rad.
+
+    References
+    ----------
+    Paper eqs. (71), (72).
     """
     if not (np.isfinite(J) and J > 0):
         raise ParameterError(f"J must be a finite number > 0 kg·m², got {J!r}")

@@ -77,6 +77,10 @@ class ITAEPID(Params):
         Closed-loop natural frequency, rad/s, ``wn > 0``.
     prefilter : bool
         Use the pre-filter (73).
+
+    References
+    ----------
+    Paper eqs. (71)–(73); Graham & Lathrop (1953).
     """
 
     kind: Literal["itae"] = "itae"

@@ -144,6 +144,10 @@ class StribeckViscous(_StribeckParams):
         Stribeck velocity, rad/s, ``ws > 0``.
     Fv : float
         Viscous coefficient, N·m·s/rad, ``Fv >= 0``.
+
+    References
+    ----------
+    Paper eqs. (76), (77).
     """
 
     model: Literal["stribeck"] = "stribeck"
@@ -181,6 +185,12 @@ class LuGre(_StribeckParams):
     :meth:`force` returns. The bristle stiffness makes the closed loop stiff: explicit
     RK4 needs a step below about 2.5 h(w)/(sigma0 |w|): 1e-5 s for the paper's ωn = 62.8 rad/s
     case and 5e-6 s at 220 rad/s (the bristle mode stiffens with speed).
+
+    References
+    ----------
+    Canudas de Wit, C., Olsson, H., Åström, K. J. & Lischinsky, P. (1995), "A new model
+    for control of systems with friction", IEEE Trans. Automatic Control 40(3); paper
+    eqs. (74)–(76).
     """
 
     model: Literal["lugre"] = "lugre"

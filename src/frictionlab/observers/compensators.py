@@ -39,7 +39,12 @@ CODE_FRIEDLAND_PARK = 3
 
 @COMPENSATORS.register("none")
 class NoCompensation(Params):
-    """No friction compensation, ``F_hat = 0``."""
+    """No friction compensation, ``F_hat = 0``.
+
+    References
+    ----------
+    Paper section 4 (the uncompensated comparison).
+    """
 
     kind: Literal["none"] = "none"
 
@@ -63,6 +68,10 @@ class FixedCompensation(Params):
         The static model and its (possibly misidentified) parameters. The paper's
         "5 % misidentified" cases are ``Coulomb(Fc=0.299)`` on the Coulomb plant and
         ``StribeckViscous(Fc=0.299, Fs=0.352, ws=0.01, Fv=0.018)`` on the LuGre plant.
+
+    References
+    ----------
+    Paper section 4 (the fixed-model comparison, misidentified parameters of Table 2).
     """
 
     kind: Literal["fixed"] = "fixed"
@@ -99,6 +108,10 @@ class AdaptiveObserver(Params):
         Initial Coulomb-coefficient estimate, rad/s².
     J : float or None
         The observer's inertia, kg·m², ``J > 0``; None uses the plant's.
+
+    References
+    ----------
+    Paper eqs. (2), (3), (12).
     """
 
     kind: Literal["adaptive"] = "adaptive"
@@ -138,6 +151,11 @@ class FriedlandPark(Params):
         Initial estimate, rad/s².
     J : float or None
         The observer's inertia, kg·m², ``J > 0``; None uses the plant's.
+
+    References
+    ----------
+    Friedland, B. & Park, Y.-J. (1992), "On adaptive friction compensation", IEEE Trans.
+    Automatic Control 37(10); paper eqs. (56)–(59).
     """
 
     kind: Literal["friedland-park"] = "friedland-park"

@@ -1,7 +1,7 @@
 """Reproduction of the paper's section 4: runs, claims checked from the traces, report."""
 
 from frictionlab.report.claims import Claim, evaluate_claims, measure_traces
-from frictionlab.report.reproduce import ReproductionSummary, reproduce, write_outputs
+from frictionlab.report.reproduction import ReproductionSummary, reproduce, write_outputs
 from frictionlab.report.runs import (
     CASES,
     FIG3_DESIGNS,

@@ -95,6 +95,10 @@ def run_batch(
         cancelled.
     ValueError
         ``jobs`` is below 1.
+
+    References
+    ----------
+    ``docs/architecture.md`` (data flow: many scenarios -> run_batch).
     """
     scenarios = list(scenarios)
     if jobs is None:

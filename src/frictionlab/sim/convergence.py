@@ -40,6 +40,10 @@ class ConvergenceReport:
         linearly interpolated there), rad.
     tolerance : float
         Relative change below which a metric counts as converged.
+
+    References
+    ----------
+    ``docs/architecture.md``, "Why fixed-step RK4 and what it costs".
     """
 
     dt: float
@@ -120,6 +124,10 @@ def check_convergence(
         Step under test, s; default the scenario's.
     tolerance : float
         Relative change of a metric counted as converged, ``0 < tolerance``.
+
+    References
+    ----------
+    ``docs/architecture.md``, "Why fixed-step RK4 and what it costs".
     """
     if not (tolerance > 0 and math.isfinite(tolerance)):
         raise ParameterError(f"tolerance must be a finite number > 0, got {tolerance!r}")

@@ -112,6 +112,10 @@ def simulate(
     ------
     SimulationError
         The state became non-finite; the message names the time and the state.
+
+    References
+    ----------
+    Paper eqs. (1)–(3), (12), (67)–(77); ``docs/architecture.md``.
     """
     scenario = scenario.with_settings(dt=dt, t_end=t_end, output_rate=output_rate)
     settings = scenario.settings

@@ -68,6 +68,10 @@ def paper_scenario(case: str, mode: str) -> Scenario:
         Friction model and PID bandwidth.
     mode : str
         ``none``, ``fixed``, ``adaptive`` or ``friedland-park``.
+
+    References
+    ----------
+    Paper section 4 and Table 2.
     """
     if case not in PAPER_CASES:
         raise UnknownNameError(f"unknown paper case {case!r}; known: {', '.join(PAPER_CASES)}")
@@ -103,5 +107,10 @@ for _case in PAPER_CASES:
 
 
 def get_scenario(name: str) -> Scenario:
-    """The built-in scenario ``name`` (see ``frictionlab scenarios``)."""
+    """The built-in scenario ``name`` (see ``frictionlab scenarios``).
+
+    References
+    ----------
+    Paper section 4 and Table 2 (the built-in scenarios).
+    """
     return SCENARIOS.get(name)

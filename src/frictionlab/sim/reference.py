@@ -37,6 +37,10 @@ class SquareWave(Params):
         Hz, ``frequency > 0``. Paper: 0.1 (jumps at 5 s, 10 s, 15 s).
     offset : float
         Mean value, rad.
+
+    References
+    ----------
+    Paper section 4: the square-wave position reference of figures 2–5.
     """
 
     kind: Literal["square"] = "square"
@@ -70,6 +74,10 @@ class Step(Params):
         Step time, s, ``time >= 0``.
     offset : float
         Initial value, rad.
+
+    References
+    ----------
+    Paper section 4 (the reference signals of the simulations).
     """
 
     kind: Literal["step"] = "step"
@@ -104,6 +112,10 @@ class Sine(Params):
         rad.
     offset : float
         rad.
+
+    References
+    ----------
+    Paper section 4 (the reference signals of the simulations).
     """
 
     kind: Literal["sine"] = "sine"
@@ -135,6 +147,10 @@ class Sampled(Params):
         Sample times, s, strictly increasing, at least two.
     r : list of float
         Positions, rad, same length as ``t``.
+
+    References
+    ----------
+    Paper section 4 (the reference signals of the simulations).
     """
 
     kind: Literal["sampled"] = "sampled"

@@ -66,6 +66,10 @@ class SimulationSettings(Params):
         Rate of the recorded trace, Hz, ``> 0``, at most 2e7 samples a run; the trace
         keeps every ``round(1 / (output_rate dt))``-th step (at least every step) and
         always the final state at ``t_end``.
+
+    References
+    ----------
+    Paper section 4: RK4 at a 1 µs step.
     """
 
     t_end: float = Field(default=20.0, gt=0, description="simulated time, s (> 0)")
@@ -132,6 +136,10 @@ class Scenario(Params):
     compensator : NoCompensation, FixedCompensation, AdaptiveObserver or FriedlandPark
     reference : SquareWave, Step, Sine or Sampled
     settings : SimulationSettings
+
+    References
+    ----------
+    ``docs/architecture.md`` (parameters layer); paper section 4, Table 2.
     """
 
     name: str = "custom"
@@ -188,6 +196,10 @@ def load_scenario(path: str | Path) -> Scenario:
     ParameterError
         Invalid TOML, an unknown key, a wrong type or a value out of range; the message
         names the file and the key.
+
+    References
+    ----------
+    ``scenarios/`` (a commented example file); ``docs/architecture.md``.
     """
     path = Path(path)
     try:
