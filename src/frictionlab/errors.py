@@ -83,7 +83,7 @@ class DesignSpecificationError(ParameterError):
     >>> design_from_damping(-0.5, 10.0)
     Traceback (most recent call last):
     ...
-    frictionlab.errors.DesignSpecificationError: zeta must be a finite number in [1e-06, ...; got -0.5
+    frictionlab.errors.DesignSpecificationError: zeta must be a finite number in [...]; got -0.5
     """
 
     def __init__(self, parameter: str, allowed: str, value: object) -> None:
