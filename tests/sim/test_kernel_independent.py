@@ -118,7 +118,7 @@ def test_right_hand_side_is_the_papers_closed_loop(friction, compensator):
         )  # fmt: skip
         expected, F_ref, F_hat_ref, u_ref = _expected_derivative(scenario, x, 0.03)
         # 1e-12 relative: the kernel multiplies by stored reciprocals (1/J, 1/Kd) and reads
-        # LuGre's 1/h from a table accurate to ~1e-15 (frictionlab.sim.tables); an
+        # LuGre's 1/h from a table accurate to ~1e-15 (frictionlab.friction.tables); an
         # absolute floor of 1e-12 of the largest term covers terms that cancel to ~0.
         atol = 1e-12 * np.abs(expected).max()
         np.testing.assert_allclose(np.array(dx), expected, rtol=1e-12, atol=atol)

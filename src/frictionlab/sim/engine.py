@@ -8,11 +8,11 @@ import numpy as np
 
 from frictionlab.errors import SimulationError
 from frictionlab.friction.models import LuGre
+from frictionlab.friction.tables import inverse_stribeck_table
 from frictionlab.observers.compensators import AdaptiveObserver, FriedlandPark
 from frictionlab.sim import kernel
 from frictionlab.sim.result import SimulationResult
 from frictionlab.sim.scenario import Scenario
-from frictionlab.sim.tables import inverse_stribeck_table
 
 __all__ = ["SimulationError", "kernel_inputs", "simulate"]
 

@@ -30,7 +30,7 @@ P_C0, P_C1, P_C2, P_C3, P_CJ = 10, 11, 12, 13, 14
 P_RA, P_RF, P_RO, P_RP = 15, 16, 17, 18
 # Reciprocals, so that the stage's critical path holds one data-dependent division (z/h).
 P_INV_J, P_INV_WS, P_INV_KD, P_INV_CJ, P_INV_CWS = 19, 20, 21, 22, 23
-# LuGre's 1/h(w) table (frictionlab.sim.tables): intervals per unit |w|, count, 1/Fc.
+# LuGre's 1/h(w) table (frictionlab.friction.tables): intervals per unit |w|, count, 1/Fc.
 P_TAB_SCALE, P_TAB_N, P_INV_FC = 24, 25, 26
 N_PARAMS = 27
 N_STATES = 8
@@ -109,7 +109,7 @@ def friction_torque(code: int, p: tuple, w: float, z: float, gtab) -> tuple[floa
     """Plant friction ``(F, z')`` for model ``code`` at velocity ``w``, bristle state ``z``.
 
     LuGre reads ``1/h(w)`` from the table ``gtab`` (shape (n, 6), see
-    :mod:`frictionlab.sim.tables`); beyond the table ``1/h = 1/Fc``.
+    :mod:`frictionlab.friction.tables`); beyond the table ``1/h = 1/Fc``.
     """
     Fc = p[P_FC]
     Fv = p[P_FV]
@@ -338,7 +338,7 @@ def simulate_kernel(
     ts, rs : ndarray, shape (m,)
         Samples of a sampled reference (unused otherwise).
     gtab : ndarray, shape (n, 6)
-        LuGre's ``1/h`` table (:mod:`frictionlab.sim.tables`; unused otherwise).
+        LuGre's ``1/h`` table (:mod:`frictionlab.friction.tables`; unused otherwise).
     dt : float
         Step, s.
     n_steps : int

@@ -6,9 +6,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import frictionlab as fl
+from frictionlab.friction.tables import evaluate_table, inverse_stribeck_table, saturation_velocity
 from frictionlab.sim import kernel
 from frictionlab.sim.engine import kernel_inputs
-from frictionlab.sim.tables import evaluate_table, inverse_stribeck_table, saturation_velocity
 
 
 def _direct(Fc, Fs, v):
