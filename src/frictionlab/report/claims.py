@@ -18,6 +18,12 @@ Degenerate input is an error, never a verdict: a run without hold windows (too s
 a non-finite or missing measure (NaN ITAE, NaN overshoot), a zero where a ratio needs
 a denominator. Each raises :class:`ValueError` naming the claim, the case, the mode and
 the measure, so that a broken run cannot read as "supported" (nor as "not supported").
+
+Over 500 lines: eleven claims, each a criterion, its thresholds and an evidence sentence
+generated from the numbers; one function per claim, in the paper's order, so that a
+reader reviews them in one place. Issue 11 asks for a declarative table of claim
+specifications (criterion, thresholds, evidence template) instead; that rewrite is
+still open (``docs/testing.md``, "Open").
 """
 
 from __future__ import annotations
