@@ -212,7 +212,14 @@ def filter_session(
         ]
         chosen = set(eligible)
         if sample is not None and sample < len(eligible):
-            chosen = set(random.Random(seed).sample(sorted(eligible), sample))
+            # Drawn by the mutation's place and operator, not cosmic-ray's random job id,
+            # so the same source and seed give the same sample on every run.
+            where = {
+                item.job_id: [(m.start_pos, m.operator_name, m.occurrence) for m in item.mutations]
+                for item in items
+            }
+            ordered = sorted(eligible, key=lambda job: where[job])
+            chosen = set(random.Random(seed).sample(ordered, sample))
         for item in items:
             reason = None if item.job_id in chosen else "not sampled"
             for mutation in item.mutations:

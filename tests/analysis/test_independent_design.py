@@ -12,6 +12,7 @@ from scipy import signal
 
 import frictionlab as fl
 from frictionlab import analysis as an
+from frictionlab.analysis.design import WN_RANGE
 
 
 def _step(zeta, wn, t_end_over_wn=60.0, n=60001):
@@ -95,3 +96,28 @@ def test_design_ranges_are_refused_with_the_parameter_named():
     with pytest.raises(an.DesignSpecificationError, match="zeta"):
         an.second_order_overshoot(0.0)
     assert an.second_order_overshoot(1.0) == 0.0
+
+
+def test_design_is_immutable():
+    import dataclasses
+
+    d = an.design_from_damping(1.0, 36.0)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        d.K = 1.0
+
+
+def test_range_edges_of_the_design_functions():
+    # Overshoot in [0, 100): 100 itself is refused by every function that takes it.
+    with pytest.raises(an.DesignSpecificationError, match=r"overshoot_percent.*\[0, 100\)"):
+        an.damping_from_overshoot(100.0)
+    # The settling band of exact_settling_time is a fraction in [1e-12, 0.5].
+    for tolerance in (0.0, 0.6):
+        with pytest.raises(an.DesignSpecificationError, match="tolerance"):
+            an.exact_settling_time(1.0, 1.0, tolerance)
+    # The smallest settling time accepted for PO = 0 is 6/ωn_max (66), closed at the edge.
+    ts_min = 6.0 / WN_RANGE[1]
+    assert an.design_from_specs(ts_min, 0.0).wn == pytest.approx(WN_RANGE[1])
+    # The largest overshoot is that of ζ = ZETA_RANGE[0] = 1e-6: 99.99969 % (65).
+    with pytest.raises(an.DesignSpecificationError, match=r"\[0, 99\.9996") as info:
+        an.design_from_specs(1.0, 99.99999)
+    assert info.value.parameter == "overshoot_percent"
