@@ -339,6 +339,27 @@ def run_target(
     return summary
 
 
+def report(work: Path) -> int:
+    """Print each session's kill rate so far and its survivors' diffs."""
+    from cosmic_ray.work_db import WorkDB, use_db
+
+    for db_path in sorted(work.glob("*.sqlite")):
+        with use_db(str(db_path), WorkDB.Mode.open) as db:
+            pending = sum(1 for _ in db.pending_work_items)
+        summary = summarise(db_path, work)
+        done = summary["killed"] + summary["survived"]
+        rate = f"{100 * summary['kill_rate']:.1f} %" if done else "n/a"
+        print(f"{db_path.stem}: killed {summary['killed']} / {done} = {rate}, {pending} pending")
+        for s in summary["survivors"]:
+            changed = [
+                line
+                for line in s["diff"].splitlines()
+                if line[:1] in "+-" and not line.startswith(("+++", "---"))
+            ]
+            print(f"  line {s['line']} {s['operator']}: " + " | ".join(changed))
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("targets", nargs="*", help=f"some of {', '.join(TARGETS)}")
@@ -349,7 +370,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=0, help="seed of --sample")
     parser.add_argument("--rev", help="mutate this commit's tree instead of the checkout")
     parser.add_argument("--list", action="store_true", help="print the targets and exit")
+    parser.add_argument(
+        "--report",
+        action="store_true",
+        help="summarise the sessions in --work (finished or not: the mutants done so far)",
+    )
     args = parser.parse_args(argv)
+    if args.report:
+        return report(args.work)
     if args.list:
         for name, spec in TARGETS.items():
             print(f"{name:24s} {spec['module']:45s} {' '.join(spec['tests'])}")

@@ -160,3 +160,21 @@ def test_unobservable_pair_is_detected():
     A = np.array([[-1.0, 0.0], [0.0, -2.0]])
     assert not an.is_observable(A, np.array([[1.0, 0.0]]))  # e_2 never reaches y
     assert an.is_observable(A + np.array([[0.0, 1.0], [0.0, 0.0]]), np.array([[1.0, 0.0]]))
+
+
+@pytest.mark.parametrize("disc", [0.5, -0.5, 1e-3])
+def test_eigenvalues_near_critical_damping(disc):
+    # K²/4 − L within 1 of 0 (either sign): the branch between real and complex roots.
+    L = 100.0
+    K = 2.0 * math.sqrt(L + disc)
+    roots = np.sort_complex(np.roots([1.0, K, L]).astype(complex))
+    np.testing.assert_allclose(an.error_system_eigenvalues(K, L), roots, rtol=1e-12)
+    assert an.spectral_abscissa(K, L) == pytest.approx(-roots.real.max(), rel=1e-12)
+
+
+def test_tradeoff_curve_defaults_and_keywords():
+    # The default grid is 60 points of δ/α in [0.01, 0.99]; K, L may be given by name.
+    deltas, M = an.exponential_bound_tradeoff(K=72.0, L=1296.0)
+    assert deltas.shape == M.shape == (60,)
+    np.testing.assert_allclose(deltas / 36.0, np.linspace(0.01, 0.99, 60), rtol=1e-14)
+    assert np.all(np.diff(M) > 0)  # a faster guaranteed decay costs a larger M
