@@ -367,3 +367,42 @@ def test_empty_hold_stats_raise_instead_of_dividing_by_zero():
     for measure in ("duration", "reversal_rate", "slip_rate", "max_peak_to_peak"):
         with pytest.raises(ValueError, match="no hold window"):
             getattr(empty, measure)
+
+
+# --- the thresholds table: the same measures, a threshold moved across them -------------
+
+
+@pytest.mark.parametrize(
+    ("thresholds", "verdict"),
+    [
+        ({}, SUPPORTED),  # the defaults: ITAE ×3 > 2, 5 reversals/s ≥ 2
+        ({"itae_ratio": 3.5}, NOT_SUPPORTED),  # ×3 is not > 3.5
+        ({"itae_ratio": 2.9}, SUPPORTED),  # ×3 > 2.9
+        ({"reversal_rate": 5.5}, NOT_SUPPORTED),  # 5/s < 5.5/s
+        ({"reversal_rate": 4.5}, SUPPORTED),  # 5/s ≥ 4.5/s
+    ],
+)
+def test_a_verdict_flips_where_its_threshold_crosses_the_measure(thresholds, verdict):
+    rep = reproduction({("coulomb-62.8", "fixed"): result(itae=3.0)})
+    m = measures(steady={("coulomb-62.8", "fixed"): holds(reversals=20)})  # 20 / 4 s = 5/s
+    claim = claims._coulomb_fixed(rep, m, thresholds)
+    assert claim.verdict == verdict
+    # The criterion sentence is written from the thresholds used.
+    used = {**claims.THRESHOLDS["coulomb-fixed-degrades"], **thresholds}
+    assert f"more than {used['itae_ratio']:g} ×" in claim.criterion
+
+
+def test_growing_error_flips_with_its_rise_threshold():
+    key = ("coulomb-62.8", "none")
+    m = measures(growth={key: holds(abs_error_start=1e-3, abs_error_max=2e-3, abs_error_end=2e-3)})
+    assert claims._growing_error(reproduction(), m).verdict == SUPPORTED  # ×2 ≥ 1.2
+    assert claims._growing_error(reproduction(), m, {"rise": 2.5}).verdict == NOT_SUPPORTED
+
+
+def test_every_claim_has_an_entry_in_the_table_and_unknown_names_are_refused():
+    keys = list(claims.THRESHOLDS)
+    assert len(keys) == 11 and len(set(keys)) == 11
+    with pytest.raises(ValueError, match="no threshold"):
+        claims._coulomb_fixed(reproduction(), measures(), {"itae": 2.0})
+    with pytest.raises(ValueError, match="no claim"):
+        claims.evaluate_claims(reproduction(), measures(), thresholds={"no-such-claim": {}})

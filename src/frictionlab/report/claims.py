@@ -19,17 +19,20 @@ a non-finite or missing measure (NaN ITAE, NaN overshoot), a zero where a ratio 
 a denominator. Each raises :class:`ValueError` naming the claim, the case, the mode and
 the measure, so that a broken run cannot read as "supported" (nor as "not supported").
 
-Over 500 lines: eleven claims, each a criterion, its thresholds and an evidence sentence
-generated from the numbers; one function per claim, in the paper's order, so that a
-reader reviews them in one place. Issue 11 asks for a declarative table of claim
-specifications (criterion, thresholds, evidence template) instead; that rewrite is
-still open (``docs/testing.md``, "Open").
+Over 500 lines: eleven claims in one place, so that a reader reviews them together.
+Their thresholds are one declarative table (:data:`THRESHOLDS`, which
+``evaluate_claims(thresholds=...)`` overrides); each claim's function turns the measures
+and its thresholds into the verdict, the criterion sentence and the evidence sentence.
+(A fully declarative specification with evidence templates, as issue 11 sketches, is
+not done: the evidence sentences branch on the numbers too much for a template.)
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
+from types import MappingProxyType
 
 import numpy as np
 from scipy.stats import spearmanr
@@ -41,6 +44,7 @@ from frictionlab.report.traces import HoldStats, hold_stats, reversal_overshoot_
 __all__ = [
     "INITIAL_OVERSHOOT_MIN",
     "STEADY_SKIP",
+    "THRESHOLDS",
     "TRANSIENT_SKIP",
     "VELOCITY_THRESHOLD",
     "Claim",
@@ -56,6 +60,59 @@ VELOCITY_THRESHOLD = 0.01
 SUPPORTED = "supported"
 PARTLY = "partly supported"
 NOT_SUPPORTED = "not supported"
+
+#: An initial position overshoot counts when the first step's exceeds this, percent.
+INITIAL_OVERSHOOT_MIN = 1.0
+
+#: Every claim's thresholds in one table (chosen before looking at verdicts): the numbers
+#: its criterion compares against, named. The criterion sentence of each claim is written
+#: from them, and ``evaluate_claims(..., thresholds={claim: {name: value}})`` decides with
+#: others (a test moves one across the measured value and sees the verdict flip).
+THRESHOLDS: Mapping[str, Mapping[str, float]] = MappingProxyType(
+    {
+        # max|e| / |e| at the window's start, and |e| at the end / max|e|, every hold; the
+        # relative change of the growth at dt/2 above which it is called numerical.
+        "coulomb-growing-error": {"rise": 1.2, "kept": 0.95, "dt_dependence": 0.1},
+        # ITAE fixed / ITAE none, and velocity reversals per second in the holds.
+        "coulomb-fixed-degrades": {"itae_ratio": 2.0, "reversal_rate": 2.0},
+        # Mean hold |e| adaptive / none; |final â_c − Fc/J| / (Fc/J); first-step overshoot %.
+        "coulomb-adaptive-eliminates": {
+            "error_ratio": 0.01,
+            "final_relative_error": 1e-3,
+            "initial_overshoot_percent": INITIAL_OVERSHOOT_MIN,
+        },
+        # Spearman rank correlation of theory against simulation, settling and overshoot.
+        "design-trends": {"rank_correlation": 0.5},
+        # Reversals/s in every hold; fixed/none reversal rates; fixed/adaptive peak-to-peak.
+        "lugre-fixed-chatters": {"reversal_rate": 2.0, "rate_ratio": 2.0, "peak_ratio": 10.0},
+        # Slips in every hold; error peak-to-peak as a fraction of the reference amplitude.
+        "lugre-hunting": {"slips": 2.0, "peak_fraction": 0.1},
+        "adaptive-best": {},  # a ranking: the adaptive observer's ITAE is the lowest
+        # Hold peak-to-peak at 220 / at 62.8, no compensation.
+        "hunting-fades": {"peak_ratio": 0.5},
+        "fixed-220-deteriorates": {},  # a comparison: fixed worse than none in each metric
+        # Improvement ITAE(none)/ITAE(adaptive) at 220 over that at 62.8.
+        "observer-redundant-220": {"improvement_ratio": 0.5},
+        "overshoot-220": {},  # a comparison: lower at 220 than at 62.8 in every mode
+    }
+)
+
+
+def _times(x: float) -> str:
+    """``x`` as a multiple in words: "half of" for 0.5, else "0.3 ×"."""
+    return "half of" if x == 0.5 else f"{x:g} ×"
+
+
+def _thresholds(claim: str, overrides: Mapping[str, float] | None) -> dict[str, float]:
+    """``THRESHOLDS[claim]`` with ``overrides``; an unknown name is an error."""
+    values = dict(THRESHOLDS[claim])
+    unknown = set(overrides or {}) - set(values)
+    if unknown:
+        raise ParameterError(
+            f"claim {claim!r} has no threshold {sorted(unknown)}; it has {sorted(values)}"
+        )
+    values.update(overrides or {})
+    return values
 
 
 @dataclass(frozen=True)
@@ -198,8 +255,9 @@ def _span(values: list, fmt=str) -> str:
     return lo if lo == hi else f"{lo}–{hi}"
 
 
-def _growing_error(rep: Reproduction, m: TraceMeasures) -> Claim:
+def _growing_error(rep: Reproduction, m: TraceMeasures, thresholds=None) -> Claim:
     name = "coulomb-growing-error"
+    t = _thresholds(name, thresholds)
     key = ("coulomb-62.8", "none")
     g = _holds(name, m.growth, key, "hold growth measures")
     rise = [
@@ -210,8 +268,8 @@ def _growing_error(rep: Reproduction, m: TraceMeasures) -> Claim:
         end / hi if hi > 0 else 0.0
         for end, hi in zip(g.abs_error_end, g.abs_error_max, strict=True)
     ]
-    grows = all(x >= 1.2 for x in rise)
-    until_reversal = all(x >= 0.95 for x in kept)
+    grows = all(x >= t["rise"] for x in rise)
+    until_reversal = all(x >= t["kept"] for x in kept)
     numbers: dict = {
         "abs_error_start_rad": g.abs_error_start,
         "abs_error_max_rad": g.abs_error_max,
@@ -238,7 +296,7 @@ def _growing_error(rep: Reproduction, m: TraceMeasures) -> Claim:
             f" At dt/2 the mean growth is {_mrad(growth_half)} against {_mrad(growth)} "
             f"({change * 100:+.0f} %)"
         )
-        if abs(change) > 0.1:
+        if abs(change) > t["dt_dependence"]:
             text += (
                 ": the growth depends on the step, so part of it is numerical — the pure "
                 "Coulomb plant has sgn(0) = 0 and no stick model, so where it should stick "
@@ -256,8 +314,9 @@ def _growing_error(rep: Reproduction, m: TraceMeasures) -> Claim:
         ),
         criterion=(
             f"Coulomb plant, no compensation, every hold from {TRANSIENT_SKIP:g} s after the jump: "
-            "the error grows (max |e| ≥ 1.2 × |e| at the window's start) and keeps growing "
-            "until the direction change (|e| at the end ≥ 95 % of the hold's max |e|). "
+            f"the error grows (max |e| ≥ {t['rise']:g} × |e| at the window's start) and keeps "
+            f"growing until the direction change (|e| at the end ≥ {t['kept'] * 100:g} % of the "
+            "hold's max |e|). "
             "Both: supported; growth only: partly supported."
         ),
         verdict=verdict,
@@ -266,13 +325,14 @@ def _growing_error(rep: Reproduction, m: TraceMeasures) -> Claim:
     )
 
 
-def _coulomb_fixed(rep: Reproduction, m: TraceMeasures) -> Claim:
+def _coulomb_fixed(rep: Reproduction, m: TraceMeasures, thresholds=None) -> Claim:
     name = "coulomb-fixed-degrades"
+    t = _thresholds(name, thresholds)
     case = "coulomb-62.8"
     none, fixed = _itae_of(name, rep, case, "none"), _itae_of(name, rep, case, "fixed")
     s_fixed = _holds(name, m.steady, (case, "fixed"), "hold measures")
     s_none = _holds(name, m.steady, (case, "none"), "hold measures")
-    ok = fixed > 2 * none and s_fixed.reversal_rate >= 2.0
+    ok = fixed > t["itae_ratio"] * none and s_fixed.reversal_rate >= t["reversal_rate"]
     return Claim(
         key=name,
         figure="Figure 2",
@@ -281,8 +341,9 @@ def _coulomb_fixed(rep: Reproduction, m: TraceMeasures) -> Claim:
             "drastically (section 4, on Figure 2)."
         ),
         criterion=(
-            "ITAE with fixed compensation more than twice the ITAE without compensation, and a "
-            "sustained oscillation in the holds (≥ 2 velocity reversals per second beyond ±ws)."
+            f"ITAE with fixed compensation more than {t['itae_ratio']:g} × the ITAE without "
+            f"compensation, and a sustained oscillation in the holds (≥ {t['reversal_rate']:g} "
+            "velocity reversals per second beyond ±ws)."
         ),
         verdict=SUPPORTED if ok else NOT_SUPPORTED,
         evidence=(
@@ -300,12 +361,9 @@ def _coulomb_fixed(rep: Reproduction, m: TraceMeasures) -> Claim:
     )
 
 
-#: An initial position overshoot counts when the first step's exceeds this, percent.
-INITIAL_OVERSHOOT_MIN = 1.0
-
-
-def _coulomb_adaptive(rep: Reproduction, m: TraceMeasures) -> Claim:
+def _coulomb_adaptive(rep: Reproduction, m: TraceMeasures, thresholds=None) -> Claim:
     name = "coulomb-adaptive-eliminates"
+    t = _thresholds(name, thresholds)
     key = ("coulomb-62.8", "adaptive")
     s_ad = _holds(name, m.steady, key, "hold measures")
     s_none = _holds(name, m.steady, ("coulomb-62.8", "none"), "hold measures")
@@ -317,9 +375,9 @@ def _coulomb_adaptive(rep: Reproduction, m: TraceMeasures) -> Claim:
         name, "coulomb-62.8 none mean hold |e|", s_none.mean_abs_error, positive=True
     )
     ratio = s_ad.mean_abs_error / none_error
-    eliminated = ratio < 0.01 and rel < 1e-3
+    eliminated = ratio < t["error_ratio"] and rel < t["final_relative_error"]
     first, *later = _overshoots(name, m, key)
-    initial = first >= INITIAL_OVERSHOOT_MIN and first > max(later)
+    initial = first >= t["initial_overshoot_percent"] and first > max(later)
     verdict = SUPPORTED if eliminated and initial else PARTLY if eliminated else NOT_SUPPORTED
     po = res.metrics.a_c_hat_overshoot_percent
     po_text = "not measured" if po is None else f"{_finite(name, 'â_c overshoot', po):.3g} %"
@@ -331,10 +389,11 @@ def _coulomb_adaptive(rep: Reproduction, m: TraceMeasures) -> Claim:
             "is an overshoot initially (section 4, on Figure 2)."
         ),
         criterion=(
-            f"Mean |e| in the holds (from {STEADY_SKIP:g} s after each jump) below 1 % of the "
-            "uncompensated run's, and the final â_c within 0.1 % of Fc/J (the error is "
-            "eliminated); the initial overshoot is the position overshoot at the first step, "
-            f"≥ {INITIAL_OVERSHOOT_MIN:g} % of the step and larger than at every later "
+            f"Mean |e| in the holds (from {STEADY_SKIP:g} s after each jump) below "
+            f"{t['error_ratio'] * 100:g} % of the uncompensated run's, and the final â_c within "
+            f"{t['final_relative_error'] * 100:g} % of Fc/J (the error is eliminated); the "
+            "initial overshoot is the position overshoot at the first step, "
+            f"≥ {t['initial_overshoot_percent']:g} % of the step and larger than at every later "
             "reversal. Both: supported; elimination only: partly supported."
         ),
         verdict=verdict,
@@ -356,8 +415,10 @@ def _coulomb_adaptive(rep: Reproduction, m: TraceMeasures) -> Claim:
     )
 
 
-def _design_trends(rep: Reproduction) -> Claim:
+def _design_trends(rep: Reproduction, thresholds=None) -> Claim:
     name = "design-trends"
+    t = _thresholds(name, thresholds)
+    criterion = _DESIGN_CRITERION.format(**t)
     ts = [
         _finite(name, f"design {i} theoretical Ts", d.settling_time)
         for i, (d, _) in enumerate(rep.designs)
@@ -380,21 +441,21 @@ def _design_trends(rep: Reproduction) -> Claim:
             key=name,
             figure="Figure 3",
             paper=_DESIGN_PAPER,
-            criterion=_DESIGN_CRITERION,
+            criterion=criterion,
             verdict=NOT_SUPPORTED,
             evidence=f"Only {len(settled)} of {len(ts)} designs settle within the horizon.",
             numbers=numbers,
         )
     rho_ts = _finite(name, "Spearman ρ (Ts)", float(spearmanr(ts, ts_sim)[0]))
     rho_po = _finite(name, "Spearman ρ (PO)", float(spearmanr(po, po_sim)[0]))
-    ok = rho_ts >= 0.5 and rho_po >= 0.5
+    ok = rho_ts >= t["rank_correlation"] and rho_po >= t["rank_correlation"]
     ratios = [b / a for a, b in zip(ts, ts_sim, strict=True)]
     numbers.update({"spearman_settling": rho_ts, "spearman_overshoot": rho_po})
     return Claim(
         key=name,
         figure="Figure 3",
         paper=_DESIGN_PAPER,
-        criterion=_DESIGN_CRITERION,
+        criterion=criterion,
         verdict=SUPPORTED if ok else NOT_SUPPORTED,
         evidence=(
             f"{len(settled)} of {len(ts)} designs settle; rank correlation {rho_ts:.2f} for "
@@ -417,20 +478,22 @@ _DESIGN_PAPER = (
 )
 _DESIGN_CRITERION = (
     "Every design settles within the horizon, and the Spearman rank correlation between "
-    "theoretical and simulated values is ≥ 0.5 for the settling time and for the overshoot."
+    "theoretical and simulated values is ≥ {rank_correlation:g} for the settling time and for "
+    "the overshoot."
 )
 
 
-def _lugre_chattering(rep: Reproduction, m: TraceMeasures) -> Claim:
+def _lugre_chattering(rep: Reproduction, m: TraceMeasures, thresholds=None) -> Claim:
     name = "lugre-fixed-chatters"
+    t = _thresholds(name, thresholds)
     case = "lugre-62.8"
     fixed, ad, none = (
         _holds(name, m.steady, (case, k), "hold measures") for k in ("fixed", "adaptive", "none")
     )
     every_hold = min(n / (b - a) for n, (a, b) in zip(fixed.reversals, fixed.windows, strict=True))
-    sustained = every_hold >= 2.0
-    bigger = fixed.max_peak_to_peak >= 10 * ad.max_peak_to_peak
-    faster = fixed.reversal_rate >= 2 * none.reversal_rate
+    sustained = every_hold >= t["reversal_rate"]
+    bigger = fixed.max_peak_to_peak >= t["peak_ratio"] * ad.max_peak_to_peak
+    faster = fixed.reversal_rate >= t["rate_ratio"] * none.reversal_rate
     ok = sustained and bigger and faster
     return Claim(
         key=name,
@@ -441,8 +504,9 @@ def _lugre_chattering(rep: Reproduction, m: TraceMeasures) -> Claim:
         ),
         criterion=(
             f"In every hold (from {STEADY_SKIP:g} s after the jump) the velocity reverses at "
-            "≥ 2 per second beyond ±ws (a sustained oscillation), at least twice as often as "
-            "without compensation, and the error's peak-to-peak is ≥ 10 × the adaptive run's."
+            f"≥ {t['reversal_rate']:g} per second beyond ±ws (a sustained oscillation), at least "
+            f"{t['rate_ratio']:g} × as often as without compensation, and the error's "
+            f"peak-to-peak is ≥ {t['peak_ratio']:g} × the adaptive run's."
         ),
         verdict=SUPPORTED if ok else NOT_SUPPORTED,
         evidence=(
@@ -471,12 +535,13 @@ def _reference(rep: Reproduction, claim: str):
     return ref
 
 
-def _hunting(rep: Reproduction, m: TraceMeasures) -> Claim:
+def _hunting(rep: Reproduction, m: TraceMeasures, thresholds=None) -> Claim:
     name = "lugre-hunting"
+    t = _thresholds(name, thresholds)
     s = _holds(name, m.steady, ("lugre-62.8", "none"), "hold measures")
     ad = _holds(name, m.steady, ("lugre-62.8", "adaptive"), "hold measures")
     amplitude = _reference(rep, name).amplitude
-    ok = min(s.slips) >= 2 and min(s.error_peak_to_peak) >= 0.1 * amplitude
+    ok = min(s.slips) >= t["slips"] and min(s.error_peak_to_peak) >= t["peak_fraction"] * amplitude
     return Claim(
         key=name,
         figure="Figure 4",
@@ -486,8 +551,8 @@ def _hunting(rep: Reproduction, m: TraceMeasures) -> Claim:
         ),
         criterion=(
             f"No compensation, ωn = 62.8 rad/s: in every hold (from {STEADY_SKIP:g} s after the "
-            "jump) at least 2 slips (|w| rising above ws) and an error peak-to-peak of at least "
-            "10 % of the reference amplitude."
+            f"jump) at least {t['slips']:g} slips (|w| rising above ws) and an error peak-to-peak "
+            f"of at least {t['peak_fraction'] * 100:g} % of the reference amplitude."
         ),
         verdict=SUPPORTED if ok else NOT_SUPPORTED,
         evidence=(
@@ -504,8 +569,9 @@ def _hunting(rep: Reproduction, m: TraceMeasures) -> Claim:
     )
 
 
-def _best_tracking(rep: Reproduction) -> Claim:
+def _best_tracking(rep: Reproduction, thresholds=None) -> Claim:
     name = "adaptive-best"
+    _thresholds(name, thresholds)
     lines, ok, numbers = [], True, {}
     for case in CASES:
         itae = {mode: _itae_of(name, rep, case, mode) for mode in ("none", "fixed", "adaptive")}
@@ -549,13 +615,14 @@ def _compare(a: float, b: float, *, more: str, less: str, same: str, tol: float)
     return same
 
 
-def _hunting_fades(rep: Reproduction, m: TraceMeasures) -> Claim:
+def _hunting_fades(rep: Reproduction, m: TraceMeasures, thresholds=None) -> Claim:
     name = "hunting-fades"
+    t = _thresholds(name, thresholds)
     low = _holds(name, m.steady, ("lugre-62.8", "none"), "hold measures")
     high = _holds(name, m.steady, ("lugre-220", "none"), "hold measures")
     base = _finite(name, "lugre-62.8 none hold peak-to-peak", low.max_peak_to_peak, positive=True)
     ratio = high.max_peak_to_peak / base
-    diminishes = ratio < 0.5
+    diminishes = ratio < t["peak_ratio"]
     gone = high.slip_rate == 0
     verdict = SUPPORTED if diminishes and gone else PARTLY if diminishes else NOT_SUPPORTED
     size = (
@@ -584,9 +651,9 @@ def _hunting_fades(rep: Reproduction, m: TraceMeasures) -> Claim:
             "controller bandwidth increases to ωn = 220 rad/s (section 4, on Figure 5)."
         ),
         criterion=(
-            "No compensation: the hold error's peak-to-peak at ωn = 220 is below half of that "
-            "at 62.8 (diminishes), and no slips remain (gone). Both: supported; smaller "
-            "amplitude only: partly supported."
+            f"No compensation: the hold error's peak-to-peak at ωn = 220 is below "
+            f"{_times(t['peak_ratio'])} that at 62.8 (diminishes), and no slips remain "
+            "(gone). Both: supported; smaller amplitude only: partly supported."
         ),
         verdict=verdict,
         evidence=(
@@ -603,8 +670,9 @@ def _hunting_fades(rep: Reproduction, m: TraceMeasures) -> Claim:
     )
 
 
-def _fixed_220(rep: Reproduction, m: TraceMeasures) -> Claim:
+def _fixed_220(rep: Reproduction, m: TraceMeasures, thresholds=None) -> Claim:
     name = "fixed-220-deteriorates"
+    _thresholds(name, thresholds)
     case = "lugre-220"
     r_none, r_fixed = rep.results[(case, "none")].metrics, rep.results[(case, "fixed")].metrics
     values = {
@@ -664,16 +732,20 @@ def _fixed_220(rep: Reproduction, m: TraceMeasures) -> Claim:
     )
 
 
-def _redundant_220(rep: Reproduction) -> Claim:
+def _redundant_220(rep: Reproduction, thresholds=None) -> Claim:
     name = "observer-redundant-220"
+    t = _thresholds(name, thresholds)
     cases = ("lugre-62.8", "lugre-220")
     gain = {c: _itae_of(name, rep, c, "none") / _itae_of(name, rep, c, "adaptive") for c in cases}
     rms = {
         c: _finite(name, f"{c} none RMS", rep.results[(c, "none")].metrics.rms_error) for c in cases
     }
-    ok = gain["lugre-220"] < 0.5 * gain["lugre-62.8"]
+    ok = gain["lugre-220"] < t["improvement_ratio"] * gain["lugre-62.8"]
     if ok:
-        factor = "so the observer's improvement at 220 is less than half of that at 62.8"
+        factor = (
+            f"so the observer's improvement at 220 is less than {_times(t['improvement_ratio'])} "
+            "that at 62.8"
+        )
     else:
         factor = "but the observer still improves the ITAE " + _compare(
             gain["lugre-220"],
@@ -692,7 +764,7 @@ def _redundant_220(rep: Reproduction) -> Claim:
         ),
         criterion=(
             "The adaptive observer's improvement ratio ITAE(none)/ITAE(adaptive) at ωn = 220 is "
-            "less than half of that at 62.8."
+            f"less than {_times(t['improvement_ratio'])} that at 62.8."
         ),
         verdict=SUPPORTED if ok else NOT_SUPPORTED,
         evidence=(
@@ -704,8 +776,9 @@ def _redundant_220(rep: Reproduction) -> Claim:
     )
 
 
-def _overshoot_220(rep: Reproduction, m: TraceMeasures) -> Claim:
+def _overshoot_220(rep: Reproduction, m: TraceMeasures, thresholds=None) -> Claim:
     name = "overshoot-220"
+    _thresholds(name, thresholds)
     jump = 2 * _reference(rep, name).amplitude
     rows, lower, numbers = [], [], {}
     for mode in ("none", "fixed", "adaptive"):
@@ -737,19 +810,49 @@ def _overshoot_220(rep: Reproduction, m: TraceMeasures) -> Claim:
     )
 
 
-def evaluate_claims(rep: Reproduction, measures: TraceMeasures | None = None) -> list[Claim]:
-    """Check every claim of section 4 on the runs of ``rep``, in the paper's order."""
+def evaluate_claims(
+    rep: Reproduction,
+    measures: TraceMeasures | None = None,
+    *,
+    thresholds: Mapping[str, Mapping[str, float]] | None = None,
+) -> list[Claim]:
+    """Check every claim of section 4 on the runs of ``rep``, in the paper's order.
+
+    Parameters
+    ----------
+    rep : Reproduction
+        The runs.
+    measures : TraceMeasures, optional
+        Their hold-window measures (computed when not given).
+    thresholds : mapping, optional
+        ``{claim key: {threshold name: value}}`` replacing entries of
+        :data:`THRESHOLDS`; an unknown claim or threshold name is a ``ParameterError``.
+
+    Returns
+    -------
+    list of Claim
+        One per entry of :data:`THRESHOLDS`, in that (the paper's) order.
+
+    References
+    ----------
+    Paper, section 4; ``docs/reproduction.md``.
+    """
     m = measures if measures is not None else measure_traces(rep)
-    return [
-        _growing_error(rep, m),
-        _coulomb_fixed(rep, m),
-        _coulomb_adaptive(rep, m),
-        _design_trends(rep),
-        _lugre_chattering(rep, m),
-        _hunting(rep, m),
-        _best_tracking(rep),
-        _hunting_fades(rep, m),
-        _fixed_220(rep, m),
-        _redundant_220(rep),
-        _overshoot_220(rep, m),
-    ]
+    given = dict(thresholds or {})
+    unknown = set(given) - set(THRESHOLDS)
+    if unknown:
+        raise ParameterError(f"no claim {sorted(unknown)}; the claims are {list(THRESHOLDS)}")
+    evaluators = {
+        "coulomb-growing-error": lambda t: _growing_error(rep, m, t),
+        "coulomb-fixed-degrades": lambda t: _coulomb_fixed(rep, m, t),
+        "coulomb-adaptive-eliminates": lambda t: _coulomb_adaptive(rep, m, t),
+        "design-trends": lambda t: _design_trends(rep, t),
+        "lugre-fixed-chatters": lambda t: _lugre_chattering(rep, m, t),
+        "lugre-hunting": lambda t: _hunting(rep, m, t),
+        "adaptive-best": lambda t: _best_tracking(rep, t),
+        "hunting-fades": lambda t: _hunting_fades(rep, m, t),
+        "fixed-220-deteriorates": lambda t: _fixed_220(rep, m, t),
+        "observer-redundant-220": lambda t: _redundant_220(rep, t),
+        "overshoot-220": lambda t: _overshoot_220(rep, m, t),
+    }
+    return [evaluators[key](given.get(key)) for key in THRESHOLDS]
