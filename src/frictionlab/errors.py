@@ -15,9 +15,13 @@ Every error the package raises on purpose derives from :class:`FrictionLabError`
     └── BatchError (also a RuntimeError)         one scenario of a batch failed
 
 The second base keeps ``except ValueError`` and ``except RuntimeError`` of older code
-working. The command line maps the family to exit codes in one place
-(``frictionlab.cli._errors``): 1 for a failed simulation (``SimulationError``,
-``BatchError``), 2 for every other ``FrictionLabError`` (bad input).
+working. An output folder that may not be replaced is refused with the ``OSError`` the
+file system would give (``NotADirectoryError``, ``FileExistsError``, ``PermissionError``),
+so that ``except OSError`` handles every file problem in one place.
+
+The command line maps the family to exit codes in one place (``frictionlab.cli._errors``):
+1 for a failed simulation (``SimulationError``, ``BatchError``), 2 for every other
+``FrictionLabError`` (bad input) and for a refused output folder.
 
 Examples
 --------

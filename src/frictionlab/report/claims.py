@@ -197,8 +197,8 @@ def measure_traces(rep: Reproduction) -> TraceMeasures:
     )
 
 
-def _undecidable(claim: str, what: str, detail: str) -> ValueError:
-    return ValueError(f"claim {claim!r} cannot be decided: {what} {detail}")
+def _undecidable(claim: str, what: str, detail: str) -> ParameterError:
+    return ParameterError(f"claim {claim!r} cannot be decided: {what} {detail}")
 
 
 def _finite(claim: str, what: str, value: float | None, *, positive: bool = False) -> float:

@@ -1,0 +1,153 @@
+"""One error family: everything the package raises on purpose is a FrictionLabError."""
+
+import ast
+import builtins
+import importlib
+import inspect
+import pkgutil
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+import frictionlab as fl
+from frictionlab.cli import app
+from frictionlab.cli._errors import EXIT_BAD_INPUT, EXIT_FAILED_RUN, exit_code
+from frictionlab.errors import FrictionLabError
+
+PACKAGE = Path(fl.__file__).parent
+BUILTIN_ERRORS = {
+    name
+    for name, obj in vars(builtins).items()
+    if inspect.isclass(obj) and issubclass(obj, Exception)
+}
+# (module, line content) of builtin errors that stay, each with its reason.
+ALLOWED = {
+    # io/results.py and sim/result.py belong to the issue-10 branch, which rewrites them;
+    # the coordinator converts these at its merge.
+    ("io/results.py", "ValueError"): "issue-10 branch",
+    ("sim/result.py", "TypeError"): "issue-10 branch",
+    # An unknown block type of the report renderer: a programming error, unreachable
+    # from any input (the blocks are built by the package itself).
+    ("report/render.py", "TypeError"): "internal invariant",
+    ("cli/analysis.py", "AssertionError"): "unreachable line after a raising call",
+}
+# A refused output folder is an OSError like the os module's own (NotADirectoryError,
+# FileExistsError, PermissionError), so `except OSError` handles every file problem in
+# one place; the CLI maps OSError to exit code 2 too (frictionlab.errors says so).
+OS_ERRORS = {name for name in BUILTIN_ERRORS if issubclass(getattr(builtins, name), OSError)}
+VALIDATORS = {"model_validator", "field_validator"}
+
+
+def _modules():
+    for info in pkgutil.walk_packages([str(PACKAGE)], prefix="frictionlab."):
+        if not info.name.endswith("__main__"):  # runs the CLI when imported
+            yield importlib.import_module(info.name)
+
+
+def test_every_exception_class_of_the_package_is_in_the_family():
+    outside = []
+    for module in _modules():
+        for name, obj in vars(module).items():
+            if (
+                inspect.isclass(obj)
+                and issubclass(obj, BaseException)
+                and obj.__module__ == module.__name__
+                and not issubclass(obj, FrictionLabError)
+                # _params._FieldError is raised inside a pydantic validator and turned into
+                # a ParameterError by Params.__init__; it never reaches a caller.
+                and obj.__qualname__ != "_FieldError"
+            ):
+                outside.append(f"{module.__name__}.{name}")
+    assert outside == []
+
+
+def _decorator_names(node):
+    for d in node.decorator_list:
+        target = d.func if isinstance(d, ast.Call) else d
+        yield target.attr if isinstance(target, ast.Attribute) else getattr(target, "id", "")
+
+
+def _builtin_errors_raised(path: Path):
+    """(exception name, line) of every builtin exception built outside a validator."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    found = []
+
+    def visit(node, in_validator):
+        if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+            in_validator = in_validator or bool(VALIDATORS & set(_decorator_names(node)))
+        if (
+            not in_validator
+            and isinstance(node, ast.Call)
+            and isinstance(node.func, ast.Name)
+            and node.func.id in BUILTIN_ERRORS
+        ):
+            found.append((node.func.id, node.lineno))
+        for child in ast.iter_child_nodes(node):
+            visit(child, in_validator)
+
+    visit(tree, False)
+    return found
+
+
+def test_no_bare_builtin_error_outside_validators():
+    bare = []
+    for path in sorted(PACKAGE.rglob("*.py")):
+        rel = path.relative_to(PACKAGE).as_posix()
+        for name, line in _builtin_errors_raised(path):
+            if (rel, name) not in ALLOWED and name not in OS_ERRORS:
+                bare.append(f"{rel}:{line} {name}")
+    assert bare == []
+
+
+def test_the_documented_errors_are_in_the_family():
+    for cls in (
+        fl.ParameterError,
+        fl.DesignSpecificationError,
+        fl.VelocityLogError,
+        fl.SimulationError,
+        fl.BatchError,
+        fl.UnknownNameError,
+    ):
+        assert issubclass(cls, FrictionLabError), cls
+    # The second bases keep older `except` clauses working.
+    assert issubclass(fl.ParameterError, ValueError)
+    assert issubclass(fl.VelocityLogError, ValueError)
+    assert issubclass(fl.SimulationError, RuntimeError)
+    assert issubclass(fl.BatchError, RuntimeError)
+    assert issubclass(fl.UnknownNameError, KeyError)
+
+
+def test_one_except_clause_catches_bad_input_of_every_kind():
+    for bad in (
+        lambda: fl.Plant(J=-1.0),  # a parameter
+        lambda: fl.analysis.dwell_time_bound(0.5, 1.0),  # (32), once a bare ValueError
+        lambda: fl.design_from_damping(-1.0, 10.0),  # a design
+        lambda: fl.get_scenario("no-such-scenario"),  # a name
+        lambda: fl.analysis.read_velocity_log(Path("/nonexistent/log.csv")),  # a log
+        lambda: fl.sim.settling_time([0.0], [1.0], 1.0),  # a trace too short
+    ):
+        with pytest.raises(FrictionLabError):
+            bad()
+
+
+def test_unknown_name_reads_as_a_sentence():
+    with pytest.raises(fl.UnknownNameError) as info:
+        fl.get_scenario("paper-lugre")
+    assert str(info.value).startswith("unknown scenario 'paper-lugre'; known: ")
+
+
+def test_exit_codes_are_decided_in_one_place():
+    assert exit_code(fl.SimulationError("x")) == EXIT_FAILED_RUN == 1
+    assert exit_code(fl.BatchError("s", "x")) == EXIT_FAILED_RUN
+    for exc in (fl.ParameterError("x"), fl.UnknownNameError("x"), fl.VelocityLogError("x")):
+        assert exit_code(exc) == EXIT_BAD_INPUT == 2
+
+
+def test_cli_exits_2_on_bad_input():
+    runner = CliRunner()
+    result = runner.invoke(app, ["simulate", "--scenario", "no-such-scenario", "--out", "x"])
+    assert result.exit_code == 2
+    assert "unknown scenario 'no-such-scenario'" in result.output
+    result = runner.invoke(app, ["design", "--zeta", "-1", "--wn", "10"])
+    assert result.exit_code == 2
