@@ -178,3 +178,11 @@ def test_tradeoff_curve_defaults_and_keywords():
     assert deltas.shape == M.shape == (60,)
     np.testing.assert_allclose(deltas / 36.0, np.linspace(0.01, 0.99, 60), rtol=1e-14)
     assert np.all(np.diff(M) > 0)  # a faster guaranteed decay costs a larger M
+
+
+def test_stability_analysis_is_immutable():
+    import dataclasses
+
+    result = an.analyse_stability(72.0, 1296.0)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        result.M = 1.0

@@ -324,3 +324,36 @@ def test_friedland_park_error_obeys_59_and_converges_to_fc_over_j(mu):
     # e^{-k t} at least (|w| >= 1 here for mu = 1.5): below 1e-4 of e(0) by t = 0.3 s.
     assert abs(e[-1]) < 1e-4 * e[0]
     assert result.metrics.final_a_c_hat == pytest.approx(target, rel=1e-4)
+
+
+def test_metrics_of_a_step_error_count_the_jump_on_its_step_boundary():
+    # e = r: 0 before t_s, A after (zero gains, no pre-filter); t_s on the step grid, so
+    # the jump falls on a step boundary and each step holds one value (the reference is
+    # held over a step at its midpoint): IAE = A (T − t_s), ITAE = A (T² − t_s²)/2.
+    A, t_s, T = 0.02, 0.02, 0.05
+    result = _open_loop(fl.Step(amplitude=A, time=t_s), dt=1e-3, t_end=T)
+    m = result.metrics
+    assert m.iae == pytest.approx(A * (T - t_s), rel=1e-12)
+    assert m.itae == pytest.approx(A * (T**2 - t_s**2) / 2, rel=1e-12)
+    assert m.rms_error == pytest.approx(math.sqrt(A**2 * (T - t_s) / T), rel=1e-12)
+
+
+def test_an_estimate_that_starts_on_its_target_has_settled_at_zero():
+    # The adaptive observer started at the plant's state and at a_c_hat(0) = Fc/J, the
+    # plant moving one way (as in the (59) test): its error system (13) starts at e = 0 and
+    # stays there, so the estimate never leaves its band: settling time 0, overshoot 0.
+    target = 0.023 / J
+    w0 = 1.6 * math.pi
+    scenario = _scenario(
+        fl.Coulomb(Fc=0.023),
+        fl.AdaptiveObserver(K=72.0, L=1296.0, w_hat0=w0, a_c_hat0=target),
+        fl.Sine(amplitude=1.6, frequency=0.5),
+        controller=fl.PID.itae(J, 62.8, prefilter=False),
+        plant=fl.Plant(J=J, w0=w0),
+        dt=1e-4,
+        t_end=0.05,
+    )
+    m = fl.simulate(scenario).metrics
+    assert m.a_c_hat_settling_time == 0.0
+    assert m.a_c_hat_overshoot_percent == 0.0
+    assert m.final_a_c_hat == pytest.approx(target, rel=1e-12)
