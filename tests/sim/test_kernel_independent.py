@@ -56,6 +56,7 @@ COMPENSATORS = {
     "fixed": fl.FixedCompensation(friction=fl.StribeckViscous(Fc=0.02, Fs=0.028, ws=0.5, Fv=2e-4)),
     "adaptive": fl.AdaptiveObserver(K=72.0, L=1296.0),
     "friedland-park": fl.FriedlandPark(k=36.0, mu=1.5),
+    "friedland-park-mu2": fl.FriedlandPark(k=36.0, mu=2.0),  # the x*x branch of |w|^mu
 }
 
 
@@ -160,6 +161,7 @@ def test_coulomb_estimate_of_each_compensator():
             "fixed": 0.02 / J,  # Fc_hat / J
             "adaptive": 35.0,  # a_c_hat is the state
             "friedland-park": 2.0 - 36.0 * 0.4**1.5,  # (56): z - k|w|^mu
+            "friedland-park-mu2": 2.0 - 36.0 * 0.4**2,
         }[name]
         assert got == pytest.approx(expected, rel=1e-14, abs=0.0), name
 
@@ -357,3 +359,129 @@ def test_an_estimate_that_starts_on_its_target_has_settled_at_zero():
     assert m.a_c_hat_settling_time == 0.0
     assert m.a_c_hat_overshoot_percent == 0.0
     assert m.final_a_c_hat == pytest.approx(target, rel=1e-12)
+
+
+def test_constant_error_with_the_plant_off_zero():
+    # theta0 = 0.005 rad, at rest and stuck (zero gains, sgn(0) = 0): e = A - theta0.
+    A, T, theta0 = 0.02, 0.05, 0.005
+    pid = fl.PID(Kp=0.0, Ki=0.0, Kd=0.0, prefilter=False)
+    result = fl.simulate(
+        _scenario(
+            fl.Coulomb(Fc=0.01),
+            fl.NoCompensation(),
+            fl.Step(amplitude=A),
+            controller=pid,
+            plant=fl.Plant(J=J, theta0=theta0),
+            dt=1e-3,
+            t_end=T,
+        )
+    )
+    assert result.metrics.iae == pytest.approx((A - theta0) * T, rel=1e-12)
+    assert result.metrics.max_abs_error == pytest.approx(A - theta0, rel=1e-14)
+
+
+def test_the_trace_starts_at_the_initial_state_and_ends_at_t_end():
+    # LuGre with z0 and w0 != 0, 50 steps, a sample every 3 steps (50 % 3 != 0): rows at
+    # t = 0, 3 dt, ..., 48 dt and the final state at t_end = 50 dt.
+    friction = fl.LuGre(Fc=0.023, Fs=0.03, ws=0.4, Fv=1e-4, sigma0=400.0, sigma1=0.9, z0=3e-5)
+    scenario = _scenario(
+        friction,
+        fl.AdaptiveObserver(K=72.0, L=1296.0, w_hat0=0.2, a_c_hat0=5.0),
+        fl.Step(amplitude=0.01),
+        plant=fl.Plant(J=J, theta0=0.004, w0=0.1),
+        dt=1e-4,
+        t_end=5e-3,
+        output_rate=1 / 3e-4,
+    )
+    series = fl.simulate(scenario).series
+    np.testing.assert_allclose(series["t"], np.r_[np.arange(17) * 3e-4, 5e-3], rtol=1e-12)
+    assert series["theta"][0] == 0.004
+    assert series["w"][0] == 0.1
+    assert series["z"][0] == 3e-5
+    assert series["r_f"][0] == 0.004  # the pre-filter starts at rest at theta0
+    assert series["w_hat"][0] == 0.2
+    assert series["a_c_hat"][0] == 5.0
+
+
+def test_a_step_at_t_end_is_not_in_the_last_sample():
+    # The last sample holds the reference of the last step (midpoint t_end - dt/2), so a
+    # step exactly at t_end does not show; 50 steps, a sample every 3.
+    result = _open_loop(
+        fl.Step(amplitude=0.02, time=0.05), dt=1e-3, t_end=0.05, output_rate=1e3 / 3
+    )
+    assert result.series["t"][-1] == pytest.approx(0.05)
+    np.testing.assert_array_equal(result.series["r"], 0.0)
+    assert result.metrics.iae == 0.0
+
+
+def test_a_jump_one_step_before_t_end_counts_over_the_last_step():
+    # The last step [T - dt, T] holds A: IAE = A dt, ITAE = A (T² - (T-dt)²)/2.
+    A, T, dt = 0.02, 0.05, 1e-3
+    result = _open_loop(fl.Step(amplitude=A, time=T - dt), dt=dt, t_end=T)
+    assert result.metrics.iae == pytest.approx(A * dt, rel=1e-9)
+    assert result.metrics.itae == pytest.approx(A * (T**2 - (T - dt) ** 2) / 2, rel=1e-9)
+
+
+def test_a_blow_up_is_reported_at_the_first_non_finite_step():
+    # w0 = 1e307: the first stage's w' = (u - F)/J = -(Kd/J) w0 = -110 w0 overflows, so
+    # step 0 is the first non-finite one, and the message says so.
+    scenario = _scenario(
+        fl.Coulomb(Fc=0.023),
+        fl.NoCompensation(),
+        fl.Step(amplitude=0.01),
+        plant=fl.Plant(J=J, w0=1e307),
+        dt=1e-4,
+        t_end=1e-3,
+    )
+    with pytest.raises(fl.SimulationError, match=r"\(step 0 of 10,"):
+        fl.simulate(scenario)
+
+
+def _second_order_error(zeta, wn, t):
+    """e(t)/e(0) of e'' + 2ζωn e' + ωn² e = 0, e'(0) = 0 (under-damped)."""
+    wd = wn * math.sqrt(1 - zeta**2)
+    return np.exp(-zeta * wn * t) * (np.cos(wd * t) + zeta * wn / wd * np.sin(wd * t))
+
+
+@pytest.mark.parametrize("start", [0.5, 3.0])
+@pytest.mark.parametrize("compensator", ["adaptive", "friedland-park"])
+def test_estimate_overshoot_and_settling_on_a_plant_moving_one_way(start, compensator):
+    # The plant moves one way (w > 0) and the observer starts at the plant's velocity, so
+    # the estimation error of the adaptive observer obeys e_a'' + K e_a' + L e_a = 0
+    # (13)-(14) with e_a'(0) = 0: under-damped gains K = 20, L = 1296 (ζ = 0.278) give an
+    # overshoot of a_c_hat past Fc/J of 100 exp(−ζπ/√(1−ζ²)) % (65), from below (start =
+    # 0.5 Fc/J) or from above (3 Fc/J); and Friedland–Park's e_a = e_a(0) e^{−kt} (59)
+    # none. The kernel's step-grid metrics against these, and against the trace.
+    target = 0.023 / J
+    w0 = 1.6 * math.pi
+    if compensator == "adaptive":
+        comp = fl.AdaptiveObserver(K=20.0, L=1296.0, w_hat0=w0, a_c_hat0=start * target)
+    else:
+        comp = fl.FriedlandPark(k=36.0, mu=1.0, a_c_hat0=start * target)
+    scenario = _scenario(
+        fl.Coulomb(Fc=0.023),
+        comp,
+        fl.Sine(amplitude=1.6, frequency=0.5),
+        controller=fl.PID.itae(J, 62.8, prefilter=False),
+        plant=fl.Plant(J=J, w0=w0),
+        dt=1e-4,
+        t_end=0.4,
+        output_rate=1e4,
+    )
+    result = fl.simulate(scenario)
+    assert np.all(result.series["w"] > 0)
+    t, a = result.series["t"], result.series["a_c_hat"]
+    e0 = target - start * target
+    if compensator == "adaptive":
+        zeta, wn = 20.0 / (2 * 36.0), 36.0
+        expected_po = 100 * math.exp(-zeta * math.pi / math.sqrt(1 - zeta**2))
+        model = e0 * _second_order_error(zeta, wn, t)
+    else:
+        expected_po = 0.0
+        model = e0 * np.exp(-36.0 * t)
+    np.testing.assert_allclose(target - a, model, rtol=0, atol=1e-6 * abs(e0))
+    m = result.metrics
+    # The peak on the 1e-4 s grid is within (ωd dt)²/2 = 6e-6 of the true one (relative).
+    assert m.a_c_hat_overshoot_percent == pytest.approx(expected_po, rel=1e-4, abs=1e-9)
+    outside = np.flatnonzero(np.abs(model) > 0.02 * abs(e0))
+    assert m.a_c_hat_settling_time == pytest.approx(t[outside[-1] + 1], abs=1.01e-4)
