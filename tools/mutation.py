@@ -122,7 +122,7 @@ TARGETS["decay"] = {
 for _name in ("periodic", "monte_carlo", "lower_bound", "injection", "dwell_models"):
     TARGETS[f"decay.{_name}"] = {
         "module": f"src/frictionlab/analysis/decay/{_name}.py",
-        "tests": ["tests/analysis/test_decay_rate.py"],
+        "tests": ["tests/analysis/test_decay_rate.py", "tests/analysis/test_independent_decay.py"],
         "pytest_args": _DECAY_FAST,
         "timeout": 180,
     }
