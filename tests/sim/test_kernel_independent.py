@@ -443,7 +443,9 @@ def _second_order_error(zeta, wn, t):
     return np.exp(-zeta * wn * t) * (np.cos(wd * t) + zeta * wn / wd * np.sin(wd * t))
 
 
-@pytest.mark.parametrize("start", [0.5, 3.0])
+# Start as a fraction of Fc/J = 59.55 rad/s²: below, above, and 0.5 rad/s² below (a
+# distance under 1 rad/s²).
+@pytest.mark.parametrize("start", [0.5, 3.0, 1.0 - 0.5 / (0.023 / J)])
 @pytest.mark.parametrize("compensator", ["adaptive", "friedland-park"])
 def test_estimate_overshoot_and_settling_on_a_plant_moving_one_way(start, compensator):
     # The plant moves one way (w > 0) and the observer starts at the plant's velocity, so
