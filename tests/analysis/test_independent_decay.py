@@ -75,3 +75,12 @@ def test_uniform_dwell_needs_tau_max_at_least_tau_min():
         an.UniformDwell(2e-3, 1e-3)
     with pytest.raises(fl.ParameterError, match="tau_max"):
         an.UniformDwell(1e-3, math.inf)
+
+
+def test_dwell_laws_are_immutable():
+    import dataclasses
+
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        an.UniformDwell(1e-3, 2e-3).tau_max = 1.0
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        an.ShiftedExponentialDwell(1e-3, 2e-3).tau_min = 1.0
