@@ -58,8 +58,12 @@ def test_settling_and_overshoot_metrics_of_the_estimate(paper_coulomb_adaptive_5
     m = paper_coulomb_adaptive_5s.metrics
     # zeta = 1 by (62)-(63): no overshoot in theory; the switching adds little.
     assert m.a_c_hat_overshoot_percent < 1.0
-    # (66) promises 6/36 = 0.167 s; switching slows it (paper fig. 3), but not tenfold.
-    assert 0.1 < m.a_c_hat_settling_time < 1.7
+    # (66) promises 6/36 = 0.167 s; the exact 2 % settling time of the linear error system
+    # at zeta = 1 is 5.834/36 = 0.162 s (exact_settling_time). The switching can only slow
+    # it (e_a is frozen while w = 0: the error matrix is diag(-K, 0) there; paper fig. 3),
+    # and not beyond 3 x (66): measured 0.3395 s at dt = 1 us and 0.3396 s at 2 us.
+    linear = fl.analysis.exact_settling_time(1.0, 36.0)
+    assert linear <= m.a_c_hat_settling_time < 3 * 6.0 / 36.0
 
 
 @pytest.mark.parametrize("mode", ["adaptive", "friedland-park"])

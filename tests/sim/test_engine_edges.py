@@ -68,7 +68,9 @@ def test_convergence_check_compares_positions_on_mismatched_grids():
     # dt = 6e-6 s: samples every 167 steps at dt and 333 at dt/2, so the grids differ.
     report = fl.check_convergence(scenario.with_settings(t_end=0.3, dt=6e-6, output_rate=1e3))
     assert report.max_position_difference > 0
-    assert report.relative_change["itae"] < 0.05
+    # docs/architecture.md promises the metrics agree to about 0.1 % between dt and dt/2;
+    # measured 5.7e-6 here.
+    assert report.relative_change["itae"] < 1e-3
 
 
 def test_convergence_summary_says_what_the_numbers_support():
