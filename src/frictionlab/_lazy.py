@@ -27,7 +27,8 @@ def lazy_exports(
     package : str
         The package's ``__name__``.
     exports : mapping of str to str
-        Public name -> the module (absolute name) that defines it.
+        Public name -> the module (absolute name) that defines it; a subpackage listed
+        as its own name (``"analysis": "frictionlab.analysis"``) is the module itself.
     """
 
     def __getattr__(name: str) -> object:
@@ -36,7 +37,9 @@ def lazy_exports(
             # AttributeError, so that ``from package import submodule`` falls back to
             # importing the submodule.
             raise AttributeError(f"module {package!r} has no attribute {name!r}")
-        value = getattr(importlib.import_module(module), name)
+        imported = importlib.import_module(module)
+        # A namespace (``fl.analysis``) maps to itself; any other name is the module's.
+        value = imported if module == f"{package}.{name}" else getattr(imported, name)
         setattr(sys.modules[package], name, value)
         return value
 

@@ -14,36 +14,12 @@ import typing
 import numpy as np
 from pydantic import BaseModel, ConfigDict, ValidationError, model_validator
 
-__all__ = ["Params", "ParameterError", "bounded_repr", "format_validation_error"]
+from frictionlab.errors import MAX_ECHO, ParameterError, bounded_repr
 
-MAX_ECHO = 80
-"""Most characters of a value echoed in an error message (the rest is elided)."""
+__all__ = ["MAX_ECHO", "Params", "ParameterError", "bounded_repr", "format_validation_error"]
+
 MAX_PROBLEMS = 10
 """Most problems listed in one error message (the count of the others follows)."""
-
-
-def bounded_repr(value: object, limit: int = MAX_ECHO) -> str:
-    """``repr(value)``, cut to about ``limit`` characters for an error message.
-
-    A long value (a 100 kB string, an array of a million samples) is shown by its head and
-    its length, so that a message stays one readable line whatever the input.
-
-    Examples
-    --------
-    >>> bounded_repr("x" * 1000, limit=10)
-    "'xxxxxxxx… (1000 characters)"
-    """
-    if isinstance(value, list | tuple | dict) and len(value) > limit:
-        # Never build the repr of a huge container: its length says enough.
-        return f"a {type(value).__name__} of {len(value)} items"
-    try:
-        text = repr(value)
-    except RecursionError:
-        return f"a {type(value).__name__} nested too deeply to show"
-    if len(text) <= limit:
-        return text
-    size = len(value) if isinstance(value, str | bytes) else len(text)
-    return f"{text[: limit - 1]}… ({size} characters)"
 
 
 def _join_problems(lines: list[str]) -> str:
@@ -52,10 +28,6 @@ def _join_problems(lines: list[str]) -> str:
     if len(lines) > MAX_PROBLEMS:
         shown.append(f"and {len(lines) - MAX_PROBLEMS} more problems")
     return "; ".join(shown)
-
-
-class ParameterError(ValueError):
-    """A parameter is out of its allowed range, of the wrong type, or unknown."""
 
 
 class Params(BaseModel):

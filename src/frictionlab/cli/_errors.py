@@ -1,9 +1,11 @@
 """The command line's one place for errors: messages, exit codes, output folders, warnings.
 
-Exit status: 0 success; 1 a computation failed (a simulation blew up); 2 bad input (a
-value out of range, an unreadable file, an output folder that may not be replaced or
-written, a repeated option); 130 interrupted (Ctrl-C). Every message is one line,
-``error: ...`` on stderr, with echoed values bounded (:func:`frictionlab._params.bounded_repr`).
+It maps frictionlab's error family (:mod:`frictionlab.errors`) to exit codes. Exit
+status: 0 success; 1 a computation failed (``SimulationError``, ``BatchError``: a
+simulation blew up); 2 bad input (every other error: a value out of range, an unknown
+name, an unreadable file or log, an output folder that may not be replaced or written, a
+repeated option); 130 interrupted (Ctrl-C). Every message is one line, ``error: ...`` on
+stderr, with echoed values bounded (:func:`frictionlab.errors.bounded_repr`).
 """
 
 from __future__ import annotations
@@ -17,7 +19,12 @@ from pathlib import Path
 import typer
 from typer.core import TyperGroup
 
+from frictionlab.errors import BatchError, SimulationError
+
 __all__ = [
+    "EXIT_BAD_INPUT",
+    "EXIT_FAILED_RUN",
+    "EXIT_INTERRUPTED",
     "StrictGroup",
     "check_out",
     "exit_code",
@@ -27,9 +34,12 @@ __all__ = [
     "staged_out",
 ]
 
-EXIT_FAILED = 1
+EXIT_FAILED_RUN = 1
+"""Exit code of a computation that failed (the input was valid)."""
 EXIT_BAD_INPUT = 2
+"""Exit code of bad input; also typer's code for a bad option."""
 EXIT_INTERRUPTED = 130
+"""Exit code after a Ctrl-C."""
 
 
 def fail(text: str, code: int = EXIT_BAD_INPUT) -> typer.Exit:
@@ -47,10 +57,7 @@ def message(exc: BaseException) -> str:
 
 def exit_code(exc: BaseException) -> int:
     """The exit status for an error: 1 for a failed computation, 2 for bad input."""
-    from frictionlab.sim.batch import BatchError
-    from frictionlab.sim.engine import SimulationError
-
-    return EXIT_FAILED if isinstance(exc, SimulationError | BatchError) else EXIT_BAD_INPUT
+    return EXIT_FAILED_RUN if isinstance(exc, SimulationError | BatchError) else EXIT_BAD_INPUT
 
 
 def check_out(out: Path) -> None:

@@ -15,13 +15,15 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
+from frictionlab.errors import FrictionLabError
+
 __all__ = ["LogError", "read_csv_columns", "read_mat_columns", "sniff_delimiter"]
 
 _CANDIDATES = (",", ";", "\t", "|")
 _SNIFF_LINES = 20
 
 
-class LogError(ValueError):
+class LogError(FrictionLabError, ValueError):
     """A measured log that cannot be used as it is: the message names the file and the
     line, row or column at fault, and the opt-in repair where there is one."""
 

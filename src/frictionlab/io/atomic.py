@@ -25,6 +25,7 @@ try:
     import fcntl
 except ImportError:  # pragma: no cover - Windows: no flock; runs are not serialised
     fcntl = None
+from frictionlab.errors import ParameterError
 
 __all__ = [
     "LOCK_WAIT",
@@ -126,7 +127,7 @@ def _check_replaceable(path: Path, marker: str) -> None:
         raise NotADirectoryError(f"{path} exists and is not a folder")
     cwd = Path.cwd().resolve()
     if path == cwd or path in cwd.parents:
-        raise ValueError(
+        raise ParameterError(
             f"refusing to replace {path}: it is the current folder or one above it; "
             "choose an output folder of its own"
         )

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from frictionlab.errors import ParameterError
 from frictionlab.sim.engine import simulate
 from frictionlab.sim.result import SimulationResult
 from frictionlab.sim.scenario import Scenario
@@ -39,6 +40,10 @@ class ConvergenceReport:
         linearly interpolated there), rad.
     tolerance : float
         Relative change below which a metric counts as converged.
+
+    References
+    ----------
+    ``docs/architecture.md``, "Why fixed-step RK4 and what it costs".
     """
 
     dt: float
@@ -119,9 +124,13 @@ def check_convergence(
         Step under test, s; default the scenario's.
     tolerance : float
         Relative change of a metric counted as converged, ``0 < tolerance``.
+
+    References
+    ----------
+    ``docs/architecture.md``, "Why fixed-step RK4 and what it costs".
     """
     if not (tolerance > 0 and math.isfinite(tolerance)):
-        raise ValueError(f"tolerance must be a finite number > 0, got {tolerance!r}")
+        raise ParameterError(f"tolerance must be a finite number > 0, got {tolerance!r}")
     dt = scenario.settings.dt if dt is None else dt
     coarse = simulate(scenario, dt=dt)
     fine = simulate(scenario, dt=dt / 2)

@@ -9,13 +9,14 @@ import numpy as np
 from pydantic import ValidationError
 
 from frictionlab._params import ParameterError, bounded_repr, format_validation_error
+from frictionlab.errors import SimulationError
 from frictionlab.friction.models import LuGre
+from frictionlab.friction.tables import inverse_stribeck_table
 from frictionlab.observers.compensators import AdaptiveObserver, FriedlandPark
 from frictionlab.sim import kernel
 from frictionlab.sim._interrupts import interrupts_held
 from frictionlab.sim.result import SimulationResult
 from frictionlab.sim.scenario import Scenario
-from frictionlab.sim.tables import inverse_stribeck_table
 
 __all__ = [
     "ReferenceResolutionWarning",
@@ -24,10 +25,6 @@ __all__ = [
     "kernel_inputs",
     "simulate",
 ]
-
-
-class SimulationError(RuntimeError):
-    """The integration produced a non-finite state."""
 
 
 class ReferenceResolutionWarning(UserWarning):
@@ -139,8 +136,6 @@ def _kernel_inputs(scenario: Scenario) -> dict:
     if isinstance(comp, FriedlandPark):
         # z(0) = a_c_hat(0) + g(w(0)), so that a_c_hat(0) is the requested value.
         obs0 += comp.k * abs(plant.w0) ** comp.mu
-    if isinstance(comp, AdaptiveObserver):
-        obs0, obs1 = comp.w_hat0, comp.a_c_hat0
     z0 = getattr(scenario.friction, "z0", 0.0)
     # The pre-filter starts at rest at the plant's initial position, as a transfer
     # function block with zero initial state does for theta0 = 0.
@@ -218,6 +213,10 @@ def simulate(
     ReferenceResolutionWarning
         The trace rate is below two samples per period of a periodic reference, so the
         recorded ``r`` aliases (the metrics, taken on every step, are right).
+
+    References
+    ----------
+    Paper eqs. (1)–(3), (12), (67)–(77); ``docs/architecture.md``.
     """
     scenario = checked_scenario(scenario).with_settings(dt=dt, t_end=t_end, output_rate=output_rate)
     settings = scenario.settings
@@ -275,8 +274,6 @@ def _warn_unresolved_trace(scenario: Scenario) -> None:
 
 def _estimate_target(scenario: Scenario) -> float:
     """Fc/J, the value the estimating compensators' a_c_hat approaches; NaN for others."""
-    from frictionlab.observers.compensators import AdaptiveObserver, FriedlandPark
-
     target = scenario.coulomb_target
     if isinstance(scenario.compensator, AdaptiveObserver | FriedlandPark) and target > 0:
         return target

@@ -14,9 +14,9 @@ Choices where the paper is silent (see ``docs/paper-notes.md``):
 
 from __future__ import annotations
 
-from frictionlab._params import bounded_repr
 from frictionlab._registry import Registry
 from frictionlab.control.pid import ITAEPID
+from frictionlab.errors import UnknownNameError, bounded_repr
 from frictionlab.friction.models import Coulomb, LuGre, StribeckViscous
 from frictionlab.observers.compensators import (
     AdaptiveObserver,
@@ -69,9 +69,15 @@ def paper_scenario(case: str, mode: str) -> Scenario:
         Friction model and PID bandwidth.
     mode : str
         ``none``, ``fixed``, ``adaptive`` or ``friedland-park``.
+
+    References
+    ----------
+    Paper section 4 and Table 2.
     """
     if case not in PAPER_CASES:
-        raise KeyError(f"unknown paper case {bounded_repr(case)}; known: {', '.join(PAPER_CASES)}")
+        raise UnknownNameError(
+            f"unknown paper case {bounded_repr(case)}; known: {', '.join(PAPER_CASES)}"
+        )
     friction, wn = PAPER_CASES[case]
     compensators = {
         "none": NoCompensation(),
@@ -80,7 +86,7 @@ def paper_scenario(case: str, mode: str) -> Scenario:
         "friedland-park": PAPER_FRIEDLAND_PARK,
     }
     if mode not in compensators:
-        raise KeyError(f"unknown mode {bounded_repr(mode)}; known: {', '.join(MODES)}")
+        raise UnknownNameError(f"unknown mode {bounded_repr(mode)}; known: {', '.join(MODES)}")
     model = "Coulomb" if isinstance(friction, Coulomb) else "LuGre"
     return Scenario(
         name=f"paper-{case}-{mode}",
@@ -104,5 +110,10 @@ for _case in PAPER_CASES:
 
 
 def get_scenario(name: str) -> Scenario:
-    """The built-in scenario ``name`` (see ``frictionlab scenarios``)."""
+    """The built-in scenario ``name`` (see ``frictionlab scenarios``).
+
+    References
+    ----------
+    Paper section 4 and Table 2 (the built-in scenarios).
+    """
     return SCENARIOS.get(name)

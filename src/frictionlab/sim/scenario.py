@@ -89,6 +89,10 @@ class SimulationSettings(Params):
         Rate of the recorded trace, Hz, ``> 0``, at most 2e7 samples a run; the trace
         keeps every ``round(1 / (output_rate dt))``-th step (at least every step) and
         always the final state at ``t_end``.
+
+    References
+    ----------
+    Paper section 4: RK4 at a 1 µs step.
     """
 
     t_end: float = Field(default=20.0, gt=0, description="simulated time, s (> 0)")
@@ -155,6 +159,10 @@ class Scenario(Params):
     compensator : NoCompensation, FixedCompensation, AdaptiveObserver or FriedlandPark
     reference : SquareWave, Step, Sine or Sampled
     settings : SimulationSettings
+
+    References
+    ----------
+    ``docs/architecture.md`` (parameters layer); paper section 4, Table 2.
     """
 
     name: str = Field(default="custom", max_length=MAX_NAME_LENGTH)
@@ -346,6 +354,10 @@ def load_scenario(path: str | Path, *, settings: dict[str, float] | None = None)
     ParameterError
         Not UTF-8 text, too large, invalid or too deeply nested TOML, an unknown key, a
         wrong type or a value out of range; the message names the file and the key.
+
+    References
+    ----------
+    ``scenarios/`` (a commented example file); ``docs/architecture.md``.
     """
     path = Path(path)
     if path.is_file() and path.stat().st_size > MAX_FILE_BYTES:
