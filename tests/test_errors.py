@@ -13,7 +13,7 @@ from typer.testing import CliRunner
 import frictionlab as fl
 from frictionlab.cli import app
 from frictionlab.cli._errors import EXIT_BAD_INPUT, EXIT_FAILED_RUN, exit_code
-from frictionlab.errors import FrictionLabError
+from frictionlab.errors import FrictionLabError, FrictionLabWarning
 
 PACKAGE = Path(fl.__file__).parent
 BUILTIN_ERRORS = {
@@ -23,10 +23,12 @@ BUILTIN_ERRORS = {
 }
 # (module, line content) of builtin errors that stay, each with its reason.
 ALLOWED = {
-    # io/results.py and sim/result.py belong to the issue-10 branch, which rewrites them;
-    # the coordinator converts these at its merge.
-    ("io/results.py", "ValueError"): "issue-10 branch",
-    ("sim/result.py", "TypeError"): "issue-10 branch",
+    # PEP 562: a module's __getattr__ must raise AttributeError for a name it lacks, so
+    # that ``from package import submodule`` and hasattr() work.
+    ("_lazy.py", "AttributeError"): "the module __getattr__ protocol",
+    # A sample the compiled kernel refused that the Python check accepts: an internal
+    # invariant of the streaming observers, unreachable from any input.
+    ("observers/_streaming_base.py", "AssertionError"): "internal invariant",
     # An unknown block type of the report renderer: a programming error, unreachable
     # from any input (the blocks are built by the package itself).
     ("report/render.py", "TypeError"): "internal invariant",
@@ -53,7 +55,7 @@ def test_every_exception_class_of_the_package_is_in_the_family():
                 inspect.isclass(obj)
                 and issubclass(obj, BaseException)
                 and obj.__module__ == module.__name__
-                and not issubclass(obj, FrictionLabError)
+                and not issubclass(obj, FrictionLabError | FrictionLabWarning)
                 # _params._FieldError is raised inside a pydantic validator and turned into
                 # a ParameterError by Params.__init__; it never reaches a caller.
                 and obj.__qualname__ != "_FieldError"

@@ -9,13 +9,13 @@ import pytest
 
 import frictionlab as fl
 
-NAMESPACES = ["analysis", "control", "errors", "friction", "io", "observers", "sim"]
+NAMESPACES = [
+    "analysis", "control", "errors", "estimation", "friction", "io", "observers", "sim"
+]
 SUBPACKAGES = [f"frictionlab.{name}" for name in NAMESPACES] + ["frictionlab.report"]
 
-# Metrics and SimulationResult live in sim/result.py, which the issue-10 branch rewrites;
-# VelocityLogError moves to io/logs.py on the issue-7 branch. The coordinator documents
-# them at those merges. Any other name without an example or a reference fails.
-NOT_YET_DOCUMENTED = {"Metrics", "SimulationResult", "VelocityLogError"}
+# Every class and function of the top level has an example or a reference.
+NOT_YET_DOCUMENTED: set[str] = set()
 
 
 def _isort_key(name: str) -> tuple[int, str]:

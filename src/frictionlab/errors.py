@@ -42,6 +42,7 @@ __all__ = [
     "BatchError",
     "DesignSpecificationError",
     "FrictionLabError",
+    "FrictionLabWarning",
     "ParameterError",
     "SimulationError",
     "UnknownNameError",
@@ -173,3 +174,19 @@ class BatchError(FrictionLabError, RuntimeError):
         message = message.removeprefix(f"scenario {scenario_name!r}: ")
         super().__init__(f"scenario {scenario_name!r} failed: {message}")
         self.scenario_name = scenario_name
+
+
+class FrictionLabWarning(UserWarning):
+    """Base of every warning frictionlab issues, so one filter silences or raises them all.
+
+    Its subclasses: ``ExcitationWarning`` (a term the log does not excite,
+    :mod:`frictionlab.estimation.least_squares`), ``ReferenceResolutionWarning`` (a trace
+    too slow to show the reference, :mod:`frictionlab.sim.engine`), ``NumbaCacheWarning``
+    (no writable numba cache, :mod:`frictionlab.sim.kernel`).
+
+    Examples
+    --------
+    >>> import warnings
+    >>> import frictionlab as fl
+    >>> warnings.simplefilter("error", fl.FrictionLabWarning)  # doctest: +SKIP
+    """

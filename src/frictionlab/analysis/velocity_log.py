@@ -21,7 +21,12 @@ __all__ = ["VelocityLogError", "read_velocity_log"]
 
 
 class VelocityLogError(LogError):
-    """A velocity log that is missing, unreadable or lacks the columns ``t`` and ``w``."""
+    """A velocity log that is missing, unreadable or lacks the columns ``t`` and ``w``.
+
+    References
+    ----------
+    ``docs/analysis.md`` (``stability --velocity-log``); ``frictionlab.io.read_log``.
+    """
 
 
 def read_velocity_log(path: str | Path) -> tuple[NDArray[np.float64], NDArray[np.float64]]:

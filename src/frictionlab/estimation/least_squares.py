@@ -35,6 +35,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from frictionlab._params import ParameterError
+from frictionlab.errors import FrictionLabWarning
 
 __all__ = [
     "FRICTION_TERMS",
@@ -55,7 +56,7 @@ INDEPENDENCE_FLOOR = 0.01
 """A scaled column whose part independent of the others is below this is "not excited"."""
 
 
-class ExcitationWarning(UserWarning):
+class ExcitationWarning(FrictionLabWarning):
     """The log does not excite a term of the model: its estimate is not determined by the
     data (e.g. motion in one direction only: offset and symmetric Coulomb level are not
     separable; a single speed: viscous and Coulomb are not)."""

@@ -25,7 +25,7 @@ try:
     import fcntl
 except ImportError:  # pragma: no cover - Windows: no flock; runs are not serialised
     fcntl = None
-from frictionlab.errors import ParameterError
+from frictionlab.errors import FrictionLabError, ParameterError
 
 __all__ = [
     "LOCK_WAIT",
@@ -163,7 +163,7 @@ def _step(name: str) -> None:
         _step_hook(name)
 
 
-class OutputLockedError(OSError):
+class OutputLockedError(FrictionLabError, OSError):
     """Another process is writing the same output folder (it holds its lock)."""
 
 

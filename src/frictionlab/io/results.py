@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from frictionlab.errors import ParameterError
 from frictionlab.io.atomic import atomic_path, write_text_atomic
 from frictionlab.sim.series import DESCRIPTIONS, UNITS
 
@@ -80,7 +81,7 @@ def _pyarrow():
         import pyarrow as pa
         import pyarrow.parquet as pq
     except ImportError:
-        raise ValueError(
+        raise ParameterError(
             "the parquet format needs pyarrow (pip install 'frictionlab[parquet]'); "
             "csv, nc and mat need nothing more"
         ) from None
@@ -143,7 +144,7 @@ def save_result(result: SimulationResult, path: str | Path, *, format: str | Non
     name = format if format is not None else _format_of(path)
     writer = _WRITERS.get(name)
     if writer is None:
-        raise ValueError(f"unknown result format {name!r}; use one of {', '.join(FORMATS)}")
+        raise ParameterError(f"unknown result format {name!r}; use one of {', '.join(FORMATS)}")
     with atomic_path(path) as tmp:
         writer(result, tmp)
     return path
@@ -154,7 +155,7 @@ def _format_of(path: Path) -> str:
     for name, ext in FORMATS.items():
         if ext == suffix:
             return name
-    raise ValueError(
+    raise ParameterError(
         f"unknown result format {path.suffix!r}; use one of {', '.join(FORMATS.values())}"
     )
 
@@ -230,5 +231,5 @@ def write_metrics_json(metrics: dict[str, float | None], path: str | Path) -> Pa
     """Write a metrics dict as JSON (None becomes null; non-finite values are refused)."""
     for key, value in metrics.items():
         if value is not None and not math.isfinite(value):
-            raise ValueError(f"metric {key!r} is not finite ({value!r})")
+            raise ParameterError(f"metric {key!r} is not finite ({value!r})")
     return write_text_atomic(path, json.dumps(metrics, indent=2, allow_nan=False) + "\n")

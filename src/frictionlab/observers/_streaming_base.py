@@ -40,6 +40,10 @@ class ObserverState:
         states: ``w_hat`` and ``theta_<term>`` (parameters divided by ``J``), or ``a_c_hat``.
     values : ndarray, shape (len(names),)
         The numbers, a read-only copy.
+
+    References
+    ----------
+    ``docs/multi-parameter-observer.md`` (the state, its save and restore).
     """
 
     observer: str
@@ -115,6 +119,10 @@ class ObserverTrace:
     parameters : mapping of str to ndarray, shape (n,)
         Each estimated term in force units: coulomb levels N·m or N, viscous N·m·s/rad or
         N·s/m, offset N·m or N.
+
+    References
+    ----------
+    ``docs/multi-parameter-observer.md``; paper (2), (3), (12) for the adaptive observer.
     """
 
     F_hat: np.ndarray

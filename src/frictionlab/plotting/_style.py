@@ -26,6 +26,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from frictionlab.errors import ParameterError
 from frictionlab.io.atomic import atomic_path
 
 if TYPE_CHECKING:
@@ -165,9 +166,9 @@ def envelope(
     t = np.asarray(t, dtype=float)
     y = np.asarray(y, dtype=float)
     if bins < 1:
-        raise ValueError(f"bins must be >= 1, got {bins}")
+        raise ParameterError(f"bins must be >= 1, got {bins}")
     if t.shape != y.shape or t.ndim != 1:
-        raise ValueError(f"t and y must be 1-D of one length, got {t.shape} and {y.shape}")
+        raise ParameterError(f"t and y must be 1-D of one length, got {t.shape} and {y.shape}")
     if t.size <= 2 * bins:
         return t, y
     size = -(-t.size // bins)  # ceil: at most `bins` runs, the last one may be shorter

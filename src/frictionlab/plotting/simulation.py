@@ -11,6 +11,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from frictionlab.errors import ParameterError
 from frictionlab.plotting._style import (
     angle_unit,
     envelope,
@@ -75,7 +76,7 @@ def plot_comparison(
         styles = [(mode_style(f"run {i}", i)[0], m, 1.1) for i, m in enumerate(modes)]
     labels = list(labels) if labels is not None else [s[1] for s in styles]
     if len(labels) != len(results):
-        raise ValueError(f"{len(labels)} labels for {len(results)} results")
+        raise ParameterError(f"{len(labels)} labels for {len(results)} results")
     estimating = [i for i, r in enumerate(results) if r.metrics.final_a_c_hat is not None]
     n_panels = 3 if show_estimate and estimating else 2
     # A fixed layout, in inches: constrained layout would measure every text first and

@@ -9,7 +9,7 @@ import numpy as np
 from pydantic import ValidationError
 
 from frictionlab._params import ParameterError, bounded_repr, format_validation_error
-from frictionlab.errors import SimulationError
+from frictionlab.errors import FrictionLabWarning, SimulationError
 from frictionlab.friction.models import LuGre
 from frictionlab.friction.tables import inverse_stribeck_table
 from frictionlab.observers.compensators import AdaptiveObserver, FriedlandPark
@@ -27,7 +27,7 @@ __all__ = [
 ]
 
 
-class ReferenceResolutionWarning(UserWarning):
+class ReferenceResolutionWarning(FrictionLabWarning):
     """The trace is recorded too slowly to show the reference (the metrics are unaffected)."""
 
 

@@ -23,6 +23,8 @@ import warnings
 import numpy as np
 from numba import njit
 
+from frictionlab.errors import FrictionLabWarning
+
 # Parameter layout.
 P_J = 0
 P_FC, P_FS, P_WS, P_FV, P_S0, P_S1 = 1, 2, 3, 4, 5, 6
@@ -69,7 +71,7 @@ STATUS_OK = 0
 STATUS_NONFINITE = 1
 
 
-class NumbaCacheWarning(UserWarning):
+class NumbaCacheWarning(FrictionLabWarning):
     """numba has nowhere to write its cache: the kernel is compiled on every run."""
 
 

@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from frictionlab.errors import ParameterError
 from frictionlab.friction.models import LuGre
 from frictionlab.observers.compensators import (
     AdaptiveObserver,
@@ -61,6 +62,10 @@ class Metrics:
         full step grid, as :func:`frictionlab.sim.metrics.settling_time` and
         :func:`~frictionlab.sim.metrics.percent_overshoot` define them on a trace, so
         they do not depend on the trace's rate.
+
+    References
+    ----------
+    Paper (68) (ITAE); ``docs/architecture.md`` (metrics on the step grid).
     """
 
     itae: float
@@ -94,6 +99,10 @@ class SimulationResult:
         Each series of :data:`frictionlab.sim.series.SERIES` (plus ``z`` for LuGre),
         shape (n,), SI units (:data:`frictionlab.sim.series.UNITS`).
     metrics : Metrics
+
+    References
+    ----------
+    ``docs/architecture.md`` (the trace's series and units); paper (1)–(3), (12).
     """
 
     scenario: Scenario
@@ -144,7 +153,10 @@ class SimulationResult:
         """
         comp = self.scenario.compensator
         if not isinstance(comp, AdaptiveObserver):
-            raise TypeError("the Lyapunov function (7) is defined for the adaptive observer")
+            raise ParameterError(
+                "lyapunov: the Lyapunov function (7) is defined for the adaptive observer, "
+                f"not {type(comp).__name__}"
+            )
         e_w = self["w"] - self["w_hat"]
         e_a = self.coulomb_target - self["a_c_hat"]
         return 0.5 * e_w**2 + 0.5 * e_a**2 / comp.L
