@@ -66,6 +66,11 @@ M_AC_TARGET, M_AC_OVERSHOOT, M_AC_LAST_OUT = 5, 6, 7
 N_METRICS = 8
 AC_SETTLING_BAND = 0.02
 """Half-width of the settling band of ``a_c_hat``, relative to its initial distance."""
+AC_START_TOLERANCE = 1e-12
+"""An initial distance within this fraction of the target is rounding: the estimate starts
+on its target (the rule of :func:`frictionlab.sim.metrics.initial_distance`). A literal,
+not an import: numba freezes globals into the cached kernel, and its cache is invalidated
+by this file only (``tests/sim/test_start_on_target.py`` checks that the two agree)."""
 
 STATUS_OK = 0
 STATUS_NONFINITE = 1
@@ -425,6 +430,8 @@ def simulate_kernel(
     track = target == target  # not NaN
     a0 = coulomb_estimate(ccode, p, x[1], x[6], x[7])
     distance = target - a0
+    if abs(distance) <= AC_START_TOLERANCE * abs(target):
+        distance = 0.0  # starts on the target up to rounding (metrics.initial_distance)
     toward = 1.0 if distance > 0 else -1.0 if distance < 0 else 0.0
     band = AC_SETTLING_BAND * (abs(distance) if distance != 0 else abs(target))
     beyond = 0.0

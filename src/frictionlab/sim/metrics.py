@@ -11,7 +11,19 @@ from numpy.typing import ArrayLike
 
 from frictionlab.errors import ParameterError
 
-__all__ = ["percent_overshoot", "settling_time"]
+__all__ = ["START_TOLERANCE", "initial_distance", "percent_overshoot", "settling_time"]
+
+START_TOLERANCE = 1e-12
+"""A response that starts within this fraction of ``|target|`` of its target starts *on*
+it: its initial distance is rounding (``a_c_hat0 = Fc/J`` computed one way, the target
+another), and a band or an overshoot relative to it would be meaningless (a 2 % band of
+1e-17 is never met; 1e-15 of noise would read as a 2000 % overshoot)."""
+
+
+def initial_distance(target: float, y0: float) -> float:
+    """``target - y0``, or 0 when it is within :data:`START_TOLERANCE` of ``|target|``."""
+    distance = target - y0
+    return 0.0 if abs(distance) <= START_TOLERANCE * abs(target) else distance
 
 
 def settling_time(t: ArrayLike, y: ArrayLike, target: float, *, band: float = 0.02) -> float | None:
@@ -27,7 +39,8 @@ def settling_time(t: ArrayLike, y: ArrayLike, target: float, *, band: float = 0.
         Value approached.
     band : float
         Relative half-width of the band, of the initial distance to the target
-        (0.02 gives the usual 2 % settling time).
+        (0.02 gives the usual 2 % settling time); of ``|target|`` when the response starts
+        on the target (:func:`initial_distance`).
 
     Returns
     -------
@@ -41,7 +54,7 @@ def settling_time(t: ArrayLike, y: ArrayLike, target: float, *, band: float = 0.
         raise ParameterError("t and y must be 1-D arrays of the same length >= 2")
     if not 0 < band < 1:
         raise ParameterError(f"band must be in (0, 1), got {band!r}")
-    scale = abs(target - y[0])
+    scale = abs(initial_distance(target, y[0]))
     if scale == 0:
         scale = abs(target)
     if scale == 0:
@@ -71,7 +84,7 @@ def percent_overshoot(y: ArrayLike, target: float) -> float:
         Percent overshoot, ``>= 0`` (0 when ``y`` never passes the target).
     """
     y = np.asarray(y, dtype=float)
-    distance = target - y[0]
+    distance = initial_distance(target, y[0])
     if distance == 0:
         return 0.0
     beyond = (y - target) * np.sign(distance)
