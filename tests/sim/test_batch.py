@@ -108,7 +108,6 @@ def test_a_ctrl_c_while_the_pool_forks_stops_every_worker(monkeypatch, python_si
     """A Ctrl-C is held back while the pool forks; it is raised as that block ends and
     must still stop the pool (the campaign found workers left running, and the parent
     waiting for them at exit, when it escaped the clean-up)."""
-    import multiprocessing
     import os
     import signal
 
@@ -119,11 +118,27 @@ def test_a_ctrl_c_while_the_pool_forks_stops_every_worker(monkeypatch, python_si
             os.kill(os.getpid(), signal.SIGINT)  # noted, raised when the pool is complete
             super().__init__(*args, **kwargs)
 
+    workers: list[int] = []
+    abort = batch._abort
+
+    def recording_abort(pool):
+        workers.extend(p.pid for p in pool._processes.values())
+        abort(pool)
+
     monkeypatch.setattr(batch, "ProcessPoolExecutor", InterruptedPool)
+    monkeypatch.setattr(batch, "_abort", recording_abort)
     runs = [_short("coulomb-62.8", "none", 2.0), _short("coulomb-62.8", "fixed", 2.0)]
     with pytest.raises(KeyboardInterrupt):
         run_batch(runs, jobs=2, progress=False)
-    assert multiprocessing.active_children() == []  # killed and joined, none left
+    assert len(workers) == 2
+    # Killed and reaped: no worker process is left, not even a zombie. Checked at the OS
+    # level, not with multiprocessing.active_children(): the pool's manager thread and
+    # _abort both wait for the killed workers, and the one that loses that race leaves
+    # its Process object without a return code although the process is gone (seen in
+    # about one run in five), so active_children() would still list it.
+    for pid in workers:
+        with pytest.raises(ProcessLookupError):
+            os.kill(pid, 0)
 
 
 def test_a_ctrl_c_while_the_kernel_loads_is_raised_when_it_has_loaded(monkeypatch, python_sigint):
