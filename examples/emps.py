@@ -16,7 +16,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from frictionlab.estimation import estimate_friction
+from frictionlab.estimation import OBSERVER_KEYS, estimate_friction
 from frictionlab.io import atomic_directory, read_log
 from frictionlab.io.estimates import write_estimate_files
 from frictionlab.plotting.estimates import save_estimate_figures
@@ -46,7 +46,7 @@ def rows(data: Path) -> tuple[list[tuple[str, dict, float]], object]:
                         ("friedland-park", "Friedland–Park observer")):  # fmt: skip
         values = dict(main.observers[name].values)  # the observers take J, not estimate it
         out.append((f"{label}, J = {J:.4f} kg from LS", values,
-                    main.errors[name.replace("-", "_")]))  # fmt: skip
+                    main.errors[OBSERVER_KEYS[name]]))  # fmt: skip
     a = asym.least_squares.values
     out.append(
         (

@@ -1,6 +1,7 @@
 """Shared fixtures: the paper's plant and scenarios (Table 2, section 4)."""
 
 import os
+import subprocess
 from pathlib import Path
 
 import matplotlib
@@ -76,3 +77,29 @@ def synthetic_axis_log():
         "w": np.array(s["w"]),
         "truth": dict(p),
     }
+
+
+# --- fault injection (issue 12) ---------------------------------------------------------
+
+
+@pytest.fixture
+def tmpfs():
+    """``mount(where, options)``: a tmpfs at ``where`` (``size=64k``, ``size=64k,ro``, ...),
+    unmounted after the test; the test is skipped, saying why, where none can be mounted
+    (not root, or no mount permission). Returns ``where``."""
+    mounted: list[Path] = []
+
+    def mount(where: Path, options: str) -> Path:
+        where.mkdir(parents=True, exist_ok=True)
+        if os.geteuid() != 0:
+            pytest.skip("mounting a tmpfs needs root")
+        proc = subprocess.run(["mount", "-t", "tmpfs", "-o", options, "tmpfs", str(where)],
+                              capture_output=True, text=True)  # fmt: skip
+        if proc.returncode != 0:
+            pytest.skip(f"cannot mount a tmpfs here: {proc.stderr.strip()}")
+        mounted.append(where)
+        return where
+
+    yield mount
+    for where in reversed(mounted):
+        subprocess.run(["umount", str(where)], check=False, capture_output=True)

@@ -12,7 +12,9 @@ from frictionlab.cli import app
 
 runner = CliRunner()
 
-# The benchmark authors' symmetric IDIM-LS identification of EMPS (kg, N·s/m, N, N).
+# The benchmark authors' symmetric IDIM-LS identification of EMPS (kg, N·s/m, N, N), and
+# the record's drive gain gtau (N/V): the same numbers, and source, as tests/estimation/
+# test_emps.py (test modules do not import each other under --import-mode=importlib).
 PUBLISHED = {"inertia": 95.1089, "viscous": 203.5034, "coulomb": 20.3935, "offset": -3.1648}
 EMPS_ARGS = ["--columns", "time=t,position=qm,input=vir", "--input-gain", "35.15065188",
              "--axis", "linear"]  # fmt: skip

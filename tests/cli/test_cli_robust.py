@@ -96,25 +96,13 @@ def test_simulate_closes_its_figure(tmp_path):
 
 
 # --------------------------------------------------- items 4, 5: full disk, read-only, clean
-def _mount(where: Path, options: str) -> None:
-    where.mkdir(parents=True, exist_ok=True)
-    if os.geteuid() != 0:
-        pytest.skip("mounting a tmpfs needs root")
-    proc = subprocess.run(["mount", "-t", "tmpfs", "-o", options, "tmpfs", str(where)],
-                          capture_output=True, text=True)  # fmt: skip
-    if proc.returncode != 0:
-        pytest.skip(f"cannot mount a tmpfs here: {proc.stderr.strip()}")
-
-
 @pytest.fixture
 def disk(tmp_path):
-    where = tmp_path / "disk"
-    yield where
-    subprocess.run(["umount", str(where)], check=False, capture_output=True)
+    return tmp_path / "disk"
 
 
-def test_stability_out_on_a_full_disk_is_one_error_and_leaves_the_old_folder(disk):
-    _mount(disk, "size=100k")  # holds the marker, not the six figures
+def test_stability_out_on_a_full_disk_is_one_error_and_leaves_the_old_folder(disk, tmpfs):
+    tmpfs(disk, "size=100k")  # holds the marker, not the six figures
     out = disk / "stab"
     out.mkdir()
     (out / OUTPUT_MARKER).write_text("earlier run\n")
@@ -126,8 +114,8 @@ def test_stability_out_on_a_full_disk_is_one_error_and_leaves_the_old_folder(dis
     assert (out / OUTPUT_MARKER).read_text() == "earlier run\n"
 
 
-def test_simulate_into_a_read_only_folder_is_refused_before_simulating(disk):
-    _mount(disk, "size=64k,ro")
+def test_simulate_into_a_read_only_folder_is_refused_before_simulating(disk, tmpfs):
+    tmpfs(disk, "size=64k,ro")
     result = runner.invoke(app, ["simulate", "--scenario", "paper-coulomb-62.8-none", *SMALL,
                                  "--out", str(disk / "out")])  # fmt: skip
     _no_traceback(result)
@@ -210,37 +198,33 @@ def _status(pid: int) -> str:
 
 
 # ----------------------------------------------------- item 7: no writable numba cache anywhere
-def test_without_a_writable_numba_cache_design_works_and_simulate_says_so_once(tmp_path):
+def test_without_a_writable_numba_cache_design_works_and_simulate_says_so_once(tmp_path, tmpfs):
     """The package, NUMBA_CACHE_DIR and HOME all on a read-only tmpfs (as root, chmod
     would not stop a write; a read-only mount does)."""
-    ro = tmp_path / "ro"
-    _mount(ro, "size=64m")
-    try:
-        shutil.copytree(SRC / "frictionlab", ro / "src" / "frictionlab",
-                        ignore=shutil.ignore_patterns("__pycache__"))  # fmt: skip
-        (ro / "home").mkdir()
-        subprocess.run(["mount", "-o", "remount,ro", str(ro)], check=True)
-        env = {**os.environ, "PYTHONPATH": str(ro / "src"), "HOME": str(ro / "home"),
-               "XDG_CACHE_HOME": str(ro / "home"), "NUMBA_CACHE_DIR": str(ro / "numba"),
-               "PYTHONDONTWRITEBYTECODE": "1"}  # fmt: skip
-        cli = [sys.executable, "-c", "from frictionlab.cli import main; main()"]
-        where = "import frictionlab; print(frictionlab.__file__)"
-        check = subprocess.run(
-            [sys.executable, "-c", where], env=env, capture_output=True, text=True
-        )
-        assert check.stdout.startswith(str(ro)), check.stdout + check.stderr
-        design = subprocess.run([*cli, "design", "--K", "72", "--L", "1296", "--json"],
-                                env=env, capture_output=True, text=True, cwd=tmp_path)  # fmt: skip
-        assert design.returncode == 0, design.stderr
-        assert design.stderr == ""  # needs no kernel: says nothing about the cache
-        assert json.loads(design.stdout)["wn"] == 36.0  # sqrt(1296), (62)-(63)
-        sim = subprocess.run(
-            [*cli, "simulate", "--scenario", "paper-coulomb-62.8-adaptive", *SMALL,
-             "--out", str(tmp_path / "out")],
-            env=env, capture_output=True, text=True, cwd=tmp_path, timeout=300,
-        )  # fmt: skip
-        assert sim.returncode == 0, sim.stderr
-        assert sim.stderr.count("no writable cache") == 1, sim.stderr
-        assert "Traceback" not in sim.stderr
-    finally:
-        subprocess.run(["umount", str(ro)], check=False, capture_output=True)
+    ro = tmpfs(tmp_path / "ro", "size=64m")
+    shutil.copytree(SRC / "frictionlab", ro / "src" / "frictionlab",
+                    ignore=shutil.ignore_patterns("__pycache__"))  # fmt: skip
+    (ro / "home").mkdir()
+    subprocess.run(["mount", "-o", "remount,ro", str(ro)], check=True)
+    env = {**os.environ, "PYTHONPATH": str(ro / "src"), "HOME": str(ro / "home"),
+           "XDG_CACHE_HOME": str(ro / "home"), "NUMBA_CACHE_DIR": str(ro / "numba"),
+           "PYTHONDONTWRITEBYTECODE": "1"}  # fmt: skip
+    cli = [sys.executable, "-c", "from frictionlab.cli import main; main()"]
+    where = "import frictionlab; print(frictionlab.__file__)"
+    check = subprocess.run(
+        [sys.executable, "-c", where], env=env, capture_output=True, text=True
+    )
+    assert check.stdout.startswith(str(ro)), check.stdout + check.stderr
+    design = subprocess.run([*cli, "design", "--K", "72", "--L", "1296", "--json"],
+                            env=env, capture_output=True, text=True, cwd=tmp_path)  # fmt: skip
+    assert design.returncode == 0, design.stderr
+    assert design.stderr == ""  # needs no kernel: says nothing about the cache
+    assert json.loads(design.stdout)["wn"] == 36.0  # sqrt(1296), (62)-(63)
+    sim = subprocess.run(
+        [*cli, "simulate", "--scenario", "paper-coulomb-62.8-adaptive", *SMALL,
+         "--out", str(tmp_path / "out")],
+        env=env, capture_output=True, text=True, cwd=tmp_path, timeout=300,
+    )  # fmt: skip
+    assert sim.returncode == 0, sim.stderr
+    assert sim.stderr.count("no writable cache") == 1, sim.stderr
+    assert "Traceback" not in sim.stderr

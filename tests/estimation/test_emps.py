@@ -20,12 +20,14 @@ def emps_result(emps_path):
 
 @pytest.mark.parametrize("term", list(PUBLISHED))
 def test_least_squares_within_3_percent_of_the_published_values(emps_result, term):
+    # 3 %: issue 7's acceptance criterion for least squares on this record.
     assert emps_result.least_squares.values[term] == pytest.approx(PUBLISHED[term], rel=0.03)
 
 
 @pytest.mark.parametrize("term", ["coulomb", "viscous"])
 def test_multi_parameter_observer_within_10_percent_of_least_squares(emps_result, term):
     mp = emps_result.observers["multi-parameter"].values[term]
+    # 10 %: issue 7's acceptance criterion for the multi-parameter observer.
     assert mp == pytest.approx(emps_result.least_squares.values[term], rel=0.10)
 
 

@@ -186,32 +186,14 @@ def test_the_lock_is_released_when_its_holder_is_killed(tmp_path):
     assert state(out) == "R" and leftovers(out) == []
 
 
-def _mount_tmpfs(where: Path, options: str) -> None:
-    """Mount a tmpfs at ``where`` or skip the test, saying why."""
-    where.mkdir(parents=True, exist_ok=True)
-    if os.geteuid() != 0:
-        pytest.skip("mounting a tmpfs needs root")
-    proc = subprocess.run(
-        ["mount", "-t", "tmpfs", "-o", options, "tmpfs", str(where)], capture_output=True, text=True
-    )
-    if proc.returncode != 0:
-        pytest.skip(f"cannot mount a tmpfs here: {proc.stderr.strip()}")
+@pytest.fixture
+def small_disk(tmp_path, tmpfs):
+    return tmpfs(tmp_path / "disk", "size=64k")
 
 
 @pytest.fixture
-def small_disk(tmp_path):
-    where = tmp_path / "disk"
-    _mount_tmpfs(where, "size=64k")
-    yield where
-    subprocess.run(["umount", str(where)], check=False)
-
-
-@pytest.fixture
-def read_only_disk(tmp_path):
-    where = tmp_path / "ro"
-    _mount_tmpfs(where, "size=64k,ro")
-    yield where
-    subprocess.run(["umount", str(where)], check=False)
+def read_only_disk(tmp_path, tmpfs):
+    return tmpfs(tmp_path / "ro", "size=64k,ro")
 
 
 def test_a_full_disk_keeps_the_old_output_and_leaves_nothing(small_disk):

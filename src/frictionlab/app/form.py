@@ -172,8 +172,8 @@ for _model in FRICTION_FIELDS:
     for _name in FRICTION_FIELDS[_model]:
         _PATHS[f"friction.{_model}.{_name}"] = _name
     _PATHS[f"friction.{_model}"] = "Fs"
-for _model, _fields in (("coulomb", ("Fc", "Fv")), ("stribeck", ("Fc", "Fs", "ws", "Fv"))):
-    for _name in _fields:
+for _model in ("coulomb", "stribeck"):  # the static models a fixed compensation takes
+    for _name in FRICTION_FIELDS[_model]:
         _PATHS[f"compensator.fixed.friction.{_model}.{_name}"] = {
             "Fc": "fixed_Fc",
             "Fs": "fixed_Fs",

@@ -10,6 +10,7 @@ a failed run is reported in the status line and the last good plots stay.
 from __future__ import annotations
 
 import functools
+import html
 import io
 import logging
 import time
@@ -202,14 +203,16 @@ class TuningPage:
     # -- plots ------------------------------------------------------------------------
     def _make_figures(self) -> list:
         common = {"height": 230, "sizing_mode": "stretch_width", "tools": "pan,box_zoom,reset"}
-        pos = figure(title="Position", y_axis_label="rad", name="position", **common)
+        shared = Range1d(0.0, float(DEFAULTS["t_end"]))  # one time axis for the three plots
+        pos = figure(title="Position", y_axis_label="rad", name="position", x_range=shared,
+                     **common)  # fmt: skip
         pos.line("t", "r_f", source=self.source, color="#999999", legend_label="r_f (73)")
         pos.line("t", "theta", source=self.source, color="#0072B2", legend_label="θ")
         err = figure(title="Tracking error e = r_f − θ", y_axis_label="mrad", name="error",
-                     x_range=pos.x_range, **common)  # fmt: skip
+                     x_range=shared, **common)  # fmt: skip
         err.line("t", "e_mrad", source=self.source, color="#D55E00")
         est = figure(title="Coulomb coefficient estimate â_c", y_axis_label="rad/s²",
-                     x_axis_label="time t (s)", name="estimate", x_range=pos.x_range,
+                     x_axis_label="time t (s)", name="estimate", x_range=shared,
                      **common)  # fmt: skip
         est.line("t", "target", source=self.source, color="#555555", line_dash="dashed",
                  legend_label="plant Fc/J")  # fmt: skip
@@ -217,8 +220,6 @@ class TuningPage:
         for fig in (pos, est):
             fig.legend.location = "bottom_right"
             fig.legend.label_text_font_size = "8pt"
-        pos.x_range = Range1d(0.0, float(DEFAULTS["t_end"]))
-        err.x_range = est.x_range = pos.x_range
         return [pos, err, est]
 
     # -- running ----------------------------------------------------------------------
@@ -239,11 +240,12 @@ class TuningPage:
         self.check = check
         for name, note in self.notes.items():
             message = check.errors.get(name)
-            note.object = f"<div class='fl-message'>{_escape(message)}</div>" if message else ""
+            shown = html.escape(message, quote=False) if message else ""
+            note.object = f"<div class='fl-message'>{shown}</div>" if message else ""
             note.visible = bool(message)
         general = check.errors.get("")
         self.general_error.object = (
-            f"<div class='fl-message'>{_escape(general)}</div>" if general else ""
+            f"<div class='fl-message'>{html.escape(general, quote=False)}</div>" if general else ""
         )
         self.general_error.visible = bool(general)
         self.toml_button.disabled = check.scenario is None
@@ -288,7 +290,7 @@ class TuningPage:
 
     def _set_status(self, text: str, *, error: bool = False) -> None:
         colour = "#b00020" if error else "#222222"
-        body = _escape(text) if error else text
+        body = html.escape(text, quote=False) if error else text
         self.status.object = (
             f"<div class='fl-status-text' style='color:{colour}' data-runs='{self.runs}'>"
             f"{body}</div>"
@@ -348,10 +350,6 @@ class TuningPage:
             sizing_mode="stretch_width",
         )
         return pn.Row(controls, plots, sizing_mode="stretch_width")
-
-
-def _escape(text: str) -> str:
-    return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
 
 
 def _session() -> pn.viewable.Viewable:

@@ -7,6 +7,8 @@ from typing import Annotated
 
 import typer
 
+from frictionlab.cli._errors import fail
+
 __all__ = ["register"]
 
 
@@ -31,12 +33,9 @@ def register(app: typer.Typer) -> None:
         try:
             from frictionlab.app.page import serve
         except ImportError as exc:
-            typer.echo(
-                f"error: the tuning page needs the app extra (pip install "
-                f"'frictionlab[app]'): {exc}",
-                err=True,
-            )
-            raise typer.Exit(code=2) from None
+            raise fail(
+                f"the tuning page needs the app extra (pip install 'frictionlab[app]'): {exc}"
+            ) from None
 
         def ready(url: str) -> None:
             typer.echo(f"frictionlab app: serving {url} (Ctrl-C stops it)")
@@ -46,7 +45,6 @@ def register(app: typer.Typer) -> None:
         try:
             serve(port, open_browser=not no_browser, ready=ready)
         except OSError as exc:
-            typer.echo(f"error: --port {port}: {exc}", err=True)
-            raise typer.Exit(code=2) from None
+            raise fail(f"--port {port}: {exc}") from None
         except KeyboardInterrupt:
             typer.echo("frictionlab app: stopped")

@@ -44,7 +44,9 @@ def _print_summary(result: FrictionEstimate) -> None:
     )
     for repair in log.repairs:
         typer.echo(f"  repair: {repair}")
-    terms = ["inertia", "coulomb", "coulomb_positive", "coulomb_negative", "viscous", "offset"]
+    from frictionlab.estimation import FRICTION_TERMS
+
+    terms = ("inertia", *FRICTION_TERMS)
     estimates = result.estimates
     shown = [t for t in terms if any(t in e for e in estimates.values())]
     typer.echo(

@@ -115,7 +115,7 @@ def register(app: typer.Typer) -> None:
         """Simulate one paper case in several compensation modes; write figure and metrics."""
         from frictionlab._params import ParameterError
         from frictionlab.io.atomic import write_text_atomic
-        from frictionlab.plotting import plot_comparison, save_figure
+        from frictionlab.plotting import plot_comparison, save_formats
         from frictionlab.sim.batch import BatchError, run_batch
         from frictionlab.sim.paper import paper_scenario
 
@@ -137,8 +137,7 @@ def register(app: typer.Typer) -> None:
         with _staged_out(out) as staging:
             text = json.dumps(metrics, indent=2, allow_nan=False) + "\n"
             write_text_atomic(staging / "metrics.json", text)
-            save_figure(fig, staging / "figure.png")
-            save_figure(fig, staging / "figure.svg")
+            save_formats(fig, staging / "figure", ("png", "svg"))
         written = [out / "metrics.json", out / "figure.png", out / "figure.svg"]
         if as_json:
             from frictionlab.sim.series import METRIC_UNITS

@@ -36,17 +36,20 @@ from numpy.typing import NDArray
 
 from frictionlab._params import ParameterError
 from frictionlab.errors import FrictionLabWarning
+from frictionlab.observers._streaming_base import REGRESSOR_TERMS
 
 __all__ = [
     "FRICTION_TERMS",
     "ExcitationWarning",
     "LeastSquaresResult",
+    "friction_model",
     "friction_regressor",
     "identify_least_squares",
+    "relative_rms",
 ]
 
-FRICTION_TERMS = ("coulomb", "coulomb_positive", "coulomb_negative", "viscous", "offset")
-"""Friction terms of the models (the observers' regressor terms, the same names)."""
+FRICTION_TERMS = REGRESSOR_TERMS
+"""Friction terms of the models: the observers' regressor terms, the same names and order."""
 
 ONE_DIRECTION_FRACTION = 0.01
 """A direction with fewer than this fraction of the moving samples is "not moved"."""
@@ -157,11 +160,7 @@ class LeastSquaresResult:
 
     def friction(self, velocity: NDArray[np.float64]) -> NDArray[np.float64]:
         """Friction force of the identified model at ``velocity``, shape as the input."""
-        v = np.asarray(velocity, dtype=np.float64)
-        out = np.zeros_like(v)
-        for term in self.terms:
-            out += self.values[term] * friction_regressor(v, term)
-        return out
+        return friction_model(self.values, velocity)
 
     def predict(
         self, velocity: NDArray[np.float64], acceleration: NDArray[np.float64]
@@ -170,14 +169,37 @@ class LeastSquaresResult:
         return self.values["inertia"] * np.asarray(acceleration) + self.friction(velocity)
 
 
+def friction_model(values: dict[str, float], velocity: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Friction force ``Σ values[term] · φ_term(velocity)`` of a model's terms (an
+    ``"inertia"`` entry is not a friction term and is skipped), shape as ``velocity``."""
+    v = np.asarray(velocity, dtype=np.float64)
+    out = np.zeros_like(v)
+    for term, value in values.items():
+        if term != "inertia":
+            out += value * friction_regressor(v, term)
+    return out
+
+
+def relative_rms(residual: NDArray[np.float64], reference: NDArray[np.float64]) -> float:
+    """``rms(residual) / rms(reference)``: the relative force reconstruction error."""
+    return float(np.sqrt(np.mean(residual**2)) / np.sqrt(np.mean(reference**2)))
+
+
+def _decimation_filter(q: int) -> NDArray[np.float64]:
+    """The anti-alias filter of :func:`_decimate` (MATLAB ``decimate``'s): Chebyshev I,
+    order 8, 0.05 dB ripple, cut-off at 0.8 of the new Nyquist frequency; sos form."""
+    from scipy import signal as sps
+
+    return sps.cheby1(8, 0.05, 0.8 / q, output="sos")
+
+
 def _decimate(x: NDArray[np.float64], q: int) -> NDArray[np.float64]:
     """Zero-phase anti-alias filter and every ``q``-th sample (MATLAB ``decimate``)."""
     if q == 1:
         return x
     from scipy import signal as sps
 
-    sos = sps.cheby1(8, 0.05, 0.8 / q, output="sos")
-    return sps.sosfiltfilt(sos, x)[::q].copy()
+    return sps.sosfiltfilt(_decimation_filter(q), x)[::q].copy()
 
 
 def _dc_gain(q: int) -> float:
@@ -185,9 +207,7 @@ def _dc_gain(q: int) -> float:
     Chebyshev I is ``1/sqrt(1 + ε²)`` at DC (0.05 dB below 1), squared by the two passes."""
     if q == 1:
         return 1.0
-    from scipy import signal as sps
-
-    sos = sps.cheby1(8, 0.05, 0.8 / q, output="sos")
+    sos = _decimation_filter(q)
     return float(np.prod(sos[:, :3].sum(axis=1) / sos[:, 3:].sum(axis=1)) ** 2)
 
 

@@ -35,7 +35,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from frictionlab._params import ParameterError
-from frictionlab.estimation.least_squares import friction_regressor
+from frictionlab.estimation.least_squares import friction_model, friction_regressor, relative_rms
 
 __all__ = [
     "OBSERVER_KEYS",
@@ -212,17 +212,12 @@ class ObserverRun:
 
     def friction(self, velocity: NDArray[np.float64]) -> NDArray[np.float64]:
         """Friction of the observer's final model (the tail means) at ``velocity``."""
-        v = np.asarray(velocity, dtype=np.float64)
-        out = np.zeros_like(v)
-        for term, value in self.values.items():
-            out += value * friction_regressor(v, term)
-        return out
+        return friction_model(self.values, velocity)
 
 
 def run_observer(
     name: str,
     velocity: NDArray[np.float64],
-    acceleration: NDArray[np.float64],
     u: NDArray[np.float64],
     sample_time: float,
     inertia: float,
@@ -231,8 +226,8 @@ def run_observer(
     terms: tuple[str, ...],
     window: slice,
     stride: int,
+    measured_friction: NDArray[np.float64],
     tail_fraction: float = 0.2,
-    measured_friction: NDArray[np.float64] | None = None,
 ) -> ObserverRun:
     """Run one streaming observer over the whole log and summarise it.
 
@@ -240,7 +235,7 @@ def run_observer(
     ----------
     name : str
         One of :data:`OBSERVERS`.
-    velocity, acceleration, u : ndarray, shape (n,)
+    velocity, u : ndarray, shape (n,)
     sample_time : float
         s.
     inertia : float
@@ -252,10 +247,10 @@ def run_observer(
         The samples free of filter transients (for the tail and the errors).
     stride : int
         Keep every ``stride``-th sample of the estimates.
+    measured_friction : ndarray, shape (len(u[window]),)
+        ``u − J q''`` over ``window`` (the friction the log shows).
     tail_fraction : float
         Fraction of the log, at its end, over which the estimates are summarised.
-    measured_friction : ndarray, shape (len(u[window]),), optional
-        ``u − J q''`` over ``window``, when the caller has it already.
 
     Raises
     ------
@@ -294,10 +289,8 @@ def run_observer(
         final[term] = float(estimate[-1])
         series[term] = estimate[::stride].copy()
     series["F_hat"] = trace.F_hat[::stride].copy()
-    if measured_friction is None:
-        measured_friction = u[window] - inertia * acceleration[window]
     residual = measured_friction - trace.F_hat[window]
-    online = float(np.sqrt(np.mean(residual**2)) / np.sqrt(np.mean(u[window] ** 2)))
+    online = relative_rms(residual, u[window])
     del trace, residual
     settings["tail_fraction"] = tail_fraction
     return ObserverRun(name, values, spread, final, series, online, settings)

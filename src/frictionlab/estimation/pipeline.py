@@ -28,6 +28,7 @@ from frictionlab.estimation.least_squares import (
     LeastSquaresResult,
     check_terms,
     identify_least_squares,
+    relative_rms,
 )
 from frictionlab.estimation.offline import (
     OBSERVER_KEYS,
@@ -184,10 +185,6 @@ def _finite_or_none(x: float) -> float | None:
     return float(x) if math.isfinite(x) else None
 
 
-def _relative_rms(residual: NDArray[np.float64], reference: NDArray[np.float64]) -> float:
-    return float(np.sqrt(np.mean(residual**2)) / np.sqrt(np.mean(reference**2)))
-
-
 def estimate_friction(
     log: MeasuredLog,
     *,
@@ -290,14 +287,14 @@ def estimate_friction(
     runs = {}
     for name in observers:
         runs[name] = run_observer(
-            name, d.velocity, d.acceleration, log.input, Ts, J, gains, terms=terms,
+            name, d.velocity, log.input, Ts, J, gains, terms=terms,
             window=used, stride=stride, tail_fraction=tail_fraction, measured_friction=measured,
         )  # fmt: skip
     # û = J q'' + F̂(q') of each method's final model; with the least-squares J for the
     # observers (they were given it), so u − û = measured − F̂.
-    errors = {"least_squares": _relative_rms(measured - ls.friction(v_used), u_used)}
+    errors = {"least_squares": relative_rms(measured - ls.friction(v_used), u_used)}
     for name, run in runs.items():
-        errors[OBSERVER_KEYS[name]] = _relative_rms(measured - run.friction(v_used), u_used)
+        errors[OBSERVER_KEYS[name]] = relative_rms(measured - run.friction(v_used), u_used)
     del measured
     settings = {
         "differentiation": dict(d.settings),

@@ -194,7 +194,7 @@ def output_lock(path: str | Path, *, wait: float = LOCK_WAIT) -> Iterator[None]:
     lock_path = _lock_path(path)
     deadline = time.monotonic() + wait
     while True:
-        fd = os.open(lock_path, os.O_RDWR | os.O_CREAT, 0o666 & ~_umask())
+        fd = os.open(lock_path, os.O_RDWR | os.O_CREAT, 0o666)  # os.open applies the umask
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:

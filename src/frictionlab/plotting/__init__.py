@@ -5,7 +5,14 @@ The shared conventions (angle unit, min/max envelope, the modes' style and legen
 saving as a set) live in :mod:`frictionlab.plotting._style`.
 """
 
-from frictionlab.plotting._style import MODE_ORDER, MODE_STYLE, angle_unit, envelope, save_figure
+from frictionlab.plotting._style import (
+    MODE_ORDER,
+    MODE_STYLE,
+    angle_unit,
+    envelope,
+    save_figure,
+    save_formats,
+)
 from frictionlab.plotting.analysis import (
     decay_rate_figure,
     plot_decay_rate_curve,
@@ -39,4 +46,5 @@ __all__ = [
     "save_estimate_figures",
     "save_both",
     "save_figure",
+    "save_formats",
 ]

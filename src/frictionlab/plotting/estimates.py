@@ -63,8 +63,9 @@ def _terms(result: FrictionEstimate) -> list[str]:
     seen: list[str] = []
     for terms in result.estimates.values():
         seen += [t for t in terms if t != "inertia" and t not in seen]
-    order = list(_TERM_NAMES)
-    return sorted(seen, key=order.index)
+    from frictionlab.estimation import FRICTION_TERMS
+
+    return sorted(seen, key=FRICTION_TERMS.index)
 
 
 def plot_estimates_over_time(

@@ -197,8 +197,7 @@ def plot_designs(
         if paper:
             label += ", paper"
         t, a = envelope(*_until(res.t, res["a_c_hat"], t_max))
-        keep = t <= t_max
-        ax.plot(t[keep], a[keep], color=colour, lw=lw, ls=dashes, label=label)
+        ax.plot(t, a, color=colour, lw=lw, ls=dashes, label=label)
     ax.axhline(target, color="0.3", lw=0.9, ls="--", label=f"true Fc/J = {target:.1f} rad/s²")
     ax.set_xlim(0.0, t_max)
     ax.set_xlabel("time t (s)")

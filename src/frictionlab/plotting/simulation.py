@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING
 
 from frictionlab.errors import ParameterError
 from frictionlab.plotting._style import (
+    PALETTE,
     angle_unit,
     envelope,
     mode_rank,
@@ -73,7 +74,7 @@ def plot_comparison(
     styles = [mode_style(m, i) for i, m in enumerate(modes)]
     if len(set(modes)) < len(modes):
         # Several runs of one mode (a sweep): one colour each, not one per mode.
-        styles = [(mode_style(f"run {i}", i)[0], m, 1.1) for i, m in enumerate(modes)]
+        styles = [(PALETTE[i % len(PALETTE)], m, 1.1) for i, m in enumerate(modes)]
     labels = list(labels) if labels is not None else [s[1] for s in styles]
     if len(labels) != len(results):
         raise ParameterError(f"{len(labels)} labels for {len(results)} results")

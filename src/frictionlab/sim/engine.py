@@ -6,9 +6,8 @@ import math
 import warnings
 
 import numpy as np
-from pydantic import ValidationError
 
-from frictionlab._params import ParameterError, bounded_repr, format_validation_error
+from frictionlab._params import ParameterError, bounded_repr
 from frictionlab.errors import FrictionLabWarning, SimulationError
 from frictionlab.friction.models import LuGre
 from frictionlab.friction.tables import inverse_stribeck_table
@@ -42,7 +41,7 @@ _P_NAMES = (
 )  # fmt: skip
 
 
-def checked_scenario(scenario: object) -> Scenario:
+def checked_scenario(scenario: object, **settings: float | None) -> Scenario:
     """Validate ``scenario`` again, whole, at the door into the kernel; return the checked copy.
 
     Every parameter object validates itself where it is built, but pydantic's
@@ -50,6 +49,8 @@ def checked_scenario(scenario: object) -> Scenario:
     This re-validates the dumped tree (0.6 ms for a paper scenario, 70 ms with a
     100,000-point sampled reference, on the 2-core development machine), so no
     unvalidated number reaches the compiled kernel, whoever built the scenario.
+    ``settings`` (``dt=…``; ``None`` values ignored) replace the scenario's before that
+    one validation, as :meth:`Scenario.with_settings` would, and their errors read as its.
 
     Raises
     ------
@@ -63,15 +64,17 @@ def checked_scenario(scenario: object) -> Scenario:
             f"({bounded_repr(scenario)}); build one with Scenario(...) or Scenario.from_dict"
         )
     name = scenario.__dict__.get("name", "?")
+    changes = {k: v for k, v in settings.items() if v is not None}
+    source = name if changes else f"scenario {bounded_repr(name)}"
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # pydantic warns while dumping a wrong type
             data = scenario.model_dump(warnings=False)
-        return Scenario.model_validate(data)
-    except ValidationError as exc:
-        raise ParameterError(
-            f"scenario {bounded_repr(name)}: {format_validation_error(exc, '', Scenario)}"
-        ) from None
+        if changes:
+            data["settings"].update(changes)
+        return Scenario.from_dict(data, source=source)
+    except ParameterError:
+        raise
     except (TypeError, ValueError, AttributeError) as exc:  # a field holds a foreign object
         raise ParameterError(
             f"scenario {bounded_repr(name)}: cannot be validated: {bounded_repr(str(exc), 300)}"
@@ -218,9 +221,10 @@ def simulate(
     ----------
     Paper eqs. (1)–(3), (12), (67)–(77); ``docs/architecture.md``.
     """
-    scenario = checked_scenario(scenario).with_settings(dt=dt, t_end=t_end, output_rate=output_rate)
+    # One validation of the whole scenario, with the overrides in it.
+    scenario = checked_scenario(scenario, dt=dt, t_end=t_end, output_rate=output_rate)
     settings = scenario.settings
-    inputs = _inputs_of_checked(scenario)  # with_settings validated the whole scenario
+    inputs = _inputs_of_checked(scenario)
     _warn_unresolved_trace(scenario)
     kernel.note_uncached()
     n_steps = settings.n_steps
