@@ -90,7 +90,7 @@ def campaign_flags(rng: random.Random, n: int, work: Path, bound: float) -> Outc
             args = [
                 "compare",
                 rng.choice(["coulomb-62.8", "lugre-62.8", "nope"]),
-                "--modes",
+                "--compensators",
                 rng.choice(["none,adaptive", "none,,x", "fixed", ""]),
                 "--t-end",
                 rng.choice(["0.002", "0", "nan"]),

@@ -16,7 +16,7 @@ from typing import Annotated
 
 import typer
 
-from frictionlab.cli import analysis, clean, estimate, reproduce, simulate
+from frictionlab.cli import analysis, clean, compare, estimate, models, reproduce, simulate
 from frictionlab.cli import app as app_command
 from frictionlab.cli._errors import EXIT_INTERRUPTED, StrictGroup, show_warnings
 
@@ -56,6 +56,8 @@ def _main(
 
 
 simulate.register(app)
+compare.register(app)
+models.register(app)
 analysis.register(app)
 reproduce.register(app)
 estimate.register(app)

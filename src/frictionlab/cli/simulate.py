@@ -1,4 +1,4 @@
-"""CLI commands ``scenarios`` and ``simulate``."""
+"""CLI commands ``scenarios`` and ``simulate`` (``compare``: :mod:`frictionlab.cli.compare`)."""
 
 from __future__ import annotations
 
@@ -91,77 +91,6 @@ def register(app: typer.Typer) -> None:
 
         for name in SCENARIOS:
             typer.echo(f"{name:40s} {SCENARIOS.get(name).description}")
-
-    @app.command()
-    def compare(
-        case: Annotated[
-            str, typer.Argument(help="Paper case: coulomb-62.8, lugre-62.8 or lugre-220.")
-        ] = "lugre-62.8",
-        modes: Annotated[
-            str, typer.Option(help="Comma-separated compensation modes.")
-        ] = "none,fixed,adaptive",
-        out: Annotated[Path, typer.Option(help="Output folder.")] = Path("frictionlab-compare"),
-        dt: Annotated[float | None, typer.Option(help="RK4 step, s (default 1e-6).")] = None,
-        t_end: Annotated[
-            float | None, typer.Option("--t-end", help="Simulated time, s (default 20).")
-        ] = None,
-        jobs: Annotated[
-            int | None, typer.Option(min=1, help="Worker processes (default: one per core).")
-        ] = None,
-        as_json: Annotated[
-            bool, typer.Option("--json", help="Print one JSON object (metrics with units).")
-        ] = False,
-    ) -> None:
-        """Simulate one paper case in several compensation modes; write figure and metrics."""
-        from frictionlab._params import ParameterError
-        from frictionlab.io.atomic import write_text_atomic
-        from frictionlab.plotting import plot_comparison, save_formats
-        from frictionlab.sim.batch import BatchError, run_batch
-        from frictionlab.sim.paper import paper_scenario
-
-        try:
-            chosen = [
-                paper_scenario(case, mode.strip()).with_settings(dt=dt, t_end=t_end)
-                for mode in modes.split(",")
-            ]
-        except (KeyError, ParameterError) as exc:
-            raise _fail(_message(exc)) from None
-        _check_out(out)
-        try:
-            results = run_batch(chosen, jobs=jobs)
-        except (BatchError, ValueError) as exc:
-            raise _fail(str(exc), exit_code(exc)) from None
-        metrics = {s.name: r.metrics.as_dict() for s, r in zip(chosen, results, strict=True)}
-        settings = chosen[0].settings
-        fig = plot_comparison(results, title=f"paper case {case}: dt = {settings.dt:g} s")
-        with _staged_out(out) as staging:
-            text = json.dumps(metrics, indent=2, allow_nan=False) + "\n"
-            write_text_atomic(staging / "metrics.json", text)
-            save_formats(fig, staging / "figure", ("png", "svg"))
-        written = [out / "metrics.json", out / "figure.png", out / "figure.svg"]
-        if as_json:
-            from frictionlab.sim.series import METRIC_UNITS
-
-            _print_json(
-                {
-                    "case": case,
-                    "settings": _settings_dict(settings),
-                    "runs": metrics,
-                    "metric_units": METRIC_UNITS,
-                    "files": [str(p) for p in written],
-                }
-            )
-            return
-        from frictionlab.sim.series import METRIC_UNITS, pretty_unit
-
-        for scenario, result in zip(chosen, results, strict=True):
-            m = result.metrics
-            typer.echo(
-                f"{scenario.name:36s} ITAE {m.itae:.4e} {pretty_unit(METRIC_UNITS['itae'])}  "
-                f"IAE {m.iae:.4e} {pretty_unit(METRIC_UNITS['iae'])}  "
-                f"max|e| {m.max_abs_error:.3e} {METRIC_UNITS['max_abs_error']}"
-            )
-        typer.echo(f"wrote {', '.join(map(str, written))}")
 
     @app.command()
     def simulate(

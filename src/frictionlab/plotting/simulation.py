@@ -43,8 +43,10 @@ def plot_comparison(
     title: str | None = None,
     path: str | Path | None = None,
     show_estimate: bool = True,
+    show_control: bool = False,
 ) -> Figure:
-    """Position (A), tracking error (B) and, optionally, ``a_c_hat`` (C) of several runs.
+    """Position (A), tracking error (B) and, optionally, the control torque ``u`` and
+    ``a_c_hat`` (the panels that follow) of several runs.
 
     Position and error share one unit, chosen from the position's size and named on the
     axes (mrad for the paper's ±20 mrad). Each line is the min/max envelope of its series
@@ -64,7 +66,10 @@ def plot_comparison(
     path : str or Path, optional
         Save the figure there (PNG, SVG, PDF by suffix), atomically.
     show_estimate : bool
-        Add panel C with each compensator's ``a_c_hat`` (rad/s²) against ``Fc / J``.
+        Add a panel with each compensator's ``a_c_hat`` (rad/s²) against ``Fc / J``.
+    show_control : bool
+        Add a panel with each run's control torque ``u = F_hat + u_p`` (N·m), before the
+        estimate's.
 
     Returns
     -------
@@ -79,7 +84,9 @@ def plot_comparison(
     if len(labels) != len(results):
         raise ParameterError(f"{len(labels)} labels for {len(results)} results")
     estimating = [i for i, r in enumerate(results) if r.metrics.final_a_c_hat is not None]
-    n_panels = 3 if show_estimate and estimating else 2
+    panels = ["position", "error"] + ["control"] * show_control
+    panels += ["estimate"] * bool(show_estimate and estimating)
+    n_panels = len(panels)
     # A fixed layout, in inches: constrained layout would measure every text first and
     # cost a tenth of a second more per figure (issue 10: the figure was the largest
     # share of `simulate`'s time outside the kernel).
@@ -117,9 +124,12 @@ def plot_comparison(
         (handles[i],) = ax_pos.plot(t, theta * scale, label=labels[i], **kw)
         t, e = envelope(res.t, res["e"])
         ax_err.plot(t, e * scale, **kw)
-        if n_panels == 3 and i in estimating:
+        if show_control:
+            t, u = envelope(res.t, res["u"])
+            axes[panels.index("control")].plot(t, u, **kw)
+        if "estimate" in panels and i in estimating:
             t, a = envelope(res.t, res["a_c_hat"])
-            axes[2].plot(t, a, **kw)
+            axes[panels.index("estimate")].plot(t, a, **kw)
     t, r = envelope(first.t, first["r"])
     (ref,) = ax_pos.plot(t, r * scale, color="k", lw=0.9, ls=(0, (4, 3)), zorder=3)
     t, rf = envelope(first.t, first["r_f"])
@@ -132,13 +142,20 @@ def plot_comparison(
     order = sorted(handles, key=lambda i: (mode_rank(modes[i]), i))
     entries = [handles[i] for i in order] + [ref, ref_f]
     names = [labels[i] for i in order] + ["reference r", "pre-filtered $r_f$"]
-    if n_panels == 3:
-        ax_est = axes[2]
+    letters = dict(zip(panels, "ABCD", strict=False))
+    if show_control:
+        ax_u = axes[panels.index("control")]
+        ax_u.set_ylabel("control torque u (N·m)")
+        ax_u.set_title(f"{letters['control']}: control torque $u = \\hat F + u_p$", loc="left",
+                       fontsize=9)  # fmt: skip
+    if "estimate" in panels:
+        ax_est = axes[panels.index("estimate")]
         (target,) = ax_est.plot(
             [first.t[0], first.t[-1]], [first.coulomb_target] * 2, color="k", lw=0.8, ls="--"
         )
         ax_est.set_ylabel("$\\hat a_c$ (rad/s²)")
-        ax_est.set_title("C: Coulomb coefficient estimate", loc="left", fontsize=9)
+        ax_est.set_title(f"{letters['estimate']}: Coulomb coefficient estimate", loc="left",
+                         fontsize=9)  # fmt: skip
         entries.append(target)
         names.append("true $F_c/J$")
     axes[-1].set_xlabel("time t (s)")

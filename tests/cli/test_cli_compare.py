@@ -1,0 +1,114 @@
+"""``frictionlab compare BASE --compensators a,b,c``: one table and one figure."""
+
+import csv
+import json
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+import frictionlab as fl
+from frictionlab.cli import app
+from frictionlab.sim.comparison import comparison_scenarios, metrics_table, paper_compensator
+
+ROOT = Path(__file__).resolve().parents[2]
+runner = CliRunner()
+SHORT = ["--t-end", "0.05", "--dt", "1e-5", "--jobs", "1"]
+
+
+def test_builtin_base_with_chosen_compensators_and_a_set_value(tmp_path):
+    out = tmp_path / "cmp"
+    result = runner.invoke(
+        app,
+        ["compare", "paper-coulomb-62.8-adaptive", "--compensators", "adaptive,friedland-park,none",
+         "--set", "adaptive.K=50", *SHORT, "--out", str(out)],
+    )  # fmt: skip
+    assert result.exit_code == 0, result.output
+    rows = list(csv.DictReader((out / "metrics.csv").open()))
+    assert [r["compensator"] for r in rows] == ["adaptive", "friedland-park", "none"]
+    assert "itae [rad s^2]" in rows[0]  # the unit in the header (series.METRIC_UNITS)
+    assert rows[2]["final_a_c_hat [rad/s^2]"] == ""  # no estimate without a compensator
+    md = (out / "metrics.md").read_text().splitlines()
+    assert len(md) == 2 + 3 and md[4].startswith("| none |") and "n/a" in md[4]
+    assert (out / "figure.png").stat().st_size > 10_000
+    assert (out / "figure.svg").read_text().lstrip().startswith("<?xml")
+    # Independent references, each the API's run of the scenario the rules describe:
+    # the base's own adaptive observer with K changed; the paper's Friedland-Park.
+    base = fl.get_scenario("paper-coulomb-62.8-adaptive").with_settings(t_end=0.05, dt=1e-5)
+    adaptive = fl.simulate(base.with_values({"compensator.K": 50.0}))
+    assert float(rows[0]["itae [rad s^2]"]) == adaptive.metrics.itae
+    fp = fl.simulate(fl.paper_scenario("coulomb-62.8", "friedland-park"), t_end=0.05, dt=1e-5)
+    assert float(rows[1]["itae [rad s^2]"]) == fp.metrics.itae
+    names = list(json.loads((out / "metrics.json").read_text()))
+    assert names == [f"paper-coulomb-62.8-{k}" for k in ("adaptive", "friedland-park", "none")]
+
+
+def test_file_base_and_json(tmp_path):
+    path = ROOT / "scenarios" / "paper-lugre-62.8-adaptive.toml"
+    result = runner.invoke(
+        app,
+        ["compare", str(path), "--compensators", "none,adaptive", *SHORT,
+         "--out", str(tmp_path / "o"), "--json"],
+    )  # fmt: skip
+    assert result.exit_code == 0, result.output
+    payload = json.loads(result.output)
+    assert payload["compensators"] == ["none", "adaptive"]
+    assert len(payload["runs"]) == 2 and payload["metric_units"]["itae"] == "rad s^2"
+    assert str(tmp_path / "o" / "metrics.csv") in payload["files"]
+
+
+def test_fixed_compensation_defaults():
+    # The paper's plants get its 5 % misidentified maps (section 4, Table 2).
+    lugre = fl.get_scenario("paper-lugre-62.8-none")
+    (fixed,) = comparison_scenarios(lugre, ["fixed"])
+    assert fixed.compensator == fl.get_scenario("paper-lugre-62.8-fixed").compensator
+    # Any other LuGre plant: its own static map (eq. (77) with the plant's values).
+    other = lugre.with_values({"friction.Fc": 0.2, "friction.Fs": 0.25})
+    (fixed,) = comparison_scenarios(other, ["fixed"], {"fixed.friction.Fv": 0.0})
+    assert fixed.compensator.friction == fl.StribeckViscous(Fc=0.2, Fs=0.25, ws=0.01, Fv=0.0)
+    assert paper_compensator("none", other.friction) is None
+
+
+def test_values_on_the_base_and_their_errors():
+    base = fl.get_scenario("paper-lugre-62.8-none")
+    runs = comparison_scenarios(base, ["none", "adaptive"], {"plant.J": 5e-4})
+    assert [s.plant.J for s in runs] == [5e-4, 5e-4]
+    with pytest.raises(fl.ParameterError, match="names no compared compensator"):
+        comparison_scenarios(base, ["none"], {"adaptive.K": 1.0})
+    with pytest.raises(fl.ParameterError, match="given more than once"):
+        comparison_scenarios(base, ["none", "none"])
+    with pytest.raises(fl.UnknownNameError, match="unknown compensator 'nope'; known: .*adaptive"):
+        comparison_scenarios(base, ["nope"])
+    with pytest.raises(fl.ParameterError, match=r"adaptive\.K.*greater than 0"):
+        comparison_scenarios(base, ["adaptive"], {"adaptive.K": -1.0})
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["nope"], "unknown base scenario 'nope'"),
+        (["missing.toml"], "scenario file missing.toml does not exist"),
+        (["lugre-62.8", "--compensators", "none,bogus"], "unknown compensator 'bogus'"),
+        (["lugre-62.8", "--set", "adaptive.K"], "is not PATH=VALUE"),
+        (["lugre-62.8", "--set", "plant.J=-1"], "plant.J"),
+    ],
+)
+def test_bad_input_is_one_line_exit_2(tmp_path, args, message):
+    result = runner.invoke(app, ["compare", *args, "--out", str(tmp_path / "o")])
+    assert result.exit_code == 2, result.output
+    assert message in result.output and "Traceback" not in result.output
+    assert not (tmp_path / "o").exists()
+
+
+def test_metrics_table_formats():
+    # Hand-written metrics: full precision in CSV, 5 digits and n/a in Markdown.
+    csv_text, md = metrics_table(
+        ["a", "b"], [{"itae": 1 / 3, "iae": None}, {"itae": 2.0, "iae": 1e-9}],
+        {"itae": "rad s^2", "iae": "rad s"},
+    )  # fmt: skip
+    assert csv_text.splitlines() == [
+        "compensator,itae [rad s^2],iae [rad s]",
+        "a,0.3333333333333333,",
+        "b,2.0,1e-09",
+    ]
+    assert md.splitlines()[2:] == ["| a | 0.33333 | n/a |", "| b | 2 | 1e-09 |"]
