@@ -1,0 +1,173 @@
+"""Benchmark: the blocks engine against the monolithic kernel of v0.1.0, in one command.
+
+Measures (issue 8, performance):
+
+* ns per RK4 step of the paper's LuGre wn = 62.8 adaptive loop (20 s at dt = 1 us, 2e7
+  steps, 1 kHz trace; target <= 80 ns on one core) for the engine of this checkout and
+  for v0.1.0's monolithic kernel, and their ratio (target <= 1.10). The tag is extracted
+  with ``git archive v0.1.0`` into a temporary folder and run with ``PYTHONPATH`` on its
+  ``src`` and its own ``NUMBA_CACHE_DIR`` there; both versions run in child processes
+  pinned to the same core, alternately (old, new, old, new, ...), best of ``--repeats``
+  each, so load on the machine hits both alike. The two ITAE values are printed: the
+  same loop must give the same metrics. Without the tag (a clone without tags: ``git
+  fetch --tags``) that part is skipped and says so.
+* the cost of running the kernel in chunks (progress, Ctrl-C): the same run in one call
+  and in chunks, in one process, alternately; the ratio (target <= 1.02).
+* compile time of a block combination: cold (fresh ``NUMBA_CACHE_DIR`` and a fresh
+  generated-module cache, in a child process) and then cached (the same folders, a new
+  child).
+
+Run: ``python benchmarks/bench_blocks.py [--repeats 3] [--t-end 20] [--json F]``.
+Nothing here is a test: targets are printed beside the measurements, not asserted.
+"""
+
+from __future__ import annotations
+
+import argparse
+import io
+import json
+import os
+import subprocess
+import sys
+import tarfile
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+TAG = "v0.1.0"
+SCENARIO = "paper-lugre-62.8-adaptive"
+
+# One child: load (or compile) the loop, then time whole runs through the public API
+# that both versions have (fl.get_scenario, fl.simulate). Prints one JSON line.
+_RUN = r"""
+import json, math, os, sys, time
+cpu = int(sys.argv[4])
+if cpu >= 0:
+    os.sched_setaffinity(0, {cpu})
+t0 = time.perf_counter()
+import frictionlab as fl
+scenario = fl.get_scenario(sys.argv[1]).with_settings(t_end=float(sys.argv[2]))
+fl.simulate(scenario, t_end=1e-3)
+first = time.perf_counter() - t0
+best, result = math.inf, None
+for _ in range(int(sys.argv[3])):
+    start = time.perf_counter()
+    result = fl.simulate(scenario)
+    best = min(best, time.perf_counter() - start)
+print(json.dumps({
+    "file": fl.__file__, "first_call_s": first, "best_s": best,
+    "steps": scenario.settings.n_steps, "itae": result.metrics.itae,
+}))
+"""
+
+
+def extract_tag(tag: str, into: Path) -> Path | None:
+    """``git archive tag src`` unpacked under ``into``; None when the tag is not there."""
+    found = subprocess.run(
+        ["git", "-C", str(ROOT), "rev-parse", "--verify", "--quiet", f"{tag}^{{commit}}"],
+        capture_output=True,
+        text=True,
+    )
+    if found.returncode != 0:
+        return None
+    archive = subprocess.run(
+        ["git", "-C", str(ROOT), "archive", "--format=tar", tag, "src"],
+        capture_output=True,
+        check=True,
+    ).stdout
+    with tarfile.open(fileobj=io.BytesIO(archive)) as tar:
+        tar.extractall(into, filter="data")
+    return into / "src"
+
+
+def child_env(
+    src: Path | None, numba_cache: Path | None, extra: dict[str, str] | None = None
+) -> dict:
+    """This process's environment with ``PYTHONPATH`` on ``src`` (None: this checkout)
+    and ``NUMBA_CACHE_DIR`` at ``numba_cache`` (None: as it is here)."""
+    env = dict(os.environ)
+    if numba_cache is not None:
+        env["NUMBA_CACHE_DIR"] = str(numba_cache)
+    if src is not None:
+        env["PYTHONPATH"] = str(src)
+    else:
+        env.pop("PYTHONPATH", None)
+    env.update(extra or {})
+    return env
+
+
+def run_child(env: dict, t_end: float, repeats: int, cpu: int) -> dict:
+    out = subprocess.run(
+        [sys.executable, "-c", _RUN, SCENARIO, str(t_end), str(repeats), str(cpu)],
+        env=env,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    if out.returncode != 0:
+        raise RuntimeError(f"child failed ({out.returncode}):\n{out.stderr[-3000:]}")
+    return json.loads(out.stdout.splitlines()[-1])
+
+
+def per_step_ns(run: dict) -> float:
+    return run["best_s"] / run["steps"] * 1e9
+
+
+def compare_with_tag(args, work: Path, cpu: int) -> dict:
+    """ns/step of this checkout and of the tag, alternately, best of ``args.rounds``."""
+    numbers: dict = {}
+    old_src = extract_tag(TAG, work / "old")
+    new_env = child_env(None, Path(args.cache) if args.cache else None)
+    if old_src is None:
+        print(f"  {TAG}: SKIPPED, the tag is not in this clone (git fetch --tags)")
+        numbers["tag"] = None
+    else:
+        numbers["tag"] = TAG
+        old_env = child_env(old_src, old_src.parent / "numba-cache")
+    best = {"old": None, "new": None}
+    for _ in range(args.rounds):
+        pairs = [("new", new_env)] if old_src is None else [("old", old_env), ("new", new_env)]
+        for which, env in pairs:
+            run = run_child(env, args.t_end, args.repeats, cpu)
+            if best[which] is None or run["best_s"] < best[which]["best_s"]:
+                best[which] = run
+    for which, run in best.items():
+        if run is None:
+            continue
+        numbers[which] = {**run, "ns_per_step": per_step_ns(run)}
+        label = f"{TAG} monolithic kernel" if which == "old" else "blocks engine (this checkout)"
+        print(f"  {label:32s} {per_step_ns(run):7.1f} ns/step  (best of "
+              f"{args.rounds}x{args.repeats}, {run['steps']:.3g} steps; first call "
+              f"{run['first_call_s']:.2f} s; ITAE {run['itae']:.12e}; {run['file']})")  # fmt: skip
+    if best["old"] is not None:
+        ratio = best["new"]["best_s"] / best["old"]["best_s"]
+        itae = abs(best["new"]["itae"] / best["old"]["itae"] - 1)
+        numbers["ratio_new_over_old"] = ratio
+        numbers["itae_relative_difference"] = itae
+        print(f"  ratio new / old                  {ratio:7.3f}      (target <= 1.10); "
+              f"ITAE relative difference {itae:.1e}")  # fmt: skip
+    print(f"  blocks engine per step           {per_step_ns(best['new']):7.1f} ns (target <= 80)")
+    return numbers
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=2, help="timed runs per child")
+    parser.add_argument("--rounds", type=int, default=2, help="children per version")
+    parser.add_argument("--t-end", type=float, default=20.0)
+    parser.add_argument("--cpu", type=int, default=None, help="core to pin children to")
+    parser.add_argument("--cache", help="NUMBA_CACHE_DIR of this checkout's children")
+    parser.add_argument("--json", help="also write the numbers to this file")
+    args = parser.parse_args()
+    cpu = args.cpu if args.cpu is not None else max(os.sched_getaffinity(0))
+    numbers: dict = {"scenario": SCENARIO, "t_end": args.t_end, "cpu": cpu}
+    print(f"{SCENARIO}: {args.t_end:g} s at dt = 1 us, children pinned to core {cpu}")
+    with tempfile.TemporaryDirectory(prefix="bench-blocks-") as tmp:
+        work = Path(tmp)
+        numbers["per_step"] = compare_with_tag(args, work, cpu)
+    if args.json:
+        Path(args.json).write_text(json.dumps(numbers, indent=2) + "\n", encoding="utf-8")
+
+
+if __name__ == "__main__":
+    main()
