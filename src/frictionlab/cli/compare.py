@@ -128,12 +128,20 @@ def register(app: typer.Typer) -> None:
         except (KeyError, ParameterError) as exc:
             raise _fail(_message(exc)) from None
         _check_out(out)
+        settings = chosen[0].settings
+        import math
+        import os
+
+        from frictionlab.cli._progress import announce_long_run
+
+        workers = min(jobs or os.cpu_count() or 1, len(chosen))
+        longest = max(s.settings.n_steps for s in chosen)
+        announce_long_run(longest, settings.dt, runs=math.ceil(len(chosen) / workers))
         try:
             results = run_batch(chosen, jobs=jobs)
         except (BatchError, ValueError) as exc:
             raise _fail(str(exc), exit_code(exc)) from None
         metrics = {s.name: r.metrics.as_dict() for s, r in zip(chosen, results, strict=True)}
-        settings = chosen[0].settings
         stem = comparison_name(chosen[0])
         csv_text, md_text = metrics_table(kinds, list(metrics.values()), METRIC_UNITS)
         fig = plot_comparison(results, title=f"{stem}: dt = {settings.dt:g} s", show_control=True)

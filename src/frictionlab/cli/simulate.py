@@ -167,6 +167,11 @@ def register(app: typer.Typer) -> None:
             raise _fail(_message(exc)) from None
         chosen_format = _check_format(trace_format)
         _check_out(out)
+        from frictionlab.cli._progress import announce_long_run
+
+        # --check-convergence adds a run at dt/2: twice the steps.
+        runs = 3 if check_convergence else 1
+        announce_long_run(chosen.settings.n_steps, chosen.settings.dt, runs=runs)
         try:
             if check_convergence:
                 report = run_check(chosen)

@@ -1,0 +1,154 @@
+"""The command line's view of a long run: an estimate before it, a progress bar during it.
+
+The engine runs the compiled loop in chunks and calls a progress callback between them
+(:func:`frictionlab.simulate`'s ``progress``); :class:`RunProgress` is that callback. It
+shows nothing for a run that ends within :data:`SHOW_AFTER` seconds; after that, a rich
+bar on stderr (simulated time, steps per second, time left), when stderr is a terminal.
+A Ctrl-C raises between two chunks, so the run stops within one chunk's time.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+import typer
+
+__all__ = ["NS_PER_STEP", "SHOW_AFTER", "WARN_ABOVE", "RunProgress", "announce_long_run"]
+
+SHOW_AFTER = 2.0
+"""Seconds of a run before its progress bar appears."""
+
+NS_PER_STEP = 100.0
+"""Wall time of one RK4 step of the closed loop used to estimate a run before it starts,
+ns: the paper's LuGre adaptive loop measured 75–80 ns on the development machine
+(``docs/performance.md``), rounded up for other blocks and a busier machine."""
+
+WARN_ABOVE = 180.0
+"""An estimated run time above this many seconds is said before the run starts."""
+
+
+def _duration(seconds: float) -> str:
+    if seconds < 120:
+        return f"{seconds:.0f} s"
+    if seconds < 7200:
+        return f"{seconds / 60:.0f} min"
+    return f"{seconds / 3600:.1f} h"
+
+
+def announce_long_run(n_steps: int, dt: float, *, runs: int = 1) -> float:
+    """Say on stderr, before it starts, that a run will be long; return the estimate, s.
+
+    Parameters
+    ----------
+    n_steps : int
+        RK4 steps of one run.
+    dt : float
+        Its step, s (for the message).
+    runs : int
+        Runs of that size one after the other (``--check-convergence``: 1 + 2).
+
+    Returns
+    -------
+    float
+        The estimated wall time, ``runs * n_steps * NS_PER_STEP``, s.
+
+    Examples
+    --------
+    >>> round(announce_long_run(10**6, 1e-6), 3)  # 1e6 steps * 100 ns, nothing said
+    0.1
+    """
+    estimate = runs * n_steps * NS_PER_STEP * 1e-9
+    if estimate > WARN_ABOVE:
+        typer.echo(
+            f"note: {runs * n_steps:.3g} RK4 steps of dt = {dt:g} s take about "
+            f"{_duration(estimate)} at ~{NS_PER_STEP:.0f} ns per step; Ctrl-C stops the run "
+            "and leaves no output (a larger --dt or a shorter --t-end is quicker)",
+            err=True,
+        )
+    return estimate
+
+
+class RunProgress:
+    """A progress callback for one run: silent for :data:`SHOW_AFTER` s, then a bar.
+
+    Parameters
+    ----------
+    label : str
+        What is running (the scenario's name).
+    t_end : float
+        Simulated end time, s.
+    dt : float
+        The step, s (steps per second = simulated seconds per second / dt).
+    enabled : bool or None
+        Force the bar on or off; None: on when stderr is a terminal.
+
+    Examples
+    --------
+    >>> with RunProgress("demo", t_end=1.0, dt=1e-6, enabled=False) as progress:
+    ...     progress(0.5, 1.0)
+    >>> progress.fraction
+    0.5
+    """
+
+    def __init__(self, label: str, t_end: float, dt: float, *, enabled: bool | None = None) -> None:
+        self.label = label
+        self.t_end = t_end
+        self.dt = dt
+        self.enabled = sys.stderr.isatty() if enabled is None else enabled
+        self.fraction = 0.0
+        self._start = time.perf_counter()
+        self._bar = None
+        self._task = None
+
+    def __enter__(self) -> RunProgress:
+        self._start = time.perf_counter()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def __call__(self, t: float, t_end: float | None = None) -> None:
+        """Note that the run has reached simulated time ``t`` (s) of ``t_end``."""
+        total = self.t_end if t_end is None else t_end
+        self.fraction = min(max(t / total, 0.0), 1.0) if total > 0 else 1.0
+        if not self.enabled:
+            return
+        if self._bar is None:
+            if time.perf_counter() - self._start < SHOW_AFTER:
+                return
+            self._open(total)
+        elapsed = time.perf_counter() - self._start
+        rate = f"{t / self.dt / elapsed:.3g} steps/s" if elapsed > 0 else ""
+        self._bar.update(self._task, completed=t, rate=rate)
+
+    def _open(self, total: float) -> None:
+        from rich.console import Console
+        from rich.progress import (
+            BarColumn,
+            Progress,
+            TextColumn,
+            TimeElapsedColumn,
+            TimeRemainingColumn,
+        )
+
+        self._bar = Progress(
+            TextColumn("[bold]{task.description}"),
+            BarColumn(),
+            TextColumn("{task.completed:.4g} / {task.total:g} s simulated"),
+            TextColumn("{task.fields[rate]}"),
+            TimeElapsedColumn(),
+            TextColumn("ETA"),
+            TimeRemainingColumn(),
+            console=Console(file=sys.stderr),
+            transient=True,
+        )
+        self._bar.start()
+        self._task = self._bar.add_task(self.label, total=total, rate="")
+        self._bar.update(self._task, completed=0.0)
+
+    def close(self) -> None:
+        """Remove the bar (it is transient: the finished run's summary follows it)."""
+        if self._bar is not None:
+            self._bar.stop()
+            self._bar = None

@@ -1,0 +1,111 @@
+"""Long runs (issue 8, item 7): said before they start, shown while they run, and a
+Ctrl-C stops them within 0.5 s with exit status 130 and no output folder."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from frictionlab.cli._progress import NS_PER_STEP, WARN_ABOVE, RunProgress, announce_long_run
+
+INTERRUPT_BOUND = 0.5
+"""Seconds from the SIGINT to the end of the process (issue 8, item 7)."""
+
+
+def _frictionlab(*args: str, **kwargs) -> subprocess.Popen:
+    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+    return subprocess.Popen(
+        [sys.executable, "-m", "frictionlab", *args],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=env,
+        **kwargs,
+    )
+
+
+def test_ctrl_c_stops_a_long_simulate_in_time_with_130_and_no_output(tmp_path):
+    # Load (or compile) the loop once, so the long run below is in its chunks soon.
+    warm = _frictionlab(
+        "simulate", "-s", "paper-lugre-62.8-adaptive", "--t-end", "1e-3",
+        "--out", str(tmp_path / "warm"),
+    )  # fmt: skip
+    assert warm.wait(timeout=600) == 0, warm.stderr.read()
+    out = tmp_path / "long"
+    run = _frictionlab(
+        "simulate", "-s", "paper-lugre-62.8-adaptive", "--t-end", "1e4", "--out", str(out)
+    )
+    # 1e4 s at dt = 1 us is 1e10 steps: the run says so on stderr before it starts.
+    note = run.stderr.readline()
+    assert note.startswith("note: 1e+10 RK4 steps"), note
+    time.sleep(3.0)  # validation, the cached loop's load, then well inside the chunks
+    assert run.poll() is None, "the run ended by itself"
+    sent = time.perf_counter()
+    run.send_signal(signal.SIGINT)
+    try:
+        rc = run.wait(timeout=30)
+    except subprocess.TimeoutExpired:
+        run.kill()
+        pytest.fail("the run ignored Ctrl-C for 30 s")
+    took = time.perf_counter() - sent
+    stderr = run.stderr.read()
+    assert rc == 130, stderr
+    assert took <= INTERRUPT_BOUND, f"stopped {took:.2f} s after the SIGINT"
+    assert "Traceback" not in stderr
+    assert not out.exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["warm"]  # no staging left
+
+
+def test_a_long_run_is_announced_and_a_short_one_is_not(capsys):
+    # NS_PER_STEP ns per step: WARN_ABOVE s is WARN_ABOVE / NS_PER_STEP * 1e9 steps.
+    limit = round(WARN_ABOVE / (NS_PER_STEP * 1e-9))
+    assert announce_long_run(limit, 1e-6) == pytest.approx(WARN_ABOVE)
+    assert capsys.readouterr().err == ""
+    # 2e10 steps at 100 ns: 2000 s, about 33 min (2000 / 60 = 33.3).
+    assert announce_long_run(10**10, 1e-6, runs=2) == pytest.approx(2e10 * NS_PER_STEP * 1e-9)
+    err = capsys.readouterr().err
+    assert "2e+10 RK4 steps" in err and "about 33 min" in err and "Ctrl-C" in err
+
+
+def test_the_bar_waits_two_seconds_then_shows_time_rate_and_eta(monkeypatch):
+    import frictionlab.cli._progress as progress
+
+    clock = [100.0]
+    monkeypatch.setattr(progress.time, "perf_counter", lambda: clock[0])
+    shown = []
+
+    class FakeBar:
+        def __init__(self, *columns, **kwargs):
+            self.columns = [getattr(c, "text_format", type(c).__name__) for c in columns]
+
+        def start(self):
+            shown.append("start")
+
+        def add_task(self, label, total, rate):
+            shown.append(("task", label, total))
+            return 0
+
+        def update(self, task, **fields):
+            shown.append(fields)
+
+        def stop(self):
+            shown.append("stop")
+
+    import rich.progress
+
+    monkeypatch.setattr(rich.progress, "Progress", FakeBar)
+    bar = RunProgress("run", t_end=10.0, dt=1e-6, enabled=True)
+    with bar:
+        clock[0] += 1.0
+        bar(1.0)
+        assert shown == []  # 1 s in: nothing yet
+        clock[0] += 1.5
+        bar(2.5)
+    # 2.5 s in, 2.5 simulated s of 1 us steps: 2.5e6 steps in 2.5 s = 1e6 steps/s.
+    assert shown[0] == "start" and shown[1] == ("task", "run", 10.0)
+    assert shown[-2] == {"completed": 2.5, "rate": "1e+06 steps/s"}
+    assert shown[-1] == "stop"
+    assert bar.fraction == 0.25
