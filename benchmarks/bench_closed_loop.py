@@ -32,7 +32,7 @@ from scipy.integrate import solve_ivp
 
 import frictionlab as fl
 from frictionlab.sim import kernel
-from frictionlab.sim.engine import kernel_inputs
+from frictionlab.sim.engine import loop_inputs
 
 SCENARIO = "paper-lugre-62.8-adaptive"
 
@@ -65,25 +65,25 @@ def time_rk4(scenario: fl.Scenario, repeats: int) -> tuple[float, float, fl.Simu
 
 def lsoda(scenario: fl.Scenario, horizon: float) -> tuple[float, float, int]:
     """Wall time, ITAE over ``horizon`` and RHS evaluations of LSODA on the same loop."""
-    inputs = kernel_inputs(scenario)
-    names = ("p", "fcode", "ccode", "rcode", "prefilter", "ts", "rs", "gtab")
-    args = tuple(inputs[k] for k in names)
-    evaluate = kernel.evaluate
+    inputs = loop_inputs(scenario)
+    loop = kernel.compiled_loop(inputs.layout)
+    P = inputs.P
+    i_rf = inputs.state_names.index("controller.r_f")
 
     def rhs(t: float, x: np.ndarray) -> tuple:
         # t doubles as the step midpoint: the square wave's first jump is at 5 s, so over
         # [0, horizon <= 5 s] the reference is the same constant in both integrators.
-        return evaluate((x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7]), t, t, *args)[0]
+        return loop.rhs(loop.as_tuple(x), t, t, P, 0)[0]
 
-    rhs(0.0, inputs["x0"])
+    rhs(0.0, inputs.x0)
     t_eval = np.linspace(0.0, horizon, round(horizon * 1e5) + 1)
     start = time.perf_counter()
-    sol = solve_ivp(rhs, (0.0, horizon), inputs["x0"], method="LSODA", rtol=1e-8, atol=1e-10,
+    sol = solve_ivp(rhs, (0.0, horizon), inputs.x0, method="LSODA", rtol=1e-8, atol=1e-10,
                     t_eval=t_eval)  # fmt: skip
     elapsed = time.perf_counter() - start
     if sol.status != 0:
         raise RuntimeError(f"LSODA failed: {sol.message}")
-    e = sol.y[3] - sol.y[0]  # r_f - theta
+    e = sol.y[i_rf] - sol.y[0]  # r_f - theta
     return elapsed, float(np.trapezoid(sol.t * np.abs(e), sol.t)), int(sol.nfev)
 
 

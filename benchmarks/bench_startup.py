@@ -10,7 +10,7 @@ Measures, each in fresh processes (best and median of ``--repeats``):
 * ``frictionlab --help`` and ``frictionlab scenarios``;
 * the phases of ``simulate --scenario paper-lugre-62.8-adaptive`` (the CLI's own steps,
   timed one after the other in one fresh process): imports of the CLI, parse/validate of
-  the scenario, the kernel (``kernel.simulate_kernel`` alone, compile cache warm; numba
+  the scenario, the kernel (``engine._run_chunks`` alone, compile cache warm; numba
   and the kernel module's import, ``kernel_import``, counted with it), the wrapping into
   a result with its metrics, the files (``metrics.json``, the trace) and the figure.
 
@@ -55,7 +55,7 @@ scenario = get_scenario(sys.argv[1]).with_settings(
 t_parse = clock()
 from frictionlab.sim import engine, kernel
 t_kimport = clock()
-inner = kernel.simulate_kernel
+inner = engine._run_chunks  # the compiled loop's chunks (since issue 8's blocks)
 spent = []
 def timed(*args):
     start = clock()
@@ -63,7 +63,7 @@ def timed(*args):
         return inner(*args)
     finally:
         spent.append(clock() - start)
-kernel.simulate_kernel = timed
+engine._run_chunks = timed
 result = engine.simulate(scenario)
 t_sim = clock()
 from frictionlab.io.results import save_result, write_metrics_json

@@ -16,7 +16,7 @@ Every error the package raises derives from :class:`FrictionLabError`
 (:mod:`frictionlab.errors`).
 """
 
-# The subpackages are namespaces (fl.analysis.periodic_decay_rate, fl.sim.kernel_inputs,
+# The subpackages are namespaces (fl.analysis.periodic_decay_rate, fl.sim.loop_inputs,
 # fl.estimation.estimate_friction); the names below are what a user needs most, and
 # everything else is one namespace down. Every name is imported on first use
 # (frictionlab._lazy): ``import frictionlab`` loads none of numpy, pydantic, scipy, numba

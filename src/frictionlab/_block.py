@@ -75,6 +75,12 @@ class BlockKernel:
         """Whether the block defines the optional function ``role``."""
         return role in self.functions
 
+    def function(self, role: str):
+        """The plain-Python block function of ``role`` (what the engine compiles)."""
+        import importlib
+
+        return getattr(importlib.import_module(self.module), self.functions[role])
+
 
 def block_function(function):
     """Mark ``function`` as a compiled block function; it stays plain Python here.

@@ -24,6 +24,7 @@ class Registry(Generic[T]):
     def __init__(self, what: str) -> None:
         self._what = what
         self._items: dict[str, T] = {}
+        self._watchers: list[Callable[[], None]] = []
 
     def register(self, name: str) -> Callable[[T], T]:
         """Decorator that registers an object under ``name``."""
@@ -39,6 +40,12 @@ class Registry(Generic[T]):
         if name in self._items:
             raise ParameterError(f"{self._what} {name!r} is already registered")
         self._items[name] = obj
+        for watcher in self._watchers:
+            watcher()
+
+    def watch(self, callback: Callable[[], None]) -> None:
+        """Call ``callback()`` after every later :meth:`add` (a scenario's field types)."""
+        self._watchers.append(callback)
 
     def get(self, name: str) -> T:
         """The object registered as ``name``; an unknown name lists the known ones."""

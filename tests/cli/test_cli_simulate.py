@@ -9,7 +9,7 @@ from typer.testing import CliRunner
 
 import frictionlab as fl
 from frictionlab.cli import app
-from frictionlab.sim.result import SERIES
+from frictionlab.sim.series import SERIES
 
 ROOT = Path(__file__).resolve().parents[2]
 runner = CliRunner()
@@ -196,8 +196,11 @@ def test_unknown_friction_model_message_is_whole(tmp_path):
     path.write_text(text.replace('model = "lugre"', 'model = "dahl"', 1))
     result = runner.invoke(app, ["simulate", str(path), "--out", str(tmp_path / "o")])
     assert result.exit_code == 2
-    # The message ends with the last expected tag in both its quotes.
-    assert result.output.rstrip().endswith("expected tags: 'coulomb', 'stribeck', 'lugre'")
+    # The message lists every registered model and ends with the last in both its quotes.
+    from frictionlab.friction import FRICTION_MODELS
+
+    assert "expected tags: 'coulomb', 'stribeck', 'lugre'" in result.output
+    assert result.output.rstrip().endswith(f"'{FRICTION_MODELS.names()[-1]}'")
 
 
 def test_compare_writes_one_figure_for_three_modes(tmp_path):

@@ -64,9 +64,10 @@ def test_public_names_load_only_what_they_need():
     loaded = _loaded("import", "frictionlab", "Plant", "Scenario", "get_scenario")
     assert "pydantic" in loaded
     assert not loaded & {*HEAVY, "frictionlab.sim.kernel"}
-    # The simulation needs numba and the kernel, still no optimizer, plots or containers.
+    # The simulation's module needs the loop's constants, not yet numba (the generated loop
+    # imports it when a run composes it), still no optimizer, plots or containers.
     loaded = _loaded("import", "frictionlab", "simulate")
-    assert {"numba", "frictionlab.sim.kernel"} <= loaded
+    assert "frictionlab.sim.kernel" in loaded
     assert not loaded & {"scipy.optimize", "matplotlib", "xarray", "pandas"}
 
 

@@ -8,17 +8,17 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from frictionlab import FRICTION_MODELS, Coulomb, LuGre, ParameterError, StribeckViscous
-from frictionlab.sim import kernel
 
 TABLE_2 = {"Fc": 0.285, "Fs": 0.335, "ws": 0.01, "Fv": 0.018, "sigma0": 3.5e4, "sigma1": 0.1}
 
 
 def test_registry_lists_models_and_refuses_duplicates():
-    assert FRICTION_MODELS.names() == ["coulomb", "stribeck", "lugre"]
+    assert FRICTION_MODELS.names()[:3] == ["coulomb", "stribeck", "lugre"]
+    assert "coulomb-stick" in FRICTION_MODELS
     with pytest.raises(ValueError, match="already registered"):
         FRICTION_MODELS.add("lugre", LuGre)
     with pytest.raises(KeyError, match="known: coulomb"):
-        FRICTION_MODELS.get("dahl")
+        FRICTION_MODELS.get("no-such-model")
 
 
 def test_coulomb_force_and_sign_at_zero():
@@ -63,25 +63,20 @@ def test_unknown_parameter_is_an_error():
         Coulomb(Fcc=0.3)
 
 
-def test_kernel_friction_matches_model_formulas():
-    import frictionlab as fl
-    from frictionlab.sim.engine import kernel_inputs
-
+def test_block_friction_matches_model_formulas():
     static = {k: v for k, v in TABLE_2.items() if not k.startswith("sigma")}
     models = [Coulomb(Fc=0.285, Fv=0.018), StribeckViscous(**static), LuGre(**TABLE_2)]
     rng = np.random.default_rng(3)
-    for code, model in enumerate(models):
-        assert model.kernel_code() == code
-        scenario = fl.get_scenario("paper-lugre-62.8-none").model_copy(update={"friction": model})
-        inputs = kernel_inputs(scenario)
+    for model in models:
         for w, z in zip(rng.normal(0, 0.05, 50), rng.normal(0, 5e-6, 50), strict=True):
-            F, dz = kernel.friction_torque(code, inputs["p"], w, z, inputs["gtab"])
-            if code == 2:
+            if isinstance(model, LuGre):
+                F, (dz,) = model.dynamics(w, (z,))
                 assert F == pytest.approx(model.dynamic_force(w, z), rel=1e-12, abs=1e-15)
                 assert dz == pytest.approx(model.bristle_rate(w, z), rel=1e-12, abs=1e-15)
             else:
+                F, ds = model.dynamics(w)
                 assert F == pytest.approx(float(model.force(w)), rel=1e-12)
-                assert dz == 0.0
+                assert ds == ()
 
 
 @given(

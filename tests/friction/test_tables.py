@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 import frictionlab as fl
 from frictionlab.friction.tables import evaluate_table, inverse_stribeck_table, saturation_velocity
 from frictionlab.sim import kernel
-from frictionlab.sim.engine import kernel_inputs
+from frictionlab.sim.engine import loop_inputs
 
 
 def _direct(Fc, Fs, v):
@@ -39,11 +39,12 @@ def test_table_is_exact_beyond_saturation_and_for_equal_torques():
 
 def test_kernel_lugre_friction_agrees_with_the_model():
     model = fl.LuGre(Fc=0.285, Fs=0.335, ws=0.01, Fv=0.018, sigma0=3.5e4, sigma1=0.1)
-    scenario = fl.get_scenario("paper-lugre-62.8-none")
-    inputs = kernel_inputs(scenario)
+    # The compiled copy of LuGre's block function, as the loop runs it.
+    inputs = loop_inputs(fl.get_scenario("paper-lugre-62.8-none"))
+    force = kernel.compiled_loop(inputs.layout)._b_friction_models__lugre_force
     rng = np.random.default_rng(5)
     for w, z in zip(rng.normal(0, 0.03, 200), rng.normal(0, 5e-6, 200), strict=True):
-        F, dz = kernel.friction_torque(2, inputs["p"], w, z, inputs["gtab"])
+        F, (dz,) = force(inputs.P[1], inputs.P[2], (z,), w, 0.0)
         assert dz == pytest.approx(model.bristle_rate(w, z), rel=1e-13, abs=1e-16)
         assert F == pytest.approx(model.dynamic_force(w, z), rel=1e-13, abs=1e-16)
 

@@ -151,7 +151,7 @@ def test_a_ctrl_c_while_the_kernel_loads_is_raised_when_it_has_loaded(monkeypatc
 
     from frictionlab.sim import kernel
 
-    real = kernel.simulate_kernel
+    real = kernel.compiled_loop
     steps = []
 
     def interrupted(*args):
@@ -160,7 +160,7 @@ def test_a_ctrl_c_while_the_kernel_loads_is_raised_when_it_has_loaded(monkeypatc
         steps.append("loaded")
         return real(*args)
 
-    monkeypatch.setattr(kernel, "simulate_kernel", interrupted)
+    monkeypatch.setattr(kernel, "compiled_loop", interrupted)
     with pytest.raises(KeyboardInterrupt):
         fl.simulate(_short("coulomb-62.8", "none", 1e-3))
     assert steps == ["loaded"]

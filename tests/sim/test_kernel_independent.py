@@ -16,7 +16,7 @@ from scipy import integrate
 
 import frictionlab as fl
 from frictionlab.sim import kernel
-from frictionlab.sim.engine import kernel_inputs
+from frictionlab.sim.engine import loop_inputs
 
 J = 3.8623e-4  # Table 2 of the paper, kg·m²
 
@@ -24,6 +24,48 @@ J = 3.8623e-4  # Table 2 of the paper, kg·m²
 def _plain(function):
     """The pure-Python body of a kernel function (itself when numba's JIT is off)."""
     return getattr(function, "py_func", function)
+
+
+# The states below are written in the paper's order; each combination of blocks keeps
+# only the states it has (docs/blocks.md), found here by name.
+_PAPER_ORDER = ("theta", "w", "friction.z", "controller.r_f", "controller.r_f_dot",
+                "controller.pid_integral", ("compensator.w_hat", "compensator.z_fp"),
+                "compensator.a_c_hat")  # fmt: skip
+
+
+def _index(inputs):
+    """For each of the 8 paper-order states, its index in the loop's state (or None)."""
+    out = []
+    for name in _PAPER_ORDER:
+        names = name if isinstance(name, tuple) else (name,)
+        found = [inputs.state_names.index(n) for n in names if n in inputs.state_names]
+        out.append(found[0] if found else None)
+    return out
+
+
+def _evaluate(scenario, x8, t):
+    """The loop's rhs at the paper-order state ``x8``: ``(dx8, r, r_f, F, F_hat, u)``."""
+    inputs = loop_inputs(scenario)
+    loop = kernel.compiled_loop(inputs.layout)
+    index = _index(inputs)
+    x = [0.0] * loop.NX
+    for value, i in zip(x8, index, strict=True):
+        if i is not None:
+            x[i] = value
+    dx, r, rf, F, F_hat, u, _ = _plain(loop.rhs)(tuple(x), t, t, inputs.P, 0)
+    dx8 = [0.0 if i is None else dx[i] for i in index]
+    return dx8, r, rf, F, F_hat, u
+
+
+def _coulomb_estimate(scenario, w, obs0, obs1):
+    inputs = loop_inputs(scenario)
+    loop = kernel.compiled_loop(inputs.layout)
+    index = _index(inputs)
+    x = [0.0] * loop.NX
+    for value, i in zip((0, w, 0, 0, 0, 0, obs0, obs1), index, strict=True):
+        if i is not None:
+            x[i] = value
+    return _plain(loop.coulomb_estimate)(tuple(x), inputs.P)
 
 
 def _scenario(friction, compensator, reference, *, controller=None, plant=None, **settings):
@@ -110,13 +152,8 @@ def test_right_hand_side_is_the_papers_closed_loop(friction, compensator):
     scenario = _scenario(
         FRICTIONS[friction], COMPENSATORS[compensator], fl.Step(amplitude=0.03, time=0.0)
     )
-    k = kernel_inputs(scenario)
-    evaluate = _plain(kernel.evaluate)
     for x in STATES:
-        dx, r, rf, F, F_hat, u = evaluate(
-            x, 0.1, 0.1, k["p"], k["fcode"], k["ccode"], k["rcode"], k["prefilter"],
-            k["ts"], k["rs"], k["gtab"],
-        )  # fmt: skip
+        dx, r, rf, F, F_hat, u = _evaluate(scenario, x, 0.1)
         expected, F_ref, F_hat_ref, u_ref = _expected_derivative(scenario, x, 0.03)
         # 1e-12 relative: the kernel multiplies by stored reciprocals (1/J, 1/Kd) and reads
         # LuGre's 1/h from a table accurate to ~1e-15 (frictionlab.friction.tables); an
@@ -134,13 +171,9 @@ def test_without_prefilter_the_reference_and_its_rate_enter_directly():
     pid = fl.PID(Kp=2.0, Ki=30.0, Kd=0.05, prefilter=False)
     sine = fl.Sine(amplitude=0.02, frequency=5.0, phase=0.3)
     scenario = _scenario(FRICTIONS["coulomb"], COMPENSATORS["none"], sine, controller=pid)
-    k = kernel_inputs(scenario)
     x = STATES[0]
     t = 0.037
-    dx, r, rf, F, F_hat, u = _plain(kernel.evaluate)(
-        x, t, t, k["p"], k["fcode"], k["ccode"], k["rcode"], k["prefilter"], k["ts"], k["rs"],
-        k["gtab"],
-    )  # fmt: skip
+    dx, r, rf, F, F_hat, u = _evaluate(scenario, x, t)
     om = 2 * math.pi * 5.0
     r_ref = 0.02 * math.sin(om * t + 0.3)
     rd_ref = 0.02 * om * math.cos(om * t + 0.3)
@@ -152,10 +185,9 @@ def test_without_prefilter_the_reference_and_its_rate_enter_directly():
 
 
 def test_coulomb_estimate_of_each_compensator():
-    est = _plain(kernel.coulomb_estimate)
     for name, comp in COMPENSATORS.items():
-        k = kernel_inputs(_scenario(FRICTIONS["coulomb"], comp, fl.Step(amplitude=0.01)))
-        got = est(k["ccode"], k["p"], -0.4, 2.0, 35.0)
+        scenario = _scenario(FRICTIONS["coulomb"], comp, fl.Step(amplitude=0.01))
+        got = _coulomb_estimate(scenario, -0.4, 2.0, 35.0)
         expected = {
             "none": 0.0,
             "fixed": 0.02 / J,  # Fc_hat / J

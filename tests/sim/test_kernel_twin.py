@@ -15,7 +15,7 @@ import pytest
 
 import frictionlab as fl
 from frictionlab.sim import kernel
-from frictionlab.sim.engine import kernel_inputs
+from frictionlab.sim.engine import loop_inputs
 
 CASES = [
     ("paper-coulomb-62.8-adaptive", None),
@@ -83,46 +83,56 @@ def test_closed_loop_kernel_matches_pure_python():
                 assert value == pytest.approx(pure["metrics"][name], rel=1e-9, abs=1e-15), name
 
 
-def _params(scenario):
-    return kernel_inputs(scenario)
+def _loop(scenario):
+    inputs = loop_inputs(scenario)
+    return inputs, kernel.compiled_loop(inputs.layout)
 
 
 @pytest.mark.parametrize("scenario", list(_scenarios()), ids=lambda s: s.name + s.reference.kind)
-def test_evaluate_and_rk4_step_match_py_func(scenario):
-    inputs = _params(scenario)
+def test_rhs_and_rk4_step_match_py_func(scenario):
+    inputs, loop = _loop(scenario)
     rng = np.random.default_rng(7)
-    args = tuple(
-        inputs[k] for k in ("p", "fcode", "ccode", "rcode", "prefilter", "ts", "rs", "gtab")
-    )
+    scale = {"theta": 0.01, "w": 0.5, "friction.z": 1e-6, "controller.r_f": 0.01,
+             "controller.r_f_dot": 0.1, "controller.pid_integral": 1e-3,
+             "compensator.w_hat": 0.5, "compensator.a_c_hat": 500,
+             "compensator.z_fp": 500}  # fmt: skip
+    scales = np.array([scale[name] for name in inputs.state_names])
     for _ in range(20):
-        x = tuple(rng.normal(0, 1, kernel.N_STATES) * [0.01, 0.5, 1e-6, 0.01, 0.1, 1e-3, 0.5, 500])
+        x = tuple(rng.normal(0, 1, loop.NX) * scales)
         t = float(rng.uniform(0, 1e-3))
-        compiled = kernel.evaluate(x, t, t, *args)
-        pure = kernel.evaluate.py_func(x, t, t, *args)
+        compiled = loop.rhs(x, t, t, inputs.P, 0)
+        pure = loop.rhs.py_func(x, t, t, inputs.P, 0)
         np.testing.assert_allclose(np.array(compiled[0]), np.array(pure[0]), rtol=1e-12, atol=1e-12)
         np.testing.assert_allclose(
             np.array(compiled[1:]), np.array(pure[1:]), rtol=1e-12, atol=1e-15
         )
-        step_c = kernel.rk4_step(x, t, 1e-6, *args)
-        step_p = kernel.rk4_step.py_func(x, t, 1e-6, *args)
+        step_c = loop.rk4_step(x, t, 1e-6, inputs.P, 0)
+        step_p = loop.rk4_step.py_func(x, t, 1e-6, inputs.P, 0)
         np.testing.assert_allclose(np.array(step_c), np.array(step_p), rtol=1e-12, atol=1e-15)
 
 
-def test_leaf_functions_match_py_func():
+def test_block_functions_match_their_compiled_copies():
+    from frictionlab._block import sgn
+    from frictionlab.friction.models import stribeck_torque
+    _, loop = _loop(list(_scenarios())[1])  # the fixed compensation copies both
     rng = np.random.default_rng(11)
+    compiled_sgn = loop._b__block__sgn
+    compiled_h = loop._b_friction_models__stribeck_torque
     for w in rng.normal(0, 0.05, 50).tolist() + [0.0, -0.0]:
-        assert kernel.sgn(w) == kernel.sgn.py_func(w)
-        assert kernel.stribeck_torque(w, 0.285, 0.335, 100.0) == pytest.approx(
-            kernel.stribeck_torque.py_func(w, 0.285, 0.335, 100.0), rel=1e-15
+        assert compiled_sgn(w) == sgn(w)
+        assert compiled_h(w, 0.285, 0.335, 100.0) == pytest.approx(
+            stribeck_torque(w, 0.285, 0.335, 100.0), rel=1e-15
         )
-        for a in (0.0, 1.0, 2.0, 1.5):
-            assert kernel._power(abs(w), a) == pytest.approx(kernel._power.py_func(abs(w), a))
-    assert kernel.sgn(0.0) == 0.0
+    assert compiled_sgn(0.0) == 0.0
 
 
-def test_one_compiled_signature_serves_every_combination():
-    # A second signature (e.g. a read-only table for LuGre only) would compile the kernel
-    # again, in every worker of a batch: about 10 s each.
+def test_one_compiled_signature_per_combination():
+    # A second signature (e.g. a read-only table, or a parameter tuple typed differently
+    # for other values) would compile the loop again, in every worker of a batch.
+    loops = set()
     for scenario in _scenarios():
         fl.simulate(scenario)
-    assert len(kernel.simulate_kernel.signatures) == 1
+        fl.simulate(scenario.with_values({"plant.J": 1e-3}))  # other numbers, same types
+        loops.add(_loop(scenario)[1])
+    for loop in loops:
+        assert len(loop.run_rk4.signatures) == 1, loop.__name__

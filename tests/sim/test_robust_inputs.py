@@ -10,7 +10,7 @@ import pytest
 import frictionlab as fl
 from frictionlab._params import MAX_ECHO, MAX_PROBLEMS, ParameterError
 from frictionlab.sim import kernel
-from frictionlab.sim.engine import ReferenceResolutionWarning, checked_scenario, kernel_inputs
+from frictionlab.sim.engine import ReferenceResolutionWarning, checked_scenario, loop_inputs
 from frictionlab.sim.scenario import MAX_NAME_LENGTH, MIN_STEPS_PER_PERIOD, load_scenario
 
 TOML = """name = "robust"
@@ -115,7 +115,7 @@ def _bypass(scenario, field, **update):
 )
 def test_values_that_bypassed_validation_are_refused_at_the_door(small, field, update, path):
     bad = _bypass(small, field, **update)
-    for door in (fl.simulate, kernel_inputs):
+    for door in (fl.simulate, loop_inputs):
         with pytest.raises(ParameterError, match=path.replace(".", r"\.")):
             door(bad)
 
@@ -205,6 +205,14 @@ def test_a_trace_slower_than_the_reference_warns(small):
         fl.simulate(small.model_copy(update={"reference": ref}))
 
 
+def _compiled_reference(ref):
+    """The compiled copy of ``ref``'s value function, as the loop of a scenario runs it."""
+    scenario = fl.get_scenario("paper-coulomb-62.8-none").with_settings(dt=1e-9, t_end=1e-6)
+    inputs = loop_inputs(scenario.model_copy(update={"reference": ref}))
+    name = ref.kernel.functions["value"]
+    return getattr(kernel.compiled_loop(inputs.layout), f"_b_sim_reference__{name}")
+
+
 @pytest.mark.parametrize("dt", [1e-9, 1e-6, 1e-3])
 @pytest.mark.parametrize("kind", [fl.SquareWave, fl.Sine])
 def test_kernel_and_python_reference_agree_up_to_the_fastest_resolved_wave(dt, kind):
@@ -213,12 +221,9 @@ def test_kernel_and_python_reference_agree_up_to_the_fastest_resolved_wave(dt, k
     times = np.concatenate([np.arange(n_steps) * dt, (np.arange(n_steps) + 0.5) * dt])
     for frequency in np.geomspace(0.01 / (n_steps * dt), 1.0 / (MIN_STEPS_PER_PERIOD * dt), 9):
         ref = kind(amplitude=0.02, frequency=float(frequency), offset=0.001)
-        p = [0.0] * kernel.N_PARAMS
-        p[kernel.P_RA : kernel.P_RP + 1] = ref.kernel_params()
-        ts, rs = ref.samples()
-        compiled = np.array(
-            [kernel.reference(ref.kernel_code(), tuple(p), t, t, ts, rs)[0] for t in times]
-        )
+        value = _compiled_reference(ref)
+        p, a = ref.block_params(), (np.zeros(1),)
+        compiled = np.array([value(p, a, t, t)[0] for t in times])
         python = ref(times)
         if kind is fl.SquareWave:
             np.testing.assert_array_equal(compiled, python)  # same formula: bit for bit

@@ -2,14 +2,49 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Annotated, ClassVar, Literal
 
 from pydantic import Field, model_validator
 
+from frictionlab._block import BlockKernel, State, block_function
 from frictionlab._params import Params
 from frictionlab.control.itae import itae_pid_gains
 
 __all__ = ["PID", "AnyController", "ITAEPID"]
+
+
+@block_function
+def pid_prefiltered(p, s, r, r_dot, theta, w):
+    """PID (70) behind the pre-filter (73), ``p = (Kp, Ki, Kd, 1/Kd)``, ``s = (r_f, r_f', xi)``.
+
+    ``Kd r_f'' + Kp r_f' + Ki r_f = Ki r``; ``u_p = Kp e + Ki xi + Kd (r_f' - w)``.
+    """
+    rf = s[0]
+    rfd = s[1]
+    drfd = (p[1] * (r - rf) - p[0] * rfd) * p[3]
+    e = rf - theta
+    u_p = p[0] * e + p[1] * s[2] + p[2] * (rfd - w)
+    return u_p, e, rf, (rfd, drfd, e)
+
+
+@block_function
+def pid_prefiltered_error(p, s, r, theta):
+    """``e = r_f - theta``."""
+    return s[0] - theta
+
+
+@block_function
+def pid_direct(p, s, r, r_dot, theta, w):
+    """PID (70) on the reference itself: ``r_f = r``; the pre-filter states stay at rest."""
+    e = r - theta
+    u_p = p[0] * e + p[1] * s[2] + p[2] * (r_dot - w)
+    return u_p, e, r, (0.0, 0.0, e)
+
+
+@block_function
+def pid_direct_error(p, s, r, theta):
+    """``e = r - theta``."""
+    return r - theta
 
 
 class PID(Params):
@@ -66,6 +101,37 @@ class PID(Params):
     def resolve(self, J: float) -> PID:
         """This controller (gains do not depend on the plant)."""
         return self
+
+    @property
+    def kernel(self) -> BlockKernel:
+        """The compiled functions (``docs/blocks.md``): with or without the pre-filter."""
+        if self.prefilter:
+            return _PREFILTERED
+        return _DIRECT
+
+    def block_states(self) -> tuple[State, ...]:
+        """``r_f``, ``r_f'`` (the pre-filter (73)) and the integral of ``e``."""
+        return (
+            State("r_f", "rad", "pre-filtered reference (73)"),
+            State("r_f_dot", "rad/s", "its rate"),
+            State("pid_integral", "rad s", "integral of e"),
+        )
+
+    def block_initial(self, plant) -> tuple[float, ...]:
+        # The pre-filter starts at rest at the plant's initial position, as a transfer
+        # function block with zero initial state does for theta0 = 0.
+        return (plant.theta0, 0.0, 0.0)
+
+    block_param_names: ClassVar[tuple[str, ...]] = ("Kp", "Ki", "Kd", "1/Kd")
+
+    def block_params(self, plant) -> tuple[float, ...]:
+        return (self.Kp, self.Ki, self.Kd, 1.0 / self.Kd if self.Kd > 0 else 0.0)
+
+
+_PREFILTERED = BlockKernel(
+    __name__, {"control": "pid_prefiltered", "error": "pid_prefiltered_error"}
+)
+_DIRECT = BlockKernel(__name__, {"control": "pid_direct", "error": "pid_direct_error"})
 
 
 class ITAEPID(Params):

@@ -1,5 +1,6 @@
-"""Friction models (Coulomb, static Stribeck + viscous, LuGre) and their registry."""
+"""Friction models and their registry; each model in its own module registers itself."""
 
+from frictionlab.friction.coulomb_stick import CoulombStick
 from frictionlab.friction.models import (
     FRICTION_MODELS,
     AnyFriction,
@@ -14,6 +15,7 @@ __all__ = [
     "FRICTION_MODELS",
     "AnyFriction",
     "Coulomb",
+    "CoulombStick",
     "FrictionModel",
     "LuGre",
     "StaticFriction",

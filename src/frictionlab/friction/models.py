@@ -6,7 +6,9 @@ Each model is an immutable parameter object (SI units) with
 * :meth:`force` — the friction torque at a velocity in steady state (numpy);
 * ``coulomb_level`` — the Coulomb torque ``Fc`` that the paper's observer estimates
   (as ``a_c = Fc / J``);
-* the numbers the compiled kernel needs (:meth:`kernel_code`, :meth:`kernel_params`).
+* its block members (``docs/blocks.md``): ``kernel`` names its compiled ``force``
+  function, :meth:`block_states`, :meth:`block_initial`, :meth:`block_params`,
+  :meth:`block_arrays` give the engine its states and numbers.
 
 Sign convention: ``sgn(0) = 0`` (:func:`numpy.sign`); a model with stiction decides its
 own torque at rest through its dynamics (LuGre) and not through ``sgn``.
@@ -14,12 +16,14 @@ own torque at rest through its dynamics (LuGre) and not through ``sgn``.
 
 from __future__ import annotations
 
-from typing import Annotated, ClassVar, Literal
+import math
+from typing import ClassVar, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from pydantic import Field, model_validator
 
+from frictionlab._block import BlockKernel, State, block_function, sgn
 from frictionlab._params import Params
 from frictionlab._registry import Registry
 
@@ -35,16 +39,89 @@ __all__ = [
 FRICTION_MODELS: Registry[type[FrictionModel]] = Registry("friction model")
 """Friction model classes by name (the ``model`` key of a scenario file)."""
 
-# Kernel codes; the kernel (frictionlab.sim.kernel) switches on these.
-CODE_COULOMB = 0
-CODE_STRIBECK = 1
-CODE_LUGRE = 2
+
+
+@block_function
+def stribeck_torque(w, Fc, Fs, inv_ws):
+    """``h(w) = Fc + (Fs - Fc) exp(-(w/ws)^2)`` of (76), N·m; takes ``1/ws``."""
+    if Fs == Fc:
+        return Fc
+    v = w * inv_ws
+    return Fc + (Fs - Fc) * math.exp(-v * v)
+
+
+@block_function
+def coulomb_force(p, a, s, w, u):
+    """Coulomb + viscous, ``p = (Fc, Fv)``: ``F = Fc sgn(w) + Fv w``."""
+    return p[0] * sgn(w) + p[1] * w, ()
+
+
+@block_function
+def stribeck_force(p, a, s, w, u):
+    """Static map (77), ``p = (Fc, Fs, 1/ws, Fv)``: ``F = h(w) sgn(w) + Fv w``."""
+    return stribeck_torque(w, p[0], p[1], p[2]) * sgn(w) + p[3] * w, ()
+
+
+@block_function
+def lugre_force(p, a, s, w, u):
+    """LuGre (74)-(75), ``p = (sigma0, sigma1, Fv, table scale, table size, 1/Fc)``.
+
+    ``1/h(w)`` is read from the table ``a[0]`` (shape (n, 6),
+    :mod:`frictionlab.friction.tables`); beyond it ``1/h = 1/Fc``.
+    """
+    gtab = a[0]
+    z = s[0]
+    aw = abs(w)
+    x = aw * p[3]
+    if x < p[4]:
+        i = int(x)
+        t = x - i
+        t2 = t * t
+        inv_h = (gtab[i, 0] + gtab[i, 1] * t) + t2 * (
+            (gtab[i, 2] + gtab[i, 3] * t) + t2 * (gtab[i, 4] + gtab[i, 5] * t)
+        )
+    else:
+        inv_h = p[5]
+    s0 = p[0]
+    zdot = w - s0 * aw * z * inv_h
+    return s0 * z + p[1] * zdot + p[2] * w, (zdot,)
 
 
 class FrictionModel(Params):
     """Base of all friction models; see the module docstring for the contract."""
 
     state_size: ClassVar[int] = 0
+    kernel: ClassVar[BlockKernel]
+    block_param_names: ClassVar[tuple[str, ...]] = ()
+    """Names of :meth:`block_params`' numbers, for error messages (``"1/ws"``)."""
+
+    def block_states(self) -> tuple[State, ...]:
+        """The model's states (``docs/blocks.md``); none for a static model."""
+        return ()
+
+    def block_initial(self, plant) -> tuple[float, ...]:
+        """Initial values of :meth:`block_states`."""
+        return tuple(0.0 for _ in self.block_states())
+
+    def block_params(self, plant) -> tuple[float, ...]:
+        """The numbers the compiled ``force`` reads, by position."""
+        raise NotImplementedError
+
+    def block_arrays(self) -> tuple[np.ndarray, ...]:
+        """Arrays the compiled ``force`` reads (tables); none by default."""
+        return ()
+
+    def dynamics(
+        self, w: float, state: tuple = (), u: float = 0.0, plant=None
+    ) -> tuple[float, tuple]:
+        """``(F, state')`` of the block at velocity ``w``, in plain Python (the compiled
+        loop's twin): the friction torque, N·m, and its states' derivatives.
+
+        ``u`` is the torque applied apart from friction (it matters for stick bands);
+        ``plant`` is passed to :meth:`block_params` (the built-in models need none).
+        """
+        force = self.kernel.function("force")
+        return force(self.block_params(plant), self.block_arrays(), tuple(state), w, u)
 
     @property
     def coulomb_level(self) -> float:
@@ -92,11 +169,15 @@ class Coulomb(FrictionModel):
         w = np.asarray(w, dtype=float)
         return self.Fc * np.sign(w) + self.Fv * w
 
-    def kernel_code(self) -> int:
-        return CODE_COULOMB
+    kernel: ClassVar[BlockKernel] = BlockKernel(__name__, {"force": "coulomb_force"})
+    block_param_names: ClassVar[tuple[str, ...]] = ("Fc", "Fv")
 
-    def kernel_params(self) -> tuple[float, float, float, float, float, float]:
-        return (self.Fc, self.Fc, 1.0, self.Fv, 0.0, 0.0)
+    def block_params(self, plant) -> tuple[float, ...]:
+        return (self.Fc, self.Fv)
+
+    def static_params(self) -> tuple[float, float, float, float]:
+        """``(Fc, Fs, 1/ws, Fv)`` of the static map (77) this model is (``Fs = Fc``)."""
+        return (self.Fc, self.Fc, 1.0, self.Fv)
 
 
 class _StribeckParams(FrictionModel):
@@ -153,11 +234,15 @@ class StribeckViscous(_StribeckParams):
 
     model: Literal["stribeck"] = "stribeck"
 
-    def kernel_code(self) -> int:
-        return CODE_STRIBECK
+    kernel: ClassVar[BlockKernel] = BlockKernel(__name__, {"force": "stribeck_force"})
+    block_param_names: ClassVar[tuple[str, ...]] = ("Fc", "Fs", "1/ws", "Fv")
 
-    def kernel_params(self) -> tuple[float, float, float, float, float, float]:
-        return (self.Fc, self.Fs, self.ws, self.Fv, 0.0, 0.0)
+    def block_params(self, plant) -> tuple[float, ...]:
+        return self.static_params()
+
+    def static_params(self) -> tuple[float, float, float, float]:
+        """``(Fc, Fs, 1/ws, Fv)`` of the static map (77)."""
+        return (self.Fc, self.Fs, 1.0 / self.ws, self.Fv)
 
 
 @FRICTION_MODELS.register("lugre")
@@ -202,11 +287,27 @@ class LuGre(_StribeckParams):
 
     state_size: ClassVar[int] = 1
 
-    def kernel_code(self) -> int:
-        return CODE_LUGRE
+    kernel: ClassVar[BlockKernel] = BlockKernel(__name__, {"force": "lugre_force"})
+    block_param_names: ClassVar[tuple[str, ...]] = (
+        "sigma0", "sigma1", "Fv", "table scale (per rad/s)", "table size", "1/Fc"
+    )
 
-    def kernel_params(self) -> tuple[float, float, float, float, float, float]:
-        return (self.Fc, self.Fs, self.ws, self.Fv, self.sigma0, self.sigma1)
+    def block_states(self) -> tuple[State, ...]:
+        return (State("z", "rad", "LuGre bristle deflection"),)
+
+    def block_initial(self, plant) -> tuple[float, ...]:
+        return (self.z0,)
+
+    def block_params(self, plant) -> tuple[float, ...]:
+        from frictionlab.friction.tables import inverse_stribeck_table
+
+        _, per_unit_v, n = inverse_stribeck_table(self.Fc, self.Fs)
+        return (self.sigma0, self.sigma1, self.Fv, per_unit_v / self.ws, float(n), 1.0 / self.Fc)
+
+    def block_arrays(self) -> tuple[np.ndarray, ...]:
+        from frictionlab.friction.tables import inverse_stribeck_table
+
+        return (np.ascontiguousarray(inverse_stribeck_table(self.Fc, self.Fs)[0], dtype=float),)
 
     def bristle_rate(self, w: float, z: float) -> float:
         """``z'`` of eq. (74), rad/s."""
@@ -221,4 +322,7 @@ class LuGre(_StribeckParams):
 StaticFriction = Coulomb | StribeckViscous
 """The friction models without internal state (usable as a fixed compensation)."""
 
-AnyFriction = Annotated[Coulomb | StribeckViscous | LuGre, Field(discriminator="model")]
+AnyFriction = FrictionModel
+"""Any registered friction model; a scenario validates it by its ``model`` name through
+:data:`FRICTION_MODELS` (``frictionlab.sim.scenario``), so a model registered later (a new
+file, a test's toy model) is accepted with no edit elsewhere."""

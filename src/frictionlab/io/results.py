@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 
 from frictionlab.errors import ParameterError
 from frictionlab.io.atomic import atomic_path, write_text_atomic
-from frictionlab.sim.series import DESCRIPTIONS, UNITS
+from frictionlab.sim.series import UNITS
 
 if TYPE_CHECKING:
     from frictionlab.sim.result import SimulationResult
@@ -70,8 +70,8 @@ def _mat(result: SimulationResult, path: Path) -> None:
     data["metrics"] = {
         k: (math.nan if v is None else v) for k, v in result.metrics.as_dict().items()
     }
-    data["units"] = {name: UNITS[name] for name in result.series}
-    data["descriptions"] = {name: DESCRIPTIONS[name] for name in result.series}
+    data["units"] = dict(result.units)
+    data["descriptions"] = dict(result.descriptions)
     data["scenario_json"] = result.scenario.model_dump_json()
     savemat(path, data, do_compression=True)
 
@@ -94,7 +94,7 @@ def _parquet(result: SimulationResult, path: Path) -> None:
         pa.field(
             name,
             pa.float64(),
-            metadata={"units": UNITS[name], "description": DESCRIPTIONS[name]},
+            metadata={"units": result.units[name], "description": result.descriptions[name]},
         )
         for name in result.series
     ]

@@ -12,18 +12,21 @@ Each compensator uses its own model of the inertia, ``J`` (default: the plant's)
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+import math
+from typing import Annotated, ClassVar, Literal
 
 from pydantic import Field
 
+from frictionlab._block import BlockKernel, State, block_function, sgn
 from frictionlab._params import Params
 from frictionlab._registry import Registry
-from frictionlab.friction.models import Coulomb, StribeckViscous
+from frictionlab.friction.models import Coulomb, StribeckViscous, stribeck_torque
 
 __all__ = [
     "COMPENSATORS",
     "AdaptiveObserver",
     "AnyCompensator",
+    "Compensator",
     "FixedCompensation",
     "FriedlandPark",
     "NoCompensation",
@@ -32,14 +35,145 @@ __all__ = [
 COMPENSATORS: Registry[type[Params]] = Registry("compensator")
 """Compensator classes by name (the ``kind`` key of a scenario's ``[compensator]``)."""
 
-CODE_NONE = 0
-CODE_FIXED = 1
-CODE_ADAPTIVE = 2
-CODE_FRIEDLAND_PARK = 3
+_NAN = math.nan
+
+
+class Compensator(Params):
+    """Base of the compensators: the block members of ``docs/blocks.md``.
+
+    A compensator's ``kernel`` names four compiled functions: ``output`` (the torque
+    ``F_hat``), ``derivative`` (of its states), ``estimate`` (its Coulomb coefficient
+    ``a_c_hat``, NaN if it has none) and ``velocity`` (its ``w_hat``, NaN if none).
+    """
+
+    kernel: ClassVar[BlockKernel]
+    block_param_names: ClassVar[tuple[str, ...]] = ()
+    """Names of :meth:`block_params`' numbers, for error messages (``"1/J"``)."""
+
+    def block_states(self) -> tuple[State, ...]:
+        """The compensator's states; none by default."""
+        return ()
+
+    def block_initial(self, plant) -> tuple[float, ...]:
+        """Initial values of :meth:`block_states`."""
+        return ()
+
+    def block_params(self, plant) -> tuple[float, ...]:
+        """The numbers its compiled functions read, by position."""
+        return ()
+
+    def block_arrays(self) -> tuple:
+        """Arrays its compiled functions read; none by default."""
+        return ()
+
+    def observer_inertia(self, plant) -> float:
+        """The inertia the compensator assumes, kg·m² (its own ``J``, else the plant's)."""
+        J = getattr(self, "J", None)
+        return plant.J if J is None else J
+
+
+@block_function
+def no_output(p, a, s, w):
+    """No compensation: ``F_hat = 0``."""
+    return 0.0
+
+
+@block_function
+def no_derivative(p, a, s, w, u, e):
+    """No states."""
+    return ()
+
+
+@block_function
+def no_estimate(p, a, s, w):
+    """No compensation: its Coulomb coefficient is 0 (the trace of ``a_c_hat`` reads 0)."""
+    return 0.0
+
+
+@block_function
+def no_velocity(p, a, s):
+    """No velocity estimate."""
+    return _NAN
+
+
+@block_function
+def fixed_output(p, a, s, w):
+    """Static model (77) at the measured ``w``, ``p = (Fc, Fs, 1/ws, Fv, Fc/J)``."""
+    return stribeck_torque(w, p[0], p[1], p[2]) * sgn(w) + p[3] * w
+
+
+@block_function
+def fixed_estimate(p, a, s, w):
+    """The fixed model's ``Fc / J``."""
+    return p[4]
+
+
+@block_function
+def adaptive_output(p, a, s, w):
+    """(3): ``F_hat = J a_c_hat sgn(w)``, ``p = (K, L, J, 1/J)``, ``s = (w_hat, a_c_hat)``."""
+    return p[2] * s[1] * sgn(w)
+
+
+@block_function
+def adaptive_derivative(p, a, s, w, u, e):
+    """(2) and (12), with the observer's own inertia."""
+    sw = sgn(w)
+    ew = w - s[0]
+    return (-s[1] * sw + p[0] * ew + u * p[3], -p[1] * ew * sw)
+
+
+@block_function
+def adaptive_estimate(p, a, s, w):
+    """``a_c_hat``, the state."""
+    return s[1]
+
+
+@block_function
+def adaptive_velocity(p, a, s):
+    """``w_hat``, the state."""
+    return s[0]
+
+
+@block_function
+def _power(x, a):
+    """``x ** a`` for ``x >= 0``, without a call to ``pow`` for the usual ``a`` = 0, 1, 2."""
+    if a == 0.0:
+        return 1.0
+    if a == 1.0:
+        return x
+    if a == 2.0:
+        return x * x
+    return x**a
+
+
+@block_function
+def friedland_park_output(p, a, s, w):
+    """``F_hat = J (z - k|w|^mu) sgn(w)``, ``p = (k, mu, J, 1/J)``, ``s = (z,)``."""
+    return p[2] * (s[0] - p[0] * _power(abs(w), p[1])) * sgn(w)
+
+
+@block_function
+def friedland_park_derivative(p, a, s, w, u, e):
+    """``z' = g'(w) (u/J - a_c_hat sgn(w))``, ``g = k|w|^mu``."""
+    sw = sgn(w)
+    k = p[0]
+    mu = p[1]
+    aw = abs(w)
+    a_hat = s[0] - k * _power(aw, mu)
+    return (k * mu * _power(aw, mu - 1.0) * sw * (u * p[3] - a_hat * sw),)
+
+
+@block_function
+def friedland_park_estimate(p, a, s, w):
+    """``a_c_hat = z - k|w|^mu``."""
+    return s[0] - p[0] * _power(abs(w), p[1])
+
+
+_NO_STATE = {"derivative": "no_derivative", "velocity": "no_velocity"}
 
 
 @COMPENSATORS.register("none")
-class NoCompensation(Params):
+class NoCompensation(Compensator):
     """No friction compensation, ``F_hat = 0``.
 
     References
@@ -49,18 +183,13 @@ class NoCompensation(Params):
 
     kind: Literal["none"] = "none"
 
-    def kernel_code(self) -> int:
-        return CODE_NONE
-
-    def kernel_params(self, J_plant: float) -> tuple[float, float, float, float, float]:
-        return (0.0, 0.0, 0.0, 0.0, J_plant)
-
-    def initial_state(self) -> tuple[float, float]:
-        return (0.0, 0.0)
+    kernel: ClassVar[BlockKernel] = BlockKernel(
+        __name__, {"output": "no_output", "estimate": "no_estimate", **_NO_STATE}
+    )
 
 
 @COMPENSATORS.register("fixed")
-class FixedCompensation(Params):
+class FixedCompensation(Compensator):
     """Fixed model-based compensation ``F_hat = F_model(w)`` at the measured velocity.
 
     Parameters
@@ -78,19 +207,18 @@ class FixedCompensation(Params):
     kind: Literal["fixed"] = "fixed"
     friction: Annotated[Coulomb | StribeckViscous, Field(discriminator="model")]
 
-    def kernel_code(self) -> int:
-        return CODE_FIXED
+    kernel: ClassVar[BlockKernel] = BlockKernel(
+        __name__, {"output": "fixed_output", "estimate": "fixed_estimate", **_NO_STATE}
+    )
 
-    def kernel_params(self, J_plant: float) -> tuple[float, float, float, float, float]:
-        Fc, Fs, ws, Fv, _, _ = self.friction.kernel_params()
-        return (Fc, Fs, ws, Fv, J_plant)
+    block_param_names: ClassVar[tuple[str, ...]] = ("Fc", "Fs", "1/ws", "Fv", "Fc/J")
 
-    def initial_state(self) -> tuple[float, float]:
-        return (0.0, 0.0)
+    def block_params(self, plant) -> tuple[float, ...]:
+        return (*self.friction.static_params(), self.friction.Fc * (1.0 / plant.J))
 
 
 @COMPENSATORS.register("adaptive")
-class AdaptiveObserver(Params):
+class AdaptiveObserver(Compensator):
     """The paper's adaptive Coulomb friction observer, eqs. (2), (3), (12).
 
     ``w_hat' = -a_c_hat sgn(w) + K (w - w_hat) + u / J``,
@@ -122,18 +250,34 @@ class AdaptiveObserver(Params):
     a_c_hat0: float = Field(default=0.0, description="initial a_c estimate, rad/s²")
     J: float | None = Field(default=None, gt=0, description="observer inertia, kg·m² (> 0)")
 
-    def kernel_code(self) -> int:
-        return CODE_ADAPTIVE
+    kernel: ClassVar[BlockKernel] = BlockKernel(
+        __name__,
+        {
+            "output": "adaptive_output",
+            "derivative": "adaptive_derivative",
+            "estimate": "adaptive_estimate",
+            "velocity": "adaptive_velocity",
+        },
+    )
 
-    def kernel_params(self, J_plant: float) -> tuple[float, float, float, float, float]:
-        return (self.K, self.L, 0.0, 0.0, self.J if self.J is not None else J_plant)
+    def block_states(self) -> tuple[State, ...]:
+        return (
+            State("w_hat", "rad/s", "observer velocity estimate (2)"),
+            State("a_c_hat", "rad/s^2", "Coulomb coefficient estimate (12)"),
+        )
 
-    def initial_state(self) -> tuple[float, float]:
+    def block_initial(self, plant) -> tuple[float, ...]:
         return (self.w_hat0, self.a_c_hat0)
+
+    block_param_names: ClassVar[tuple[str, ...]] = ("K", "L", "J", "1/J")
+
+    def block_params(self, plant) -> tuple[float, ...]:
+        J = self.observer_inertia(plant)
+        return (self.K, self.L, J, 1.0 / J)
 
 
 @COMPENSATORS.register("friedland-park")
-class FriedlandPark(Params):
+class FriedlandPark(Compensator):
     """Friedland–Park Coulomb observer (Friedland & Park, 1992), paper (56)–(57).
 
     ``a_c_hat = z - g(w)``, ``z' = g'(w) (u/J - a_c_hat sgn(w))``, ``g(w) = k |w|^mu``,
@@ -165,18 +309,30 @@ class FriedlandPark(Params):
     a_c_hat0: float = Field(default=0.0, description="initial a_c estimate, rad/s²")
     J: float | None = Field(default=None, gt=0, description="observer inertia, kg·m² (> 0)")
 
-    def kernel_code(self) -> int:
-        return CODE_FRIEDLAND_PARK
+    kernel: ClassVar[BlockKernel] = BlockKernel(
+        __name__,
+        {
+            "output": "friedland_park_output",
+            "derivative": "friedland_park_derivative",
+            "estimate": "friedland_park_estimate",
+            "velocity": "no_velocity",
+        },
+    )
 
-    def kernel_params(self, J_plant: float) -> tuple[float, float, float, float, float]:
-        return (self.k, self.mu, 0.0, 0.0, self.J if self.J is not None else J_plant)
+    def block_states(self) -> tuple[State, ...]:
+        return (State("z_fp", "rad/s^2", "Friedland-Park state z = a_c_hat + g(w)"),)
 
-    def initial_state(self) -> tuple[float, float]:
-        # z(0) = a_c_hat0 + g(w0); the engine adds g(w0) for the plant's w0.
-        return (self.a_c_hat0, 0.0)
+    def block_initial(self, plant) -> tuple[float, ...]:
+        # z(0) = a_c_hat(0) + g(w(0)), so that a_c_hat(0) is the requested value.
+        return (self.a_c_hat0 + self.k * abs(plant.w0) ** self.mu,)
+
+    block_param_names: ClassVar[tuple[str, ...]] = ("k", "mu", "J", "1/J")
+
+    def block_params(self, plant) -> tuple[float, ...]:
+        J = self.observer_inertia(plant)
+        return (self.k, self.mu, J, 1.0 / J)
 
 
-AnyCompensator = Annotated[
-    NoCompensation | FixedCompensation | AdaptiveObserver | FriedlandPark,
-    Field(discriminator="kind"),
-]
+AnyCompensator = Compensator
+"""Any registered compensator; a scenario validates it by its ``kind`` name through
+:data:`COMPENSATORS` (``frictionlab.sim.scenario``)."""

@@ -1,27 +1,32 @@
-"""Assemble a scenario into the compiled kernel's numbers, run it, wrap the result."""
+"""Compose a scenario's blocks into the compiled loop, run it in chunks, wrap the result."""
 
 from __future__ import annotations
 
+import importlib
 import math
+import time
 import warnings
+from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 
 from frictionlab._params import ParameterError, bounded_repr
 from frictionlab.errors import FrictionLabWarning, SimulationError
 from frictionlab.friction.models import LuGre
-from frictionlab.friction.tables import inverse_stribeck_table
 from frictionlab.observers.compensators import AdaptiveObserver, FriedlandPark
 from frictionlab.sim import kernel
+from frictionlab.sim._codegen import LoopLayout
 from frictionlab.sim._interrupts import interrupts_held
-from frictionlab.sim.result import SimulationResult
+from frictionlab.sim.result import DwellHistogram, SimulationResult
 from frictionlab.sim.scenario import Scenario
 
 __all__ = [
+    "LoopInputs",
     "ReferenceResolutionWarning",
     "SimulationError",
     "checked_scenario",
-    "kernel_inputs",
+    "loop_inputs",
     "simulate",
 ]
 
@@ -30,25 +35,14 @@ class ReferenceResolutionWarning(FrictionLabWarning):
     """The trace is recorded too slowly to show the reference (the metrics are unaffected)."""
 
 
-# What each entry of the kernel's parameter tuple is (kernel.P_*), for error messages.
-_P_NAMES = (
-    "plant.J", "friction.Fc", "friction.Fs", "friction.ws", "friction.Fv", "friction.sigma0",
-    "friction.sigma1", "controller.Kp", "controller.Ki", "controller.Kd",
-    "compensator (1st)", "compensator (2nd)", "compensator (3rd)", "compensator (4th)",
-    "compensator.J", "reference.amplitude", "reference.frequency", "reference.offset",
-    "reference (4th)", "1/plant.J", "1/friction.ws", "1/controller.Kd", "1/compensator.J",
-    "1/compensator.friction.ws", "LuGre table scale", "LuGre table size", "1/friction.Fc",
-)  # fmt: skip
-
-
 def checked_scenario(scenario: object, **settings: float | None) -> Scenario:
-    """Validate ``scenario`` again, whole, at the door into the kernel; return the checked copy.
+    """Validate ``scenario`` again, whole, at the door into the loop; return the checked copy.
 
     Every parameter object validates itself where it is built, but pydantic's
     ``model_copy(update=...)`` (or assigning through ``object.__setattr__``) bypasses that.
     This re-validates the dumped tree (0.6 ms for a paper scenario, 70 ms with a
     100,000-point sampled reference, on the 2-core development machine), so no
-    unvalidated number reaches the compiled kernel, whoever built the scenario.
+    unvalidated number reaches the compiled loop, whoever built the scenario.
     ``settings`` (``dt=…``; ``None`` values ignored) replace the scenario's before that
     one validation, as :meth:`Scenario.with_settings` would, and their errors read as its.
 
@@ -81,106 +75,217 @@ def checked_scenario(scenario: object, **settings: float | None) -> Scenario:
         ) from None
 
 
-def kernel_inputs(scenario: Scenario) -> dict:
-    """The kernel's arguments for ``scenario``: initial state, parameter tuple, codes.
+@dataclass(frozen=True)
+class LoopInputs:
+    """What the compiled loop of one scenario needs (:func:`loop_inputs`).
+
+    Attributes
+    ----------
+    layout : LoopLayout
+        The combination of block functions and state counts (one compiled module each).
+    P : tuple
+        ``(plant, friction, friction arrays, controller, compensator, compensator arrays,
+        reference, reference arrays)``, tuples of floats or of float64 arrays.
+    x0 : ndarray
+        The initial state: ``theta, w``, then the friction, controller and compensator
+        states.
+    state_names : tuple of str
+        A name per state (``theta``, ``w``, ``friction.z``, ``controller.r_f``, ...).
+    friction_states : tuple of State
+        The friction model's states, recorded in the trace after the fixed columns.
+
+    References
+    ----------
+    ``docs/blocks.md``.
+    """
+
+    layout: LoopLayout
+    P: tuple
+    x0: np.ndarray
+    state_names: tuple
+    friction_states: tuple
+
+
+def _functions(block: str, kernel_ref, owner: object) -> tuple:
+    """``((role, function), ...)`` of a block, sorted by role."""
+    try:
+        module = importlib.import_module(kernel_ref.module)
+        return tuple(
+            sorted((role, getattr(module, name)) for role, name in kernel_ref.functions.items())
+        )
+    except (ImportError, AttributeError) as exc:
+        raise ParameterError(
+            f"{block} {type(owner).__name__}: its kernel {kernel_ref} cannot be found ({exc})"
+        ) from None
+
+
+def _floats(
+    scenario: Scenario, block: str, owner: object, values: tuple, names: tuple = ()
+) -> tuple:
+    numbers = tuple(float(v) for v in values)
+    for i, value in enumerate(numbers):
+        if not math.isfinite(value):
+            if i < len(names):
+                name = names[i]
+                what = f"1/{block}.{name[2:]}" if name.startswith("1/") else f"{block}.{name}"
+            else:
+                what = f"number {i} of {block} ({type(owner).__name__})"
+            raise ParameterError(
+                f"scenario {scenario.name!r}: the loop parameter {what} is {value} (a value "
+                "too large or, for a reciprocal, too small to compute with in float64)"
+            )
+    return numbers
+
+
+_NO_ARRAY = np.zeros(1)
+
+
+def _arrays(scenario: Scenario, block: str, owner: object, arrays: tuple) -> tuple:
+    # Fresh, writeable, C-contiguous float64 copies: numba types a read-only array
+    # differently, and one more array type would mean one more compilation.
+    out = tuple(np.array(a, dtype=np.float64, order="C") for a in arrays)
+    if not all(np.isfinite(a).all() for a in out):
+        raise ParameterError(
+            f"scenario {scenario.name!r}: {block} ({type(owner).__name__}) has a table that "
+            "is not finite (values too large or too small to compute with in float64)"
+        )
+    return out if out else (_NO_ARRAY,)
+
+
+def loop_inputs(scenario: Scenario) -> LoopInputs:
+    """The compiled loop's inputs for ``scenario``: layout, parameters, initial state.
 
     ``scenario`` is validated again first (:func:`checked_scenario`), and every number
-    handed to the kernel is checked to be finite (a reciprocal of a subnormal value
+    handed to the loop is checked to be finite (a reciprocal of a subnormal value
     overflows).
 
     Raises
     ------
     ParameterError
-        A value out of range, or one whose derived kernel parameter is not finite.
+        A value out of range, or one whose derived loop parameter is not finite.
 
-    Returns
-    -------
-    dict
-        Keys ``x0`` (ndarray, shape (8,)), ``p`` (tuple of ``kernel.N_PARAMS`` floats),
-        ``fcode``, ``ccode``, ``rcode``, ``prefilter`` (int), ``ts``, ``rs``, ``gtab``
-        (ndarray).
+    References
+    ----------
+    ``docs/blocks.md``.
     """
     return _inputs_of_checked(checked_scenario(scenario))
 
 
-def _inputs_of_checked(scenario: Scenario) -> dict:
-    """:func:`kernel_inputs` of a scenario :func:`checked_scenario` returned."""
+def _inputs_of_checked(scenario: Scenario) -> LoopInputs:
+    """:func:`loop_inputs` of a scenario :func:`checked_scenario` returned."""
     with np.errstate(all="ignore"), warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)  # overflow: refused just below
-        return _kernel_inputs(scenario)
+        warnings.simplefilter("ignore", RuntimeWarning)  # overflow: refused in _floats
+        return _loop_inputs(scenario)
 
 
-def _kernel_inputs(scenario: Scenario) -> dict:
+_STATEFUL = ("friction", "controller", "compensator")
+
+
+def _loop_inputs(scenario: Scenario) -> LoopInputs:
     plant = scenario.plant
-    J = plant.J
-    pid = scenario.controller.resolve(J)
-    comp = scenario.compensator
-    Fc, Fs, ws, Fv, s0, s1 = scenario.friction.kernel_params()
-    c0, c1, c2, c3, cJ = comp.kernel_params(J)
-    rA, rF, rO, rP = scenario.reference.kernel_params()
-    p = (
-        J, Fc, Fs, ws, Fv, s0, s1,
-        pid.Kp, pid.Ki, pid.Kd,
-        c0, c1, c2, c3, cJ,
-        rA, rF, rO, rP,
-        1.0 / J, 1.0 / ws, 1.0 / pid.Kd if pid.Kd > 0 else 0.0, 1.0 / cJ,
-        1.0 / c2 if c2 > 0 else 0.0,
-        *_lugre_table_params(scenario.friction),
-    )  # fmt: skip
-    assert len(p) == kernel.N_PARAMS == len(_P_NAMES)
-    p = tuple(float(v) for v in p)
-    for name, value in zip(_P_NAMES, p, strict=True):
-        if not math.isfinite(value):
-            raise ParameterError(
-                f"scenario {scenario.name!r}: the kernel parameter {name} is {value} (a value "
-                "too large or, for a reciprocal, too small to compute with in float64)"
-            )
-    obs0, obs1 = comp.initial_state()
-    if isinstance(comp, FriedlandPark):
-        # z(0) = a_c_hat(0) + g(w(0)), so that a_c_hat(0) is the requested value.
-        obs0 += comp.k * abs(plant.w0) ** comp.mu
-    z0 = getattr(scenario.friction, "z0", 0.0)
-    # The pre-filter starts at rest at the plant's initial position, as a transfer
-    # function block with zero initial state does for theta0 = 0.
-    x0 = np.array([plant.theta0, plant.w0, z0, plant.theta0, 0.0, 0.0, obs0, obs1], dtype=float)
-    ts, rs = scenario.reference.samples()
-    gtab = _lugre_table(scenario.friction)[0]
-    if not (np.isfinite(x0).all() and np.isfinite(gtab).all()):
-        raise ParameterError(
-            f"scenario {scenario.name!r}: the initial state or LuGre's 1/h(w) table is not "
-            "finite (values too large or too small to compute with in float64)"
-        )
-    return {
-        "x0": x0,
-        "p": p,
-        "fcode": scenario.friction.kernel_code(),
-        "ccode": comp.kernel_code(),
-        "rcode": scenario.reference.kernel_code(),
-        "prefilter": int(pid.prefilter),
-        # Fresh, writeable, C-contiguous float64 copies: numba types a read-only array
-        # differently, and one more array type would mean one more compilation of the
-        # kernel (in every worker of a batch).
-        "ts": np.array(ts, dtype=np.float64, order="C"),
-        "rs": np.array(rs, dtype=np.float64, order="C"),
-        "gtab": np.array(gtab, dtype=np.float64, order="C"),
+    blocks = {
+        "friction": scenario.friction,
+        "controller": scenario.controller.resolve(plant.J),
+        "compensator": scenario.compensator,
+        "reference": scenario.reference,
     }
+    functions = {name: _functions(name, block.kernel, block) for name, block in blocks.items()}
+    states = {name: tuple(blocks[name].block_states()) for name in _STATEFUL}
+    initial = {}
+    for name in _STATEFUL:
+        initial[name] = _floats(scenario, name, blocks[name], blocks[name].block_initial(plant))
+        if len(initial[name]) != len(states[name]):
+            raise ParameterError(
+                f"{name} {type(blocks[name]).__name__}: block_initial gives "
+                f"{len(initial[name])} values for {len(states[name])} states"
+            )
+    layout = LoopLayout(
+        friction=functions["friction"],
+        controller=functions["controller"],
+        compensator=functions["compensator"],
+        reference=functions["reference"],
+        n_friction=len(states["friction"]),
+        n_controller=len(states["controller"]),
+        n_compensator=len(states["compensator"]),
+        constants=kernel.LOOP_CONSTANTS,
+    )
+    params = {
+        name: _floats(
+            scenario,
+            name,
+            block,
+            block.block_params() if name == "reference" else block.block_params(plant),
+            getattr(block, "block_param_names", ()),
+        )
+        or (0.0,)  # numba needs a typed tuple; an unused 0 stands for "no numbers"
+        for name, block in blocks.items()
+    }
+    arrays = {
+        name: _arrays(scenario, name, blocks[name], blocks[name].block_arrays())
+        for name in ("friction", "compensator", "reference")
+    }
+    P = (
+        _floats(scenario, "plant", plant, (plant.J, 1.0 / plant.J), ("J", "1/J")),
+        params["friction"],
+        arrays["friction"],
+        params["controller"],
+        params["compensator"],
+        arrays["compensator"],
+        params["reference"],
+        arrays["reference"],
+    )
+    x0 = np.array(
+        [plant.theta0, plant.w0, *(v for name in _STATEFUL for v in initial[name])], dtype=float
+    )
+    names = ("theta", "w") + tuple(
+        f"{block}.{state.name}" for block in _STATEFUL for state in states[block]
+    )
+    return LoopInputs(layout, P, x0, names, states["friction"])
 
 
-_NO_TABLE = (np.zeros((1, 6)), 0.0, 0)
+CHUNK_SECONDS = 0.1
+"""Wall time a chunk of the compiled loop aims at: a Ctrl-C is answered after at most
+about this long, and progress is reported this often."""
+FIRST_CHUNK_STEPS = 256
+"""Steps of the first chunk, which also loads (or compiles) the loop and is not
+interrupted (:func:`~frictionlab.sim._interrupts.interrupts_held`)."""
+
+ProgressCallback = Callable[[int, int], None]
+"""``progress(steps_done, n_steps)``, called after every chunk of a run."""
 
 
-def _lugre_table(friction) -> tuple[np.ndarray, float, int]:
-    if isinstance(friction, LuGre):
-        return inverse_stribeck_table(friction.Fc, friction.Fs)
-    return _NO_TABLE
+def _run_chunks(module, inputs: LoopInputs, settings, out, acc, dwell, x, progress):
+    """Run the loop in chunks of about :data:`CHUNK_SECONDS`; ``(status, step)``.
 
-
-def _lugre_table_params(friction) -> tuple[float, float, float]:
-    """``(P_TAB_SCALE, P_TAB_N, P_INV_FC)``: table units per rad/s, intervals, 1/Fc."""
-    if not isinstance(friction, LuGre):
-        return (0.0, 0.0, 0.0)
-    _, per_unit_v, n = _lugre_table(friction)
-    return (per_unit_v / friction.ws, float(n), 1.0 / friction.Fc)
+    ``x`` holds the state between chunks (the loop reads it at a chunk's start and
+    writes it at its end); ``acc`` carries everything else, so the chunks give the numbers
+    of one call to the bit (``tests/sim/test_chunks.py``).
+    """
+    n_steps = settings.n_steps
+    n = 0
+    chunk = FIRST_CHUNK_STEPS
+    while n < n_steps:
+        n_end = min(n + chunk, n_steps)
+        args = (x, inputs.P, settings.dt, n, n_end, n_steps, settings.decimation, out, acc,
+                dwell, x)  # fmt: skip
+        start = time.perf_counter()
+        if n == 0:
+            with interrupts_held():  # numba's loading or compiling is not cut in half
+                status, n_done = module.run_rk4(*args)
+        else:
+            status, n_done = module.run_rk4(*args)
+        elapsed = time.perf_counter() - start
+        if status != kernel.STATUS_OK:
+            return status, n_done
+        if n == 0:
+            chunk = 1 << 14
+        else:
+            chunk = int(chunk * min(8.0, max(0.125, CHUNK_SECONDS / max(elapsed, 1e-6))))
+            chunk = max(1024, chunk)
+        n = n_end
+        if progress is not None:
+            progress(n, n_steps)
+    return kernel.STATUS_OK, n_steps
 
 
 def simulate(
@@ -189,8 +294,14 @@ def simulate(
     dt: float | None = None,
     t_end: float | None = None,
     output_rate: float | None = None,
+    progress: ProgressCallback | None = None,
 ) -> SimulationResult:
     """Simulate one closed loop with fixed-step RK4.
+
+    The scenario's blocks are composed into one compiled loop (:mod:`frictionlab.sim.
+    _codegen`: one generated module per combination of block types, cached on disk),
+    which runs in chunks of about 0.1 s: a Ctrl-C stops the run after the chunk it
+    interrupts (as :class:`KeyboardInterrupt`), and ``progress`` hears of each chunk.
 
     Parameters
     ----------
@@ -198,6 +309,8 @@ def simulate(
         The closed loop and its settings.
     dt, t_end, output_rate : float, optional
         Override the scenario's settings (s, s, Hz).
+    progress : callable, optional
+        ``progress(steps_done, n_steps)``, called after each chunk.
 
     Returns
     -------
@@ -227,40 +340,38 @@ def simulate(
     inputs = _inputs_of_checked(scenario)
     _warn_unresolved_trace(scenario)
     kernel.note_uncached()
+    with interrupts_held():  # generating and importing the module is not cut in half
+        module = kernel.compiled_loop(inputs.layout)
     n_steps = settings.n_steps
-    decimation = settings.decimation
-    out = np.empty((kernel.trace_rows(n_steps, decimation), kernel.N_OUT))
-    metrics = np.zeros(kernel.N_METRICS)
-    metrics[kernel.M_AC_TARGET] = _estimate_target(scenario)
-    last_state = np.zeros(kernel.N_STATES)
-    # numba's loading or compiling must not be cut in half; a compiled run cannot be
-    # interrupted anyway (a Ctrl-C is raised as it returns).
-    with interrupts_held():
-        status, n_done = kernel.simulate_kernel(
-            inputs["x0"], inputs["p"], inputs["fcode"], inputs["ccode"], inputs["rcode"],
-            inputs["prefilter"], inputs["ts"], inputs["rs"], inputs["gtab"], settings.dt,
-            n_steps, decimation,
-            out, metrics, last_state,
-        )  # fmt: skip
+    columns = kernel.N_OUT + len(inputs.friction_states)
+    out = np.empty((kernel.trace_rows(n_steps, settings.decimation), columns))
+    acc = np.zeros(kernel.N_ACC)
+    acc[kernel.M_AC_TARGET] = _estimate_target(scenario)
+    dwell = np.zeros(kernel.DWELL_BINS)
+    x = inputs.x0.copy()
+    status, n_done = _run_chunks(module, inputs, settings, out, acc, dwell, x, progress)
     if status != kernel.STATUS_OK:
-        state = ", ".join(
-            f"{n}={v:.6g}" for n, v in zip(kernel.STATE_NAMES, last_state, strict=True)
-        )
+        state = ", ".join(f"{n}={v:.6g}" for n, v in zip(inputs.state_names, x, strict=True))
         raise SimulationError(
             f"scenario {scenario.name!r}: the state became non-finite in the RK4 step from "
             f"t = {n_done * settings.dt:.9g} s (step {n_done} of {n_steps}, "
             f"dt = {settings.dt:g} s); state at the start of that step: {state}."
             + _step_hint(scenario)
         )
-    bad = [name for name, v in zip(("ITAE", "IAE", "ISE"), metrics[:3], strict=True)
+    bad = [name for name, v in zip(("ITAE", "IAE", "ISE"), acc[:3], strict=True)
            if not np.isfinite(v)]  # fmt: skip
     if bad:
         raise SimulationError(
             f"scenario {scenario.name!r}: {', '.join(bad)} overflowed (the loop is unstable: "
             f"max |theta| reached {abs(out[:, 3]).max():.3g} rad by t = {settings.t_end:g} s)."
         )
-    _check_bristle_stiffness(scenario, float(metrics[kernel.M_MAXW]))
-    return SimulationResult.from_kernel(scenario, out, metrics)
+    _check_bristle_stiffness(scenario, float(acc[kernel.M_MAXW]))
+    dwell_times = DwellHistogram(
+        counts=dwell.copy(), dt=settings.dt, reversals=int(acc[kernel.C_REVERSALS])
+    )
+    return SimulationResult.from_kernel(
+        scenario, out, acc[: kernel.N_METRICS], inputs.friction_states, dwell_times
+    )
 
 
 def _warn_unresolved_trace(scenario: Scenario) -> None:

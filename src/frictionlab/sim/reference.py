@@ -8,26 +8,117 @@ nearest its true time, and the result does not depend on floating-point rounding
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import Annotated, ClassVar, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from pydantic import Field, field_validator, model_validator
 
+from frictionlab._block import BlockKernel, block_function
 from frictionlab._params import Params
 
 __all__ = ["AnyReference", "Sampled", "Sine", "SquareWave", "Step"]
 
-CODE_SQUARE = 0
-CODE_STEP = 1
-CODE_SINE = 2
-CODE_SAMPLED = 3
-
 _EMPTY = np.zeros(1)
+_INF = math.inf
 
 
-class SquareWave(Params):
+@block_function
+def square_value(p, a, t, t_mid):
+    """Square wave, ``p = (amplitude, frequency, offset)``, high on the first half period.
+
+    The level is the one at the step midpoint ``t_mid``, so a jump falls on a step boundary.
+    """
+    phase = p[1] * t_mid
+    phase -= math.floor(phase)
+    if phase < 0.5:
+        return p[2] + p[0], 0.0
+    return p[2] - p[0], 0.0
+
+
+@block_function
+def square_next_jump(p, a, t):
+    """The first half period boundary ``k / (2 f)`` after ``t``."""
+    two_f = 2.0 * p[1]
+    k = math.floor(t * two_f) + 1.0
+    jump = k / two_f
+    if jump <= t:  # rounding of t * 2f
+        jump = (k + 1.0) / two_f
+    return jump
+
+
+@block_function
+def step_value(p, a, t, t_mid):
+    """Step, ``p = (amplitude, offset, time)``; the level at the step midpoint ``t_mid``."""
+    if t_mid >= p[2]:
+        return p[1] + p[0], 0.0
+    return p[1], 0.0
+
+
+@block_function
+def step_next_jump(p, a, t):
+    """The step time if it is after ``t``."""
+    if t < p[2]:
+        return p[2]
+    return _INF
+
+
+@block_function
+def sine_value(p, a, t, t_mid):
+    """Sine, ``p = (amplitude, frequency, offset, phase)``, at the stage time ``t``."""
+    om = 2.0 * math.pi * p[1]
+    arg = om * t + p[3]
+    return p[2] + p[0] * math.sin(arg), p[0] * om * math.cos(arg)
+
+
+@block_function
+def no_jump(p, a, t):
+    """A smooth reference: no discontinuity."""
+    return _INF
+
+
+@block_function
+def sampled_value(p, a, t, t_mid):
+    """Linear interpolation of ``a = (ts, rs)``, held outside the span."""
+    ts = a[0]
+    rs = a[1]
+    n = ts.shape[0]
+    if t <= ts[0]:
+        return rs[0], 0.0
+    if t >= ts[n - 1]:
+        return rs[n - 1], 0.0
+    i = np.searchsorted(ts, t, side="right") - 1
+    slope = (rs[i + 1] - rs[i]) / (ts[i + 1] - ts[i])
+    return rs[i] + slope * (t - ts[i]), slope
+
+
+@block_function
+def sampled_next_jump(p, a, t):
+    """The next sample time after ``t`` (the slope ``r'`` jumps there)."""
+    ts = a[0]
+    i = np.searchsorted(ts, t, side="right")
+    if i >= ts.shape[0]:
+        return _INF
+    return ts[i]
+
+
+class _Reference(Params):
+    """Block members shared by the references (``docs/blocks.md``)."""
+
+    kernel: ClassVar[BlockKernel]
+
+    def block_params(self) -> tuple[float, ...]:
+        """The numbers its compiled ``value`` reads, by position."""
+        raise NotImplementedError
+
+    def block_arrays(self) -> tuple[np.ndarray, ...]:
+        """Arrays its compiled functions read; none by default."""
+        return ()
+
+
+class SquareWave(_Reference):
     """Square wave ``offset ± amplitude``, starting high at ``t = 0``; zero mean by default.
 
     Parameters
@@ -49,11 +140,12 @@ class SquareWave(Params):
     frequency: float = Field(gt=0, description="frequency, Hz (> 0)")
     offset: float = Field(default=0.0, description="mean value, rad")
 
-    def kernel_code(self) -> int:
-        return CODE_SQUARE
+    kernel: ClassVar[BlockKernel] = BlockKernel(
+        __name__, {"value": "square_value", "next_jump": "square_next_jump"}
+    )
 
-    def kernel_params(self) -> tuple[float, float, float, float]:
-        return (self.amplitude, self.frequency, self.offset, 0.0)
+    def block_params(self) -> tuple[float, ...]:
+        return (self.amplitude, self.frequency, self.offset)
 
     def samples(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         return _EMPTY, _EMPTY
@@ -69,7 +161,7 @@ class SquareWave(Params):
         return np.where(phase < 0.5, self.offset + self.amplitude, self.offset - self.amplitude)
 
 
-class Step(Params):
+class Step(_Reference):
     """Step from ``offset`` to ``offset + amplitude`` at ``time``.
 
     Parameters
@@ -91,11 +183,12 @@ class Step(Params):
     time: float = Field(default=0.0, ge=0, description="step time, s (>= 0)")
     offset: float = Field(default=0.0, description="initial value, rad")
 
-    def kernel_code(self) -> int:
-        return CODE_STEP
+    kernel: ClassVar[BlockKernel] = BlockKernel(
+        __name__, {"value": "step_value", "next_jump": "step_next_jump"}
+    )
 
-    def kernel_params(self) -> tuple[float, float, float, float]:
-        return (self.amplitude, 0.0, self.offset, self.time)
+    def block_params(self) -> tuple[float, ...]:
+        return (self.amplitude, self.offset, self.time)
 
     def samples(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         return _EMPTY, _EMPTY
@@ -105,7 +198,7 @@ class Step(Params):
         return np.where(t >= self.time, self.offset + self.amplitude, self.offset)
 
 
-class Sine(Params):
+class Sine(_Reference):
     """Sine ``offset + amplitude sin(2 pi frequency t + phase)``.
 
     Parameters
@@ -130,10 +223,11 @@ class Sine(Params):
     phase: float = Field(default=0.0, description="phase, rad")
     offset: float = Field(default=0.0, description="mean value, rad")
 
-    def kernel_code(self) -> int:
-        return CODE_SINE
+    kernel: ClassVar[BlockKernel] = BlockKernel(
+        __name__, {"value": "sine_value", "next_jump": "no_jump"}
+    )
 
-    def kernel_params(self) -> tuple[float, float, float, float]:
+    def block_params(self) -> tuple[float, ...]:
         return (self.amplitude, self.frequency, self.offset, self.phase)
 
     def samples(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -144,7 +238,7 @@ class Sine(Params):
         return self.offset + self.amplitude * np.sin(2 * np.pi * self.frequency * t + self.phase)
 
 
-class Sampled(Params):
+class Sampled(_Reference):
     """A user-supplied sampled reference, linearly interpolated, held outside its span.
 
     In a scenario file either the samples themselves (``t = [...]``, ``r = [...]``) or a
@@ -217,11 +311,16 @@ class Sampled(Params):
         columns = read_columns(path, [time_column, column])
         return cls.from_arrays(columns[time_column], columns[column])
 
-    def kernel_code(self) -> int:
-        return CODE_SAMPLED
+    kernel: ClassVar[BlockKernel] = BlockKernel(
+        __name__, {"value": "sampled_value", "next_jump": "sampled_next_jump"}
+    )
 
-    def kernel_params(self) -> tuple[float, float, float, float]:
-        return (0.0, 0.0, 0.0, 0.0)
+    def block_params(self) -> tuple[float, ...]:
+        return (0.0,)
+
+    def block_arrays(self) -> tuple[np.ndarray, ...]:
+        ts, rs = self.samples()
+        return (np.ascontiguousarray(ts), np.ascontiguousarray(rs))
 
     def samples(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         return np.asarray(self.t, dtype=float), np.asarray(self.r, dtype=float)

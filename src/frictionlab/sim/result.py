@@ -19,12 +19,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from frictionlab.errors import ParameterError
-from frictionlab.friction.models import LuGre
 from frictionlab.observers.compensators import (
     AdaptiveObserver,
     NoCompensation,
 )
-from frictionlab.sim.series import DESCRIPTIONS, SERIES, UNITS
+from frictionlab.sim.series import DESCRIPTIONS, UNITS
 
 if TYPE_CHECKING:
     import pandas
@@ -33,7 +32,56 @@ if TYPE_CHECKING:
 
     from frictionlab.sim.scenario import Scenario
 
-__all__ = ["Metrics", "SimulationResult"]
+__all__ = ["DwellHistogram", "Metrics", "SimulationResult"]
+
+
+@dataclass(frozen=True, eq=False)
+class DwellHistogram:
+    """The dwell times of ``sgn(w)`` between reversals, counted on the step grid.
+
+    A reversal is a step at whose end ``sgn(w)`` is the opposite of its last non-zero
+    value (a stick phase, ``w = 0``, between two motions the same way is none); the dwell
+    is the number of steps since the previous reversal. The loop counts dwells of ``n``
+    steps in bin ``floor(8 log2 n)`` (:data:`frictionlab.sim.kernel.DWELL_PER_OCTAVE`
+    bins per doubling), on every step, which the decimated trace cannot resolve.
+
+    Attributes
+    ----------
+    counts : ndarray
+        Dwells per bin (:data:`frictionlab.sim.kernel.DWELL_BINS` bins).
+    dt : float
+        The step, s.
+    reversals : int
+        Reversals in the run (the first sign change from rest is none).
+
+    References
+    ----------
+    ``docs/architecture.md`` (metrics on the step grid); issue 8, item 6.
+    """
+
+    counts: NDArray[np.float64]
+    dt: float
+    reversals: int
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "counts", _readonly(np.asarray(self.counts, dtype=float)))
+
+    @property
+    def edges(self) -> NDArray[np.float64]:
+        """Bin edges, s (``len(counts) + 1`` values; the last bin is open above)."""
+        from frictionlab.sim import kernel
+
+        return np.asarray(kernel.dwell_bin_edges(self.dt))
+
+    @property
+    def centres(self) -> NDArray[np.float64]:
+        """Geometric centre of each bin, s (the last bin: its lower edge)."""
+        lo = self.edges[:-1]
+        return lo * 2.0 ** (0.5 / 8.0)
+
+    def rate(self, t_span: float) -> float:
+        """Reversals per second over a run of ``t_span`` seconds."""
+        return self.reversals / t_span
 
 
 @dataclass(frozen=True)
@@ -96,7 +144,8 @@ class SimulationResult:
     scenario : Scenario
         What was simulated, with the settings used.
     series : Mapping[str, ndarray]
-        Each series of :data:`frictionlab.sim.series.SERIES` (plus ``z`` for LuGre),
+        Each series of :data:`frictionlab.sim.series.SERIES`, then the friction model's
+        states by name (``z`` for LuGre),
         shape (n,), SI units (:data:`frictionlab.sim.series.UNITS`).
     metrics : Metrics
 
@@ -108,29 +157,48 @@ class SimulationResult:
     scenario: Scenario
     series: Mapping[str, NDArray[np.float64]]
     metrics: Metrics
+    dwell: DwellHistogram | None = None
 
     @classmethod
     def from_kernel(
-        cls, scenario: Scenario, out: NDArray[np.float64], fine_metrics: NDArray[np.float64]
+        cls,
+        scenario: Scenario,
+        out: NDArray[np.float64],
+        fine_metrics: NDArray[np.float64],
+        friction_states: tuple = (),
+        dwell: DwellHistogram | None = None,
     ) -> SimulationResult:
-        """Wrap the kernel's trace array and fine-grid metrics."""
+        """Wrap the loop's trace array (fixed columns, then the friction states) and metrics."""
         from frictionlab.sim import kernel
 
-        names = list(SERIES)
-        if isinstance(scenario.friction, LuGre):
-            names.append("z")
-        columns = {name: kernel.OUT_COLUMNS.index(name) for name in names}
-        series = {name: _readonly(out[:, col].copy()) for name, col in columns.items()}
+        names = [*kernel.OUT_COLUMNS, *(state.name for state in friction_states)]
+        series = {name: _readonly(out[:, col].copy()) for col, name in enumerate(names)}
         t_end = scenario.settings.n_steps * scenario.settings.dt
         metrics = _metrics(scenario, series, fine_metrics, t_end)
-        return cls(scenario=scenario, series=MappingProxyType(series), metrics=metrics)
+        return cls(
+            scenario=scenario, series=MappingProxyType(series), metrics=metrics, dwell=dwell
+        )
+
+    @property
+    def units(self) -> Mapping[str, str]:
+        """SI unit of each series (the friction model's states from its block)."""
+        extra = {state.name: state.unit for state in self.scenario.friction.block_states()}
+        return MappingProxyType({name: UNITS.get(name) or extra[name] for name in self.series})
+
+    @property
+    def descriptions(self) -> Mapping[str, str]:
+        """One line on each series."""
+        extra = {s.name: s.description for s in self.scenario.friction.block_states()}
+        return MappingProxyType(
+            {name: DESCRIPTIONS.get(name) or extra[name] for name in self.series}
+        )
 
     def __getitem__(self, name: str) -> NDArray[np.float64]:
         return self.series[name]
 
     def __reduce__(self) -> tuple:
         # The read-only mapping proxy does not pickle; rebuild it (for process pools).
-        return (_rebuild, (self.scenario, dict(self.series), self.metrics))
+        return (_rebuild, (self.scenario, dict(self.series), self.metrics, self.dwell))
 
     @property
     def t(self) -> NDArray[np.float64]:
@@ -174,8 +242,9 @@ class SimulationResult:
         """The trace as an :class:`xarray.Dataset` on coordinate ``t``, metrics as attrs."""
         import xarray as xr
 
+        units, descriptions = self.units, self.descriptions
         data_vars = {
-            name: ("t", np.asarray(values), {"units": UNITS[name], "long_name": DESCRIPTIONS[name]})
+            name: ("t", np.asarray(values), {"units": units[name], "long_name": descriptions[name]})
             for name, values in self.series.items()
             if name != "t"
         }
@@ -207,8 +276,8 @@ class SimulationResult:
             {name: np.asarray(v) for name, v in self.series.items() if name != "t"},
             index=index,
         )
-        frame.attrs["units"] = {name: UNITS[name] for name in self.series}
-        frame.attrs["descriptions"] = {name: DESCRIPTIONS[name] for name in self.series}
+        frame.attrs["units"] = dict(self.units)
+        frame.attrs["descriptions"] = dict(self.descriptions)
         frame.attrs["metrics"] = self.metrics.as_dict()
         return frame
 
@@ -221,10 +290,15 @@ class SimulationResult:
 
 
 def _rebuild(
-    scenario: Scenario, series: dict[str, NDArray[np.float64]], metrics: Metrics
+    scenario: Scenario,
+    series: dict[str, NDArray[np.float64]],
+    metrics: Metrics,
+    dwell: DwellHistogram | None = None,
 ) -> SimulationResult:
     frozen = {name: _readonly(values) for name, values in series.items()}
-    return SimulationResult(scenario=scenario, series=MappingProxyType(frozen), metrics=metrics)
+    return SimulationResult(
+        scenario=scenario, series=MappingProxyType(frozen), metrics=metrics, dwell=dwell
+    )
 
 
 def _metrics(

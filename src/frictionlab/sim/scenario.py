@@ -34,14 +34,15 @@ import math
 import tomllib
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any, Union
 
 from pydantic import Field, ValidationError, model_validator
+from pydantic.fields import FieldInfo
 
 from frictionlab._params import ParameterError, Params, format_validation_error
 from frictionlab.control.pid import AnyController
-from frictionlab.friction.models import AnyFriction
-from frictionlab.observers.compensators import AnyCompensator, NoCompensation
+from frictionlab.friction.models import FRICTION_MODELS, FrictionModel
+from frictionlab.observers.compensators import COMPENSATORS, NoCompensation
 from frictionlab.plant import Plant
 from frictionlab.sim.reference import AnyReference, SquareWave
 
@@ -168,9 +169,9 @@ class Scenario(Params):
     name: str = Field(default="custom", max_length=MAX_NAME_LENGTH)
     description: str = ""
     plant: Plant
-    friction: AnyFriction
+    friction: FrictionModel  # the registered models, by ``model`` (_registered_union)
     controller: AnyController
-    compensator: AnyCompensator = NoCompensation()
+    compensator: Params = NoCompensation()  # the registered compensators, by ``kind``
     reference: AnyReference = PAPER_REFERENCE
     settings: SimulationSettings = SimulationSettings()
 
@@ -275,6 +276,34 @@ class Scenario(Params):
             return cls.model_validate(data)
         except ValidationError as exc:
             raise ParameterError(f"{source}: {format_validation_error(exc, '', cls)}") from None
+
+
+def _registered_union(registry, discriminator: str, default: Any = None) -> FieldInfo:
+    """A field holding any class of ``registry``, chosen by its ``discriminator`` key."""
+    classes = tuple(registry.get(name) for name in registry.names())
+    annotation = Annotated[Union[classes], Field(discriminator=discriminator)]  # noqa: UP007
+    if default is None:
+        return FieldInfo.from_annotation(annotation)
+    return FieldInfo.from_annotated_attribute(annotation, default)
+
+
+def _refresh_block_fields() -> None:
+    """Let :class:`Scenario` accept every registered friction model and compensator.
+
+    Called now and after every registration, so a model in a new file (or a test's toy
+    model) is a valid ``[friction] model =`` with no edit here; error messages keep their
+    ``friction.<model>.<field>`` paths (a discriminated union).
+    """
+    Scenario.model_fields["friction"] = _registered_union(FRICTION_MODELS, "model")
+    Scenario.model_fields["compensator"] = _registered_union(
+        COMPENSATORS, "kind", NoCompensation()
+    )
+    Scenario.model_rebuild(force=True)
+
+
+_refresh_block_fields()
+FRICTION_MODELS.watch(_refresh_block_fields)
+COMPENSATORS.watch(_refresh_block_fields)
 
 
 def _set_path(data: dict, path: str, value: Any) -> None:

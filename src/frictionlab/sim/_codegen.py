@@ -1,0 +1,448 @@
+"""Compose the blocks of a scenario into one generated, numba-compiled loop module.
+
+Why generated source (and not closures or first-class functions): numba inlines and
+caches on disk only what it sees as one module's globals. A closure over the block
+functions cannot be cached (its globals differ per combination but its file does not),
+and passing functions as arguments stops inlining and costs a call per stage. So for each
+combination of block types this module writes the Python source of one module:
+
+1. the source of every block function the blocks name, and of every
+   :func:`~frictionlab._block.block_function` they call, copied in (decorators and
+   annotations stripped, each renamed ``_b_<module>__<name>`` so names cannot collide),
+   with the numeric module constants they read;
+2. the glue, unrolled over the concatenated state: ``rhs``, ``rk4_step``, ``record`` and
+   the small helpers of ``docs/blocks.md``;
+3. the integrator templates of :mod:`frictionlab.sim.loops` (plain files whose top-level
+   functions use the glue's names), copied as they are.
+
+Every function is then decorated with ``njit``: the block functions and the glue with
+``inline="always"``, so the loop is as flat as the monolithic kernel was. The file's name
+is a hash of its text, so an edited block is a new file and never meets a stale cache;
+numba caches the compiled module beside it. ``docs/architecture.md`` tells the story.
+"""
+
+from __future__ import annotations
+
+import ast
+import hashlib
+import importlib.util
+import inspect
+import math
+import os
+import sys
+import tempfile
+import textwrap
+import types
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from frictionlab.errors import FrictionLabError
+
+__all__ = ["BlockCompositionError", "LoopLayout", "compose", "loop_module"]
+
+_LOOPS = Path(__file__).with_name("loops")
+_ALLOWED_MODULES = {"math": math, "np": np}
+
+
+class BlockCompositionError(FrictionLabError):
+    """A block's functions cannot be composed into the compiled loop (names the block)."""
+
+
+@dataclass(frozen=True)
+class LoopLayout:
+    """What one combination of blocks compiles to: function names and state counts.
+
+    Parameters
+    ----------
+    friction, controller, compensator, reference : tuple
+        ``(role -> function)`` pairs of each block, as ``((role, function), ...)``.
+    n_friction, n_controller, n_compensator : int
+        The blocks' state counts.
+    stick : bool
+        Whether the friction model has an exact stick phase.
+    constants : tuple of (str, int)
+        Index constants of the run loop, copied into the module.
+
+    References
+    ----------
+    ``docs/blocks.md``.
+    """
+
+    friction: tuple
+    controller: tuple
+    compensator: tuple
+    reference: tuple
+    n_friction: int
+    n_controller: int
+    n_compensator: int
+    constants: tuple = ()
+
+    @property
+    def stick(self) -> bool:
+        return any(role == "stick" for role, _ in self.friction)
+
+    @property
+    def n_states(self) -> int:
+        return 2 + self.n_friction + self.n_controller + self.n_compensator
+
+
+def _module_alias(module: str) -> str:
+    return module.removeprefix("frictionlab.").replace(".", "_")
+
+
+class _Bundle:
+    """Collects block functions and their dependencies as renamed source."""
+
+    def __init__(self) -> None:
+        self.names: dict[int, str] = {}
+        self.functions: list[str] = []
+        self.constants: dict[str, str] = {}
+
+    def add(self, function: Callable, owner: str) -> str:
+        """Copy ``function`` (and what it calls) in; return its name in the module."""
+        if id(function) in self.names:
+            return self.names[id(function)]
+        if not getattr(function, "__block_function__", False):
+            raise BlockCompositionError(
+                f"{owner}: {getattr(function, '__qualname__', function)!r} is not marked "
+                "@frictionlab._block.block_function"
+            )
+        name = f"_b_{_module_alias(function.__module__)}__{function.__name__}"
+        self.names[id(function)] = name
+        try:
+            source = textwrap.dedent(inspect.getsource(function))
+        except (OSError, TypeError) as exc:
+            raise BlockCompositionError(
+                f"{owner}: the source of {function.__qualname__} cannot be read ({exc})"
+            ) from None
+        tree = ast.parse(source)
+        node = tree.body[0]
+        if not isinstance(node, ast.FunctionDef):
+            raise BlockCompositionError(f"{owner}: {function.__qualname__} is not a plain def")
+        node.decorator_list = []
+        node.name = name
+        node.returns = None
+        for arg in (*node.args.posonlyargs, *node.args.args, *node.args.kwonlyargs):
+            arg.annotation = None
+        globals_ = function.__globals__
+        for sub in ast.walk(node):
+            if not (isinstance(sub, ast.Name) and isinstance(sub.ctx, ast.Load)):
+                continue
+            if sub.id not in globals_:
+                continue  # a local, an argument or a builtin (abs, int, range, ...)
+            value = globals_[sub.id]
+            if isinstance(value, types.ModuleType):
+                if _ALLOWED_MODULES.get(sub.id) is not value:
+                    raise BlockCompositionError(
+                        f"{owner}: {function.__qualname__} uses the module {sub.id!r}; a block "
+                        "function may use only math and numpy (as np)"
+                    )
+            elif callable(value) and getattr(value, "__block_function__", False):
+                sub.id = self.add(value, owner)
+            elif isinstance(value, bool | int | float) and not isinstance(value, np.ndarray):
+                constant = f"_c_{_module_alias(function.__module__)}__{sub.id}"
+                text = repr(value)
+                self.constants[constant] = text if math.isfinite(value) else f"float({text!r})"
+                sub.id = constant
+            else:
+                raise BlockCompositionError(
+                    f"{owner}: {function.__qualname__} reads the global {sub.id!r} "
+                    f"({type(value).__name__}); a block function may read only math, np, "
+                    "numeric constants and other @block_function functions"
+                )
+        self.functions.append(ast.unparse(node))
+        return name
+
+
+def _unpack(first: int, count: int) -> str:
+    if count == 0:
+        return "()"
+    return "(" + ", ".join(f"x[{first + i}]" for i in range(count)) + ",)"
+
+
+def _glue(layout: LoopLayout, f: dict, k: dict, c: dict, r: dict) -> str:
+    """The unrolled loop functions of ``docs/blocks.md`` for ``layout``."""
+    nf, nk, nc, nx = layout.n_friction, layout.n_controller, layout.n_compensator, layout.n_states
+    i_f, i_k = 2, 2 + nf
+    i_c = i_k + nk
+    d_f = [f"df[{i}]" for i in range(nf)]
+    d_k = [f"dk[{i}]" for i in range(nk)]
+    d_c = [f"dc[{i}]" for i in range(nc)]
+    stuck_branch = (
+        "    if stuck == 1:\n"
+        "        F = u\n"
+        "        dw = 0.0\n"
+        "        dth = 0.0\n"
+        "    else:\n"
+        "        dw = (u - F) * pp[1]\n"
+        "        dth = w\n"
+        if layout.stick
+        else "    dw = (u - F) * pp[1]\n    dth = w\n"
+    )
+    dx = ", ".join(["dth", "dw", *d_f, *d_k, *d_c])
+    tup = lambda expr: ", ".join(expr.format(i=i) for i in range(nx))  # noqa: E731
+    stick_level = f"{f['stick']}(P[1])" if layout.stick else "math.inf"
+    return f'''
+NX = {nx}
+I_FRICTION = {i_f}
+N_FRICTION = {nf}
+I_CONTROLLER = {i_k}
+I_COMPENSATOR = {i_c}
+HAS_STICK = {layout.stick}
+
+
+@njit(**_INLINE)
+def rhs(x, t, t_mid, P, stuck):
+    pp, pf, af, pk, pc, ac, pr, ar = P
+    theta = x[0]
+    w = x[1]
+    sf = {_unpack(i_f, nf)}
+    sk = {_unpack(i_k, nk)}
+    sc = {_unpack(i_c, nc)}
+    r, r_dot = {r["value"]}(pr, ar, t, t_mid)
+    u_p, e, r_f, dk = {k["control"]}(pk, sk, r, r_dot, theta, w)
+    F_hat = {c["output"]}(pc, ac, sc, w)
+    u = u_p + F_hat
+    F, df = {f["force"]}(pf, af, sf, w, u)
+    dc = {c["derivative"]}(pc, ac, sc, w, u, e)
+{stuck_branch}    return ({dx},), r, r_f, F, F_hat, u, e
+
+
+@njit(**_INLINE)
+def tracking_error(x, t, t_mid, P):
+    r, r_dot = {r["value"]}(P[6], P[7], t, t_mid)
+    return {k["error"]}(P[3], {_unpack(i_k, nk)}, r, x[0])
+
+
+@njit(**_INLINE)
+def coulomb_estimate(x, P):
+    return {c["estimate"]}(P[4], P[5], {_unpack(i_c, nc)}, x[1])
+
+
+@njit(**_INLINE)
+def velocity_estimate(x, P):
+    return {c["velocity"]}(P[4], P[5], {_unpack(i_c, nc)})
+
+
+@njit(**_INLINE)
+def stick_level(P):
+    return {stick_level}
+
+
+@njit(**_INLINE)
+def next_jump(P, t):
+    return {r["next_jump"]}(P[6], P[7], t)
+
+
+@njit(**_INLINE)
+def as_tuple(a):
+    return ({tup("a[{i}]")},)
+
+
+@njit(**_INLINE)
+def state_sum(x):
+    return {" + ".join(f"x[{i}]" for i in range(nx))}
+
+
+@njit(**_INLINE)
+def axpy(x, k, h):
+    return ({tup("x[{i}] + h * k[{i}]")},)
+
+
+@njit(**_INLINE)
+def with_velocity(x, w):
+    return ({", ".join(["x[0]", "w", *[f"x[{i}]" for i in range(2, nx)]])},)
+
+
+@njit(**_OPTIONS)
+def rk4_step(x, t, dt, P, stuck):
+    tm = t + 0.5 * dt
+    k1 = rhs(x, t, tm, P, stuck)[0]
+    k2 = rhs(axpy(x, k1, 0.5 * dt), tm, tm, P, stuck)[0]
+    k3 = rhs(axpy(x, k2, 0.5 * dt), tm, tm, P, stuck)[0]
+    k4 = rhs(axpy(x, k3, dt), t + dt, tm, P, stuck)[0]
+    h6 = dt / 6.0
+    return ({tup("x[{i}] + h6 * (k1[{i}] + 2.0 * (k2[{i}] + k3[{i}]) + k4[{i}])")},)
+
+
+@njit(**_OPTIONS)
+def rk4_step_crossing(x, t, dt, P, stuck, sign0):
+    """``rk4_step`` and whether ``w`` left the sign ``sign0`` at a stage or at the end."""
+    tm = t + 0.5 * dt
+    k1 = rhs(x, t, tm, P, stuck)[0]
+    x2 = axpy(x, k1, 0.5 * dt)
+    k2 = rhs(x2, tm, tm, P, stuck)[0]
+    x3 = axpy(x, k2, 0.5 * dt)
+    k3 = rhs(x3, tm, tm, P, stuck)[0]
+    x4 = axpy(x, k3, dt)
+    k4 = rhs(x4, t + dt, tm, P, stuck)[0]
+    h6 = dt / 6.0
+    x_new = ({tup("x[{i}] + h6 * (k1[{i}] + 2.0 * (k2[{i}] + k3[{i}]) + k4[{i}])")},)
+    crossed = x2[1] * sign0 <= 0.0 or x3[1] * sign0 <= 0.0 or x4[1] * sign0 <= 0.0
+    return x_new, crossed or x_new[1] * sign0 <= 0.0
+
+
+@njit(**_OPTIONS)
+def record(out, row, x, t, t_mid, P, stuck):
+    dx, r, r_f, F, F_hat, u, e = rhs(x, t, t_mid, P, stuck)
+    out[row, 0] = t
+    out[row, 1] = r
+    out[row, 2] = r_f
+    out[row, 3] = x[0]
+    out[row, 4] = x[1]
+    out[row, 5] = velocity_estimate(x, P)
+    out[row, 6] = coulomb_estimate(x, P)
+    out[row, 7] = F
+    out[row, 8] = F_hat
+    out[row, 9] = u
+    out[row, 10] = r_f - x[0]
+{"".join(f"    out[row, {11 + i}] = x[{i_f + i}]{chr(10)}" for i in range(nf))}'''
+
+
+def _roles(pairs: tuple) -> dict:
+    return dict(pairs)
+
+
+def loop_source(layout: LoopLayout, *, cache: bool = True) -> str:
+    """The whole text of the generated module for ``layout`` (``cache``: numba's disk cache)."""
+    bundle = _Bundle()
+    names = {}
+    for block in ("friction", "controller", "compensator", "reference"):
+        names[block] = {
+            role: bundle.add(function, f"{block} block")
+            for role, function in getattr(layout, block)
+        }
+    def named(pairs: tuple) -> str:
+        return ", ".join(f"{role}={fn.__module__}.{fn.__name__}" for role, fn in pairs)
+
+    fastmath = '{"contract", "arcp"}'
+    options = f'{{"cache": {bool(cache)!r}, "error_model": "numpy", "fastmath": {fastmath}}}'
+    header = "\n".join(
+        [
+            '"""Generated by frictionlab.sim._codegen; do not edit (named by a hash of its text).',
+            "",
+            f"friction: {named(layout.friction)}",
+            f"controller: {named(layout.controller)}",
+            f"compensator: {named(layout.compensator)}",
+            f"reference: {named(layout.reference)}",
+            '"""',
+            "",
+            "import math",
+            "",
+            "import numpy as np",
+            "from numba import njit",
+            "",
+            f"_OPTIONS = {options}",
+            '_INLINE = dict(_OPTIONS, inline="always")',
+            "",
+        ]
+    )
+    parts = [header]
+    parts += [f"{name} = {value}" for name, value in layout.constants]
+    parts += [f"{name} = {value}" for name, value in sorted(bundle.constants.items())]
+    parts += [f"\n\n@njit(**_INLINE)\n{source}" for source in bundle.functions]
+    parts.append(
+        _glue(
+            layout,
+            names["friction"],
+            names["controller"],
+            names["compensator"],
+            names["reference"],
+        )
+    )
+    for template in sorted(_LOOPS.glob("*.py")):
+        if template.name.startswith("_"):
+            continue
+        parts.append(_template_functions(template))
+    return "\n".join(parts) + "\n"
+
+
+def _template_functions(path: Path) -> str:
+    """A loop template's top-level functions, each decorated ``@njit(**_OPTIONS)``."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    out = [f"\n# --- {path.name} ---"]
+    for node in tree.body:
+        if isinstance(node, ast.FunctionDef):
+            node.decorator_list = []
+            out.append(f"\n\n@njit(**_OPTIONS)\n{ast.unparse(node)}")
+        elif isinstance(node, ast.Assign):  # module constants of the template
+            out.append(ast.unparse(node))
+    return "\n".join(out)
+
+
+def _cache_folder() -> Path:
+    """Where generated modules are written: beside numba's cache, else the user's cache."""
+    candidates = []
+    if os.environ.get("FRICTIONLAB_KERNEL_DIR"):
+        candidates.append(Path(os.environ["FRICTIONLAB_KERNEL_DIR"]))
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        candidates.append(Path(os.environ["NUMBA_CACHE_DIR"]) / "frictionlab-loops")
+    user_cache = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache"))
+    candidates.append(user_cache / "frictionlab")
+    candidates.append(Path(tempfile.gettempdir()) / f"frictionlab-{os.getuid()}")
+    for folder in candidates:
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+        except OSError:
+            continue
+        if os.access(folder, os.W_OK):
+            return folder
+    raise BlockCompositionError(
+        "no writable folder for the generated loop modules (tried "
+        + ", ".join(str(c) for c in candidates)
+        + "); set FRICTIONLAB_KERNEL_DIR to one"
+    )
+
+
+_MODULES: dict[str, types.ModuleType] = {}
+
+
+def loop_module(layout: LoopLayout, *, cache: bool = True) -> types.ModuleType:
+    """The compiled loop module of ``layout``: generated once, imported once per process.
+
+    The file is written atomically (a temporary file renamed), so concurrent processes
+    (a batch's workers) that generate the same combination never read half a file.
+    """
+    source = loop_source(layout, cache=cache)
+    digest = hashlib.sha256(source.encode()).hexdigest()[:20]
+    if digest in _MODULES:
+        return _MODULES[digest]
+    folder = _cache_folder()
+    path = folder / f"fl_loop_{digest}.py"
+    if not path.is_file() or path.read_text(encoding="utf-8") != source:
+        fd, tmp = tempfile.mkstemp(dir=folder, prefix=".fl_loop_", suffix=".py")
+        with os.fdopen(fd, "w", encoding="utf-8") as handle:
+            handle.write(source)
+        # A fixed time stamp: numba's cache index keys on the file's mtime, and a file
+        # regenerated with the same text must meet its cache again.
+        os.utime(tmp, (0, 0))
+        os.replace(tmp, path)
+    name = f"frictionlab_loop_{digest}"
+    spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    _MODULES[digest] = module
+    return module
+
+
+def compose(layout: LoopLayout, *, cache: bool = True) -> types.ModuleType:
+    """:func:`loop_module` with the block names checked against the roles they need."""
+    need = {
+        "friction": ("force",),
+        "controller": ("control", "error"),
+        "compensator": ("output", "derivative", "estimate", "velocity"),
+        "reference": ("value", "next_jump"),
+    }
+    for block, roles in need.items():
+        given = _roles(getattr(layout, block))
+        missing = [role for role in roles if role not in given]
+        if missing:
+            raise BlockCompositionError(
+                f"{block} block: no function for the role(s) {', '.join(missing)} "
+                "(docs/blocks.md lists each role's signature)"
+            )
+    return loop_module(layout, cache=cache)

@@ -1,0 +1,89 @@
+"""Issue 8, item 1: a new friction model is one new file and no edit to the engine.
+
+The model is defined here, in the test module, with the block contract of
+``docs/blocks.md``; registering it is all it takes for a scenario (Python or TOML) to
+accept it and for ``simulate`` to compile and run it. Its loop is checked against an
+independent integration of the same closed loop (scipy's solve_ivp).
+"""
+
+from typing import ClassVar, Literal
+
+import numpy as np
+import pytest
+from pydantic import Field
+from scipy.integrate import solve_ivp
+
+import frictionlab as fl
+from frictionlab._block import BlockKernel, State, block_function
+from frictionlab.friction.models import FRICTION_MODELS, FrictionModel
+
+
+@block_function
+def toy_lagged_viscous_force(p, a, s, w, u):
+    """A viscous force through a first-order lag: ``F' = (c w - F) / tau``, state ``F``."""
+    return s[0], ((p[0] * w - s[0]) * p[1],)
+
+
+@FRICTION_MODELS.register("toy-lagged-viscous")
+class ToyLaggedViscous(FrictionModel):
+    """Test-only model: viscous friction ``c w`` seen through a lag of time constant ``tau``."""
+
+    model: Literal["toy-lagged-viscous"] = "toy-lagged-viscous"
+    c: float = Field(gt=0, description="viscous coefficient, N·m·s/rad (> 0)")
+    tau: float = Field(gt=0, description="lag time constant, s (> 0)")
+
+    kernel: ClassVar[BlockKernel] = BlockKernel(__name__, {"force": "toy_lagged_viscous_force"})
+
+    @property
+    def coulomb_level(self) -> float:
+        return 0.0
+
+    def block_states(self):
+        return (State("F_lag", "N m", "lagged viscous torque"),)
+
+    def block_params(self, plant):
+        return (self.c, 1.0 / self.tau)
+
+
+J = 3.8623e-4  # Table 2's inertia, kg·m²
+PID = fl.PID(Kp=0.5, Ki=5.0, Kd=0.01, prefilter=False)
+TOY = {"model": "toy-lagged-viscous", "c": 0.02, "tau": 0.005}
+
+
+def _scenario():
+    return fl.Scenario.from_dict(
+        {
+            "name": "toy",
+            "plant": {"J": J},
+            "friction": TOY,
+            "controller": PID.model_dump(),
+            "reference": {"kind": "step", "amplitude": 0.01},
+            "settings": {"t_end": 0.5, "dt": 1e-5, "output_rate": 1000.0},
+        }
+    )
+
+
+def test_a_model_defined_in_a_test_is_simulated_and_matches_an_independent_integration():
+    result = fl.simulate(_scenario())
+    assert "F_lag" in result.series and result.units["F_lag"] == "N m"
+
+    # The same closed loop written out by hand: theta, w, F, integral of e.
+    c, tau = TOY["c"], TOY["tau"]
+
+    def rhs(t, y):
+        theta, w, F, xi = y
+        e = 0.01 - theta
+        u = PID.Kp * e + PID.Ki * xi + PID.Kd * (0.0 - w)
+        return [w, (u - F) / J, (c * w - F) / tau, e]
+
+    ref = solve_ivp(rhs, (0, 0.5), [0, 0, 0, 0], t_eval=result.t, rtol=1e-11, atol=1e-14)
+    # RK4 at 1e-5 s on a smooth linear loop: errors ~1e-12 rad against the 0.01 rad step.
+    assert np.max(np.abs(result["theta"] - ref.y[0])) < 1e-9
+    assert np.max(np.abs(result["F_lag"] - ref.y[2])) < 1e-9
+
+
+def test_the_toy_model_is_validated_by_its_own_fields():
+    with pytest.raises(fl.ParameterError, match=r"friction\.toy-lagged-viscous\.tau"):
+        fl.Scenario.from_dict(
+            {**_scenario().model_dump(), "friction": {**TOY, "tau": -1.0}}
+        )
