@@ -1,8 +1,9 @@
 """Run many scenarios in parallel over the local cores, results in input order.
 
-The compiled kernel is warmed in the parent process (one tiny simulation, which also
-writes numba's on-disk cache) before the worker processes start, so the workers load
-the compiled kernel instead of each compiling it.
+The compiled loop of every combination of blocks in the batch is warmed in the parent
+process (one two-step simulation each, which also writes numba's on-disk cache) before
+the worker processes start, so the workers load the compiled loops instead of each
+compiling them.
 
 Workers return :class:`~frictionlab.sim.result.SimulationResult` objects, which pickle
 through their ``__reduce__`` (read-only arrays and mapping rebuilt on arrival).
@@ -25,11 +26,21 @@ from frictionlab.sim.scenario import Scenario
 __all__ = ["BatchError", "run_batch", "warm_kernel"]
 
 
-def warm_kernel() -> None:
-    """Compile (or load from numba's disk cache) the kernel with one tiny run."""
+def warm_kernel(scenarios: Sequence[Scenario] = ()) -> None:
+    """Compile (or load from numba's disk cache) the loop of each combination of blocks.
+
+    One two-step run per distinct combination in ``scenarios`` (default: the paper's
+    LuGre adaptive loop).
+    """
+    from frictionlab.sim.engine import loop_inputs
     from frictionlab.sim.paper import paper_scenario
 
-    simulate(paper_scenario("lugre-62.8", "adaptive"), dt=1e-5, t_end=1e-3)
+    seen = set()
+    for scenario in scenarios or [paper_scenario("lugre-62.8", "adaptive")]:
+        layout = loop_inputs(scenario).layout
+        if layout not in seen:
+            seen.add(layout)
+            simulate(scenario, t_end=2 * scenario.settings.dt)
 
 
 def _ignore_interrupts() -> None:
@@ -125,7 +136,7 @@ def run_batch(
     if not scenarios:
         return []
     jobs = min(jobs, len(scenarios))
-    warm_kernel()
+    warm_kernel(scenarios)
     results: list[SimulationResult | None] = [None] * len(scenarios)
     with _progress_bar(progress) as bar:
         task = bar.add_task("", total=len(scenarios))
