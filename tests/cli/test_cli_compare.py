@@ -67,6 +67,22 @@ def test_fixed_compensation_defaults():
     (fixed,) = comparison_scenarios(other, ["fixed"], {"fixed.friction.Fv": 0.0})
     assert fixed.compensator.friction == fl.StribeckViscous(Fc=0.2, Fs=0.25, ws=0.01, Fv=0.0)
     assert paper_compensator("none", other.friction) is None
+    # Another model (exact-stick Coulomb): Coulomb compensation at its level in motion.
+    stick = lugre.with_values({"friction": {"model": "coulomb-stick", "Fc": 0.285, "Fv": 0.01}})
+    (fixed,) = comparison_scenarios(stick, ["fixed"])
+    assert fixed.compensator.friction == fl.Coulomb(Fc=0.285, Fv=0.01)
+
+
+def test_a_required_parameter_no_source_gives_says_how_to_give_it(monkeypatch):
+    import frictionlab.sim.comparison as comparison
+
+    monkeypatch.setattr(comparison, "paper_compensator", lambda kind, friction: None)
+    base = fl.get_scenario("paper-lugre-62.8-none")
+    with pytest.raises(fl.ParameterError, match=r"compensator\.adaptive\.K.*--set adaptive\."):
+        comparison_scenarios(base, ["adaptive"])
+    # Given, it is used.
+    (run,) = comparison_scenarios(base, ["adaptive"], {"adaptive.K": 10.0, "adaptive.L": 25.0})
+    assert (run.compensator.K, run.compensator.L) == (10.0, 25.0)
 
 
 def test_values_on_the_base_and_their_errors():

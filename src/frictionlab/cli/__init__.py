@@ -9,6 +9,7 @@ pydantic (``tests/cli/test_startup_imports.py``).
 
 from __future__ import annotations
 
+import gc
 import os
 import sys
 import threading
@@ -78,6 +79,12 @@ def main() -> None:
     except KeyboardInterrupt:  # one that reached past the command's own handling
         _end_interrupted()
         raise SystemExit(EXIT_INTERRUPTED) from None
+    finally:
+        # The interpreter's last garbage collections walk every object numba and
+        # llvmlite left (0.4 s on a quiet machine, 1.5 s on a loaded one, after the
+        # command has finished or a Ctrl-C has stopped it); they free nothing the
+        # exiting process needs freed. Frozen objects are skipped; atexit still runs.
+        gc.freeze()
 
 
 _GRACE = 2.0

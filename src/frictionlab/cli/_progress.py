@@ -1,9 +1,10 @@
 """The command line's view of a long run: an estimate before it, a progress bar during it.
 
 The engine runs the compiled loop in chunks and calls a progress callback between them
-(:func:`frictionlab.simulate`'s ``progress``); :class:`RunProgress` is that callback. It
-shows nothing for a run that ends within :data:`SHOW_AFTER` seconds; after that, a rich
-bar on stderr (simulated time, steps per second, time left), when stderr is a terminal.
+(:func:`frictionlab.simulate`'s ``progress(steps_done, n_steps)``); :class:`RunProgress`
+is that callback. It shows nothing for a run that ends within :data:`SHOW_AFTER` seconds;
+after that, a rich bar on stderr (simulated time, steps per second, time left), when
+stderr is a terminal.
 A Ctrl-C raises between two chunks, so the run stops within one chunk's time.
 """
 
@@ -79,14 +80,14 @@ class RunProgress:
     t_end : float
         Simulated end time, s.
     dt : float
-        The step, s (steps per second = simulated seconds per second / dt).
+        The step, s.
     enabled : bool or None
         Force the bar on or off; None: on when stderr is a terminal.
 
     Examples
     --------
     >>> with RunProgress("demo", t_end=1.0, dt=1e-6, enabled=False) as progress:
-    ...     progress(0.5, 1.0)
+    ...     progress(500_000, 1_000_000)
     >>> progress.fraction
     0.5
     """
@@ -108,21 +109,21 @@ class RunProgress:
     def __exit__(self, *exc) -> None:
         self.close()
 
-    def __call__(self, t: float, t_end: float | None = None) -> None:
-        """Note that the run has reached simulated time ``t`` (s) of ``t_end``."""
-        total = self.t_end if t_end is None else t_end
-        self.fraction = min(max(t / total, 0.0), 1.0) if total > 0 else 1.0
+    def __call__(self, steps_done: int, n_steps: int) -> None:
+        """Note that the run has done ``steps_done`` of its ``n_steps`` RK4 steps
+        (the engine's ``progress(steps_done, n_steps)``)."""
+        self.fraction = min(max(steps_done / n_steps, 0.0), 1.0) if n_steps > 0 else 1.0
         if not self.enabled:
             return
-        if self._bar is None:
-            if time.perf_counter() - self._start < SHOW_AFTER:
-                return
-            self._open(total)
         elapsed = time.perf_counter() - self._start
-        rate = f"{t / self.dt / elapsed:.3g} steps/s" if elapsed > 0 else ""
-        self._bar.update(self._task, completed=t, rate=rate)
+        if self._bar is None:
+            if elapsed < SHOW_AFTER:
+                return
+            self._open()
+        rate = f"{steps_done / elapsed:.3g} steps/s" if elapsed > 0 else ""
+        self._bar.update(self._task, completed=self.fraction * self.t_end, rate=rate)
 
-    def _open(self, total: float) -> None:
+    def _open(self) -> None:
         from rich.console import Console
         from rich.progress import (
             BarColumn,
@@ -144,7 +145,7 @@ class RunProgress:
             transient=True,
         )
         self._bar.start()
-        self._task = self._bar.add_task(self.label, total=total, rate="")
+        self._task = self._bar.add_task(self.label, total=self.t_end, rate="")
         self._bar.update(self._task, completed=0.0)
 
     def close(self) -> None:

@@ -177,7 +177,10 @@ def register(app: typer.Typer) -> None:
                 report = run_check(chosen)
                 result = report.coarse
             else:
-                result = run(chosen)
+                from frictionlab.cli._progress import RunProgress
+
+                with RunProgress(chosen.name, chosen.settings.t_end, chosen.settings.dt) as bar:
+                    result = run(chosen, progress=bar)
         except (SimulationError, ValueError) as exc:
             # ParameterError is a ValueError: e.g. dt/2 off the step grid (exit 2); a
             # SimulationError is a failed run (exit 1).

@@ -10,8 +10,9 @@ values given for that kind (``--set adaptive.K=50``):
 1. the base scenario's own compensator, when it is of that kind;
 2. the paper's choice for the kind (:func:`paper_compensator`): the adaptive observer's
    K = 72, L = 1296; Friedland–Park's k = 36, mu = 1; the fixed compensation's 5 %
-   misidentified map on the paper's plants, and the plant's own static map (an exact
-   identification) on any other Coulomb, Stribeck or LuGre plant;
+   misidentified map on the paper's plants, the plant's own static map (an exact
+   identification) on any other Coulomb, Stribeck or LuGre plant, and Coulomb
+   compensation at the plant's Coulomb level (with its ``Fv``, if any) on other models;
 3. the class's own defaults. A kind with a required parameter that none of these gives
    is refused with the parameter named and how to give it.
 """
@@ -83,7 +84,12 @@ def paper_compensator(kind: str, friction: object) -> dict[str, Any] | None:
     elif isinstance(friction, LuGre):
         static = StribeckViscous(Fc=friction.Fc, Fs=friction.Fs, ws=friction.ws, Fv=friction.Fv)
     else:
-        return None
+        # Any other model: Coulomb compensation at its Coulomb level, with its viscous
+        # coefficient where it has one named Fv.
+        try:
+            static = Coulomb(Fc=friction.coulomb_level, Fv=getattr(friction, "Fv", 0.0))
+        except (AttributeError, NotImplementedError, ParameterError, TypeError):
+            return None
     return {"kind": "fixed", "friction": static.model_dump()}
 
 
