@@ -61,6 +61,50 @@ print(json.dumps({
 """
 
 
+# One child: the chunked run (the engine's default) against one call of the compiled
+# loop for the whole run (the first chunk made as long as the run), alternately, in the
+# same process and on the same core; prints the best of each.
+_CHUNKS = r"""
+import json, math, os, sys, time
+cpu = int(sys.argv[4])
+if cpu >= 0:
+    os.sched_setaffinity(0, {cpu})
+import frictionlab as fl
+from frictionlab.sim import engine
+scenario = fl.get_scenario(sys.argv[1]).with_settings(t_end=float(sys.argv[2]))
+fl.simulate(scenario, t_end=1e-3)
+first_chunk = {"chunked": engine.FIRST_CHUNK_STEPS, "one_call": scenario.settings.n_steps}
+best = {"chunked": math.inf, "one_call": math.inf}
+calls = []
+itae = {}
+for _ in range(int(sys.argv[3])):
+    for mode in ("chunked", "one_call"):
+        engine.FIRST_CHUNK_STEPS = first_chunk[mode]
+        chunks = []
+        start = time.perf_counter()
+        result = fl.simulate(scenario, progress=lambda done, total: chunks.append(done))
+        best[mode] = min(best[mode], time.perf_counter() - start)
+        itae[mode] = result.metrics.itae
+        if mode == "chunked":
+            calls.append(len(chunks))
+print(json.dumps({**best, "chunks": max(calls), "steps": scenario.settings.n_steps,
+                  "same_itae": itae["chunked"] == itae["one_call"]}))
+"""
+
+# One child: the first call of a block combination (generate the module, numba compiles
+# or loads it, a 1 ms run), after the package's import.
+_COMPILE = r"""
+import json, sys, time
+t0 = time.perf_counter()
+import frictionlab as fl
+scenario = fl.get_scenario(sys.argv[1])
+t1 = time.perf_counter()
+fl.simulate(scenario, t_end=1e-3)
+t2 = time.perf_counter()
+print(json.dumps({"import_s": t1 - t0, "first_call_s": t2 - t1}))
+"""
+
+
 def extract_tag(tag: str, into: Path) -> Path | None:
     """``git archive tag src`` unpacked under ``into``; None when the tag is not there."""
     found = subprocess.run(
@@ -96,9 +140,9 @@ def child_env(
     return env
 
 
-def run_child(env: dict, t_end: float, repeats: int, cpu: int) -> dict:
+def run_child(env: dict, t_end: float, repeats: int, cpu: int, script: str = _RUN) -> dict:
     out = subprocess.run(
-        [sys.executable, "-c", _RUN, SCENARIO, str(t_end), str(repeats), str(cpu)],
+        [sys.executable, "-c", script, SCENARIO, str(t_end), str(repeats), str(cpu)],
         env=env,
         capture_output=True,
         text=True,
@@ -150,6 +194,33 @@ def compare_with_tag(args, work: Path, cpu: int) -> dict:
     return numbers
 
 
+def chunk_cost(args, cpu: int) -> dict:
+    """Wall time of the chunked run over one call of the loop, same process."""
+    run = run_child(child_env(None, None), args.t_end, 2 * args.repeats, cpu, _CHUNKS)
+    ratio = run["chunked"] / run["one_call"]
+    print(f"  chunked {run['chunked']:.3f} s ({run['chunks']} chunks) / one call "
+          f"{run['one_call']:.3f} s = {ratio:.4f}  (target <= 1.02; the same ITAE: "
+          f"{run['same_itae']})")  # fmt: skip
+    return {**run, "ratio_chunked_over_one_call": ratio}
+
+
+def compile_times(work: Path) -> dict:
+    """The first call of the combination: cold (fresh caches), then cached, in children."""
+    extra = {"FRICTIONLAB_KERNEL_DIR": str(work / "loops")}
+    env = child_env(None, work / "numba-cold", extra)
+    numbers = {}
+    for label in ("cold", "cached"):
+        out = subprocess.run(
+            [sys.executable, "-c", _COMPILE, SCENARIO], env=env, capture_output=True, text=True
+        )
+        if out.returncode != 0:
+            raise RuntimeError(f"compile child failed:\n{out.stderr[-3000:]}")
+        numbers[label] = json.loads(out.stdout.splitlines()[-1])
+        print(f"  first call, {label:6s} {numbers[label]['first_call_s']:7.2f} s  "
+              f"(import {numbers[label]['import_s']:.2f} s before it)")  # fmt: skip
+    return numbers
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=2, help="timed runs per child")
@@ -165,6 +236,10 @@ def main() -> None:
     with tempfile.TemporaryDirectory(prefix="bench-blocks-") as tmp:
         work = Path(tmp)
         numbers["per_step"] = compare_with_tag(args, work, cpu)
+        print("chunking (item 7): the same run chunked and in one call, one process")
+        numbers["chunks"] = chunk_cost(args, cpu)
+        print(f"compile time of the combination ({SCENARIO}'s blocks), fresh caches")
+        numbers["compile"] = compile_times(work)
     if args.json:
         Path(args.json).write_text(json.dumps(numbers, indent=2) + "\n", encoding="utf-8")
 
