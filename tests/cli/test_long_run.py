@@ -100,12 +100,13 @@ def test_the_bar_waits_two_seconds_then_shows_time_rate_and_eta(monkeypatch):
     bar = RunProgress("run", t_end=10.0, dt=1e-6, enabled=True)
     with bar:
         clock[0] += 1.0
-        bar(1_000_000, 10_000_000)
+        bar(256, 10_000_000)  # the first chunk, which loaded the loop
         assert shown == []  # 1 s in: nothing yet
         clock[0] += 1.5
-        bar(2_500_000, 10_000_000)
-    # 2.5 s in, 2.5e6 of 1e7 steps of 1 us: 2.5 of 10 simulated s, 1e6 steps/s.
+        bar(1_500_256, 10_000_000)
+    # 2.5 s in: 1.5e6 steps in the 1.5 s since the first chunk, 1e6 steps/s; of 1e7 steps
+    # of 1 us, 1.500256 of 10 simulated s.
     assert shown[0] == "start" and shown[1] == ("task", "run", 10.0)
-    assert shown[-2] == {"completed": 2.5, "rate": "1e+06 steps/s"}
+    assert shown[-2] == {"completed": pytest.approx(1.500256), "rate": "1e+06 steps/s"}
     assert shown[-1] == "stop"
-    assert bar.fraction == 0.25
+    assert bar.fraction == 0.1500256

@@ -101,6 +101,7 @@ class RunProgress:
         self._start = time.perf_counter()
         self._bar = None
         self._task = None
+        self._first: tuple[float, int] | None = None
 
     def __enter__(self) -> RunProgress:
         self._start = time.perf_counter()
@@ -115,12 +116,15 @@ class RunProgress:
         self.fraction = min(max(steps_done / n_steps, 0.0), 1.0) if n_steps > 0 else 1.0
         if not self.enabled:
             return
-        elapsed = time.perf_counter() - self._start
+        now = time.perf_counter()
+        if self._first is None:  # the speed is measured from the first chunk's end on,
+            self._first = (now, steps_done)  # past the loop's loading or compiling
         if self._bar is None:
-            if elapsed < SHOW_AFTER:
+            if now - self._start < SHOW_AFTER:
                 return
             self._open()
-        rate = f"{steps_done / elapsed:.3g} steps/s" if elapsed > 0 else ""
+        since, steps_then = self._first
+        rate = f"{(steps_done - steps_then) / (now - since):.3g} steps/s" if now > since else ""
         self._bar.update(self._task, completed=self.fraction * self.t_end, rate=rate)
 
     def _open(self) -> None:
@@ -133,10 +137,11 @@ class RunProgress:
             TimeRemainingColumn,
         )
 
+        # About 78 characters: one line of an 80-column terminal.
         self._bar = Progress(
-            TextColumn("[bold]{task.description}"),
-            BarColumn(),
-            TextColumn("{task.completed:.4g} / {task.total:g} s simulated"),
+            TextColumn("[bold]simulating"),
+            BarColumn(bar_width=20),
+            TextColumn("{task.completed:.4g}/{task.total:g} s"),
             TextColumn("{task.fields[rate]}"),
             TimeElapsedColumn(),
             TextColumn("ETA"),
