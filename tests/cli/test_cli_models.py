@@ -54,6 +54,9 @@ def test_json_gives_units_ranges_defaults_and_sources():
     assert by_name["z0"]["default"] == 0.0 and not by_name["z0"]["required"]
     assert "model" not in by_name  # the discriminator is the name, not a parameter
     assert "Canudas de Wit" in lugre["source"]
+    # Only the exact-stick model holds the velocity at zero (docs/blocks.md, "Exact stick").
+    stick = [b["name"] for b in payload["friction_models"] if b["exact_stick"]]
+    assert "coulomb-stick" in stick and "lugre" not in stick and "coulomb" not in stick
     # The paper's observer: K in 1/s and L in 1/s², both > 0 (eqs. (2), (12)).
     adaptive = next(b for b in payload["compensators"] if b["name"] == "adaptive")
     units = {p["name"]: (p["unit"], p["range"]) for p in adaptive["parameters"]}

@@ -39,6 +39,8 @@ def _print_block(console, block: dict) -> None:
     console.print(table)
     console.print(f"  {escape(block['summary'])}", highlight=False)
     console.print(f"  states: {escape(_states_text(block))}", highlight=False)
+    if block["exact_stick"]:
+        console.print("  exact stick phase: w held at 0 while |u| stays below breakaway")
     source = block["source"] or "(no References section)"
     console.print(f"  source: {escape(source)}", highlight=False)
     console.print()

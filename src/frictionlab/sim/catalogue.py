@@ -91,7 +91,9 @@ def describe_block(role: str, name: str, cls: type[BaseModel]) -> dict:
         ``description``), ``states`` (``name``, ``unit``, ``description`` each; ``None``
         where the class declares none or they cannot be listed without parameters),
         ``states_vary`` (their number depends on the instance's parameters),
-        ``states_note`` and ``source`` (the docstring's References section).
+        ``states_note``, ``exact_stick`` (a friction model with a ``stick`` function:
+        the velocity is held at zero below breakaway) and ``source`` (the docstring's
+        References section).
 
     References
     ----------
@@ -105,6 +107,7 @@ def describe_block(role: str, name: str, cls: type[BaseModel]) -> dict:
         if field_name != key
     ]
     states, varies, note = _states(cls)
+    kernel = getattr(cls, "kernel", None)
     return {
         "role": role,
         "key": key,
@@ -115,6 +118,7 @@ def describe_block(role: str, name: str, cls: type[BaseModel]) -> dict:
         "states": states,
         "states_vary": varies,
         "states_note": note,
+        "exact_stick": bool(kernel is not None and kernel.has("stick")),
         "source": docstring_section(doc, "References"),
     }
 
