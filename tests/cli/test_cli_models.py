@@ -39,7 +39,9 @@ def test_every_registered_name_is_listed_in_both_forms():
 def test_json_gives_units_ranges_defaults_and_sources():
     payload = _json()
     for block in payload["friction_models"] + payload["compensators"]:
-        assert block["source"], f"{block['name']}: no References section in its docstring"
+        # The package's own blocks name their source (a test may register a toy without).
+        if block["class"].startswith("frictionlab."):
+            assert block["source"], f"{block['name']}: no References section in its docstring"
         for p in block["parameters"]:
             assert {"unit", "range", "bounds", "default", "required"} <= set(p)
             # A bound in the field's metadata is always shown as a range.

@@ -37,7 +37,7 @@ def _parse_sets(items: list[str]) -> dict[str, Any]:
             value = tomllib.loads(f"v = {text.strip()}")["v"]
         except tomllib.TOMLDecodeError:
             value = text.strip()
-        values[path] = float(value) if type(value) is int else value
+        values[path] = value
     return values
 
 
