@@ -39,8 +39,10 @@ def test_ctrl_c_stops_a_long_simulate_in_time_with_130_and_no_output(tmp_path):
         "simulate", "-s", "paper-lugre-62.8-adaptive", "--t-end", "1e4", "--out", str(out)
     )
     # 1e4 s at dt = 1 us is 1e10 steps: the run says so on stderr before it starts.
-    note = run.stderr.readline()
-    assert note.startswith("note: 1e+10 RK4 steps"), note
+    lines = [run.stderr.readline() for _ in range(1)]
+    while not lines[-1].startswith("note:") and lines[-1] and len(lines) < 5:
+        lines.append(run.stderr.readline())  # a warning may come first
+    assert lines[-1].startswith("note: 1e+10 RK4 steps"), lines
     time.sleep(3.0)  # validation, the cached loop's load, then well inside the chunks
     assert run.poll() is None, "the run ended by itself"
     sent = time.perf_counter()
