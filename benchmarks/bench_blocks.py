@@ -160,13 +160,13 @@ def per_step_ns(run: dict) -> float:
 def compare_with_tag(args, work: Path, cpu: int) -> dict:
     """ns/step of this checkout and of the tag, alternately, best of ``args.rounds``."""
     numbers: dict = {}
-    old_src = extract_tag(TAG, work / "old")
+    old_src = extract_tag(args.tag, work / "old")
     new_env = child_env(None, Path(args.cache) if args.cache else None)
     if old_src is None:
-        print(f"  {TAG}: SKIPPED, the tag is not in this clone (git fetch --tags)")
+        print(f"  {args.tag}: SKIPPED, the tag is not in this clone (git fetch --tags)")
         numbers["tag"] = None
     else:
-        numbers["tag"] = TAG
+        numbers["tag"] = args.tag
         old_env = child_env(old_src, old_src.parent / "numba-cache")
     best = {"old": None, "new": None}
     for _ in range(args.rounds):
@@ -179,7 +179,9 @@ def compare_with_tag(args, work: Path, cpu: int) -> dict:
         if run is None:
             continue
         numbers[which] = {**run, "ns_per_step": per_step_ns(run)}
-        label = f"{TAG} monolithic kernel" if which == "old" else "blocks engine (this checkout)"
+        label = (
+            f"{args.tag} monolithic kernel" if which == "old" else "blocks engine (this checkout)"
+        )
         print(f"  {label:32s} {per_step_ns(run):7.1f} ns/step  (best of "
               f"{args.rounds}x{args.repeats}, {run['steps']:.3g} steps; first call "
               f"{run['first_call_s']:.2f} s; ITAE {run['itae']:.12e}; {run['file']})")  # fmt: skip
@@ -223,6 +225,7 @@ def compile_times(work: Path) -> dict:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--tag", default=TAG, help="the version to compare with")
     parser.add_argument("--repeats", type=int, default=2, help="timed runs per child")
     parser.add_argument("--rounds", type=int, default=2, help="children per version")
     parser.add_argument("--t-end", type=float, default=20.0)
