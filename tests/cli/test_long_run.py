@@ -86,7 +86,7 @@ def test_the_bar_waits_two_seconds_then_shows_time_rate_and_eta(monkeypatch):
         def start(self):
             shown.append("start")
 
-        def add_task(self, label, total, rate):
+        def add_task(self, label, total, rate, elapsed):
             shown.append(("task", label, total))
             return 0
 
@@ -109,6 +109,21 @@ def test_the_bar_waits_two_seconds_then_shows_time_rate_and_eta(monkeypatch):
     # 2.5 s in: 1.5e6 steps in the 1.5 s since the first chunk, 1e6 steps/s; of 1e7 steps
     # of 1 us, 1.500256 of 10 simulated s.
     assert shown[0] == "start" and shown[1] == ("task", "run", 10.0)
-    assert shown[-2] == {"completed": pytest.approx(1.500256), "rate": "1e+06 steps/s"}
+    assert shown[-2] == {
+        "completed": pytest.approx(1.500256), "rate": "1e+06 steps/s", "elapsed": "0:00:02"
+    }  # fmt: skip
     assert shown[-1] == "stop"
     assert bar.fraction == 0.1500256
+
+
+def test_the_convergence_check_reports_progress_over_both_runs():
+    import frictionlab as fl
+
+    scenario = fl.get_scenario("paper-coulomb-62.8-none").with_settings(t_end=0.02, dt=1e-5)
+    calls = []
+    fl.check_convergence(scenario, progress=lambda done, n: calls.append((done, n)))
+    # 0.02 s at 1e-5 s is 2000 steps, then 4000 at dt/2: 6000 in all, counted up once.
+    assert calls[-1] == (6000, 6000)
+    assert {n for _, n in calls} == {6000}
+    done = [d for d, _ in calls]
+    assert done == sorted(done) and (2000, 6000) in calls

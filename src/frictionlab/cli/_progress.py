@@ -125,7 +125,11 @@ class RunProgress:
             self._open()
         since, steps_then = self._first
         rate = f"{(steps_done - steps_then) / (now - since):.3g} steps/s" if now > since else ""
-        self._bar.update(self._task, completed=self.fraction * self.t_end, rate=rate)
+        seconds = int(now - self._start)  # since the run started, not since the bar did
+        elapsed = f"{seconds // 3600}:{seconds // 60 % 60:02d}:{seconds % 60:02d}"
+        self._bar.update(
+            self._task, completed=self.fraction * self.t_end, rate=rate, elapsed=elapsed
+        )
 
     def _open(self) -> None:
         from rich.console import Console
@@ -133,7 +137,6 @@ class RunProgress:
             BarColumn,
             Progress,
             TextColumn,
-            TimeElapsedColumn,
             TimeRemainingColumn,
         )
 
@@ -143,14 +146,14 @@ class RunProgress:
             BarColumn(bar_width=20),
             TextColumn("{task.completed:.4g}/{task.total:g} s"),
             TextColumn("{task.fields[rate]}"),
-            TimeElapsedColumn(),
+            TextColumn("[yellow]{task.fields[elapsed]}"),
             TextColumn("ETA"),
             TimeRemainingColumn(),
             console=Console(file=sys.stderr),
             transient=True,
         )
         self._bar.start()
-        self._task = self._bar.add_task(self.label, total=self.t_end, rate="")
+        self._task = self._bar.add_task(self.label, total=self.t_end, rate="", elapsed="")
         self._bar.update(self._task, completed=0.0)
 
     def close(self) -> None:

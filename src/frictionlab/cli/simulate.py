@@ -173,13 +173,15 @@ def register(app: typer.Typer) -> None:
         runs = 3 if check_convergence else 1
         announce_long_run(chosen.settings.n_steps, chosen.settings.dt, runs=runs)
         try:
-            if check_convergence:
-                report = run_check(chosen)
-                result = report.coarse
-            else:
-                from frictionlab.cli._progress import RunProgress
+            from frictionlab.cli._progress import RunProgress
 
-                with RunProgress(chosen.name, chosen.settings.t_end, chosen.settings.dt) as bar:
+            # With --check-convergence the bar spans both runs: 3 t_end at dt's speed.
+            span = chosen.settings.t_end * (3 if check_convergence else 1)
+            with RunProgress(chosen.name, span, chosen.settings.dt) as bar:
+                if check_convergence:
+                    report = run_check(chosen, progress=bar)
+                    result = report.coarse
+                else:
                     result = run(chosen, progress=bar)
         except (SimulationError, ValueError) as exc:
             # ParameterError is a ValueError: e.g. dt/2 off the step grid (exit 2); a

@@ -9,6 +9,7 @@ both, so the user can tell which conclusion the step supports.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -113,7 +114,11 @@ class ConvergenceReport:
 
 
 def check_convergence(
-    scenario: Scenario, *, dt: float | None = None, tolerance: float = 1e-2
+    scenario: Scenario,
+    *,
+    dt: float | None = None,
+    tolerance: float = 1e-2,
+    progress: Callable[[int, int], None] | None = None,
 ) -> ConvergenceReport:
     """Simulate at ``dt`` and ``dt/2`` and compare.
 
@@ -124,6 +129,9 @@ def check_convergence(
         Step under test, s; default the scenario's.
     tolerance : float
         Relative change of a metric counted as converged, ``0 < tolerance``.
+    progress : callable, optional
+        ``progress(steps_done, n_steps)`` over both runs together (the run at ``dt/2``
+        has twice the steps), as :func:`~frictionlab.sim.engine.simulate` calls it.
 
     References
     ----------
@@ -132,8 +140,17 @@ def check_convergence(
     if not (tolerance > 0 and math.isfinite(tolerance)):
         raise ParameterError(f"tolerance must be a finite number > 0, got {tolerance!r}")
     dt = scenario.settings.dt if dt is None else dt
-    coarse = simulate(scenario, dt=dt)
-    fine = simulate(scenario, dt=dt / 2)
+    coarse_progress = fine_progress = None
+    if progress is not None:
+        # n coarse steps, then 2n fine ones: 3n in all.
+        def coarse_progress(done: int, n: int) -> None:
+            progress(done, 3 * n)
+
+        def fine_progress(done: int, n: int) -> None:
+            progress(n // 2 + done, n // 2 + n)
+
+    coarse = simulate(scenario, dt=dt, progress=coarse_progress)
+    fine = simulate(scenario, dt=dt / 2, progress=fine_progress)
     changes: dict[str, float | None] = {}
     for name, a in coarse.metrics.as_dict().items():
         b = fine.metrics.as_dict()[name]
