@@ -14,11 +14,14 @@ TABLE_2 = {"Fc": 0.285, "Fs": 0.335, "ws": 0.01, "Fv": 0.018, "sigma0": 3.5e4, "
 
 
 def test_registry_lists_models_and_refuses_duplicates():
-    assert FRICTION_MODELS.names() == ["coulomb", "stribeck", "lugre"]
+    assert FRICTION_MODELS.names()[:3] == ["coulomb", "stribeck", "lugre"]
+    assert {"karnopp", "dahl", "elasto-plastic", "gms", "tanh", "asymmetric"} <= set(
+        FRICTION_MODELS.names()
+    )
     with pytest.raises(ValueError, match="already registered"):
         FRICTION_MODELS.add("lugre", LuGre)
     with pytest.raises(KeyError, match="known: coulomb"):
-        FRICTION_MODELS.get("dahl")
+        FRICTION_MODELS.get("dahl-1968")
 
 
 def test_coulomb_force_and_sign_at_zero():

@@ -1,5 +1,15 @@
-"""Friction models (Coulomb, static Stribeck + viscous, LuGre) and their registry."""
+"""Friction models and their registry: Coulomb, static Stribeck + viscous, LuGre, and the
+catalogue of ``docs/friction-models.md`` (Karnopp, Dahl, elasto-plastic, generalised
+Maxwell-slip, Simscape's smooth Stribeck, asymmetric Coulomb), each one file.
 
+Importing a model's module registers it in :data:`FRICTION_MODELS`.
+"""
+
+from frictionlab.friction.asymmetric import AsymmetricCoulomb
+from frictionlab.friction.dahl import Dahl
+from frictionlab.friction.elasto_plastic import ElastoPlastic
+from frictionlab.friction.gms import GMS_MAX_ELEMENTS, GeneralizedMaxwellSlip
+from frictionlab.friction.karnopp import Karnopp
 from frictionlab.friction.models import (
     FRICTION_MODELS,
     AnyFriction,
@@ -9,13 +19,24 @@ from frictionlab.friction.models import (
     StaticFriction,
     StribeckViscous,
 )
+from frictionlab.friction.response import FrictionResponse, friction_response
+from frictionlab.friction.tanh import SmoothStribeck
 
 __all__ = [
     "FRICTION_MODELS",
+    "GMS_MAX_ELEMENTS",
     "AnyFriction",
+    "AsymmetricCoulomb",
     "Coulomb",
+    "Dahl",
+    "ElastoPlastic",
     "FrictionModel",
+    "FrictionResponse",
+    "GeneralizedMaxwellSlip",
+    "Karnopp",
     "LuGre",
+    "SmoothStribeck",
     "StaticFriction",
     "StribeckViscous",
+    "friction_response",
 ]

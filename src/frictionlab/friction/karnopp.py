@@ -1,0 +1,125 @@
+"""Karnopp friction: a stick band around zero velocity, Coulomb + viscous outside it.
+
+A static model (no state). Inside the band ``|w| < dv`` the friction balances the torque
+the rest of the loop applies, up to the stiction level; outside it is Coulomb + viscous.
+The block's ``force`` function reads that applied torque ``u`` (``docs/blocks.md``).
+"""
+
+from __future__ import annotations
+
+from typing import ClassVar, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from pydantic import Field, model_validator
+
+from frictionlab._block import BlockKernel, State, block_function, sgn
+from frictionlab.friction.models import FRICTION_MODELS, FrictionModel
+from frictionlab.plant import Plant
+
+__all__ = ["Karnopp"]
+
+
+@block_function
+def _karnopp_force(p, a, s, w, u):
+    """Karnopp's friction torque; ``p = (Fc, Fs, Fv, dv)``, no state."""
+    if abs(w) < p[3]:
+        # Stick band: the friction takes up the applied torque, at most Fs either way.
+        F = u
+        if u > p[1]:
+            F = p[1]
+        elif u < -p[1]:
+            F = -p[1]
+        return F, ()
+    return p[0] * sgn(w) + p[2] * w, ()
+
+
+@FRICTION_MODELS.register("karnopp")
+class Karnopp(FrictionModel):
+    """Karnopp's stick-band friction model.
+
+    ``F(w, u) = clip(u, -Fs, Fs)``            for ``|w| < dv`` (stick band),
+    ``F(w, u) = Fc sgn(w) + Fv w``             for ``|w| >= dv``.
+
+    ``u`` is the torque applied to the axis apart from friction. In the band the
+    acceleration is zero while ``|u| <= Fs`` (the axis keeps the small velocity it
+    entered with: Karnopp's model does not set it to zero), and the net torque is
+    ``u - Fs sgn(u)`` beyond; outside the band the friction does not depend on ``u``.
+
+    Parameters
+    ----------
+    Fc : float
+        Coulomb torque, N·m, ``Fc >= 0``.
+    Fs : float
+        Stiction (break-away) torque, N·m, ``Fs >= Fc``.
+    Fv : float
+        Viscous coefficient, N·m·s/rad, ``Fv >= 0``.
+    dv : float
+        Half-width of the stick band, rad/s, ``dv > 0``.
+
+    Notes
+    -----
+    :meth:`force` is the map at a given applied torque (``u = 0`` by default, so zero
+    inside the band). The model has no state; a closed loop reads ``u`` at each stage.
+
+    References
+    ----------
+    Karnopp, D. (1985), "Computer simulation of stick-slip friction in mechanical
+    dynamic systems", ASME J. Dynamic Systems, Measurement, and Control 107(1), 100–103.
+
+    Examples
+    --------
+    >>> from frictionlab.friction import Karnopp
+    >>> m = Karnopp(Fc=0.285, Fs=0.335, Fv=0.018, dv=1e-3)
+    >>> float(m.force(2.0))  # outside the band: 0.285 + 0.018 * 2
+    0.321
+    >>> float(m.force(0.0, u=0.2)), float(m.force(0.0, u=0.5))  # inside: balances u, up to Fs
+    (0.2, 0.335)
+    """
+
+    model: Literal["karnopp"] = "karnopp"
+    Fc: float = Field(ge=0, description="Coulomb torque, N·m (>= 0)")
+    Fs: float = Field(ge=0, description="stiction (break-away) torque, N·m (>= Fc)")
+    Fv: float = Field(default=0.0, ge=0, description="viscous coefficient, N·m·s/rad (>= 0)")
+    dv: float = Field(gt=0, description="half-width of the stick band, rad/s (> 0)")
+
+    state_size: ClassVar[int] = 0
+    kernel: ClassVar[BlockKernel] = BlockKernel(__name__, {"force": "_karnopp_force"})
+
+    @model_validator(mode="after")
+    def _stiction_above_coulomb(self) -> Karnopp:
+        if self.Fs < self.Fc:
+            raise ValueError(f"Fs (stiction, {self.Fs} N·m) must be >= Fc (Coulomb, {self.Fc} N·m)")
+        return self
+
+    @property
+    def coulomb_level(self) -> float:
+        """Coulomb torque ``Fc``, N·m."""
+        return self.Fc
+
+    def force(self, w: ArrayLike, u: ArrayLike = 0.0) -> NDArray[np.float64]:
+        """Friction torque at velocity ``w`` (rad/s) and applied torque ``u`` (N·m), N·m."""
+        w = np.asarray(w, dtype=float)
+        u = np.asarray(u, dtype=float)
+        slip = self.Fc * np.sign(w) + self.Fv * w
+        return np.where(np.abs(w) < self.dv, np.clip(u, -self.Fs, self.Fs), slip)
+
+    def block_force(self, w: float, u: float = 0.0) -> tuple[float, tuple[()]]:
+        """``(F, ())`` of the block function at velocity ``w`` (rad/s), applied torque ``u``."""
+        return _karnopp_force(self.block_params(None), (), (), w, u)
+
+    def block_states(self) -> tuple[State, ...]:
+        """None: the model is static."""
+        return ()
+
+    def block_initial(self, plant: Plant | None) -> tuple[float, ...]:
+        """None: the model is static."""
+        return ()
+
+    def block_params(self, plant: Plant | None) -> tuple[float, ...]:
+        """``(Fc, Fs, Fv, dv)``."""
+        return (self.Fc, self.Fs, self.Fv, self.dv)
+
+    def block_arrays(self) -> tuple[np.ndarray, ...]:
+        """None."""
+        return ()
