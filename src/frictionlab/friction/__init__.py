@@ -1,11 +1,16 @@
 """Friction models and their registry: Coulomb, static Stribeck + viscous, LuGre, and the
 catalogue of ``docs/friction-models.md`` (Karnopp, Dahl, elasto-plastic, generalised
-Maxwell-slip, Simscape's smooth Stribeck, asymmetric Coulomb), each one file.
+Maxwell-slip, Simscape's smooth Stribeck, asymmetric Coulomb, Coulomb with exact stick),
+each one file.
 
 Importing a model's module registers it in :data:`FRICTION_MODELS`.
 """
 
 from frictionlab.friction.asymmetric import AsymmetricCoulomb
+from frictionlab.friction.dahl import Dahl
+from frictionlab.friction.elasto_plastic import ElastoPlastic
+from frictionlab.friction.gms import GMS_MAX_ELEMENTS, GeneralizedMaxwellSlip
+from frictionlab.friction.coulomb_stick import CoulombStick
 from frictionlab.friction.dahl import Dahl
 from frictionlab.friction.elasto_plastic import ElastoPlastic
 from frictionlab.friction.gms import GMS_MAX_ELEMENTS, GeneralizedMaxwellSlip
@@ -28,6 +33,7 @@ __all__ = [
     "AnyFriction",
     "AsymmetricCoulomb",
     "Coulomb",
+    "CoulombStick",
     "Dahl",
     "ElastoPlastic",
     "FrictionModel",
