@@ -20,7 +20,7 @@ def test_registry_lists_models_and_refuses_duplicates():
     )
     with pytest.raises(ValueError, match="already registered"):
         FRICTION_MODELS.add("lugre", LuGre)
-    with pytest.raises(KeyError, match="known: coulomb"):
+    with pytest.raises(KeyError, match="known: asymmetric, coulomb"):  # sorted names
         FRICTION_MODELS.get("no-such-model")
 
 

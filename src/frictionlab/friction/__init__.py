@@ -7,9 +7,6 @@ Importing a model's module registers it in :data:`FRICTION_MODELS`.
 """
 
 from frictionlab.friction.asymmetric import AsymmetricCoulomb
-from frictionlab.friction.dahl import Dahl
-from frictionlab.friction.elasto_plastic import ElastoPlastic
-from frictionlab.friction.gms import GMS_MAX_ELEMENTS, GeneralizedMaxwellSlip
 from frictionlab.friction.coulomb_stick import CoulombStick
 from frictionlab.friction.dahl import Dahl
 from frictionlab.friction.elasto_plastic import ElastoPlastic

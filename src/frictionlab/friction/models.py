@@ -40,7 +40,6 @@ FRICTION_MODELS: Registry[type[FrictionModel]] = Registry("friction model")
 """Friction model classes by name (the ``model`` key of a scenario file)."""
 
 
-
 @block_function
 def stribeck_torque(w, Fc, Fs, inv_ws):
     """``h(w) = Fc + (Fs - Fc) exp(-(w/ws)^2)`` of (76), N·m; takes ``1/ws``."""
@@ -289,7 +288,12 @@ class LuGre(_StribeckParams):
 
     kernel: ClassVar[BlockKernel] = BlockKernel(__name__, {"force": "lugre_force"})
     block_param_names: ClassVar[tuple[str, ...]] = (
-        "sigma0", "sigma1", "Fv", "table scale (per rad/s)", "table size", "1/Fc"
+        "sigma0",
+        "sigma1",
+        "Fv",
+        "table scale (per rad/s)",
+        "table size",
+        "1/Fc",
     )
 
     def block_states(self) -> tuple[State, ...]:

@@ -1,0 +1,79 @@
+"""Each catalogue model as the plant's friction in the closed loop (issue 8, item 2):
+read from a TOML scenario file, simulated by the blocks engine, checked for physics."""
+
+import numpy as np
+import pytest
+
+import frictionlab as fl
+
+# Table 2 levels; the stiff contact models at sigma0 = 3.5e4 N·m/rad as LuGre's.
+MODELS = {
+    "karnopp": "Fc = 0.285\nFs = 0.335\nFv = 0.018\ndv = 1e-3",
+    "dahl": "Fc = 0.285\nsigma0 = 3.5e4\nalpha = 1.0\nFv = 0.018",
+    "elasto-plastic": (
+        "Fc = 0.285\nFs = 0.335\nws = 0.01\nFv = 0.018\nsigma0 = 3.5e4\nsigma1 = 0.1\nz_ba = 4e-6"
+    ),
+    "gms": (
+        "k = [2e4, 1e4]\nalpha = [0.6, 0.4]\nsigma = [1e-3, 1e-3]\nFc = 0.285\nFs = 0.335\n"
+        "ws = 0.01\nC = 20.0\nFv = 0.018"
+    ),
+    "tanh": "Fc = 0.285\nFbrk = 0.335\nw_brk = 0.01\nFv = 0.018",
+    "asymmetric": "Fc_pos = 0.3\nFc_neg = 0.25\nFv = 0.018\nF0 = 0.0",
+}
+
+
+def _scenario(tmp_path, name, *, amplitude=0.01, w0=0.0, t_end=0.4):
+    text = f"""
+name = "catalogue-{name}"
+[plant]
+J = 3.8623e-4
+w0 = {w0}
+[friction]
+model = "{name}"
+{MODELS[name]}
+[controller]
+kind = "itae"
+wn = 62.8
+prefilter = true
+[compensator]
+kind = "none"
+[reference]
+kind = "step"
+amplitude = {amplitude}
+[settings]
+t_end = {t_end}
+dt = 1e-5
+output_rate = 1000.0
+"""
+    path = tmp_path / f"{name}.toml"
+    path.write_text(text, encoding="utf-8")
+    return fl.load_scenario(path)
+
+
+@pytest.mark.parametrize("name", sorted(MODELS))
+def test_each_model_runs_from_a_toml_file_and_the_axis_follows_the_step(tmp_path, name):
+    scenario = _scenario(tmp_path, name)
+    assert scenario.friction.model == name
+    r = fl.simulate(scenario)
+    theta, friction = r["theta"], r["friction"]
+    assert np.all(np.isfinite(theta)) and np.all(np.isfinite(friction))
+    # The loop stays stable and the axis moves towards the 10 mrad step: measured (this
+    # setup, dt = 1e-5 s) theta(0.4 s) between 10.5 and 17.4 mrad for the six models, the
+    # Stribeck-type ones still overshooting (no compensation); 5x the step is divergence.
+    assert 0.005 < theta[-1] < 0.05 and np.max(np.abs(theta)) < 0.05
+    # Friction never exceeds the largest level of the model plus the viscous and
+    # damping parts at the largest speed (0.335 N·m, 0.018 and 0.1 N·m·s/rad).
+    w_max = float(np.max(np.abs(r["w"])))
+    assert np.max(np.abs(friction)) <= 0.335 + (0.018 + 0.1) * w_max + 1e-9
+
+
+def test_karnopp_band_holds_the_speed_while_the_applied_torque_is_below_fs(tmp_path):
+    # Entering at 0.5 mrad/s (inside dv = 1 mrad/s) with the reference at rest: the
+    # controller's torque (Kd w and the growing Kp e) stays far below Fs = 0.335 N·m for
+    # 20 ms, the friction balances it, and the acceleration is exactly zero: the speed
+    # keeps its initial value and the position grows linearly (Karnopp's model does not
+    # set the speed to zero).
+    r = fl.simulate(_scenario(tmp_path, "karnopp", amplitude=0.0, w0=5e-4, t_end=0.02))
+    assert np.all(np.abs(r["u"]) < 0.335)
+    assert np.all(r["w"] == 5e-4)
+    np.testing.assert_allclose(r["theta"], 5e-4 * r.t, rtol=1e-9, atol=1e-15)
