@@ -57,10 +57,15 @@ def test_each_model_runs_from_a_toml_file_and_the_axis_follows_the_step(tmp_path
     r = fl.simulate(scenario)
     theta, friction = r["theta"], r["friction"]
     assert np.all(np.isfinite(theta)) and np.all(np.isfinite(friction))
-    # The loop stays stable and the axis moves towards the 10 mrad step: measured (this
-    # setup, dt = 1e-5 s) theta(0.4 s) between 10.5 and 17.4 mrad for the six models, the
-    # Stribeck-type ones still overshooting (no compensation); 5x the step is divergence.
-    assert 0.005 < theta[-1] < 0.05 and np.max(np.abs(theta)) < 0.05
+    # Uncompensated, the axis is held by friction while the PID's integral builds the
+    # torque up (to 0.9 of the Coulomb level at t = 0.26-0.27 s here), then breaks away
+    # and goes past the step (stick-slip). Held: within 5 % of the 10 mrad step, above
+    # the contact models' pre-sliding (Fc/sigma0 = 8e-6 rad) and the creep the smooth
+    # and the sgn-type models show under RK4 (measured 3.3e-4 rad at most; Karnopp 0).
+    hold = np.argmax(np.abs(r["u"]) >= 0.9 * scenario.friction.coulomb_level)
+    assert 0 < hold < r.t.size - 1
+    assert np.max(np.abs(theta[: hold + 1])) < 0.05 * 0.01
+    assert 0.5 * 0.01 < theta[-1] < 5 * 0.01  # broke away, and the loop stayed stable
     # Friction never exceeds the largest level of the model plus the viscous and
     # damping parts at the largest speed (0.335 N·m, 0.018 and 0.1 N·m·s/rad).
     w_max = float(np.max(np.abs(r["w"])))
