@@ -16,6 +16,7 @@ from frictionlab.friction import (
     ElastoPlastic,
     GeneralizedMaxwellSlip,
     Karnopp,
+    LuGre,
     SmoothStribeck,
     friction_response,
 )
@@ -228,8 +229,9 @@ def test_bad_parameters_name_the_parameter(cls, kwargs, field):
         Dahl(Fc=FC, sigma0=SIGMA0, alpha=1.5, Fv=FV),
         ElastoPlastic(**EP, z_ba=Z_BA),
         GeneralizedMaxwellSlip(**GMS),
+        LuGre(**EP),
     ],
-    ids=["dahl", "elasto-plastic", "gms"],
+    ids=["dahl", "elasto-plastic", "gms", "lugre"],
 )
 @pytest.mark.parametrize("w", [-0.05, 0.004, 0.01, 0.3])
 def test_dynamic_models_settle_on_their_static_map(model, w):

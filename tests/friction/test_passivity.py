@@ -9,7 +9,13 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from frictionlab.friction import Dahl, ElastoPlastic, GeneralizedMaxwellSlip, friction_response
+from frictionlab.friction import (
+    Dahl,
+    ElastoPlastic,
+    GeneralizedMaxwellSlip,
+    LuGre,
+    friction_response,
+)
 
 # Table 2 of the paper for the levels and the bristle stiffness.
 MODELS = {
@@ -19,6 +25,8 @@ MODELS = {
     "elasto-plastic": ElastoPlastic(
         Fc=0.285, Fs=0.335, ws=0.01, Fv=0.018, sigma0=3.5e4, sigma1=0.1, z_ba=4e-6
     ),
+    # LuGre: the same sufficient condition sigma1 |w| <= 4 h(w) (storage sigma0 z²/2).
+    "lugre": LuGre(Fc=0.285, Fs=0.335, ws=0.01, Fv=0.018, sigma0=3.5e4, sigma1=0.1),
     "gms": GeneralizedMaxwellSlip(
         k=(2e4, 1e4, 4e3),
         alpha=(0.5, 0.3, 0.2),
@@ -57,7 +65,7 @@ def _check_cycle(name, amplitude, frequency):
     assert r.energy[-1] > 0.0 or amplitude < 1e-3  # and beyond pre-sliding it dissipates
 
 
-@pytest.mark.parametrize("name", ["dahl", "dahl-ductile", "elasto-plastic"])
+@pytest.mark.parametrize("name", ["dahl", "dahl-ductile", "elasto-plastic", "lugre"])
 @settings(max_examples=15, deadline=None)
 @given(
     amplitude=st.floats(min_value=1e-4, max_value=0.3),
