@@ -16,7 +16,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.integrate import solve_ivp
 
 from frictionlab.errors import ParameterError, SimulationError
 from frictionlab.friction.models import FrictionModel
@@ -160,6 +159,8 @@ def friction_response(
         wt = float(w(time))
         F, ds = force(p, a, tuple(y[:m]), wt, float(u_of(time)))
         return [*ds, wt, F * wt]
+
+    from scipy.integrate import solve_ivp  # here: importing the models needs no scipy
 
     step = float(np.min(np.diff(t))) if max_step is None else max_step
     sol = solve_ivp(

@@ -24,6 +24,11 @@ from frictionlab.plotting.estimates import (
     plot_friction_map,
     save_estimate_figures,
 )
+from frictionlab.plotting.friction import (
+    force_velocity_figure,
+    plot_friction_models,
+    presliding_figure,
+)
 from frictionlab.plotting.report import plot_case, plot_designs, plot_friedland_park, save_both
 from frictionlab.plotting.simulation import plot_comparison, plot_result
 
@@ -33,16 +38,19 @@ __all__ = [
     "angle_unit",
     "decay_rate_figure",
     "envelope",
+    "force_velocity_figure",
     "plot_case",
     "plot_comparison",
     "plot_decay_rate_curve",
     "plot_designs",
     "plot_estimates_over_time",
     "plot_friction_map",
+    "plot_friction_models",
     "plot_dwell_time_histogram",
     "plot_exponential_bound_tradeoff",
     "plot_friedland_park",
     "plot_result",
+    "presliding_figure",
     "save_estimate_figures",
     "save_both",
     "save_figure",
