@@ -22,7 +22,7 @@ MODELS = {
 }
 
 
-def _scenario(tmp_path, name, *, amplitude=0.01, w0=0.0, t_end=0.4):
+def _scenario(tmp_path, name, *, body=None, amplitude=0.01, w0=0.0, t_end=0.4):
     text = f"""
 name = "catalogue-{name}"
 [plant]
@@ -30,7 +30,7 @@ J = 3.8623e-4
 w0 = {w0}
 [friction]
 model = "{name}"
-{MODELS[name]}
+{MODELS[name] if body is None else body}
 [controller]
 kind = "itae"
 wn = 62.8
@@ -82,3 +82,23 @@ def test_karnopp_band_holds_the_speed_while_the_applied_torque_is_below_fs(tmp_p
     assert np.all(np.abs(r["u"]) < 0.335)
     assert np.all(r["w"] == 5e-4)
     np.testing.assert_allclose(r["theta"], 5e-4 * r.t, rtol=1e-9, atol=1e-15)
+
+
+@pytest.mark.parametrize("n", [1, 8])
+def test_gms_compiles_and_runs_for_the_smallest_and_largest_element_count(tmp_path, n):
+    # One compiled force function per N (frictionlab.friction.gms): each is a new loop.
+    k = ", ".join(["1e4"] * n)
+    alpha = ", ".join([repr(1.0 / n)] * n)  # sums to 1 within 1e-15 for n = 1, 8
+    body = f"k = [{k}]\nalpha = [{alpha}]\nFc = 0.285\nFs = 0.335\nws = 0.01\nC = 20.0"
+    r = fl.simulate(_scenario(tmp_path, "gms", body=body, t_end=0.05))
+    assert all(f"z_{i}" in r.series for i in range(n)) and f"z_{n}" not in r.series
+    assert np.all(np.isfinite(r["friction"]))
+    # Still held (the PID torque is far below the Coulomb level at 50 ms): every element
+    # sticks, so the friction is the springs' sum(k) z = N 1e4 theta (all z_i = theta).
+    np.testing.assert_allclose(r["friction"], n * 1e4 * r["theta"], rtol=1e-9, atol=1e-15)
+
+
+def test_a_reciprocal_too_large_for_float64_names_its_parameter(tmp_path):
+    body = MODELS["elasto-plastic"].replace("ws = 0.01", "ws = 1e-310")
+    with pytest.raises(fl.ParameterError, match=r"1/friction\.ws"):
+        fl.simulate(_scenario(tmp_path, "elasto-plastic", body=body, t_end=0.01))

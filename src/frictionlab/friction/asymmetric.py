@@ -87,6 +87,7 @@ class AsymmetricCoulomb(FrictionModel):
 
     state_size: ClassVar[int] = 0
     kernel: ClassVar[BlockKernel] = BlockKernel(__name__, {"force": "_asymmetric_force"})
+    block_param_names: ClassVar[tuple[str, ...]] = ("Fc_pos", "Fc_neg", "Fv", "F0")
 
     @property
     def coulomb_level(self) -> float:

@@ -94,6 +94,7 @@ class Dahl(FrictionModel):
 
     state_size: ClassVar[int] = 1
     kernel: ClassVar[BlockKernel] = BlockKernel(__name__, {"force": "_dahl_force"})
+    block_param_names: ClassVar[tuple[str, ...]] = ("sigma0", "1/Fc", "alpha", "Fv")
 
     @property
     def coulomb_level(self) -> float:

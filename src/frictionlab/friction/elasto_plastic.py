@@ -108,6 +108,16 @@ class ElastoPlastic(_StribeckParams):
 
     state_size: ClassVar[int] = 1
     kernel: ClassVar[BlockKernel] = BlockKernel(__name__, {"force": "_elasto_plastic_force"})
+    block_param_names: ClassVar[tuple[str, ...]] = (
+        "Fc",
+        "Fs - Fc",
+        "1/ws",
+        "Fv",
+        "sigma0",
+        "sigma1",
+        "z_ba",
+        "1/sigma0",
+    )
 
     @model_validator(mode="after")
     def _breakaway_below_the_elastic_limit(self) -> ElastoPlastic:

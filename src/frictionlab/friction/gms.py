@@ -16,7 +16,7 @@ branch on ``len(s)`` is then not pruned and the recursion alternative never ends
 from __future__ import annotations
 
 import math
-from typing import Annotated, Literal
+from typing import Annotated, ClassVar, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -235,6 +235,8 @@ class GeneralizedMaxwellSlip(FrictionModel):
     z0: tuple[float, ...] | None = Field(
         default=None, description="initial element deflections, rad (zeros if omitted)"
     )
+
+    block_param_names: ClassVar[tuple[str, ...]] = ("Fc", "Fs - Fc", "1/ws", "delta", "Fv")
 
     @model_validator(mode="after")
     def _consistent(self) -> GeneralizedMaxwellSlip:

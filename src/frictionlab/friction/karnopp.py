@@ -85,6 +85,7 @@ class Karnopp(FrictionModel):
 
     state_size: ClassVar[int] = 0
     kernel: ClassVar[BlockKernel] = BlockKernel(__name__, {"force": "_karnopp_force"})
+    block_param_names: ClassVar[tuple[str, ...]] = ("Fc", "Fs", "Fv", "dv")
 
     @model_validator(mode="after")
     def _stiction_above_coulomb(self) -> Karnopp:

@@ -76,6 +76,13 @@ class SmoothStribeck(FrictionModel):
 
     state_size: ClassVar[int] = 0
     kernel: ClassVar[BlockKernel] = BlockKernel(__name__, {"force": "_tanh_force"})
+    block_param_names: ClassVar[tuple[str, ...]] = (
+        "sqrt(2e)(Fbrk - Fc)",
+        "1/w_St",
+        "Fc",
+        "1/w_Coul",
+        "Fv",
+    )
 
     @model_validator(mode="after")
     def _breakaway_above_coulomb(self) -> SmoothStribeck:
