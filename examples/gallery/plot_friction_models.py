@@ -1,6 +1,6 @@
 """
 The friction-model catalogue: force against velocity, pre-sliding hysteresis
-===========================================================================
+============================================================================
 
 Every friction model a scenario's ``[friction] model = ...`` can name, at the paper's
 Table 2 levels (Fc = 0.285 N·m, Fs = 0.335 N·m, ws = 0.01 rad/s, sigma0 = 3.5e4 N·m/rad).
