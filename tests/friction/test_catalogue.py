@@ -243,3 +243,14 @@ def test_dynamic_models_settle_on_their_static_map(model, w):
     h = FC if isinstance(model, Dahl) else FC + (FS - FC) * math.exp(-((w / WS) ** 2))
     assert r.F[-1] == pytest.approx(math.copysign(h, w) + FV * w, rel=1e-6)
     assert float(model.force(w)) == pytest.approx(math.copysign(h, w) + FV * w, rel=1e-14)
+
+
+@pytest.mark.parametrize(
+    "module", ["karnopp", "dahl", "elasto_plastic", "gms", "tanh", "asymmetric", "response"]
+)
+def test_the_docstring_examples_hold(module):
+    import doctest
+    import importlib
+
+    result = doctest.testmod(importlib.import_module(f"frictionlab.friction.{module}"))
+    assert result.attempted > 0 and result.failed == 0

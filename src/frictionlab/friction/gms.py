@@ -216,7 +216,7 @@ class GeneralizedMaxwellSlip(FrictionModel):
     >>> len(m.block_states()), m.kernel.functions["force"]
     (2, '_gms_force_2')
     >>> F, dz = m.block_force(w=1e-3, z=(1e-6, 1e-6))  # both stick: z' = w
-    >>> round(F, 12), dz
+    >>> round(float(F), 12), dz
     (0.03, (0.001, 0.001))
     """
 

@@ -71,7 +71,7 @@ class Karnopp(FrictionModel):
     --------
     >>> from frictionlab.friction import Karnopp
     >>> m = Karnopp(Fc=0.285, Fs=0.335, Fv=0.018, dv=1e-3)
-    >>> float(m.force(2.0))  # outside the band: 0.285 + 0.018 * 2
+    >>> round(float(m.force(2.0)), 12)  # outside the band: 0.285 + 0.018 * 2
     0.321
     >>> float(m.force(0.0, u=0.2)), float(m.force(0.0, u=0.5))  # inside: balances u, up to Fs
     (0.2, 0.335)

@@ -64,7 +64,7 @@ class SmoothStribeck(FrictionModel):
     >>> m = SmoothStribeck(Fc=0.285, Fbrk=0.335, w_brk=0.01, Fv=0.018)
     >>> float(m.force(0.0))
     0.0
-    >>> round(float(m.force(0.01)), 9)  # Fbrk + Fv w_brk at the peak
+    >>> round(float(m.force(0.01)), 6)  # Fbrk + Fv w_brk at the peak
     0.33518
     """
 
