@@ -75,7 +75,8 @@ class AsymmetricCoulomb(FrictionModel):
     --------
     >>> from frictionlab.friction import AsymmetricCoulomb
     >>> m = AsymmetricCoulomb(Fc_pos=0.3, Fc_neg=0.2, Fv=0.01, F0=0.05)
-    >>> [round(float(f), 12) for f in m.force([-1.0, 0.0, 1.0])]  # -0.2-0.01+0.05, 0.05, 0.3+0.01+0.05
+    >>> # -0.2 - 0.01 + 0.05, the offset 0.05 at rest, 0.3 + 0.01 + 0.05:
+    >>> [round(float(f), 12) for f in m.force([-1.0, 0.0, 1.0])]
     [-0.16, 0.05, 0.36]
     """
 
