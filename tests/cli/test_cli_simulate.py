@@ -78,7 +78,7 @@ def test_user_scenario_file_runs(tmp_path):
         (("Fc = 0.285", 'Fc = "a lot"'), "friction.lugre.Fc: must be a number, not a string"),
         (("K = 72.0", "K = -72.0"), "compensator.adaptive.K: Input should be greater than 0"),
         (("dt = 1e-6", "dt = 30.0"), "settings: dt (30.0 s) must be <= t_end"),
-        (('model = "lugre"', 'model = "dahl"'), "friction: Input tag 'dahl'"),
+        (('model = "lugre"', 'model = "no-such-model"'), "friction: Input tag 'no-such-model'"),
         (("wn = 62.8  ", "wn = nan  "), "controller.itae.wn: must be a finite number"),
         (("[plant]", "[plant"), "invalid TOML"),
         # Values pydantic would quietly convert are refused.
@@ -193,7 +193,7 @@ def test_out_below_a_file_is_refused_before_simulating(tmp_path, monkeypatch):
 def test_unknown_friction_model_message_is_whole(tmp_path):
     text = (ROOT / "scenarios" / "paper-lugre-62.8-adaptive.toml").read_text()
     path = tmp_path / "bad.toml"
-    path.write_text(text.replace('model = "lugre"', 'model = "dahl"', 1))
+    path.write_text(text.replace('model = "lugre"', 'model = "no-such-model"', 1))
     result = runner.invoke(app, ["simulate", str(path), "--out", str(tmp_path / "o")])
     assert result.exit_code == 2
     # The message lists every registered model and ends with the last in both its quotes.
