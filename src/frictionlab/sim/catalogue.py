@@ -106,8 +106,8 @@ def describe_block(role: str, name: str, cls: type[BaseModel]) -> dict:
         for field_name, field in cls.model_fields.items()
         if field_name != key
     ]
-    states, varies, note = _states(cls)
-    kernel = getattr(cls, "kernel", None)
+    instance = _default_instance(cls)
+    states, varies, note = _states(cls, instance)
     return {
         "role": role,
         "key": key,
@@ -118,7 +118,7 @@ def describe_block(role: str, name: str, cls: type[BaseModel]) -> dict:
         "states": states,
         "states_vary": varies,
         "states_note": note,
-        "exact_stick": bool(kernel is not None and kernel.has("stick")),
+        "exact_stick": _has_stick(cls, instance),
         "source": docstring_section(doc, "References"),
     }
 
@@ -209,29 +209,50 @@ def _plain(value: Any) -> Any:
     return value
 
 
-def _states(cls: type[BaseModel]) -> tuple[list[dict] | None, bool, str]:
-    """``(states, vary, note)`` of a block class, from ``block_states()`` of an instance.
+def _default_instance(cls: type[BaseModel]) -> BaseModel:
+    """The class with its defaults; with required fields, built without validation
+    (``model_construct``), which is enough for what does not read those fields."""
+    try:
+        return cls()
+    except (ValueError, TypeError):  # required fields (ParameterError is a ValueError)
+        return cls.model_construct()
 
-    The instance is the class with its defaults; a class with required fields is built
-    without validation (``model_construct``), which is enough for the many classes whose
-    states do not read their parameters. Whether the number of states depends on the
-    instance is read from the method's source: it does when the method uses ``self``.
+
+def _has_stick(cls: type[BaseModel], instance: BaseModel) -> bool:
+    """Whether the block's kernel has a ``stick`` function (an exact stick phase).
+
+    ``kernel`` is a class attribute, or a property of the instance where the functions
+    depend on the parameters (read from the default instance, False if it cannot be).
+    """
+    kernel = cls.__dict__.get("kernel", getattr(cls, "kernel", None))
+    if isinstance(kernel, property):
+        try:
+            kernel = instance.kernel
+        except (AttributeError, TypeError, ValueError, KeyError):
+            return False
+    has = getattr(kernel, "has", None)
+    return bool(has("stick")) if callable(has) else False
+
+
+def _states(cls: type[BaseModel], instance: BaseModel) -> tuple[list[dict] | None, bool, str]:
+    """``(states, vary, note)`` of a block class, from ``block_states()`` of ``instance``
+    (:func:`_default_instance`), which is enough for the many classes whose states do
+    not read their parameters. Whether the number of states depends on the instance is
+    read from the method's source: it does when the method uses ``self``.
     """
     method = getattr(cls, "block_states", None)
     if method is None:
         return None, False, "declares no block_states()"
     varies = _uses_self(method)
     try:
-        instance = cls()
-    except (ValueError, TypeError):  # required fields (ParameterError is a ValueError)
-        instance = cls.model_construct()
-    try:
         states = [
             {"name": s.name, "unit": s.unit, "description": s.description}
             for s in instance.block_states()
         ]
     except (AttributeError, TypeError, ValueError, KeyError):
-        return None, True, "depend on the parameters; listed once they are given"
+        what = inspect.cleandoc(method.__doc__ or "").split("\n", 1)[0]
+        note = "depend on the parameters" + (f": {what}" if what else "")
+        return None, True, note
     if varies:
         return states, True, "their number depends on the parameters; shown for the defaults"
     return states, False, ""
