@@ -89,6 +89,15 @@ def test_values_on_the_base_and_their_errors():
     base = fl.get_scenario("paper-lugre-62.8-none")
     runs = comparison_scenarios(base, ["none", "adaptive"], {"plant.J": 5e-4})
     assert [s.plant.J for s in runs] == [5e-4, 5e-4]
+    # Whole tables: the base's friction model replaced, a compensator's values at once.
+    dahl = {"model": "dahl", "Fc": 0.285, "sigma0": 3.5e4}
+    runs = comparison_scenarios(
+        base, ["fixed", "adaptive"], {"friction": dahl, "adaptive": {"K": 50.0, "L": 625.0}}
+    )
+    assert runs[0].friction.model == "dahl"
+    assert (runs[1].compensator.K, runs[1].compensator.L) == (50.0, 625.0)
+    # Fixed compensation of a Dahl plant: Coulomb at its level Fc (its Fv, default 0).
+    assert runs[0].compensator.friction == fl.Coulomb(Fc=0.285, Fv=0.0)
     with pytest.raises(fl.ParameterError, match="names no compared compensator"):
         comparison_scenarios(base, ["none"], {"adaptive.K": 1.0})
     with pytest.raises(fl.ParameterError, match="given more than once"):

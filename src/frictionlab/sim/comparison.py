@@ -114,8 +114,9 @@ def comparison_scenarios(
         Registered compensator kinds (``frictionlab models``), each at most once.
     values : mapping of str to object, optional
         Dotted paths and values: ``"adaptive.K"`` (the compensator of that kind, which
-        must be one of ``kinds``), ``"fixed.friction.Fc"``, or a path into the base
-        (``"plant.J"``, ``"settings.t_end"``; first part one of :data:`SCENARIO_KEYS`).
+        must be one of ``kinds``), ``"fixed.friction.Fc"``, ``"adaptive"`` with a table
+        of several, or a path into the base (``"plant.J"``, ``"settings.t_end"``, or a
+        whole table: ``"friction"``; first part one of :data:`SCENARIO_KEYS`).
 
     Returns
     -------
@@ -152,7 +153,9 @@ def comparison_scenarios(
         head, _, rest = str(path).partition(".")
         if head in per_kind and rest:
             per_kind[head][rest] = value
-        elif head in SCENARIO_KEYS and rest:
+        elif head in per_kind and isinstance(value, Mapping):  # adaptive = {K = 50, ...}
+            per_kind[head].update(value)
+        elif head in SCENARIO_KEYS:  # a value in the base, or a whole table of it
             on_base[path] = value
         else:
             raise ParameterError(
