@@ -105,7 +105,8 @@ def register(app: typer.Typer) -> None:
         Each compensator keeps the base scenario's parameters when the base uses that
         kind, else the paper's (adaptive K = 72, L = 1296; Friedland-Park k = 36, mu = 1;
         fixed: the paper's 5 % misidentified map on its plants, the plant's own static
-        map on others), else its defaults; --set changes any of them. OUT gets
+        map on other Coulomb, Stribeck and LuGre plants, Coulomb at the plant's level on
+        others), else its defaults; --set changes any of them. OUT gets
         metrics.csv and metrics.md (one row per compensator), metrics.json and
         figure.png/.svg (position, error and control torque of every run overlaid).
         """
