@@ -36,7 +36,7 @@ from numpy.typing import NDArray
 
 from frictionlab._params import ParameterError
 from frictionlab.errors import FrictionLabWarning
-from frictionlab.observers._streaming_base import REGRESSOR_TERMS
+from frictionlab.observers.regressor import REGRESSOR_TERMS
 
 __all__ = [
     "FRICTION_TERMS",

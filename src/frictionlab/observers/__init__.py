@@ -1,11 +1,13 @@
-"""Friction compensators (none, fixed model, the paper's adaptive observer, Friedland–Park)
-and their discrete-time streaming forms, with the multi-parameter adaptive observer.
+"""Friction compensators (none, fixed model, the paper's adaptive observer, Friedland–Park,
+the multi-parameter observer, the LuGre observer, a disturbance observer and a chatter-free
+form of the paper's) and the discrete-time streaming observers.
 
 The streaming observers are numba kernels; they are imported on first use
 (:mod:`frictionlab._lazy`), so a scenario that names a compensator loads no compiler.
 """
 
 from frictionlab._lazy import lazy_exports
+from frictionlab.observers.adaptive_smooth import SmoothAdaptiveObserver
 from frictionlab.observers.compensators import (
     COMPENSATORS,
     AdaptiveObserver,
@@ -14,6 +16,9 @@ from frictionlab.observers.compensators import (
     FriedlandPark,
     NoCompensation,
 )
+from frictionlab.observers.dob import DisturbanceObserver
+from frictionlab.observers.lugre_observer import LuGreObserver
+from frictionlab.observers.multi_parameter import MultiParameterObserver
 
 _STREAMING = "frictionlab.observers.streaming"
 _EXPORTS = {
@@ -35,11 +40,15 @@ __all__ = [
     "REGRESSOR_TERMS",
     "AdaptiveObserver",
     "AnyCompensator",
+    "DisturbanceObserver",
     "FixedCompensation",
     "FriedlandPark",
+    "LuGreObserver",
+    "MultiParameterObserver",
     "NoCompensation",
     "ObserverState",
     "ObserverTrace",
+    "SmoothAdaptiveObserver",
     "StreamingAdaptiveObserver",
     "StreamingFriedlandPark",
     "StreamingMultiParameterObserver",

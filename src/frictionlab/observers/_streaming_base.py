@@ -15,9 +15,7 @@ import numpy as np
 from pydantic import Field, model_validator
 
 from frictionlab._params import ParameterError, Params
-
-REGRESSOR_TERMS = ("coulomb", "coulomb_positive", "coulomb_negative", "viscous", "offset")
-"""Regressor terms: ``sgn(w)``, ``[w > 0]``, ``-[w < 0]``, ``w``, ``1``."""
+from frictionlab.observers.regressor import terms_problem
 
 K_TS_LIMIT = 2.0
 """Largest ``K·Ts``: beyond it the discrete pole of the ``e_w`` mode turns negative real."""
@@ -141,25 +139,10 @@ class MultiParameterSettings(Params):
 
     @model_validator(mode="after")
     def _check(self) -> MultiParameterSettings:
-        allowed = ", ".join(REGRESSOR_TERMS)
+        problem = terms_problem(self.terms)
+        if problem:
+            raise ValueError(problem)
         terms = self.terms
-        unknown = [t for t in terms if t not in REGRESSOR_TERMS]
-        if not terms or unknown or len(set(terms)) != len(terms):
-            why = "unknown " + ", ".join(unknown) if unknown else "empty or repeated"
-            raise ValueError(f"terms: {why} (got {terms!r}); allowed, each once: {allowed}")
-        if "coulomb" in terms and ({"coulomb_positive", "coulomb_negative"} & set(terms)):
-            raise ValueError(
-                f"terms: coulomb cannot be combined with coulomb_positive/coulomb_negative, "
-                f"they are not separable (got {terms!r}); allowed, each once: {allowed}"
-            )
-        if {"coulomb_positive", "coulomb_negative", "offset"} <= set(terms):
-            # While w != 0, [w > 0] + [w < 0] = 1: the offset is the difference of the two
-            # per-direction regressors, so no log separates the three.
-            raise ValueError(
-                f"terms: offset cannot be combined with both coulomb_positive and "
-                f"coulomb_negative, they are not separable (the levels absorb the offset; "
-                f"got {terms!r}); allowed, each once: {allowed}"
-            )
         for name, values in (("gamma", self.gamma), ("theta0", self.theta0)):
             if len(values) != len(terms):
                 raise ValueError(f"{name}: needs one value per term {terms!r} (got {values!r})")

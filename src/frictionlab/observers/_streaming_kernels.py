@@ -33,6 +33,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from frictionlab.observers.regressor import regressor_friction, regressors
+
 __all__ = [
     "N_MULTI_STATE",
     "N_SLOTS",
@@ -65,14 +67,10 @@ _OPTIONS = {"cache": True, "error_model": "numpy"}
 _INLINE = {**_OPTIONS, "inline": "always"}
 
 
-@njit(**_INLINE)
-def _regressors(w):
-    """``(sgn(w), [w > 0], -[w < 0])`` with ``sgn(0) = 0``; viscous and offset are ``w``, 1."""
-    if w > 0.0:
-        return 1.0, 1.0, 0.0
-    if w < 0.0:
-        return -1.0, 0.0, -1.0
-    return 0.0, 0.0, 0.0
+# The regressor is defined once, as plain block functions (frictionlab.observers.regressor),
+# and compiled here; the closed-loop block hands the same functions to the engine.
+_regressors = njit(**_INLINE)(regressors)
+_regressor_friction = njit(**_INLINE)(regressor_friction)
 
 
 @njit(**_INLINE)
@@ -106,7 +104,7 @@ def multi_parameter_update(w_hat, th, g, K, inv_J, Ts, w_m, u_m):
     """
     sg, pos, neg = _regressors(w_m)
     h = 0.5 * Ts
-    phi_theta = (th[0] * sg + th[1] * pos) + (th[2] * neg + th[3] * w_m) + th[4]
+    phi_theta = _regressor_friction(th, sg, pos, neg, w_m)
     s = (g[0] * (sg * sg) + g[1] * pos) + (g[2] * (neg * neg) + g[3] * (w_m * w_m)) + g[4]
     hhs = h * h * s
     # The reciprocal depends on the inputs only, so it leaves the loop-carried chain
@@ -129,7 +127,7 @@ def multi_parameter_update(w_hat, th, g, K, inv_J, Ts, w_m, u_m):
 def multi_parameter_force(th, J, w):
     """Friction estimate ``F_hat = J phi(w)'theta``, N·m or N."""
     sg, pos, neg = _regressors(w)
-    return J * ((th[0] * sg + th[1] * pos) + (th[2] * neg + th[3] * w) + th[4])
+    return J * _regressor_friction(th, sg, pos, neg, w)
 
 
 @njit(**_INLINE)

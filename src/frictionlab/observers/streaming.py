@@ -27,7 +27,6 @@ from frictionlab.observers import _streaming_kernels as kern
 from frictionlab.observers._streaming_base import (
     GAMMA_TS2_LIMIT,
     K_TS_LIMIT,
-    REGRESSOR_TERMS,
     FriedlandParkSettings,
     MultiParameterSettings,
     ObserverState,
@@ -37,6 +36,7 @@ from frictionlab.observers._streaming_base import (
     check_K,
     per_term,
 )
+from frictionlab.observers.regressor import REGRESSOR_TERMS
 
 __all__ = [
     "REGRESSOR_TERMS",

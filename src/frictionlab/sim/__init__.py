@@ -11,6 +11,7 @@ _EXPORTS = {
     "check_convergence": "frictionlab.sim.convergence",
     "SimulationError": "frictionlab.sim.engine",
     "simulate": "frictionlab.sim.engine",
+    "hold_peak_to_peak": "frictionlab.sim.metrics",
     "percent_overshoot": "frictionlab.sim.metrics",
     "settling_time": "frictionlab.sim.metrics",
     "SCENARIOS": "frictionlab.sim.paper",
