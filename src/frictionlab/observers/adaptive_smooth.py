@@ -16,8 +16,7 @@ from typing import ClassVar, Literal
 from pydantic import Field
 
 from frictionlab._block import BlockKernel, State, block_function
-from frictionlab._params import Params
-from frictionlab.observers.compensators import COMPENSATORS
+from frictionlab.observers.compensators import COMPENSATORS, Compensator
 from frictionlab.plant import Plant
 
 __all__ = [
@@ -74,7 +73,7 @@ def smooth_velocity(p, a, s):
 
 
 @COMPENSATORS.register("adaptive-smooth")
-class SmoothAdaptiveObserver(Params):
+class SmoothAdaptiveObserver(Compensator):
     """The paper's adaptive observer with a chatter-free switch on the observed velocity.
 
     ``sigma = sat(w_hat/eps)``,
@@ -148,6 +147,8 @@ class SmoothAdaptiveObserver(Params):
     a_c_hat0: float = Field(default=0.0, description="initial a_c estimate, rad/s²")
     J: float | None = Field(default=None, gt=0, description="observer inertia, kg·m² (> 0)")
 
+    block_param_names: ClassVar[tuple[str, ...]] = ("K", "L", "1/J", "J", "1/epsilon")
+
     kernel: ClassVar[BlockKernel] = BlockKernel(
         module=__name__,
         functions={
@@ -157,10 +158,6 @@ class SmoothAdaptiveObserver(Params):
             "velocity": "smooth_velocity",
         },
     )
-
-    def observer_J(self, plant: Plant) -> float:
-        """The inertia the observer uses, kg·m²: its own ``J`` or the plant's."""
-        return self.J if self.J is not None else plant.J
 
     def block_states(self) -> tuple[State, ...]:
         """``w_hat`` and ``a_c_hat``."""
@@ -175,7 +172,7 @@ class SmoothAdaptiveObserver(Params):
 
     def block_params(self, plant: Plant) -> tuple[float, ...]:
         """``(K, L, 1/J, J, 1/epsilon)``."""
-        J = self.observer_J(plant)
+        J = self.observer_inertia(plant)
         return (float(self.K), float(self.L), 1.0 / J, float(J), 1.0 / self.epsilon)
 
     def block_arrays(self) -> tuple:

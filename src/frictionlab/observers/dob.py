@@ -25,8 +25,7 @@ import numpy as np
 from pydantic import Field
 
 from frictionlab._block import BlockKernel, State, block_function
-from frictionlab._params import Params
-from frictionlab.observers.compensators import COMPENSATORS
+from frictionlab.observers.compensators import COMPENSATORS, Compensator
 from frictionlab.plant import Plant
 
 __all__ = [
@@ -68,7 +67,7 @@ def dob_velocity(p, a, s):
 
 
 @COMPENSATORS.register("dob")
-class DisturbanceObserver(Params):
+class DisturbanceObserver(Compensator):
     """Disturbance observer ``F_hat = Q(s) [u - J s w]`` with a low-pass Q-filter.
 
     With the nominal inertia equal to the plant's, ``u - J w' = F`` exactly, so
@@ -120,6 +119,10 @@ class DisturbanceObserver(Params):
     )
     J: float | None = Field(default=None, gt=0, description="nominal inertia, kg·m² (> 0)")
 
+    block_param_names: ClassVar[tuple[str, ...]] = (
+        "a1", "a0", "cu (from bandwidth)", "cw (J bandwidth²)", "b0", "D (J bandwidth)"
+    )
+
     kernel: ClassVar[BlockKernel] = BlockKernel(
         module=__name__,
         functions={
@@ -130,10 +133,6 @@ class DisturbanceObserver(Params):
         },
     )
 
-    def nominal_J(self, plant: Plant) -> float:
-        """The nominal inertia, kg·m²: its own ``J`` or the plant's."""
-        return self.J if self.J is not None else plant.J
-
     def block_states(self) -> tuple[State, ...]:
         """The two filter states (N·m and N·m/s)."""
         return (
@@ -143,14 +142,14 @@ class DisturbanceObserver(Params):
 
     def block_initial(self, plant: Plant) -> tuple[float, ...]:
         """States with ``d_hat = 0`` (and ``d_hat' = 0`` at ``u = 0``) at the plant's ``w0``."""
-        J, wq = self.nominal_J(plant), self.bandwidth
+        J, wq = self.observer_inertia(plant), self.bandwidth
         if self.order == 1:
             return (J * wq * plant.w0, 0.0)
         return (0.0, J * wq * wq * plant.w0)
 
     def block_params(self, plant: Plant) -> tuple[float, ...]:
         """``(a1, a0, cu, cw, b0, D)`` of the shared form (module docstring)."""
-        J, wq = self.nominal_J(plant), self.bandwidth
+        J, wq = self.observer_inertia(plant), self.bandwidth
         if self.order == 1:
             return (wq, 0.0, wq, J * wq * wq, 0.0, -J * wq)
         return (2.0 * self.zeta * wq, wq * wq, 0.0, -J * wq * wq, wq * wq, 0.0)

@@ -18,9 +18,8 @@ import numpy as np
 from pydantic import Field
 
 from frictionlab._block import BlockKernel, State, block_function
-from frictionlab._params import Params
 from frictionlab.friction.models import LuGre
-from frictionlab.observers.compensators import COMPENSATORS
+from frictionlab.observers.compensators import COMPENSATORS, Compensator
 from frictionlab.plant import Plant
 
 __all__ = [
@@ -69,7 +68,7 @@ def lugre_observer_velocity(p, a, s):
 
 
 @COMPENSATORS.register("lugre-observer")
-class LuGreObserver(Params):
+class LuGreObserver(Compensator):
     """LuGre observer-based friction compensation, Canudas de Wit et al. (1995).
 
     ``z_hat' = w - sigma0 |w| z_hat / h(w) - k e_x``, ``e_x = theta - r_f``, and
@@ -121,6 +120,11 @@ class LuGreObserver(Params):
     friction: LuGre
     k: float = Field(ge=0, description="gain of the position error in z_hat', 1/s (>= 0)")
     z_hat0: float = Field(default=0.0, description="initial bristle-state estimate, rad")
+
+    block_param_names: ClassVar[tuple[str, ...]] = (
+        "friction.sigma0", "friction.sigma1", "friction.Fv", "friction.Fc",
+        "friction.Fs - friction.Fc", "1/friction.ws", "k",
+    )  # fmt: skip
 
     kernel: ClassVar[BlockKernel] = BlockKernel(
         module=__name__,

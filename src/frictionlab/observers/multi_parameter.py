@@ -20,8 +20,7 @@ from typing import ClassVar, Literal
 from pydantic import Field, model_validator
 
 from frictionlab._block import BlockKernel, State, block_function
-from frictionlab._params import Params
-from frictionlab.observers.compensators import COMPENSATORS
+from frictionlab.observers.compensators import COMPENSATORS, Compensator
 from frictionlab.observers.regressor import (
     REGRESSOR_TERMS,
     regressor_friction,
@@ -83,7 +82,7 @@ def multi_parameter_velocity(p, a, s):
 
 
 @COMPENSATORS.register("multi-parameter")
-class MultiParameterObserver(Params):
+class MultiParameterObserver(Compensator):
     """Multi-parameter adaptive friction observer in the loop (continuous time).
 
     ``w_hat' = -phi(w)'theta_hat + K (w - w_hat) + u/J``,
@@ -146,6 +145,10 @@ class MultiParameterObserver(Params):
     w_hat0: float = Field(default=0.0, description="initial velocity estimate, rad/s")
     J: float | None = Field(default=None, gt=0, description="observer inertia, kg·m² (> 0)")
 
+    block_param_names: ClassVar[tuple[str, ...]] = (
+        "K", "1/J", "J", *(f"gamma[{term}]" for term in REGRESSOR_TERMS)
+    )
+
     kernel: ClassVar[BlockKernel] = BlockKernel(
         module=__name__,
         functions={
@@ -171,10 +174,6 @@ class MultiParameterObserver(Params):
             raise ValueError(f"gamma: every gain must be > 0 (got {self.gamma!r})")
         return self
 
-    def observer_J(self, plant: Plant) -> float:
-        """The inertia the observer uses, kg·m²: its own ``J`` or the plant's."""
-        return self.J if self.J is not None else plant.J
-
     def _slots(self, values: tuple[float, ...]) -> tuple[float, ...]:
         slots = [0.0] * len(REGRESSOR_TERMS)
         for term, value in zip(self.terms, values, strict=True):
@@ -192,12 +191,12 @@ class MultiParameterObserver(Params):
     def block_initial(self, plant: Plant) -> tuple[float, ...]:
         """``(w_hat0, theta0 / J)`` in slot order (0 for terms not estimated)."""
         theta0 = self.theta0 if self.theta0 is not None else (0.0,) * len(self.terms)
-        J = self.observer_J(plant)
+        J = self.observer_inertia(plant)
         return (float(self.w_hat0), *(v / J for v in self._slots(theta0)))
 
     def block_params(self, plant: Plant) -> tuple[float, ...]:
         """``(K, 1/J, J, gamma in slot order)``; a term not estimated has gain 0."""
-        J = self.observer_J(plant)
+        J = self.observer_inertia(plant)
         return (float(self.K), 1.0 / J, float(J), *self._slots(self.gamma))
 
     def block_arrays(self) -> tuple:
