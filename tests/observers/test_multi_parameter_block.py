@@ -6,7 +6,9 @@
 
 import math
 
+import numpy as np
 import pytest
+from scipy.integrate import solve_ivp
 
 from frictionlab.errors import ParameterError
 from frictionlab.observers import MultiParameterObserver, _streaming_kernels, regressor
@@ -157,3 +159,55 @@ def test_block_layout_places_each_term_in_its_slot():
 def test_bad_parameters_are_refused_naming_the_parameter(kwargs, fragment):
     with pytest.raises(ParameterError, match=fragment):
         MultiParameterObserver(**kwargs)
+
+
+def _w(t):
+    return 0.5 * math.sin(math.pi * t) + 0.2 * math.sin(2 * math.pi * 1.7 * t)
+
+
+def _w_dot(t):
+    return 0.5 * math.pi * math.cos(math.pi * t) + 0.68 * math.pi * math.cos(3.4 * math.pi * t)
+
+
+@pytest.mark.parametrize(
+    ("terms", "friction", "true"),
+    [
+        # Per-direction levels Fc⁺ = 2, Fc⁻ = 3 (friction -3 backwards) and Fv = 0.5.
+        (
+            ("coulomb_positive", "coulomb_negative", "viscous"),
+            lambda w: (2.0 if w > 0 else -3.0 if w < 0 else 0.0) + 0.5 * w,
+            {"coulomb_positive": 2.0, "coulomb_negative": 3.0, "viscous": 0.5},
+        ),
+        # Symmetric Fc = 2, Fv = 0.5 and an offset 0.4.
+        (
+            ("coulomb", "viscous", "offset"),
+            lambda w: 2.0 * np.sign(w) + 0.5 * w + 0.4,
+            {"coulomb": 2.0, "viscous": 0.5, "offset": 0.4},
+        ),
+    ],
+)
+def test_the_block_recovers_every_term_on_a_plant_of_its_model(terms, friction, true):
+    # J = 1; the velocity w(t) moves both ways at two frequencies (range of speeds for the
+    # viscous term) and u(t) = J w' + F(w) is the plant's input (inverse dynamics), so
+    # (w, u) is exactly what the plant would produce. Gains by docs section 4 with
+    # wn = 10, zeta = 1: K = 20, Gamma = 100 / mean(phi²) (per-direction 0.5 of the
+    # time: 200; viscous mean(w²) = 0.5²/2 + 0.2²/2 = 0.145).
+    gain = {"coulomb": 100.0, "coulomb_positive": 200.0, "coulomb_negative": 200.0,
+            "viscous": 100.0 / 0.145, "offset": 100.0}  # fmt: skip
+    obs = MultiParameterObserver(terms=terms, K=20.0, gamma=tuple(gain[t] for t in terms))
+    plant = Plant(J=1.0)
+    p = obs.block_params(plant)
+
+    def rhs(t, s):
+        w = _w(t)
+        return mp.multi_parameter_derivative(p, (), tuple(s), w, _w_dot(t) + friction(w), 0.0)
+
+    sol = solve_ivp(rhs, (0.0, 60.0), obs.block_initial(plant), rtol=1e-8, atol=1e-10,
+                    max_step=0.01)  # fmt: skip
+    final = dict(zip([s.name for s in obs.block_states()], sol.y[:, -1], strict=True))
+    # Measured 1e-6 relative at 60 s (the slowest averaged rate of docs section 4 is
+    # about 0.3 1/s here); 1e-4 leaves room for the integrator.
+    for term, value in true.items():
+        assert final[f"theta_{term}"] == pytest.approx(value, rel=1e-4)
+    absent = set(regressor.REGRESSOR_TERMS) - set(terms)
+    assert all(final[f"theta_{term}"] == 0.0 for term in absent)
