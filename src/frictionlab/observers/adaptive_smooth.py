@@ -125,6 +125,18 @@ class SmoothAdaptiveObserver(Compensator):
     J : float or None
         The observer's inertia, kg·m², ``J > 0``; None uses the plant's.
 
+    Notes
+    -----
+    Measured with ``K = 72``, ``L = 1296``, ``epsilon = 0.01`` on the paper's LuGre
+    scenarios (RK4, dt = 1e-6 s, 20 s; ``tools/chatter_free.py``): the largest
+    peak-to-peak of ``u`` in the holds (second half of each half period,
+    :func:`frictionlab.sim.metrics.hold_peak_to_peak`) is 43 times smaller at
+    ωn = 62.8 rad/s (0.00969 against 0.419 N·m) and 9.5e5 times at 220 rad/s, and ITAE
+    is 0.13 and 0.23 of the paper's form. At 62.8 rad/s some moves end with one
+    stick-slip (the chatter no longer dithers the plant through the stiction); its timing
+    depends on the step, and at dt = 5e-7 s one falls into a hold's second half (ratio
+    7.6 there). ``a_c_hat`` settles near Fs/J, not Fc/J.
+
     References
     ----------
     Paper eqs. (2), (3), (11), (12); Slotine, J.-J. E. & Li, W. (1991), *Applied
