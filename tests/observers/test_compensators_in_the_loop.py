@@ -64,6 +64,59 @@ def test_multi_parameter_recovers_coulomb_and_viscous_friction_in_the_loop():
     assert np.max(np.abs(F[moving] - F_hat[moving])) < 0.01 * Fc
 
 
+@pytest.mark.parametrize(
+    ("terms", "friction", "true", "gain_scale"),
+    [
+        # Per-direction levels 0.3 / 0.2 N·m and Fv = 0.05 (the asymmetric model's
+        # parameters are the observer's, one for one); each level is seen half the time,
+        # so Gamma = 2 L (docs section 4).
+        (
+            ("coulomb_positive", "coulomb_negative", "viscous"),
+            {"model": "asymmetric", "Fc_pos": 0.3, "Fc_neg": 0.2, "Fv": 0.05, "F0": 0.0},
+            (0.3, 0.2, 0.05),
+            (2.0, 2.0, 1.0),
+        ),
+        # Symmetric Fc = 0.285 with Fv = 0.05 and an offset F0 = 0.05 N·m.
+        (
+            ("coulomb", "viscous", "offset"),
+            {"model": "asymmetric", "Fc_pos": 0.285, "Fc_neg": 0.285, "Fv": 0.05, "F0": 0.05},
+            (0.285, 0.05, 0.05),
+            (1.0, 1.0, 1.0),
+        ),
+    ],
+)
+def test_multi_parameter_recovers_per_direction_levels_and_an_offset_in_the_loop(
+    terms, friction, true, gain_scale
+):
+    mean_w2 = (0.2 * 2 * np.pi) ** 2 / 2
+    base = {"coulomb": 1296.0, "coulomb_positive": 1296.0, "coulomb_negative": 1296.0,
+            "viscous": 1296.0 / mean_w2, "offset": 1296.0}  # fmt: skip
+    gamma = tuple(base[t] * k for t, k in zip(terms, gain_scale, strict=True))
+    obs = MultiParameterObserver(terms=terms, K=72.0, gamma=gamma)
+    result = fl.simulate(_loop(friction, obs, t_end=10.0))
+    t, w, F_hat, F = result.t, result["w"], result["friction_hat"], result["friction"]
+    # F_hat = J phi(w)'theta exactly: over the last 2 s (theta nearly constant) a least-
+    # squares fit of F_hat on the regressor columns gives the estimates in force units.
+    late = (t > 8.0) & (np.abs(w) > 1e-3)
+    columns = {
+        "coulomb": np.sign(w),
+        "coulomb_positive": 1.0 * (w > 0),
+        "coulomb_negative": -1.0 * (w < 0),
+        "viscous": w,
+        "offset": np.ones_like(w),
+    }
+    X = np.column_stack([columns[term][late] for term in terms])
+    estimates, *_ = np.linalg.lstsq(X, F_hat[late], rcond=None)
+    # Measured: 0.2996, 0.1997, 0.0504 and 0.2846, 0.0504, 0.04999 at 10 s.
+    assert estimates == pytest.approx(true, rel=0.03)
+    # a_c_hat is the symmetric Coulomb level (the mean of the per-direction ones), in
+    # rad/s²: 0.25/J and 0.285/J (measured 0.6 % off).
+    mean_level = 0.5 * (true[0] + true[1]) if "coulomb_negative" in terms else true[0]
+    assert result.metrics.final_a_c_hat * J == pytest.approx(mean_level, rel=0.02)
+    # While moving, F_hat matches the plant's friction to 1 % of the larger level.
+    assert np.max(np.abs(F[late] - F_hat[late])) < 0.01 * max(true[:2])
+
+
 def test_lugre_observer_tracks_the_bristle_state_and_the_friction_of_its_own_model():
     # The paper's LuGre plant (Table 2) and loop at 62.8 rad/s, the observer with the true
     # parameters, k = 1e-3 1/s and a wrong start z_hat(0) = 5e-6 rad (about 0.6 Fc/sigma0).
