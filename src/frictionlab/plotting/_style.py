@@ -53,10 +53,12 @@ MODE_STYLE: dict[str, tuple[str, str, float]] = {
     "fixed": ("#D55E00", "fixed, misidentified", 0.7),
     "adaptive": ("#009E73", "adaptive observer", 1.2),
     "friedland-park": ("#CC79A7", "Friedland–Park", 1.1),
+    "none-stick": ("#E69F00", "no compensation, exact stick", 1.1),
+    "chatter-free": ("#56B4E9", "chatter-free compensation", 1.2),
 }
 
 #: Legend order of the modes, as in the paper's figures.
-MODE_ORDER = ("none", "fixed", "adaptive", "friedland-park")
+MODE_ORDER = ("none", "fixed", "adaptive", "friedland-park", "none-stick", "chatter-free")
 
 #: Colours of runs or methods told apart by index (several runs of one mode): Okabe–Ito.
 PALETTE = (

@@ -1,5 +1,5 @@
-"""Figures of the paper's reproduction (``frictionlab reproduce``): figures 2–5 and the
-Friedland–Park comparison.
+"""Figures of the paper's reproduction (``frictionlab reproduce``): figures 2–5, the
+Friedland–Park comparison and the drift of the estimate in the LuGre holds.
 
 The traces are recorded at 10 kHz; every line is drawn as its min/max envelope
 (:func:`frictionlab.plotting._style.envelope`), which keeps the chattering's extent
@@ -33,7 +33,7 @@ if TYPE_CHECKING:
     from frictionlab.analysis.design import ObserverDesign
     from frictionlab.sim.result import SimulationResult
 
-__all__ = ["plot_case", "plot_designs", "plot_friedland_park", "save_both"]
+__all__ = ["plot_case", "plot_designs", "plot_drift", "plot_friedland_park", "save_both"]
 
 
 def save_both(fig: Figure, stem: str | Path) -> list[Path]:
@@ -260,4 +260,78 @@ def plot_friedland_park(
         "Remark 2.6: adaptive observer (K = 72, L = 1296) against Friedland–Park (g = 36|w|)",
         fontsize=10,
     )
+    return fig
+
+
+def plot_drift(
+    cases: Sequence[str],
+    dwells: Sequence[ArrayLike],
+    drift_rates: Sequence[float],
+    traces: Sequence[tuple[ArrayLike, ArrayLike, ArrayLike]],
+    *,
+    K: float,
+    L: float,
+) -> Figure:
+    """The drift of â_c in the LuGre holds: dwell times against (13)'s decay-rate curve.
+
+    Left: the histogram of the dwell times of sgn(w) in the holds (log-spaced bins) of
+    each case, and on the right-hand axis the decay rate of the error system (13) under
+    periodic switching with that dwell time (``frictionlab stability``'s curve) with the
+    measured rate of the drift as a level. Right: â_c(t) as simulated and as (12)
+    predicts it with ``e_w = w`` (``â_c(t_0) − L·TV(θ)`` per hold).
+
+    Parameters
+    ----------
+    cases : sequence of str
+        Case names, one per entry of the other sequences.
+    dwells : sequence of array_like
+        Dwell times of each case, s (> 0).
+    drift_rates : sequence of float
+        Measured mean rate of the drift, ln(â_start/â_end)/T, of each case, 1/s.
+    traces : sequence of (t, measured, predicted)
+        Time (s), simulated and predicted â_c (rad/s², NaN where not predicted).
+    K, L : float
+        The observer's gains, 1/s and 1/s².
+    """
+    from frictionlab.analysis.decay.periodic import periodic_decay_rate
+    from frictionlab.plotting._style import PALETTE
+
+    fig = new_figure(10.0, 4.2)
+    ax_h, ax_a = fig.subplots(1, 2)
+    every = np.concatenate([np.asarray(d, dtype=float).ravel() for d in dwells])
+    every = every[every > 0]
+    lo = 10 ** np.floor(np.log10(every.min())) if every.size else 1e-4
+    hi = max(10 ** np.ceil(np.log10(every.max())) if every.size else 1.0, 10 * lo)
+    bins = np.geomspace(lo, hi, 60)
+    ax_r = ax_h.twinx()
+    tau = np.geomspace(lo, hi, 200)
+    ax_r.loglog(tau, periodic_decay_rate(K, L, tau), color="k", lw=1.2,
+                label=f"decay rate of (13), K = {K:g}, L = {L:g}")  # fmt: skip
+    for i, (case, d, rate) in enumerate(zip(cases, dwells, drift_rates, strict=True)):
+        colour = PALETTE[i % len(PALETTE)]
+        ax_h.hist(np.asarray(d, dtype=float), bins=bins, color=colour, alpha=0.45, label=case)
+        ax_r.axhline(rate, color=colour, ls="--", lw=1.0, label=f"drift rate of â_c, {case}")
+    ax_h.set_xscale("log")
+    ax_h.set_xlabel("dwell time of sgn(w) in the holds (s)")
+    ax_h.set_ylabel("count")
+    ax_r.set_ylabel("rate (1/s)")
+    ax_h.set_title("A: dwell times against the decay-rate curve", loc="left", fontsize=9)
+    handles = ax_h.get_legend_handles_labels()
+    extra = ax_r.get_legend_handles_labels()
+    ax_h.legend(handles[0] + extra[0], handles[1] + extra[1], fontsize=7, loc="upper left")
+    for i, (case, (t, measured, predicted)) in enumerate(zip(cases, traces, strict=True)):
+        colour = PALETTE[i % len(PALETTE)]
+        tm, am = envelope(t, measured)
+        ax_a.plot(tm, am, color=colour, lw=1.0, label=f"{case}, simulated")
+        # Decimated, NaN (outside the holds) kept so that the line breaks between holds.
+        ax_a.plot(np.asarray(t)[::50], np.asarray(predicted, dtype=float)[::50], color="k",
+                  ls=(0, (2, 2)), lw=0.8, zorder=3,
+                  label=f"{case}, â_c(t₀) − L·TV(θ)")  # fmt: skip
+    ax_a.set_xlabel("time t (s)")
+    ax_a.set_ylabel("â_c (rad/s²)")
+    ax_a.set_title("B: â_c simulated and predicted by (12) with e_w = w", loc="left", fontsize=9)
+    ax_a.legend(fontsize=7, loc="lower right")
+    for ax in (ax_h, ax_a):
+        ax.grid(True, lw=0.4, alpha=0.5)
+    fig.suptitle("The drift of â_c in the LuGre holds", fontsize=10)
     return fig

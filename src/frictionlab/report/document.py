@@ -187,7 +187,7 @@ def build_document(
     lugre = PAPER_LUGRE
     reference = rep.results[(CASES[0], "none")].scenario.reference
     half_period = 0.5 / reference.frequency
-    n_runs = len(rep.results) + len(rep.designs) + len(rep.refined)
+    n_runs = len(rep.results) + len(rep.designs) + len(rep.refined) + len(rep.extra)
     counts = {v: sum(c.verdict == v for c in claims) for v in {c.verdict for c in claims}}
     blocks: list[Block] = [
         Heading(
@@ -243,7 +243,13 @@ def build_document(
         Figure(
             "fig2",
             "Figure 2: Coulomb plant, PID at ωn = 62.8 rad/s: without compensation, fixed "
-            "compensation with F̂c = 0.299 N·m, adaptive observer K = 72, L = 1296.",
+            "compensation with F̂c = 0.299 N·m, adaptive observer K = 72, L = 1296"
+            + (
+                "; and without compensation on the plant with an exact stick phase"
+                if "stick" in rep.extra
+                else ""
+            )
+            + ".",
         ),
         *_claim_blocks(claims, "Figure 2"),
         Heading(2, "Figure 3 — observer designs (62)–(66) against simulation"),
@@ -264,9 +270,19 @@ def build_document(
         Figure(
             "fig4",
             "Figure 4: LuGre plant (Table 2), PID at ωn = 62.8 rad/s: without compensation, "
-            "fixed compensation by (77) with F̂c = 0.299, F̂s = 0.352, adaptive observer.",
+            "fixed compensation by (77) with F̂c = 0.299, F̂s = 0.352, adaptive observer"
+            + ("; and the chatter-free compensation" if "chatter-free" in rep.extra else "")
+            + ".",
         ),
         *_claim_blocks(claims, "Figure 4"),
+        Figure(
+            "fig_drift",
+            "The drift of â_c in the LuGre holds (adaptive observer, ωn = 62.8 and 220 rad/s). "
+            "A: dwell times of sgn(w) in the holds from the 10 kHz trace, against the decay "
+            "rate of (13) for periodic switching with that dwell time and the measured rate of "
+            "the drift. B: â_c simulated, and as (12) gives it if ŵ does not follow w "
+            "(â_c(t₀) − L·TV(θ) in each hold).",
+        ),
         Heading(2, "Figure 5 — LuGre plant, ωn = 220 rad/s"),
         Figure(
             "fig5",
@@ -300,7 +316,8 @@ def build_document(
         Bullets(
             [
                 "`report.md`, `report.html` — this report (the HTML embeds the figures).",
-                "`fig2`, `fig3`, `fig4`, `fig5`, `fig_friedland_park` — `.png` and `.svg`.",
+                "`fig2`, `fig3`, `fig4`, `fig5`, `fig_friedland_park`, `fig_drift` — `.png` and "
+                "`.svg`.",
                 "`metrics.json` — every case × mode: metrics, hold measures; the claims.",
                 "`design_table.csv`, `metrics.csv`, `pid_table.csv` — the tables, full precision.",
             ]

@@ -13,10 +13,26 @@ import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+import numpy as np
+
 from frictionlab.io.atomic import atomic_directory, write_text_atomic
-from frictionlab.plotting.report import plot_case, plot_designs, plot_friedland_park, save_both
-from frictionlab.report.claims import Claim, TraceMeasures, evaluate_claims, measure_traces
+from frictionlab.plotting.report import (
+    plot_case,
+    plot_designs,
+    plot_drift,
+    plot_friedland_park,
+    save_both,
+)
+from frictionlab.report.beyond import DRIFT_CASES, drift_measures, evaluate_beyond_claims
+from frictionlab.report.claims import (
+    TRANSIENT_SKIP,
+    Claim,
+    TraceMeasures,
+    evaluate_claims,
+    measure_traces,
+)
 from frictionlab.report.document import ReportTables, build_document, step_check_table
+from frictionlab.report.drift import HoldDrift, predicted_estimate
 from frictionlab.report.render import render_html, render_markdown
 from frictionlab.report.runs import CASES, Reproduction, ReproductionSettings, run_reproduction
 from frictionlab.report.tables import (
@@ -70,7 +86,35 @@ def _clean(value):
     return value
 
 
-def _metrics_json(rep: Reproduction, measures: TraceMeasures, claims: list[Claim]) -> dict:
+#: Extra runs drawn beside the paper's modes: key of ``Reproduction.extra`` -> (figure
+#: case, style mode of :data:`frictionlab.plotting._style.MODE_STYLE`).
+_EXTRA_IN_FIGURES = {
+    "stick": ("coulomb-62.8", "none-stick"),
+    "chatter-free": ("lugre-62.8", "chatter-free"),
+}
+
+
+def _drift_json(drifts: dict[str, HoldDrift]) -> dict:
+    return {
+        case: {
+            "windows_s": d.windows,
+            "a_c_hat_start": d.a_start,
+            "a_c_hat_end": d.a_end,
+            "fall_measured": d.fall_measured,
+            "fall_predicted_L_TV": d.fall_predicted,
+            "rate_measured_per_s": d.rate_measured,
+            "rate_predicted_per_s": d.rate_predicted,
+            "dwell_decay_rate_per_s": d.dwell_rate,
+            "dwell_count": int(d.dwells.size),
+            "dwell_median_s": float(np.median(d.dwells)) if d.dwells.size else None,
+        }
+        for case, d in drifts.items()
+    }
+
+
+def _metrics_json(
+    rep: Reproduction, measures: TraceMeasures, claims: list[Claim], drifts: dict[str, HoldDrift]
+) -> dict:
     cases: dict = {}
     for case in CASES:
         none_itae = rep.results[(case, "none")].metrics.itae
@@ -107,6 +151,15 @@ def _metrics_json(rep: Reproduction, measures: TraceMeasures, claims: list[Claim
             },
             "cases": cases,
             "half_step": refined,
+            "extra": {
+                k: {
+                    "scenario": r.scenario.name,
+                    "dt": r.scenario.settings.dt,
+                    **r.metrics.as_dict(),
+                }
+                for k, r in rep.extra.items()
+            },  # fmt: skip
+            "drift": _drift_json(drifts),
             "claims": [asdict(c) for c in claims],
         }
     )
@@ -129,10 +182,17 @@ def write_outputs(
     """
     folder = Path(folder)
     measures = measure_traces(rep)
-    claims = evaluate_claims(rep, measures)
+    drifts = drift_measures(rep)
+    claims = evaluate_claims(rep, measures) + evaluate_beyond_claims(rep, drifts)
     for case in CASES:
         results = [rep.results[(case, mode)] for mode in _FIG_MODES]
-        save_both(plot_case(results, _FIG_MODES, title=_TITLES[case]), folder / _FIGURES[case])
+        modes = list(_FIG_MODES)
+        for key, (c, mode) in _EXTRA_IN_FIGURES.items():
+            if c == case and key in rep.extra:
+                results.append(rep.extra[key])
+                modes.append(mode)
+        save_both(plot_case(results, modes, title=_TITLES[case]), folder / _FIGURES[case])
+    save_both(_drift_figure(rep, drifts), folder / "fig_drift")
     save_both(plot_designs(rep.designs), folder / "fig3")
     pairs = [(rep.results[(c, "adaptive")], rep.results[(c, "friedland-park")]) for c in CASES]
     save_both(plot_friedland_park(CASES, pairs), folder / "fig_friedland_park")
@@ -146,7 +206,7 @@ def write_outputs(
     write_csv(tables.design, folder / "design_table.csv")
     write_csv(tables.metrics, folder / "metrics.csv")
     write_csv(tables.pid, folder / "pid_table.csv")
-    payload = _metrics_json(rep, measures, claims)
+    payload = _metrics_json(rep, measures, claims, drifts)
     write_text_atomic(
         folder / "metrics.json", json.dumps(payload, indent=2, allow_nan=False) + "\n"
     )
@@ -156,6 +216,20 @@ def write_outputs(
     title = "frictionlab: reproduction of the friction-observer paper, section 4"
     write_text_atomic(folder / "report.html", render_html(blocks, folder, title=title))
     return claims
+
+
+def _drift_figure(rep: Reproduction, drifts: dict[str, HoldDrift]):
+    """The drift figure of the LuGre adaptive runs (:func:`plot_drift`)."""
+    runs = [rep.results[(c, "adaptive")] for c in DRIFT_CASES]
+    any_drift = drifts[DRIFT_CASES[0]]
+    return plot_drift(
+        DRIFT_CASES,
+        [drifts[c].dwells for c in DRIFT_CASES],
+        [float(np.nanmean(drifts[c].rate_measured)) for c in DRIFT_CASES],
+        [(r.t, r["a_c_hat"], predicted_estimate(r, skip=TRANSIENT_SKIP)) for r in runs],
+        K=any_drift.K,
+        L=any_drift.L,
+    )
 
 
 def reproduce(

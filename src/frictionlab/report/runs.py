@@ -9,6 +9,11 @@
 * A step-size check: the two runs whose hold behaviour is most sensitive to the step
   (the Coulomb plant without compensation, the LuGre plant with the adaptive observer)
   again at ``dt / 2``.
+* Beyond the paper (:data:`EXTRA_RUNS`, in ``Reproduction.extra``): one long hold of the
+  LuGre plant with the adaptive observer (where the estimate's drift ends); the Coulomb
+  plant with an exact stick phase (``coulomb-stick``) without compensation at ``dt``
+  and ``dt / 2``; the chatter-free compensation (:data:`CHATTER_FREE_KINDS`) on the
+  LuGre plant at ωn = 62.8 rad/s. The last two only where their block is registered.
 """
 
 from __future__ import annotations
@@ -19,20 +24,28 @@ from dataclasses import dataclass, field
 
 from frictionlab.analysis.design import ObserverDesign, design_from_damping
 from frictionlab.errors import ParameterError
-from frictionlab.observers.compensators import AdaptiveObserver
+from frictionlab.friction.models import FRICTION_MODELS
+from frictionlab.observers.compensators import COMPENSATORS, AdaptiveObserver
 from frictionlab.sim.batch import run_batch
-from frictionlab.sim.paper import paper_scenario
+from frictionlab.sim.paper import PAPER_ADAPTIVE, PAPER_COULOMB, paper_scenario
+from frictionlab.sim.reference import Step
 from frictionlab.sim.result import SimulationResult
 from frictionlab.sim.scenario import Scenario
 
 __all__ = [
     "CASES",
+    "CHATTER_FREE_KINDS",
+    "EXTRA_RUNS",
     "FIG3_DESIGNS",
+    "LONG_HOLD",
     "MODES",
     "QUICK_DT",
     "REFINED_RUNS",
+    "STICK_MODEL",
     "Reproduction",
     "ReproductionSettings",
+    "chatter_free_kind",
+    "extra_scenarios",
     "plan_runs",
     "run_reproduction",
 ]
@@ -55,6 +68,22 @@ FIG3_DESIGNS: tuple[tuple[float, float], ...] = (
 
 #: Runs repeated at half the step, for the step-size check.
 REFINED_RUNS = (("coulomb-62.8", "none"), ("lugre-62.8", "adaptive"))
+
+#: Length of the long-hold run, s: one step of the paper's amplitude held this long (the
+#: estimate's drift in a LuGre hold ends there, at â_c ≈ 0, within about 15 s).
+LONG_HOLD = 15.0
+
+#: Trace rate of the long-hold run, Hz (only its estimate is used).
+LONG_HOLD_RATE = 1000.0
+
+#: The exact-stick Coulomb model's ``model =`` name.
+STICK_MODEL = "coulomb-stick"
+
+#: ``kind =`` names of the chatter-free form of the paper's compensation, first found wins.
+CHATTER_FREE_KINDS = ("adaptive-smooth",)
+
+#: Keys of ``Reproduction.extra`` (those whose block is not registered are left out).
+EXTRA_RUNS = ("long-hold", "stick", "stick-half-dt", "chatter-free")
 
 #: Step of ``--quick``, s. The LuGre plant at ωn = 220 rad/s diverges with RK4 at
 #: 1e-5 s (the bristle state's rate σ0|w|/h(w) reaches ~3e5 1/s at the reversals).
@@ -115,6 +144,8 @@ class Reproduction:
         ``(case, mode) -> SimulationResult`` at ``dt / 2`` (:data:`REFINED_RUNS`).
     simulation_seconds : float
         Wall time of all simulations, s.
+    extra : dict
+        ``key -> SimulationResult`` for the keys of :data:`EXTRA_RUNS` that ran.
     """
 
     settings: ReproductionSettings
@@ -122,6 +153,7 @@ class Reproduction:
     designs: list[tuple[ObserverDesign, SimulationResult]]
     refined: dict[tuple[str, str], SimulationResult]
     simulation_seconds: float = field(default=0.0)
+    extra: dict[str, SimulationResult] = field(default_factory=dict)
 
 
 def design_scenario(design: ObserverDesign, settings: ReproductionSettings) -> Scenario:
@@ -135,10 +167,53 @@ def design_scenario(design: ObserverDesign, settings: ReproductionSettings) -> S
     ).with_settings(dt=settings.dt, t_end=settings.design_horizon, output_rate=settings.output_rate)
 
 
+def chatter_free_kind() -> str | None:
+    """The first of :data:`CHATTER_FREE_KINDS` that is a registered compensator, or None."""
+    return next((k for k in CHATTER_FREE_KINDS if k in COMPENSATORS), None)
+
+
+def extra_scenarios(settings: ReproductionSettings) -> dict[str, Scenario]:
+    """The runs beyond the paper (:data:`EXTRA_RUNS`) whose blocks are registered.
+
+    * ``long-hold``: LuGre plant, ωn = 62.8 rad/s, adaptive observer, one step of the
+      paper's amplitude held :data:`LONG_HOLD` s;
+    * ``stick``, ``stick-half-dt``: the Coulomb plant of figure 2 with an exact stick
+      phase (``Fc = Fs = 0.285`` N·m, the paper's Coulomb level as breakaway, no viscous
+      term), no compensation, at ``dt`` and ``dt / 2``;
+    * ``chatter-free``: the LuGre plant at ωn = 62.8 rad/s with the chatter-free
+      compensation, gains K = 72, L = 1296 and its other parameters at their defaults.
+
+    References
+    ----------
+    Issue 8, item 6; paper section 4 and Table 2.
+    """
+    runs: dict[str, Scenario] = {}
+    base = paper_scenario("lugre-62.8", "adaptive")
+    amplitude = base.reference.amplitude
+    runs["long-hold"] = base.model_copy(
+        update={"reference": Step(amplitude=amplitude), "name": f"{base.name}-long-hold"}
+    ).with_settings(dt=settings.dt, t_end=LONG_HOLD, output_rate=LONG_HOLD_RATE)
+    if STICK_MODEL in FRICTION_MODELS:
+        stick = FRICTION_MODELS.get(STICK_MODEL)(Fc=PAPER_COULOMB.Fc, Fs=PAPER_COULOMB.Fc, Fv=0.0)
+        none = paper_scenario("coulomb-62.8", "none")
+        for key, dt in (("stick", settings.dt), ("stick-half-dt", settings.dt / 2)):
+            runs[key] = none.model_copy(
+                update={"friction": stick, "name": f"coulomb-stick-62.8-none-{key}"}
+            ).with_settings(dt=dt, t_end=settings.t_end, output_rate=settings.output_rate)
+    kind = chatter_free_kind()
+    if kind is not None:
+        comp = COMPENSATORS.get(kind)(K=PAPER_ADAPTIVE.K, L=PAPER_ADAPTIVE.L)
+        runs["chatter-free"] = base.model_copy(
+            update={"compensator": comp, "name": f"lugre-62.8-{kind}"}
+        ).with_settings(dt=settings.dt, t_end=settings.t_end, output_rate=settings.output_rate)
+    return runs
+
+
 def plan_runs(settings: ReproductionSettings) -> tuple[list[str], list[Scenario]]:
     """Keys and scenarios of every run, in a fixed order (see the module docstring).
 
-    Keys: ``"main/<case>/<mode>"``, ``"design/<i>"``, ``"refined/<case>/<mode>"``.
+    Keys: ``"main/<case>/<mode>"``, ``"design/<i>"``, ``"refined/<case>/<mode>"``,
+    ``"extra/<key>"``.
     """
     keys: list[str] = []
     scenarios: list[Scenario] = []
@@ -161,6 +236,9 @@ def plan_runs(settings: ReproductionSettings) -> tuple[list[str], list[Scenario]
                 dt=settings.dt / 2, t_end=settings.t_end, output_rate=settings.output_rate
             )
         )
+    for key, scenario in extra_scenarios(settings).items():
+        keys.append(f"extra/{key}")
+        scenarios.append(scenario)
     return keys, scenarios
 
 
@@ -180,10 +258,12 @@ def run_reproduction(settings: ReproductionSettings, *, progress: bool = True) -
         for i, (zeta, wn) in enumerate(FIG3_DESIGNS)
     ]
     refined = {(c, m): by_key[f"refined/{c}/{m}"] for c, m in REFINED_RUNS}
+    extra = {k: by_key[f"extra/{k}"] for k in EXTRA_RUNS if f"extra/{k}" in by_key}
     return Reproduction(
         settings=settings,
         results=results,
         designs=designs,
         refined=refined,
         simulation_seconds=seconds,
+        extra=extra,
     )

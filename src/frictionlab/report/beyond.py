@@ -1,0 +1,357 @@
+"""Claims beyond the paper's text, on figures 2 and 4, each checked by a computation.
+
+* ``lugre-estimate-drift`` (figure 4): what the figures show but no text does — â_c
+  falls in every LuGre hold from Fc/J — explained by :mod:`frictionlab.report.drift`
+  and checked three ways: where it goes (the long hold), how much it falls (``L·TV(θ)``
+  per hold), and that the error system's own decay at the hold's dwell times is too slow
+  to be the cause.
+* ``coulomb-stick-step`` (figure 2): the Coulomb plant with an exact stick phase
+  beside the paper's pure ``sgn`` model; its uncompensated error no longer depends on
+  the step.
+* ``chatter-free`` (figure 4): the chatter-free form of the compensation beside the
+  paper's: the hold peak-to-peak of ``u`` and the ITAE.
+
+The thresholds are one table, :data:`BEYOND_THRESHOLDS`, like
+:data:`frictionlab.report.claims.THRESHOLDS`. A claim whose runs are not in the
+reproduction (its block is not registered) is left out, never decided on nothing; a
+run that is there but unusable raises ``ParameterError``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from types import MappingProxyType
+
+import numpy as np
+
+from frictionlab.errors import ParameterError
+from frictionlab.report.claims import (
+    NOT_SUPPORTED,
+    PARTLY,
+    STEADY_SKIP,
+    SUPPORTED,
+    TRANSIENT_SKIP,
+    Claim,
+)
+from frictionlab.report.drift import HoldDrift, dwell_decay_rate, hold_drift
+from frictionlab.report.runs import Reproduction
+from frictionlab.report.traces import hold_windows
+from frictionlab.sim.result import SimulationResult
+
+__all__ = [
+    "BEYOND_THRESHOLDS",
+    "DRIFT_CASES",
+    "drift_measures",
+    "evaluate_beyond_claims",
+    "hold_peak_to_peak",
+]
+
+#: The LuGre cases whose adaptive runs the drift claim measures.
+DRIFT_CASES = ("lugre-62.8", "lugre-220")
+
+#: Thresholds of the claims beyond the paper (named as in ``THRESHOLDS``).
+BEYOND_THRESHOLDS: Mapping[str, Mapping[str, float]] = MappingProxyType(
+    {
+        # |final â_c| / (Fc/J) after the long hold; max |L·TV(θ) − fall| / fall per hold;
+        # decay rate of (13) at the dwell times / measured rate of the drift.
+        "lugre-estimate-drift": {
+            "target_fraction": 0.01,
+            "prediction_error": 0.05,
+            "theory_fraction": 0.5,
+        },
+        # |RMS e at dt/2 / RMS e at dt − 1|, exact-stick Coulomb plant, no compensation.
+        "coulomb-stick-step": {"dt_change": 0.02},
+        # Hold peak-to-peak of u, paper form / chatter-free, in every hold; |ITAE ratio − 1|.
+        "chatter-free": {"peak_ratio": 10.0, "itae_change": 0.1},
+    }
+)
+
+
+def _thresholds(claim: str, overrides: Mapping[str, float] | None) -> dict[str, float]:
+    values = dict(BEYOND_THRESHOLDS[claim])
+    unknown = set(overrides or {}) - set(values)
+    if unknown:
+        raise ParameterError(
+            f"claim {claim!r} has no threshold {sorted(unknown)}; it has {sorted(values)}"
+        )
+    values.update(overrides or {})
+    return values
+
+
+def _finite(claim: str, what: str, value: float | None, *, positive: bool = False) -> float:
+    if value is None or not math.isfinite(value) or (positive and not value > 0):
+        raise ParameterError(f"claim {claim!r} cannot be decided: {what} is {value!r}")
+    return float(value)
+
+
+def _verdict(passed: list[bool]) -> str:
+    """All checks passed: supported; all but one: partly; else not supported."""
+    n = sum(passed)
+    return SUPPORTED if n == len(passed) else PARTLY if n == len(passed) - 1 else NOT_SUPPORTED
+
+
+def drift_measures(rep: Reproduction) -> dict[str, HoldDrift]:
+    """:func:`frictionlab.report.drift.hold_drift` of the adaptive run of each :data:`DRIFT_CASES`.
+
+    Parameters
+    ----------
+    rep : Reproduction
+        The runs.
+
+    References
+    ----------
+    Paper eqs. (12)–(14); :mod:`frictionlab.report.drift`.
+    """
+    return {c: hold_drift(rep.results[(c, "adaptive")], skip=TRANSIENT_SKIP) for c in DRIFT_CASES}
+
+
+def hold_peak_to_peak(result: SimulationResult, name: str, *, skip: float) -> list[float]:
+    """``max − min`` of the series ``name`` in each hold window of ``result``, its unit.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        A run with a piecewise-constant reference.
+    name : str
+        A series of the trace (``"u"``, ``"e"``, ...).
+    skip : float
+        Time after each jump left out, s.
+
+    Raises
+    ------
+    ParameterError
+        No hold window, or a window without samples.
+    """
+    t = np.asarray(result.t)
+    x = np.asarray(result[name])
+    out = []
+    for start, end in hold_windows(t, result["r"], skip=skip):
+        xi = x[(t >= start) & (t < end)]
+        if xi.size == 0:
+            raise ParameterError(f"the hold window [{start:g}, {end:g}) s has no samples")
+        out.append(float(xi.max() - xi.min()))
+    if not out:
+        raise ParameterError(f"{result.scenario.name!r} has no hold window")
+    return out
+
+
+def _drift(rep: Reproduction, drifts: Mapping[str, HoldDrift], thresholds=None) -> Claim | None:
+    name = "lugre-estimate-drift"
+    t = _thresholds(name, thresholds)
+    long = rep.extra.get("long-hold")
+    if long is None:
+        return None
+    target = _finite(name, "Fc/J of the long hold", long.coulomb_target, positive=True)
+    final = _finite(name, "â_c at the end of the long hold", float(long["a_c_hat"][-1]))
+    fraction = abs(final) / target
+    errors, theory, measured, parts = {}, {}, {}, []
+    for case, d in drifts.items():
+        if not d.windows:
+            raise ParameterError(f"claim {name!r} cannot be decided: {case} has no hold")
+        errors[case] = _finite(name, f"{case} drift prediction error", d.worst_prediction_error)
+        rates = [_finite(name, f"{case} drift rate", r, positive=True) for r in d.rate_measured]
+        measured[case] = float(np.mean(rates))
+        if d.dwells.size == 0:
+            raise ParameterError(f"claim {name!r} cannot be decided: {case} has no reversals")
+        theory[case] = dwell_decay_rate(d.dwells, d.K, d.L)
+        p10, p50, p90 = (float(x) * 1e3 for x in np.percentile(d.dwells, [10, 50, 90]))
+        parts.append(
+            f"{case}: â_c falls from {min(d.a_start):.4g}–{max(d.a_start):.4g} to "
+            f"{min(d.a_end):.4g}–{max(d.a_end):.4g} rad/s² per hold (rate "
+            f"{min(rates):.3g}–{max(rates):.3g} 1/s, mean {measured[case]:.3g}); L·TV(θ) "
+            f"predicts falls of {min(d.fall_predicted):.4g}–{max(d.fall_predicted):.4g} "
+            f"against {min(d.fall_measured):.4g}–{max(d.fall_measured):.4g} measured (worst "
+            f"{errors[case] * 100:.2g} % off), and a rate L<|w|>/â_c of "
+            f"{min(d.rate_predicted):.3g}–{max(d.rate_predicted):.3g} 1/s; "
+            f"{d.dwells.size} dwell times of sgn(w), median {p50:.3g} ms (10–90 %: "
+            f"{p10:.3g}–{p90:.3g} ms), at which (13) decays at {theory[case]:.3g} 1/s "
+            f"({theory[case] / measured[case] * 100:.2g} % of the drift's rate)"
+        )
+    checks = [
+        fraction <= t["target_fraction"],
+        max(errors.values()) <= t["prediction_error"],
+        all(theory[c] <= t["theory_fraction"] * measured[c] for c in drifts),
+    ]
+    evidence = (
+        f"After a single {long.scenario.settings.t_end:g} s hold â_c ends at {final:.3g} "
+        f"rad/s² ({fraction * 100:.2g} % of Fc/J = {target:.4g}). "
+        + "; ".join(parts)
+        + ". So (12) is not converging to Fc/J in the holds: at rest on its bristles the "
+        "LuGre plant has no friction that switches with sgn(w), the relay J â_c sgn(w) only "
+        "shakes it, the observer (2) cannot follow the shaking (e_w ≈ w), and (12) lowers "
+        "â_c by L per radian travelled, towards 0; the 'about 340 rad/s²' of figure 4 is "
+        "where a 5 s hold ends, and the next slide brings â_c back to Fc/J."
+    )
+    return Claim(
+        key=name,
+        figure="Figure 4",
+        paper=(
+            "Not in the paper's text: in every LuGre hold of figures 4 and 5 the estimate â_c "
+            "falls from Fc/J instead of staying there. What is (12) converging to, and why "
+            "at that rate?"
+        ),
+        criterion=(
+            "Explained when three computations agree: (1) target — after one "
+            f"{long.scenario.settings.t_end:g} s hold (LuGre, ωn = 62.8 rad/s) |â_c| ≤ "
+            f"{t['target_fraction'] * 100:g} % of Fc/J; (2) mechanism — in every hold from "
+            f"{TRANSIENT_SKIP:g} s after the jump (both LuGre cases) the fall of â_c is "
+            f"L·TV(θ), the distance travelled times L, within {t['prediction_error'] * 100:g} "
+            "%; (3) not the observer's convergence — the decay rate of (13) at the recorded "
+            "dwell times of sgn(w) (`frictionlab stability`'s curve, time-weighted) is below "
+            f"{_fraction(t['theory_fraction'])} the measured rate ln(â_start/â_end)/T. All "
+            "three: supported; two: partly supported."
+        ),
+        verdict=_verdict(checks),
+        evidence=evidence,
+        numbers={
+            "long_hold_final_a_c_hat": final,
+            "long_hold_fraction_of_target": fraction,
+            **{f"prediction_error_{c}": v for c, v in errors.items()},
+            **{f"drift_rate_{c}": v for c, v in measured.items()},
+            **{f"dwell_decay_rate_{c}": v for c, v in theory.items()},
+        },
+    )
+
+
+def _fraction(x: float) -> str:
+    return "half of" if x == 0.5 else f"{x:g} ×"
+
+
+def _stick(rep: Reproduction, thresholds=None) -> Claim | None:
+    name = "coulomb-stick-step"
+    t = _thresholds(name, thresholds)
+    coarse, fine = rep.extra.get("stick"), rep.extra.get("stick-half-dt")
+    if coarse is None or fine is None:
+        return None
+    rms = _finite(name, "RMS e, stick, dt", coarse.metrics.rms_error, positive=True)
+    rms_half = _finite(name, "RMS e, stick, dt/2", fine.metrics.rms_error, positive=True)
+    change = rms_half / rms - 1.0
+    key = ("coulomb-62.8", "none")
+    text = (
+        f"Exact stick: RMS e {rms * 1e3:.4g} mrad at dt = {coarse.scenario.settings.dt:g} s, "
+        f"{rms_half * 1e3:.4g} mrad at dt/2 ({change * 100:+.2g} %); ITAE "
+        f"{coarse.metrics.itae:.4g} and {fine.metrics.itae:.4g} rad·s²."
+    )
+    numbers: dict = {"rms_stick": rms, "rms_stick_half_dt": rms_half, "change_stick": change}
+    if key in rep.refined:
+        p, p_half = rep.results[key].metrics.rms_error, rep.refined[key].metrics.rms_error
+        pure = _finite(name, "RMS e, pure sgn, dt", p, positive=True)
+        pure_change = _finite(name, "RMS e, pure sgn, dt/2", p_half) / pure - 1.0
+        numbers.update({"rms_sgn": pure, "rms_sgn_half_dt": p_half, "change_sgn": pure_change})
+        text += (
+            f" The paper's pure sgn model: {pure * 1e3:.4g} and {p_half * 1e3:.4g} mrad "
+            f"({pure_change * 100:+.2g} %)."
+        )
+    return Claim(
+        key=name,
+        figure="Figure 2",
+        paper=(
+            "Beyond the paper: the Coulomb plant of figure 2 with an exact stick phase "
+            "(velocity held at 0 while |u| ≤ Fc, breakaway and stopping located as events) "
+            "instead of F = Fc sgn(w) with sgn(0) = 0, whose uncompensated hold error depends "
+            "on the step."
+        ),
+        criterion=(
+            "No compensation, exact stick (Fc = Fs = 0.285 N·m, Fv = 0): the RMS error "
+            f"changes by at most {t['dt_change'] * 100:g} % between dt and dt/2."
+        ),
+        verdict=SUPPORTED if abs(change) <= t["dt_change"] else NOT_SUPPORTED,
+        evidence=text,
+        numbers=numbers,
+    )
+
+
+def _chatter_free(rep: Reproduction, thresholds=None) -> Claim | None:
+    name = "chatter-free"
+    t = _thresholds(name, thresholds)
+    free = rep.extra.get("chatter-free")
+    if free is None:
+        return None
+    paper = rep.results[("lugre-62.8", "adaptive")]
+    pp_paper = hold_peak_to_peak(paper, "u", skip=STEADY_SKIP)
+    pp_free = hold_peak_to_peak(free, "u", skip=STEADY_SKIP)
+    if len(pp_paper) != len(pp_free):
+        raise ParameterError(f"claim {name!r}: the two runs have different hold windows")
+    ratios = [a / b if b > 0 else math.inf for a, b in zip(pp_paper, pp_free, strict=True)]
+    itae = _finite(name, "ITAE, paper form", paper.metrics.itae, positive=True)
+    itae_free = _finite(name, "ITAE, chatter-free", free.metrics.itae, positive=True)
+    change = itae_free / itae - 1.0
+    quieter = min(ratios) >= t["peak_ratio"]
+    as_good = abs(change) <= t["itae_change"]
+    kind = free.scenario.compensator.kind
+    return Claim(
+        key=name,
+        figure="Figure 4",
+        paper=(
+            "Beyond the paper: a chatter-free form of the compensation (`" + kind + "`) keeps "
+            "the paper's tracking without the relay's oscillation in the LuGre holds."
+        ),
+        criterion=(
+            f"LuGre plant, ωn = 62.8 rad/s, every hold from {STEADY_SKIP:g} s after the jump: "
+            f"peak-to-peak of u at least {t['peak_ratio']:g} × smaller than with the paper's "
+            f"form, and ITAE within {t['itae_change'] * 100:g} % of the paper form's. Both: "
+            "supported; one: partly supported."
+        ),
+        verdict=SUPPORTED
+        if quieter and as_good
+        else PARTLY
+        if quieter or as_good
+        else (NOT_SUPPORTED),
+        evidence=(
+            f"Hold peak-to-peak of u: {min(pp_paper):.3g}–{max(pp_paper):.3g} N·m (paper "
+            f"form) against {min(pp_free):.3g}–{max(pp_free):.3g} N·m (×{min(ratios):.3g} to "
+            f"×{max(ratios):.3g} smaller); ITAE {itae_free:.4g} against {itae:.4g} rad·s² "
+            f"({change * 100:+.2g} %); final â_c {free.metrics.final_a_c_hat:.4g} against "
+            f"{paper.metrics.final_a_c_hat:.4g} rad/s²."
+        ),
+        numbers={
+            "u_peak_to_peak_paper": pp_paper,
+            "u_peak_to_peak_chatter_free": pp_free,
+            "itae_paper": itae,
+            "itae_chatter_free": itae_free,
+        },
+    )
+
+
+def evaluate_beyond_claims(
+    rep: Reproduction,
+    drifts: Mapping[str, HoldDrift] | None = None,
+    *,
+    thresholds: Mapping[str, Mapping[str, float]] | None = None,
+) -> list[Claim]:
+    """The claims beyond the paper whose runs are in ``rep``, in figure order.
+
+    Parameters
+    ----------
+    rep : Reproduction
+        The runs (``rep.extra`` holds those of :data:`frictionlab.report.runs.EXTRA_RUNS`).
+    drifts : mapping, optional
+        :func:`drift_measures` of ``rep`` (computed when not given).
+    thresholds : mapping, optional
+        ``{claim key: {threshold name: value}}`` replacing entries of
+        :data:`BEYOND_THRESHOLDS`.
+
+    Returns
+    -------
+    list of Claim
+        ``coulomb-stick-step``, ``lugre-estimate-drift``, ``chatter-free``, each only when
+        its runs are there.
+
+    References
+    ----------
+    Issue 8, item 6; ``docs/reproduction.md``.
+    """
+    given = dict(thresholds or {})
+    unknown = set(given) - set(BEYOND_THRESHOLDS)
+    if unknown:
+        raise ParameterError(
+            f"no claim {sorted(unknown)}; the claims are {list(BEYOND_THRESHOLDS)}"
+        )
+    d = drifts if drifts is not None else drift_measures(rep)
+    claims = [
+        _stick(rep, given.get("coulomb-stick-step")),
+        _drift(rep, d, given.get("lugre-estimate-drift")),
+        _chatter_free(rep, given.get("chatter-free")),
+    ]
+    return [c for c in claims if c is not None]
