@@ -15,10 +15,11 @@ import pytest
 from typer.testing import CliRunner
 
 from frictionlab.cli import app
+from frictionlab.friction.models import FRICTION_MODELS
 from frictionlab.io.atomic import OUTPUT_MARKER
 from frictionlab.report import reproduce
 from frictionlab.report.claims import NOT_SUPPORTED, PARTLY, SUPPORTED
-from frictionlab.report.runs import CASES, FIG3_DESIGNS, MODES
+from frictionlab.report.runs import CASES, FIG3_DESIGNS, MODES, STICK_MODEL, chatter_free_kind
 from frictionlab.sim.batch import BatchError
 
 # The package re-exports the function ``reproduce``, which hides the module's name.
@@ -44,9 +45,18 @@ def test_quick_pass_uses_its_step_and_says_so(quick):
     assert "dt = 5e-06 s" in (summary.out / "report.md").read_text()
 
 
+#: The claims beyond the paper that this installation can decide: the drift always, the
+#: exact-stick and chatter-free ones where their blocks are registered.
+BEYOND = ["lugre-estimate-drift"]
+if STICK_MODEL in FRICTION_MODELS:
+    BEYOND.insert(0, "coulomb-stick-step")
+if chatter_free_kind() is not None:
+    BEYOND.append("chatter-free")
+
+
 def test_every_claim_has_a_verdict_and_numbers(quick):
     summary, _ = quick
-    assert len(summary.claims) == 11
+    assert len(summary.claims) == 11 + len(BEYOND)
     for c in summary.claims:
         assert c.verdict in (SUPPORTED, PARTLY, NOT_SUPPORTED)
         assert re.search(r"\d", c.evidence), c.key
@@ -71,9 +81,27 @@ MEASURED_VERDICTS = {
 
 def test_quick_pass_gives_the_measured_verdicts(quick):
     summary, data = quick
-    assert {c.key: c.verdict for c in summary.claims} == MEASURED_VERDICTS
-    assert [c.key for c in summary.claims] == list(MEASURED_VERDICTS)
-    assert {c["key"]: c["verdict"] for c in data["claims"]} == MEASURED_VERDICTS
+    paper = summary.claims[: len(MEASURED_VERDICTS)]
+    assert {c.key: c.verdict for c in paper} == MEASURED_VERDICTS
+    assert [c.key for c in paper] == list(MEASURED_VERDICTS)
+    assert {c["key"]: c["verdict"] for c in data["claims"][:11]} == MEASURED_VERDICTS
+    # The paper's claims first, then those beyond it, in figure order.
+    assert [c.key for c in summary.claims[len(MEASURED_VERDICTS) :]] == BEYOND
+
+
+def test_drift_of_the_estimate_is_explained_by_the_computations(quick):
+    summary, data = quick
+    drift = claim(summary, "lugre-estimate-drift")
+    # The full run at dt = 1e-6 s: supported; long hold ends at 0.68 rad/s² (0.09 % of
+    # Fc/J), L·TV(θ) within 1.1 % (62.8) and 2.5 % (220) of each hold's fall, (13) decays
+    # at 0.031 1/s (62.8) and 0.002 1/s (220) against drift rates 0.16 and 0.21 1/s.
+    assert drift.verdict == SUPPORTED
+    n = drift.numbers
+    assert n["long_hold_fraction_of_target"] < 0.01
+    assert n["prediction_error_lugre-62.8"] < 0.05 and n["prediction_error_lugre-220"] < 0.05
+    assert 0.1 < n["drift_rate_lugre-62.8"] < 0.3  # "roughly 0.16 /s" (issue 8)
+    assert n["dwell_decay_rate_lugre-62.8"] < 0.5 * n["drift_rate_lugre-62.8"]
+    assert len(data["drift"]["lugre-62.8"]["a_c_hat_end"]) == 4  # four holds in 20 s
 
 
 def test_adaptive_observer_tracks_best_by_a_wide_margin(quick):
@@ -152,18 +180,19 @@ def test_metrics_json_covers_every_case_and_mode(quick):
         assert set(data["cases"][case]) == set(MODES)
         for values in data["cases"][case].values():
             assert math.isfinite(values["itae"]) and values["itae"] > 0
-    assert len(data["claims"]) == 11
+    assert len(data["claims"]) == 11 + len(BEYOND)
+    assert "long-hold" in data["extra"]
 
 
 def test_report_renders_self_contained_with_figures_and_tables(quick):
     summary, _ = quick
     out = summary.out
-    for stem in ("fig2", "fig3", "fig4", "fig5", "fig_friedland_park"):
+    for stem in ("fig2", "fig3", "fig4", "fig5", "fig_friedland_park", "fig_drift"):
         assert (out / f"{stem}.png").stat().st_size > 10_000
         assert (out / f"{stem}.svg").read_text().lstrip().startswith("<?xml")
     page = (out / "report.html").read_text()
     assert not re.search(r'(src|href)\s*=\s*["\']?https?:', page)
-    assert page.count("data:image/png;base64,") == 5
+    assert page.count("data:image/png;base64,") == 6
     assert page.count("<table>") >= 6
     md = (out / "report.md").read_text()
     for word in ("Figure 2", "Figure 3", "Figure 4", "Figure 5", "Friedland–Park", "226.19"):

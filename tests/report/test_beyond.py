@@ -1,0 +1,196 @@
+"""The claims beyond the paper (frictionlab.report.beyond): every verdict branch.
+
+The fakes hold just what each claim reads; every number is made up for the branch under
+test, and the comment by each says which side of its threshold
+(:data:`frictionlab.report.beyond.BEYOND_THRESHOLDS`) it is on.
+"""
+
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from frictionlab.errors import ParameterError
+from frictionlab.report import beyond
+from frictionlab.report.claims import NOT_SUPPORTED, PARTLY, SUPPORTED
+from frictionlab.report.drift import HoldDrift
+
+TARGET = 737.9  # Fc/J of Table 2, rad/s² (0.285 / 3.8623e-4)
+
+
+class Run:
+    """A run: trace series by name, metrics, the scenario's name, step and compensator."""
+
+    def __init__(self, series=None, t_end=15.0, dt=1e-6, kind="adaptive", **metrics):
+        self._series = series or {}
+        self.t = self._series.get("t")
+        self.coulomb_target = TARGET
+        self.metrics = SimpleNamespace(**{"itae": 1.0, "rms_error": 1e-3, "final_a_c_hat": 300.0,
+                                          **metrics})  # fmt: skip
+        self.scenario = SimpleNamespace(
+            name="fake",
+            settings=SimpleNamespace(t_end=t_end, dt=dt),
+            compensator=SimpleNamespace(kind=kind),
+        )
+
+    def __getitem__(self, name):
+        return self._series[name]
+
+
+def long_hold(final):
+    """The long-hold run, ending with â_c = ``final``."""
+    return Run({"a_c_hat": np.array([700.0, final])})
+
+
+def drift(fall_measured=390.0, fall_predicted=393.0, rate=0.16, dwell_rate=0.03):
+    """One case's HoldDrift with four identical holds."""
+    n = 4
+    return HoldDrift(
+        windows=[(0.3 + 5 * k, 5.0 + 5 * k) for k in range(n)],
+        a_start=[736.0] * n,
+        a_end=[736.0 - fall_measured] * n,
+        fall_measured=[fall_measured] * n,
+        fall_predicted=[fall_predicted] * n,
+        rate_measured=[rate] * n,
+        rate_predicted=[rate] * n,
+        dwell_rate=[dwell_rate] * n,
+        # 0.625 ms, the median dwell time of the paper's LuGre holds (any > 0 will do).
+        dwells=np.full(100, dwell_rate_to_dwell(dwell_rate)),
+        K=72.0,
+        L=1296.0,
+    )
+
+
+def dwell_rate_to_dwell(rate):
+    """The dwell time whose periodic rate of (13) is ``rate``: rate ≈ K L τ²/12 (short τ)."""
+    return float(np.sqrt(rate * 12 / (72.0 * 1296.0)))
+
+
+def rep(**extra):
+    return SimpleNamespace(results={}, refined={}, extra=extra)
+
+
+# --- lugre-estimate-drift ----------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("final", "predicted", "dwell_rate", "verdict"),
+    [
+        (0.7, 393.0, 0.03, SUPPORTED),  # 0.09 % ≤ 1 %; 0.8 % ≤ 5 %; 0.03 ≤ 0.5·0.16
+        (20.0, 393.0, 0.03, PARTLY),  # 2.7 % of Fc/J > 1 %: the target is not 0
+        (0.7, 450.0, 0.03, PARTLY),  # L·TV 15 % off the fall > 5 %
+        (0.7, 393.0, 0.1, PARTLY),  # (13) decays at 0.1 > 0.08: could be its convergence
+        (20.0, 450.0, 0.1, NOT_SUPPORTED),  # all three fail
+    ],
+)
+def test_drift_verdicts(final, predicted, dwell_rate, verdict):
+    drifts = {
+        c: drift(fall_predicted=predicted, dwell_rate=dwell_rate) for c in beyond.DRIFT_CASES
+    }
+    claim = beyond._drift(rep(**{"long-hold": long_hold(final)}), drifts)
+    assert claim.verdict == verdict
+    assert claim.figure == "Figure 4"
+    # The theory rate is recomputed from the dwell times, not copied from dwell_rate (the
+    # dwell times come from K L τ²/12, the short-τ limit, which is 0.2–1 % off here).
+    assert claim.numbers["dwell_decay_rate_lugre-62.8"] == pytest.approx(dwell_rate, rel=2e-2)
+
+
+def test_drift_needs_every_case_to_pass_the_theory_check():
+    drifts = {"lugre-62.8": drift(dwell_rate=0.03), "lugre-220": drift(dwell_rate=0.1)}
+    claim = beyond._drift(rep(**{"long-hold": long_hold(0.7)}), drifts)
+    assert claim.verdict == PARTLY  # 220: 0.1 > 0.5 · 0.16
+
+
+def test_drift_threshold_flips_the_verdict():
+    drifts = {c: drift() for c in beyond.DRIFT_CASES}
+    r = rep(**{"long-hold": long_hold(0.7)})
+    # The prediction is 393/390 − 1 = 0.77 % off: a 0.5 % tolerance fails it.
+    tight = {"prediction_error": 0.005}
+    assert beyond._drift(r, drifts).verdict == SUPPORTED
+    assert beyond._drift(r, drifts, tight).verdict == PARTLY
+
+
+def test_drift_without_the_long_hold_is_left_out_and_nan_is_an_error():
+    drifts = {c: drift() for c in beyond.DRIFT_CASES}
+    assert beyond._drift(rep(), drifts) is None
+    broken = {c: drift(rate=float("nan")) for c in beyond.DRIFT_CASES}
+    with pytest.raises(ParameterError, match="drift rate"):
+        beyond._drift(rep(**{"long-hold": long_hold(0.7)}), broken)
+
+
+# --- coulomb-stick-step ------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("rms_half", "verdict"),
+    [
+        (1.01e-3, SUPPORTED),  # +1 % ≤ 2 %
+        (0.99e-3, SUPPORTED),  # −1 %
+        (1.22e-3, NOT_SUPPORTED),  # +22 %, as the pure sgn model today
+    ],
+)
+def test_stick_verdicts(rms_half, verdict):
+    r = rep(stick=Run(rms_error=1e-3), **{"stick-half-dt": Run(rms_error=rms_half)})
+    claim = beyond._stick(r)
+    assert claim.verdict == verdict and claim.figure == "Figure 2"
+    assert claim.numbers["change_stick"] == pytest.approx(rms_half / 1e-3 - 1)
+
+
+def test_stick_shows_the_pure_sgn_model_beside_it():
+    key = ("coulomb-62.8", "none")
+    r = rep(stick=Run(rms_error=1e-3), **{"stick-half-dt": Run(rms_error=1e-3)})
+    # The pure sgn model at dt and dt/2: 2.504 and 3.052 mrad (the reproduction at 1 µs).
+    r.results[key], r.refined[key] = Run(rms_error=2.504e-3), Run(rms_error=3.052e-3)
+    claim = beyond._stick(r)
+    assert claim.numbers["change_sgn"] == pytest.approx(3.052 / 2.504 - 1)
+    assert "+22 %" in claim.evidence
+
+
+def test_stick_without_its_runs_is_left_out_and_a_zero_rms_is_an_error():
+    assert beyond._stick(rep(stick=Run())) is None
+    r = rep(stick=Run(rms_error=0.0), **{"stick-half-dt": Run()})
+    with pytest.raises(ParameterError, match="RMS"):
+        beyond._stick(r)
+
+
+# --- chatter-free ------------------------------------------------------------------
+
+
+def square_run(u_amplitude, itae, kind):
+    """20 s at 10 kHz, r a ±0.02 rad square wave at 0.1 Hz, u a 700 Hz oscillation."""
+    t = np.arange(200_001) * 1e-4
+    r = np.where((t // 5.0) % 2 == 0, 0.02, -0.02)
+    u = u_amplitude * np.sign(np.sin(2 * np.pi * 700 * t + 0.1))
+    return Run({"t": t, "r": r, "u": u}, kind=kind, itae=itae)
+
+
+@pytest.mark.parametrize(
+    ("free_amplitude", "itae_free", "verdict"),
+    [
+        (0.02, 1.05, SUPPORTED),  # peak-to-peak 0.04 vs 0.56: ×14 ≥ 10; ITAE +5 % ≤ 10 %
+        (0.02, 1.2, PARTLY),  # quiet, but ITAE +20 %
+        (0.1, 1.05, PARTLY),  # ×2.8 < 10
+        (0.1, 0.8, NOT_SUPPORTED),  # ×2.8 and ITAE −20 %
+    ],
+)
+def test_chatter_free_verdicts(free_amplitude, itae_free, verdict):
+    r = rep(**{"chatter-free": square_run(free_amplitude, itae_free, "adaptive-smooth")})
+    r.results[("lugre-62.8", "adaptive")] = square_run(0.28, 1.0, "adaptive")  # 0.56 p-p
+    claim = beyond._chatter_free(r)
+    assert claim.verdict == verdict and claim.figure == "Figure 4"
+    assert claim.numbers["u_peak_to_peak_paper"] == pytest.approx([0.56] * 4)
+    assert "adaptive-smooth" in claim.paper
+
+
+def test_chatter_free_without_its_run_is_left_out():
+    assert beyond._chatter_free(rep()) is None
+
+
+def test_evaluate_returns_only_the_decidable_claims_and_refuses_unknown_names():
+    drifts = {c: drift() for c in beyond.DRIFT_CASES}
+    r = rep(**{"long-hold": long_hold(0.7)})
+    assert [c.key for c in beyond.evaluate_beyond_claims(r, drifts)] == ["lugre-estimate-drift"]
+    with pytest.raises(ParameterError, match="no claim"):
+        beyond.evaluate_beyond_claims(r, drifts, thresholds={"nonsense": {}})
+    with pytest.raises(ParameterError, match="no threshold"):
+        beyond.evaluate_beyond_claims(r, drifts, thresholds={"chatter-free": {"x": 1.0}})

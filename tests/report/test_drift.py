@@ -1,0 +1,157 @@
+"""The drift computation (frictionlab.report.drift) on inputs whose answer is known by hand.
+
+* ``dwell_decay_rate``: the periodic rate of (13) is ``a − asinh(a|s|)/τ`` with
+  ``a = K/2`` (docs/analysis.md); at K = 72, L = 1296 (ζ = 1, ``q = 0``) ``s = τ``, so
+  ``rate(τ) = 36 − asinh(36τ)/τ``, evaluated below by the series
+  ``asinh x = x − x³/6 + 3x⁵/40 − 15x⁷/336 + 105x⁹/3456``.
+* ``drift_of_trace``: a synthetic hold in which θ = A sin(2π f t) and the estimate falls
+  exactly as (12) with ``e_w = w`` makes it fall, ``â = a0 − L ∫|w| dt``; over whole
+  periods ``∫|w| dt = 4 A f t``.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from frictionlab.errors import ParameterError
+from frictionlab.report.drift import (
+    drift_of_trace,
+    dwell_decay_rate,
+    hold_drift,
+    predicted_estimate,
+    total_variation,
+)
+
+K, L = 72.0, 1296.0  # the paper's observer gains
+
+# rate(1 ms) = 36 − asinh(0.036)/1e-3; asinh(0.036) = 0.036 − 7.776e-6 + 4.5349632e-9
+# − 3.4984e-12 = 0.0359922285314648 (series above, by hand), so rate = 0.0077714685352.
+RATE_1MS = 0.0077714685352
+# rate(2 ms) = 36 − asinh(0.072)/2e-3; asinh(0.072) = 0.072 − 6.2208e-5 + 1.451188224e-7
+# − 4.47795e-10 + 1.58e-12 = 0.0719379366726, so rate = 36 − 35.9689683363 = 0.0310316637.
+RATE_2MS = 0.0310316637
+
+
+def test_periodic_dwell_times_give_the_periodic_rate():
+    assert dwell_decay_rate([1e-3] * 7, K, L) == pytest.approx(RATE_1MS, rel=1e-9)
+    assert dwell_decay_rate([2e-3], K, L) == pytest.approx(RATE_2MS, rel=1e-9)
+
+
+def test_two_dwell_times_average_weighted_by_time():
+    # Equal numbers of 1 ms and 2 ms intervals: the 2 ms ones last twice as long, so the
+    # rate is (1·RATE_1MS + 2·RATE_2MS)/3 = 0.0232782653.
+    expected = (RATE_1MS + 2 * RATE_2MS) / 3
+    assert dwell_decay_rate([1e-3, 2e-3, 1e-3, 2e-3], K, L) == pytest.approx(expected, rel=1e-8)
+    # The same from a histogram: bins at 1 and 2 ms with 5 counts each.
+    assert dwell_decay_rate([1e-3, 2e-3], K, L, counts=[5, 5]) == pytest.approx(expected, rel=1e-8)
+    # Counts 2 and 1: equal time in each, the plain mean of the two rates.
+    both = dwell_decay_rate([1e-3, 2e-3], K, L, counts=[2, 1])
+    assert both == pytest.approx((RATE_1MS + RATE_2MS) / 2, rel=1e-8)
+
+
+def test_short_dwell_times_decay_like_k_l_tau_squared_over_12():
+    # rate ≈ K L τ²/12 for short τ (docs/analysis.md): 72·1296·1e-10/12 = 7.776e-7 1/s.
+    assert dwell_decay_rate([1e-5], K, L) == pytest.approx(7.776e-7, rel=1e-4)
+
+
+@pytest.mark.parametrize(
+    ("dwells", "counts"),
+    [([], None), ([1e-3, -1e-3], None), ([np.nan], None), ([1e-3], [1, 2]), ([1e-3], [0]),
+     ([1e-3], [-1])],
+)  # fmt: skip
+def test_bad_dwell_times_or_counts_are_refused(dwells, counts):
+    with pytest.raises(ParameterError):
+        dwell_decay_rate(dwells, K, L, counts=counts)
+
+
+def test_total_variation_is_the_distance_travelled():
+    # 0 → 1 → −1 → 0: 1 + 2 + 1.
+    assert total_variation([0.0, 1.0, -1.0, 0.0]) == 4.0
+
+
+class FakeResult:
+    """What the drift functions read from a SimulationResult."""
+
+    def __init__(self, t, series, compensator):
+        self.t = t
+        self._series = series
+        self.scenario = type("S", (), {"compensator": compensator, "name": "fake"})()
+
+    def __getitem__(self, name):
+        return self._series[name]
+
+
+class Gains:
+    K, L = 72.0, 1296.0
+
+
+A, F = 1e-4, 100.0  # oscillation amplitude (rad) and frequency (Hz) of the synthetic hold
+A0 = 737.9  # â_c at t = 0, rad/s²
+
+
+def synthetic(l_effective=L):
+    """A 10 s run, r jumping at 5 s, θ = A sin(2π F t), â = A0 − l_effective·4 A F t.
+
+    ``â`` falls as (12) makes it fall when ``e_w = w`` (``∫|w| dt = 4 A F t`` over whole
+    periods) with gain ``l_effective`` instead of L.
+    """
+    t = np.arange(100_001) * 1e-4  # 0 … 10 s, 100 samples per period (the extremes on it)
+    r = np.where(t < 5.0, 0.02, -0.02)
+    theta = A * np.sin(2 * np.pi * F * t)
+    w = 2 * np.pi * F * A * np.cos(2 * np.pi * F * t)
+    a = A0 - l_effective * 4 * A * F * t
+    return t, r, theta, w, a
+
+
+def test_a_fall_of_l_times_the_distance_travelled_is_predicted_exactly():
+    d = drift_of_trace(*synthetic(), K=K, L=L, skip=0.3)
+    assert d.windows == [(0.3, 5.0), (5.3, 10.0)]
+    # Each window is 4.7 s = 470 periods: TV = 470·4A = 0.188 rad, L·TV = 243.648 rad/s².
+    assert d.fall_predicted == pytest.approx([243.648, 243.648], rel=1e-9)
+    assert d.fall_measured == pytest.approx([243.648, 243.648], rel=1e-9)
+    assert d.worst_prediction_error < 1e-9
+    # â(0.3) = 737.9 − 1296·0.04·0.3 = 722.348, â(5) = 737.9 − 259.2 = 478.7.
+    assert d.a_start[0] == pytest.approx(722.348) and d.a_end[0] == pytest.approx(478.7)
+    assert d.rate_measured[0] == pytest.approx(math.log(722.348 / 478.7) / 4.7, rel=1e-9)
+    # L<|w|>/mean â: <|w|> = 4AF = 0.04 rad/s, mean â over the window (722.348 + 478.7)/2.
+    assert d.rate_predicted[0] == pytest.approx(1296 * 0.04 / 600.524, rel=1e-4)
+    # sgn(w) changes every half period, 5 ms: 940 intervals in each window (minus the
+    # partial ones at its ends), each at the periodic rate of 5 ms.
+    assert d.dwells == pytest.approx(5e-3, rel=1e-9)
+    assert 2 * 938 <= d.dwells.size <= 2 * 940
+    five_ms = 36 - math.asinh(36 * 5e-3) / 5e-3  # rate(τ) = a − asinh(aτ)/τ at ζ = 1
+    assert d.dwell_rate == pytest.approx([five_ms, five_ms], rel=1e-9)
+
+
+def test_a_slower_fall_shows_as_a_prediction_error():
+    # â falls with 0.9 L: measured 219.2832, predicted 243.648, |243.648/219.2832 − 1| = 1/9.
+    d = drift_of_trace(*synthetic(0.9 * L), K=K, L=L, skip=0.3)
+    assert d.worst_prediction_error == pytest.approx(1 / 9, rel=1e-6)
+
+
+def test_predicted_estimate_restarts_in_every_hold_and_is_nan_between():
+    t, r, theta, w, a = synthetic()
+    res = FakeResult(t, {"r": r, "theta": theta, "w": w, "a_c_hat": a}, Gains())
+    p = predicted_estimate(res, skip=0.3)
+    assert np.isnan(p[t < 0.3]).all() and np.isnan(p[(t > 5.0) & (t < 5.3)]).all()
+    inside = (t >= 0.3) & (t <= 5.0)
+    # The prediction is the trace itself here (â falls exactly by L·TV): 722.348 → 478.7.
+    assert p[inside][0] == pytest.approx(722.348) and p[inside][-1] == pytest.approx(478.7)
+    assert np.max(np.abs(p[inside] - a[inside])) < 0.06  # TV is exact at the extremes only
+
+
+def test_hold_drift_needs_an_observer_with_gains():
+    t, r, theta, w, a = synthetic()
+    series = {"r": r, "theta": theta, "w": w, "a_c_hat": a}
+    assert hold_drift(FakeResult(t, series, Gains()), skip=0.3).K == 72.0
+    with pytest.raises(ParameterError, match="gains K, L"):
+        hold_drift(FakeResult(t, series, object()), skip=0.3)
+
+
+def test_no_hold_window_is_an_error():
+    t, r, theta, w, a = synthetic()
+    with pytest.raises(ParameterError, match="no hold window"):
+        drift_of_trace(t, r, theta, w, a, K=K, L=L, skip=4.0)  # skip > half the hold
+    with pytest.raises(ParameterError, match="same length"):
+        drift_of_trace(t, r, theta[:-1], w, a, K=K, L=L, skip=0.3)
