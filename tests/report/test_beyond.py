@@ -194,3 +194,13 @@ def test_evaluate_returns_only_the_decidable_claims_and_refuses_unknown_names():
         beyond.evaluate_beyond_claims(r, drifts, thresholds={"nonsense": {}})
     with pytest.raises(ParameterError, match="no threshold"):
         beyond.evaluate_beyond_claims(r, drifts, thresholds={"chatter-free": {"x": 1.0}})
+
+
+def test_drift_says_where_the_decay_curve_reaches_the_drift_rate():
+    # All dwell times 1 ms; rate(τ) = 36 − asinh(36τ)/τ reaches 0.16 1/s at τ ≈ 4.57 ms
+    # (rate(4.6 ms) = 36 − (0.1656 − 0.1656³/6 + 3·0.1656⁵/40)/4.6e-3 = 0.1625 by hand).
+    d = drift(rate=0.16)
+    d = HoldDrift(**{**d.__dict__, "dwells": np.full(10, 1e-3)})
+    text = beyond._crossing_text(d, 0.16)
+    assert "τ = 4.6 ms" in text and "longer than 100 % of" in text
+    assert beyond._crossing_text(d, 40.0) == ""  # above K/2 = 36: the curve never gets there

@@ -24,7 +24,9 @@ from collections.abc import Mapping
 from types import MappingProxyType
 
 import numpy as np
+from scipy.optimize import brentq
 
+from frictionlab.analysis.decay.periodic import periodic_decay_rate
 from frictionlab.errors import ParameterError
 from frictionlab.report.claims import (
     NOT_SUPPORTED,
@@ -167,6 +169,7 @@ def _drift(rep: Reproduction, drifts: Mapping[str, HoldDrift], thresholds=None) 
             f"{d.dwells.size} dwell times of sgn(w), median {p50:.3g} ms (10–90 %: "
             f"{p10:.3g}–{p90:.3g} ms), at which (13) decays at {theory[case]:.3g} 1/s "
             f"({theory[case] / measured[case] * 100:.2g} % of the drift's rate)"
+            + _crossing_text(d, measured[case])
         )
     checks = [
         fraction <= t["target_fraction"],
@@ -177,6 +180,7 @@ def _drift(rep: Reproduction, drifts: Mapping[str, HoldDrift], thresholds=None) 
         f"After a single {long.scenario.settings.t_end:g} s hold â_c ends at {final:.3g} "
         f"rad/s² ({fraction * 100:.2g} % of Fc/J = {target:.4g}). "
         + "; ".join(parts)
+        + _friedland_park_note(rep)
         + ". So (12) is not converging to Fc/J in the holds: at rest on its bristles the "
         "LuGre plant has no friction that switches with sgn(w), the relay J â_c sgn(w) only "
         "shakes it, the observer (2) cannot follow the shaking (e_w ≈ w), and (12) lowers "
@@ -211,6 +215,42 @@ def _drift(rep: Reproduction, drifts: Mapping[str, HoldDrift], thresholds=None) 
             **{f"drift_rate_{c}": v for c, v in measured.items()},
             **{f"dwell_decay_rate_{c}": v for c, v in theory.items()},
         },
+    )
+
+
+def _crossing_text(d: HoldDrift, rate: float) -> str:
+    """Where the periodic decay-rate curve of (13) reaches ``rate``, and how many of the
+    dwell times are that long: "; the curve reaches 0.16 1/s only at τ = 4.6 ms, longer
+    than 99.9 % of them"."""
+    if not 0 < rate < d.K / 2:  # the curve rises from 0 to K/2 (ζ <= 1) or α
+        return ""
+
+    def gap(log_tau: float) -> float:
+        return float(periodic_decay_rate(d.K, d.L, [math.exp(log_tau)])[0]) - rate
+
+    lo, hi = math.log(1e-9), math.log(1e3)
+    if gap(lo) > 0 or gap(hi) < 0:
+        return ""
+    tau = math.exp(brentq(gap, lo, hi, xtol=1e-10))
+    shorter = float(np.mean(d.dwells < tau)) * 100
+    return (
+        f"; the curve reaches the drift's rate only at τ = {tau * 1e3:.2g} ms, longer than "
+        f"{shorter:.4g} % of these dwell times"
+    )
+
+
+def _friedland_park_note(rep: Reproduction) -> str:
+    """The Friedland–Park observer's final estimate on the LuGre plants, where it ran."""
+    finals = [
+        f"{rep.results[(c, 'friedland-park')].metrics.final_a_c_hat:.3g}"
+        for c in DRIFT_CASES
+        if (c, "friedland-park") in rep.results
+    ]
+    if not finals:
+        return ""
+    return (
+        f"; the Friedland–Park observer ends the LuGre runs at {' and '.join(finals)} "
+        "rad/s², near 0 as well"
     )
 
 
