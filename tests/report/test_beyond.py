@@ -121,6 +121,16 @@ def test_drift_without_the_long_hold_is_left_out_and_nan_is_an_error():
 # --- coulomb-stick-step ------------------------------------------------------------
 
 
+def stick_run(rms_error=1e-3, end=2e-3):
+    """20 s at 1 kHz, ±0.02 rad square wave at 0.1 Hz; in every hold e rises linearly
+    from 1 mrad (at +0.3 s) to 2 mrad at +2.5 s and then goes to ``end`` at the hold's end."""
+    t = np.arange(20_001) * 1e-3
+    r = np.where((t // 5.0) % 2 == 0, 0.02, -0.02)
+    s = t % 5.0
+    e = np.interp(s, [0.0, 0.3, 2.5, 5.0], [0.0, 1e-3, 2e-3, end])
+    return Run({"t": t, "r": r, "e": e, "w": np.zeros_like(t)}, rms_error=rms_error)
+
+
 @pytest.mark.parametrize(
     ("rms_half", "verdict"),
     [
@@ -130,7 +140,7 @@ def test_drift_without_the_long_hold_is_left_out_and_nan_is_an_error():
     ],
 )
 def test_stick_verdicts(rms_half, verdict):
-    r = rep(stick=Run(rms_error=1e-3), **{"stick-half-dt": Run(rms_error=rms_half)})
+    r = rep(stick=stick_run(), **{"stick-half-dt": stick_run(rms_error=rms_half)})
     claim = beyond._stick(r)
     assert claim.verdict == verdict and claim.figure == "Figure 2"
     assert claim.numbers["change_stick"] == pytest.approx(rms_half / 1e-3 - 1)
@@ -138,7 +148,7 @@ def test_stick_verdicts(rms_half, verdict):
 
 def test_stick_shows_the_pure_sgn_model_beside_it():
     key = ("coulomb-62.8", "none")
-    r = rep(stick=Run(rms_error=1e-3), **{"stick-half-dt": Run(rms_error=1e-3)})
+    r = rep(stick=stick_run(), **{"stick-half-dt": stick_run()})
     # The pure sgn model at dt and dt/2: 2.504 and 3.052 mrad (the reproduction at 1 µs).
     r.results[key], r.refined[key] = Run(rms_error=2.504e-3), Run(rms_error=3.052e-3)
     claim = beyond._stick(r)
@@ -146,9 +156,24 @@ def test_stick_shows_the_pure_sgn_model_beside_it():
     assert "+22 %" in claim.evidence
 
 
+@pytest.mark.parametrize(
+    ("end", "words"),
+    [
+        (2e-3, "is met there"),  # grows ×2 ≥ 1.2 and ends at its maximum (100 % ≥ 95 %)
+        (1e-3, "is met for the growth only"),  # ends at 50 % of the maximum < 95 %
+    ],
+)
+def test_stick_checks_the_papers_growing_error_on_the_stick_plant(end, words):
+    r = rep(stick=stick_run(end=end), **{"stick-half-dt": stick_run()})
+    claim = beyond._stick(r)
+    assert words in claim.evidence
+    # |e| at +0.3 s is 1 mrad (the window's first sample), the maximum 2 mrad: ×2.
+    assert claim.numbers["stick_rise_ratio"] == pytest.approx([2.0] * 4, rel=1e-2)
+
+
 def test_stick_without_its_runs_is_left_out_and_a_zero_rms_is_an_error():
     assert beyond._stick(rep(stick=Run())) is None
-    r = rep(stick=Run(rms_error=0.0), **{"stick-half-dt": Run()})
+    r = rep(stick=stick_run(rms_error=0.0), **{"stick-half-dt": stick_run()})
     with pytest.raises(ParameterError, match="RMS"):
         beyond._stick(r)
 

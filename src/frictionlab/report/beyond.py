@@ -33,12 +33,14 @@ from frictionlab.report.claims import (
     PARTLY,
     STEADY_SKIP,
     SUPPORTED,
+    THRESHOLDS,
     TRANSIENT_SKIP,
+    VELOCITY_THRESHOLD,
     Claim,
 )
 from frictionlab.report.drift import HoldDrift, dwell_decay_rate, hold_drift
 from frictionlab.report.runs import Reproduction
-from frictionlab.report.traces import hold_windows
+from frictionlab.report.traces import hold_stats, hold_windows
 from frictionlab.sim.result import SimulationResult
 
 __all__ = [
@@ -274,6 +276,7 @@ def _stick(rep: Reproduction, thresholds=None) -> Claim | None:
         f"{coarse.metrics.itae:.4g} and {fine.metrics.itae:.4g} rad·s²."
     )
     numbers: dict = {"rms_stick": rms, "rms_stick_half_dt": rms_half, "change_stick": change}
+    text += _stick_growth_text(coarse, numbers)
     if key in rep.refined:
         p, p_half = rep.results[key].metrics.rms_error, rep.refined[key].metrics.rms_error
         pure = _finite(name, "RMS e, pure sgn, dt", p, positive=True)
@@ -294,11 +297,34 @@ def _stick(rep: Reproduction, thresholds=None) -> Claim | None:
         ),
         criterion=(
             "No compensation, exact stick (Fc = Fs = 0.285 N·m, Fv = 0): the RMS error "
-            f"changes by at most {t['dt_change'] * 100:g} % between dt and dt/2."
+            f"changes by at most {t['dt_change'] * 100:g} % between dt and dt/2. The paper's "
+            "growing-error criterion is applied to the stick plant too (reported beside the "
+            "verdict, not part of it)."
         ),
         verdict=SUPPORTED if abs(change) <= t["dt_change"] else NOT_SUPPORTED,
         evidence=text,
         numbers=numbers,
+    )
+
+
+def _stick_growth_text(run: SimulationResult, numbers: dict) -> str:
+    """The paper's growing-error criterion (``coulomb-growing-error``) on the stick plant."""
+    t = THRESHOLDS["coulomb-growing-error"]
+    g = hold_stats(run, skip=TRANSIENT_SKIP, threshold=VELOCITY_THRESHOLD)
+    if not g.windows:
+        raise ParameterError("claim 'coulomb-stick-step' cannot be decided: no hold window")
+    pairs = zip(g.abs_error_max, g.abs_error_start, g.abs_error_end, strict=True)
+    rise = [hi / lo if lo > 0 else math.inf for hi, lo, _ in pairs]
+    pairs = zip(g.abs_error_max, g.abs_error_end, strict=True)
+    kept = [end / hi if hi > 0 else 0.0 for hi, end in pairs]
+    numbers.update({"stick_rise_ratio": rise, "stick_end_over_max": kept})
+    grows, until = min(rise) >= t["rise"], min(kept) >= t["kept"]
+    met = "met" if grows and until else "met for the growth only" if grows else "not met"
+    return (
+        f" On the stick plant the hold error grows ×{min(rise):.3g}–×{max(rise):.3g} from "
+        f"{TRANSIENT_SKIP:g} s after the jump and ends the holds at {min(kept) * 100:.0f}–"
+        f"{max(kept) * 100:.0f} % of its maximum: the paper's growing-error criterion "
+        f"(×{t['rise']:g}, {t['kept'] * 100:g} %) is {met} there."
     )
 
 
