@@ -229,3 +229,29 @@ def test_drift_says_where_the_decay_curve_reaches_the_drift_rate():
     text = beyond._crossing_text(d, 0.16)
     assert "τ = 4.6 ms" in text and "longer than 100 % of" in text
     assert beyond._crossing_text(d, 40.0) == ""  # above K/2 = 36: the curve never gets there
+
+
+def test_extra_runs_are_the_long_hold_and_the_registered_blocks():
+    from frictionlab.friction.models import FRICTION_MODELS
+    from frictionlab.report.runs import (
+        STICK_MODEL,
+        ReproductionSettings,
+        chatter_free_kind,
+        extra_scenarios,
+        plan_runs,
+    )
+
+    settings = ReproductionSettings()
+    runs = extra_scenarios(settings)
+    long = runs["long-hold"]
+    # One step of the paper's 0.02 rad (section 4) held 15 s, the paper's observer and step.
+    assert long.reference.kind == "step" and long.reference.amplitude == 0.02
+    assert long.settings.t_end == 15.0 and long.settings.dt == 1e-6
+    assert (long.compensator.K, long.compensator.L) == (72.0, 1296.0)
+    assert long.friction.model == "lugre"
+    assert ("stick" in runs) == ("stick-half-dt" in runs) == (STICK_MODEL in FRICTION_MODELS)
+    assert ("chatter-free" in runs) == (chatter_free_kind() is not None)
+    if "stick" in runs:
+        assert runs["stick-half-dt"].settings.dt == runs["stick"].settings.dt / 2 == 5e-7
+    keys, _ = plan_runs(settings)
+    assert [k for k in keys if k.startswith("extra/")] == [f"extra/{k}" for k in runs]
