@@ -6,6 +6,7 @@ import math
 from dataclasses import dataclass
 
 from frictionlab import __version__
+from frictionlab.report.beyond import BEYOND_THRESHOLDS
 from frictionlab.report.claims import (
     STEADY_SKIP,
     TRANSIENT_SKIP,
@@ -217,7 +218,14 @@ def build_document(
         Heading(2, "Verdicts"),
         Paragraph(
             ", ".join(f"{n} {v}" for v, n in sorted(counts.items()))
-            + " of the paper's claims, each decided by the criterion stated with it below."
+            + " of the paper's claims"
+            + (
+                f" and of the {n_beyond} beyond it (figures the paper's text does not explain, "
+                "models it does not have)"
+                if (n_beyond := sum(c.key in BEYOND_THRESHOLDS for c in claims))
+                else ""
+            )
+            + ", each decided by the criterion stated with it below."
         ),
         TableBlock(
             Table(
