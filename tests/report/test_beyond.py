@@ -255,3 +255,12 @@ def test_extra_runs_are_the_long_hold_and_the_registered_blocks():
         assert runs["stick-half-dt"].settings.dt == runs["stick"].settings.dt / 2 == 5e-7
     keys, _ = plan_runs(settings)
     assert [k for k in keys if k.startswith("extra/")] == [f"extra/{k}" for k in runs]
+
+
+def test_hold_peak_to_peak_per_hold_and_a_jump_at_the_end_is_no_hold():
+    # Holds [0, 5), [5, 10), ... of 20 s; u = 0.28 sgn(sin): 0.56 in each of the four
+    # second halves; the jump at the last sample (t = 20 s) opens no hold.
+    run = square_run(0.28, 1.0, "adaptive")
+    assert beyond.hold_peak_to_peak(run, "u", skip=2.5) == pytest.approx([0.56] * 4)
+    with pytest.raises(ParameterError, match="no hold"):
+        beyond.hold_peak_to_peak(run, "u", skip=6.0)

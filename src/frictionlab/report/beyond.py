@@ -31,7 +31,6 @@ from frictionlab.errors import ParameterError
 from frictionlab.report.claims import (
     NOT_SUPPORTED,
     PARTLY,
-    STEADY_SKIP,
     SUPPORTED,
     THRESHOLDS,
     TRANSIENT_SKIP,
@@ -40,16 +39,23 @@ from frictionlab.report.claims import (
 )
 from frictionlab.report.drift import HoldDrift, dwell_decay_rate, hold_drift
 from frictionlab.report.runs import Reproduction
-from frictionlab.report.traces import hold_stats, hold_windows
+from frictionlab.report.traces import hold_stats, jump_times
 from frictionlab.sim.result import SimulationResult
 
 __all__ = [
     "BEYOND_THRESHOLDS",
+    "CHATTER_SETTLE",
     "DRIFT_CASES",
     "drift_measures",
     "evaluate_beyond_claims",
     "hold_peak_to_peak",
 ]
+
+#: Time after each jump left out of the chatter-free claim's hold peak-to-peak of u, s:
+#: the second half of the paper's 5 s holds, where every compensator's move and the slips
+#: after it are over (the convention of ``frictionlab.sim.metrics.hold_peak_to_peak``,
+#: branch i8-comp; the paper form's chatter is stationary from about 0.5 s on).
+CHATTER_SETTLE = 2.5
 
 #: The LuGre cases whose adaptive runs the drift claim measures.
 DRIFT_CASES = ("lugre-62.8", "lugre-220")
@@ -111,7 +117,11 @@ def drift_measures(rep: Reproduction) -> dict[str, HoldDrift]:
 
 
 def hold_peak_to_peak(result: SimulationResult, name: str, *, skip: float) -> list[float]:
-    """``max − min`` of the series ``name`` in each hold window of ``result``, its unit.
+    """``max − min`` of the series ``name`` in each hold of ``result``, in its unit.
+
+    The windows are ``[t_j + skip, t_{j+1})`` from each jump time ``t_j`` of the reference
+    (``t[0]`` included) to the next, the last one ending at ``t[-1]`` inclusive; a window
+    with fewer than two samples (a jump at the run's end) is left out.
 
     Parameters
     ----------
@@ -125,18 +135,21 @@ def hold_peak_to_peak(result: SimulationResult, name: str, *, skip: float) -> li
     Raises
     ------
     ParameterError
-        No hold window, or a window without samples.
+        No window holds two samples (the holds are shorter than ``skip``).
     """
     t = np.asarray(result.t)
     x = np.asarray(result[name])
+    jumps = list(jump_times(t, result["r"]))
     out = []
-    for start, end in hold_windows(t, result["r"], skip=skip):
-        xi = x[(t >= start) & (t < end)]
-        if xi.size == 0:
-            raise ParameterError(f"the hold window [{start:g}, {end:g}) s has no samples")
-        out.append(float(xi.max() - xi.min()))
+    for k, start in enumerate(jumps):
+        end = jumps[k + 1] if k + 1 < len(jumps) else np.inf
+        xi = x[(t >= start + skip) & (t < end)]
+        if xi.size >= 2:
+            out.append(float(xi.max() - xi.min()))
     if not out:
-        raise ParameterError(f"{result.scenario.name!r} has no hold window")
+        raise ParameterError(
+            f"{result.scenario.name!r}: no hold has two samples {skip:g} s after its jump"
+        )
     return out
 
 
@@ -335,8 +348,8 @@ def _chatter_free(rep: Reproduction, thresholds=None) -> Claim | None:
     if free is None:
         return None
     paper = rep.results[("lugre-62.8", "adaptive")]
-    pp_paper = hold_peak_to_peak(paper, "u", skip=STEADY_SKIP)
-    pp_free = hold_peak_to_peak(free, "u", skip=STEADY_SKIP)
+    pp_paper = hold_peak_to_peak(paper, "u", skip=CHATTER_SETTLE)
+    pp_free = hold_peak_to_peak(free, "u", skip=CHATTER_SETTLE)
     if len(pp_paper) != len(pp_free):
         raise ParameterError(f"claim {name!r}: the two runs have different hold windows")
     ratios = [a / b if b > 0 else math.inf for a, b in zip(pp_paper, pp_free, strict=True)]
@@ -354,7 +367,8 @@ def _chatter_free(rep: Reproduction, thresholds=None) -> Claim | None:
             "the paper's tracking without the relay's oscillation in the LuGre holds."
         ),
         criterion=(
-            f"LuGre plant, ωn = 62.8 rad/s, every hold from {STEADY_SKIP:g} s after the jump: "
+            f"LuGre plant, ωn = 62.8 rad/s, every hold from {CHATTER_SETTLE:g} s after the jump "
+            "(its second half, after the move and any slip): "
             f"peak-to-peak of u at least {t['peak_ratio']:g} × smaller than with the paper's "
             f"form, and ITAE within {t['itae_change'] * 100:g} % of the paper form's. Both: "
             "supported; one: partly supported."

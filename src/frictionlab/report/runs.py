@@ -79,8 +79,11 @@ LONG_HOLD_RATE = 1000.0
 #: The exact-stick Coulomb model's ``model =`` name.
 STICK_MODEL = "coulomb-stick"
 
-#: ``kind =`` names of the chatter-free form of the paper's compensation, first found wins.
-CHATTER_FREE_KINDS = ("adaptive-smooth",)
+#: ``kind =`` names of the chatter-free form of the paper's compensation (first registered
+#: wins) with the parameters it takes beside the paper's K, L: ``adaptive-smooth``
+#: (branch i8-comp) has a boundary layer ``epsilon`` on ŵ, 0.01 rad/s (Table 2's ws) the
+#: measured choice its docstring gives for the paper's scenarios.
+CHATTER_FREE_KINDS: dict[str, dict[str, float]] = {"adaptive-smooth": {"epsilon": 0.01}}
 
 #: Keys of ``Reproduction.extra`` (those whose block is not registered are left out).
 EXTRA_RUNS = ("long-hold", "stick", "stick-half-dt", "chatter-free")
@@ -181,7 +184,8 @@ def extra_scenarios(settings: ReproductionSettings) -> dict[str, Scenario]:
       phase (``Fc = Fs = 0.285`` N·m, the paper's Coulomb level as breakaway, no viscous
       term), no compensation, at ``dt`` and ``dt / 2``;
     * ``chatter-free``: the LuGre plant at ωn = 62.8 rad/s with the chatter-free
-      compensation, gains K = 72, L = 1296 and its other parameters at their defaults.
+      compensation, gains K = 72, L = 1296 and the parameters of
+      :data:`CHATTER_FREE_KINDS`.
 
     References
     ----------
@@ -202,7 +206,9 @@ def extra_scenarios(settings: ReproductionSettings) -> dict[str, Scenario]:
             ).with_settings(dt=dt, t_end=settings.t_end, output_rate=settings.output_rate)
     kind = chatter_free_kind()
     if kind is not None:
-        comp = COMPENSATORS.get(kind)(K=PAPER_ADAPTIVE.K, L=PAPER_ADAPTIVE.L)
+        comp = COMPENSATORS.get(kind)(
+            K=PAPER_ADAPTIVE.K, L=PAPER_ADAPTIVE.L, **CHATTER_FREE_KINDS[kind]
+        )
         runs["chatter-free"] = base.model_copy(
             update={"compensator": comp, "name": f"lugre-62.8-{kind}"}
         ).with_settings(dt=settings.dt, t_end=settings.t_end, output_rate=settings.output_rate)
