@@ -18,6 +18,7 @@ from frictionlab.errors import ParameterError
 from frictionlab.report.drift import (
     drift_of_trace,
     dwell_decay_rate,
+    histogram_decay_rate,
     hold_drift,
     predicted_estimate,
     total_variation,
@@ -155,3 +156,25 @@ def test_no_hold_window_is_an_error():
         drift_of_trace(t, r, theta, w, a, K=K, L=L, skip=4.0)  # skip > half the hold
     with pytest.raises(ParameterError, match="same length"):
         drift_of_trace(t, r, theta[:-1], w, a, K=K, L=L, skip=0.3)
+
+
+def test_a_histogram_gives_the_rate_of_its_bin_centres_and_cuts_long_dwells():
+    # Narrow log bins around 1 ms and 2 ms (centres sqrt(lo·hi) = 1 and 2 ms to 1e-5),
+    # 5 counts each: (RATE_1MS + 2 RATE_2MS)/3 as above, to the bins' width.
+    edges = [0.999e-3, 1.001e-3, 1.998e-3, 2.002e-3]
+    counts = [5, 0, 5]
+    expected = (RATE_1MS + 2 * RATE_2MS) / 3
+    assert histogram_decay_rate(edges, counts, K, L) == pytest.approx(expected, rel=1e-5)
+    # A move between holds: one 3 s dwell, where (13) decays at ≈ K/2 − asinh(108)/3 ≈
+    # 34.2 1/s; time-weighted it dominates, and max_dwell leaves it out.
+    edges, counts = [0.999e-3, 1.001e-3, 2.9, 3.1], [5, 0, 1]
+    assert histogram_decay_rate(edges, counts, K, L) > 30
+    assert histogram_decay_rate(edges, counts, K, L, max_dwell=0.1) == pytest.approx(
+        RATE_1MS, rel=1e-5
+    )
+    with pytest.raises(ParameterError):
+        histogram_decay_rate([1e-3, 1e-3], [1], K, L)  # not increasing
+    with pytest.raises(ParameterError):
+        histogram_decay_rate([1e-3, 2e-3], [1, 2], K, L)  # one count too many
+    with pytest.raises(ParameterError):
+        histogram_decay_rate([1e-3, 2e-3], [1], K, L, max_dwell=1e-4)  # nothing left

@@ -47,6 +47,7 @@ __all__ = [
     "HoldDrift",
     "drift_of_trace",
     "dwell_decay_rate",
+    "histogram_decay_rate",
     "hold_drift",
     "predicted_estimate",
     "total_variation",
@@ -107,6 +108,55 @@ def dwell_decay_rate(
         raise ParameterError("counts are all zero: no dwell time to average")
     rate = periodic_decay_rate(K, L, d)
     return float(np.sum(weight * rate) / np.sum(weight))
+
+
+def histogram_decay_rate(
+    edges: ArrayLike,
+    counts: ArrayLike,
+    K: float,
+    L: float,
+    *,
+    max_dwell: float = math.inf,
+) -> float:
+    """:func:`dwell_decay_rate` of a histogram of dwell times (an engine's dwell record).
+
+    Each bin stands at its geometric centre ``sqrt(lo·hi)`` (the bins are log-spaced).
+    A whole run's record also holds the long dwell times of the moves between holds
+    (seconds, where (13) decays at up to ``K/2``), which would dominate a time-weighted
+    rate; ``max_dwell`` leaves out every bin that reaches beyond it.
+
+    Parameters
+    ----------
+    edges : array_like, shape (m + 1,)
+        Bin edges, s, increasing, ``> 0``.
+    counts : array_like, shape (m,)
+        Number of dwell times in each bin, ``>= 0``.
+    K, L : float
+        Observer gains, 1/s and 1/s².
+    max_dwell : float
+        Bins whose upper edge is above this are left out, s (default: none).
+
+    Raises
+    ------
+    ParameterError
+        Edges not increasing and positive, counts of another length, or no count left.
+
+    Examples
+    --------
+    >>> round(histogram_decay_rate([0.99e-3, 1.01e-3], [10], 72.0, 1296.0), 6)
+    0.007771
+    """
+    e = np.asarray(edges, dtype=float).ravel()
+    n = np.asarray(counts, dtype=float).ravel()
+    if e.size < 2 or not (np.all(np.isfinite(e)) and e[0] > 0 and np.all(np.diff(e) > 0)):
+        raise ParameterError("edges must be at least two increasing finite bin edges > 0 s")
+    if n.size != e.size - 1:
+        raise ParameterError(f"counts must have {e.size - 1} entries (one per bin), got {n.size}")
+    keep = e[1:] <= max_dwell
+    if not keep.any():
+        raise ParameterError(f"no bin ends at or below max_dwell = {max_dwell!r} s")
+    centres = np.sqrt(e[:-1] * e[1:])
+    return dwell_decay_rate(centres[keep], K, L, counts=n[keep])
 
 
 def total_variation(x: ArrayLike) -> float:
