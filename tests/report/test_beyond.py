@@ -70,40 +70,73 @@ def rep(**extra):
     return SimpleNamespace(results={}, refined={}, extra=extra)
 
 
+def falling(rate, t_end=3.0):
+    """A run whose â_c falls linearly at ``rate`` rad/s³ from 736 rad/s², 1 kHz, 0…t_end."""
+    t = np.arange(int(round(t_end * 1000)) + 1) * 1e-3
+    return Run({"t": t, "a_c_hat": 736.0 - rate * t}, t_end=t_end)
+
+
+def drift_rep(final=0.7, ratio_k=1.0, ratio_l=0.5):
+    """The runs of the drift claim: the long hold ending at ``final``, the paper's first
+    hold falling at 91 rad/s³ (the measured rate over [1, 3] s), the gain runs at
+    ``ratio_k`` and ``ratio_l`` times that rate."""
+    r = rep(
+        **{
+            "long-hold": long_hold(final),
+            "gain-2K": falling(91.0 * ratio_k),
+            "gain-half-L": falling(91.0 * ratio_l),
+        }
+    )
+    r.results[("lugre-62.8", "adaptive")] = falling(91.0, t_end=20.0)
+    return r
+
+
 # --- lugre-estimate-drift ----------------------------------------------------------
 
 
 @pytest.mark.parametrize(
-    ("final", "predicted", "dwell_rate", "verdict"),
+    ("final", "predicted", "dwell_rate", "ratio_k", "verdict"),
     [
-        (0.7, 393.0, 0.03, SUPPORTED),  # 0.09 % ≤ 1 %; 0.8 % ≤ 5 %; 0.03 ≤ 0.5·0.16
-        (20.0, 393.0, 0.03, PARTLY),  # 2.7 % of Fc/J > 1 %: the target is not 0
-        (0.7, 450.0, 0.03, PARTLY),  # L·TV 15 % off the fall > 5 %
-        (0.7, 393.0, 0.1, PARTLY),  # (13) decays at 0.1 > 0.08: could be its convergence
-        (20.0, 450.0, 0.1, NOT_SUPPORTED),  # all three fail
+        (0.7, 393.0, 0.03, 1.0, SUPPORTED),  # 0.09 % ≤ 1 %; 0.8 % ≤ 5 %; 0.03 ≤ 0.5·0.16; ×1
+        (20.0, 393.0, 0.03, 1.0, PARTLY),  # 2.7 % of Fc/J > 1 %: the target is not 0
+        (0.7, 450.0, 0.03, 1.0, PARTLY),  # L·TV 15 % off the fall > 5 %
+        (0.7, 393.0, 0.1, 1.0, PARTLY),  # (13) decays at 0.1 > 0.08: could be its convergence
+        (0.7, 393.0, 0.03, 2.0, PARTLY),  # doubling K doubles the fall, as (13)'s decay would
+        (20.0, 450.0, 0.03, 1.0, NOT_SUPPORTED),  # two of four fail
     ],
 )
-def test_drift_verdicts(final, predicted, dwell_rate, verdict):
+def test_drift_verdicts(final, predicted, dwell_rate, ratio_k, verdict):
     drifts = {
         c: drift(fall_predicted=predicted, dwell_rate=dwell_rate) for c in beyond.DRIFT_CASES
     }
-    claim = beyond._drift(rep(**{"long-hold": long_hold(final)}), drifts)
+    claim = beyond._drift(drift_rep(final, ratio_k=ratio_k), drifts)
     assert claim.verdict == verdict
     assert claim.figure == "Figure 4"
     # The theory rate is recomputed from the dwell times, not copied from dwell_rate (the
     # dwell times come from K L τ²/12, the short-τ limit, which is 0.2–1 % off here).
     assert claim.numbers["dwell_decay_rate_lugre-62.8"] == pytest.approx(dwell_rate, rel=2e-2)
+    assert claim.numbers["fall_rate_paper"] == pytest.approx(91.0)
+    assert claim.numbers["fall_rate_ratio_2K"] == pytest.approx(ratio_k)
+
+
+@pytest.mark.parametrize(
+    ("ratio_l", "verdict"),
+    [(0.53, SUPPORTED), (0.56, PARTLY), (0.44, PARTLY)],  # 0.5 ± 10 %: 0.45…0.55
+)
+def test_drift_fall_must_halve_with_l(ratio_l, verdict):
+    drifts = {c: drift() for c in beyond.DRIFT_CASES}
+    assert beyond._drift(drift_rep(ratio_l=ratio_l), drifts).verdict == verdict
 
 
 def test_drift_needs_every_case_to_pass_the_theory_check():
     drifts = {"lugre-62.8": drift(dwell_rate=0.03), "lugre-220": drift(dwell_rate=0.1)}
-    claim = beyond._drift(rep(**{"long-hold": long_hold(0.7)}), drifts)
+    claim = beyond._drift(drift_rep(), drifts)
     assert claim.verdict == PARTLY  # 220: 0.1 > 0.5 · 0.16
 
 
 def test_drift_threshold_flips_the_verdict():
     drifts = {c: drift() for c in beyond.DRIFT_CASES}
-    r = rep(**{"long-hold": long_hold(0.7)})
+    r = drift_rep()
     # The prediction is 393/390 − 1 = 0.77 % off: a 0.5 % tolerance fails it.
     tight = {"prediction_error": 0.005}
     assert beyond._drift(r, drifts).verdict == SUPPORTED
@@ -113,9 +146,12 @@ def test_drift_threshold_flips_the_verdict():
 def test_drift_without_the_long_hold_is_left_out_and_nan_is_an_error():
     drifts = {c: drift() for c in beyond.DRIFT_CASES}
     assert beyond._drift(rep(), drifts) is None
+    assert beyond._drift(rep(**{"long-hold": long_hold(0.7)}), drifts) is None  # no gain runs
     broken = {c: drift(rate=float("nan")) for c in beyond.DRIFT_CASES}
     with pytest.raises(ParameterError, match="drift rate"):
-        beyond._drift(rep(**{"long-hold": long_hold(0.7)}), broken)
+        beyond._drift(drift_rep(), broken)
+    with pytest.raises(ParameterError, match="rate of fall"):
+        beyond._drift(drift_rep(ratio_k=-1.0), drifts)  # rising: not a fall
 
 
 # --- coulomb-stick-step ------------------------------------------------------------
@@ -213,7 +249,7 @@ def test_chatter_free_without_its_run_is_left_out():
 
 def test_evaluate_returns_only_the_decidable_claims_and_refuses_unknown_names():
     drifts = {c: drift() for c in beyond.DRIFT_CASES}
-    r = rep(**{"long-hold": long_hold(0.7)})
+    r = drift_rep()
     assert [c.key for c in beyond.evaluate_beyond_claims(r, drifts)] == ["lugre-estimate-drift"]
     with pytest.raises(ParameterError, match="no claim"):
         beyond.evaluate_beyond_claims(r, drifts, thresholds={"nonsense": {}})
@@ -249,6 +285,10 @@ def test_extra_runs_are_the_long_hold_and_the_registered_blocks():
     assert long.settings.t_end == 15.0 and long.settings.dt == 1e-6
     assert (long.compensator.K, long.compensator.L) == (72.0, 1296.0)
     assert long.friction.model == "lugre"
+    # K doubled and L halved from the paper's 72, 1296; 3 s each.
+    gains = {k: (runs[k].compensator.K, runs[k].compensator.L) for k in ("gain-2K", "gain-half-L")}
+    assert gains == {"gain-2K": (144.0, 1296.0), "gain-half-L": (72.0, 648.0)}
+    assert runs["gain-2K"].settings.t_end == 3.0
     assert ("stick" in runs) == ("stick-half-dt" in runs) == (STICK_MODEL in FRICTION_MODELS)
     assert ("chatter-free" in runs) == (chatter_free_kind() is not None)
     if "stick" in runs:

@@ -31,6 +31,7 @@ from frictionlab.errors import ParameterError
 from frictionlab.report.claims import (
     NOT_SUPPORTED,
     PARTLY,
+    STEADY_SKIP,
     SUPPORTED,
     THRESHOLDS,
     TRANSIENT_SKIP,
@@ -38,7 +39,7 @@ from frictionlab.report.claims import (
     Claim,
 )
 from frictionlab.report.drift import HoldDrift, dwell_decay_rate, hold_drift
-from frictionlab.report.runs import Reproduction
+from frictionlab.report.runs import GAIN_RUNS, Reproduction
 from frictionlab.report.traces import hold_stats, jump_times
 from frictionlab.sim.result import SimulationResult
 
@@ -65,10 +66,13 @@ BEYOND_THRESHOLDS: Mapping[str, Mapping[str, float]] = MappingProxyType(
     {
         # |final â_c| / (Fc/J) after the long hold; max |L·TV(θ) − fall| / fall per hold;
         # decay rate of (13) at the dwell times / measured rate of the drift.
+        # The fall rate with K doubled / the paper's (1 if (13)'s decay is not the cause,
+        # 2 if it were: rate ≈ K L τ²/12) and with L halved / the paper's (0.5), relative.
         "lugre-estimate-drift": {
             "target_fraction": 0.01,
             "prediction_error": 0.05,
             "theory_fraction": 0.5,
+            "scaling_tolerance": 0.1,
         },
         # |RMS e at dt/2 / RMS e at dt − 1|, exact-stick Coulomb plant, no compensation.
         "coulomb-stick-step": {"dt_change": 0.02},
@@ -113,7 +117,7 @@ def drift_measures(rep: Reproduction) -> dict[str, HoldDrift]:
     ----------
     Paper eqs. (12)–(14); :mod:`frictionlab.report.drift`.
     """
-    return {c: hold_drift(rep.results[(c, "adaptive")], skip=TRANSIENT_SKIP) for c in DRIFT_CASES}
+    return {c: hold_drift(rep.results[(c, "adaptive")], skip=STEADY_SKIP) for c in DRIFT_CASES}
 
 
 def hold_peak_to_peak(result: SimulationResult, name: str, *, skip: float) -> list[float]:
@@ -157,8 +161,12 @@ def _drift(rep: Reproduction, drifts: Mapping[str, HoldDrift], thresholds=None) 
     name = "lugre-estimate-drift"
     t = _thresholds(name, thresholds)
     long = rep.extra.get("long-hold")
-    if long is None:
+    gains = [rep.extra.get(k) for k in GAIN_RUNS]
+    if long is None or None in gains:
         return None
+    window = (STEADY_SKIP, min(g.scenario.settings.t_end for g in gains))
+    paper_fall = _fall_rate(name, rep.results[("lugre-62.8", "adaptive")], window)
+    ratio_k, ratio_l = (_fall_rate(name, g, window) / paper_fall for g in gains)
     target = _finite(name, "Fc/J of the long hold", long.coulomb_target, positive=True)
     final = _finite(name, "â_c at the end of the long hold", float(long["a_c_hat"][-1]))
     fraction = abs(final) / target
@@ -190,12 +198,18 @@ def _drift(rep: Reproduction, drifts: Mapping[str, HoldDrift], thresholds=None) 
         fraction <= t["target_fraction"],
         max(errors.values()) <= t["prediction_error"],
         all(theory[c] <= t["theory_fraction"] * measured[c] for c in drifts),
+        abs(ratio_k - 1.0) <= t["scaling_tolerance"]
+        and abs(ratio_l / 0.5 - 1.0) <= t["scaling_tolerance"],
     ]
     evidence = (
         f"After a single {long.scenario.settings.t_end:g} s hold â_c ends at {final:.3g} "
         f"rad/s² ({fraction * 100:.2g} % of Fc/J = {target:.4g}). "
         + "; ".join(parts)
         + _friedland_park_note(rep)
+        + f". Over [{window[0]:g}, {window[1]:g}] s of the first hold (ωn = 62.8) â_c falls "
+        f"at {paper_fall:.4g} rad/s³; with K doubled at ×{ratio_k:.3g} that rate, with L "
+        f"halved at ×{ratio_l:.3g}: proportional to L and independent of K, as (12) with "
+        "e_w ≈ w says (the decay of (13), ≈ K L τ²/12, would double with K)"
         + ". So (12) is not converging to Fc/J in the holds: at rest on its bristles the "
         "LuGre plant has no friction that switches with sgn(w), the relay J â_c sgn(w) only "
         "shakes it, the observer (2) cannot follow the shaking (e_w ≈ w), and (12) lowers "
@@ -214,12 +228,15 @@ def _drift(rep: Reproduction, drifts: Mapping[str, HoldDrift], thresholds=None) 
             "Explained when three computations agree: (1) target — after one "
             f"{long.scenario.settings.t_end:g} s hold (LuGre, ωn = 62.8 rad/s) |â_c| ≤ "
             f"{t['target_fraction'] * 100:g} % of Fc/J; (2) mechanism — in every hold from "
-            f"{TRANSIENT_SKIP:g} s after the jump (both LuGre cases) the fall of â_c is "
+            f"{STEADY_SKIP:g} s after the jump (both LuGre cases) the fall of â_c is "
             f"L·TV(θ), the distance travelled times L, within {t['prediction_error'] * 100:g} "
             "%; (3) not the observer's convergence — the decay rate of (13) at the recorded "
             "dwell times of sgn(w) (`frictionlab stability`'s curve, time-weighted) is below "
-            f"{_fraction(t['theory_fraction'])} the measured rate ln(â_start/â_end)/T. All "
-            "three: supported; two: partly supported."
+            f"{_fraction(t['theory_fraction'])} the measured rate ln(â_start/â_end)/T; (4) "
+            f"scaling — over [{STEADY_SKIP:g}, {window[1]:g}] s of the first hold, doubling K "
+            f"leaves the rate of fall within {t['scaling_tolerance'] * 100:g} % (the decay of "
+            "(13) would double it) and halving L halves it, within the same tolerance. All "
+            "four: supported; three: partly supported."
         ),
         verdict=_verdict(checks),
         evidence=evidence,
@@ -229,8 +246,26 @@ def _drift(rep: Reproduction, drifts: Mapping[str, HoldDrift], thresholds=None) 
             **{f"prediction_error_{c}": v for c, v in errors.items()},
             **{f"drift_rate_{c}": v for c, v in measured.items()},
             **{f"dwell_decay_rate_{c}": v for c, v in theory.items()},
+            "fall_rate_paper": paper_fall,
+            "fall_rate_ratio_2K": ratio_k,
+            "fall_rate_ratio_half_L": ratio_l,
         },
     )
+
+
+def _fall_rate(claim: str, run: SimulationResult, window: tuple[float, float]) -> float:
+    """``(â_c(t0) − â_c(t1)) / (t1 − t0)`` at the samples nearest the window's ends, rad/s³."""
+    t = np.asarray(run.t)
+    a = np.asarray(run["a_c_hat"])
+    i0, i1 = (int(np.argmin(np.abs(t - x))) for x in window)
+    if not t[i1] > t[i0]:
+        raise ParameterError(
+            f"claim {claim!r} cannot be decided: {run.scenario.name!r} is too short"
+        )
+    return _finite(
+        claim, f"the rate of fall of {run.scenario.name!r}", (a[i0] - a[i1]) / (t[i1] - t[i0]),
+        positive=True,
+    )  # fmt: skip
 
 
 def _crossing_text(d: HoldDrift, rate: float) -> str:

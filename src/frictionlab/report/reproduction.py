@@ -25,7 +25,7 @@ from frictionlab.plotting.report import (
 )
 from frictionlab.report.beyond import DRIFT_CASES, drift_measures, evaluate_beyond_claims
 from frictionlab.report.claims import (
-    TRANSIENT_SKIP,
+    STEADY_SKIP,
     Claim,
     TraceMeasures,
     evaluate_claims,
@@ -226,7 +226,7 @@ def _drift_figure(rep: Reproduction, drifts: dict[str, HoldDrift]):
         DRIFT_CASES,
         [drifts[c].dwells for c in DRIFT_CASES],
         [float(np.nanmean(drifts[c].rate_measured)) for c in DRIFT_CASES],
-        [(r.t, r["a_c_hat"], predicted_estimate(r, skip=TRANSIENT_SKIP)) for r in runs],
+        [(r.t, r["a_c_hat"], predicted_estimate(r, skip=STEADY_SKIP)) for r in runs],
         K=any_drift.K,
         L=any_drift.L,
     )

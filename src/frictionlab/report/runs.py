@@ -37,6 +37,8 @@ __all__ = [
     "CHATTER_FREE_KINDS",
     "EXTRA_RUNS",
     "FIG3_DESIGNS",
+    "GAIN_RUN",
+    "GAIN_RUNS",
     "LONG_HOLD",
     "MODES",
     "QUICK_DT",
@@ -76,6 +78,14 @@ LONG_HOLD = 15.0
 #: Trace rate of the long-hold run, Hz (only its estimate is used).
 LONG_HOLD_RATE = 1000.0
 
+#: Length of the gain-scaling runs, s: the first hold of the LuGre adaptive loop with K
+#: doubled and with L halved, long enough for the drift from 1 s on (the report's
+#: oscillation window) to be measured over 2 s.
+GAIN_RUN = 3.0
+
+#: The gain-scaling runs: key of ``Reproduction.extra`` -> (K, L).
+GAIN_RUNS = {"gain-2K": (144.0, 1296.0), "gain-half-L": (72.0, 648.0)}
+
 #: The exact-stick Coulomb model's ``model =`` name.
 STICK_MODEL = "coulomb-stick"
 
@@ -86,7 +96,7 @@ STICK_MODEL = "coulomb-stick"
 CHATTER_FREE_KINDS: dict[str, dict[str, float]] = {"adaptive-smooth": {"epsilon": 0.01}}
 
 #: Keys of ``Reproduction.extra`` (those whose block is not registered are left out).
-EXTRA_RUNS = ("long-hold", "stick", "stick-half-dt", "chatter-free")
+EXTRA_RUNS = ("long-hold", "gain-2K", "gain-half-L", "stick", "stick-half-dt", "chatter-free")
 
 #: Step of ``--quick``, s. The LuGre plant at ωn = 220 rad/s diverges with RK4 at
 #: 1e-5 s (the bristle state's rate σ0|w|/h(w) reaches ~3e5 1/s at the reversals).
@@ -180,6 +190,8 @@ def extra_scenarios(settings: ReproductionSettings) -> dict[str, Scenario]:
 
     * ``long-hold``: LuGre plant, ωn = 62.8 rad/s, adaptive observer, one step of the
       paper's amplitude held :data:`LONG_HOLD` s;
+    * ``gain-2K``, ``gain-half-L``: the same loop with K = 144 (L = 1296) and with
+      L = 648 (K = 72), square-wave reference, the first :data:`GAIN_RUN` s;
     * ``stick``, ``stick-half-dt``: the Coulomb plant of figure 2 with an exact stick
       phase (``Fc = Fs = 0.285`` N·m, the paper's Coulomb level as breakaway, no viscous
       term), no compensation, at ``dt`` and ``dt / 2``;
@@ -197,6 +209,10 @@ def extra_scenarios(settings: ReproductionSettings) -> dict[str, Scenario]:
     runs["long-hold"] = base.model_copy(
         update={"reference": Step(amplitude=amplitude), "name": f"{base.name}-long-hold"}
     ).with_settings(dt=settings.dt, t_end=LONG_HOLD, output_rate=LONG_HOLD_RATE)
+    for key, (K, L) in GAIN_RUNS.items():
+        runs[key] = base.model_copy(
+            update={"compensator": AdaptiveObserver(K=K, L=L), "name": f"{base.name}-{key}"}
+        ).with_settings(dt=settings.dt, t_end=GAIN_RUN, output_rate=settings.output_rate)
     if STICK_MODEL in FRICTION_MODELS:
         stick = FRICTION_MODELS.get(STICK_MODEL)(Fc=PAPER_COULOMB.Fc, Fs=PAPER_COULOMB.Fc, Fv=0.0)
         none = paper_scenario("coulomb-62.8", "none")
