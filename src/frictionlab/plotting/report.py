@@ -318,7 +318,7 @@ def plot_drift(
     ax_h.set_title("A: dwell times against the decay-rate curve", loc="left", fontsize=9)
     handles = ax_h.get_legend_handles_labels()
     extra = ax_r.get_legend_handles_labels()
-    ax_h.legend(handles[0] + extra[0], handles[1] + extra[1], fontsize=7, loc="upper left")
+    ax_h.legend(handles[0] + extra[0], handles[1] + extra[1], fontsize=7, loc="lower right")
     for i, (case, (t, measured, predicted)) in enumerate(zip(cases, traces, strict=True)):
         colour = PALETTE[i % len(PALETTE)]
         tm, am = envelope(t, measured)
