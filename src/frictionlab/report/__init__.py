@@ -1,6 +1,8 @@
 """Reproduction of the paper's section 4: runs, claims checked from the traces, report."""
 
+from frictionlab.report.beyond import evaluate_beyond_claims
 from frictionlab.report.claims import Claim, evaluate_claims, measure_traces
+from frictionlab.report.drift import dwell_decay_rate, histogram_decay_rate, hold_drift
 from frictionlab.report.reproduction import ReproductionSummary, reproduce, write_outputs
 from frictionlab.report.runs import (
     CASES,
@@ -22,7 +24,11 @@ __all__ = [
     "Reproduction",
     "ReproductionSettings",
     "ReproductionSummary",
+    "dwell_decay_rate",
+    "evaluate_beyond_claims",
     "evaluate_claims",
+    "histogram_decay_rate",
+    "hold_drift",
     "hold_stats",
     "measure_traces",
     "reproduce",
