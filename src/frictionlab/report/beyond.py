@@ -2,9 +2,9 @@
 
 * ``lugre-estimate-drift`` (figure 4): what the figures show but no text does — â_c
   falls in every LuGre hold from Fc/J — explained by :mod:`frictionlab.report.drift`
-  and checked three ways: where it goes (the long hold), how much it falls (``L·TV(θ)``
-  per hold), and that the error system's own decay at the hold's dwell times is too slow
-  to be the cause.
+  and checked four ways: where it goes (the long hold), how much it falls (``L·TV(θ)``
+  per hold), that the error system's own decay at the hold's dwell times is too slow to
+  be the cause, and how its rate scales with the gains (∝ L, independent of K).
 * ``coulomb-stick-step`` (figure 2): the Coulomb plant with an exact stick phase
   beside the paper's pure ``sgn`` model; its uncompensated error no longer depends on
   the step.
@@ -225,7 +225,7 @@ def _drift(rep: Reproduction, drifts: Mapping[str, HoldDrift], thresholds=None) 
             "at that rate?"
         ),
         criterion=(
-            "Explained when three computations agree: (1) target — after one "
+            "Explained when four computations agree: (1) target — after one "
             f"{long.scenario.settings.t_end:g} s hold (LuGre, ωn = 62.8 rad/s) |â_c| ≤ "
             f"{t['target_fraction'] * 100:g} % of Fc/J; (2) mechanism — in every hold from "
             f"{STEADY_SKIP:g} s after the jump (both LuGre cases) the fall of â_c is "

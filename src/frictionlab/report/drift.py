@@ -1,7 +1,7 @@
 """Why â_c drifts down in every LuGre hold: the adaptive law (12) against the theory of (13).
 
 In the LuGre holds of figures 4 and 5 the estimate ``â_c`` falls from ``Fc/J`` at
-about 0.16 1/s. Three computations explain it:
+about 0.17 1/s. Three computations explain it:
 
 1. **Where (12) is going.** In a hold the LuGre plant rests on its bristles
    (pre-sliding: ``|z| <= Fc/σ0``); its friction is an elastic force that balances any
@@ -19,10 +19,12 @@ about 0.16 1/s. Three computations explain it:
    it with the trace. Its rate ``L <|w|> / â_c`` grows as ``â_c`` falls.
 3. **Why not the observer's own convergence.** The error system (13) converges at the
    decay rate of ``frictionlab stability`` for the dwell times of ``sgn(w)``; at the
-   dwell times of the hold oscillation (0.5–6 ms) that rate is ``≈ K L τ²/12``, a few
-   hundredths of 1/s, and it *falls* as the oscillation speeds up while the drift's rate
-   rises. :func:`dwell_decay_rate` computes it from the dwell times (an array, or the
-   bins and counts of a histogram).
+   dwell times of the hold oscillation (0.4–2 ms from 1 s after the jump) that rate is
+   ``≈ K L τ²/12``, a few thousandths of 1/s, and it *falls* as the oscillation speeds
+   up while the drift's rate rises. :func:`dwell_decay_rate` computes it from the dwell
+   times (an array; :func:`histogram_decay_rate` from a histogram). And the drift's rate
+   is proportional to ``L`` and independent of ``K`` (the reproduction's gain runs),
+   where (13)'s decay, ``≈ K L τ²/12``, would double with ``K``.
 
 References
 ----------
