@@ -128,6 +128,30 @@ def test_drift_fall_must_halve_with_l(ratio_l, verdict):
     assert beyond._drift(drift_rep(ratio_l=ratio_l), drifts).verdict == verdict
 
 
+@pytest.mark.parametrize(
+    ("dwell", "verdict"),
+    [
+        (1e-3, SUPPORTED),  # rate(1 ms) = 0.0078 1/s (test_drift.py) ≤ 0.5·0.16
+        (5e-3, PARTLY),  # rate(5 ms) = 36 − asinh(0.18)/5e-3 = 0.19 1/s > 0.08
+    ],
+)
+def test_drift_checks_the_step_grid_dwell_record_too(dwell, verdict):
+    drifts = {c: drift(dwell_rate=0.003) for c in beyond.DRIFT_CASES}
+    r = drift_rep()
+    # A record of 1000 dwells in a narrow bin at ``dwell``, one 0.2 s dwell of a move (left
+    # out: above CHATTER_DWELL_MAX) and the open last bin.
+    record = SimpleNamespace(
+        edges=np.array([0.99 * dwell, 1.01 * dwell, 0.19, 0.21, np.inf]),
+        counts=np.array([1000.0, 0.0, 1.0, 0.0]),
+    )
+    r.results[("lugre-62.8", "adaptive")].dwell = record
+    claim = beyond._drift(r, drifts)
+    assert claim.verdict == verdict
+    expected = 36 - np.arcsinh(36 * dwell) / dwell  # rate(τ) = a − asinh(aτ)/τ at ζ = 1
+    got = claim.numbers["dwell_decay_rate_step_grid_lugre-62.8"]
+    assert got == pytest.approx(expected, rel=1e-3)  # the bin centre is 1e-4 off dwell
+
+
 def test_drift_needs_every_case_to_pass_the_theory_check():
     drifts = {"lugre-62.8": drift(dwell_rate=0.03), "lugre-220": drift(dwell_rate=0.1)}
     claim = beyond._drift(drift_rep(), drifts)

@@ -172,8 +172,13 @@ def test_a_histogram_gives_the_rate_of_its_bin_centres_and_cuts_long_dwells():
     assert histogram_decay_rate(edges, counts, K, L, max_dwell=0.1) == pytest.approx(
         RATE_1MS, rel=1e-5
     )
+    # The engine's record ends with a bin open above (edge inf): always left out.
+    edges, counts = [0.999e-3, 1.001e-3, 2.9, np.inf], [5, 0, 1]
+    assert histogram_decay_rate(edges, counts, K, L) == pytest.approx(RATE_1MS, rel=1e-5)
     with pytest.raises(ParameterError):
         histogram_decay_rate([1e-3, 1e-3], [1], K, L)  # not increasing
+    with pytest.raises(ParameterError):
+        histogram_decay_rate([1e-3, np.inf, 2e-3], [1, 1], K, L)  # inf not last
     with pytest.raises(ParameterError):
         histogram_decay_rate([1e-3, 2e-3], [1, 2], K, L)  # one count too many
     with pytest.raises(ParameterError):

@@ -265,54 +265,64 @@ def plot_friedland_park(
 
 def plot_drift(
     cases: Sequence[str],
-    dwells: Sequence[ArrayLike],
+    histograms: Sequence[tuple[ArrayLike, ArrayLike]],
     drift_rates: Sequence[float],
     traces: Sequence[tuple[ArrayLike, ArrayLike, ArrayLike]],
     *,
     K: float,
     L: float,
+    source: str = "step grid",
 ) -> Figure:
     """The drift of â_c in the LuGre holds: dwell times against (13)'s decay-rate curve.
 
-    Left: the histogram of the dwell times of sgn(w) in the holds (log-spaced bins) of
-    each case, and on the right-hand axis the decay rate of the error system (13) under
-    periodic switching with that dwell time (``frictionlab stability``'s curve) with the
-    measured rate of the drift as a level. Right: â_c(t) as simulated and as (12)
-    predicts it with ``e_w = w`` (``â_c(t_0) − L·TV(θ)`` per hold).
+    Left: the histogram of the dwell times of sgn(w) (log-spaced bins) of each case, and
+    on the right-hand axis the decay rate of the error system (13) under periodic
+    switching with that dwell time (``frictionlab stability``'s curve) with the measured
+    rate of the drift as a level. Right: â_c(t) as simulated and as (12) predicts it with
+    ``e_w = w`` (``â_c(t_0) − L·TV(θ)`` per hold).
 
     Parameters
     ----------
     cases : sequence of str
         Case names, one per entry of the other sequences.
-    dwells : sequence of array_like
-        Dwell times of each case, s (> 0).
+    histograms : sequence of (edges, counts)
+        Dwell-time histogram of each case: bin edges (s, finite, > 0) and counts.
     drift_rates : sequence of float
         Measured mean rate of the drift, ln(â_start/â_end)/T, of each case, 1/s.
     traces : sequence of (t, measured, predicted)
         Time (s), simulated and predicted â_c (rad/s², NaN where not predicted).
     K, L : float
         The observer's gains, 1/s and 1/s².
+    source : str
+        Where the dwell times come from, for the axis label.
     """
     from frictionlab.analysis.decay.periodic import periodic_decay_rate
     from frictionlab.plotting._style import PALETTE
 
     fig = new_figure(10.0, 4.2)
     ax_h, ax_a = fig.subplots(1, 2)
-    every = np.concatenate([np.asarray(d, dtype=float).ravel() for d in dwells])
-    every = every[every > 0]
-    lo = 10 ** np.floor(np.log10(every.min())) if every.size else 1e-4
-    hi = max(10 ** np.ceil(np.log10(every.max())) if every.size else 1.0, 10 * lo)
-    bins = np.geomspace(lo, hi, 60)
+    # The axis spans the occupied bins, in whole decades.
+    spans = [1e-4, 1e-2]
+    for edges, counts in histograms:
+        full = np.flatnonzero(np.asarray(counts) > 0)
+        if full.size:
+            spans += [float(edges[full[0]]), float(edges[full[-1] + 1])]
+    lo = 10 ** np.floor(np.log10(min(spans)))
+    hi = 10 ** np.ceil(np.log10(max(spans)))
     ax_r = ax_h.twinx()
     tau = np.geomspace(lo, hi, 200)
     ax_r.loglog(tau, periodic_decay_rate(K, L, tau), color="k", lw=1.2,
                 label=f"decay rate of (13), K = {K:g}, L = {L:g}")  # fmt: skip
-    for i, (case, d, rate) in enumerate(zip(cases, dwells, drift_rates, strict=True)):
+    for i, (case, (edges, counts), rate) in enumerate(
+        zip(cases, histograms, drift_rates, strict=True)
+    ):
         colour = PALETTE[i % len(PALETTE)]
-        ax_h.hist(np.asarray(d, dtype=float), bins=bins, color=colour, alpha=0.45, label=case)
+        ax_h.stairs(np.asarray(counts, dtype=float), np.asarray(edges, dtype=float),
+                    color=colour, alpha=0.45, fill=True, label=case)  # fmt: skip
         ax_r.axhline(rate, color=colour, ls="--", lw=1.0, label=f"drift rate of â_c, {case}")
     ax_h.set_xscale("log")
-    ax_h.set_xlabel("dwell time of sgn(w) in the holds (s)")
+    ax_h.set_xlim(lo, hi)
+    ax_h.set_xlabel(f"dwell time of sgn(w) in the holds (s), {source}")
     ax_h.set_ylabel("count")
     ax_r.set_ylabel("rate (1/s)")
     ax_h.set_title("A: dwell times against the decay-rate curve", loc="left", fontsize=9)

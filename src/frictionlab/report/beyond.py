@@ -38,13 +38,19 @@ from frictionlab.report.claims import (
     VELOCITY_THRESHOLD,
     Claim,
 )
-from frictionlab.report.drift import HoldDrift, dwell_decay_rate, hold_drift
+from frictionlab.report.drift import (
+    HoldDrift,
+    dwell_decay_rate,
+    histogram_decay_rate,
+    hold_drift,
+)
 from frictionlab.report.runs import GAIN_RUNS, Reproduction
 from frictionlab.report.traces import hold_stats, jump_times
 from frictionlab.sim.result import SimulationResult
 
 __all__ = [
     "BEYOND_THRESHOLDS",
+    "CHATTER_DWELL_MAX",
     "CHATTER_SETTLE",
     "DRIFT_CASES",
     "drift_measures",
@@ -57,6 +63,12 @@ __all__ = [
 #: after it are over (the convention of ``frictionlab.sim.metrics.hold_peak_to_peak``,
 #: branch i8-comp; the paper form's chatter is stationary from about 0.5 s on).
 CHATTER_SETTLE = 2.5
+
+#: Longest dwell time of the hold oscillation, s: the step-grid dwell record of a whole
+#: run (``SimulationResult.dwell``) also holds the dwells of the moves between holds
+#: (80 ms and longer on the paper's LuGre runs, against at most 12 ms in a hold), which
+#: the drift claim leaves out.
+CHATTER_DWELL_MAX = 0.05
 
 #: The LuGre cases whose adaptive runs the drift claim measures.
 DRIFT_CASES = ("lugre-62.8", "lugre-220")
@@ -170,7 +182,7 @@ def _drift(rep: Reproduction, drifts: Mapping[str, HoldDrift], thresholds=None) 
     target = _finite(name, "Fc/J of the long hold", long.coulomb_target, positive=True)
     final = _finite(name, "â_c at the end of the long hold", float(long["a_c_hat"][-1]))
     fraction = abs(final) / target
-    errors, theory, measured, parts = {}, {}, {}, []
+    errors, theory, on_grid, measured, parts = {}, {}, {}, {}, []
     for case, d in drifts.items():
         if not d.windows:
             raise ParameterError(f"claim {name!r} cannot be decided: {case} has no hold")
@@ -180,6 +192,11 @@ def _drift(rep: Reproduction, drifts: Mapping[str, HoldDrift], thresholds=None) 
         if d.dwells.size == 0:
             raise ParameterError(f"claim {name!r} cannot be decided: {case} has no reversals")
         theory[case] = dwell_decay_rate(d.dwells, d.K, d.L)
+        record = getattr(rep.results.get((case, "adaptive")), "dwell", None)
+        if record is not None:
+            on_grid[case] = histogram_decay_rate(
+                record.edges, record.counts, d.K, d.L, max_dwell=CHATTER_DWELL_MAX
+            )
         p10, p50, p90 = (float(x) * 1e3 for x in np.percentile(d.dwells, [10, 50, 90]))
         parts.append(
             f"{case}: â_c falls from {min(d.a_start):.4g}–{max(d.a_start):.4g} to "
@@ -192,12 +209,22 @@ def _drift(rep: Reproduction, drifts: Mapping[str, HoldDrift], thresholds=None) 
             f"{d.dwells.size} dwell times of sgn(w), median {p50:.3g} ms (10–90 %: "
             f"{p10:.3g}–{p90:.3g} ms), at which (13) decays at {theory[case]:.3g} 1/s "
             f"({theory[case] / measured[case] * 100:.2g} % of the drift's rate)"
+            + (
+                f"; the step-grid record of the whole run (dwells under "
+                f"{CHATTER_DWELL_MAX * 1e3:g} ms, the first second of each hold included) "
+                f"gives {on_grid[case]:.3g} 1/s"
+                if case in on_grid
+                else ""
+            )
             + _crossing_text(d, measured[case])
         )
     checks = [
         fraction <= t["target_fraction"],
         max(errors.values()) <= t["prediction_error"],
-        all(theory[c] <= t["theory_fraction"] * measured[c] for c in drifts),
+        all(
+            max(theory[c], on_grid.get(c, 0.0)) <= t["theory_fraction"] * measured[c]
+            for c in drifts
+        ),
         abs(ratio_k - 1.0) <= t["scaling_tolerance"]
         and abs(ratio_l / 0.5 - 1.0) <= t["scaling_tolerance"],
     ]
@@ -231,7 +258,9 @@ def _drift(rep: Reproduction, drifts: Mapping[str, HoldDrift], thresholds=None) 
             f"{STEADY_SKIP:g} s after the jump (both LuGre cases) the fall of â_c is "
             f"L·TV(θ), the distance travelled times L, within {t['prediction_error'] * 100:g} "
             "%; (3) not the observer's convergence — the decay rate of (13) at the recorded "
-            "dwell times of sgn(w) (`frictionlab stability`'s curve, time-weighted) is below "
+            "dwell times of sgn(w) (`frictionlab stability`'s curve, time-weighted; from the "
+            "holds of the trace and, where the run has it, the step grid's dwell record) is "
+            "below "
             f"{_fraction(t['theory_fraction'])} the measured rate ln(â_start/â_end)/T; (4) "
             f"scaling — over [{STEADY_SKIP:g}, {window[1]:g}] s of the first hold, doubling K "
             f"leaves the rate of fall within {t['scaling_tolerance'] * 100:g} % (the decay of "
@@ -246,6 +275,7 @@ def _drift(rep: Reproduction, drifts: Mapping[str, HoldDrift], thresholds=None) 
             **{f"prediction_error_{c}": v for c, v in errors.items()},
             **{f"drift_rate_{c}": v for c, v in measured.items()},
             **{f"dwell_decay_rate_{c}": v for c, v in theory.items()},
+            **{f"dwell_decay_rate_step_grid_{c}": v for c, v in on_grid.items()},
             "fall_rate_paper": paper_fall,
             "fall_rate_ratio_2K": ratio_k,
             "fall_rate_ratio_half_L": ratio_l,

@@ -125,12 +125,14 @@ def histogram_decay_rate(
     Each bin stands at its geometric centre ``sqrt(lo·hi)`` (the bins are log-spaced).
     A whole run's record also holds the long dwell times of the moves between holds
     (seconds, where (13) decays at up to ``K/2``), which would dominate a time-weighted
-    rate; ``max_dwell`` leaves out every bin that reaches beyond it.
+    rate; ``max_dwell`` leaves out every bin that reaches beyond it. A last bin open
+    above (upper edge ``inf``, as in :class:`frictionlab.sim.result.DwellHistogram`) is
+    always left out.
 
     Parameters
     ----------
     edges : array_like, shape (m + 1,)
-        Bin edges, s, increasing, ``> 0``.
+        Bin edges, s, increasing, ``> 0``; the last may be ``inf``.
     counts : array_like, shape (m,)
         Number of dwell times in each bin, ``>= 0``.
     K, L : float
@@ -150,11 +152,14 @@ def histogram_decay_rate(
     """
     e = np.asarray(edges, dtype=float).ravel()
     n = np.asarray(counts, dtype=float).ravel()
-    if e.size < 2 or not (np.all(np.isfinite(e)) and e[0] > 0 and np.all(np.diff(e) > 0)):
-        raise ParameterError("edges must be at least two increasing finite bin edges > 0 s")
+    ok = e.size >= 2 and np.all(np.isfinite(e[:-1])) and not np.isnan(e[-1])
+    if not (ok and e[0] > 0 and np.all(np.diff(e) > 0)):
+        raise ParameterError(
+            "edges must be at least two increasing bin edges > 0 s (finite but the last)"
+        )
     if n.size != e.size - 1:
         raise ParameterError(f"counts must have {e.size - 1} entries (one per bin), got {n.size}")
-    keep = e[1:] <= max_dwell
+    keep = (e[1:] <= max_dwell) & np.isfinite(e[1:])
     if not keep.any():
         raise ParameterError(f"no bin ends at or below max_dwell = {max_dwell!r} s")
     centres = np.sqrt(e[:-1] * e[1:])

@@ -23,7 +23,12 @@ from frictionlab.plotting.report import (
     plot_friedland_park,
     save_both,
 )
-from frictionlab.report.beyond import DRIFT_CASES, drift_measures, evaluate_beyond_claims
+from frictionlab.report.beyond import (
+    CHATTER_DWELL_MAX,
+    DRIFT_CASES,
+    drift_measures,
+    evaluate_beyond_claims,
+)
 from frictionlab.report.claims import (
     STEADY_SKIP,
     Claim,
@@ -218,17 +223,37 @@ def write_outputs(
     return claims
 
 
+def _dwell_histogram(run, drift: HoldDrift) -> tuple[np.ndarray, np.ndarray]:
+    """The run's step-grid dwell record below :data:`CHATTER_DWELL_MAX`, or else a
+    histogram of the hold dwell times of its trace (8 log bins per octave, as the record)."""
+    record = getattr(run, "dwell", None)
+    if record is not None:
+        edges, counts = np.asarray(record.edges), np.asarray(record.counts)
+        n = int(np.count_nonzero(edges[1:] <= CHATTER_DWELL_MAX))  # edges increase
+        return edges[: n + 1], counts[:n]
+    d = drift.dwells[drift.dwells > 0]
+    lo = float(d.min()) if d.size else 1e-4
+    edges = lo * 2.0 ** (np.arange(0, 8 * 10) / 8.0)
+    return edges, np.histogram(d, bins=edges)[0].astype(float)
+
+
 def _drift_figure(rep: Reproduction, drifts: dict[str, HoldDrift]):
     """The drift figure of the LuGre adaptive runs (:func:`plot_drift`)."""
     runs = [rep.results[(c, "adaptive")] for c in DRIFT_CASES]
     any_drift = drifts[DRIFT_CASES[0]]
+    on_grid = all(getattr(r, "dwell", None) is not None for r in runs)
     return plot_drift(
         DRIFT_CASES,
-        [drifts[c].dwells for c in DRIFT_CASES],
+        [_dwell_histogram(r, drifts[c]) for r, c in zip(runs, DRIFT_CASES, strict=True)],
         [float(np.nanmean(drifts[c].rate_measured)) for c in DRIFT_CASES],
         [(r.t, r["a_c_hat"], predicted_estimate(r, skip=STEADY_SKIP)) for r in runs],
         K=any_drift.K,
         L=any_drift.L,
+        source=(
+            f"step grid, whole run, under {CHATTER_DWELL_MAX * 1e3:g} ms"
+            if on_grid
+            else "10 kHz trace"
+        ),
     )
 
 
