@@ -14,6 +14,7 @@ from frictionlab.errors import ParameterError
 from frictionlab.report import beyond
 from frictionlab.report.claims import NOT_SUPPORTED, PARTLY, SUPPORTED
 from frictionlab.report.drift import HoldDrift
+from frictionlab.report.traces import hold_peak_to_peak
 
 TARGET = 737.9  # Fc/J of Table 2, rad/s² (0.285 / 3.8623e-4)
 
@@ -253,9 +254,10 @@ def square_run(u_amplitude, itae, kind):
     ("free_amplitude", "itae_free", "verdict"),
     [
         (0.02, 1.05, SUPPORTED),  # peak-to-peak 0.04 vs 0.56: ×14 ≥ 10; ITAE +5 % ≤ 10 %
-        (0.02, 1.2, PARTLY),  # quiet, but ITAE +20 %
+        (0.02, 0.13, SUPPORTED),  # ITAE −87 % (as measured): better is no failure
+        (0.02, 1.2, PARTLY),  # quiet, but ITAE +20 % > 10 %
         (0.1, 1.05, PARTLY),  # ×2.8 < 10
-        (0.1, 0.8, NOT_SUPPORTED),  # ×2.8 and ITAE −20 %
+        (0.1, 1.2, NOT_SUPPORTED),  # ×2.8 and ITAE +20 %
     ],
 )
 def test_chatter_free_verdicts(free_amplitude, itae_free, verdict):
@@ -325,6 +327,6 @@ def test_hold_peak_to_peak_per_hold_and_a_jump_at_the_end_is_no_hold():
     # Holds [0, 5), [5, 10), ... of 20 s; u = 0.28 sgn(sin): 0.56 in each of the four
     # second halves; the jump at the last sample (t = 20 s) opens no hold.
     run = square_run(0.28, 1.0, "adaptive")
-    assert beyond.hold_peak_to_peak(run, "u", skip=2.5) == pytest.approx([0.56] * 4)
+    assert hold_peak_to_peak(run, "u", skip=2.5) == pytest.approx([0.56] * 4)
     with pytest.raises(ParameterError, match="no hold"):
-        beyond.hold_peak_to_peak(run, "u", skip=6.0)
+        hold_peak_to_peak(run, "u", skip=6.0)

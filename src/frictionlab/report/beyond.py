@@ -45,7 +45,7 @@ from frictionlab.report.drift import (
     hold_drift,
 )
 from frictionlab.report.runs import GAIN_RUNS, Reproduction
-from frictionlab.report.traces import hold_stats, jump_times
+from frictionlab.report.traces import hold_peak_to_peak, hold_stats
 from frictionlab.sim.result import SimulationResult
 
 __all__ = [
@@ -55,7 +55,6 @@ __all__ = [
     "DRIFT_CASES",
     "drift_measures",
     "evaluate_beyond_claims",
-    "hold_peak_to_peak",
 ]
 
 #: Time after each jump left out of the chatter-free claim's hold peak-to-peak of u, s:
@@ -88,7 +87,8 @@ BEYOND_THRESHOLDS: Mapping[str, Mapping[str, float]] = MappingProxyType(
         },
         # |RMS e at dt/2 / RMS e at dt − 1|, exact-stick Coulomb plant, no compensation.
         "coulomb-stick-step": {"dt_change": 0.02},
-        # Hold peak-to-peak of u, paper form / chatter-free, in every hold; |ITAE ratio − 1|.
+        # Hold peak-to-peak of u, paper form / chatter-free, in every hold; ITAE ratio − 1
+        # at most (one-sided: a lower ITAE than the paper form's is better, not a failure).
         "chatter-free": {"peak_ratio": 10.0, "itae_change": 0.1},
     }
 )
@@ -130,43 +130,6 @@ def drift_measures(rep: Reproduction) -> dict[str, HoldDrift]:
     Paper eqs. (12)–(14); :mod:`frictionlab.report.drift`.
     """
     return {c: hold_drift(rep.results[(c, "adaptive")], skip=STEADY_SKIP) for c in DRIFT_CASES}
-
-
-def hold_peak_to_peak(result: SimulationResult, name: str, *, skip: float) -> list[float]:
-    """``max − min`` of the series ``name`` in each hold of ``result``, in its unit.
-
-    The windows are ``[t_j + skip, t_{j+1})`` from each jump time ``t_j`` of the reference
-    (``t[0]`` included) to the next, the last one ending at ``t[-1]`` inclusive; a window
-    with fewer than two samples (a jump at the run's end) is left out.
-
-    Parameters
-    ----------
-    result : SimulationResult
-        A run with a piecewise-constant reference.
-    name : str
-        A series of the trace (``"u"``, ``"e"``, ...).
-    skip : float
-        Time after each jump left out, s.
-
-    Raises
-    ------
-    ParameterError
-        No window holds two samples (the holds are shorter than ``skip``).
-    """
-    t = np.asarray(result.t)
-    x = np.asarray(result[name])
-    jumps = list(jump_times(t, result["r"]))
-    out = []
-    for k, start in enumerate(jumps):
-        end = jumps[k + 1] if k + 1 < len(jumps) else np.inf
-        xi = x[(t >= start + skip) & (t < end)]
-        if xi.size >= 2:
-            out.append(float(xi.max() - xi.min()))
-    if not out:
-        raise ParameterError(
-            f"{result.scenario.name!r}: no hold has two samples {skip:g} s after its jump"
-        )
-    return out
 
 
 def _drift(rep: Reproduction, drifts: Mapping[str, HoldDrift], thresholds=None) -> Claim | None:
@@ -422,7 +385,16 @@ def _chatter_free(rep: Reproduction, thresholds=None) -> Claim | None:
     itae_free = _finite(name, "ITAE, chatter-free", free.metrics.itae, positive=True)
     change = itae_free / itae - 1.0
     quieter = min(ratios) >= t["peak_ratio"]
-    as_good = abs(change) <= t["itae_change"]
+    as_good = change <= t["itae_change"]
+    # The same from STEADY_SKIP, where the moves of the chatter-free form may still slip.
+    early = [
+        a / b if b > 0 else math.inf
+        for a, b in zip(
+            hold_peak_to_peak(paper, "u", skip=STEADY_SKIP),
+            hold_peak_to_peak(free, "u", skip=STEADY_SKIP),
+            strict=True,
+        )
+    ]
     kind = free.scenario.compensator.kind
     return Claim(
         key=name,
@@ -435,8 +407,8 @@ def _chatter_free(rep: Reproduction, thresholds=None) -> Claim | None:
             f"LuGre plant, ωn = 62.8 rad/s, every hold from {CHATTER_SETTLE:g} s after the jump "
             "(its second half, after the move and any slip): "
             f"peak-to-peak of u at least {t['peak_ratio']:g} × smaller than with the paper's "
-            f"form, and ITAE within {t['itae_change'] * 100:g} % of the paper form's. Both: "
-            "supported; one: partly supported."
+            f"form, and an ITAE at most {t['itae_change'] * 100:g} % above the paper form's "
+            "(one-sided: lower is better). Both: supported; one: partly supported."
         ),
         verdict=SUPPORTED
         if quieter and as_good
@@ -446,7 +418,9 @@ def _chatter_free(rep: Reproduction, thresholds=None) -> Claim | None:
         evidence=(
             f"Hold peak-to-peak of u: {min(pp_paper):.3g}–{max(pp_paper):.3g} N·m (paper "
             f"form) against {min(pp_free):.3g}–{max(pp_free):.3g} N·m (×{min(ratios):.3g} to "
-            f"×{max(ratios):.3g} smaller); ITAE {itae_free:.4g} against {itae:.4g} rad·s² "
+            f"×{max(ratios):.3g} smaller; from {STEADY_SKIP:g} s after the jump ×"
+            f"{min(early):.3g} to ×{max(early):.3g}); ITAE {itae_free:.4g} against "
+            f"{itae:.4g} rad·s² "
             f"({change * 100:+.2g} %); final â_c {free.metrics.final_a_c_hat:.4g} against "
             f"{paper.metrics.final_a_c_hat:.4g} rad/s²."
         ),
@@ -455,6 +429,7 @@ def _chatter_free(rep: Reproduction, thresholds=None) -> Claim | None:
             "u_peak_to_peak_chatter_free": pp_free,
             "itae_paper": itae,
             "itae_chatter_free": itae_free,
+            "peak_ratio_from_steady_skip": early,
         },
     )
 

@@ -18,6 +18,7 @@ from frictionlab.sim.result import SimulationResult
 
 __all__ = [
     "HoldStats",
+    "hold_peak_to_peak",
     "hold_stats",
     "hold_windows",
     "jump_times",
@@ -238,4 +239,41 @@ def reversal_overshoot_percent(result: SimulationResult) -> list[float]:
         peak = float(beyond.max())
         # max(0.0, nan) would be 0.0: a non-finite trace must not read as "no overshoot".
         out.append(max(0.0, peak) / abs(step) * 100.0 if np.isfinite(peak) else np.nan)
+    return out
+
+
+def hold_peak_to_peak(result: SimulationResult, name: str, *, skip: float) -> list[float]:
+    """``max − min`` of the series ``name`` in each hold of ``result``, in its unit.
+
+    The windows are ``[t_j + skip, t_{j+1})`` from each jump time ``t_j`` of the reference
+    (``t[0]`` included) to the next, the last one ending at ``t[-1]`` inclusive; a window
+    with fewer than two samples (a jump at the run's end) is left out.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        A run with a piecewise-constant reference.
+    name : str
+        A series of the trace (``"u"``, ``"e"``, ...).
+    skip : float
+        Time after each jump left out, s.
+
+    Raises
+    ------
+    ParameterError
+        No window holds two samples (the holds are shorter than ``skip``).
+    """
+    t = np.asarray(result.t)
+    x = np.asarray(result[name])
+    jumps = list(jump_times(t, result["r"]))
+    out = []
+    for k, start in enumerate(jumps):
+        end = jumps[k + 1] if k + 1 < len(jumps) else np.inf
+        xi = x[(t >= start + skip) & (t < end)]
+        if xi.size >= 2:
+            out.append(float(xi.max() - xi.min()))
+    if not out:
+        raise ParameterError(
+            f"{result.scenario.name!r}: no hold has two samples {skip:g} s after its jump"
+        )
     return out
