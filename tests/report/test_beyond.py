@@ -230,6 +230,7 @@ def test_stick_checks_the_papers_growing_error_on_the_stick_plant(end, words):
     assert words in claim.evidence
     # |e| at +0.3 s is 1 mrad (the window's first sample), the maximum 2 mrad: ×2.
     assert claim.numbers["stick_rise_ratio"] == pytest.approx([2.0] * 4, rel=1e-2)
+    assert "grows ×2 from 0.3 s" in claim.evidence  # one value where every hold agrees
 
 
 def test_stick_without_its_runs_is_left_out_and_a_zero_rms_is_an_error():

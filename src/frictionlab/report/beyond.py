@@ -361,12 +361,19 @@ def _stick_growth_text(run: SimulationResult, numbers: dict) -> str:
     numbers.update({"stick_rise_ratio": rise, "stick_end_over_max": kept})
     grows, until = min(rise) >= t["rise"], min(kept) >= t["kept"]
     met = "met" if grows and until else "met for the growth only" if grows else "not met"
+    grows_by = _span(rise, lambda x: f"×{x:.3g}")
+    ends_at = _span(kept, lambda x: f"{x * 100:.0f} %")
     return (
-        f" On the stick plant the hold error grows ×{min(rise):.3g}–×{max(rise):.3g} from "
-        f"{TRANSIENT_SKIP:g} s after the jump and ends the holds at {min(kept) * 100:.0f}–"
-        f"{max(kept) * 100:.0f} % of its maximum: the paper's growing-error criterion "
-        f"(×{t['rise']:g}, {t['kept'] * 100:g} %) is {met} there."
+        f" On the stick plant the hold error grows {grows_by} from {TRANSIENT_SKIP:g} s "
+        f"after the jump and ends the holds at {ends_at} of its maximum: the paper's "
+        f"growing-error criterion (×{t['rise']:g}, {t['kept'] * 100:g} %) is {met} there."
     )
+
+
+def _span(values: list[float], fmt) -> str:
+    """``"lo–hi"`` of ``values`` formatted by ``fmt``; one value where both read the same."""
+    lo, hi = fmt(min(values)), fmt(max(values))
+    return lo if lo == hi else f"{lo}–{hi}"
 
 
 def _chatter_free(rep: Reproduction, thresholds=None) -> Claim | None:
