@@ -169,7 +169,12 @@ def _inconsistencies(rep: Reproduction) -> list[str]:
         "stick, RK4 dithers around w = 0 and the position creeps, by an amount that depends on "
         "dt. The uncompensated error's growth during the holds changes when dt is halved "
         "(growing-error claim, step-size check), so part of it is numerical; the claim is "
-        "checked at dt/2 as well.",
+        "checked at dt/2 as well"
+        + (
+            ", and on a plant with an exact stick phase (claim on the exact-stick plant)."
+            if "stick" in rep.extra
+            else "."
+        ),
         "The paper does not list the observer designs of figure 3; we use "
         + ", ".join(f"(ζ = {z:g}, ωn = {w:g})" for z, w in FIG3_DESIGNS)
         + " rad/s, which span under- to over-damped and include K = 72, L = 1296.",
