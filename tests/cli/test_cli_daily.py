@@ -140,8 +140,9 @@ def test_shell_completion_is_offered():
         [sys.executable, "-m", "frictionlab", "--show-completion", "bash"],
         capture_output=True,
         text=True,
-        check=True,
+        check=False,
     )
+    assert script.returncode == 0, script.stderr[-2000:]
     # A bash completion function bound to the command's name.
     assert "complete -o default -F _frictionlab_completion frictionlab" in script.stdout
 
