@@ -1,0 +1,639 @@
+# ruff: noqa: F821
+"""Dormand–Prince 5(4) with step control, dense output and located switching events.
+
+Over 500 lines: one integrator, its tableau and its event logic, which the code
+generator copies whole into each loop module; split, its parts would not read alone.
+
+A loop template (``docs/generated.md``): never imported; the engine's code generator
+copies its top-level functions and constants into each generated loop module, where the
+names ``NX``, ``rhs``, ``as_tuple``, ``next_jump``, ``stick_level``, ``coulomb_estimate``
+and ``record`` are defined, and decorates every function with ``njit``.
+
+The method (Dormand & Prince 1980; Hairer, Nørsett & Wanner, *Solving ODEs I*, 2nd ed.,
+II.4–II.6): the 7-stage FSAL pair, the error of the 4th-order embedded solution in the
+RMS norm scaled by ``atol + rtol max(|y_n|, |y_n+1|)``, Hairer's PI step controller
+(``beta = 0.04``, safety 0.9, factor in [0.2, 10]), and Shampine's free 4th-order
+continuous extension (the ``P`` matrix of scipy's ``RK45``) for the trace and events.
+
+The right-hand side of the closed loop is only piecewise smooth. Each discontinuity is
+an event located inside the step, and the step is redone to end exactly there, so no
+step ever integrates across one (which would cut the method to first order):
+
+* **sign of w.** Each step carries a *branch* ``mode`` = +1 / -1: every stage state's
+  ``w`` is held on that side of zero (``±D5_TINY`` where a stage overshoots), so every
+  ``sgn(w)`` the blocks evaluate is the branch's. When the dense solution's ``w``
+  changes sign inside an accepted step, the crossing is found on the continuous
+  extension (Illinois regula falsi), the step is redone to end there, and the branch
+  flips. If the new branch drives ``w`` straight back (an attractive sliding surface,
+  e.g. a Coulomb plant below breakaway), the branch is left *free* (``mode`` 0: true
+  ``sgn(w)`` in every stage, no location; the error control then crawls across the
+  switches; counted in ``stats[7]``): such a model should be given an exact stick phase.
+* **stick / slip** (a friction model with ``stick_level(P) < inf``): in slip, ``w``
+  reaching 0 with ``|u| <= stick_level`` sets ``stuck = 1`` and ``w = 0`` exactly; in
+  stick, ``|u|`` rising above the level is located on the dense solution and the run
+  slips from there on the branch ``sgn(u)``.
+* **reference jumps**: no step crosses ``next_jump(P, t)``; a step lands on it exactly
+  and the next one starts there with ``t_mid`` inside the new segment.
+
+Metrics are integrated on each accepted step with Simpson's rule from the step's two
+ends and its dense midpoint (the integrand ``|e|`` is smooth between events up to the
+zeros of ``e``); maxima and the ``a_c_hat`` band are sampled at the ends and midpoint.
+
+Entry point: :func:`run_dopri5`. It is resumable: the whole integrator state lives in
+``work``, so the engine can call it in chunks (``t_stop``) for progress and Ctrl-C, and
+the result does not depend on the chunk boundaries.
+"""
+
+import math
+
+import numpy as np
+
+# Butcher tableau of Dormand & Prince (1980), HNW Table II.5.2.
+D5_C2 = 0.2
+D5_C3 = 0.3
+D5_C4 = 0.8
+D5_C5 = 8.0 / 9.0
+D5_A21 = 0.2
+D5_A31 = 3.0 / 40.0
+D5_A32 = 9.0 / 40.0
+D5_A41 = 44.0 / 45.0
+D5_A42 = -56.0 / 15.0
+D5_A43 = 32.0 / 9.0
+D5_A51 = 19372.0 / 6561.0
+D5_A52 = -25360.0 / 2187.0
+D5_A53 = 64448.0 / 6561.0
+D5_A54 = -212.0 / 729.0
+D5_A61 = 9017.0 / 3168.0
+D5_A62 = -355.0 / 33.0
+D5_A63 = 46732.0 / 5247.0
+D5_A64 = 49.0 / 176.0
+D5_A65 = -5103.0 / 18656.0
+D5_B1 = 35.0 / 384.0
+D5_B3 = 500.0 / 1113.0
+D5_B4 = 125.0 / 192.0
+D5_B5 = -2187.0 / 6784.0
+D5_B6 = 11.0 / 84.0
+# Error coefficients b - b_hat of the embedded 4th-order solution.
+D5_E1 = 71.0 / 57600.0
+D5_E3 = -71.0 / 16695.0
+D5_E4 = 71.0 / 1920.0
+D5_E5 = -17253.0 / 339200.0
+D5_E6 = 22.0 / 525.0
+D5_E7 = -1.0 / 40.0
+# Shampine's continuous extension: b_i(s) = s (P_i1 + s (P_i2 + s (P_i3 + s P_i4))).
+D5_P12 = -8048581381.0 / 2820520608.0
+D5_P13 = 8663915743.0 / 2820520608.0
+D5_P14 = -12715105075.0 / 11282082432.0
+D5_P32 = 131558114200.0 / 32700410799.0
+D5_P33 = -68118460800.0 / 10900136933.0
+D5_P34 = 87487479700.0 / 32700410799.0
+D5_P42 = -1754552775.0 / 470086768.0
+D5_P43 = 14199869525.0 / 1410260304.0
+D5_P44 = -10690763975.0 / 1880347072.0
+D5_P52 = 127303824393.0 / 49829197408.0
+D5_P53 = -318862633887.0 / 49829197408.0
+D5_P54 = 701980252875.0 / 199316789632.0
+D5_P62 = -282668133.0 / 205662961.0
+D5_P63 = 2019193451.0 / 616988883.0
+D5_P64 = -1453857185.0 / 822651844.0
+D5_P72 = 40617522.0 / 29380423.0
+D5_P73 = -110615467.0 / 29380423.0
+D5_P74 = 69997945.0 / 29380423.0
+# Hairer's PI controller (dopri5.f): exponents and limits of the step factor.
+D5_BETA = 0.04
+D5_EXPO = 0.2 - 0.04 * 0.75
+D5_SAFETY = 0.9
+D5_FAC_MIN = 0.2
+D5_FAC_MAX = 10.0
+D5_TINY = 1e-300
+"""|w| of a stage state held on its branch's side of zero (sgn sees the branch)."""
+
+# Layout of ``work`` after the NX states.
+D5_W_T = 0
+D5_W_H = 1
+D5_W_MODE = 2
+D5_W_STUCK = 3
+D5_W_ROW = 4
+D5_W_FACOLD = 5
+D5_W_STARTED = 6
+D5_N_WORK = 7
+# Layout of ``metrics`` (the first five as the RK4 kernel's).
+D5_M_ITAE = 0
+D5_M_IAE = 1
+D5_M_ISE = 2
+D5_M_MAXABS = 3
+D5_M_MAXW = 4
+D5_M_AC_TARGET = 5
+D5_M_AC_OVERSHOOT = 6
+D5_M_AC_LAST_OUT = 7
+D5_M_AC_TOWARD = 8
+D5_M_AC_BAND = 9
+D5_M_AC_DISTANCE = 10
+D5_N_METRICS = 11
+# Layout of ``stats`` (int64 counters).
+D5_S_ACCEPTED = 0
+D5_S_REJECTED = 1
+D5_S_RHS = 2
+D5_S_SIGN = 3
+D5_S_STICK = 4
+D5_S_SLIP = 5
+D5_S_JUMPS = 6
+D5_S_FREE = 7
+D5_S_FORCED = 8
+D5_N_STATS = 9
+# Kinds of logged events (``events[i] = (t, kind, mode after)``).
+D5_EV_SIGN = 1.0
+D5_EV_STICK = 2.0
+D5_EV_SLIP = 3.0
+D5_EV_JUMP = 4.0
+D5_EV_FREE = 5.0
+D5_STATUS_OK = 0
+D5_STATUS_NONFINITE = 1
+D5_STATUS_STEP_UNDERFLOW = 2
+
+
+def d5_stage(ys, t, t_mid, P, stuck, mode, K, i):
+    """``K[i] = f(ys, t)`` on branch ``mode``; returns ``(u, e)`` there (``ys`` is scratch)."""
+    if mode > 0 and ys[1] <= 0.0:
+        ys[1] = D5_TINY
+    elif mode < 0 and ys[1] >= 0.0:
+        ys[1] = -D5_TINY
+    res = rhs(as_tuple(ys), t, t_mid, P, stuck)
+    dx = res[0]
+    for j in range(NX):
+        K[i, j] = dx[j]
+    return res[5], res[6]
+
+
+def d5_weights(s, bw):
+    """Weights ``b_i(s)`` of the continuous extension at ``s`` in [0, 1], into ``bw``."""
+    bw[0] = s * (1.0 + s * (D5_P12 + s * (D5_P13 + s * D5_P14)))
+    bw[2] = s * s * (D5_P32 + s * (D5_P33 + s * D5_P34))
+    bw[3] = s * s * (D5_P42 + s * (D5_P43 + s * D5_P44))
+    bw[4] = s * s * (D5_P52 + s * (D5_P53 + s * D5_P54))
+    bw[5] = s * s * (D5_P62 + s * (D5_P63 + s * D5_P64))
+    bw[6] = s * s * (D5_P72 + s * (D5_P73 + s * D5_P74))
+
+
+def d5_dense(y, K, h, s, bw, out):
+    """The dense solution at ``t + s h`` into ``out`` (all NX states)."""
+    d5_weights(s, bw)
+    for j in range(NX):
+        out[j] = y[j] + h * (
+            bw[0] * K[0, j] + bw[2] * K[2, j] + bw[3] * K[3, j]
+            + bw[4] * K[4, j] + bw[5] * K[5, j] + bw[6] * K[6, j]
+        )  # fmt: skip
+
+
+def d5_dense_w(y, K, h, s, bw):
+    """The dense solution's velocity ``w`` at ``t + s h``."""
+    d5_weights(s, bw)
+    return y[1] + h * (
+        bw[0] * K[0, 1] + bw[2] * K[2, 1] + bw[3] * K[3, 1]
+        + bw[4] * K[4, 1] + bw[5] * K[5, 1] + bw[6] * K[6, 1]
+    )  # fmt: skip
+
+
+def d5_excess(y, K, h, s, bw, yd, t, t_mid, P, level):
+    """``|u| - level`` on the dense solution at ``t + s h``, in stick."""
+    d5_dense(y, K, h, s, bw, yd)
+    return abs(rhs(as_tuple(yd), t + s * h, t_mid, P, 1)[5]) - level
+
+
+def d5_root_w(y, K, h, lo, flo, hi, fhi, bw):
+    """Root of the dense ``w`` in ``[lo, hi]`` (opposite signs), Illinois regula falsi."""
+    side = 0
+    for _ in range(200):
+        if hi - lo <= 4e-16:
+            break
+        s = hi - fhi * (hi - lo) / (fhi - flo)
+        if not (lo < s < hi):
+            s = 0.5 * (lo + hi)
+        f = d5_dense_w(y, K, h, s, bw)
+        if f == 0.0:
+            return s
+        if (f > 0.0) == (fhi > 0.0):
+            hi, fhi = s, f
+            if side == 1:
+                flo *= 0.5
+            side = 1
+        else:
+            lo, flo = s, f
+            if side == -1:
+                fhi *= 0.5
+            side = -1
+    return hi
+
+
+def d5_root_u(y, K, h, lo, flo, hi, fhi, bw, yd, t, t_mid, P, level):
+    """First ``s`` in ``[lo, hi]`` with ``|u| > level`` (``flo <= 0 < fhi``), Illinois."""
+    side = 0
+    for _ in range(200):
+        if hi - lo <= 4e-16:
+            break
+        s = hi - fhi * (hi - lo) / (fhi - flo)
+        if not (lo < s < hi):
+            s = 0.5 * (lo + hi)
+        f = d5_excess(y, K, h, s, bw, yd, t, t_mid, P, level)
+        if f > 0.0:
+            hi, fhi = s, f
+            if side == 1:
+                flo *= 0.5
+            side = 1
+        else:
+            lo, flo = s, f
+            if side == -1:
+                fhi *= 0.5
+            side = -1
+    return hi
+
+
+def d5_log(events, stats, t, kind, mode):
+    """Append ``(t, kind, mode)`` to ``events`` while it has room (counted anyway)."""
+    n = stats[D5_S_SIGN] + stats[D5_S_STICK] + stats[D5_S_SLIP] + stats[D5_S_FREE] - 1
+    if 0 <= n < events.shape[0]:
+        events[n, 0] = t
+        events[n, 1] = kind
+        events[n, 2] = mode
+
+
+def d5_branch(y, t, t_mid, P, level, ys):
+    """``(mode, stuck)`` to start from at rest or at a state change: where w goes next."""
+    if y[1] > 0.0:
+        return 1, 0
+    if y[1] < 0.0:
+        return -1, 0
+    for j in range(NX):
+        ys[j] = y[j]
+    res = rhs(as_tuple(ys), t, t_mid, P, 1)
+    if abs(res[5]) <= level:  # level < 0 for a model without a stick phase
+        return 0, 1
+    dw = rhs(as_tuple(ys), t, t_mid, P, 0)[0][1]
+    if dw > 0.0:
+        return 1, 0
+    if dw < 0.0:
+        return -1, 0
+    return 0, 0
+
+
+def d5_initial_step(y, t, t_mid, P, stuck, mode, rtol, atol, h_max, K, ys):
+    """Starting step of Hairer's ``hinit`` (HNW II.4): two right-hand sides."""
+    for j in range(NX):
+        ys[j] = y[j]
+    d5_stage(ys, t, t_mid, P, stuck, mode, K, 0)
+    d0 = 0.0
+    d1 = 0.0
+    for j in range(NX):
+        sk = atol + rtol * abs(y[j])
+        d0 += (y[j] / sk) ** 2
+        d1 += (K[0, j] / sk) ** 2
+    d0 = math.sqrt(d0 / NX)
+    d1 = math.sqrt(d1 / NX)
+    h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+    h0 = min(h0, h_max)
+    for j in range(NX):
+        ys[j] = y[j] + h0 * K[0, j]
+    d5_stage(ys, t + h0, t_mid, P, stuck, mode, K, 1)
+    d2 = 0.0
+    for j in range(NX):
+        sk = atol + rtol * abs(y[j])
+        d2 += ((K[1, j] - K[0, j]) / sk) ** 2
+    d2 = math.sqrt(d2 / NX) / h0
+    big = max(d1, d2)
+    h1 = max(1e-6, h0 * 1e-3) if big <= 1e-15 else (0.01 / big) ** 0.2
+    return min(100.0 * h0, h1, h_max)
+
+
+def d5_segment_mid(P, t, t_end):
+    """A time strictly inside the reference segment that starts at ``t``."""
+    return t + 0.5 * (min(next_jump(P, t), t_end) - t)
+
+
+def d5_start(work, P, t_end, rtol, atol, h_max, h_init, metrics, K, ys):
+    """First call: branch and stick flag at rest, first step, the metrics' start values."""
+    y = work[:NX]
+    t = work[NX + D5_W_T]
+    level = stick_level(P)
+    lev = level if level < math.inf else -1.0
+    tm = d5_segment_mid(P, t, t_end)
+    mode, stuck = d5_branch(y, t, tm, P, lev, ys)
+    if h_init > 0.0:
+        h = min(h_init, h_max)
+    else:
+        h = d5_initial_step(y, t, tm, P, stuck, mode, rtol, atol, h_max, K, ys)
+    for j in range(NX):
+        ys[j] = y[j]
+    e = rhs(as_tuple(ys), t, tm, P, stuck)[6]
+    metrics[D5_M_MAXABS] = abs(e)
+    metrics[D5_M_MAXW] = abs(y[1])
+    target = metrics[D5_M_AC_TARGET]
+    metrics[D5_M_AC_OVERSHOOT] = 0.0
+    metrics[D5_M_AC_LAST_OUT] = -1.0
+    if target == target:
+        a0 = coulomb_estimate(as_tuple(ys), P)
+        distance = target - a0
+        if abs(distance) <= 1e-12 * abs(target):
+            distance = 0.0  # starts on its target up to rounding (sim.metrics rule)
+        metrics[D5_M_AC_DISTANCE] = distance
+        metrics[D5_M_AC_TOWARD] = 1.0 if distance > 0 else -1.0 if distance < 0 else 0.0
+        band = 0.02 * (abs(distance) if distance != 0 else abs(target))
+        metrics[D5_M_AC_BAND] = band
+        if abs(a0 - target) > band:
+            metrics[D5_M_AC_LAST_OUT] = t
+    work[NX + D5_W_H] = h
+    work[NX + D5_W_MODE] = mode
+    work[NX + D5_W_STUCK] = stuck
+    work[NX + D5_W_ROW] = 0.0
+    work[NX + D5_W_FACOLD] = 1e-4
+    work[NX + D5_W_STARTED] = 1.0
+
+
+def d5_estimate_band(metrics, a, t):
+    """Overshoot (raw, towards the target's far side) and last time outside the band."""
+    target = metrics[D5_M_AC_TARGET]
+    if target != target:
+        return
+    beyond = (a - target) * metrics[D5_M_AC_TOWARD]
+    if beyond > metrics[D5_M_AC_OVERSHOOT]:
+        metrics[D5_M_AC_OVERSHOOT] = beyond
+    if abs(a - target) > metrics[D5_M_AC_BAND]:
+        metrics[D5_M_AC_LAST_OUT] = t
+
+
+def d5_flip(y, t, t_mid, P, lev, mode, ys, stats, events):
+    """At a located zero of w: stick, or the other branch, or free if it slides back."""
+    for j in range(NX):
+        ys[j] = y[j]
+    ys[1] = 0.0
+    if abs(rhs(as_tuple(ys), t, t_mid, P, 1)[5]) <= lev:
+        y[1] = 0.0
+        stats[D5_S_STICK] += 1
+        d5_log(events, stats, t, D5_EV_STICK, 0.0)
+        return 0, 1
+    new = -mode
+    ys[1] = new * D5_TINY
+    dw = rhs(as_tuple(ys), t, t_mid, P, 0)[0][1]
+    stats[D5_S_RHS] += 2
+    if new * dw < 0.0:  # the new branch drives w straight back: a sliding surface
+        stats[D5_S_FREE] += 1
+        d5_log(events, stats, t, D5_EV_FREE, 0.0)
+        return 0, 0
+    stats[D5_S_SIGN] += 1
+    d5_log(events, stats, t, D5_EV_SIGN, float(new))
+    return new, 0
+
+
+def run_dopri5(
+    work, P, t_stop, t_end, rtol, atol, h_max, h_init, t_grid, out, metrics, stats, events
+):
+    """Integrate from ``work``'s time until ``t_stop`` (or ``t_end``), resumably.
+
+    Parameters
+    ----------
+    work : ndarray, shape (NX + D5_N_WORK,)
+        The states, then time, step, branch, stick flag, next trace row, the PI
+        controller's last error and a started flag (0 on the first call: the states and
+        time are the initial ones). Read on entry, written on return.
+    P : tuple
+        The loop's parameters (opaque).
+    t_stop, t_end : float
+        End of this call (the last step ends at or after it) and of the run, s.
+    rtol, atol : float
+        Tolerances of the local error of each step (RMS norm).
+    h_max, h_init : float
+        Largest step, s; first step (<= 0: Hairer's starting-step heuristic).
+    t_grid : ndarray, shape (n,)
+        Trace times, increasing, within ``[t0, t_end]``.
+    out : ndarray, shape (n, n_columns)
+        Trace, ``record`` at each ``t_grid`` time from the dense solution.
+    metrics : ndarray, shape (D5_N_METRICS,)
+        Integrals and extrema (``D5_M_*``); ``metrics[D5_M_AC_TARGET]`` is an input.
+        ``D5_M_AC_OVERSHOOT`` holds the raw excess past the target, to divide by
+        ``|D5_M_AC_DISTANCE|``; ``D5_M_AC_LAST_OUT`` the last time outside the band.
+    stats : ndarray of int64, shape (D5_N_STATS,)
+        Counters ``D5_S_*`` (steps, rejections, right-hand sides, events).
+    events : ndarray, shape (m, 3)
+        Log of switching events ``(t, kind D5_EV_*, branch after)``, the first ``m``.
+
+    Returns
+    -------
+    status : int
+        ``D5_STATUS_OK``, or ``D5_STATUS_STEP_UNDERFLOW`` (the step fell below rounding
+        at ``work``'s time: a non-finite state or a stiff blow-up).
+
+    References
+    ----------
+    Dormand & Prince (1980), J. Comput. Appl. Math. 6, 19-26; Hairer, Nørsett & Wanner,
+    Solving ODEs I (1993), II.4-II.6; Shampine (1986), Math. Comp. 46, 135-150.
+    """
+    K = np.empty((7, NX))
+    ys = np.empty(NX)
+    yd = np.empty(NX)
+    ynew = np.empty(NX)
+    bw = np.zeros(7)
+    if work[NX + D5_W_STARTED] == 0.0:
+        d5_start(work, P, t_end, rtol, atol, h_max, h_init, metrics, K, ys)
+    y = np.empty(NX)
+    for j in range(NX):
+        y[j] = work[j]
+    t = work[NX + D5_W_T]
+    h = work[NX + D5_W_H]
+    mode = int(work[NX + D5_W_MODE])
+    stuck = int(work[NX + D5_W_STUCK])
+    row = int(work[NX + D5_W_ROW])
+    facold = work[NX + D5_W_FACOLD]
+    level = stick_level(P)
+    lev = level if level < math.inf else -1.0
+    n_rows = t_grid.shape[0]
+    status = D5_STATUS_OK
+    fsal = False
+    rejected = False
+    redo = 0  # 1: redo to a zero of w, 2: redo to a breakaway
+    h_event = 0.0
+    u0 = 0.0
+    e0 = 0.0
+    while t < t_end and t < t_stop:
+        t_jump = next_jump(P, t)
+        if t_jump <= t:  # t on a jump up to rounding: the one after it
+            t_jump = next_jump(P, t + 16.0 * 2.220446049250313e-16 * max(abs(t), 1.0))
+        t_lim = min(t_jump, t_end)
+        h_min = 16.0 * 2.220446049250313e-16 * max(abs(t), 1.0)
+        hh = h_event if redo != 0 else min(h, h_max)
+        land = t + hh >= t_lim or t_lim - (t + hh) <= h_min
+        if land:
+            hh = t_lim - t
+        t_new = t_lim if land else t + hh
+        tm = t + 0.5 * hh
+        if not fsal:
+            for j in range(NX):
+                ys[j] = y[j]
+            u0, e0 = d5_stage(ys, t, tm, P, stuck, mode, K, 0)
+            stats[D5_S_RHS] += 1
+            fsal = True
+            if stuck == 1 and abs(u0) > lev:  # broke away at the step's start (a jump)
+                stuck = 0
+                mode = 1 if u0 > 0.0 else -1
+                stats[D5_S_SLIP] += 1
+                d5_log(events, stats, t, D5_EV_SLIP, float(mode))
+                fsal = False
+                continue
+        for j in range(NX):
+            ys[j] = y[j] + hh * D5_A21 * K[0, j]
+        d5_stage(ys, t + D5_C2 * hh, tm, P, stuck, mode, K, 1)
+        for j in range(NX):
+            ys[j] = y[j] + hh * (D5_A31 * K[0, j] + D5_A32 * K[1, j])
+        d5_stage(ys, t + D5_C3 * hh, tm, P, stuck, mode, K, 2)
+        for j in range(NX):
+            ys[j] = y[j] + hh * (D5_A41 * K[0, j] + D5_A42 * K[1, j] + D5_A43 * K[2, j])
+        d5_stage(ys, t + D5_C4 * hh, tm, P, stuck, mode, K, 3)
+        for j in range(NX):
+            ys[j] = y[j] + hh * (
+                D5_A51 * K[0, j] + D5_A52 * K[1, j] + D5_A53 * K[2, j] + D5_A54 * K[3, j]
+            )
+        d5_stage(ys, t + D5_C5 * hh, tm, P, stuck, mode, K, 4)
+        for j in range(NX):
+            ys[j] = y[j] + hh * (
+                D5_A61 * K[0, j] + D5_A62 * K[1, j] + D5_A63 * K[2, j]
+                + D5_A64 * K[3, j] + D5_A65 * K[4, j]
+            )  # fmt: skip
+        d5_stage(ys, t + hh, tm, P, stuck, mode, K, 5)
+        for j in range(NX):
+            ynew[j] = y[j] + hh * (
+                D5_B1 * K[0, j] + D5_B3 * K[2, j] + D5_B4 * K[3, j]
+                + D5_B5 * K[4, j] + D5_B6 * K[5, j]
+            )  # fmt: skip
+            ys[j] = ynew[j]
+        u1, e1 = d5_stage(ys, t_new, tm, P, stuck, mode, K, 6)
+        stats[D5_S_RHS] += 6
+        err = 0.0
+        for j in range(NX):
+            sk = atol + rtol * max(abs(y[j]), abs(ynew[j]))
+            ej = hh * (
+                D5_E1 * K[0, j] + D5_E3 * K[2, j] + D5_E4 * K[3, j]
+                + D5_E5 * K[4, j] + D5_E6 * K[5, j] + D5_E7 * K[6, j]
+            )  # fmt: skip
+            err += (ej / sk) ** 2
+        err = math.sqrt(err / NX)
+        if not math.isfinite(err):
+            err = 1e30
+        if err > 1.0 and not (mode == 0 and stuck == 0 and hh <= h_min):
+            if hh <= h_min:
+                status = D5_STATUS_STEP_UNDERFLOW
+                break
+            stats[D5_S_REJECTED] += 1
+            h = hh / min(1.0 / D5_FAC_MIN, err**D5_EXPO / D5_SAFETY)
+            rejected = True
+            redo = 0
+            continue
+        if err > 1.0:
+            stats[D5_S_FORCED] += 1  # free branch at the rounding floor: accepted as is
+        if redo == 0:
+            # Hairer's PI controller; the proposal survives a redo to an event.
+            fac = err**D5_EXPO / facold**D5_BETA
+            fac = max(1.0 / D5_FAC_MAX, min(1.0 / D5_FAC_MIN, fac / D5_SAFETY))
+            h_next = hh / fac
+            if rejected:
+                h_next = min(h_next, hh)
+            if not (land and hh < min(h, h_max)):
+                h = h_next
+            facold = max(err, 1e-4)
+            rejected = False
+            s_event = -1.0
+            if stuck == 0 and mode != 0:
+                wm = d5_dense_w(y, K, hh, 0.5, bw)
+                if mode * wm < 0.0:
+                    s_event = d5_root_w(y, K, hh, 0.0, mode * D5_TINY, 0.5, wm, bw)
+                elif mode * ynew[1] < 0.0:
+                    s_event = d5_root_w(y, K, hh, 0.5, wm, 1.0, ynew[1], bw)
+                if s_event >= 0.0:
+                    redo = 1
+            elif stuck == 1:
+                g_mid = d5_excess(y, K, hh, 0.5, bw, yd, t, tm, P, lev)
+                g_end = abs(u1) - lev
+                stats[D5_S_RHS] += 1
+                if g_mid > 0.0:
+                    s_event = d5_root_u(y, K, hh, 0.0, abs(u0) - lev, 0.5, g_mid, bw, yd, t,
+                                        tm, P, lev)  # fmt: skip
+                elif g_end > 0.0:
+                    s_event = d5_root_u(y, K, hh, 0.5, g_mid, 1.0, g_end, bw, yd, t, tm, P,
+                                        lev)  # fmt: skip
+                if s_event >= 0.0:
+                    redo = 2
+            if redo != 0:
+                h_event = s_event * hh
+                if h_event <= h_min:
+                    # At the step's start: switch there without a step.
+                    if redo == 1:
+                        mode = 0  # cannot leave its side: free branch from here
+                        stats[D5_S_FREE] += 1
+                        d5_log(events, stats, t, D5_EV_FREE, 0.0)
+                    else:
+                        stuck = 0
+                        mode = 1 if u0 > 0.0 else -1
+                        stats[D5_S_SLIP] += 1
+                        d5_log(events, stats, t, D5_EV_SLIP, float(mode))
+                    redo = 0
+                    fsal = False
+                continue
+        # Accepted: metrics by Simpson's rule on the dense midpoint, then the trace.
+        stats[D5_S_ACCEPTED] += 1
+        d5_dense(y, K, hh, 0.5, bw, yd)
+        mid = rhs(as_tuple(yd), tm, tm, P, stuck)
+        stats[D5_S_RHS] += 1
+        em = mid[6]
+        h6 = hh / 6.0
+        a0 = abs(e0)
+        am = abs(em)
+        a1 = abs(e1)
+        metrics[D5_M_IAE] += h6 * (a0 + 4.0 * am + a1)
+        metrics[D5_M_ITAE] += h6 * (t * a0 + 4.0 * tm * am + t_new * a1)
+        metrics[D5_M_ISE] += h6 * (e0 * e0 + 4.0 * em * em + e1 * e1)
+        metrics[D5_M_MAXABS] = max(metrics[D5_M_MAXABS], a0, am, a1)
+        metrics[D5_M_MAXW] = max(metrics[D5_M_MAXW], abs(yd[1]), abs(ynew[1]))
+        d5_estimate_band(metrics, coulomb_estimate(as_tuple(yd), P), tm)
+        w_mid = yd[1]
+        for j in range(NX):
+            ys[j] = ynew[j]
+        d5_estimate_band(metrics, coulomb_estimate(as_tuple(ys), P), t_new)
+        last = t_new >= t_end
+        while row < n_rows and (t_grid[row] < t_new or (last and t_grid[row] <= t_end)):
+            s = min(max((t_grid[row] - t) / hh, 0.0), 1.0)
+            d5_dense(y, K, hh, s, bw, yd)
+            record(out, row, as_tuple(yd), t_grid[row], tm, P, stuck)
+            row += 1
+        w_start = y[1]
+        for j in range(NX):
+            y[j] = ynew[j]
+            K[0, j] = K[6, j]
+        u0 = u1
+        e0 = e1
+        t = t_new
+        if land and t_new == t_jump:
+            stats[D5_S_JUMPS] += 1
+            fsal = False  # the next step starts in the new segment
+        if redo == 1:
+            mode, stuck = d5_flip(y, t, d5_segment_mid(P, t, t_end), P, lev, mode, ys,
+                                  stats, events)  # fmt: skip
+            fsal = False
+        elif redo == 2:
+            stuck = 0
+            mode = 1 if u1 > 0.0 else -1
+            stats[D5_S_SLIP] += 1
+            d5_log(events, stats, t, D5_EV_SLIP, float(mode))
+            fsal = False
+        elif mode == 0 and stuck == 0:
+            # A free branch ends on a step wholly on one side of w = 0.
+            if w_start > 0.0 and w_mid > 0.0 and y[1] > 0.0:
+                mode = 1
+            elif w_start < 0.0 and w_mid < 0.0 and y[1] < 0.0:
+                mode = -1
+        redo = 0
+    for j in range(NX):
+        work[j] = y[j]
+    work[NX + D5_W_T] = t
+    work[NX + D5_W_H] = h
+    work[NX + D5_W_MODE] = mode
+    work[NX + D5_W_STUCK] = stuck
+    work[NX + D5_W_ROW] = row
+    work[NX + D5_W_FACOLD] = facold
+    return status
