@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import warnings
 
@@ -189,8 +190,11 @@ def simulate(
     dt: float | None = None,
     t_end: float | None = None,
     output_rate: float | None = None,
+    integrator: str | None = None,
+    rtol: float | None = None,
+    atol: float | None = None,
 ) -> SimulationResult:
-    """Simulate one closed loop with fixed-step RK4.
+    """Simulate one closed loop with fixed-step RK4 or with dopri5.
 
     Parameters
     ----------
@@ -198,6 +202,11 @@ def simulate(
         The closed loop and its settings.
     dt, t_end, output_rate : float, optional
         Override the scenario's settings (s, s, Hz).
+    integrator : {"rk4", "dopri5"}, optional
+        Override ``settings.integrator``: the paper's fixed-step RK4, or Dormand–Prince
+        5(4) with step control and located switching events (``docs/architecture.md``).
+    rtol, atol : float, optional
+        Override dopri5's tolerances.
 
     Returns
     -------
@@ -222,11 +231,16 @@ def simulate(
     Paper eqs. (1)–(3), (12), (67)–(77); ``docs/architecture.md``.
     """
     # One validation of the whole scenario, with the overrides in it.
-    scenario = checked_scenario(scenario, dt=dt, t_end=t_end, output_rate=output_rate)
+    scenario = checked_scenario(
+        scenario, dt=dt, t_end=t_end, output_rate=output_rate, integrator=integrator,
+        rtol=rtol, atol=atol,
+    )  # fmt: skip
     settings = scenario.settings
     inputs = _inputs_of_checked(scenario)
     _warn_unresolved_trace(scenario)
     kernel.note_uncached()
+    if settings.integrator == "dopri5":
+        return _simulate_dopri5(scenario, inputs)
     n_steps = settings.n_steps
     decimation = settings.decimation
     out = np.empty((kernel.trace_rows(n_steps, decimation), kernel.N_OUT))
@@ -261,6 +275,43 @@ def simulate(
         )
     _check_bristle_stiffness(scenario, float(metrics[kernel.M_MAXW]))
     return SimulationResult.from_kernel(scenario, out, metrics)
+
+
+def _simulate_dopri5(scenario: Scenario, inputs: dict) -> SimulationResult:
+    """:func:`simulate` with dopri5 (``frictionlab/sim/loops/dopri5.py``)."""
+    from frictionlab.sim import _dopri5, _dopri5_kernel
+
+    settings = scenario.settings
+    target = _estimate_target(scenario)
+    with interrupts_held():
+        loop = _dopri5_kernel.loop_module()
+        P = tuple(inputs[k] for k in ("p", "fcode", "ccode", "rcode", "prefilter", "ts", "rs",
+                                      "gtab"))  # fmt: skip
+        run = _dopri5.integrate(
+            loop, inputs["x0"], P, settings, n_columns=kernel.N_OUT, target=target,
+            name=scenario.name, state_names=kernel.STATE_NAMES,
+        )  # fmt: skip
+    bad = [n for n, v in (("ITAE", run.itae), ("IAE", run.iae), ("ISE", run.ise))
+           if not math.isfinite(v)]  # fmt: skip
+    if bad:
+        raise SimulationError(
+            f"scenario {scenario.name!r}: {', '.join(bad)} overflowed (the loop is unstable: "
+            f"max |theta| reached {np.nanmax(np.abs(run.out[:, 3])):.3g} rad by "
+            f"t = {settings.t_end:g} s)."
+        )
+    fine = np.zeros(kernel.N_METRICS)
+    fine[kernel.M_AC_TARGET] = math.nan  # the a_c_hat metrics are dopri5's, set below
+    result = SimulationResult.from_kernel(scenario, run.out, fine)
+    metrics = dataclasses.replace(
+        result.metrics,
+        itae=run.itae,
+        iae=run.iae,
+        rms_error=math.sqrt(run.ise / settings.t_end),
+        max_abs_error=run.max_abs_error,
+        a_c_hat_settling_time=run.a_c_hat_settling_time,
+        a_c_hat_overshoot_percent=run.a_c_hat_overshoot_percent,
+    )
+    return dataclasses.replace(result, metrics=metrics)
 
 
 def _warn_unresolved_trace(scenario: Scenario) -> None:

@@ -26,6 +26,9 @@ tables mirror the fields below (see ``scenarios/*.toml``)::
     [settings]
     t_end = 20.0
     dt = 1e-6
+    # integrator = "dopri5"    # rk4 (default, fixed step dt) | dopri5 (adaptive)
+    # rtol = 1e-8              # dopri5's tolerances
+    # atol = 1e-11
 """
 
 from __future__ import annotations
@@ -34,8 +37,9 @@ import math
 import tomllib
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
+import numpy as np
 from pydantic import Field, ValidationError, model_validator
 
 from frictionlab._params import ParameterError, Params, format_validation_error
@@ -46,8 +50,11 @@ from frictionlab.plant import Plant
 from frictionlab.sim.reference import AnyReference, SquareWave
 
 __all__ = [
+    "ATOL_RANGE",
+    "INTEGRATORS",
     "MIN_STEPS_PER_PERIOD",
     "PAPER_REFERENCE",
+    "RTOL_RANGE",
     "Scenario",
     "SimulationSettings",
     "load_scenario",
@@ -57,6 +64,15 @@ MAX_STEPS = 1e10
 """Most RK4 steps of one run (about 15 minutes at 75 ns per step)."""
 MAX_SAMPLES = 2e7
 """Most trace samples of one run (12 columns of float64: about 2 GB)."""
+
+INTEGRATORS = ("rk4", "dopri5")
+"""The integrators of :attr:`SimulationSettings.integrator`."""
+RTOL_RANGE = (1e-13, 1e-2)
+"""dopri5's relative tolerance, inclusive: above 1e-2 the step control is meaningless,
+below 1e-13 the local error is rounding (about 500 units of float64's epsilon)."""
+ATOL_RANGE = (1e-18, 1.0)
+"""dopri5's absolute tolerance, inclusive, in each state's unit (> 0: a state that is
+exactly zero, such as an unused observer state, would otherwise divide by zero)."""
 
 MIN_STEPS_PER_PERIOD = 10
 """Fewest RK4 steps per period of a periodic reference (square wave, sine).
@@ -86,21 +102,51 @@ class SimulationSettings(Params):
         RK4 step, s, ``0 < dt <= t_end``, with ``t_end / dt`` a whole number of steps
         (at most 1e10). Paper: 1e-6 (0.001 ms).
     output_rate : float
-        Rate of the recorded trace, Hz, ``> 0``, at most 2e7 samples a run; the trace
-        keeps every ``round(1 / (output_rate dt))``-th step (at least every step) and
-        always the final state at ``t_end``.
+        Rate of the recorded trace, Hz, ``> 0``, at most 2e7 samples a run. With RK4 the
+        trace keeps every ``round(1 / (output_rate dt))``-th step (at least every step);
+        with dopri5 it is the dense solution at ``k / output_rate``. Both always end with
+        the final state at ``t_end``.
+    integrator : {"rk4", "dopri5"}
+        ``"rk4"`` (default): the paper's classical RK4 at the fixed step ``dt``.
+        ``"dopri5"``: Dormand–Prince 5(4) with step control by ``rtol`` and ``atol``,
+        dense output, and every switch of the loop (sign of ``w``, stick/slip, reference
+        jumps) located as an event (``docs/architecture.md``); ``dt`` is then unused.
+    rtol : float
+        dopri5's relative tolerance of each step's local error, 1, in
+        ``[1e-13, 1e-2]``. Default 1e-8: on the paper's LuGre adaptive run theta stays
+        within 4e-7 rad of the converged solution over 20 s (``docs/performance.md``).
+    atol : float
+        dopri5's absolute tolerance, in each state's SI unit, in ``[1e-18, 1]``.
 
     References
     ----------
-    Paper section 4: RK4 at a 1 µs step.
+    Paper section 4: RK4 at a 1 µs step. Hairer, Nørsett & Wanner, *Solving ODEs I*,
+    II.4–II.6 (dopri5).
     """
 
     t_end: float = Field(default=20.0, gt=0, description="simulated time, s (> 0)")
     dt: float = Field(default=1e-6, gt=0, description="RK4 step, s (0 < dt <= t_end)")
     output_rate: float = Field(default=1000.0, gt=0, description="trace rate, Hz (> 0)")
+    integrator: Literal["rk4", "dopri5"] = Field(
+        default="rk4", description="integrator: rk4 (fixed step dt) | dopri5 (adaptive)"
+    )
+    rtol: float = Field(
+        default=1e-8,
+        ge=RTOL_RANGE[0],
+        le=RTOL_RANGE[1],
+        description="dopri5 relative tolerance, 1 (1e-13 <= rtol <= 1e-2)",
+    )
+    atol: float = Field(
+        default=1e-11,
+        ge=ATOL_RANGE[0],
+        le=ATOL_RANGE[1],
+        description="dopri5 absolute tolerance, state units (1e-18 <= atol <= 1)",
+    )
 
     @model_validator(mode="after")
     def _step_fits(self) -> SimulationSettings:
+        if self.integrator == "dopri5":
+            return self._samples_fit()  # dt is RK4's step: no grid to fit
         if self.dt > self.t_end:
             raise ValueError(f"dt ({self.dt} s) must be <= t_end ({self.t_end} s)")
         steps = self.t_end / self.dt
@@ -113,6 +159,9 @@ class SimulationSettings(Params):
                 f"the nearest are {max(1, math.floor(steps)) * self.dt:.10g} s and "
                 f"{math.ceil(steps) * self.dt:.10g} s"
             )
+        return self._samples_fit()
+
+    def _samples_fit(self) -> SimulationSettings:
         samples = self.t_end * self.output_rate
         if samples > MAX_SAMPLES:
             raise ValueError(
@@ -136,12 +185,28 @@ class SimulationSettings(Params):
 
     @property
     def trace_rate(self) -> float:
-        """The rate the trace is recorded at, Hz: ``1 / (decimation dt)``.
+        """The rate the trace is recorded at, Hz: ``1 / (decimation dt)`` with RK4.
 
-        It differs from ``output_rate`` where ``1 / (output_rate dt)`` is not a whole
-        number of steps, and is at most ``1 / dt`` (every step).
+        With RK4 it differs from ``output_rate`` where ``1 / (output_rate dt)`` is not a
+        whole number of steps, and is at most ``1 / dt`` (every step); with dopri5 it is
+        ``output_rate`` (the dense solution is sampled at any time).
         """
+        if self.integrator == "dopri5":
+            return self.output_rate
         return 1.0 / (self.decimation * self.dt)
+
+    def trace_times(self) -> np.ndarray:
+        """dopri5's trace times: ``k / output_rate`` up to ``t_end``, and ``t_end``.
+
+        Returns
+        -------
+        ndarray, shape (n,)
+            Increasing, from 0 to ``t_end`` (s).
+        """
+        n = math.floor(self.t_end * self.output_rate * (1.0 + 1e-12))
+        times = np.arange(n + 1) / self.output_rate
+        times = times[times < self.t_end * (1.0 - 1e-12)]
+        return np.append(times, self.t_end)
 
 
 class Scenario(Params):
@@ -187,8 +252,8 @@ class Scenario(Params):
     @model_validator(mode="after")
     def _reference_resolved(self) -> Scenario:
         frequency = getattr(self.reference, "frequency", None)
-        if frequency is None:
-            return self
+        if frequency is None or self.settings.integrator != "rk4":
+            return self  # dopri5's step follows the reference, and lands on each jump
         dt = self.settings.dt
         steps = 1.0 / (frequency * dt)
         if steps < MIN_STEPS_PER_PERIOD:
@@ -242,7 +307,7 @@ class Scenario(Params):
             _set_path(data, path, value)
         return Scenario.from_dict(data, source="with_values")
 
-    def with_settings(self, **changes: float | None) -> Scenario:
+    def with_settings(self, **changes: float | str | None) -> Scenario:
         """A copy with some settings changed (``None`` values are ignored), validated.
 
         The settings and the whole scenario are validated again (a reference the new
@@ -336,7 +401,9 @@ def _resolve_reference_file(data: Any, base: Path | None, source: str) -> Any:
     return {**data, "reference": sampled}
 
 
-def load_scenario(path: str | Path, *, settings: dict[str, float] | None = None) -> Scenario:
+def load_scenario(
+    path: str | Path, *, settings: dict[str, float | str] | None = None
+) -> Scenario:
     """Read a TOML scenario file.
 
     Parameters

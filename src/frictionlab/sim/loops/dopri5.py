@@ -165,6 +165,12 @@ def d5_stage(ys, t, t_mid, P, stuck, mode, K, i):
     return res[5], res[6]
 
 
+def d5_signals(ys, t, t_mid, P, stuck):
+    """``(w', u, e)`` at state ``ys``: the one other place ``rhs`` is compiled into."""
+    res = rhs(as_tuple(ys), t, t_mid, P, stuck)
+    return res[0][1], res[5], res[6]
+
+
 def d5_weights(s, bw):
     """Weights ``b_i(s)`` of the continuous extension at ``s`` in [0, 1], into ``bw``."""
     bw[0] = s * (1.0 + s * (D5_P12 + s * (D5_P13 + s * D5_P14)))
@@ -197,7 +203,7 @@ def d5_dense_w(y, K, h, s, bw):
 def d5_excess(y, K, h, s, bw, yd, t, t_mid, P, level):
     """``|u| - level`` on the dense solution at ``t + s h``, in stick."""
     d5_dense(y, K, h, s, bw, yd)
-    return abs(rhs(as_tuple(yd), t + s * h, t_mid, P, 1)[5]) - level
+    return abs(d5_signals(yd, t + s * h, t_mid, P, 1)[1]) - level
 
 
 def d5_root_w(y, K, h, lo, flo, hi, fhi, bw):
@@ -265,10 +271,9 @@ def d5_branch(y, t, t_mid, P, level, ys):
         return -1, 0
     for j in range(NX):
         ys[j] = y[j]
-    res = rhs(as_tuple(ys), t, t_mid, P, 1)
-    if abs(res[5]) <= level:  # level < 0 for a model without a stick phase
+    if abs(d5_signals(ys, t, t_mid, P, 1)[1]) <= level:  # level < 0: no stick phase
         return 0, 1
-    dw = rhs(as_tuple(ys), t, t_mid, P, 0)[0][1]
+    dw = d5_signals(ys, t, t_mid, P, 0)[0]
     if dw > 0.0:
         return 1, 0
     if dw < 0.0:
@@ -323,7 +328,7 @@ def d5_start(work, P, t_end, rtol, atol, h_max, h_init, metrics, K, ys):
         h = d5_initial_step(y, t, tm, P, stuck, mode, rtol, atol, h_max, K, ys)
     for j in range(NX):
         ys[j] = y[j]
-    e = rhs(as_tuple(ys), t, tm, P, stuck)[6]
+    e = d5_signals(ys, t, tm, P, stuck)[2]
     metrics[D5_M_MAXABS] = abs(e)
     metrics[D5_M_MAXW] = abs(y[1])
     target = metrics[D5_M_AC_TARGET]
@@ -365,14 +370,14 @@ def d5_flip(y, t, t_mid, P, lev, mode, ys, stats, events):
     for j in range(NX):
         ys[j] = y[j]
     ys[1] = 0.0
-    if abs(rhs(as_tuple(ys), t, t_mid, P, 1)[5]) <= lev:
+    if abs(d5_signals(ys, t, t_mid, P, 1)[1]) <= lev:
         y[1] = 0.0
         stats[D5_S_STICK] += 1
         d5_log(events, stats, t, D5_EV_STICK, 0.0)
         return 0, 1
     new = -mode
     ys[1] = new * D5_TINY
-    dw = rhs(as_tuple(ys), t, t_mid, P, 0)[0][1]
+    dw = d5_signals(ys, t, t_mid, P, 0)[0]
     stats[D5_S_RHS] += 2
     if new * dw < 0.0:  # the new branch drives w straight back: a sliding surface
         stats[D5_S_FREE] += 1
@@ -578,9 +583,8 @@ def run_dopri5(
         # Accepted: metrics by Simpson's rule on the dense midpoint, then the trace.
         stats[D5_S_ACCEPTED] += 1
         d5_dense(y, K, hh, 0.5, bw, yd)
-        mid = rhs(as_tuple(yd), tm, tm, P, stuck)
+        em = d5_signals(yd, tm, tm, P, stuck)[2]
         stats[D5_S_RHS] += 1
-        em = mid[6]
         h6 = hh / 6.0
         a0 = abs(e0)
         am = abs(em)
