@@ -30,9 +30,12 @@ def _metric_lines(metrics: dict[str, float | None]) -> list[str]:
     return lines
 
 
-def _settings_dict(settings) -> dict[str, float]:
+def _settings_dict(settings) -> dict[str, float | str]:
     return {
+        "integrator": settings.integrator,
         "dt": settings.dt,
+        "rtol": settings.rtol,
+        "atol": settings.atol,
         "t_end": settings.t_end,
         "output_rate": settings.output_rate,
         "trace_rate": settings.trace_rate,
@@ -180,10 +183,27 @@ def register(app: typer.Typer) -> None:
             float | None,
             typer.Option("--output-rate", help="Trace rate, Hz (default: scenario's)."),
         ] = None,
+        integrator: Annotated[
+            str | None,
+            typer.Option(
+                metavar="rk4|dopri5",
+                help="rk4: fixed step dt (the paper's); dopri5: adaptive Dormand-Prince 5(4) "
+                "with every switch located (default: scenario's, else rk4).",
+            ),
+        ] = None,
+        rtol: Annotated[
+            float | None,
+            typer.Option(help="dopri5 relative tolerance, 1e-13..1e-2 (default 1e-8)."),
+        ] = None,
+        atol: Annotated[
+            float | None,
+            typer.Option(help="dopri5 absolute tolerance, 1e-18..1 (default 1e-11)."),
+        ] = None,
         check_convergence: Annotated[
             bool,
             typer.Option(
-                "--check-convergence", help="Rerun at dt/2 and report each metric's change."
+                "--check-convergence",
+                help="Rerun at dt/2 (dopri5: rtol and atol / 100) and report each metric's change.",
             ),
         ] = False,
         trace_format: Annotated[
@@ -220,7 +240,14 @@ def register(app: typer.Typer) -> None:
         if (scenario is None) == (scenario_file is None):
             raise _fail("give exactly one of SCENARIO_FILE or --scenario NAME")
         try:
-            overrides = {"dt": dt, "t_end": t_end, "output_rate": output_rate}
+            overrides = {
+                "dt": dt,
+                "t_end": t_end,
+                "output_rate": output_rate,
+                "integrator": integrator.lower() if integrator is not None else None,
+                "rtol": rtol,
+                "atol": atol,
+            }
             overrides = {k: v for k, v in overrides.items() if v is not None}
             if scenario is not None:
                 chosen = get_scenario(scenario).with_settings(**overrides)
@@ -288,7 +315,11 @@ def register(app: typer.Typer) -> None:
                 f" (--output-rate {settings.output_rate:g} Hz rounded to a whole number of "
                 "steps per sample)"
             )
-        typer.echo(f"{chosen.name}: dt = {settings.dt:g} s, t_end = {settings.t_end:g} s, {rate}")
+        if settings.integrator == "dopri5":
+            step = f"dopri5 rtol = {settings.rtol:g}, atol = {settings.atol:g}"
+        else:
+            step = f"dt = {settings.dt:g} s"
+        typer.echo(f"{chosen.name}: {step}, t_end = {settings.t_end:g} s, {rate}")
         for line in _metric_lines(metrics):
             typer.echo(line)
         if check_convergence:
