@@ -16,6 +16,7 @@ import math
 
 import numpy as np
 
+from frictionlab.sim._dopri5 import EVENT_COUNTS, STAT_NAMES
 from frictionlab.sim._dopri5_kernel import KERNEL_ADAPTER, loop_module
 
 __all__ = ["KERNEL_ADAPTER", "compose", "solve"]
@@ -35,7 +36,7 @@ def solve(
     rtol: float,
     atol: float,
     t_grid=None,
-    n_columns: int = 11,
+    n_columns: int = 12,
     h_max: float = math.inf,
     h_init: float = 0.0,
     target: float = math.nan,
@@ -60,22 +61,14 @@ def solve(
         if status != m.D5_STATUS_OK or work[nx + m.D5_W_T] >= t_end:
             break
         t_stop = min(t_stop + chunk, t_end)
-    n_logged = min(
-        n_events,
-        int(stats[m.D5_S_SIGN] + stats[m.D5_S_STICK] + stats[m.D5_S_SLIP] + stats[m.D5_S_FREE]),
-    )
+    counts = dict(zip(STAT_NAMES, stats.tolist(), strict=True))
+    n_logged = min(n_events, sum(counts[k] for k in EVENT_COUNTS))
     return {
         "status": int(status),
         "t": float(work[nx + m.D5_W_T]),
         "x": work[:nx].copy(),
         "out": out,
         "metrics": metrics,
-        "stats": dict(
-            zip(
-                ("accepted", "rejected", "rhs", "sign", "stick", "slip", "jumps", "free", "forced"),
-                stats.tolist(),
-                strict=True,
-            )
-        ),  # fmt: skip
+        "stats": counts,
         "events": events[:n_logged].copy(),
     }

@@ -61,9 +61,12 @@ def coulomb_estimate(x, P):
 
 @njit(**_INLINE)
 def record(out, row, x, t, t_mid, P, stuck):
+    dx, r, r_f, F, F_hat, u, e = rhs(x, t, t_mid, P, stuck)
     out[row, 0] = t
     out[row, 1] = x[0]
     out[row, 2] = x[1]
+    out[row, 7] = F
+    out[row, 9] = u
 """
 
 
@@ -82,6 +85,8 @@ STICK = _problem(
     friction=SIGN_W,
     level="1.0",
 )
+# The same with plain sgn(w) friction and no stick phase.
+SLIDE = _problem(2, "(x[1], u - F)", u="1.5 * math.sin(t)", friction=SIGN_W)
 # theta'' = r - theta - theta', r a unit step at 0.3 s (read at t_mid, as the blocks do).
 STEP = _problem(
     2,
@@ -104,7 +109,7 @@ def test_fifth_order_on_a_smooth_problem():
     h, end_err, dense_err, iae_err = [], [], [], []
     for n in (12, 24, 48, 96):
         r = solve(module, [0.0, 1.0], (0.0,), t_end, rtol=1e6, atol=1e6, h_max=t_end / n,
-                  h_init=t_end / n, t_grid=grid, n_columns=3)  # fmt: skip
+                  h_init=t_end / n, t_grid=grid)  # fmt: skip
         assert r["stats"]["accepted"] == n and r["stats"]["rejected"] == 0
         h.append(t_end / n)
         end_err.append(abs(r["x"][0] - math.sin(t_end)))
@@ -119,7 +124,7 @@ def test_events_of_a_smooth_crossing_cost_no_accuracy():
     # w = cos t crosses zero at pi/2 + k pi; each crossing is located and restarts the
     # step, and the solution stays at the tolerance's accuracy.
     module = compose(OSCILLATOR)
-    r = solve(module, [0.0, 1.0], (0.0,), 10.0, rtol=1e-11, atol=1e-13, n_columns=3)
+    r = solve(module, [0.0, 1.0], (0.0,), 10.0, rtol=1e-11, atol=1e-13)
     times = r["events"][:, 0]
     np.testing.assert_allclose(times, math.pi / 2 + math.pi * np.arange(3), atol=1e-9)
     assert abs(r["x"][0] - math.sin(10.0)) < 1e-9
@@ -139,8 +144,7 @@ def test_relay_switches_located_and_order_kept():
     grid = np.linspace(0.0, t_end, 101)
     errors = {}
     for rtol in (1e-6, 1e-10):
-        r = solve(module, [10.0, 0.0], (0.0,), t_end, rtol=rtol, atol=rtol * 1e-2, t_grid=grid,
-                  n_columns=3)  # fmt: skip
+        r = solve(module, [10.0, 0.0], (0.0,), t_end, rtol=rtol, atol=rtol * 1e-2, t_grid=grid)
         errors[rtol] = np.max(np.abs(r["out"][:, 1] - _relay_exact(grid)))
         assert r["stats"]["sign"] == 4 and r["stats"]["free"] == 0
         np.testing.assert_allclose(r["events"][:, 0], math.pi * np.arange(1, 5), atol=50 * rtol)
@@ -155,45 +159,70 @@ def test_relay_switches_located_and_order_kept():
 def test_chunked_run_is_the_same_run():
     module = compose(RELAY)
     grid = np.linspace(0.0, 4.0, 41)
-    whole = solve(module, [10.0, 0.0], (0.0,), 4.0, rtol=1e-9, atol=1e-11, t_grid=grid,
-                  n_columns=3)  # fmt: skip
+    whole = solve(module, [10.0, 0.0], (0.0,), 4.0, rtol=1e-9, atol=1e-11, t_grid=grid)  # fmt: skip
     parts = solve(module, [10.0, 0.0], (0.0,), 4.0, rtol=1e-9, atol=1e-11, t_grid=grid,
-                  n_columns=3, chunk=0.37)  # fmt: skip
+                  chunk=0.37)  # fmt: skip
     np.testing.assert_array_equal(whole["out"], parts["out"])
     np.testing.assert_array_equal(whole["metrics"], parts["metrics"])
 
 
-def test_exact_stick_breakaway_and_stop():
-    # Stuck at rest while |1.5 sin t| <= 1: breaks away at asin(2/3); slips with
-    # w = 1.5 (cos tb - cos t) - (t - tb) until w = 0 at ts, where |u| < 1: sticks with w
-    # exactly 0; breaks away again, backwards, at pi + asin(2/3) (hand solution).
-    module = compose(STICK)
+def _stick_slip_solution():
+    """Times and the held position of the stick-slip problem (hand solution).
+
+    Stuck at rest while ``|1.5 sin t| <= 1``: moves at ``tb = asin(2/3)``; slips with
+    ``w = 1.5 (cos tb - cos t) - (t - tb)`` until ``w = 0`` at ``ts``, where ``|u| < 1``:
+    held, with ``w`` exactly 0; moves again, backwards, at ``pi + asin(2/3)``.
+    """
     tb = math.asin(2.0 / 3.0)
-    w = lambda t: 1.5 * (math.cos(tb) - math.cos(t)) - (t - tb)  # noqa: E731
-    ts = brentq(w, 3.0, 3.5)
+    ts = brentq(lambda t: 1.5 * (math.cos(tb) - math.cos(t)) - (t - tb), 3.0, 3.5)
     theta_s = (
         1.5 * math.cos(tb) * (ts - tb) - 1.5 * (math.sin(ts) - math.sin(tb)) - (ts - tb) ** 2 / 2
     )
-    tb2 = math.pi + tb
-    grid = np.linspace(0.0, 4.5, 451)
-    r = solve(module, [0.0, 0.0], (0.0,), 4.5, rtol=1e-10, atol=1e-12, t_grid=grid, n_columns=3)
-    kinds = r["events"][:, 1].tolist()
-    assert kinds == [3.0, 2.0, 3.0]  # slip, stick, slip
-    np.testing.assert_allclose(r["events"][:, 0], [tb, ts, tb2], atol=1e-9)
-    assert r["events"][0, 2] == 1.0 and r["events"][2, 2] == -1.0
-    first_stick = grid < tb
-    assert np.all(r["out"][first_stick, 2] == 0.0) and np.all(r["out"][first_stick, 1] == 0.0)
+    return tb, ts, math.pi + tb, theta_s
+
+
+def _check_held(r, grid, tb, ts, tb2, theta_s):
+    first = grid < tb
+    assert np.all(r["out"][first, 2] == 0.0) and np.all(r["out"][first, 1] == 0.0)
     held = (grid > ts) & (grid < tb2)
     assert held.sum() > 40
     assert np.all(r["out"][held, 2] == 0.0)  # exactly zero, not small
     assert np.ptp(r["out"][held, 1]) == 0.0
     assert abs(r["out"][held, 1][0] - theta_s) < 1e-9
+    # Held, the friction balances the applied torque: F = u = 1.5 sin t.
+    np.testing.assert_allclose(r["out"][held, 7], 1.5 * np.sin(grid[held]), atol=1e-12)
+
+
+def test_exact_stick_breakaway_and_stop():
+    module = compose(STICK)
+    tb, ts, tb2, theta_s = _stick_slip_solution()
+    grid = np.linspace(0.0, 4.5, 451)
+    r = solve(module, [0.0, 0.0], (0.0,), 4.5, rtol=1e-10, atol=1e-12, t_grid=grid)
+    assert r["events"][:, 1].tolist() == [2.0, 3.0, 2.0, 3.0]  # stick, slip, stick, slip
+    np.testing.assert_allclose(r["events"][:, 0], [0.0, tb, ts, tb2], atol=1e-9)
+    assert r["events"][1, 2] == 1.0 and r["events"][3, 2] == -1.0
+    _check_held(r, grid, tb, ts, tb2, theta_s)
+
+
+def test_sliding_on_a_coulomb_plant_is_filippovs_stick():
+    # The same plant with plain sgn(w) friction and no stick phase: at w = 0 with
+    # |u| < 1 both branches drive w back (u - 1 < 0 < u + 1), so the solution slides on
+    # w = 0 (Filippov) — the same motion as exact stick, with the same event times.
+    module = compose(SLIDE)
+    tb, ts, tb2, theta_s = _stick_slip_solution()
+    grid = np.linspace(0.0, 4.5, 451)
+    r = solve(module, [0.0, 0.0], (0.0,), 4.5, rtol=1e-10, atol=1e-12, t_grid=grid)
+    assert r["events"][:, 1].tolist() == [6.0, 7.0, 6.0, 7.0]  # slide, leave, slide, leave
+    np.testing.assert_allclose(r["events"][:, 0], [0.0, tb, ts, tb2], atol=1e-9)
+    assert r["events"][1, 2] == 1.0 and r["events"][3, 2] == -1.0
+    assert r["stats"]["free"] == 0 and r["stats"]["forced"] == 0
+    _check_held(r, grid, tb, ts, tb2, theta_s)
 
 
 def test_reference_jump_landed_on_exactly():
     module = compose(STEP)
     grid = np.linspace(0.0, 5.0, 501)
-    r = solve(module, [0.0, 0.0], (0.0,), 5.0, rtol=1e-11, atol=1e-13, t_grid=grid, n_columns=3)
+    r = solve(module, [0.0, 0.0], (0.0,), 5.0, rtol=1e-11, atol=1e-13, t_grid=grid)
     assert r["stats"]["jumps"] == 1
     tau = np.clip(grid - 0.3, 0.0, None)
     om = math.sqrt(3.0) / 2.0  # theta'' + theta' + theta = 1: unit step response

@@ -34,11 +34,15 @@ their difference is the looser run's error to about 1 %; a factor of 10 would le
 tighter run's own error at 10 % of the estimate."""
 N_EVENTS = 100_000
 """Switching events kept in :attr:`Dopri5Run.events` (all are counted)."""
-STAT_NAMES = ("accepted", "rejected", "rhs", "sign", "stick", "slip", "jumps", "free", "forced")
+STAT_NAMES = (
+    "accepted", "rejected", "rhs", "sign", "stick", "slip", "jumps", "free", "forced", "slide",
+    "unslide",
+)  # fmt: skip
+EVENT_COUNTS = ("sign", "stick", "slip", "free", "slide", "unslide")
 
 
 class SlidingModeWarning(FrictionLabWarning):
-    """dopri5 met an attractive sliding surface ``w = 0`` and stepped across it blindly."""
+    """dopri5 could not locate a switch of ``w`` and stepped across it on error control."""
 
 
 @dataclass(frozen=True)
@@ -60,11 +64,13 @@ class Dopri5Run:
         outside at ``t_end``, 0 if never); None without a target.
     stats : dict of str to int
         Accepted and rejected steps, right-hand sides, and the events: ``sign`` (zeros
-        of w), ``stick``, ``slip``, ``jumps``, ``free`` (sliding surfaces met), ``forced``
-        (steps accepted at the rounding floor on a free branch).
+        of w crossed), ``stick``, ``slip``, ``jumps``, ``slide`` and ``unslide`` (a
+        Filippov sliding phase on ``w = 0`` entered and left), ``free`` (switches left
+        to the error control), ``forced`` (steps accepted at the rounding floor there).
     events : ndarray, shape (m, 3)
-        The first :data:`N_EVENTS` switching events ``(t, kind, branch)`` (kinds: 1 sign
-        of w, 2 stick, 3 slip, 5 free branch).
+        The first :data:`N_EVENTS` switching events ``(t, kind, branch after)`` (kinds:
+        1 sign of w, 2 stick, 3 slip, 5 free branch, 6 slide, 7 end of a slide; branch
+        2 is sliding).
 
     References
     ----------
@@ -166,15 +172,14 @@ def integrate(
     counts = dict(zip(STAT_NAMES, (int(v) for v in stats), strict=True))
     if counts["free"]:
         warnings.warn(
-            f"scenario {name!r}: dopri5 met a sliding surface on w = 0 {counts['free']} "
-            "times (a friction with sgn(w) whose net torque pushes w back to 0 from both "
-            "sides, such as a Coulomb plant below breakaway); there it stepped across the "
-            "switches under its error control alone, which is slow and first-order. A "
-            "friction model with an exact stick phase (coulomb-stick) is the model for it.",
+            f"scenario {name!r}: {counts['free']} time(s) dopri5 found a zero of w it could "
+            "not step to (w held at 0 by no sliding condition it could detect); from there "
+            "until w kept one sign over a whole step it stepped across the switches under "
+            "its error control alone, which is first-order there.",
             SlidingModeWarning,
             stacklevel=3,
         )
-    n_logged = min(N_EVENTS, counts["sign"] + counts["stick"] + counts["slip"] + counts["free"])
+    n_logged = min(N_EVENTS, sum(counts[k] for k in EVENT_COUNTS))
     overshoot = settling = None
     if math.isfinite(target):
         distance = float(metrics[loop.D5_M_AC_DISTANCE])

@@ -401,9 +401,7 @@ def _resolve_reference_file(data: Any, base: Path | None, source: str) -> Any:
     return {**data, "reference": sampled}
 
 
-def load_scenario(
-    path: str | Path, *, settings: dict[str, float | str] | None = None
-) -> Scenario:
+def load_scenario(path: str | Path, *, settings: dict[str, float | str] | None = None) -> Scenario:
     """Read a TOML scenario file.
 
     Parameters

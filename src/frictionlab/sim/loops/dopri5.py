@@ -24,10 +24,17 @@ step ever integrates across one (which would cut the method to first order):
   ``sgn(w)`` the blocks evaluate is the branch's. When the dense solution's ``w``
   changes sign inside an accepted step, the crossing is found on the continuous
   extension (Illinois regula falsi), the step is redone to end there, and the branch
-  flips. If the new branch drives ``w`` straight back (an attractive sliding surface,
-  e.g. a Coulomb plant below breakaway), the branch is left *free* (``mode`` 0: true
-  ``sgn(w)`` in every stage, no location; the error control then crawls across the
-  switches; counted in ``stats[7]``): such a model should be given an exact stick phase.
+  flips.
+* **sliding** (Filippov 1988, *Differential equations with discontinuous right-hand
+  sides*, §2.4). If at a zero of ``w`` both branches drive ``w`` back to it (a Coulomb
+  plant below breakaway, a relay compensator weaker than the friction), the loop slides
+  on ``w = 0``: ``mode`` 2, ``w`` held at exactly 0 and each stage's derivative the
+  convex combination ``a f+ + (1 - a) f-`` of the two branches with the ``a`` in [0, 1]
+  that makes ``w' = 0``. The slide ends where one branch stops pointing back
+  (``max(w'+, -w'-)`` reaching 0, located on the dense solution); the run leaves on
+  that branch. ``mode`` 0 (*free*: true ``sgn(w)``, nothing located, the error control
+  alone) is kept for the degenerate cases, a start at rest with ``w' = 0`` on both
+  branches or a zero of ``w`` that cannot be reached by a step.
 * **stick / slip** (a friction model with ``stick_level(P) < inf``): in slip, ``w``
   reaching 0 with ``|u| <= stick_level`` sets ``stuck = 1`` and ``w = 0`` exactly; in
   stick, ``|u|`` rising above the level is located on the dense solution and the run
@@ -107,6 +114,9 @@ D5_FAC_MIN = 0.2
 D5_FAC_MAX = 10.0
 D5_TINY = 1e-300
 """|w| of a stage state held on its branch's side of zero (sgn sees the branch)."""
+D5_SLIDE_MIN = 1e-280
+"""Least |w'| on each side of ``w = 0`` read as a sliding condition: a smooth dependence
+on the ``±D5_TINY`` offset (Lipschitz constant below 1e20) stays under it."""
 
 # Layout of ``work`` after the NX states.
 D5_W_T = 0
@@ -140,24 +150,22 @@ D5_S_SLIP = 5
 D5_S_JUMPS = 6
 D5_S_FREE = 7
 D5_S_FORCED = 8
-D5_N_STATS = 9
+D5_S_SLIDE = 9
+D5_S_UNSLIDE = 10
+D5_N_STATS = 11
 # Kinds of logged events (``events[i] = (t, kind, mode after)``).
 D5_EV_SIGN = 1.0
 D5_EV_STICK = 2.0
 D5_EV_SLIP = 3.0
-D5_EV_JUMP = 4.0
 D5_EV_FREE = 5.0
+D5_EV_SLIDE = 6.0
+D5_EV_UNSLIDE = 7.0
 D5_STATUS_OK = 0
-D5_STATUS_NONFINITE = 1
 D5_STATUS_STEP_UNDERFLOW = 2
 
 
-def d5_stage(ys, t, t_mid, P, stuck, mode, K, i):
-    """``K[i] = f(ys, t)`` on branch ``mode``; returns ``(u, e)`` there (``ys`` is scratch)."""
-    if mode > 0 and ys[1] <= 0.0:
-        ys[1] = D5_TINY
-    elif mode < 0 and ys[1] >= 0.0:
-        ys[1] = -D5_TINY
+def d5_rhs_into(ys, t, t_mid, P, stuck, K, i):
+    """``K[i] = f(ys, t)``; returns ``(u, e)`` there."""
     res = rhs(as_tuple(ys), t, t_mid, P, stuck)
     dx = res[0]
     for j in range(NX):
@@ -166,9 +174,43 @@ def d5_stage(ys, t, t_mid, P, stuck, mode, K, i):
 
 
 def d5_signals(ys, t, t_mid, P, stuck):
-    """``(w', u, e)`` at state ``ys``: the one other place ``rhs`` is compiled into."""
+    """``(w', u, e, F, F_hat)`` at state ``ys``."""
     res = rhs(as_tuple(ys), t, t_mid, P, stuck)
-    return res[0][1], res[5], res[6]
+    return res[0][1], res[5], res[6], res[3], res[4]
+
+
+def d5_filippov(dp, dm):
+    """Weight ``a`` of the ``w > 0`` branch with ``a dp + (1 - a) dm = 0``, in [0, 1]."""
+    if dm - dp <= 0.0:
+        return 0.5
+    return min(max(dm / (dm - dp), 0.0), 1.0)
+
+
+def d5_stage(ys, t, t_mid, P, stuck, mode, K, i, S):
+    """``K[i] = f(ys, t)`` on branch ``mode`` (``ys`` is scratch, ``S`` a (2, NX) one).
+
+    Returns ``(u, e, w'+, w'-)``: on a branch both ``w'`` are its own; sliding, the two
+    branches' (and ``K[i]`` their Filippov combination).
+    """
+    if mode == 2:
+        ys[1] = D5_TINY
+        up, e = d5_rhs_into(ys, t, t_mid, P, stuck, S, 0)
+        ys[1] = -D5_TINY
+        um, e = d5_rhs_into(ys, t, t_mid, P, stuck, S, 1)
+        dp = S[0, 1]
+        dm = S[1, 1]
+        a = d5_filippov(dp, dm)
+        for j in range(NX):
+            K[i, j] = a * S[0, j] + (1.0 - a) * S[1, j]
+        K[i, 0] = 0.0  # theta' = w = 0 (the branches' +-D5_TINY would creep)
+        K[i, 1] = 0.0
+        return a * up + (1.0 - a) * um, e, dp, dm
+    if mode == 1 and ys[1] <= 0.0:
+        ys[1] = D5_TINY
+    elif mode == -1 and ys[1] >= 0.0:
+        ys[1] = -D5_TINY
+    u, e = d5_rhs_into(ys, t, t_mid, P, stuck, K, i)
+    return u, e, K[i, 1], K[i, 1]
 
 
 def d5_weights(s, bw):
@@ -200,10 +242,20 @@ def d5_dense_w(y, K, h, s, bw):
     )  # fmt: skip
 
 
-def d5_excess(y, K, h, s, bw, yd, t, t_mid, P, level):
-    """``|u| - level`` on the dense solution at ``t + s h``, in stick."""
+def d5_excess(kind, y, K, h, s, bw, yd, t, t_mid, P, level):
+    """The switching function of a held phase on the dense solution at ``t + s h``.
+
+    ``kind`` 1 (stick): ``|u| - level``; 2 (sliding): ``max(w'+, -w'-)``. The phase
+    ends where it turns positive.
+    """
     d5_dense(y, K, h, s, bw, yd)
-    return abs(d5_signals(yd, t + s * h, t_mid, P, 1)[1]) - level
+    if kind == 1:
+        return abs(d5_signals(yd, t + s * h, t_mid, P, 1)[1]) - level
+    yd[1] = D5_TINY
+    dp = d5_signals(yd, t + s * h, t_mid, P, 0)[0]
+    yd[1] = -D5_TINY
+    dm = d5_signals(yd, t + s * h, t_mid, P, 0)[0]
+    return max(dp, -dm)
 
 
 def d5_root_w(y, K, h, lo, flo, hi, fhi, bw):
@@ -231,8 +283,8 @@ def d5_root_w(y, K, h, lo, flo, hi, fhi, bw):
     return hi
 
 
-def d5_root_u(y, K, h, lo, flo, hi, fhi, bw, yd, t, t_mid, P, level):
-    """First ``s`` in ``[lo, hi]`` with ``|u| > level`` (``flo <= 0 < fhi``), Illinois."""
+def d5_root_g(kind, y, K, h, lo, flo, hi, fhi, bw, yd, t, t_mid, P, level):
+    """First ``s`` in ``[lo, hi]`` where :func:`d5_excess` > 0 (``flo <= 0 < fhi``)."""
     side = 0
     for _ in range(200):
         if hi - lo <= 4e-16:
@@ -240,7 +292,7 @@ def d5_root_u(y, K, h, lo, flo, hi, fhi, bw, yd, t, t_mid, P, level):
         s = hi - fhi * (hi - lo) / (fhi - flo)
         if not (lo < s < hi):
             s = 0.5 * (lo + hi)
-        f = d5_excess(y, K, h, s, bw, yd, t, t_mid, P, level)
+        f = d5_excess(kind, y, K, h, s, bw, yd, t, t_mid, P, level)
         if f > 0.0:
             hi, fhi = s, f
             if side == 1:
@@ -256,36 +308,63 @@ def d5_root_u(y, K, h, lo, flo, hi, fhi, bw, yd, t, t_mid, P, level):
 
 def d5_log(events, stats, t, kind, mode):
     """Append ``(t, kind, mode)`` to ``events`` while it has room (counted anyway)."""
-    n = stats[D5_S_SIGN] + stats[D5_S_STICK] + stats[D5_S_SLIP] + stats[D5_S_FREE] - 1
+    n = (
+        stats[D5_S_SIGN] + stats[D5_S_STICK] + stats[D5_S_SLIP] + stats[D5_S_FREE]
+        + stats[D5_S_SLIDE] + stats[D5_S_UNSLIDE] - 1
+    )  # fmt: skip
     if 0 <= n < events.shape[0]:
         events[n, 0] = t
         events[n, 1] = kind
         events[n, 2] = mode
 
 
-def d5_branch(y, t, t_mid, P, level, ys):
-    """``(mode, stuck)`` to start from at rest or at a state change: where w goes next."""
-    if y[1] > 0.0:
-        return 1, 0
-    if y[1] < 0.0:
-        return -1, 0
+def d5_at_zero(y, t, t_mid, P, lev, ys, stats, events, came_from):
+    """``(mode, stuck)`` at ``w = 0``: stick, slide, or the branch ``w`` leaves on.
+
+    ``came_from`` is the branch that reached zero (0 at the start of a run); ``y[1]`` is
+    set to exactly 0 when the run sticks or slides.
+    """
     for j in range(NX):
         ys[j] = y[j]
-    if abs(d5_signals(ys, t, t_mid, P, 1)[1]) <= level:  # level < 0: no stick phase
+    ys[1] = 0.0
+    stats[D5_S_RHS] += 3
+    if abs(d5_signals(ys, t, t_mid, P, 1)[1]) <= lev:  # lev < 0: no stick phase
+        y[1] = 0.0
+        stats[D5_S_STICK] += 1
+        d5_log(events, stats, t, D5_EV_STICK, 0.0)
         return 0, 1
-    dw = d5_signals(ys, t, t_mid, P, 0)[0]
-    if dw > 0.0:
+    ys[1] = D5_TINY
+    dp = d5_signals(ys, t, t_mid, P, 0)[0]
+    ys[1] = -D5_TINY
+    dm = d5_signals(ys, t, t_mid, P, 0)[0]
+    if dp < -D5_SLIDE_MIN and dm > D5_SLIDE_MIN:  # both branches drive w back: a slide
+        y[1] = 0.0
+        stats[D5_S_SLIDE] += 1
+        d5_log(events, stats, t, D5_EV_SLIDE, 2.0)
+        return 2, 0
+    if came_from != 0:
+        new = -came_from
+        stats[D5_S_SIGN] += 1
+        d5_log(events, stats, t, D5_EV_SIGN, float(new))
+        return new, 0
+    if dp > 0.0 and dm >= 0.0:
         return 1, 0
-    if dw < 0.0:
+    if dm < 0.0 and dp <= 0.0:
+        return -1, 0
+    ys[1] = 0.0
+    d0 = d5_signals(ys, t, t_mid, P, 0)[0]  # repelled both ways: sgn(0) = 0 decides
+    if d0 > 0.0:
+        return 1, 0
+    if d0 < 0.0:
         return -1, 0
     return 0, 0
 
 
-def d5_initial_step(y, t, t_mid, P, stuck, mode, rtol, atol, h_max, K, ys):
+def d5_initial_step(y, t, t_mid, P, stuck, mode, rtol, atol, h_max, K, ys, S):
     """Starting step of Hairer's ``hinit`` (HNW II.4): two right-hand sides."""
     for j in range(NX):
         ys[j] = y[j]
-    d5_stage(ys, t, t_mid, P, stuck, mode, K, 0)
+    d5_stage(ys, t, t_mid, P, stuck, mode, K, 0, S)
     d0 = 0.0
     d1 = 0.0
     for j in range(NX):
@@ -298,7 +377,7 @@ def d5_initial_step(y, t, t_mid, P, stuck, mode, rtol, atol, h_max, K, ys):
     h0 = min(h0, h_max)
     for j in range(NX):
         ys[j] = y[j] + h0 * K[0, j]
-    d5_stage(ys, t + h0, t_mid, P, stuck, mode, K, 1)
+    d5_stage(ys, t + h0, t_mid, P, stuck, mode, K, 1, S)
     d2 = 0.0
     for j in range(NX):
         sk = atol + rtol * abs(y[j])
@@ -314,18 +393,23 @@ def d5_segment_mid(P, t, t_end):
     return t + 0.5 * (min(next_jump(P, t), t_end) - t)
 
 
-def d5_start(work, P, t_end, rtol, atol, h_max, h_init, metrics, K, ys):
-    """First call: branch and stick flag at rest, first step, the metrics' start values."""
+def d5_start(work, P, t_end, rtol, atol, h_max, h_init, metrics, stats, events, K, ys, S):
+    """First call: branch and phase at the start, first step, the metrics' start values."""
     y = work[:NX]
     t = work[NX + D5_W_T]
     level = stick_level(P)
     lev = level if level < math.inf else -1.0
     tm = d5_segment_mid(P, t, t_end)
-    mode, stuck = d5_branch(y, t, tm, P, lev, ys)
+    if y[1] > 0.0:
+        mode, stuck = 1, 0
+    elif y[1] < 0.0:
+        mode, stuck = -1, 0
+    else:
+        mode, stuck = d5_at_zero(y, t, tm, P, lev, ys, stats, events, 0)
     if h_init > 0.0:
         h = min(h_init, h_max)
     else:
-        h = d5_initial_step(y, t, tm, P, stuck, mode, rtol, atol, h_max, K, ys)
+        h = d5_initial_step(y, t, tm, P, stuck, mode, rtol, atol, h_max, K, ys, S)
     for j in range(NX):
         ys[j] = y[j]
     e = d5_signals(ys, t, tm, P, stuck)[2]
@@ -365,27 +449,18 @@ def d5_estimate_band(metrics, a, t):
         metrics[D5_M_AC_LAST_OUT] = t
 
 
-def d5_flip(y, t, t_mid, P, lev, mode, ys, stats, events):
-    """At a located zero of w: stick, or the other branch, or free if it slides back."""
-    for j in range(NX):
-        ys[j] = y[j]
-    ys[1] = 0.0
-    if abs(d5_signals(ys, t, t_mid, P, 1)[1]) <= lev:
-        y[1] = 0.0
-        stats[D5_S_STICK] += 1
-        d5_log(events, stats, t, D5_EV_STICK, 0.0)
-        return 0, 1
-    new = -mode
-    ys[1] = new * D5_TINY
-    dw = d5_signals(ys, t, t_mid, P, 0)[0]
-    stats[D5_S_RHS] += 2
-    if new * dw < 0.0:  # the new branch drives w straight back: a sliding surface
-        stats[D5_S_FREE] += 1
-        d5_log(events, stats, t, D5_EV_FREE, 0.0)
-        return 0, 0
-    stats[D5_S_SIGN] += 1
-    d5_log(events, stats, t, D5_EV_SIGN, float(new))
-    return new, 0
+def d5_record(out, row, yd, t, t_mid, P, stuck, mode):
+    """``record`` a trace row; sliding, its friction, compensation and ``u`` Filippov's."""
+    record(out, row, as_tuple(yd), t, t_mid, P, stuck)
+    if mode == 2:
+        yd[1] = D5_TINY
+        dp, up, e, Fp, Hp = d5_signals(yd, t, t_mid, P, 0)
+        yd[1] = -D5_TINY
+        dm, um, e, Fm, Hm = d5_signals(yd, t, t_mid, P, 0)
+        a = d5_filippov(dp, dm)
+        out[row, 7] = a * Fp + (1.0 - a) * Fm
+        out[row, 8] = a * Hp + (1.0 - a) * Hm
+        out[row, 9] = a * up + (1.0 - a) * um
 
 
 def run_dopri5(
@@ -432,12 +507,13 @@ def run_dopri5(
     Solving ODEs I (1993), II.4-II.6; Shampine (1986), Math. Comp. 46, 135-150.
     """
     K = np.empty((7, NX))
+    S = np.empty((2, NX))
     ys = np.empty(NX)
     yd = np.empty(NX)
     ynew = np.empty(NX)
     bw = np.zeros(7)
     if work[NX + D5_W_STARTED] == 0.0:
-        d5_start(work, P, t_end, rtol, atol, h_max, h_init, metrics, K, ys)
+        d5_start(work, P, t_end, rtol, atol, h_max, h_init, metrics, stats, events, K, ys, S)
     y = np.empty(NX)
     for j in range(NX):
         y[j] = work[j]
@@ -453,16 +529,18 @@ def run_dopri5(
     status = D5_STATUS_OK
     fsal = False
     rejected = False
-    redo = 0  # 1: redo to a zero of w, 2: redo to a breakaway
+    redo = 0  # 1: redo to a zero of w, 2: to a breakaway, 3: to the end of a slide
     h_event = 0.0
     u0 = 0.0
     e0 = 0.0
+    dp0 = 0.0
+    dm0 = 0.0
     while t < t_end and t < t_stop:
+        h_min = 16.0 * 2.220446049250313e-16 * max(abs(t), 1.0)
         t_jump = next_jump(P, t)
         if t_jump <= t:  # t on a jump up to rounding: the one after it
-            t_jump = next_jump(P, t + 16.0 * 2.220446049250313e-16 * max(abs(t), 1.0))
+            t_jump = next_jump(P, t + h_min)
         t_lim = min(t_jump, t_end)
-        h_min = 16.0 * 2.220446049250313e-16 * max(abs(t), 1.0)
         hh = h_event if redo != 0 else min(h, h_max)
         land = t + hh >= t_lim or t_lim - (t + hh) <= h_min
         if land:
@@ -472,7 +550,7 @@ def run_dopri5(
         if not fsal:
             for j in range(NX):
                 ys[j] = y[j]
-            u0, e0 = d5_stage(ys, t, tm, P, stuck, mode, K, 0)
+            u0, e0, dp0, dm0 = d5_stage(ys, t, tm, P, stuck, mode, K, 0, S)
             stats[D5_S_RHS] += 1
             fsal = True
             if stuck == 1 and abs(u0) > lev:  # broke away at the step's start (a jump)
@@ -482,34 +560,40 @@ def run_dopri5(
                 d5_log(events, stats, t, D5_EV_SLIP, float(mode))
                 fsal = False
                 continue
+            if mode == 2 and max(dp0, -dm0) > 0.0:  # the slide ended at a jump
+                mode = 1 if dp0 >= -dm0 else -1
+                stats[D5_S_UNSLIDE] += 1
+                d5_log(events, stats, t, D5_EV_UNSLIDE, float(mode))
+                fsal = False
+                continue
         for j in range(NX):
             ys[j] = y[j] + hh * D5_A21 * K[0, j]
-        d5_stage(ys, t + D5_C2 * hh, tm, P, stuck, mode, K, 1)
+        d5_stage(ys, t + D5_C2 * hh, tm, P, stuck, mode, K, 1, S)
         for j in range(NX):
             ys[j] = y[j] + hh * (D5_A31 * K[0, j] + D5_A32 * K[1, j])
-        d5_stage(ys, t + D5_C3 * hh, tm, P, stuck, mode, K, 2)
+        d5_stage(ys, t + D5_C3 * hh, tm, P, stuck, mode, K, 2, S)
         for j in range(NX):
             ys[j] = y[j] + hh * (D5_A41 * K[0, j] + D5_A42 * K[1, j] + D5_A43 * K[2, j])
-        d5_stage(ys, t + D5_C4 * hh, tm, P, stuck, mode, K, 3)
+        d5_stage(ys, t + D5_C4 * hh, tm, P, stuck, mode, K, 3, S)
         for j in range(NX):
             ys[j] = y[j] + hh * (
                 D5_A51 * K[0, j] + D5_A52 * K[1, j] + D5_A53 * K[2, j] + D5_A54 * K[3, j]
             )
-        d5_stage(ys, t + D5_C5 * hh, tm, P, stuck, mode, K, 4)
+        d5_stage(ys, t + D5_C5 * hh, tm, P, stuck, mode, K, 4, S)
         for j in range(NX):
             ys[j] = y[j] + hh * (
                 D5_A61 * K[0, j] + D5_A62 * K[1, j] + D5_A63 * K[2, j]
                 + D5_A64 * K[3, j] + D5_A65 * K[4, j]
             )  # fmt: skip
-        d5_stage(ys, t + hh, tm, P, stuck, mode, K, 5)
+        d5_stage(ys, t + hh, tm, P, stuck, mode, K, 5, S)
         for j in range(NX):
             ynew[j] = y[j] + hh * (
                 D5_B1 * K[0, j] + D5_B3 * K[2, j] + D5_B4 * K[3, j]
                 + D5_B5 * K[4, j] + D5_B6 * K[5, j]
             )  # fmt: skip
             ys[j] = ynew[j]
-        u1, e1 = d5_stage(ys, t_new, tm, P, stuck, mode, K, 6)
-        stats[D5_S_RHS] += 6
+        u1, e1, dp1, dm1 = d5_stage(ys, t_new, tm, P, stuck, mode, K, 6, S)
+        stats[D5_S_RHS] += 6 if mode != 2 else 12
         err = 0.0
         for j in range(NX):
             sk = atol + rtol * max(abs(y[j]), abs(ynew[j]))
@@ -544,7 +628,7 @@ def run_dopri5(
             facold = max(err, 1e-4)
             rejected = False
             s_event = -1.0
-            if stuck == 0 and mode != 0:
+            if stuck == 0 and (mode == 1 or mode == -1):
                 wm = d5_dense_w(y, K, hh, 0.5, bw)
                 if mode * wm < 0.0:
                     s_event = d5_root_w(y, K, hh, 0.0, mode * D5_TINY, 0.5, wm, bw)
@@ -552,18 +636,20 @@ def run_dopri5(
                     s_event = d5_root_w(y, K, hh, 0.5, wm, 1.0, ynew[1], bw)
                 if s_event >= 0.0:
                     redo = 1
-            elif stuck == 1:
-                g_mid = d5_excess(y, K, hh, 0.5, bw, yd, t, tm, P, lev)
-                g_end = abs(u1) - lev
-                stats[D5_S_RHS] += 1
+            elif stuck == 1 or mode == 2:
+                kind = 1 if stuck == 1 else 2
+                g0 = abs(u0) - lev if kind == 1 else max(dp0, -dm0)
+                g1 = abs(u1) - lev if kind == 1 else max(dp1, -dm1)
+                g_mid = d5_excess(kind, y, K, hh, 0.5, bw, yd, t, tm, P, lev)
+                stats[D5_S_RHS] += kind
                 if g_mid > 0.0:
-                    s_event = d5_root_u(y, K, hh, 0.0, abs(u0) - lev, 0.5, g_mid, bw, yd, t,
-                                        tm, P, lev)  # fmt: skip
-                elif g_end > 0.0:
-                    s_event = d5_root_u(y, K, hh, 0.5, g_mid, 1.0, g_end, bw, yd, t, tm, P,
-                                        lev)  # fmt: skip
+                    s_event = d5_root_g(kind, y, K, hh, 0.0, g0, 0.5, g_mid, bw, yd, t, tm,
+                                        P, lev)  # fmt: skip
+                elif g1 > 0.0:
+                    s_event = d5_root_g(kind, y, K, hh, 0.5, g_mid, 1.0, g1, bw, yd, t, tm,
+                                        P, lev)  # fmt: skip
                 if s_event >= 0.0:
-                    redo = 2
+                    redo = kind + 1
             if redo != 0:
                 h_event = s_event * hh
                 if h_event <= h_min:
@@ -572,11 +658,15 @@ def run_dopri5(
                         mode = 0  # cannot leave its side: free branch from here
                         stats[D5_S_FREE] += 1
                         d5_log(events, stats, t, D5_EV_FREE, 0.0)
-                    else:
+                    elif redo == 2:
                         stuck = 0
                         mode = 1 if u0 > 0.0 else -1
                         stats[D5_S_SLIP] += 1
                         d5_log(events, stats, t, D5_EV_SLIP, float(mode))
+                    else:
+                        mode = 1 if dp0 >= -dm0 else -1
+                        stats[D5_S_UNSLIDE] += 1
+                        d5_log(events, stats, t, D5_EV_UNSLIDE, float(mode))
                     redo = 0
                     fsal = False
                 continue
@@ -603,7 +693,7 @@ def run_dopri5(
         while row < n_rows and (t_grid[row] < t_new or (last and t_grid[row] <= t_end)):
             s = min(max((t_grid[row] - t) / hh, 0.0), 1.0)
             d5_dense(y, K, hh, s, bw, yd)
-            record(out, row, as_tuple(yd), t_grid[row], tm, P, stuck)
+            d5_record(out, row, yd, t_grid[row], tm, P, stuck, mode)
             row += 1
         w_start = y[1]
         for j in range(NX):
@@ -611,19 +701,26 @@ def run_dopri5(
             K[0, j] = K[6, j]
         u0 = u1
         e0 = e1
+        dp0 = dp1
+        dm0 = dm1
         t = t_new
         if land and t_new == t_jump:
             stats[D5_S_JUMPS] += 1
             fsal = False  # the next step starts in the new segment
         if redo == 1:
-            mode, stuck = d5_flip(y, t, d5_segment_mid(P, t, t_end), P, lev, mode, ys,
-                                  stats, events)  # fmt: skip
+            mode, stuck = d5_at_zero(y, t, d5_segment_mid(P, t, t_end), P, lev, ys, stats,
+                                     events, mode)  # fmt: skip
             fsal = False
         elif redo == 2:
             stuck = 0
             mode = 1 if u1 > 0.0 else -1
             stats[D5_S_SLIP] += 1
             d5_log(events, stats, t, D5_EV_SLIP, float(mode))
+            fsal = False
+        elif redo == 3:
+            mode = 1 if dp1 >= -dm1 else -1
+            stats[D5_S_UNSLIDE] += 1
+            d5_log(events, stats, t, D5_EV_UNSLIDE, float(mode))
             fsal = False
         elif mode == 0 and stuck == 0:
             # A free branch ends on a step wholly on one side of w = 0.
