@@ -53,7 +53,6 @@ __all__ = [
 MAX_ECHO = 80
 """Most characters of a value echoed in an error message (the rest is elided)."""
 
-
 def bounded_repr(value: object, limit: int = MAX_ECHO) -> str:
     """``repr(value)``, cut to about ``limit`` characters for an error message.
 

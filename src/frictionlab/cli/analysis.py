@@ -217,6 +217,7 @@ def register(app: typer.Typer) -> None:
         """Switching-system analysis of section 2.2 for gains K, L; figures with --out."""
         import numpy as np
 
+
         try:
             # Cheap (well under a second); checks K, L and their ranges first.
             result = an.analyse_stability(K, L)
