@@ -80,6 +80,19 @@ D5_B3 = 500.0 / 1113.0
 D5_B4 = 125.0 / 192.0
 D5_B5 = -2187.0 / 6784.0
 D5_B6 = 11.0 / 84.0
+D5_C = np.array([0.0, D5_C2, D5_C3, D5_C4, D5_C5, 1.0, 1.0])
+D5_A = np.array(
+    [
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [D5_A21, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [D5_A31, D5_A32, 0.0, 0.0, 0.0, 0.0],
+        [D5_A41, D5_A42, D5_A43, 0.0, 0.0, 0.0],
+        [D5_A51, D5_A52, D5_A53, D5_A54, 0.0, 0.0],
+        [D5_A61, D5_A62, D5_A63, D5_A64, D5_A65, 0.0],
+        [D5_B1, 0.0, D5_B3, D5_B4, D5_B5, D5_B6],
+    ]
+)
+"""Rows 2..7 of the tableau; row 7 is the 5th-order solution ``b`` (FSAL)."""
 # Error coefficients b - b_hat of the embedded 4th-order solution.
 D5_E1 = 71.0 / 57600.0
 D5_E3 = -71.0 / 16695.0
@@ -209,8 +222,12 @@ def d5_stage(ys, t, t_mid, P, stuck, mode, K, i, S):
         ys[1] = D5_TINY
     elif mode == -1 and ys[1] >= 0.0:
         ys[1] = -D5_TINY
-    u, e = d5_rhs_into(ys, t, t_mid, P, stuck, K, i)
-    return u, e, K[i, 1], K[i, 1]
+    # rhs itself here, not through d5_rhs_into: the hot path keeps one call level.
+    res = rhs(as_tuple(ys), t, t_mid, P, stuck)
+    dx = res[0]
+    for j in range(NX):
+        K[i, j] = dx[j]
+    return res[5], res[6], dx[1], dx[1]
 
 
 def d5_weights(s, bw):
@@ -512,6 +529,8 @@ def run_dopri5(
     yd = np.empty(NX)
     ynew = np.empty(NX)
     bw = np.zeros(7)
+    bm = np.zeros(7)
+    d5_weights(0.5, bm)  # the dense midpoint's weights, used on every step
     if work[NX + D5_W_STARTED] == 0.0:
         d5_start(work, P, t_end, rtol, atol, h_max, h_init, metrics, stats, events, K, ys, S)
     y = np.empty(NX)
@@ -566,33 +585,34 @@ def run_dopri5(
                 d5_log(events, stats, t, D5_EV_UNSLIDE, float(mode))
                 fsal = False
                 continue
-        for j in range(NX):
-            ys[j] = y[j] + hh * D5_A21 * K[0, j]
-        d5_stage(ys, t + D5_C2 * hh, tm, P, stuck, mode, K, 1, S)
-        for j in range(NX):
-            ys[j] = y[j] + hh * (D5_A31 * K[0, j] + D5_A32 * K[1, j])
-        d5_stage(ys, t + D5_C3 * hh, tm, P, stuck, mode, K, 2, S)
-        for j in range(NX):
-            ys[j] = y[j] + hh * (D5_A41 * K[0, j] + D5_A42 * K[1, j] + D5_A43 * K[2, j])
-        d5_stage(ys, t + D5_C4 * hh, tm, P, stuck, mode, K, 3, S)
-        for j in range(NX):
-            ys[j] = y[j] + hh * (
-                D5_A51 * K[0, j] + D5_A52 * K[1, j] + D5_A53 * K[2, j] + D5_A54 * K[3, j]
-            )
-        d5_stage(ys, t + D5_C5 * hh, tm, P, stuck, mode, K, 4, S)
-        for j in range(NX):
-            ys[j] = y[j] + hh * (
-                D5_A61 * K[0, j] + D5_A62 * K[1, j] + D5_A63 * K[2, j]
-                + D5_A64 * K[3, j] + D5_A65 * K[4, j]
-            )  # fmt: skip
-        d5_stage(ys, t + hh, tm, P, stuck, mode, K, 5, S)
-        for j in range(NX):
-            ynew[j] = y[j] + hh * (
-                D5_B1 * K[0, j] + D5_B3 * K[2, j] + D5_B4 * K[3, j]
-                + D5_B5 * K[4, j] + D5_B6 * K[5, j]
-            )  # fmt: skip
-            ys[j] = ynew[j]
-        u1, e1, dp1, dm1 = d5_stage(ys, t_new, tm, P, stuck, mode, K, 6, S)
+        # Stages 2..7 in one loop, so that rhs is compiled into this function once and
+        # the step makes no call (each call of a compiled function with arrays costs
+        # their reference counts); a slide takes the two-branch path of d5_stage.
+        u1 = e1 = dp1 = dm1 = 0.0
+        for i in range(1, 7):
+            for j in range(NX):
+                acc = 0.0
+                for k in range(i):
+                    acc += D5_A[i, k] * K[k, j]
+                ys[j] = y[j] + hh * acc
+                if i == 6:
+                    ynew[j] = ys[j]
+            ti = t_new if i == 6 else t + D5_C[i] * hh
+            if mode == 2:
+                u1, e1, dp1, dm1 = d5_stage(ys, ti, tm, P, stuck, mode, K, i, S)
+                continue
+            if mode == 1 and ys[1] <= 0.0:
+                ys[1] = D5_TINY
+            elif mode == -1 and ys[1] >= 0.0:
+                ys[1] = -D5_TINY
+            res = rhs(as_tuple(ys), ti, tm, P, stuck)
+            dx = res[0]
+            for j in range(NX):
+                K[i, j] = dx[j]
+            u1 = res[5]
+            e1 = res[6]
+            dp1 = dx[1]
+            dm1 = dx[1]
         stats[D5_S_RHS] += 6 if mode != 2 else 12
         err = 0.0
         for j in range(NX):
@@ -629,7 +649,10 @@ def run_dopri5(
             rejected = False
             s_event = -1.0
             if stuck == 0 and (mode == 1 or mode == -1):
-                wm = d5_dense_w(y, K, hh, 0.5, bw)
+                wm = y[1] + hh * (
+                    bm[0] * K[0, 1] + bm[2] * K[2, 1] + bm[3] * K[3, 1]
+                    + bm[4] * K[4, 1] + bm[5] * K[5, 1] + bm[6] * K[6, 1]
+                )  # fmt: skip
                 if mode * wm < 0.0:
                     s_event = d5_root_w(y, K, hh, 0.0, mode * D5_TINY, 0.5, wm, bw)
                 elif mode * ynew[1] < 0.0:
@@ -672,8 +695,12 @@ def run_dopri5(
                 continue
         # Accepted: metrics by Simpson's rule on the dense midpoint, then the trace.
         stats[D5_S_ACCEPTED] += 1
-        d5_dense(y, K, hh, 0.5, bw, yd)
-        em = d5_signals(yd, tm, tm, P, stuck)[2]
+        for j in range(NX):
+            yd[j] = y[j] + hh * (
+                bm[0] * K[0, j] + bm[2] * K[2, j] + bm[3] * K[3, j]
+                + bm[4] * K[4, j] + bm[5] * K[5, j] + bm[6] * K[6, j]
+            )  # fmt: skip
+        em = rhs(as_tuple(yd), tm, tm, P, stuck)[6]
         stats[D5_S_RHS] += 1
         h6 = hh / 6.0
         a0 = abs(e0)
