@@ -360,6 +360,9 @@ def d5_at_zero(y, t, t_mid, P, lev, ys, stats, events, came_from):
         d5_log(events, stats, t, D5_EV_SLIDE, 2.0)
         return 2, 0
     if came_from != 0:
+        # The step ended on the zero to within its tolerance; w = 0 exactly there, so
+        # that the new branch's dense w starts on its own side (not on the residual).
+        y[1] = 0.0
         new = -came_from
         stats[D5_S_SIGN] += 1
         d5_log(events, stats, t, D5_EV_SIGN, float(new))
