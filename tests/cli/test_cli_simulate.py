@@ -9,7 +9,7 @@ from typer.testing import CliRunner
 
 import frictionlab as fl
 from frictionlab.cli import app
-from frictionlab.sim.result import SERIES
+from frictionlab.sim.series import SERIES
 
 ROOT = Path(__file__).resolve().parents[2]
 runner = CliRunner()
@@ -78,7 +78,7 @@ def test_user_scenario_file_runs(tmp_path):
         (("Fc = 0.285", 'Fc = "a lot"'), "friction.lugre.Fc: must be a number, not a string"),
         (("K = 72.0", "K = -72.0"), "compensator.adaptive.K: Input should be greater than 0"),
         (("dt = 1e-6", "dt = 30.0"), "settings: dt (30.0 s) must be <= t_end"),
-        (('model = "lugre"', 'model = "dahl"'), "friction: Input tag 'dahl'"),
+        (('model = "lugre"', 'model = "no-such-model"'), "friction: Input tag 'no-such-model'"),
         (("wn = 62.8  ", "wn = nan  "), "controller.itae.wn: must be a finite number"),
         (("[plant]", "[plant"), "invalid TOML"),
         # Values pydantic would quietly convert are refused.
@@ -193,11 +193,14 @@ def test_out_below_a_file_is_refused_before_simulating(tmp_path, monkeypatch):
 def test_unknown_friction_model_message_is_whole(tmp_path):
     text = (ROOT / "scenarios" / "paper-lugre-62.8-adaptive.toml").read_text()
     path = tmp_path / "bad.toml"
-    path.write_text(text.replace('model = "lugre"', 'model = "dahl"', 1))
+    path.write_text(text.replace('model = "lugre"', 'model = "no-such-model"', 1))
     result = runner.invoke(app, ["simulate", str(path), "--out", str(tmp_path / "o")])
     assert result.exit_code == 2
-    # The message ends with the last expected tag in both its quotes.
-    assert result.output.rstrip().endswith("expected tags: 'coulomb', 'stribeck', 'lugre'")
+    # The message lists every registered model and ends with the last in both its quotes.
+    from frictionlab.friction import FRICTION_MODELS
+
+    assert "expected tags: 'coulomb', 'stribeck', 'lugre'" in result.output
+    assert result.output.rstrip().endswith(f"'{FRICTION_MODELS.names()[-1]}'")
 
 
 def test_compare_writes_one_figure_for_three_modes(tmp_path):

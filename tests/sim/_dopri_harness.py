@@ -2,29 +2,67 @@
 
 The engine's code generator (``frictionlab.sim._codegen``) copies every top-level
 function and constant of ``src/frictionlab/sim/loops/*.py`` into the module it writes for
-a combination of blocks and decorates each function with ``njit``. Until that engine is
-the one way to run dopri5, the tests (and ``benchmarks/bench_dopri5.py``) build such a
-module from the template text plus their own ``NX``, ``rhs``, ``as_tuple``,
-``next_jump``, ``stick_level``, ``coulomb_estimate`` and ``record`` for small problems
-(with ``frictionlab.sim._dopri5_kernel.loop_module``, which composes the template with
-today's monolithic kernel for ``simulate`` until the engine does).
+a combination of blocks and decorates each function with ``njit``. The tests build such a
+module for small problems from the dopri5 template, with the codegen's own
+transformation (``_template_functions``), and their own ``NX``, ``rhs``, ``as_tuple``,
+``next_jump``, ``stick_level``, ``coulomb_estimate`` and ``record``; :func:`solve` runs
+``run_dopri5`` of such a module, or of a module the engine generated.
 """
 
 from __future__ import annotations
 
+import hashlib
+import importlib.util
 import math
+import os
+import sys
+import tempfile
+from pathlib import Path
 
 import numpy as np
 
+from frictionlab.sim._codegen import _template_functions
 from frictionlab.sim._dopri5 import EVENT_COUNTS, STAT_NAMES
-from frictionlab.sim._dopri5_kernel import KERNEL_ADAPTER, loop_module
 
-__all__ = ["KERNEL_ADAPTER", "compose", "solve"]
+__all__ = ["compose", "solve"]
+
+TEMPLATE = Path(__file__).resolve().parents[2] / "src/frictionlab/sim/loops/dopri5.py"
+
+HEADER = """
+import math
+
+import numpy as np
+from numba import njit
+
+_OPTIONS = {"cache": True, "error_model": "numpy", "fastmath": {"contract", "arcp"}}
+_INLINE = dict(_OPTIONS, inline="always")
+"""
+
+_MODULES: dict[str, object] = {}
 
 
 def compose(definitions: str):
-    """The compiled module ``definitions + template`` (see ``frictionlab.sim._dopri5_kernel``)."""
-    return loop_module(definitions)
+    """Import the module ``HEADER + definitions + template`` (cached on disk by its hash)."""
+    source = HEADER + definitions + "\n" + _template_functions(TEMPLATE) + "\n"
+    digest = hashlib.sha256(source.encode()).hexdigest()[:16]
+    if digest in _MODULES:
+        return _MODULES[digest]
+    folder = Path(tempfile.gettempdir()) / f"frictionlab-dopri-tests-{os.getuid()}"
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / f"d5_{digest}.py"
+    if not path.is_file() or path.read_text(encoding="utf-8") != source:
+        fd, tmp = tempfile.mkstemp(dir=folder, suffix=".py")
+        with os.fdopen(fd, "w", encoding="utf-8") as handle:
+            handle.write(source)
+        os.utime(tmp, (0, 0))  # numba's cache keys on the mtime: keep it fixed
+        os.replace(tmp, path)
+    name = f"frictionlab_d5_{digest}"
+    spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    _MODULES[digest] = module
+    return module
 
 
 def solve(

@@ -12,12 +12,11 @@ import sys
 from pathlib import Path
 
 import numpy as np
-import pytest
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # pytest's importlib mode
-from _dopri_harness import KERNEL_ADAPTER, compose, solve  # noqa: E402
+from _dopri_harness import compose, solve  # noqa: E402
 
 
 def _problem(nx: int, derivative: str, *, u: str = "0.0", e: str = "0.0", jump: str = "math.inf",
@@ -232,47 +231,38 @@ def test_reference_jump_landed_on_exactly():
     np.testing.assert_allclose(r["events"][0, 0], 0.3 + math.pi / om, atol=1e-9)
 
 
-@pytest.fixture(scope="module")
-def lugre_short():
-    import frictionlab as fl
-    from frictionlab.sim.engine import kernel_inputs
-
-    scenario = fl.get_scenario("paper-lugre-62.8-adaptive")
-    inp = kernel_inputs(scenario)
-    P = tuple(inp[k] for k in ("p", "fcode", "ccode", "rcode", "prefilter", "ts", "rs", "gtab"))
-    return inp, P
-
-
-def test_agrees_with_solve_ivp_on_a_short_lugre_run(lugre_short):
+def test_agrees_with_solve_ivp_on_a_short_lugre_run():
     # The paper's LuGre adaptive loop over 0.3 s (8 reversals of w, sgn(w) in the
-    # compensator): scipy's DOP853 at rtol 1e-10, restarted at each sign change of w
-    # (a terminal event) on the branch it enters, is the independent reference.
+    # compensator), in the module the engine generates for it: scipy's DOP853 at rtol
+    # 1e-10 on the same right-hand side, restarted at each sign change of w (a terminal
+    # event) on the branch it enters, is the independent reference.
+    import frictionlab as fl
     from frictionlab.sim import kernel
+    from frictionlab.sim.engine import loop_inputs
 
-    inp, P = lugre_short
+    inputs = loop_inputs(fl.get_scenario("paper-lugre-62.8-adaptive"))
+    module = kernel.compiled_loop(inputs.layout)
+    P, x0 = inputs.P, inputs.x0
     t_end = 0.3
     grid = np.linspace(0.0, t_end, 61)
-    module = compose(KERNEL_ADAPTER)
-    r = solve(module, inp["x0"], P, t_end, rtol=1e-10, atol=1e-13, t_grid=grid, n_columns=12)
+    r = solve(module, x0, P, t_end, rtol=1e-10, atol=1e-13, t_grid=grid, n_columns=12)
     assert r["stats"]["sign"] == 8
 
-    args = P
     branch = [1.0]
+    i_e = len(x0)
 
     def f(t, x):
-        w = x[1]
-        if branch[0] * w <= 0.0:
-            w = branch[0] * 1e-300
-        state = (x[0], w, x[2], x[3], x[4], x[5], x[6], x[7])
-        dx, _, rf, *_ = kernel.evaluate(state, t, t, *args)
-        e = rf - x[0]
+        state = list(x[:i_e])
+        if branch[0] * state[1] <= 0.0:
+            state[1] = branch[0] * 1e-300
+        dx, _, _, _, _, _, e = module.rhs(tuple(state), t, t, P, 0)
         return [*dx, abs(e)]
 
     def crossing(t, x):
         return x[1]
 
     crossing.terminal = True
-    t0, x = 0.0, np.append(inp["x0"], 0.0)
+    t0, x = 0.0, np.append(x0, 0.0)
     segments = []
     while t0 < t_end:
         crossing.direction = -branch[0]

@@ -3,14 +3,15 @@
 The numerics are ``frictionlab/sim/loops/dopri5.py``, a template the code generator
 copies into every generated loop module (``docs/architecture.md``, "The accurate
 integrator"). This module is its Python side: it sizes the trace and the counters,
-calls the compiled ``run_dopri5`` in chunks of simulated time (between which a progress
-report or a Ctrl-C can act), turns a failed step into a :class:`SimulationError`, and
-the integrals into :class:`~frictionlab.sim.result.Metrics`.
+calls the compiled ``run_dopri5`` in chunks of about 0.1 s of wall time (between which a
+progress report or a Ctrl-C can act; the result does not depend on them), turns a failed
+step into a :class:`SimulationError`, and the integrals into the metrics.
 """
 
 from __future__ import annotations
 
 import math
+import time
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -20,12 +21,18 @@ import numpy as np
 from numpy.typing import NDArray
 
 from frictionlab.errors import FrictionLabWarning, SimulationError
+from frictionlab.sim._interrupts import interrupts_held
 from frictionlab.sim.scenario import SimulationSettings
 
 __all__ = ["CONVERGENCE_FACTOR", "Dopri5Run", "SlidingModeWarning", "integrate"]
 
+FIRST_CHUNK = 1e-4
+"""Simulated seconds of the first call, which also loads (or compiles) the loop and is not
+interrupted."""
 CHUNK = 0.25
-"""Simulated seconds per compiled call (about 10 ms of wall time on the paper's loop)."""
+"""Simulated seconds of the second call; later ones aim at :data:`CHUNK_SECONDS`."""
+CHUNK_SECONDS = 0.1
+"""Wall time a chunk aims at: a Ctrl-C is answered after at most about this long."""
 CONVERGENCE_FACTOR = 100.0
 """``check_convergence`` compares dopri5 at ``rtol, atol`` with ``rtol/100, atol/100``.
 
@@ -148,12 +155,19 @@ def integrate(
     stats = np.zeros(loop.D5_N_STATS, dtype=np.int64)
     events = np.full((N_EVENTS, 3), np.nan)
     t_end = settings.t_end
-    t_stop = min(CHUNK, t_end)
+    span = FIRST_CHUNK
+    t_stop = min(span, t_end)
+    first = True
     while True:
-        status = loop.run_dopri5(
-            work, P, t_stop, t_end, settings.rtol, settings.atol, t_end, 0.0, t_grid, out,
-            metrics, stats, events,
-        )  # fmt: skip
+        args = (work, P, t_stop, t_end, settings.rtol, settings.atol, t_end, 0.0, t_grid, out,
+                metrics, stats, events)  # fmt: skip
+        start = time.perf_counter()
+        if first:
+            with interrupts_held():  # numba's loading or compiling is not cut in half
+                status = loop.run_dopri5(*args)
+        else:
+            status = loop.run_dopri5(*args)
+        elapsed = time.perf_counter() - start
         t = float(work[nx + loop.D5_W_T])
         if status != loop.D5_STATUS_OK:
             state = ", ".join(
@@ -168,7 +182,12 @@ def integrate(
             on_chunk(t)
         if t >= t_end:
             break
-        t_stop = min(t_stop + CHUNK, t_end)
+        if first:
+            span = CHUNK
+        else:  # aim at CHUNK_SECONDS of wall time a chunk
+            span *= min(8.0, max(0.125, CHUNK_SECONDS / max(elapsed, 1e-6)))
+        first = False
+        t_stop = min(t + span, t_end)
     counts = dict(zip(STAT_NAMES, (int(v) for v in stats), strict=True))
     if counts["free"]:
         warnings.warn(
