@@ -106,3 +106,64 @@ def test_cli_integrator_options(tmp_path):
                               "--integrator", "euler"])  # fmt: skip
     assert bad.exit_code == 2 and "settings.integrator" in bad.output
     assert not (tmp_path / "b").exists()
+
+
+# --- exact stick through the engine (the closed forms of tests/sim/test_exact_stick.py) ---
+
+J = 3.8623e-4  # Table 2, kg·m²
+INTEGRAL_ONLY = fl.PID(Kp=0.0, Ki=1.0, Kd=0.0, prefilter=False)
+
+
+def _stick_scenario(friction, controller, reference, *, t_end, rate, w0=0.0):
+    return fl.Scenario(
+        name="stick",
+        plant=fl.Plant(J=J, w0=w0),
+        friction=friction,
+        controller=controller,
+        reference=reference,
+        settings=fl.SimulationSettings(
+            t_end=t_end, output_rate=rate, integrator="dopri5", rtol=1e-10, atol=1e-13
+        ),
+    )
+
+
+def test_dopri5_holds_w_at_exactly_zero_below_breakaway():
+    # u = Ki A t = 0.25 t reaches 0.25 N·m < Fs = 0.3 N·m at t_end = 1 s.
+    stick = fl.friction.CoulombStick(Fc=0.2, Fs=0.3)
+    s = _stick_scenario(stick, INTEGRAL_ONLY, fl.Step(amplitude=0.25), t_end=1.0, rate=1e3)
+    r = fl.simulate(s)
+    assert np.all(r["w"] == 0.0) and np.all(r["theta"] == 0.0)
+    np.testing.assert_allclose(r["friction"], 0.25 * r.t, rtol=1e-12, atol=1e-15)  # F = u
+
+
+def test_dopri5_breaks_away_at_the_breakaway_time():
+    # u = Ki A t with Ki A = 0.9 N·m/s breaks away at t* = Fs / (Ki A) = 1/3 s; after it
+    # J w' = (Ki A t - Fc) with e ~ A, so J w = (Fs - Fc)(t - t*) + Ki A (t - t*)^2 / 2 to
+    # first order in the displacement (hand computation).
+    A = 0.9
+    t_star = 0.3 / A
+    stick = fl.friction.CoulombStick(Fc=0.2, Fs=0.3)
+    r = fl.simulate(
+        _stick_scenario(stick, INTEGRAL_ONLY, fl.Step(amplitude=A), t_end=0.3336, rate=1e4)
+    )
+    before = r.t <= t_star - 1e-9
+    assert np.all(r["w"][before] == 0.0)
+    after = r.t > t_star + 1e-9
+    assert np.all(r["w"][after] > 0.0)
+    tau = r.t[after][:3] - t_star
+    expected = ((0.3 - 0.2) * tau + 0.5 * A * tau**2) / J
+    np.testing.assert_allclose(r["w"][after][:3], expected, rtol=1e-5)
+
+
+def test_dopri5_stops_a_coasting_axis_where_friction_says():
+    # No control: w0 = 2 rad/s decelerates at Fc/J and stops at t = J w0 / Fc, at
+    # theta = J w0^2 / (2 Fc), and stays (hand computation).
+    none = fl.PID(Kp=0.0, Ki=0.0, Kd=0.0, prefilter=False)
+    w0 = 2.0
+    s = _stick_scenario(fl.friction.CoulombStick(Fc=0.285), none, fl.Step(amplitude=0.0),
+                        t_end=0.01, rate=1e5, w0=w0)  # fmt: skip
+    r = fl.simulate(s)
+    t_stop = J * w0 / 0.285
+    stopped = r.t > t_stop + 1e-9
+    assert np.all(r["w"][stopped] == 0.0) and np.all(r["w"][r.t < t_stop - 1e-9] > 0.0)
+    assert r["theta"][-1] == pytest.approx(J * w0**2 / (2 * 0.285), rel=1e-12)
