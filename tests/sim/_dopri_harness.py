@@ -36,6 +36,8 @@ from numba import njit
 
 _OPTIONS = {"cache": True, "error_model": "numpy", "fastmath": {"contract", "arcp"}}
 _INLINE = dict(_OPTIONS, inline="always")
+DWELL_PER_OCTAVE = 8
+DWELL_BINS = 320
 """
 
 _MODULES: dict[str, object] = {}
@@ -92,10 +94,11 @@ def solve(
     metrics[m.D5_M_AC_TARGET] = target
     stats = np.zeros(m.D5_N_STATS, dtype=np.int64)
     events = np.full((n_events, 3), np.nan)
+    dwell = np.zeros(m.DWELL_BINS)
     t_stop = t_end if chunk is None else min(chunk, t_end)
     while True:
         status = m.run_dopri5(work, P, t_stop, t_end, rtol, atol, h_max, h_init, t_grid, out,
-                              metrics, stats, events)  # fmt: skip
+                              metrics, stats, events, dwell, 1e-6)  # fmt: skip
         if status != m.D5_STATUS_OK or work[nx + m.D5_W_T] >= t_end:
             break
         t_stop = min(t_stop + chunk, t_end)
@@ -109,4 +112,6 @@ def solve(
         "metrics": metrics,
         "stats": counts,
         "events": events[:n_logged].copy(),
+        "dwell": dwell,
+        "reversals": int(work[nx + m.D5_W_REVERSALS]),
     }

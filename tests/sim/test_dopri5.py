@@ -147,6 +147,11 @@ def test_relay_switches_located_and_order_kept():
         errors[rtol] = np.max(np.abs(r["out"][:, 1] - _relay_exact(grid)))
         assert r["stats"]["sign"] == 4 and r["stats"]["free"] == 0
         np.testing.assert_allclose(r["events"][:, 0], math.pi * np.arange(1, 5), atol=50 * rtol)
+    # Dwell histogram: the first motion (from rest at t = 0) is no reversal; the 4
+    # reversals at k pi each end a dwell of pi s, in units of the harness's 1e-6 s in bin
+    # floor(8 log2(pi / 1e-6)) = 172 (hand computation).
+    assert r["reversals"] == 4
+    assert r["dwell"][172] == 4.0 and r["dwell"].sum() == 4.0
     # End state: theta = 1 + cos(pi/2) = 1, w = -1 (hand solution above).
     assert abs(r["x"][0] - 1.0) < 1e-8 and abs(r["x"][1] + 1.0) < 1e-8
     # High order across the switches: 4 decades of tolerance buy more than 3 decades of

@@ -73,6 +73,19 @@ def test_dopri5_matches_rk4_before_the_first_switch():
     assert abs(rk4.metrics.final_a_c_hat - d5.metrics.final_a_c_hat) < 1e-8
 
 
+def test_dwell_histogram_beside_rk4s():
+    # 2 s of the LuGre adaptive loop: RK4 at 1 us counts the reversals of sgn(w) on its
+    # step grid, dopri5 at its located zeros; the counts and the dwell distributions
+    # agree (measured: 901 reversals each, mean dwell 2.22037e-3 s against 2.22039e-3 s).
+    s = fl.get_scenario(LUGRE).with_settings(t_end=2.0)
+    rk4 = fl.simulate(s).dwell
+    d5 = fl.simulate(s, integrator="dopri5").dwell
+    assert d5.dt == rk4.dt == 1e-6
+    assert abs(d5.reversals - rk4.reversals) <= 2
+    mean = lambda h: float(np.sum(h.counts * h.centres) / np.sum(h.counts))  # noqa: E731
+    assert abs(mean(d5) - mean(rk4)) < 1e-4 * mean(rk4)
+
+
 def test_check_convergence_tightens_the_tolerances():
     s = fl.get_scenario(LUGRE).with_settings(integrator="dopri5", t_end=0.5)
     report = fl.check_convergence(s)

@@ -78,6 +78,11 @@ class Dopri5Run:
         The first :data:`N_EVENTS` switching events ``(t, kind, branch after)`` (kinds:
         1 sign of w, 2 stick, 3 slip, 5 free branch, 6 slide, 7 end of a slide; branch
         2 is sliding).
+    dwell : ndarray, shape (DWELL_BINS,)
+        Dwells of ``sgn(w)`` between reversals, binned as RK4's are but measured from
+        the located events in units of the scenario's ``dt`` (not rounded to steps).
+    reversals : int
+        Reversals of ``sgn(w)`` in the run.
 
     References
     ----------
@@ -94,6 +99,8 @@ class Dopri5Run:
     a_c_hat_settling_time: float | None
     stats: dict[str, int]
     events: NDArray[np.float64]
+    dwell: NDArray[np.float64]
+    reversals: int
 
 
 def integrate(
@@ -154,13 +161,14 @@ def integrate(
     metrics[loop.D5_M_AC_TARGET] = target
     stats = np.zeros(loop.D5_N_STATS, dtype=np.int64)
     events = np.full((N_EVENTS, 3), np.nan)
+    dwell = np.zeros(loop.DWELL_BINS)
     t_end = settings.t_end
     span = FIRST_CHUNK
     t_stop = min(span, t_end)
     first = True
     while True:
         args = (work, P, t_stop, t_end, settings.rtol, settings.atol, t_end, 0.0, t_grid, out,
-                metrics, stats, events)  # fmt: skip
+                metrics, stats, events, dwell, settings.dt)  # fmt: skip
         start = time.perf_counter()
         if first:
             with interrupts_held():  # numba's loading or compiling is not cut in half
@@ -217,4 +225,6 @@ def integrate(
         a_c_hat_settling_time=settling,
         stats=counts,
         events=events[:n_logged].copy(),
+        dwell=dwell,
+        reversals=int(work[nx + loop.D5_W_REVERSALS]),
     )

@@ -417,7 +417,8 @@ def _simulate_dopri5(
         )
     fine = np.zeros(kernel.N_METRICS)
     fine[kernel.M_AC_TARGET] = math.nan  # the a_c_hat metrics are dopri5's, set below
-    result = SimulationResult.from_kernel(scenario, run.out, fine, inputs.friction_states)
+    dwell = DwellHistogram(counts=run.dwell, dt=settings.dt, reversals=run.reversals)
+    result = SimulationResult.from_kernel(scenario, run.out, fine, inputs.friction_states, dwell)
     metrics = dataclasses.replace(
         result.metrics,
         itae=run.itae,

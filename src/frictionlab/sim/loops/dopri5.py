@@ -139,7 +139,10 @@ D5_W_STUCK = 3
 D5_W_ROW = 4
 D5_W_FACOLD = 5
 D5_W_STARTED = 6
-D5_N_WORK = 7
+D5_W_LAST_SIGN = 7
+D5_W_LAST_SWITCH = 8
+D5_W_REVERSALS = 9
+D5_N_WORK = 10
 # Layout of ``metrics`` (the first five as the RK4 kernel's).
 D5_M_ITAE = 0
 D5_M_IAE = 1
@@ -455,6 +458,9 @@ def d5_start(work, P, t_end, rtol, atol, h_max, h_init, metrics, stats, events, 
     work[NX + D5_W_ROW] = 0.0
     work[NX + D5_W_FACOLD] = 1e-4
     work[NX + D5_W_STARTED] = 1.0
+    work[NX + D5_W_LAST_SIGN] = float(mode) if (mode == 1 or mode == -1) else 0.0
+    work[NX + D5_W_LAST_SWITCH] = t
+    work[NX + D5_W_REVERSALS] = 0.0
 
 
 def d5_estimate_band(metrics, a, t):
@@ -467,6 +473,26 @@ def d5_estimate_band(metrics, a, t):
         metrics[D5_M_AC_OVERSHOOT] = beyond
     if abs(a - target) > metrics[D5_M_AC_BAND]:
         metrics[D5_M_AC_LAST_OUT] = t
+
+
+def d5_motion(work, dwell, dwell_dt, t, sign):
+    """The motion goes the way ``sign`` from ``t``: count a reversal and its dwell.
+
+    As the RK4 loop counts them (``DwellHistogram``): a reversal is a new sign of ``w``
+    opposite to its last non-zero one (a stop between two motions the same way is none,
+    the first motion from rest is none); its dwell, the time since the previous sign
+    change in units of ``dwell_dt``, goes to bin ``floor(DWELL_PER_OCTAVE log2 n)``.
+    """
+    last = work[NX + D5_W_LAST_SIGN]
+    if sign == last:
+        return
+    if last != 0.0:
+        n = (t - work[NX + D5_W_LAST_SWITCH]) / dwell_dt
+        b = int(DWELL_PER_OCTAVE * math.log2(n)) if n > 1.0 else 0
+        dwell[min(b, DWELL_BINS - 1)] += 1.0
+        work[NX + D5_W_REVERSALS] += 1.0
+    work[NX + D5_W_LAST_SIGN] = sign
+    work[NX + D5_W_LAST_SWITCH] = t
 
 
 def d5_record(out, row, yd, t, t_mid, P, stuck, mode):
@@ -484,8 +510,9 @@ def d5_record(out, row, yd, t, t_mid, P, stuck, mode):
 
 
 def run_dopri5(
-    work, P, t_stop, t_end, rtol, atol, h_max, h_init, t_grid, out, metrics, stats, events
-):
+    work, P, t_stop, t_end, rtol, atol, h_max, h_init, t_grid, out, metrics, stats, events,
+    dwell, dwell_dt,
+):  # fmt: skip
     """Integrate from ``work``'s time until ``t_stop`` (or ``t_end``), resumably.
 
     Parameters
@@ -514,6 +541,11 @@ def run_dopri5(
         Counters ``D5_S_*`` (steps, rejections, right-hand sides, events).
     events : ndarray, shape (m, 3)
         Log of switching events ``(t, kind D5_EV_*, branch after)``, the first ``m``.
+    dwell : ndarray, shape (DWELL_BINS,)
+        Histogram of the dwells of ``sgn(w)`` between reversals (:func:`d5_motion`);
+        the reversals are counted in ``work``.
+    dwell_dt : float
+        The dwell histogram's time unit, s (the scenario's ``dt``, as RK4's steps).
 
     Returns
     -------
@@ -557,7 +589,11 @@ def run_dopri5(
     e0 = 0.0
     dp0 = 0.0
     dm0 = 0.0
+    sign_seen = work[NX + D5_W_LAST_SIGN]
     while t < t_end and t < t_stop:
+        if (mode == 1 or mode == -1) and mode != sign_seen:
+            d5_motion(work, dwell, dwell_dt, t, float(mode))
+            sign_seen = float(mode)
         h_min = 16.0 * 2.220446049250313e-16 * max(abs(t), 1.0)
         t_jump = next_jump(P, t)
         if t_jump <= t:  # t on a jump up to rounding: the one after it
