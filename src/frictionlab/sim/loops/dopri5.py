@@ -362,25 +362,26 @@ def d5_at_zero(y, t, t_mid, P, lev, ys, stats, events, came_from):
         stats[D5_S_SLIDE] += 1
         d5_log(events, stats, t, D5_EV_SLIDE, 2.0)
         return 2, 0
+    # Leave on the side both branches push to; a crossing goes on the way it came (a
+    # touch, the branch it came on pushing back, turns back without a sign change).
+    if dp > 0.0 and dm >= 0.0:
+        new = 1
+    elif dm < 0.0 and dp <= 0.0:
+        new = -1
+    elif came_from != 0:
+        new = -came_from
+    else:
+        ys[1] = 0.0
+        d0 = d5_signals(ys, t, t_mid, P, 0)[0]  # repelled both ways: sgn(0) = 0 decides
+        new = 1 if d0 > 0.0 else -1 if d0 < 0.0 else 0
     if came_from != 0:
         # The step ended on the zero to within its tolerance; w = 0 exactly there, so
-        # that the new branch's dense w starts on its own side (not on the residual).
+        # that the branch's dense w starts on its own side (not on the residual).
         y[1] = 0.0
-        new = -came_from
-        stats[D5_S_SIGN] += 1
-        d5_log(events, stats, t, D5_EV_SIGN, float(new))
-        return new, 0
-    if dp > 0.0 and dm >= 0.0:
-        return 1, 0
-    if dm < 0.0 and dp <= 0.0:
-        return -1, 0
-    ys[1] = 0.0
-    d0 = d5_signals(ys, t, t_mid, P, 0)[0]  # repelled both ways: sgn(0) = 0 decides
-    if d0 > 0.0:
-        return 1, 0
-    if d0 < 0.0:
-        return -1, 0
-    return 0, 0
+        if new != came_from:
+            stats[D5_S_SIGN] += 1
+            d5_log(events, stats, t, D5_EV_SIGN, float(new))
+    return new, 0
 
 
 def d5_initial_step(y, t, t_mid, P, stuck, mode, rtol, atol, h_max, K, ys, S):
@@ -717,9 +718,14 @@ def run_dopri5(
                 if h_event <= h_min:
                     # At the step's start: switch there without a step.
                     if redo == 1:
-                        mode = 0  # cannot leave its side: free branch from here
-                        stats[D5_S_FREE] += 1
-                        d5_log(events, stats, t, D5_EV_FREE, 0.0)
+                        # The zero is where the last step ended, w a rounding short of it.
+                        came = mode
+                        mode, stuck = d5_at_zero(y, t, d5_segment_mid(P, t, t_end), P, lev,
+                                                 ys, stats, events, came)  # fmt: skip
+                        if mode == came:  # w would touch zero again at once: free branch
+                            mode = 0
+                            stats[D5_S_FREE] += 1
+                            d5_log(events, stats, t, D5_EV_FREE, 0.0)
                     elif redo == 2:
                         stuck = 0
                         mode = 1 if u0 > 0.0 else -1
