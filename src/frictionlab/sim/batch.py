@@ -37,7 +37,8 @@ def warm_kernel(scenarios: Sequence[Scenario] = ()) -> None:
 
     seen = set()
     for scenario in scenarios or [paper_scenario("lugre-62.8", "adaptive")]:
-        layout = loop_inputs(scenario).layout
+        # dopri5's functions compile on their first call, apart from RK4's.
+        layout = (loop_inputs(scenario).layout, scenario.settings.integrator)
         if layout not in seen:
             seen.add(layout)
             simulate(scenario, t_end=2 * scenario.settings.dt)
