@@ -146,25 +146,24 @@ class SimulationSettings(Params):
 
     @model_validator(mode="after")
     def _step_fits(self) -> SimulationSettings:
+        # dt is RK4's step: dopri5 has no grid to fit.
+        steps = self.t_end / self.dt
+        if self.integrator == "rk4" and self.dt > self.t_end:
+            raise ValueError(f"dt ({self.dt} s) must be <= t_end ({self.t_end} s)")
+        if self.integrator == "rk4" and steps > MAX_STEPS:
+            raise ValueError(f"t_end / dt = {steps:.3g} steps; at most {MAX_STEPS:.0e}")
+        n = round(steps)
+        if self.integrator == "rk4" and abs(steps - n) > 1e-6 * n:
+            raise ValueError(
+                f"t_end ({self.t_end} s) must be a whole number of steps dt ({self.dt} s); "
+                f"the nearest are {max(1, math.floor(steps)) * self.dt:.10g} s and "
+                f"{math.ceil(steps) * self.dt:.10g} s"
+            )
         samples = self.t_end * self.output_rate
         if samples > MAX_SAMPLES:
             raise ValueError(
                 f"output_rate x t_end = {samples:.3g} trace samples; at most {MAX_SAMPLES:.0e} "
                 f"(output_rate <= {MAX_SAMPLES / self.t_end:.3g} Hz for this t_end)"
-            )
-        if self.integrator == "dopri5":
-            return self  # dt is RK4's step: no grid to fit
-        if self.dt > self.t_end:
-            raise ValueError(f"dt ({self.dt} s) must be <= t_end ({self.t_end} s)")
-        steps = self.t_end / self.dt
-        if steps > MAX_STEPS:
-            raise ValueError(f"t_end / dt = {steps:.3g} steps; at most {MAX_STEPS:.0e}")
-        n = round(steps)
-        if abs(steps - n) > 1e-6 * n:
-            raise ValueError(
-                f"t_end ({self.t_end} s) must be a whole number of steps dt ({self.dt} s); "
-                f"the nearest are {max(1, math.floor(steps)) * self.dt:.10g} s and "
-                f"{math.ceil(steps) * self.dt:.10g} s"
             )
         return self
 
