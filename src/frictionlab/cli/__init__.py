@@ -9,6 +9,7 @@ pydantic (``tests/cli/test_startup_imports.py``).
 
 from __future__ import annotations
 
+import gc
 import os
 import sys
 import threading
@@ -16,7 +17,7 @@ from typing import Annotated
 
 import typer
 
-from frictionlab.cli import analysis, clean, estimate, reproduce, simulate
+from frictionlab.cli import analysis, clean, compare, estimate, models, reproduce, simulate
 from frictionlab.cli import app as app_command
 from frictionlab.cli._errors import EXIT_INTERRUPTED, StrictGroup, show_warnings
 
@@ -56,6 +57,8 @@ def _main(
 
 
 simulate.register(app)
+compare.register(app)
+models.register(app)
 analysis.register(app)
 reproduce.register(app)
 estimate.register(app)
@@ -76,6 +79,12 @@ def main() -> None:
     except KeyboardInterrupt:  # one that reached past the command's own handling
         _end_interrupted()
         raise SystemExit(EXIT_INTERRUPTED) from None
+    finally:
+        # The interpreter's last garbage collections walk every object numba and
+        # llvmlite left (0.4 s on a quiet machine, 1.5 s on a loaded one, after the
+        # command has finished or a Ctrl-C has stopped it); they free nothing the
+        # exiting process needs freed. Frozen objects are skipped; atexit still runs.
+        gc.freeze()
 
 
 _GRACE = 2.0

@@ -14,6 +14,7 @@ difference is the looser run's error to within about 1 %.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -143,7 +144,11 @@ class ConvergenceReport:
 
 
 def check_convergence(
-    scenario: Scenario, *, dt: float | None = None, tolerance: float = 1e-2
+    scenario: Scenario,
+    *,
+    dt: float | None = None,
+    tolerance: float = 1e-2,
+    progress: Callable[[int, int], None] | None = None,
 ) -> ConvergenceReport:
     """Simulate at ``dt`` and ``dt/2`` (dopri5: at the tolerances and 100x tighter), compare.
 
@@ -154,6 +159,9 @@ def check_convergence(
         Step under test, s; default the scenario's (RK4 only).
     tolerance : float
         Relative change of a metric counted as converged, ``0 < tolerance``.
+    progress : callable, optional
+        ``progress(steps_done, n_steps)`` over both runs together (the run at ``dt/2``
+        has twice the steps), as :func:`~frictionlab.sim.engine.simulate` calls it.
 
     Raises
     ------
@@ -169,6 +177,16 @@ def check_convergence(
     if not (tolerance > 0 and math.isfinite(tolerance)):
         raise ParameterError(f"tolerance must be a finite number > 0, got {tolerance!r}")
     settings = scenario.settings
+    coarse_progress = fine_progress = None
+    if progress is not None:
+        # n coarse steps, then 2n fine ones: 3n in all (dopri5 reports simulated
+        # microseconds, the same n for both runs; its tighter run costs about twice).
+        def coarse_progress(done: int, n: int) -> None:
+            progress(done, 3 * n)
+
+        def fine_progress(done: int, n: int) -> None:
+            progress(n // 2 + done, n // 2 + n)
+
     if settings.integrator == "dopri5":
         if dt is not None:
             raise ParameterError(
@@ -183,8 +201,13 @@ def check_convergence(
                 f"check_convergence: rtol = {rtol:g} is at its floor {RTOL_RANGE[0]:g}; there "
                 "is no tighter run to compare it with (loosen rtol to check it)"
             )
-        coarse = simulate(scenario)
-        fine = simulate(scenario, rtol=fine_rtol, atol=fine_atol)
+        if progress is not None:
+
+            def fine_progress(done: int, n: int) -> None:
+                progress(n + 2 * done, 3 * n)
+
+        coarse = simulate(scenario, progress=coarse_progress)
+        fine = simulate(scenario, rtol=fine_rtol, atol=fine_atol, progress=fine_progress)
         refinement = (
             f"dopri5 at rtol = {rtol:g}, atol = {atol:g} against rtol = {fine_rtol:g}, "
             f"atol = {fine_atol:g}"
@@ -192,8 +215,8 @@ def check_convergence(
         dt = settings.dt
     else:
         dt = settings.dt if dt is None else dt
-        coarse = simulate(scenario, dt=dt)
-        fine = simulate(scenario, dt=dt / 2)
+        coarse = simulate(scenario, dt=dt, progress=coarse_progress)
+        fine = simulate(scenario, dt=dt / 2, progress=fine_progress)
         refinement = ""
     changes: dict[str, float | None] = {}
     for name, a in coarse.metrics.as_dict().items():
