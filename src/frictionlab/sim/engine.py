@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import importlib
 import math
 import time
@@ -294,9 +295,12 @@ def simulate(
     dt: float | None = None,
     t_end: float | None = None,
     output_rate: float | None = None,
+    integrator: str | None = None,
+    rtol: float | None = None,
+    atol: float | None = None,
     progress: ProgressCallback | None = None,
 ) -> SimulationResult:
-    """Simulate one closed loop with fixed-step RK4.
+    """Simulate one closed loop with fixed-step RK4 or with dopri5.
 
     The scenario's blocks are composed into one compiled loop (:mod:`frictionlab.sim.
     _codegen`: one generated module per combination of block types, cached on disk),
@@ -309,8 +313,15 @@ def simulate(
         The closed loop and its settings.
     dt, t_end, output_rate : float, optional
         Override the scenario's settings (s, s, Hz).
+    integrator : {"rk4", "dopri5"}, optional
+        Override ``settings.integrator``: the paper's fixed-step RK4, or Dormand–Prince
+        5(4) with step control and every switch located (``docs/architecture.md``, "The
+        accurate integrator").
+    rtol, atol : float, optional
+        Override dopri5's tolerances.
     progress : callable, optional
-        ``progress(steps_done, n_steps)``, called after each chunk.
+        ``progress(steps_done, n_steps)``, called after each chunk (dopri5: simulated
+        microseconds done of the run's).
 
     Returns
     -------
@@ -335,13 +346,18 @@ def simulate(
     Paper eqs. (1)–(3), (12), (67)–(77); ``docs/architecture.md``.
     """
     # One validation of the whole scenario, with the overrides in it.
-    scenario = checked_scenario(scenario, dt=dt, t_end=t_end, output_rate=output_rate)
+    scenario = checked_scenario(
+        scenario, dt=dt, t_end=t_end, output_rate=output_rate, integrator=integrator,
+        rtol=rtol, atol=atol,
+    )  # fmt: skip
     settings = scenario.settings
     inputs = _inputs_of_checked(scenario)
     _warn_unresolved_trace(scenario)
     kernel.note_uncached()
     with interrupts_held():  # generating and importing the module is not cut in half
         module = kernel.compiled_loop(inputs.layout)
+    if settings.integrator == "dopri5":
+        return _simulate_dopri5(scenario, inputs, module, progress)
     n_steps = settings.n_steps
     columns = kernel.N_OUT + len(inputs.friction_states)
     out = np.empty((kernel.trace_rows(n_steps, settings.decimation), columns))
@@ -372,6 +388,47 @@ def simulate(
     return SimulationResult.from_kernel(
         scenario, out, acc[: kernel.N_METRICS], inputs.friction_states, dwell_times
     )
+
+
+def _simulate_dopri5(
+    scenario: Scenario, inputs: LoopInputs, module, progress: ProgressCallback | None
+) -> SimulationResult:
+    """:func:`simulate` with dopri5 (the template ``frictionlab/sim/loops/dopri5.py``)."""
+    from frictionlab.sim import _dopri5
+
+    settings = scenario.settings
+    total = max(1, round(settings.t_end * 1e6))
+    report = None
+    if progress is not None:
+        report = lambda t: progress(min(total, round(t * 1e6)), total)  # noqa: E731
+    run = _dopri5.integrate(
+        module, inputs.x0, inputs.P, settings,
+        n_columns=kernel.N_OUT + len(inputs.friction_states),
+        target=_estimate_target(scenario), name=scenario.name,
+        state_names=inputs.state_names, on_chunk=report,
+    )  # fmt: skip
+    bad = [n for n, v in (("ITAE", run.itae), ("IAE", run.iae), ("ISE", run.ise))
+           if not math.isfinite(v)]  # fmt: skip
+    if bad:
+        raise SimulationError(
+            f"scenario {scenario.name!r}: {', '.join(bad)} overflowed (the loop is unstable: "
+            f"max |theta| reached {np.nanmax(np.abs(run.out[:, 3])):.3g} rad by "
+            f"t = {settings.t_end:g} s)."
+        )
+    fine = np.zeros(kernel.N_METRICS)
+    fine[kernel.M_AC_TARGET] = math.nan  # the a_c_hat metrics are dopri5's, set below
+    dwell = DwellHistogram(counts=run.dwell, dt=settings.dt, reversals=run.reversals)
+    result = SimulationResult.from_kernel(scenario, run.out, fine, inputs.friction_states, dwell)
+    metrics = dataclasses.replace(
+        result.metrics,
+        itae=run.itae,
+        iae=run.iae,
+        rms_error=math.sqrt(run.ise / settings.t_end),
+        max_abs_error=run.max_abs_error,
+        a_c_hat_settling_time=run.a_c_hat_settling_time,
+        a_c_hat_overshoot_percent=run.a_c_hat_overshoot_percent,
+    )
+    return dataclasses.replace(result, metrics=metrics)
 
 
 def _warn_unresolved_trace(scenario: Scenario) -> None:
