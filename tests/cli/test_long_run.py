@@ -72,7 +72,13 @@ def test_a_long_run_is_announced_and_a_short_one_is_not(capsys):
     assert "2e+10 RK4 steps" in err and "about 33 min" in err and "Ctrl-C" in err
 
 
-def test_the_bar_waits_two_seconds_then_shows_time_rate_and_eta(monkeypatch):
+@pytest.mark.parametrize(
+    ("dt", "rate"),
+    # RK4: 1.5e6 steps in the 1.5 s since the first chunk, 1e6 steps/s. dopri5 (dt None)
+    # counts simulated microseconds: 1.5 simulated s in 1.5 s, 1 s/s.
+    [(1e-6, "1e+06 steps/s"), (None, "1 s/s")],
+)
+def test_the_bar_waits_two_seconds_then_shows_time_rate_and_eta(monkeypatch, dt, rate):
     import frictionlab.cli._progress as progress
 
     clock = [100.0]
@@ -99,7 +105,7 @@ def test_the_bar_waits_two_seconds_then_shows_time_rate_and_eta(monkeypatch):
     import rich.progress
 
     monkeypatch.setattr(rich.progress, "Progress", FakeBar)
-    bar = RunProgress("run", t_end=10.0, dt=1e-6, enabled=True)
+    bar = RunProgress("run", t_end=10.0, dt=dt, enabled=True)
     with bar:
         clock[0] += 1.0
         bar(256, 10_000_000)  # the first chunk, which loaded the loop
@@ -110,7 +116,7 @@ def test_the_bar_waits_two_seconds_then_shows_time_rate_and_eta(monkeypatch):
     # of 1 us, 1.500256 of 10 simulated s.
     assert shown[0] == "start" and shown[1] == ("task", "run", 10.0)
     assert shown[-2] == {
-        "completed": pytest.approx(1.500256), "rate": "1e+06 steps/s", "elapsed": "0:00:02"
+        "completed": pytest.approx(1.500256), "rate": rate, "elapsed": "0:00:02"
     }  # fmt: skip
     assert shown[-1] == "stop"
     assert bar.fraction == 0.1500256

@@ -79,8 +79,9 @@ class RunProgress:
         What is running (the scenario's name).
     t_end : float
         Simulated end time, s.
-    dt : float
-        The step, s.
+    dt : float or None
+        The fixed step, s (RK4): the bar shows steps/s; None (dopri5, whose progress
+        counts simulated time): it shows simulated seconds per second.
     enabled : bool or None
         Force the bar on or off; None: on when stderr is a terminal.
 
@@ -92,7 +93,9 @@ class RunProgress:
     0.5
     """
 
-    def __init__(self, label: str, t_end: float, dt: float, *, enabled: bool | None = None) -> None:
+    def __init__(
+        self, label: str, t_end: float, dt: float | None, *, enabled: bool | None = None
+    ) -> None:
         self.label = label
         self.t_end = t_end
         self.dt = dt
@@ -124,7 +127,12 @@ class RunProgress:
                 return
             self._open()
         since, steps_then = self._first
-        rate = f"{(steps_done - steps_then) / (now - since):.3g} steps/s" if now > since else ""
+        rate = ""
+        if now > since and self.dt is not None:
+            rate = f"{(steps_done - steps_then) / (now - since):.3g} steps/s"
+        elif now > since and n_steps > 0:  # the counts are of simulated time
+            simulated = (steps_done - steps_then) / n_steps * self.t_end
+            rate = f"{simulated / (now - since):.3g} s/s"
         seconds = int(now - self._start)  # since the run started, not since the bar did
         elapsed = f"{seconds // 3600}:{seconds // 60 % 60:02d}:{seconds % 60:02d}"
         self._bar.update(

@@ -206,7 +206,8 @@ def register(app: typer.Typer) -> None:
 
             # With --check-convergence the bar spans both runs: 3 t_end at dt's speed.
             span = chosen.settings.t_end * (3 if check_convergence else 1)
-            with RunProgress(chosen.name, span, chosen.settings.dt) as bar:
+            dt = chosen.settings.dt if chosen.settings.integrator == "rk4" else None
+            with RunProgress(chosen.name, span, dt) as bar:
                 if check_convergence:
                     report = run_check(chosen, progress=bar)
                     result = report.coarse
