@@ -57,8 +57,10 @@ class BlockKernel:
     ----------
     module : str
         Importable module path, usually the defining module's ``__name__``.
-    functions : mapping of str to str
-        Role (``"force"``, ``"output"``, ...; ``docs/blocks.md``) to function name.
+    functions : mapping of str to str or function
+        Role (``"force"``, ``"output"``, ...; ``docs/blocks.md``) to the name of a
+        function of ``module``, or to a ``@block_function`` itself (one another block
+        defines: the same function serves both).
 
     References
     ----------
@@ -79,7 +81,10 @@ class BlockKernel:
         """The plain-Python block function of ``role`` (what the engine compiles)."""
         import importlib
 
-        return getattr(importlib.import_module(self.module), self.functions[role])
+        entry = self.functions[role]
+        if callable(entry):
+            return entry
+        return getattr(importlib.import_module(self.module), entry)
 
 
 def block_function(function):

@@ -83,8 +83,10 @@ def test_the_observer_sees_only_the_pid_torque():
 
 
 def test_estimate_and_velocity_roles():
-    assert sm.smooth_estimate(P, (), (0.1, 737.9), 0.0) == 737.9
-    assert sm.smooth_velocity(P, (), (0.1, 737.9)) == 0.1
+    # The paper observer's functions serve: the states are the same (w_hat, a_c_hat).
+    kernel = SmoothAdaptiveObserver.kernel
+    assert kernel.function("estimate")(P, (), (0.1, 737.9), 0.0) == 737.9
+    assert kernel.function("velocity")(P, (), (0.1, 737.9)) == 0.1
 
 
 def test_the_compiled_functions_give_the_twins_numbers(compile_blocks):
@@ -94,7 +96,7 @@ def test_the_compiled_functions_give_the_twins_numbers(compile_blocks):
         assert fns["smooth_derivative"](P, (), s, 0.02, 0.4, 0.0) == (
             sm.smooth_derivative(P, (), s, 0.02, 0.4, 0.0)
         )
-    assert fns["smooth_estimate"](P, (), (0.1, 2.0), 0.0) == 2.0
+    assert fns["adaptive_estimate"](P, (), (0.1, 2.0), 0.0) == 2.0
 
 
 @pytest.mark.parametrize("name", ["K", "L", "epsilon", "J"])

@@ -19,11 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 from pydantic import Field, model_validator
 
 from frictionlab._block import BlockKernel, block_function
-from frictionlab.friction.models import (
-    FRICTION_MODELS,
-    FrictionModel,
-    coulomb_force,  # noqa: F401 (its "force", by name)
-)
+from frictionlab.friction.models import FRICTION_MODELS, FrictionModel, coulomb_force
 
 __all__ = ["CoulombStick"]
 
@@ -73,7 +69,7 @@ class CoulombStick(FrictionModel):
     Fv: float = Field(default=0.0, ge=0, description="viscous coefficient, N·m·s/rad (>= 0)")
 
     kernel: ClassVar[BlockKernel] = BlockKernel(
-        __name__, {"force": "coulomb_force", "stick": "coulomb_stick_breakaway"}
+        __name__, {"force": coulomb_force, "stick": "coulomb_stick_breakaway"}
     )
     block_param_names: ClassVar[tuple[str, ...]] = ("Fc", "Fv", "Fs")
 

@@ -10,7 +10,6 @@ figures and for the passivity tests.
 
 from __future__ import annotations
 
-import importlib
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -82,7 +81,7 @@ def block_force_function(model: FrictionModel) -> Callable:
     kernel = getattr(model, "kernel", None)
     if kernel is None or not kernel.has("force"):
         raise ParameterError(f"friction model {type(model).__name__} has no block function")
-    return getattr(importlib.import_module(kernel.module), kernel.functions["force"])
+    return kernel.function("force")
 
 
 def friction_response(

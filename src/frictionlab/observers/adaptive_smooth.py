@@ -16,16 +16,19 @@ from typing import ClassVar, Literal
 from pydantic import Field
 
 from frictionlab._block import BlockKernel, State, block_function
-from frictionlab.observers.compensators import COMPENSATORS, Compensator
+from frictionlab.observers.compensators import (
+    COMPENSATORS,
+    Compensator,
+    adaptive_estimate,
+    adaptive_velocity,
+)
 from frictionlab.plant import Plant
 
 __all__ = [
     "SmoothAdaptiveObserver",
     "smooth_derivative",
-    "smooth_estimate",
     "smooth_output",
     "smooth_switch",
-    "smooth_velocity",
 ]
 
 # Parameter tuple p: (K, L, 1/J, J, 1/eps). States s: (w_hat, a_c_hat).
@@ -58,18 +61,6 @@ def smooth_derivative(p, a, s, w, u, e):
     sigma, adapting = smooth_switch(s[0], p[4])
     ew = w - s[0]
     return (-s[1] * sigma + p[0] * ew + u * p[2], -p[1] * ew * adapting)
-
-
-@block_function
-def smooth_estimate(p, a, s, w):
-    """``a_c_hat``, rad/s² (role ``estimate``)."""
-    return s[1]
-
-
-@block_function
-def smooth_velocity(p, a, s):
-    """``w_hat``, rad/s (role ``velocity``)."""
-    return s[0]
 
 
 @COMPENSATORS.register("adaptive-smooth")
@@ -166,8 +157,8 @@ class SmoothAdaptiveObserver(Compensator):
         functions={
             "output": "smooth_output",
             "derivative": "smooth_derivative",
-            "estimate": "smooth_estimate",
-            "velocity": "smooth_velocity",
+            "estimate": adaptive_estimate,  # the same states as the paper's observer
+            "velocity": adaptive_velocity,
         },
     )
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-import importlib
 import math
 import time
 import warnings
@@ -110,10 +109,7 @@ class LoopInputs:
 def _functions(block: str, kernel_ref, owner: object) -> tuple:
     """``((role, function), ...)`` of a block, sorted by role."""
     try:
-        module = importlib.import_module(kernel_ref.module)
-        return tuple(
-            sorted((role, getattr(module, name)) for role, name in kernel_ref.functions.items())
-        )
+        return tuple(sorted((role, kernel_ref.function(role)) for role in kernel_ref.functions))
     except (ImportError, AttributeError) as exc:
         raise ParameterError(
             f"{block} {type(owner).__name__}: its kernel {kernel_ref} cannot be found ({exc})"
