@@ -23,7 +23,7 @@ from numpy.typing import ArrayLike, NDArray
 from pydantic import Field, model_validator
 
 from frictionlab._block import BlockKernel, State, block_function, sgn
-from frictionlab.friction.models import FRICTION_MODELS, FrictionModel
+from frictionlab.friction.models import FRICTION_MODELS, FrictionWithStiction
 from frictionlab.plant import Plant
 
 __all__ = ["GMS_MAX_ELEMENTS", "GeneralizedMaxwellSlip"]
@@ -149,7 +149,7 @@ def _gms_force_8(p, a, s, w, u):
 
 
 @FRICTION_MODELS.register("gms")
-class GeneralizedMaxwellSlip(FrictionModel):
+class GeneralizedMaxwellSlip(FrictionWithStiction):
     """Generalised Maxwell-slip friction with ``N`` elements (Al-Bender et al., 2005).
 
     ``F = sum_i (k_i z_i + sigma_i z_i') + Fv w``, and for each element ``i``
@@ -250,8 +250,6 @@ class GeneralizedMaxwellSlip(FrictionModel):
         total = math.fsum(self.alpha)
         if abs(total - 1.0) > 1e-9:
             raise ValueError(f"alpha (element shares) must sum to 1, got {total!r}")
-        if self.Fs < self.Fc:
-            raise ValueError(f"Fs (stiction, {self.Fs} N·m) must be >= Fc (Coulomb, {self.Fc} N·m)")
         return self
 
     @property

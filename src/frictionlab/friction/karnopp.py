@@ -11,10 +11,10 @@ from typing import ClassVar, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from pydantic import Field, model_validator
+from pydantic import Field
 
 from frictionlab._block import BlockKernel, State, block_function, sgn
-from frictionlab.friction.models import FRICTION_MODELS, FrictionModel
+from frictionlab.friction.models import FRICTION_MODELS, FrictionWithStiction
 from frictionlab.plant import Plant
 
 __all__ = ["Karnopp"]
@@ -35,7 +35,7 @@ def _karnopp_force(p, a, s, w, u):
 
 
 @FRICTION_MODELS.register("karnopp")
-class Karnopp(FrictionModel):
+class Karnopp(FrictionWithStiction):
     """Karnopp's stick-band friction model.
 
     ``F(w, u) = clip(u, -Fs, Fs)``            for ``|w| < dv`` (stick band),
@@ -86,12 +86,6 @@ class Karnopp(FrictionModel):
     state_size: ClassVar[int] = 0
     kernel: ClassVar[BlockKernel] = BlockKernel(__name__, {"force": "_karnopp_force"})
     block_param_names: ClassVar[tuple[str, ...]] = ("Fc", "Fs", "Fv", "dv")
-
-    @model_validator(mode="after")
-    def _stiction_above_coulomb(self) -> Karnopp:
-        if self.Fs < self.Fc:
-            raise ValueError(f"Fs (stiction, {self.Fs} N·m) must be >= Fc (Coulomb, {self.Fc} N·m)")
-        return self
 
     @property
     def coulomb_level(self) -> float:

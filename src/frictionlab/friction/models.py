@@ -179,19 +179,23 @@ class Coulomb(FrictionModel):
         return (self.Fc, self.Fc, 1.0, self.Fv)
 
 
-class _StribeckParams(FrictionModel):
+class FrictionWithStiction(FrictionModel):
+    """Base of the models with a Coulomb level ``Fc`` and a stiction level ``Fs >= Fc``."""
+
+    @model_validator(mode="after")
+    def _stiction_above_coulomb(self) -> FrictionWithStiction:
+        if self.Fs < self.Fc:
+            raise ValueError(f"Fs (stiction, {self.Fs} N·m) must be >= Fc (Coulomb, {self.Fc} N·m)")
+        return self
+
+
+class _StribeckParams(FrictionWithStiction):
     """Shared fields and checks of the Stribeck curve (76)."""
 
     Fc: float = Field(ge=0, description="Coulomb torque, N·m (>= 0)")
     Fs: float = Field(ge=0, description="stiction (break-away) torque, N·m (>= Fc)")
     ws: float = Field(gt=0, description="Stribeck velocity, rad/s (> 0)")
     Fv: float = Field(default=0.0, ge=0, description="viscous coefficient, N·m·s/rad (>= 0)")
-
-    @model_validator(mode="after")
-    def _stiction_above_coulomb(self) -> _StribeckParams:
-        if self.Fs < self.Fc:
-            raise ValueError(f"Fs (stiction, {self.Fs} N·m) must be >= Fc (Coulomb, {self.Fc} N·m)")
-        return self
 
     @property
     def coulomb_level(self) -> float:

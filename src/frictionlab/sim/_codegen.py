@@ -302,10 +302,6 @@ def record(out, row, x, t, t_mid, P, stuck):
 {"".join(f"    out[row, {11 + i}] = x[{i_f + i}]{chr(10)}" for i in range(nf))}'''
 
 
-def _roles(pairs: tuple) -> dict:
-    return dict(pairs)
-
-
 def loop_source(layout: LoopLayout, *, cache: bool = True) -> str:
     """The whole text of the generated module for ``layout`` (``cache``: numba's disk cache)."""
     bundle = _Bundle()
@@ -438,7 +434,7 @@ def compose(layout: LoopLayout, *, cache: bool = True) -> types.ModuleType:
         "reference": ("value", "next_jump"),
     }
     for block, roles in need.items():
-        given = _roles(getattr(layout, block))
+        given = dict(getattr(layout, block))
         missing = [role for role in roles if role not in given]
         if missing:
             raise BlockCompositionError(

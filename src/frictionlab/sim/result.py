@@ -79,10 +79,6 @@ class DwellHistogram:
         lo = self.edges[:-1]
         return lo * 2.0 ** (0.5 / 8.0)
 
-    def rate(self, t_span: float) -> float:
-        """Reversals per second over a run of ``t_span`` seconds."""
-        return self.reversals / t_span
-
 
 @dataclass(frozen=True)
 class Metrics:
