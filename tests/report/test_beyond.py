@@ -12,11 +12,18 @@ import pytest
 
 from frictionlab.errors import ParameterError
 from frictionlab.report import beyond
-from frictionlab.report.claims import NOT_SUPPORTED, PARTLY, SUPPORTED
+from frictionlab.report.context import DRIFT_CASES, ClaimContext
 from frictionlab.report.drift import HoldDrift
+from frictionlab.report.framework import NOT_SUPPORTED, PARTLY, SUPPORTED
 from frictionlab.report.traces import hold_peak_to_peak
 
 TARGET = 737.9  # Fc/J of Table 2, rad/s² (0.285 / 3.8623e-4)
+
+
+def decide(key, rep, drifts=None, thresholds=None):
+    """The claim ``key`` of :data:`beyond.BEYOND_CLAIMS` decided on ``rep`` and ``drifts``."""
+    (spec,) = [s for s in beyond.BEYOND_CLAIMS if s.key == key]
+    return spec.evaluate(ClaimContext(rep, drifts=dict(drifts or {})), thresholds)
 
 
 class Run:
@@ -107,10 +114,8 @@ def drift_rep(final=0.7, ratio_k=1.0, ratio_l=0.5):
     ],
 )
 def test_drift_verdicts(final, predicted, dwell_rate, ratio_k, verdict):
-    drifts = {
-        c: drift(fall_predicted=predicted, dwell_rate=dwell_rate) for c in beyond.DRIFT_CASES
-    }
-    claim = beyond._drift(drift_rep(final, ratio_k=ratio_k), drifts)
+    drifts = {c: drift(fall_predicted=predicted, dwell_rate=dwell_rate) for c in DRIFT_CASES}
+    claim = decide("lugre-estimate-drift", drift_rep(final, ratio_k=ratio_k), drifts)
     assert claim.verdict == verdict
     assert claim.figure == "Figure 4"
     # The theory rate is recomputed from the dwell times, not copied from dwell_rate (the
@@ -125,8 +130,8 @@ def test_drift_verdicts(final, predicted, dwell_rate, ratio_k, verdict):
     [(0.53, SUPPORTED), (0.56, PARTLY), (0.44, PARTLY)],  # 0.5 ± 10 %: 0.45…0.55
 )
 def test_drift_fall_must_halve_with_l(ratio_l, verdict):
-    drifts = {c: drift() for c in beyond.DRIFT_CASES}
-    assert beyond._drift(drift_rep(ratio_l=ratio_l), drifts).verdict == verdict
+    drifts = {c: drift() for c in DRIFT_CASES}
+    assert decide("lugre-estimate-drift", drift_rep(ratio_l=ratio_l), drifts).verdict == verdict
 
 
 @pytest.mark.parametrize(
@@ -137,7 +142,7 @@ def test_drift_fall_must_halve_with_l(ratio_l, verdict):
     ],
 )
 def test_drift_checks_the_step_grid_dwell_record_too(dwell, verdict):
-    drifts = {c: drift(dwell_rate=0.003) for c in beyond.DRIFT_CASES}
+    drifts = {c: drift(dwell_rate=0.003) for c in DRIFT_CASES}
     r = drift_rep()
     # A record of 1000 dwells in a narrow bin at ``dwell``, one 0.2 s dwell of a move (left
     # out: above CHATTER_DWELL_MAX) and the open last bin.
@@ -146,7 +151,7 @@ def test_drift_checks_the_step_grid_dwell_record_too(dwell, verdict):
         counts=np.array([1000.0, 0.0, 1.0, 0.0]),
     )
     r.results[("lugre-62.8", "adaptive")].dwell = record
-    claim = beyond._drift(r, drifts)
+    claim = decide("lugre-estimate-drift", r, drifts)
     assert claim.verdict == verdict
     expected = 36 - np.arcsinh(36 * dwell) / dwell  # rate(τ) = a − asinh(aτ)/τ at ζ = 1
     got = claim.numbers["dwell_decay_rate_step_grid_lugre-62.8"]
@@ -155,28 +160,30 @@ def test_drift_checks_the_step_grid_dwell_record_too(dwell, verdict):
 
 def test_drift_needs_every_case_to_pass_the_theory_check():
     drifts = {"lugre-62.8": drift(dwell_rate=0.03), "lugre-220": drift(dwell_rate=0.1)}
-    claim = beyond._drift(drift_rep(), drifts)
+    claim = decide("lugre-estimate-drift", drift_rep(), drifts)
     assert claim.verdict == PARTLY  # 220: 0.1 > 0.5 · 0.16
 
 
 def test_drift_threshold_flips_the_verdict():
-    drifts = {c: drift() for c in beyond.DRIFT_CASES}
+    drifts = {c: drift() for c in DRIFT_CASES}
     r = drift_rep()
     # The prediction is 393/390 − 1 = 0.77 % off: a 0.5 % tolerance fails it.
     tight = {"prediction_error": 0.005}
-    assert beyond._drift(r, drifts).verdict == SUPPORTED
-    assert beyond._drift(r, drifts, tight).verdict == PARTLY
+    assert decide("lugre-estimate-drift", r, drifts).verdict == SUPPORTED
+    assert decide("lugre-estimate-drift", r, drifts, tight).verdict == PARTLY
 
 
 def test_drift_without_the_long_hold_is_left_out_and_nan_is_an_error():
-    drifts = {c: drift() for c in beyond.DRIFT_CASES}
-    assert beyond._drift(rep(), drifts) is None
-    assert beyond._drift(rep(**{"long-hold": long_hold(0.7)}), drifts) is None  # no gain runs
-    broken = {c: drift(rate=float("nan")) for c in beyond.DRIFT_CASES}
+    drifts = {c: drift() for c in DRIFT_CASES}
+    assert decide("lugre-estimate-drift", rep(), drifts) is None
+    assert (
+        decide("lugre-estimate-drift", rep(**{"long-hold": long_hold(0.7)}), drifts) is None
+    )  # no gain runs
+    broken = {c: drift(rate=float("nan")) for c in DRIFT_CASES}
     with pytest.raises(ParameterError, match="drift rate"):
-        beyond._drift(drift_rep(), broken)
+        decide("lugre-estimate-drift", drift_rep(), broken)
     with pytest.raises(ParameterError, match="rate of fall"):
-        beyond._drift(drift_rep(ratio_k=-1.0), drifts)  # rising: not a fall
+        decide("lugre-estimate-drift", drift_rep(ratio_k=-1.0), drifts)  # rising: not a fall
 
 
 # --- coulomb-stick-step ------------------------------------------------------------
@@ -202,7 +209,7 @@ def stick_run(rms_error=1e-3, end=2e-3):
 )
 def test_stick_verdicts(rms_half, verdict):
     r = rep(stick=stick_run(), **{"stick-half-dt": stick_run(rms_error=rms_half)})
-    claim = beyond._stick(r)
+    claim = decide("coulomb-stick-step", r)
     assert claim.verdict == verdict and claim.figure == "Figure 2"
     assert claim.numbers["change_stick"] == pytest.approx(rms_half / 1e-3 - 1)
 
@@ -212,7 +219,7 @@ def test_stick_shows_the_pure_sgn_model_beside_it():
     r = rep(stick=stick_run(), **{"stick-half-dt": stick_run()})
     # The pure sgn model at dt and dt/2: 2.504 and 3.052 mrad (the reproduction at 1 µs).
     r.results[key], r.refined[key] = Run(rms_error=2.504e-3), Run(rms_error=3.052e-3)
-    claim = beyond._stick(r)
+    claim = decide("coulomb-stick-step", r)
     assert claim.numbers["change_sgn"] == pytest.approx(3.052 / 2.504 - 1)
     assert "+22 %" in claim.evidence
 
@@ -226,7 +233,7 @@ def test_stick_shows_the_pure_sgn_model_beside_it():
 )
 def test_stick_checks_the_papers_growing_error_on_the_stick_plant(end, words):
     r = rep(stick=stick_run(end=end), **{"stick-half-dt": stick_run()})
-    claim = beyond._stick(r)
+    claim = decide("coulomb-stick-step", r)
     assert words in claim.evidence
     # |e| at +0.3 s is 1 mrad (the window's first sample), the maximum 2 mrad: ×2.
     assert claim.numbers["stick_rise_ratio"] == pytest.approx([2.0] * 4, rel=1e-2)
@@ -234,10 +241,10 @@ def test_stick_checks_the_papers_growing_error_on_the_stick_plant(end, words):
 
 
 def test_stick_without_its_runs_is_left_out_and_a_zero_rms_is_an_error():
-    assert beyond._stick(rep(stick=Run())) is None
+    assert decide("coulomb-stick-step", rep(stick=Run())) is None
     r = rep(stick=stick_run(rms_error=0.0), **{"stick-half-dt": stick_run()})
     with pytest.raises(ParameterError, match="RMS"):
-        beyond._stick(r)
+        decide("coulomb-stick-step", r)
 
 
 # --- chatter-free ------------------------------------------------------------------
@@ -264,18 +271,18 @@ def square_run(u_amplitude, itae, kind):
 def test_chatter_free_verdicts(free_amplitude, itae_free, verdict):
     r = rep(**{"chatter-free": square_run(free_amplitude, itae_free, "adaptive-smooth")})
     r.results[("lugre-62.8", "adaptive")] = square_run(0.28, 1.0, "adaptive")  # 0.56 p-p
-    claim = beyond._chatter_free(r)
+    claim = decide("chatter-free", r)
     assert claim.verdict == verdict and claim.figure == "Figure 4"
     assert claim.numbers["u_peak_to_peak_paper"] == pytest.approx([0.56] * 4)
     assert "adaptive-smooth" in claim.paper
 
 
 def test_chatter_free_without_its_run_is_left_out():
-    assert beyond._chatter_free(rep()) is None
+    assert decide("chatter-free", rep()) is None
 
 
 def test_evaluate_returns_only_the_decidable_claims_and_refuses_unknown_names():
-    drifts = {c: drift() for c in beyond.DRIFT_CASES}
+    drifts = {c: drift() for c in DRIFT_CASES}
     r = drift_rep()
     assert [c.key for c in beyond.evaluate_beyond_claims(r, drifts)] == ["lugre-estimate-drift"]
     with pytest.raises(ParameterError, match="no claim"):

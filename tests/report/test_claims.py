@@ -12,12 +12,19 @@ import numpy as np
 import pytest
 
 from frictionlab.report import claims
-from frictionlab.report.claims import NOT_SUPPORTED, PARTLY, SUPPORTED, TraceMeasures
+from frictionlab.report.context import ClaimContext, TraceMeasures
+from frictionlab.report.framework import NOT_SUPPORTED, PARTLY, SUPPORTED
 from frictionlab.report.runs import CASES, MODES
 from frictionlab.report.traces import HoldStats
 from frictionlab.sim.reference import SquareWave
 
 TARGET = 737.9  # Fc/J of Table 2, rad/s² (0.285 / 3.8623e-4)
+
+
+def decide(key, rep, m=None, thresholds=None):
+    """The claim ``key`` of :data:`claims.CLAIMS` decided on ``rep`` and measures ``m``."""
+    (spec,) = [s for s in claims.CLAIMS if s.key == key]
+    return spec.evaluate(ClaimContext(rep, m), thresholds)
 
 
 def metrics(itae=1.0, iae=0.1, rms_error=1e-3, final=None, ts=None, po=None):
@@ -95,14 +102,17 @@ def measures(steady=None, growth=None, overshoot=None):
 def test_growing_error_verdicts(start, peak, end, verdict):
     key = ("coulomb-62.8", "none")
     m = measures(growth={key: holds(abs_error_start=start, abs_error_max=peak, abs_error_end=end)})
-    assert claims._growing_error(reproduction(), m).verdict == verdict
+    assert decide("coulomb-growing-error", reproduction(), m).verdict == verdict
 
 
 def test_growing_error_needs_every_hold_to_grow():
     key = ("coulomb-62.8", "none")
     # Three holds grow ×2, one only ×1.1.
     g = holds(abs_error_start=1e-3, abs_error_max=[2e-3, 2e-3, 2e-3, 1.1e-3], abs_error_end=2e-3)
-    assert claims._growing_error(reproduction(), measures(growth={key: g})).verdict == NOT_SUPPORTED
+    assert (
+        decide("coulomb-growing-error", reproduction(), measures(growth={key: g})).verdict
+        == NOT_SUPPORTED
+    )
 
 
 # --- coulomb-fixed-degrades --------------------------------------------------------
@@ -119,7 +129,7 @@ def test_growing_error_needs_every_hold_to_grow():
 def test_coulomb_fixed_verdicts(itae_fixed, reversals, verdict):
     rep = reproduction({("coulomb-62.8", "fixed"): result(itae=itae_fixed)})
     m = measures(steady={("coulomb-62.8", "fixed"): holds(reversals=reversals)})
-    assert claims._coulomb_fixed(rep, m).verdict == verdict
+    assert decide("coulomb-fixed-degrades", rep, m).verdict == verdict
 
 
 # --- coulomb-adaptive-eliminates ---------------------------------------------------
@@ -144,7 +154,7 @@ def test_coulomb_adaptive_verdicts(hold_error, final, overshoot, verdict):
         },
         overshoot={key: overshoot},
     )
-    claim = claims._coulomb_adaptive(rep, m)
+    claim = decide("coulomb-adaptive-eliminates", rep, m)
     assert claim.verdict == verdict
     assert f"{overshoot[0]:.3g} % at the first step" in claim.evidence
 
@@ -171,7 +181,7 @@ def designs(ts_sim, po_sim):
 )
 def test_design_trend_verdicts(ts_sim, po_sim, verdict):
     rep = reproduction(designs=designs(ts_sim, po_sim))
-    assert claims._design_trends(rep).verdict == verdict
+    assert decide("design-trends", rep).verdict == verdict
 
 
 # --- lugre-fixed-chatters ----------------------------------------------------------
@@ -195,7 +205,7 @@ def test_lugre_chattering_verdicts(fixed, verdict):
             (case, "adaptive"): holds(error_peak_to_peak=1e-4),
         }
     )
-    assert claims._lugre_chattering(reproduction(), m).verdict == verdict
+    assert decide("lugre-fixed-chatters", reproduction(), m).verdict == verdict
 
 
 # --- lugre-hunting -----------------------------------------------------------------
@@ -213,7 +223,7 @@ def test_hunting_verdicts(slips, peak_to_peak, verdict):
     m = measures(
         steady={("lugre-62.8", "none"): holds(slips=slips, error_peak_to_peak=peak_to_peak)}
     )
-    assert claims._hunting(reproduction(), m).verdict == verdict
+    assert decide("lugre-hunting", reproduction(), m).verdict == verdict
 
 
 # --- adaptive-best -----------------------------------------------------------------
@@ -221,10 +231,10 @@ def test_hunting_verdicts(slips, peak_to_peak, verdict):
 
 def test_adaptive_best_verdicts():
     best = {(c, "adaptive"): result(itae=0.1) for c in CASES}  # ×10 below none, fixed (1)
-    assert claims._best_tracking(reproduction(best)).verdict == SUPPORTED
+    assert decide("adaptive-best", reproduction(best)).verdict == SUPPORTED
     # Fixed compensation beats the adaptive observer in one case.
     one_lost = {**best, ("lugre-220", "fixed"): result(itae=0.05)}
-    claim = claims._best_tracking(reproduction(one_lost))
+    claim = decide("adaptive-best", reproduction(one_lost))
     assert claim.verdict == NOT_SUPPORTED
     assert "fixed is best" in claim.evidence
 
@@ -249,7 +259,7 @@ def test_hunting_fades_verdicts_and_words(high, verdict, words):
             ("lugre-220", "none"): holds(**high),
         }
     )
-    claim = claims._hunting_fades(reproduction(), m)
+    claim = decide("hunting-fades", reproduction(), m)
     assert claim.verdict == verdict
     assert words in claim.evidence
     assert ("does not vanish" in claim.evidence) == (high["slips"] > 0)
@@ -268,7 +278,7 @@ def test_hunting_fades_verdicts_and_words(high, verdict, words):
 )
 def test_fixed_220_verdicts(fixed, verdict):
     rep = reproduction({("lugre-220", "fixed"): result(**fixed)})
-    assert claims._fixed_220(rep, measures()).verdict == verdict
+    assert decide("fixed-220-deteriorates", rep, measures()).verdict == verdict
 
 
 @pytest.mark.parametrize(
@@ -281,7 +291,7 @@ def test_fixed_220_says_how_much_it_oscillates(reversals, words):
             ("lugre-220", "none"): holds(reversals=4),
         }
     )
-    assert words in claims._fixed_220(reproduction(), m).evidence
+    assert words in decide("fixed-220-deteriorates", reproduction(), m).evidence
 
 
 # --- observer-redundant-220 --------------------------------------------------------
@@ -302,7 +312,7 @@ def test_redundant_220_verdicts_and_words(itae_adaptive_220, verdict, words):
             ("lugre-220", "adaptive"): result(itae=itae_adaptive_220),
         }
     )
-    claim = claims._redundant_220(rep)
+    claim = decide("observer-redundant-220", rep)
     assert claim.verdict == verdict
     assert words in claim.evidence
 
@@ -321,7 +331,7 @@ def test_redundant_220_verdicts_and_words(itae_adaptive_220, verdict, words):
 def test_overshoot_220_verdicts(at_220, verdict):
     # The first entry (the step from rest) is left out of the mean: 99 % must not count.
     over = {("lugre-220", k): [99.0, v, v, v] for k, v in at_220.items()}
-    claim = claims._overshoot_220(reproduction(), measures(overshoot=over))
+    claim = decide("overshoot-220", reproduction(), measures(overshoot=over))
     assert claim.verdict == verdict
     assert "40 mrad jump" in claim.criterion  # 2 × the 0.02 rad amplitude
 
@@ -332,10 +342,10 @@ def test_overshoot_220_verdicts(at_220, verdict):
 def test_no_hold_window_is_an_error_naming_the_run():
     m = measures(steady={("lugre-62.8", "none"): holds(n=0)})
     with pytest.raises(ValueError, match="lugre-hunting.*lugre-62.8 none.*no hold window"):
-        claims._hunting(reproduction(), m)
+        decide("lugre-hunting", reproduction(), m)
     g = measures(growth={("coulomb-62.8", "none"): holds(n=0)})
     with pytest.raises(ValueError, match="coulomb-62.8 none"):
-        claims._growing_error(reproduction(), g)
+        decide("coulomb-growing-error", reproduction(), g)
 
 
 def test_nan_itae_is_an_error_not_a_verdict():
@@ -345,18 +355,19 @@ def test_nan_itae_is_an_error_not_a_verdict():
         | {("lugre-220", "adaptive"): result(itae=np.nan)}
     )
     with pytest.raises(ValueError, match="adaptive-best.*lugre-220 adaptive ITAE"):
-        claims._best_tracking(rep)
+        decide("adaptive-best", rep)
     with pytest.raises(ValueError, match="lugre-220 adaptive ITAE"):
-        claims._redundant_220(rep)
+        decide("observer-redundant-220", rep)
 
 
 def test_nan_overshoot_is_an_error_not_a_verdict():
     over = {("lugre-220", "fixed"): [3.0, np.nan, 1.0, 1.0]}
     with pytest.raises(ValueError, match="overshoot-220.*lugre-220 fixed position overshoot"):
-        claims._overshoot_220(reproduction(), measures(overshoot=over))
+        decide("overshoot-220", reproduction(), measures(overshoot=over))
     missing = {("coulomb-62.8", "adaptive"): [131.0]}  # no reversal to compare with
     with pytest.raises(ValueError, match="fewer than 2"):
-        claims._coulomb_adaptive(
+        decide(
+            "coulomb-adaptive-eliminates",
             reproduction({("coulomb-62.8", "adaptive"): result(final=TARGET)}),
             measures(overshoot=missing),
         )
@@ -385,7 +396,7 @@ def test_empty_hold_stats_raise_instead_of_dividing_by_zero():
 def test_a_verdict_flips_where_its_threshold_crosses_the_measure(thresholds, verdict):
     rep = reproduction({("coulomb-62.8", "fixed"): result(itae=3.0)})
     m = measures(steady={("coulomb-62.8", "fixed"): holds(reversals=20)})  # 20 / 4 s = 5/s
-    claim = claims._coulomb_fixed(rep, m, thresholds)
+    claim = decide("coulomb-fixed-degrades", rep, m, thresholds)
     assert claim.verdict == verdict
     # The criterion sentence is written from the thresholds used.
     used = {**claims.THRESHOLDS["coulomb-fixed-degrades"], **thresholds}
@@ -395,14 +406,16 @@ def test_a_verdict_flips_where_its_threshold_crosses_the_measure(thresholds, ver
 def test_growing_error_flips_with_its_rise_threshold():
     key = ("coulomb-62.8", "none")
     m = measures(growth={key: holds(abs_error_start=1e-3, abs_error_max=2e-3, abs_error_end=2e-3)})
-    assert claims._growing_error(reproduction(), m).verdict == SUPPORTED  # ×2 ≥ 1.2
-    assert claims._growing_error(reproduction(), m, {"rise": 2.5}).verdict == NOT_SUPPORTED
+    assert decide("coulomb-growing-error", reproduction(), m).verdict == SUPPORTED  # ×2 ≥ 1.2
+    assert (
+        decide("coulomb-growing-error", reproduction(), m, {"rise": 2.5}).verdict == NOT_SUPPORTED
+    )
 
 
 def test_every_claim_has_an_entry_in_the_table_and_unknown_names_are_refused():
     keys = list(claims.THRESHOLDS)
     assert len(keys) == 11 and len(set(keys)) == 11
     with pytest.raises(ValueError, match="no threshold"):
-        claims._coulomb_fixed(reproduction(), measures(), {"itae": 2.0})
+        decide("coulomb-fixed-degrades", reproduction(), measures(), {"itae": 2.0})
     with pytest.raises(ValueError, match="no claim"):
         claims.evaluate_claims(reproduction(), measures(), thresholds={"no-such-claim": {}})

@@ -272,6 +272,7 @@ def plot_drift(
     K: float,
     L: float,
     source: str = "step grid",
+    levels: Sequence[tuple[ArrayLike, ArrayLike]] | None = None,
 ) -> Figure:
     """The drift of â_c in the LuGre holds: dwell times against (13)'s decay-rate curve.
 
@@ -279,7 +280,9 @@ def plot_drift(
     on the right-hand axis the decay rate of the error system (13) under periodic
     switching with that dwell time (``frictionlab stability``'s curve) with the measured
     rate of the drift as a level. Right: â_c(t) as simulated and as (12) predicts it with
-    ``e_w = w`` (``â_c(t_0) − L·TV(θ)`` per hold).
+    ``e_w = w`` (``â_c(t_0) − L·TV(θ)`` per hold), and, where given, the least-squares
+    Coulomb level of the plant's friction, ``⟨F sgn w⟩/J``, over stretches of each hold.
+    The legends stand below their panels, clear of the data.
 
     Parameters
     ----------
@@ -295,6 +298,9 @@ def plot_drift(
         The observer's gains, 1/s and 1/s².
     source : str
         Where the dwell times come from, for the axis label.
+    levels : sequence of (t, level), optional
+        Per case, times (s) and the friction's least-squares Coulomb level divided by
+        ``J`` (rad/s², NaN to break the line).
     """
     from frictionlab.analysis.decay.periodic import periodic_decay_rate
     from frictionlab.plotting._style import PALETTE
@@ -328,7 +334,9 @@ def plot_drift(
     ax_h.set_title("A: dwell times against the decay-rate curve", loc="left", fontsize=9)
     handles = ax_h.get_legend_handles_labels()
     extra = ax_r.get_legend_handles_labels()
-    ax_h.legend(handles[0] + extra[0], handles[1] + extra[1], fontsize=7, loc="lower right")
+    below = {"loc": "upper center", "bbox_to_anchor": (0.5, -0.2), "ncol": 2, "fontsize": 7,
+             "frameon": False}  # fmt: skip
+    ax_h.legend(handles[0] + extra[0], handles[1] + extra[1], **below)
     for i, (case, (t, measured, predicted)) in enumerate(zip(cases, traces, strict=True)):
         colour = PALETTE[i % len(PALETTE)]
         tm, am = envelope(t, measured)
@@ -337,10 +345,13 @@ def plot_drift(
         ax_a.plot(np.asarray(t)[::50], np.asarray(predicted, dtype=float)[::50], color="k",
                   ls=(0, (2, 2)), lw=0.8, zorder=3,
                   label=f"{case}, â_c(t₀) − L·TV(θ)")  # fmt: skip
+        if levels is not None:
+            ax_a.plot(*levels[i], color=colour, ls="none", marker="o", ms=2.5, zorder=4,
+                      label=f"{case}, friction's Coulomb level ⟨F sgn w⟩/J")  # fmt: skip
     ax_a.set_xlabel("time t (s)")
     ax_a.set_ylabel("â_c (rad/s²)")
     ax_a.set_title("B: â_c simulated and predicted by (12) with e_w = w", loc="left", fontsize=9)
-    ax_a.legend(fontsize=7, loc="lower right")
+    ax_a.legend(**below)
     for ax in (ax_h, ax_a):
         ax.grid(True, lw=0.4, alpha=0.5)
     fig.suptitle("The drift of â_c in the LuGre holds", fontsize=10)

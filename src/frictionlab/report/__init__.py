@@ -1,8 +1,10 @@
 """Reproduction of the paper's section 4: runs, claims checked from the traces, report."""
 
 from frictionlab.report.beyond import evaluate_beyond_claims
-from frictionlab.report.claims import Claim, evaluate_claims, measure_traces
+from frictionlab.report.claims import evaluate_claims
+from frictionlab.report.context import ClaimContext, measure_traces
 from frictionlab.report.drift import dwell_decay_rate, histogram_decay_rate, hold_drift
+from frictionlab.report.framework import Claim, ClaimSpec, Row
 from frictionlab.report.reproduction import ReproductionSummary, reproduce, write_outputs
 from frictionlab.report.runs import (
     CASES,
@@ -21,9 +23,12 @@ __all__ = [
     "MODES",
     "QUICK_DT",
     "Claim",
+    "ClaimContext",
+    "ClaimSpec",
     "Reproduction",
     "ReproductionSettings",
     "ReproductionSummary",
+    "Row",
     "dwell_decay_rate",
     "evaluate_beyond_claims",
     "evaluate_claims",

@@ -1,19 +1,23 @@
-"""Claims beyond the paper's text, on figures 2 and 4, each checked by a computation.
+"""Claims beyond the paper's text, on figures 2 and 4, each a declaration checked by a computation.
 
 * ``lugre-estimate-drift`` (figure 4): what the figures show but no text does — â_c
   falls in every LuGre hold from Fc/J — explained by :mod:`frictionlab.report.drift`
   and checked four ways: where it goes (the long hold), how much it falls (``L·TV(θ)``
   per hold), that the error system's own decay at the hold's dwell times is too slow to
-  be the cause, and how its rate scales with the gains (∝ L, independent of K).
+  be the cause, and how its rate scales with the gains (∝ L, independent of K). Beside
+  them, from the trace: how far the plant slides each half cycle against the bristle
+  length, how long the bristle state is near its sliding deflection, and the
+  least-squares Coulomb level of the friction beside â_c.
 * ``coulomb-stick-step`` (figure 2): the Coulomb plant with an exact stick phase
   beside the paper's pure ``sgn`` model; its uncompensated error no longer depends on
   the step.
 * ``chatter-free`` (figure 4): the chatter-free form of the compensation beside the
-  paper's: the hold peak-to-peak of ``u`` and the ITAE.
+  paper's: the hold peak-to-peak of ``u`` and the ITAE, with how fragile the ratio is
+  (from 1 s after each jump, and at ``dt / 2``).
 
-The thresholds are one table, :data:`BEYOND_THRESHOLDS`, like
-:data:`frictionlab.report.claims.THRESHOLDS`. A claim whose runs are not in the
-reproduction (its block is not registered) is left out, never decided on nothing; a
+They are declarations of :mod:`frictionlab.report.framework`, like the paper's claims;
+the thresholds are one table, :data:`BEYOND_THRESHOLDS`. A claim whose runs are not in
+the reproduction (its block is not registered) is left out, never decided on nothing; a
 run that is there but unusable raises ``ParameterError``.
 """
 
@@ -28,49 +32,36 @@ from scipy.optimize import brentq
 
 from frictionlab.analysis.decay.periodic import periodic_decay_rate
 from frictionlab.errors import ParameterError
-from frictionlab.report.claims import (
-    NOT_SUPPORTED,
-    PARTLY,
+from frictionlab.report.claims import THRESHOLDS
+from frictionlab.report.context import (
+    CHATTER_DWELL_MAX,
+    CHATTER_SETTLE,
     STEADY_SKIP,
-    SUPPORTED,
-    THRESHOLDS,
     TRANSIENT_SKIP,
     VELOCITY_THRESHOLD,
-    Claim,
+    ClaimContext,
+    drift_measures,
 )
-from frictionlab.report.drift import (
-    HoldDrift,
-    dwell_decay_rate,
-    histogram_decay_rate,
-    hold_drift,
+from frictionlab.report.drift import BRISTLE_NEAR, HoldDrift, dwell_decay_rate, histogram_decay_rate
+from frictionlab.report.framework import (
+    NOT_SUPPORTED,
+    PARTLY,
+    SUPPORTED,
+    Claim,
+    ClaimSpec,
+    Decision,
+    Row,
+    evaluate_specs,
+    finite,
+    span,
+    times,
+    verdict_all_or_one_short,
 )
 from frictionlab.report.runs import GAIN_RUNS, Reproduction
 from frictionlab.report.traces import hold_peak_to_peak, hold_stats
 from frictionlab.sim.result import SimulationResult
 
-__all__ = [
-    "BEYOND_THRESHOLDS",
-    "CHATTER_DWELL_MAX",
-    "CHATTER_SETTLE",
-    "DRIFT_CASES",
-    "drift_measures",
-    "evaluate_beyond_claims",
-]
-
-#: Time after each jump left out of the chatter-free claim's hold peak-to-peak of u, s:
-#: the second half of the paper's 5 s holds, where every compensator's move and the slips
-#: after it are over (the convention of ``frictionlab.sim.metrics.hold_peak_to_peak``,
-#: branch i8-comp; the paper form's chatter is stationary from about 0.5 s on).
-CHATTER_SETTLE = 2.5
-
-#: Longest dwell time of the hold oscillation, s: the step-grid dwell record of a whole
-#: run (``SimulationResult.dwell``) also holds the dwells of the moves between holds
-#: (80 ms and longer on the paper's LuGre runs, against at most 12 ms in a hold), which
-#: the drift claim leaves out.
-CHATTER_DWELL_MAX = 0.05
-
-#: The LuGre cases whose adaptive runs the drift claim measures.
-DRIFT_CASES = ("lugre-62.8", "lugre-220")
+__all__ = ["BEYOND_CLAIMS", "BEYOND_THRESHOLDS", "evaluate_beyond_claims"]
 
 #: Thresholds of the claims beyond the paper (named as in ``THRESHOLDS``).
 BEYOND_THRESHOLDS: Mapping[str, Mapping[str, float]] = MappingProxyType(
@@ -94,63 +85,113 @@ BEYOND_THRESHOLDS: Mapping[str, Mapping[str, float]] = MappingProxyType(
 )
 
 
-def _thresholds(claim: str, overrides: Mapping[str, float] | None) -> dict[str, float]:
-    values = dict(BEYOND_THRESHOLDS[claim])
-    unknown = set(overrides or {}) - set(values)
-    if unknown:
-        raise ParameterError(
-            f"claim {claim!r} has no threshold {sorted(unknown)}; it has {sorted(values)}"
-        )
-    values.update(overrides or {})
-    return values
+# --- coulomb-stick-step ------------------------------------------------------------------
 
 
-def _finite(claim: str, what: str, value: float | None, *, positive: bool = False) -> float:
-    if value is None or not math.isfinite(value) or (positive and not value > 0):
-        raise ParameterError(f"claim {claim!r} cannot be decided: {what} is {value!r}")
-    return float(value)
+def _stick(ctx: ClaimContext, t: Mapping[str, float]) -> Decision:
+    name = "coulomb-stick-step"
+    rep = ctx.rep
+    coarse, fine = rep.extra["stick"], rep.extra["stick-half-dt"]
+    rms = finite(name, "RMS e, stick, dt", coarse.metrics.rms_error, positive=True)
+    rms_half = finite(name, "RMS e, stick, dt/2", fine.metrics.rms_error, positive=True)
+    change = rms_half / rms - 1.0
+    ok = abs(change) <= t["dt_change"]
+    numbers: dict = {"rms_stick": rms, "rms_stick_half_dt": rms_half, "change_stick": change}
+    rows = [
+        Row(f"RMS e, exact stick, dt = {coarse.scenario.settings.dt:g} s and dt/2",
+            f"{rms * 1e3:.4g} and {rms_half * 1e3:.4g} mrad"),
+        Row("RMS e change dt → dt/2, exact stick", f"{change * 100:+.2g} %",
+            f"≤ ±{t['dt_change'] * 100:g} %", ok),
+        Row("ITAE, exact stick, dt and dt/2",
+            f"{coarse.metrics.itae:.4g} and {fine.metrics.itae:.4g} rad·s²"),
+    ]  # fmt: skip
+    key = ("coulomb-62.8", "none")
+    if key in rep.refined:
+        p, p_half = rep.results[key].metrics.rms_error, rep.refined[key].metrics.rms_error
+        pure = finite(name, "RMS e, pure sgn, dt", p, positive=True)
+        pure_change = finite(name, "RMS e, pure sgn, dt/2", p_half) / pure - 1.0
+        numbers.update({"rms_sgn": pure, "rms_sgn_half_dt": p_half, "change_sgn": pure_change})
+        rows.append(Row("RMS e, the paper's pure sgn model, dt → dt/2",
+                        f"{pure * 1e3:.4g} → {p_half * 1e3:.4g} mrad "
+                        f"({pure_change * 100:+.2g} %)"))  # fmt: skip
+    growth_row, met = _stick_growth(coarse, numbers)
+    rows.append(growth_row)
+    return Decision(
+        rows,
+        SUPPORTED if ok else NOT_SUPPORTED,
+        "With an exact stick phase the uncompensated error "
+        + ("no longer depends on the step" if ok else "still depends on the step")
+        + f", and the paper's growing-error criterion is {met} there.",
+        numbers,
+    )
 
 
-def _verdict(passed: list[bool]) -> str:
-    """All checks passed: supported; all but one: partly; else not supported."""
-    n = sum(passed)
-    return SUPPORTED if n == len(passed) else PARTLY if n == len(passed) - 1 else NOT_SUPPORTED
+def _stick_growth(run: SimulationResult, numbers: dict) -> tuple[Row, str]:
+    """The paper's growing-error criterion (``coulomb-growing-error``) on the stick plant."""
+    t = THRESHOLDS["coulomb-growing-error"]
+    g = hold_stats(run, skip=TRANSIENT_SKIP, threshold=VELOCITY_THRESHOLD)
+    if not g.windows:
+        raise ParameterError("claim 'coulomb-stick-step' cannot be decided: no hold window")
+    pairs = zip(g.abs_error_max, g.abs_error_start, g.abs_error_end, strict=True)
+    rise = [hi / lo if lo > 0 else math.inf for hi, lo, _ in pairs]
+    pairs = zip(g.abs_error_max, g.abs_error_end, strict=True)
+    kept = [end / hi if hi > 0 else 0.0 for hi, end in pairs]
+    numbers.update({"stick_rise_ratio": rise, "stick_end_over_max": kept})
+    grows, until = min(rise) >= t["rise"], min(kept) >= t["kept"]
+    met = "met" if grows and until else "met for the growth only" if grows else "not met"
+    grows_by = span(rise, lambda x: f"×{x:.3g}")
+    ends_at = span(kept, lambda x: f"{x * 100:.0f} %")
+    row = Row(
+        f"exact stick: hold error grows from {TRANSIENT_SKIP:g} s after the jump; its end / max",
+        f"grows {grows_by} from {TRANSIENT_SKIP:g} s; ends at {ends_at}",
+        f"the paper's ×{t['rise']:g} and {t['kept'] * 100:g} % (reported)",
+    )
+    return row, met
 
 
-def drift_measures(rep: Reproduction) -> dict[str, HoldDrift]:
-    """:func:`frictionlab.report.drift.hold_drift` of the adaptive run of each :data:`DRIFT_CASES`.
-
-    Parameters
-    ----------
-    rep : Reproduction
-        The runs.
-
-    References
-    ----------
-    Paper eqs. (12)–(14); :mod:`frictionlab.report.drift`.
-    """
-    return {c: hold_drift(rep.results[(c, "adaptive")], skip=STEADY_SKIP) for c in DRIFT_CASES}
+def _stick_criterion(t, ctx) -> str:
+    return (
+        "No compensation, exact stick (Fc = Fs = 0.285 N·m, Fv = 0): the RMS error "
+        f"changes by at most {t['dt_change'] * 100:g} % between dt and dt/2. The paper's "
+        "growing-error criterion is applied to the stick plant too (reported beside the "
+        "verdict, not part of it)."
+    )
 
 
-def _drift(rep: Reproduction, drifts: Mapping[str, HoldDrift], thresholds=None) -> Claim | None:
+# --- lugre-estimate-drift ----------------------------------------------------------------
+
+
+def _drift_available(ctx: ClaimContext) -> bool:
+    return "long-hold" in ctx.rep.extra and all(k in ctx.rep.extra for k in GAIN_RUNS)
+
+
+def _drift_window(ctx: ClaimContext) -> tuple[float, float]:
+    """The window of the gain-scaling comparison: from STEADY_SKIP to the gain runs' end."""
+    return (STEADY_SKIP, min(ctx.rep.extra[k].scenario.settings.t_end for k in GAIN_RUNS))
+
+
+def _drift(ctx: ClaimContext, t: Mapping[str, float]) -> Decision:
     name = "lugre-estimate-drift"
-    t = _thresholds(name, thresholds)
-    long = rep.extra.get("long-hold")
-    gains = [rep.extra.get(k) for k in GAIN_RUNS]
-    if long is None or None in gains:
-        return None
-    window = (STEADY_SKIP, min(g.scenario.settings.t_end for g in gains))
+    rep = ctx.rep
+    drifts = ctx.drifts if ctx.drifts else drift_measures(rep)
+    long = rep.extra["long-hold"]
+    window = _drift_window(ctx)
     paper_fall = _fall_rate(name, rep.results[("lugre-62.8", "adaptive")], window)
-    ratio_k, ratio_l = (_fall_rate(name, g, window) / paper_fall for g in gains)
-    target = _finite(name, "Fc/J of the long hold", long.coulomb_target, positive=True)
-    final = _finite(name, "â_c at the end of the long hold", float(long["a_c_hat"][-1]))
+    ratio_k, ratio_l = (_fall_rate(name, rep.extra[k], window) / paper_fall for k in GAIN_RUNS)
+    target = finite(name, "Fc/J of the long hold", long.coulomb_target, positive=True)
+    final = finite(name, "â_c at the end of the long hold", float(long["a_c_hat"][-1]))
     fraction = abs(final) / target
-    errors, theory, on_grid, measured, parts = {}, {}, {}, {}, []
+    errors, theory, on_grid, measured = {}, {}, {}, {}
+    ends_near_0 = fraction <= t["target_fraction"]
+    rows = [Row(f"|â_c| after one {long.scenario.settings.t_end:g} s hold / (Fc/J)",
+                f"{fraction * 100:.2g} % ({final:.3g} of {target:.4g} rad/s²)",
+                f"≤ {t['target_fraction'] * 100:g} %", ends_near_0)]  # fmt: skip
+    slides, predicted, too_slow = [], [], []
     for case, d in drifts.items():
         if not d.windows:
             raise ParameterError(f"claim {name!r} cannot be decided: {case} has no hold")
-        errors[case] = _finite(name, f"{case} drift prediction error", d.worst_prediction_error)
-        rates = [_finite(name, f"{case} drift rate", r, positive=True) for r in d.rate_measured]
+        errors[case] = finite(name, f"{case} drift prediction error", d.worst_prediction_error)
+        rates = [finite(name, f"{case} drift rate", r, positive=True) for r in d.rate_measured]
         measured[case] = float(np.mean(rates))
         if d.dwells.size == 0:
             raise ParameterError(f"claim {name!r} cannot be decided: {case} has no reversals")
@@ -161,88 +202,130 @@ def _drift(rep: Reproduction, drifts: Mapping[str, HoldDrift], thresholds=None) 
                 record.edges, record.counts, d.K, d.L, max_dwell=CHATTER_DWELL_MAX
             )
         p10, p50, p90 = (float(x) * 1e3 for x in np.percentile(d.dwells, [10, 50, 90]))
-        parts.append(
-            f"{case}: â_c falls from {min(d.a_start):.4g}–{max(d.a_start):.4g} to "
-            f"{min(d.a_end):.4g}–{max(d.a_end):.4g} rad/s² per hold (rate "
-            f"{min(rates):.3g}–{max(rates):.3g} 1/s, mean {measured[case]:.3g}); L·TV(θ) "
-            f"predicts falls of {min(d.fall_predicted):.4g}–{max(d.fall_predicted):.4g} "
-            f"against {min(d.fall_measured):.4g}–{max(d.fall_measured):.4g} measured (worst "
-            f"{errors[case] * 100:.2g} % off), and a rate L<|w|>/â_c of "
-            f"{min(d.rate_predicted):.3g}–{max(d.rate_predicted):.3g} 1/s; "
-            f"{d.dwells.size} dwell times of sgn(w), median {p50:.3g} ms (10–90 %: "
-            f"{p10:.3g}–{p90:.3g} ms), at which (13) decays at {theory[case]:.3g} 1/s "
-            f"({theory[case] / measured[case] * 100:.2g} % of the drift's rate)"
-            + (
-                f"; the step-grid record of the whole run (dwells under "
-                f"{CHATTER_DWELL_MAX * 1e3:g} ms, the first second of each hold included) "
-                f"gives {on_grid[case]:.3g} 1/s"
-                if case in on_grid
-                else ""
-            )
-            + _crossing_text(d, measured[case])
-        )
-    checks = [
-        fraction <= t["target_fraction"],
-        max(errors.values()) <= t["prediction_error"],
-        all(
-            max(theory[c], on_grid.get(c, 0.0)) <= t["theory_fraction"] * measured[c]
-            for c in drifts
-        ),
+        slowest = max(theory[case], on_grid.get(case, 0.0))
+        predicted.append(errors[case] <= t["prediction_error"])
+        too_slow.append(slowest <= t["theory_fraction"] * measured[case])
+        rows += [
+            Row(f"{case}: â_c per hold, start → end",
+                f"{span(d.a_start, _acc)} → {span(d.a_end, _acc)} rad/s² (rate "
+                f"{span(rates, _rate)} 1/s)"),
+            Row(f"{case}: fall L·TV(θ) against measured, worst",
+                f"{errors[case] * 100:.2g} % off", f"≤ {t['prediction_error'] * 100:g} %",
+                predicted[-1]),
+            Row(f"{case}: decay rate of (13) at the {d.dwells.size} dwell times of sgn(w) "
+                f"(median {p50:.3g} ms, 10–90 % {p10:.3g}–{p90:.3g} ms)",
+                f"{theory[case]:.3g}" + (f" (step grid {on_grid[case]:.3g})" if case in on_grid
+                                         else "")
+                + f" against the drift's {measured[case]:.3g} 1/s"
+                + _crossing_text(d, measured[case]),
+                f"≤ {times(t['theory_fraction'])} the drift's", too_slow[-1]),
+        ]  # fmt: skip
+        slide = _slide_rows(case, d)
+        rows += slide[0]
+        slides.append(slide[1])
+    scales = (
         abs(ratio_k - 1.0) <= t["scaling_tolerance"]
-        and abs(ratio_l / 0.5 - 1.0) <= t["scaling_tolerance"],
-    ]
-    evidence = (
-        f"After a single {long.scenario.settings.t_end:g} s hold â_c ends at {final:.3g} "
-        f"rad/s² ({fraction * 100:.2g} % of Fc/J = {target:.4g}). "
-        + "; ".join(parts)
-        + _friedland_park_note(rep)
-        + f". Over [{window[0]:g}, {window[1]:g}] s of the first hold (ωn = 62.8) â_c falls "
-        f"at {paper_fall:.4g} rad/s³; with K doubled at ×{ratio_k:.3g} that rate, with L "
-        f"halved at ×{ratio_l:.3g}: proportional to L and independent of K, as (12) with "
-        "e_w ≈ w says (the decay of (13), ≈ K L τ²/12, would double with K)"
-        + ". So (12) is not converging to Fc/J in the holds: at rest on its bristles the "
-        "LuGre plant has no friction that switches with sgn(w), the relay J â_c sgn(w) only "
-        "shakes it, the observer (2) cannot follow the shaking (e_w ≈ w), and (12) lowers "
-        "â_c by L per radian travelled, towards 0; the 'about 340 rad/s²' of figure 4 is "
-        "where a 5 s hold ends, and the next slide brings â_c back to Fc/J."
+        and abs(ratio_l / 0.5 - 1.0) <= t["scaling_tolerance"]
     )
-    return Claim(
-        key=name,
-        figure="Figure 4",
-        paper=(
-            "Not in the paper's text: in every LuGre hold of figures 4 and 5 the estimate â_c "
-            "falls from Fc/J instead of staying there. What is (12) converging to, and why "
-            "at that rate?"
-        ),
-        criterion=(
-            "Explained when four computations agree: (1) target — after one "
-            f"{long.scenario.settings.t_end:g} s hold (LuGre, ωn = 62.8 rad/s) |â_c| ≤ "
-            f"{t['target_fraction'] * 100:g} % of Fc/J; (2) mechanism — in every hold from "
-            f"{STEADY_SKIP:g} s after the jump (both LuGre cases) the fall of â_c is "
-            f"L·TV(θ), the distance travelled times L, within {t['prediction_error'] * 100:g} "
-            "%; (3) not the observer's convergence — the decay rate of (13) at the recorded "
-            "dwell times of sgn(w) (`frictionlab stability`'s curve, time-weighted; from the "
-            "holds of the trace and, where the run has it, the step grid's dwell record) is "
-            "below "
-            f"{_fraction(t['theory_fraction'])} the measured rate ln(â_start/â_end)/T; (4) "
-            f"scaling — over [{STEADY_SKIP:g}, {window[1]:g}] s of the first hold, doubling K "
-            f"leaves the rate of fall within {t['scaling_tolerance'] * 100:g} % (the decay of "
-            "(13) would double it) and halving L halves it, within the same tolerance. All "
-            "four: supported; three: partly supported."
-        ),
-        verdict=_verdict(checks),
-        evidence=evidence,
-        numbers={
-            "long_hold_final_a_c_hat": final,
-            "long_hold_fraction_of_target": fraction,
-            **{f"prediction_error_{c}": v for c, v in errors.items()},
-            **{f"drift_rate_{c}": v for c, v in measured.items()},
-            **{f"dwell_decay_rate_{c}": v for c, v in theory.items()},
-            **{f"dwell_decay_rate_step_grid_{c}": v for c, v in on_grid.items()},
-            "fall_rate_paper": paper_fall,
-            "fall_rate_ratio_2K": ratio_k,
-            "fall_rate_ratio_half_L": ratio_l,
-        },
+    rows.append(
+        Row(f"fall rate of â_c over [{window[0]:g}, {window[1]:g}] s, 2K and L/2 / the paper's",
+            f"×{ratio_k:.3g} and ×{ratio_l:.3g} (paper {paper_fall:.4g} rad/s³)",
+            f"×1 and ×0.5, ±{t['scaling_tolerance'] * 100:g} %", scales)
+    )  # fmt: skip
+    fp = _friedland_park_row(rep)
+    if fp is not None:
+        rows.append(fp)
+    # The four checks: where it ends, mechanism and theory (every case), scaling.
+    passed = [ends_near_0, all(predicted), all(too_slow), scales]
+    verdict = verdict_all_or_one_short(passed)
+    numbers = {
+        "long_hold_final_a_c_hat": final,
+        "long_hold_fraction_of_target": fraction,
+        **{f"prediction_error_{c}": v for c, v in errors.items()},
+        **{f"drift_rate_{c}": v for c, v in measured.items()},
+        **{f"dwell_decay_rate_{c}": v for c, v in theory.items()},
+        **{f"dwell_decay_rate_step_grid_{c}": v for c, v in on_grid.items()},
+        **{f"bristle_fraction_{c}": _mean(d.bristle_fraction) for c, d in drifts.items()},
+        **{f"friction_sign_fraction_{c}": _mean(d.friction_sign_fraction)
+           for c, d in drifts.items()},  # fmt: skip
+        **{f"coulomb_level_{c}": d.coulomb_level for c, d in drifts.items()},
+        **{f"a_c_hat_mean_{c}": d.a_mean for c, d in drifts.items()},
+        "fall_rate_paper": paper_fall,
+        "fall_rate_ratio_2K": ratio_k,
+        "fall_rate_ratio_half_L": ratio_l,
+    }
+    return Decision(rows, verdict, _drift_conclusion(passed, slides), numbers)
+
+
+def _acc(x: float) -> str:
+    return f"{x:.4g}"
+
+
+def _rate(x: float) -> str:
+    return f"{x:.3g}"
+
+
+def _mean(values: list[float]) -> float:
+    return float(np.mean(values)) if values else math.nan
+
+
+def _slide_rows(case: str, d: HoldDrift) -> tuple[list[Row], str]:
+    """The rows that say whether the plant slides in the holds, and a clause for the
+    conclusion ("" where the trace has no bristle state or friction)."""
+    rows, clause = [], ""
+    if d.travel_per_half_cycle and d.bristle_length:
+        lengths = [a / b for a, b in zip(d.travel_per_half_cycle, d.bristle_length, strict=True)]
+        travel = span(lengths, lambda x: f"{x:.2g}")
+        signed = span(d.friction_sign_fraction, _percent)
+        rows.append(
+            Row(f"{case}: per half cycle of w, travel / bristle length h(w)/σ0; time with "
+                f"z·sgn(w) ≥ {BRISTLE_NEAR:g} z_ss(w); time with F of the sign of w",
+                f"{span(d.travel_per_half_cycle, lambda x: f'{x * 1e6:.3g}')} / "
+                f"{span(d.bristle_length, lambda x: f'{x * 1e6:.3g}')} µrad = {travel}; "
+                f"{span(d.bristle_fraction, _percent)} (median half cycle "
+                f"{span(d.bristle_fraction_median, _percent)}); {signed}")
+        )  # fmt: skip
+        clause = (
+            f"{travel} bristle lengths each half cycle at {case}, with friction of the sign "
+            f"of w {signed} of the time"
+        )
+    if d.coulomb_level:
+        rows.append(
+            Row(f"{case}: least-squares Coulomb level ⟨F sgn w⟩/J against mean â_c, per hold",
+                f"{span(d.coulomb_level, _acc)} against {span(d.a_mean, _acc)} rad/s²")
+        )  # fmt: skip
+    return rows, clause
+
+
+def _percent(x: float) -> str:
+    return f"{x * 100:.0f} %"
+
+
+def _drift_conclusion(passed: list[bool], slides: list[str]) -> str:
+    if not all(passed[1:]):
+        return (
+            "The computations do not explain the drift: "
+            + ", ".join(
+                what
+                for ok, what in zip(
+                    passed[1:],
+                    ("L·TV(θ) does not predict the fall", "(13)'s decay is fast enough to be "
+                     "the cause", "the rate does not scale with L alone"),
+                    strict=True,
+                )  # fmt: skip
+                if not ok
+            )
+            + "."
+        )
+    slide = "; ".join(s for s in slides if s)
+    return (
+        "The fall of â_c is a bias of (12) under a limit cycle faster than the observer, not "
+        "a convergence: the plant slides"
+        + (f" ({slide})" if slide else "")
+        + " in an oscillation that the relay J â_c sgn(w) drives and (2) cannot follow, so "
+        "e_w ≈ w and (12) lowers â_c by L per radian travelled, whatever the true friction; "
+        "the 'about 340 rad/s²' of figure 4 is where a 5 s hold ends, and the next move "
+        "brings â_c back to Fc/J."
     )
 
 
@@ -255,7 +338,7 @@ def _fall_rate(claim: str, run: SimulationResult, window: tuple[float, float]) -
         raise ParameterError(
             f"claim {claim!r} cannot be decided: {run.scenario.name!r} is too short"
         )
-    return _finite(
+    return finite(
         claim, f"the rate of fall of {run.scenario.name!r}", (a[i0] - a[i1]) / (t[i1] - t[i0]),
         positive=True,
     )  # fmt: skip
@@ -277,172 +360,174 @@ def _crossing_text(d: HoldDrift, rate: float) -> str:
     tau = math.exp(brentq(gap, lo, hi, xtol=1e-10))
     shorter = float(np.mean(d.dwells < tau)) * 100
     return (
-        f"; the curve reaches the drift's rate only at τ = {tau * 1e3:.2g} ms, longer than "
+        f"; the curve reaches it only at τ = {tau * 1e3:.2g} ms, longer than "
         f"{shorter:.4g} % of these dwell times"
     )
 
 
-def _friedland_park_note(rep: Reproduction) -> str:
+def _friedland_park_row(rep: Reproduction) -> Row | None:
     """The Friedland–Park observer's final estimate on the LuGre plants, where it ran."""
     finals = [
         f"{rep.results[(c, 'friedland-park')].metrics.final_a_c_hat:.3g}"
-        for c in DRIFT_CASES
+        for c in ("lugre-62.8", "lugre-220")
         if (c, "friedland-park") in rep.results
     ]
     if not finals:
-        return ""
-    return (
-        f"; the Friedland–Park observer ends the LuGre runs at {' and '.join(finals)} "
-        "rad/s², near 0 as well"
-    )
-
-
-def _fraction(x: float) -> str:
-    return "half of" if x == 0.5 else f"{x:g} ×"
-
-
-def _stick(rep: Reproduction, thresholds=None) -> Claim | None:
-    name = "coulomb-stick-step"
-    t = _thresholds(name, thresholds)
-    coarse, fine = rep.extra.get("stick"), rep.extra.get("stick-half-dt")
-    if coarse is None or fine is None:
         return None
-    rms = _finite(name, "RMS e, stick, dt", coarse.metrics.rms_error, positive=True)
-    rms_half = _finite(name, "RMS e, stick, dt/2", fine.metrics.rms_error, positive=True)
-    change = rms_half / rms - 1.0
-    key = ("coulomb-62.8", "none")
-    text = (
-        f"Exact stick: RMS e {rms * 1e3:.4g} mrad at dt = {coarse.scenario.settings.dt:g} s, "
-        f"{rms_half * 1e3:.4g} mrad at dt/2 ({change * 100:+.2g} %); ITAE "
-        f"{coarse.metrics.itae:.4g} and {fine.metrics.itae:.4g} rad·s²."
-    )
-    numbers: dict = {"rms_stick": rms, "rms_stick_half_dt": rms_half, "change_stick": change}
-    text += _stick_growth_text(coarse, numbers)
-    if key in rep.refined:
-        p, p_half = rep.results[key].metrics.rms_error, rep.refined[key].metrics.rms_error
-        pure = _finite(name, "RMS e, pure sgn, dt", p, positive=True)
-        pure_change = _finite(name, "RMS e, pure sgn, dt/2", p_half) / pure - 1.0
-        numbers.update({"rms_sgn": pure, "rms_sgn_half_dt": p_half, "change_sgn": pure_change})
-        text += (
-            f" The paper's pure sgn model: {pure * 1e3:.4g} and {p_half * 1e3:.4g} mrad "
-            f"({pure_change * 100:+.2g} %)."
-        )
-    return Claim(
-        key=name,
-        figure="Figure 2",
-        paper=(
-            "Beyond the paper: the Coulomb plant of figure 2 with an exact stick phase "
-            "(velocity held at 0 while |u| ≤ Fc, breakaway and stopping located as events) "
-            "instead of F = Fc sgn(w) with sgn(0) = 0, whose uncompensated hold error depends "
-            "on the step."
-        ),
-        criterion=(
-            "No compensation, exact stick (Fc = Fs = 0.285 N·m, Fv = 0): the RMS error "
-            f"changes by at most {t['dt_change'] * 100:g} % between dt and dt/2. The paper's "
-            "growing-error criterion is applied to the stick plant too (reported beside the "
-            "verdict, not part of it)."
-        ),
-        verdict=SUPPORTED if abs(change) <= t["dt_change"] else NOT_SUPPORTED,
-        evidence=text,
-        numbers=numbers,
-    )
+    return Row("final â_c of the Friedland–Park observer, LuGre runs",
+               f"{' and '.join(finals)} rad/s²")  # fmt: skip
 
 
-def _stick_growth_text(run: SimulationResult, numbers: dict) -> str:
-    """The paper's growing-error criterion (``coulomb-growing-error``) on the stick plant."""
-    t = THRESHOLDS["coulomb-growing-error"]
-    g = hold_stats(run, skip=TRANSIENT_SKIP, threshold=VELOCITY_THRESHOLD)
-    if not g.windows:
-        raise ParameterError("claim 'coulomb-stick-step' cannot be decided: no hold window")
-    pairs = zip(g.abs_error_max, g.abs_error_start, g.abs_error_end, strict=True)
-    rise = [hi / lo if lo > 0 else math.inf for hi, lo, _ in pairs]
-    pairs = zip(g.abs_error_max, g.abs_error_end, strict=True)
-    kept = [end / hi if hi > 0 else 0.0 for hi, end in pairs]
-    numbers.update({"stick_rise_ratio": rise, "stick_end_over_max": kept})
-    grows, until = min(rise) >= t["rise"], min(kept) >= t["kept"]
-    met = "met" if grows and until else "met for the growth only" if grows else "not met"
-    grows_by = _span(rise, lambda x: f"×{x:.3g}")
-    ends_at = _span(kept, lambda x: f"{x * 100:.0f} %")
+def _drift_criterion(t, ctx) -> str:
+    long = ctx.rep.extra["long-hold"]
+    window = _drift_window(ctx)
     return (
-        f" On the stick plant the hold error grows {grows_by} from {TRANSIENT_SKIP:g} s "
-        f"after the jump and ends the holds at {ends_at} of its maximum: the paper's "
-        f"growing-error criterion (×{t['rise']:g}, {t['kept'] * 100:g} %) is {met} there."
+        "Explained when four computations agree: (1) where it ends — after one "
+        f"{long.scenario.settings.t_end:g} s hold (LuGre, ωn = 62.8 rad/s) |â_c| ≤ "
+        f"{t['target_fraction'] * 100:g} % of Fc/J; (2) mechanism — in every hold from "
+        f"{STEADY_SKIP:g} s after the jump (both LuGre cases) the fall of â_c is "
+        f"L·TV(θ), the distance travelled times L, within {t['prediction_error'] * 100:g} "
+        "%; (3) not the observer's convergence — the decay rate of (13) at the recorded "
+        "dwell times of sgn(w) (`frictionlab stability`'s curve, time-weighted; from the "
+        "holds of the trace and, where the run has it, the step grid's dwell record) is "
+        f"below {times(t['theory_fraction'])} the measured rate ln(â_start/â_end)/T; (4) "
+        f"scaling — over [{STEADY_SKIP:g}, {window[1]:g}] s of the first hold, doubling K "
+        f"leaves the rate of fall within {t['scaling_tolerance'] * 100:g} % (the decay of "
+        "(13) would double it) and halving L halves it, within the same tolerance. All "
+        "four: supported; three: partly supported. Reported beside them: the travel per "
+        "half cycle of w against the bristle length, the time near the sliding deflection "
+        f"(z·sgn(w) ≥ {BRISTLE_NEAR:g} h(w)/σ0, reached about 3 bristle lengths after a "
+        "reversal) and the least-squares Coulomb level ⟨F sgn w⟩/J beside â_c."
     )
 
 
-def _span(values: list[float], fmt) -> str:
-    """``"lo–hi"`` of ``values`` formatted by ``fmt``; one value where both read the same."""
-    lo, hi = fmt(min(values)), fmt(max(values))
-    return lo if lo == hi else f"{lo}–{hi}"
+# --- chatter-free ------------------------------------------------------------------------
 
 
-def _chatter_free(rep: Reproduction, thresholds=None) -> Claim | None:
+def _ratios(paper: SimulationResult, free: SimulationResult, skip: float) -> list[float]:
+    a, b = hold_peak_to_peak(paper, "u", skip=skip), hold_peak_to_peak(free, "u", skip=skip)
+    if len(a) != len(b):
+        raise ParameterError("claim 'chatter-free': the two runs have different hold windows")
+    return [x / y if y > 0 else math.inf for x, y in zip(a, b, strict=True)]
+
+
+def _chatter_free(ctx: ClaimContext, t: Mapping[str, float]) -> Decision:
     name = "chatter-free"
-    t = _thresholds(name, thresholds)
-    free = rep.extra.get("chatter-free")
-    if free is None:
-        return None
+    rep = ctx.rep
+    free = rep.extra["chatter-free"]
     paper = rep.results[("lugre-62.8", "adaptive")]
     pp_paper = hold_peak_to_peak(paper, "u", skip=CHATTER_SETTLE)
     pp_free = hold_peak_to_peak(free, "u", skip=CHATTER_SETTLE)
-    if len(pp_paper) != len(pp_free):
-        raise ParameterError(f"claim {name!r}: the two runs have different hold windows")
-    ratios = [a / b if b > 0 else math.inf for a, b in zip(pp_paper, pp_free, strict=True)]
-    itae = _finite(name, "ITAE, paper form", paper.metrics.itae, positive=True)
-    itae_free = _finite(name, "ITAE, chatter-free", free.metrics.itae, positive=True)
+    ratios = _ratios(paper, free, CHATTER_SETTLE)
+    itae = finite(name, "ITAE, paper form", paper.metrics.itae, positive=True)
+    itae_free = finite(name, "ITAE, chatter-free", free.metrics.itae, positive=True)
     change = itae_free / itae - 1.0
     quieter = min(ratios) >= t["peak_ratio"]
     as_good = change <= t["itae_change"]
-    # The same from STEADY_SKIP, where the moves of the chatter-free form may still slip.
-    early = [
-        a / b if b > 0 else math.inf
-        for a, b in zip(
-            hold_peak_to_peak(paper, "u", skip=STEADY_SKIP),
-            hold_peak_to_peak(free, "u", skip=STEADY_SKIP),
-            strict=True,
-        )
-    ]
-    kind = free.scenario.compensator.kind
-    return Claim(
-        key=name,
-        figure="Figure 4",
-        paper=(
-            "Beyond the paper: a chatter-free form of the compensation (`" + kind + "`) keeps "
-            "the paper's tracking without the relay's oscillation in the LuGre holds."
-        ),
-        criterion=(
-            f"LuGre plant, ωn = 62.8 rad/s, every hold from {CHATTER_SETTLE:g} s after the jump "
-            "(its second half, after the move and any slip): "
-            f"peak-to-peak of u at least {t['peak_ratio']:g} × smaller than with the paper's "
-            f"form, and an ITAE at most {t['itae_change'] * 100:g} % above the paper form's "
-            "(one-sided: lower is better). Both: supported; one: partly supported."
-        ),
-        verdict=SUPPORTED
-        if quieter and as_good
-        else PARTLY
-        if quieter or as_good
-        else (NOT_SUPPORTED),
-        evidence=(
-            f"Hold peak-to-peak of u: {min(pp_paper):.3g}–{max(pp_paper):.3g} N·m (paper "
-            f"form) against {min(pp_free):.3g}–{max(pp_free):.3g} N·m (×{min(ratios):.3g} to "
-            f"×{max(ratios):.3g} smaller; from {STEADY_SKIP:g} s after the jump ×"
-            f"{min(early):.3g} to ×{max(early):.3g}); ITAE {itae_free:.4g} against "
-            f"{itae:.4g} rad·s² "
-            f"({change * 100:+.2g} %); final â_c {free.metrics.final_a_c_hat:.4g} against "
-            f"{paper.metrics.final_a_c_hat:.4g} rad/s²."
-        ),
-        numbers={
-            "u_peak_to_peak_paper": pp_paper,
-            "u_peak_to_peak_chatter_free": pp_free,
-            "itae_paper": itae,
-            "itae_chatter_free": itae_free,
-            "peak_ratio_from_steady_skip": early,
-        },
+    # The same from STEADY_SKIP, where the moves of the chatter-free form may still slip,
+    # and at dt/2, where a slip may fall later: how fragile the ratio is.
+    early = _ratios(paper, free, STEADY_SKIP)
+    numbers: dict = {
+        "u_peak_to_peak_paper": pp_paper,
+        "u_peak_to_peak_chatter_free": pp_free,
+        "itae_paper": itae,
+        "itae_chatter_free": itae_free,
+        "peak_ratio_from_steady_skip": early,
+    }
+    ratio_text = lambda r: span(r, lambda x: f"×{x:.2g}")  # noqa: E731
+    rows = [
+        Row(f"hold peak-to-peak of u from {CHATTER_SETTLE:g} s, paper form and chatter-free",
+            f"{span(pp_paper, _rate)} and {span(pp_free, _rate)} N·m"),
+        Row("the same, paper / chatter-free, every hold", ratio_text(ratios),
+            f"≥ {t['peak_ratio']:g}", quieter),
+        Row("ITAE, chatter-free against paper form",
+            f"{itae_free:.4g} against {itae:.4g} rad·s² ({change * 100:+.2g} %)",
+            f"≤ +{t['itae_change'] * 100:g} %", as_good),
+        Row(f"robustness: the ratio from {STEADY_SKIP:g} s after each jump", ratio_text(early),
+            f"≥ {t['peak_ratio']:g} for a robust result (reported)"),
+    ]  # fmt: skip
+    fragile = []
+    if min(early) < t["peak_ratio"]:
+        fragile.append(f"{ratio_text(early)} from {STEADY_SKIP:g} s after each jump")
+    half = rep.extra.get("chatter-free-half-dt")
+    if half is not None:
+        refined = rep.refined.get(("lugre-62.8", "adaptive"))
+        base = refined if refined is not None else paper
+        at_half = _ratios(base, half, CHATTER_SETTLE)
+        numbers["peak_ratio_half_dt"] = at_half
+        rows.append(Row(f"robustness: the ratio from {CHATTER_SETTLE:g} s at dt/2 = "
+                        f"{half.scenario.settings.dt:g} s", ratio_text(at_half),
+                        f"≥ {t['peak_ratio']:g} for a robust result (reported)"))  # fmt: skip
+        if min(at_half) < t["peak_ratio"]:
+            fragile.append(f"{ratio_text(at_half)} at dt/2")
+    rows.append(Row("final â_c, chatter-free and paper form",
+                    f"{free.metrics.final_a_c_hat:.4g} and {paper.metrics.final_a_c_hat:.4g} "
+                    "rad/s²"))  # fmt: skip
+    verdict = SUPPORTED if quieter and as_good else PARTLY if quieter or as_good else NOT_SUPPORTED
+    caveat = "fragile: " + ", ".join(fragile) if fragile else ""
+    robust = (
+        f", but the evidence is fragile: the ratio is {' and '.join(fragile)}, where a slip "
+        "after a move falls inside the window"
+        if fragile
+        else f", and it holds from {STEADY_SKIP:g} s after each jump and at dt/2 too"
+    )
+    return Decision(
+        rows,
+        verdict,
+        f"At this step the chatter-free form is {'quieter' if quieter else 'not quieter'} "
+        f"by the criterion and tracks {'as well or better' if as_good else 'worse'}{robust}.",
+        numbers,
+        caveat=caveat,
     )
 
 
+def _chatter_free_statement(ctx: ClaimContext) -> str:
+    kind = ctx.rep.extra["chatter-free"].scenario.compensator.kind
+    return (
+        "Beyond the paper: a chatter-free form of the compensation (`" + kind + "`) keeps "
+        "the paper's tracking without the relay's oscillation in the LuGre holds."
+    )
+
+
+def _chatter_free_criterion(t, ctx) -> str:
+    return (
+        f"LuGre plant, ωn = 62.8 rad/s, every hold from {CHATTER_SETTLE:g} s after the jump "
+        "(its second half, after the move and any slip): "
+        f"peak-to-peak of u at least {t['peak_ratio']:g} × smaller than with the paper's "
+        f"form, and an ITAE at most {t['itae_change'] * 100:g} % above the paper form's "
+        "(one-sided: lower is better). Both: supported; one: partly supported. How robust "
+        f"the ratio is (from {STEADY_SKIP:g} s after each jump, and at dt/2) is reported "
+        "with the verdict."
+    )
+
+
+#: The claims beyond the paper, in figure order.
+BEYOND_CLAIMS: tuple[ClaimSpec, ...] = (
+    ClaimSpec(
+        "coulomb-stick-step", "Figure 2",
+        "Beyond the paper: the Coulomb plant of figure 2 with an exact stick phase (velocity "
+        "held at 0 while |u| ≤ Fc, breakaway and stopping located as events) instead of "
+        "F = Fc sgn(w) with sgn(0) = 0, whose uncompensated hold error depends on the step.",
+        BEYOND_THRESHOLDS["coulomb-stick-step"], _stick_criterion, _stick,
+        available=lambda ctx: "stick" in ctx.rep.extra and "stick-half-dt" in ctx.rep.extra,
+    ),
+    ClaimSpec(
+        "lugre-estimate-drift", "Figure 4",
+        "Not in the paper's text: in every LuGre hold of figures 4 and 5 the estimate â_c "
+        "falls from Fc/J instead of staying there. Why, and why at that rate?",
+        BEYOND_THRESHOLDS["lugre-estimate-drift"], _drift_criterion, _drift,
+        available=_drift_available,
+    ),
+    ClaimSpec(
+        "chatter-free", "Figure 4", _chatter_free_statement,
+        BEYOND_THRESHOLDS["chatter-free"], _chatter_free_criterion, _chatter_free,
+        available=lambda ctx: "chatter-free" in ctx.rep.extra,
+    ),
+)  # fmt: skip
+
+
 def evaluate_beyond_claims(
-    rep: Reproduction,
+    rep: Reproduction | ClaimContext,
     drifts: Mapping[str, HoldDrift] | None = None,
     *,
     thresholds: Mapping[str, Mapping[str, float]] | None = None,
@@ -451,10 +536,12 @@ def evaluate_beyond_claims(
 
     Parameters
     ----------
-    rep : Reproduction
-        The runs (``rep.extra`` holds those of :data:`frictionlab.report.runs.EXTRA_RUNS`).
+    rep : Reproduction or ClaimContext
+        The runs (``rep.extra`` holds those of :data:`frictionlab.report.runs.EXTRA_RUNS`),
+        or their context with the measures already taken.
     drifts : mapping, optional
-        :func:`drift_measures` of ``rep`` (computed when not given).
+        With a Reproduction: :func:`~frictionlab.report.context.drift_measures` of it
+        (computed when not given).
     thresholds : mapping, optional
         ``{claim key: {threshold name: value}}`` replacing entries of
         :data:`BEYOND_THRESHOLDS`.
@@ -467,18 +554,10 @@ def evaluate_beyond_claims(
 
     References
     ----------
-    Issue 8, item 6; ``docs/reproduction.md``.
+    Issue 8, item 6; issue 20, items 1 and 2; ``docs/reproduction.md``.
     """
-    given = dict(thresholds or {})
-    unknown = set(given) - set(BEYOND_THRESHOLDS)
-    if unknown:
-        raise ParameterError(
-            f"no claim {sorted(unknown)}; the claims are {list(BEYOND_THRESHOLDS)}"
-        )
-    d = drifts if drifts is not None else drift_measures(rep)
-    claims = [
-        _stick(rep, given.get("coulomb-stick-step")),
-        _drift(rep, d, given.get("lugre-estimate-drift")),
-        _chatter_free(rep, given.get("chatter-free")),
-    ]
-    return [c for c in claims if c is not None]
+    if isinstance(rep, ClaimContext):
+        ctx = rep
+    else:
+        ctx = ClaimContext(rep, drifts=dict(drifts) if drifts is not None else {})
+    return evaluate_specs(BEYOND_CLAIMS, ctx, thresholds)

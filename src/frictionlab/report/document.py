@@ -7,19 +7,19 @@ from dataclasses import dataclass
 
 from frictionlab import __version__
 from frictionlab.report.beyond import BEYOND_THRESHOLDS
-from frictionlab.report.claims import (
+from frictionlab.report.context import (
     STEADY_SKIP,
     TRANSIENT_SKIP,
     VELOCITY_THRESHOLD,
-    Claim,
-    TraceMeasures,
+    ClaimContext,
 )
+from frictionlab.report.framework import Claim
 from frictionlab.report.render import Block, Bullets, Figure, Heading, Paragraph, TableBlock
 from frictionlab.report.runs import CASES, FIG3_DESIGNS, REFINED_RUNS, Reproduction
 from frictionlab.report.tables import PRINTED_PID, Table, printed_gain_differences
 from frictionlab.sim.paper import PAPER_LUGRE, PAPER_PLANT
 
-__all__ = ["ReportTables", "build_document", "step_check_table"]
+__all__ = ["ReportTables", "build_document", "claim_table", "step_check_table"]
 
 _ICON = {"supported": "✔ supported", "partly supported": "◐ partly supported"}
 
@@ -35,8 +35,9 @@ class ReportTables:
     step_check: Table
 
 
-def step_check_table(rep: Reproduction, measures: TraceMeasures) -> Table:
+def step_check_table(ctx: ClaimContext) -> Table:
     """Metrics of the refined runs at ``dt`` and ``dt / 2`` and their relative change."""
+    rep, measures = ctx.rep, ctx.measures
     rows: list[list] = []
     for key in REFINED_RUNS:
         coarse, fine = rep.results[key].metrics, rep.refined[key].metrics
@@ -98,7 +99,21 @@ def _step_check_text(rep: Reproduction) -> str:
 
 
 def _verdict(claim: Claim) -> str:
-    return _ICON.get(claim.verdict, "✘ " + claim.verdict)
+    """The verdict with its mark, and the claim's caveat where it has one."""
+    text = _ICON.get(claim.verdict, "✘ " + claim.verdict)
+    return f"{text} ({claim.caveat})" if claim.caveat else text
+
+
+_MET = {True: "✔", False: "✘", None: "—"}
+
+
+def claim_table(claim: Claim) -> Table:
+    """A claim's table: each measured quantity, its value, its criterion and whether met."""
+    return Table(
+        title="",
+        header=["quantity", "value", "criterion", "met"],
+        rows=[[r.quantity, r.value, r.criterion or "—", _MET[r.met]] for r in claim.rows],
+    )
 
 
 def _claim_blocks(claims: list[Claim], figure: str) -> list[Block]:
@@ -106,16 +121,12 @@ def _claim_blocks(claims: list[Claim], figure: str) -> list[Block]:
     for c in claims:
         if figure not in c.figure:
             continue
-        blocks.append(Heading(3, f"Claim: {c.paper}"))
-        blocks.append(
-            Bullets(
-                [
-                    f"**Criterion.** {c.criterion}",
-                    f"**Numbers.** {c.evidence}",
-                    f"**Verdict: {_verdict(c)}.**",
-                ]
-            )
-        )
+        blocks += [
+            Heading(3, f"Claim: {c.paper}"),
+            Paragraph(f"**Criterion.** {c.criterion}"),
+            TableBlock(claim_table(c)),
+            Paragraph(f"**Verdict: {_verdict(c)}.** {c.conclusion}"),
+        ]
     return blocks
 
 
@@ -290,11 +301,14 @@ def build_document(
         *_claim_blocks(claims, "Figure 4"),
         Figure(
             "fig_drift",
-            "The drift of â_c in the LuGre holds (adaptive observer, ωn = 62.8 and 220 rad/s). "
-            "A: dwell times of sgn(w) in the holds from the 10 kHz trace, against the decay "
-            "rate of (13) for periodic switching with that dwell time and the measured rate of "
-            "the drift. B: â_c simulated, and as (12) gives it if ŵ does not follow w "
-            "(â_c(t₀) − L·TV(θ) in each hold).",
+            "The drift of â_c in the LuGre holds (adaptive observer, ωn = 62.8 and 220 rad/s): "
+            "a bias of (12) under the relay's limit cycle, which is faster than the observer. "
+            "A: dwell times of sgn(w) in the holds, against the decay rate of (13) for "
+            "periodic switching with that dwell time (too slow to be the cause) and the "
+            "measured rate of the drift. B: â_c simulated, and as (12) gives it when ŵ does "
+            "not follow w, falling by L per radian travelled (â_c(t₀) − L·TV(θ) in each "
+            "hold); dots, the least-squares Coulomb level ⟨F sgn w⟩/J of the sliding "
+            "plant's friction over 0.25 s stretches of each hold, which follows â_c down.",
         ),
         Heading(2, "Figure 5 — LuGre plant, ωn = 220 rad/s"),
         Figure(

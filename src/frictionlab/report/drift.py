@@ -1,22 +1,27 @@
-"""Why â_c drifts down in every LuGre hold: the adaptive law (12) against the theory of (13).
+"""Why â_c drifts down in every LuGre hold: a bias of the adaptive law (12).
 
 In the LuGre holds of figures 4 and 5 the estimate ``â_c`` falls from ``Fc/J`` at
-about 0.17 1/s. Three computations explain it:
+about 0.17 1/s. The computations here explain it:
 
-1. **Where (12) is going.** In a hold the LuGre plant rests on its bristles
-   (pre-sliding: ``|z| <= Fc/σ0``); its friction is an elastic force that balances any
-   load below breakaway and has no part that switches with ``sgn(w)``. The only constant
-   Coulomb coefficient consistent with a plant at rest is 0, and that is where (12)
-   goes: a hold long enough (the reproduction's 15 s one) ends at ``â_c ≈ 0``.
-2. **How it gets there.** The compensation ``J â_c sgn(w)`` of (3) is then a relay
-   that drives a velocity oscillation of the mass on the bristle spring (hundreds to
-   thousands of reversals per second). The observer (2) cannot follow it: with
-   ``u = u_p + J â_c sgn(w)`` the relay terms cancel in (2), ``ŵ' = u_p/J + K e_w``,
-   so ``e_w ≈ w`` at the oscillation's frequency and (12) reads
-   ``â_c' = −L sgn(w)(w − ŵ) ≈ −L |w|``: the estimate falls by ``L`` rad/s² per radian
-   the axis travels. :func:`hold_drift` predicts each hold's fall as
-   ``−L·TV(θ)`` (``TV`` the total variation of the position over the hold) and compares
-   it with the trace. Its rate ``L <|w|> / â_c`` grows as ``â_c`` falls.
+1. **The plant slides, in a limit cycle faster than the observer.** The relay
+   ``J â_c sgn(w)`` of (3) drives a velocity oscillation of about 1400 reversals per
+   second (0.3–2 ms dwell times of ``sgn(w)``) against the bristle stiffness. Each half
+   cycle the axis travels several bristle lengths ``h(w)/σ0`` (:attr:`HoldDrift.
+   travel_per_half_cycle` against :attr:`HoldDrift.bristle_length`), so the bristle
+   state ``z`` swings between about ``±z_ss(w) = ±h(w)/σ0``: for most of each half cycle
+   it is near its sliding deflection in the direction of motion
+   (:data:`BRISTLE_NEAR`, :attr:`HoldDrift.bristle_fraction`) and the friction switches
+   with ``sgn(w)``. Its least-squares Coulomb level ``⟨F sgn w⟩/⟨sgn² w⟩`` over the hold
+   (:attr:`HoldDrift.coulomb_level`, divided by ``J`` to compare with ``â_c``) follows
+   ``â_c`` down: the friction meets the relay it is driven by.
+2. **How (12) is biased.** With ``u = u_p + J â_c sgn(w)`` the relay terms cancel in the
+   observer (2), ``ŵ' = u_p/J + K e_w``, so ``ŵ`` cannot follow an oscillation this far
+   above ``K``: ``e_w ≈ w`` and (12) reads ``â_c' = −L sgn(w)(w − ŵ) ≈ −L |w|``, the
+   estimate falls by ``L`` rad/s² per radian the axis travels, whatever the true
+   friction. :func:`hold_drift` predicts each hold's fall as ``L·TV(θ)`` (``TV`` the
+   total variation of the position over the hold) and compares it with the trace. Its
+   rate ``L <|w|> / â_c`` grows as ``â_c`` falls. (At rest, ``w = 0``, ``sgn(0) = 0``
+   and (12) leaves ``â_c`` unchanged: the fall needs the motion.)
 3. **Why not the observer's own convergence.** The error system (13) converges at the
    decay rate of ``frictionlab stability`` for the dwell times of ``sgn(w)``; at the
    dwell times of the hold oscillation (0.4–2 ms from 1 s after the jump) that rate is
@@ -28,13 +33,14 @@ about 0.17 1/s. Three computations explain it:
 
 References
 ----------
-Paper eqs. (2), (3), (12)–(14), Remark 2.3 and Remark 2.7; ``docs/reproduction.md``.
+Paper eqs. (2), (3), (12)–(14), (74)–(76), Remark 2.3 and Remark 2.7;
+``docs/reproduction.md``.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -46,6 +52,7 @@ from frictionlab.report.traces import hold_windows
 from frictionlab.sim.result import SimulationResult
 
 __all__ = [
+    "BRISTLE_NEAR",
     "HoldDrift",
     "drift_of_trace",
     "dwell_decay_rate",
@@ -53,7 +60,17 @@ __all__ = [
     "hold_drift",
     "predicted_estimate",
     "total_variation",
+    "windowed_coulomb_level",
 ]
+
+
+#: The bristle state counts as *near its sliding deflection* where
+#: ``z·sgn(w) >= BRISTLE_NEAR · h(w)/σ0``. From a reversal, with ``h`` constant, (74) gives
+#: ``z = z_ss (1 − 2 exp(−s σ0/h))`` after a travel ``s``: 0.9 is reached after
+#: ``ln 20 ≈ 3`` bristle lengths, and above it the bristle force ``σ0 z`` is within 10 %
+#: of the sliding level ``h(w)``, the friction the static map (77) up to ``σ1 z'`` and
+#: ``Fv w``: the plant slides and its friction switches with ``sgn(w)``.
+BRISTLE_NEAR = 0.9
 
 
 def dwell_decay_rate(
@@ -206,6 +223,24 @@ class HoldDrift:
         Every dwell time of ``sgn(w)`` inside the windows, s.
     K, L : float
         The observer's gains.
+    a_mean : list of float
+        Mean ``â_c`` over the window, rad/s².
+    coulomb_level : list of float
+        Least-squares Coulomb level of the plant's friction over the window,
+        ``Σ F sgn(w) / Σ sgn(w)² / J``, rad/s² (the ``a_c`` that fits ``F ≈ J a_c sgn(w)``
+        best, to compare with ``â_c``); empty without the friction in the trace.
+    bristle_fraction : list of float
+        Fraction of the time of the window's complete half cycles (between consecutive
+        sign changes of ``w``) with ``z·sgn(w) >= BRISTLE_NEAR · h(w)/σ0``; empty without
+        the bristle state.
+    bristle_fraction_median : list of float
+        The median over the window's half cycles of that fraction.
+    friction_sign_fraction : list of float
+        Fraction of the same time in which the friction has the sign of ``w``.
+    travel_per_half_cycle : list of float
+        ``TV(θ)`` over the complete half cycles over their number, rad.
+    bristle_length : list of float
+        Mean ``h(w)/σ0`` over the same samples, rad.
     """
 
     windows: list[tuple[float, float]]
@@ -219,6 +254,13 @@ class HoldDrift:
     dwells: NDArray[np.float64]
     K: float
     L: float
+    a_mean: list[float] = field(default_factory=list)
+    coulomb_level: list[float] = field(default_factory=list)
+    bristle_fraction: list[float] = field(default_factory=list)
+    bristle_fraction_median: list[float] = field(default_factory=list)
+    friction_sign_fraction: list[float] = field(default_factory=list)
+    travel_per_half_cycle: list[float] = field(default_factory=list)
+    bristle_length: list[float] = field(default_factory=list)
 
     @property
     def worst_prediction_error(self) -> float:
@@ -241,6 +283,10 @@ def drift_of_trace(
     K: float,
     L: float,
     skip: float,
+    friction: ArrayLike | None = None,
+    inertia: float | None = None,
+    z: ArrayLike | None = None,
+    z_ss: ArrayLike | None = None,
 ) -> HoldDrift:
     """:class:`HoldDrift` of a trace of an adaptive-observer run, on its hold windows.
 
@@ -255,15 +301,36 @@ def drift_of_trace(
         The observer's gains, 1/s and 1/s².
     skip : float
         Time after each jump left out, s.
+    friction : array_like, shape (n,), optional
+        The plant's friction torque, N·m, with ``inertia`` (kg·m²): gives
+        :attr:`HoldDrift.coulomb_level`.
+    inertia : float, optional
+        The plant's inertia ``J``, kg·m², ``> 0``.
+    z, z_ss : array_like, shape (n,), optional
+        The bristle state and its sliding deflection ``h(w)/σ0`` at each sample, rad:
+        give the half-cycle measures (:attr:`HoldDrift.bristle_fraction` and the rest).
 
     Raises
     ------
     ParameterError
-        Arrays of different lengths, or no hold window.
+        Arrays of different lengths, ``friction`` without a positive ``inertia``, ``z``
+        without ``z_ss``, or no hold window.
     """
     arrays = [np.asarray(x, dtype=float) for x in (t, r, theta, w, a_c_hat)]
-    if len({x.shape for x in arrays}) != 1:
-        raise ParameterError("t, r, theta, w and a_c_hat must have the same length")
+    optional = {
+        k: np.asarray(v, dtype=float)
+        for k, v in (("friction", friction), ("z", z), ("z_ss", z_ss))
+        if v is not None
+    }
+    if len({x.shape for x in [*arrays, *optional.values()]}) != 1:
+        raise ParameterError(
+            "t, r, theta, w, a_c_hat (and friction, z, z_ss where given) must have the same "
+            "length"
+        )
+    if "friction" in optional and not (inertia is not None and inertia > 0):
+        raise ParameterError(f"inertia must be a number > 0 kg·m² with friction, got {inertia!r}")
+    if ("z" in optional) != ("z_ss" in optional):
+        raise ParameterError("z and z_ss go together: the bristle state and h(w)/σ0")
     t, r, theta, w, a = arrays
     windows = hold_windows(t, r, skip=skip)
     if not windows:
@@ -278,8 +345,15 @@ def drift_of_trace(
             "rate_measured",
             "rate_predicted",
             "dwell_rate",
+            "a_mean",
         )
     }
+    if "friction" in optional:
+        fields["coulomb_level"] = []
+    if "z" in optional:
+        for k in ("bristle_fraction", "bristle_fraction_median", "friction_sign_fraction",
+                  "travel_per_half_cycle", "bristle_length"):  # fmt: skip
+            fields[k] = []
     all_dwells = []
     for start, end in windows:
         inside = (t >= start) & (t <= end)
@@ -294,6 +368,17 @@ def drift_of_trace(
         ok = a0 > 0 and a1 > 0 and span > 0
         fields["rate_measured"].append(math.log(a0 / a1) / span if ok else math.nan)
         mean_a = float(np.mean(ai))
+        fields["a_mean"].append(mean_a)
+        sign = np.sign(wi)
+        if "friction" in optional:
+            level = _coulomb_level(optional["friction"][inside], sign)
+            fields["coulomb_level"].append(level / inertia)
+        if "z" in optional:
+            for k, v in _half_cycles(
+                theta[inside], sign, optional["z"][inside], optional["z_ss"][inside],
+                optional.get("friction", optional["z"])[inside],
+            ).items():  # fmt: skip
+                fields[k].append(v)
         fields["rate_predicted"].append(
             L * travelled / span / mean_a if mean_a > 0 and span > 0 else math.nan
         )
@@ -306,6 +391,35 @@ def drift_of_trace(
     )
 
 
+def _coulomb_level(friction: NDArray[np.float64], sign: NDArray[np.float64]) -> float:
+    """The least-squares ``c`` of ``friction ≈ c·sign``: ``Σ F sgn / Σ sgn²``, N·m (NaN at rest)."""
+    n = float(np.sum(sign * sign))
+    return float(np.sum(friction * sign)) / n if n > 0 else math.nan
+
+
+def _half_cycles(theta, sign, z, z_ss, friction) -> dict[str, float]:
+    """The half-cycle measures of one hold (see :class:`HoldDrift`); NaN with fewer than
+    two sign changes. ``friction`` may be ``z`` itself where the trace has no friction
+    (its sign is then the bristle force's)."""
+    changes = np.flatnonzero(sign[1:] != sign[:-1]) + 1  # first sample of each new sign
+    keys = ("bristle_fraction", "bristle_fraction_median", "friction_sign_fraction",
+            "travel_per_half_cycle", "bristle_length")  # fmt: skip
+    if changes.size < 2:
+        return dict.fromkeys(keys, math.nan)
+    first, last = int(changes[0]), int(changes[-1])
+    s = slice(first, last)
+    near = z[s] * sign[s] >= BRISTLE_NEAR * z_ss[s]
+    per_cycle = [float(np.mean(near[a - first : b - first])) for a, b in
+                 zip(changes[:-1], changes[1:], strict=True)]  # fmt: skip
+    return {
+        "bristle_fraction": float(np.mean(near)),
+        "bristle_fraction_median": float(np.median(per_cycle)),
+        "friction_sign_fraction": float(np.mean(friction[s] * sign[s] > 0)),
+        "travel_per_half_cycle": total_variation(theta[first:last + 1]) / (changes.size - 1),
+        "bristle_length": float(np.mean(z_ss[s])),
+    }
+
+
 def hold_drift(result: SimulationResult, *, skip: float) -> HoldDrift:
     """:func:`drift_of_trace` of an adaptive-observer run (its gains from the scenario).
 
@@ -315,6 +429,10 @@ def hold_drift(result: SimulationResult, *, skip: float) -> HoldDrift:
         A run with the adaptive observer and a piecewise-constant reference.
     skip : float
         Time after each jump left out, s.
+
+    The friction, where the trace has it (series ``friction``), gives the least-squares
+    Coulomb level; on a plant with a bristle state ``z`` and a Stribeck curve ``h(w)``
+    and stiffness ``sigma0`` (LuGre) the half-cycle measures too.
 
     Raises
     ------
@@ -337,7 +455,69 @@ def hold_drift(result: SimulationResult, *, skip: float) -> HoldDrift:
         K=float(K),
         L=float(L),
         skip=skip,
+        **_plant_series(result),
     )
+
+
+def _plant_series(result: SimulationResult) -> dict:
+    """The friction (with ``J``) and the bristle state (with ``h(w)/σ0``) of ``result``,
+    where its trace and its friction model have them."""
+    series = getattr(result, "series", {})
+    out: dict = {}
+    plant = getattr(result.scenario, "plant", None)
+    if "friction" in series and plant is not None:
+        out.update(friction=series["friction"], inertia=float(plant.J))
+    model = getattr(result.scenario, "friction", None)
+    if "z" in series and hasattr(model, "stribeck_curve") and hasattr(model, "sigma0"):
+        w = np.asarray(series["w"], dtype=float)
+        out.update(z=series["z"], z_ss=model.stribeck_curve(w) / model.sigma0)
+    return out
+
+
+def windowed_coulomb_level(
+    result: SimulationResult, *, skip: float, width: float = 0.25
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The least-squares Coulomb level ``Σ F sgn w / Σ sgn² w / J`` over stretches of
+    ``width`` seconds of each hold, to draw beside ``â_c``.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        A run whose trace has the friction (series ``friction``) and a
+        piecewise-constant reference.
+    skip : float
+        Time after each jump left out, s.
+    width : float
+        Length of each stretch, s, ``> 0``.
+
+    Returns
+    -------
+    t, level : ndarray
+        The stretches' mid times (s) and levels (rad/s²), a NaN between holds so that a
+        line drawn through them breaks there.
+
+    Raises
+    ------
+    ParameterError
+        ``width`` not > 0, or no friction in the trace.
+    """
+    if not (math.isfinite(width) and width > 0):
+        raise ParameterError(f"width must be a finite number > 0 s, got {width!r}")
+    plant = _plant_series(result)
+    if "friction" not in plant:
+        raise ParameterError(f"{result.scenario.name!r} has no friction in its trace")
+    t = np.asarray(result.t, dtype=float)
+    w = np.asarray(result["w"], dtype=float)
+    friction = np.asarray(plant["friction"], dtype=float)
+    mids, levels = [], []
+    for start, end in hold_windows(t, result["r"], skip=skip):
+        for a in np.arange(start, end - 0.5 * width, width):
+            inside = (t >= a) & (t < min(a + width, end))
+            mids.append(a + 0.5 * width)
+            levels.append(_coulomb_level(friction[inside], np.sign(w[inside])) / plant["inertia"])
+        mids.append(end)
+        levels.append(math.nan)
+    return np.asarray(mids), np.asarray(levels)
 
 
 def predicted_estimate(result: SimulationResult, *, skip: float) -> NDArray[np.float64]:

@@ -83,7 +83,7 @@ def render_markdown(blocks: list[Block]) -> str:
             out.append("\n".join(f"- {item}" for item in block.items))
         elif isinstance(block, TableBlock):
             t = block.table
-            lines = [f"**{t.title}**", ""]
+            lines = [f"**{t.title}**", ""] if t.title else []
             lines.append("| " + " | ".join(_md_cell(h) for h in t.header) + " |")
             lines.append("|" + "|".join("---" for _ in t.header) + "|")
             lines += ["| " + " | ".join(_md_cell(c) for c in row) + " |" for row in t.cells()]
@@ -143,8 +143,9 @@ def render_html(blocks: list[Block], folder: str | Path, *, title: str) -> str:
                 "<tr>" + "".join(f"<td>{_inline(c)}</td>" for c in row) + "</tr>"
                 for row in t.cells()
             )
+            caption = f"<caption>{_inline(t.title)}</caption>" if t.title else ""
             table = (
-                f"<table><caption>{_inline(t.title)}</caption><thead><tr>{head}</tr></thead>"
+                f"<table>{caption}<thead><tr>{head}</tr></thead>"
                 f"<tbody>{rows}</tbody></table>"
             )
             if block.note:

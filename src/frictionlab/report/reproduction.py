@@ -23,21 +23,17 @@ from frictionlab.plotting.report import (
     plot_friedland_park,
     save_both,
 )
-from frictionlab.report.beyond import (
+from frictionlab.report.beyond import evaluate_beyond_claims
+from frictionlab.report.claims import evaluate_claims
+from frictionlab.report.context import (
     CHATTER_DWELL_MAX,
     DRIFT_CASES,
-    drift_measures,
-    evaluate_beyond_claims,
-)
-from frictionlab.report.claims import (
     STEADY_SKIP,
-    Claim,
-    TraceMeasures,
-    evaluate_claims,
-    measure_traces,
+    ClaimContext,
 )
 from frictionlab.report.document import ReportTables, build_document, step_check_table
-from frictionlab.report.drift import HoldDrift, predicted_estimate
+from frictionlab.report.drift import HoldDrift, predicted_estimate, windowed_coulomb_level
+from frictionlab.report.framework import Claim
 from frictionlab.report.render import render_html, render_markdown
 from frictionlab.report.runs import CASES, Reproduction, ReproductionSettings, run_reproduction
 from frictionlab.report.tables import (
@@ -112,14 +108,20 @@ def _drift_json(drifts: dict[str, HoldDrift]) -> dict:
             "dwell_decay_rate_per_s": d.dwell_rate,
             "dwell_count": int(d.dwells.size),
             "dwell_median_s": float(np.median(d.dwells)) if d.dwells.size else None,
+            "a_c_hat_mean": d.a_mean,
+            "coulomb_level_least_squares": d.coulomb_level,
+            "bristle_near_fraction": d.bristle_fraction,
+            "bristle_near_fraction_median": d.bristle_fraction_median,
+            "friction_sign_fraction": d.friction_sign_fraction,
+            "travel_per_half_cycle_rad": d.travel_per_half_cycle,
+            "bristle_length_rad": d.bristle_length,
         }
         for case, d in drifts.items()
     }
 
 
-def _metrics_json(
-    rep: Reproduction, measures: TraceMeasures, claims: list[Claim], drifts: dict[str, HoldDrift]
-) -> dict:
+def _metrics_json(ctx: ClaimContext, claims: list[Claim]) -> dict:
+    rep, measures = ctx.rep, ctx.measures
     cases: dict = {}
     for case in CASES:
         none_itae = rep.results[(case, "none")].metrics.itae
@@ -153,6 +155,7 @@ def _metrics_json(
                 "coulomb_target": "rad/s^2",
                 "a_c_hat_settling_time": "s",
                 "hold_error_peak_to_peak": "rad",
+                "coulomb_level_least_squares": "rad/s^2",
             },
             "cases": cases,
             "half_step": refined,
@@ -164,7 +167,7 @@ def _metrics_json(
                 }
                 for k, r in rep.extra.items()
             },  # fmt: skip
-            "drift": _drift_json(drifts),
+            "drift": _drift_json(ctx.drifts),
             "claims": [asdict(c) for c in claims],
         }
     )
@@ -186,9 +189,8 @@ def write_outputs(
         time; default: the simulations' time only.
     """
     folder = Path(folder)
-    measures = measure_traces(rep)
-    drifts = drift_measures(rep)
-    claims = evaluate_claims(rep, measures) + evaluate_beyond_claims(rep, drifts)
+    ctx = ClaimContext.of(rep)
+    claims = evaluate_claims(ctx) + evaluate_beyond_claims(ctx)
     for case in CASES:
         results = [rep.results[(case, mode)] for mode in _FIG_MODES]
         modes = list(_FIG_MODES)
@@ -197,7 +199,7 @@ def write_outputs(
                 results.append(rep.extra[key])
                 modes.append(mode)
         save_both(plot_case(results, modes, title=_TITLES[case]), folder / _FIGURES[case])
-    save_both(_drift_figure(rep, drifts), folder / "fig_drift")
+    save_both(_drift_figure(ctx), folder / "fig_drift")
     save_both(plot_designs(rep.designs), folder / "fig3")
     pairs = [(rep.results[(c, "adaptive")], rep.results[(c, "friedland-park")]) for c in CASES]
     save_both(plot_friedland_park(CASES, pairs), folder / "fig_friedland_park")
@@ -206,12 +208,12 @@ def write_outputs(
         metrics=metrics_table(rep),
         design=design_table(rep),
         friedland_park=friedland_park_table(rep),
-        step_check=step_check_table(rep, measures),
+        step_check=step_check_table(ctx),
     )
     write_csv(tables.design, folder / "design_table.csv")
     write_csv(tables.metrics, folder / "metrics.csv")
     write_csv(tables.pid, folder / "pid_table.csv")
-    payload = _metrics_json(rep, measures, claims, drifts)
+    payload = _metrics_json(ctx, claims)
     write_text_atomic(
         folder / "metrics.json", json.dumps(payload, indent=2, allow_nan=False) + "\n"
     )
@@ -237,8 +239,9 @@ def _dwell_histogram(run, drift: HoldDrift) -> tuple[np.ndarray, np.ndarray]:
     return edges, np.histogram(d, bins=edges)[0].astype(float)
 
 
-def _drift_figure(rep: Reproduction, drifts: dict[str, HoldDrift]):
+def _drift_figure(ctx: ClaimContext):
     """The drift figure of the LuGre adaptive runs (:func:`plot_drift`)."""
+    rep, drifts = ctx.rep, ctx.drifts
     runs = [rep.results[(c, "adaptive")] for c in DRIFT_CASES]
     any_drift = drifts[DRIFT_CASES[0]]
     on_grid = all(getattr(r, "dwell", None) is not None for r in runs)
@@ -249,6 +252,9 @@ def _drift_figure(rep: Reproduction, drifts: dict[str, HoldDrift]):
         [(r.t, r["a_c_hat"], predicted_estimate(r, skip=STEADY_SKIP)) for r in runs],
         K=any_drift.K,
         L=any_drift.L,
+        levels=[windowed_coulomb_level(r, skip=STEADY_SKIP) for r in runs]
+        if all("friction" in r.series for r in runs)
+        else None,
         source=(
             f"step grid, whole run, under {CHATTER_DWELL_MAX * 1e3:g} ms"
             if on_grid

@@ -13,7 +13,8 @@
   LuGre plant with the adaptive observer (where the estimate's drift ends); the Coulomb
   plant with an exact stick phase (``coulomb-stick``) without compensation at ``dt``
   and ``dt / 2``; the chatter-free compensation (:data:`CHATTER_FREE_KINDS`) on the
-  LuGre plant at ωn = 62.8 rad/s. The last two only where their block is registered.
+  LuGre plant at ωn = 62.8 rad/s, at ``dt`` and ``dt / 2``. The last two only where
+  their block is registered.
 """
 
 from __future__ import annotations
@@ -96,7 +97,15 @@ STICK_MODEL = "coulomb-stick"
 CHATTER_FREE_KINDS: dict[str, dict[str, float]] = {"adaptive-smooth": {"epsilon": 0.01}}
 
 #: Keys of ``Reproduction.extra`` (those whose block is not registered are left out).
-EXTRA_RUNS = ("long-hold", "gain-2K", "gain-half-L", "stick", "stick-half-dt", "chatter-free")
+EXTRA_RUNS = (
+    "long-hold",
+    "gain-2K",
+    "gain-half-L",
+    "stick",
+    "stick-half-dt",
+    "chatter-free",
+    "chatter-free-half-dt",
+)
 
 #: Step of ``--quick``, s. The LuGre plant at ωn = 220 rad/s diverges with RK4 at
 #: 1e-5 s (the bristle state's rate σ0|w|/h(w) reaches ~3e5 1/s at the reversals).
@@ -195,9 +204,10 @@ def extra_scenarios(settings: ReproductionSettings) -> dict[str, Scenario]:
     * ``stick``, ``stick-half-dt``: the Coulomb plant of figure 2 with an exact stick
       phase (``Fc = Fs = 0.285`` N·m, the paper's Coulomb level as breakaway, no viscous
       term), no compensation, at ``dt`` and ``dt / 2``;
-    * ``chatter-free``: the LuGre plant at ωn = 62.8 rad/s with the chatter-free
-      compensation, gains K = 72, L = 1296 and the parameters of
-      :data:`CHATTER_FREE_KINDS`.
+    * ``chatter-free``, ``chatter-free-half-dt``: the LuGre plant at ωn = 62.8 rad/s with
+      the chatter-free compensation, gains K = 72, L = 1296 and the parameters of
+      :data:`CHATTER_FREE_KINDS`, at ``dt`` and ``dt / 2`` (its hold peak-to-peak
+      depends on when a slip falls, which depends on the step).
 
     References
     ----------
@@ -225,9 +235,11 @@ def extra_scenarios(settings: ReproductionSettings) -> dict[str, Scenario]:
         comp = COMPENSATORS.get(kind)(
             K=PAPER_ADAPTIVE.K, L=PAPER_ADAPTIVE.L, **CHATTER_FREE_KINDS[kind]
         )
-        runs["chatter-free"] = base.model_copy(
-            update={"compensator": comp, "name": f"lugre-62.8-{kind}"}
-        ).with_settings(dt=settings.dt, t_end=settings.t_end, output_rate=settings.output_rate)
+        for key, dt in (("chatter-free", settings.dt), ("chatter-free-half-dt", settings.dt / 2)):
+            suffix = "" if key == "chatter-free" else "-half-dt"
+            runs[key] = base.model_copy(
+                update={"compensator": comp, "name": f"lugre-62.8-{kind}{suffix}"}
+            ).with_settings(dt=dt, t_end=settings.t_end, output_rate=settings.output_rate)
     return runs
 
 
