@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from frictionlab.errors import ParameterError
-from frictionlab.report import beyond
+from frictionlab.report import beyond, drift_claim
 from frictionlab.report.context import DRIFT_CASES, ClaimContext
 from frictionlab.report.drift import HoldDrift
 from frictionlab.report.framework import NOT_SUPPORTED, PARTLY, SUPPORTED
@@ -296,9 +296,9 @@ def test_drift_says_where_the_decay_curve_reaches_the_drift_rate():
     # (rate(4.6 ms) = 36 − (0.1656 − 0.1656³/6 + 3·0.1656⁵/40)/4.6e-3 = 0.1625 by hand).
     d = drift(rate=0.16)
     d = HoldDrift(**{**d.__dict__, "dwells": np.full(10, 1e-3)})
-    text = beyond._crossing_text(d, 0.16)
+    text = drift_claim._crossing_text(d, 0.16)
     assert "τ = 4.6 ms" in text and "longer than 100 % of" in text
-    assert beyond._crossing_text(d, 40.0) == ""  # above K/2 = 36: the curve never gets there
+    assert drift_claim._crossing_text(d, 40.0) == ""  # above K/2 = 36: the curve never gets there
 
 
 def test_extra_runs_are_the_long_hold_and_the_registered_blocks():
@@ -338,3 +338,91 @@ def test_hold_peak_to_peak_per_hold_and_a_jump_at_the_end_is_no_hold():
     assert hold_peak_to_peak(run, "u", skip=2.5) == pytest.approx([0.56] * 4)
     with pytest.raises(ParameterError, match="no hold"):
         hold_peak_to_peak(run, "u", skip=6.0)
+
+
+# --- issue 20: what the drift claim says, and the chatter-free claim's fragility -------
+
+
+def sliding_drift(bristle=0.55, signed=0.86, level=496.0, mean=504.0):
+    """A HoldDrift with the half-cycle measures of the paper's 62.8 rad/s holds (the
+    quick reproduction's numbers: 55 % near z_ss, friction of the sign of w 86 % of the
+    time, 47 µrad per half cycle against 8.2 µrad, Coulomb level 496 against mean â_c 504)."""
+    d = drift()
+    n = len(d.windows)
+    return HoldDrift(
+        **{
+            **d.__dict__,
+            "a_mean": [mean] * n,
+            "coulomb_level": [level] * n,
+            "bristle_fraction": [bristle] * n,
+            "bristle_fraction_median": [0.5] * n,
+            "friction_sign_fraction": [signed] * n,
+            "travel_per_half_cycle": [47e-6] * n,
+            "bristle_length": [8.2e-6] * n,
+        }
+    )
+
+
+def test_drift_evidence_has_the_bristle_fraction_and_the_coulomb_level_not_a_plant_at_rest():
+    drifts = {c: sliding_drift() for c in DRIFT_CASES}
+    claim = decide("lugre-estimate-drift", drift_rep(), drifts)
+    assert claim.verdict == SUPPORTED
+    quantities = " | ".join(r.quantity for r in claim.rows)
+    assert "z·sgn(w) ≥ 0.9 z_ss(w)" in quantities
+    assert "least-squares Coulomb level ⟨F sgn w⟩/J" in quantities
+    values = " | ".join(r.value for r in claim.rows)
+    assert "55 %" in values and "86 %" in values  # the fractions, as percent
+    assert "496 against 504 rad/s²" in values  # the level beside the mean â_c
+    assert "47 / 8.2 µrad = 5.7" in values  # 47/8.2 = 5.73 bristle lengths
+    assert claim.numbers["bristle_fraction_lugre-62.8"] == pytest.approx(0.55)
+    assert claim.numbers["coulomb_level_lugre-220"] == [496.0] * 4
+    text = claim.evidence + " " + claim.conclusion
+    for wrong in ("at rest", "no friction that switches", "consistent with a plant at rest"):
+        assert wrong not in text
+    assert "the plant slides" in claim.conclusion and "bias of (12)" in claim.conclusion
+    assert "5.7 bristle lengths each half cycle" in claim.conclusion
+
+
+def test_drift_conclusion_says_what_failed_when_the_computations_disagree():
+    drifts = {c: sliding_drift() for c in DRIFT_CASES}
+    claim = decide("lugre-estimate-drift", drift_rep(ratio_k=2.0, ratio_l=1.0), drifts)
+    assert claim.verdict == PARTLY  # the scaling fails (×2 and ×1), the rest holds
+    assert claim.conclusion.startswith("The computations do not explain the drift")
+    assert "scale with L alone" in claim.conclusion
+
+
+def with_slip(run, size, after=1.2):
+    """``run`` with ``u`` moved by ``size`` N·m for 0.1 s at ``after`` s into each hold (a
+    slip after the move: inside the windows from 1 s, outside those from 2.5 s)."""
+    t = run.t
+    u = run["u"] + np.where(((t % 5.0) >= after) & ((t % 5.0) < after + 0.1), size, 0.0)
+    return Run({"t": t, "r": run["r"], "u": u}, kind=run.scenario.compensator.kind,
+               itae=run.metrics.itae)  # fmt: skip
+
+
+def test_chatter_free_verdict_says_its_evidence_is_fragile():
+    paper = square_run(0.28, 1.0, "adaptive")  # 0.56 N·m peak-to-peak
+    free = with_slip(square_run(0.02, 0.13, "adaptive-smooth"), 0.5)  # 0.04; 0.54 from 1 s
+    r = rep(**{"chatter-free": free})
+    r.results[("lugre-62.8", "adaptive")] = paper
+    claim = decide("chatter-free", r)
+    assert claim.verdict == SUPPORTED  # ×14 from 2.5 s, ITAE −87 %: the criterion holds
+    # From 1 s: 0.56/0.54 = ×1.04 < 10, so the verdict carries the fragility.
+    assert claim.caveat.startswith("fragile: ×1 from 1 s after each jump")
+    assert "the evidence is fragile" in claim.conclusion
+    assert claim.numbers["peak_ratio_from_steady_skip"] == pytest.approx([0.56 / 0.54] * 4)
+    # A run at dt/2 whose u is 0.0736 N·m peak-to-peak from 2.5 s: ×7.6 (as measured at
+    # dt = 5e-7 s, docs/chatter-free-compensation.md) is fragile too, and said so.
+    half = square_run(0.0368, 0.13, "adaptive-smooth")
+    r = rep(**{"chatter-free": square_run(0.02, 0.13, "adaptive-smooth"),
+               "chatter-free-half-dt": half})  # fmt: skip
+    r.results[("lugre-62.8", "adaptive")] = paper
+    claim = decide("chatter-free", r)
+    assert claim.numbers["peak_ratio_half_dt"] == pytest.approx([0.56 / 0.0736] * 4)
+    assert claim.caveat == "fragile: ×7.6 at dt/2"
+    # Robust from 1 s and at dt/2 alike: no caveat, and the conclusion says it holds.
+    r.extra["chatter-free-half-dt"] = square_run(0.02, 0.13, "adaptive-smooth")
+    claim = decide("chatter-free", r)
+    assert claim.caveat == "" and "it holds from 1 s after each jump and at dt/2" in (
+        claim.conclusion
+    )

@@ -23,6 +23,7 @@ from frictionlab.report.drift import (
     predicted_estimate,
     total_variation,
 )
+from frictionlab.report.sliding import windowed_coulomb_level
 
 K, L = 72.0, 1296.0  # the paper's observer gains
 
@@ -183,3 +184,68 @@ def test_a_histogram_gives_the_rate_of_its_bin_centres_and_cuts_long_dwells():
         histogram_decay_rate([1e-3, 2e-3], [1, 2], K, L)  # one count too many
     with pytest.raises(ParameterError):
         histogram_decay_rate([1e-3, 2e-3], [1], K, L, max_dwell=1e-4)  # nothing left
+
+
+def sliding(c=500.0, J=3.8623e-4, z_ss=8e-6):
+    """The synthetic hold of :func:`synthetic` with a bristle state and a friction.
+
+    ``z = 0.95 z_ss sgn(w)`` where ``|cos(2π F t)| ≥ 1/2`` and ``−0.5 z_ss sgn(w)``
+    elsewhere: near its sliding deflection for 2/3 of each half cycle (``|cos φ| ≥ 1/2``
+    for ``|φ| ≤ π/3`` of each half period π). The friction is ``J c sgn(w)`` plus
+    0.01 N·m ``sin(2π F t)``, which is orthogonal to ``sgn(w) = sgn(cos)`` over whole
+    periods: its least-squares Coulomb level is ``c``.
+    """
+    t, r, theta, w, a = synthetic()
+    phase = np.cos(2 * np.pi * F * t)
+    z = np.where(np.abs(phase) >= 0.5, 0.95, -0.5) * z_ss * np.sign(w)
+    friction = J * c * np.sign(w) + 0.01 * np.sin(2 * np.pi * F * t)
+    return (t, r, theta, w, a), {"friction": friction, "inertia": J, "z": z,
+                                 "z_ss": np.full_like(t, z_ss)}  # fmt: skip
+
+
+def test_half_cycle_bristle_fraction_and_least_squares_coulomb_level():
+    arrays, plant = sliding()
+    d = drift_of_trace(*arrays, K=K, L=L, skip=0.3, **plant)
+    # 2/3 of each half cycle near z_ss (docstring of sliding); 50 samples per half cycle
+    # put the edges of the |cos| ≥ 1/2 stretch within a sample: ±1/50.
+    assert d.bristle_fraction == pytest.approx([2 / 3, 2 / 3], abs=0.02)
+    assert d.bristle_fraction_median == pytest.approx([2 / 3, 2 / 3], abs=0.02)
+    # J·500 = 0.193 N·m > 0.01 N·m: the friction always has the sign of w.
+    assert d.friction_sign_fraction == [1.0, 1.0]
+    # ⟨F sgn w⟩/⟨sgn²⟩/J = 500 rad/s²: the sine term averages out over whole periods
+    # (the windows hold 470 whole periods and a fraction: 1e-3 relative at most).
+    assert d.coulomb_level == pytest.approx([500.0, 500.0], rel=2e-3)
+    # θ = A sin: 2A = 0.2 mrad per half cycle, against the 8 µrad bristle length.
+    assert d.travel_per_half_cycle == pytest.approx([2e-4, 2e-4], rel=1e-3)
+    assert d.bristle_length == pytest.approx([8e-6, 8e-6])
+    # Mean â over the window (722.348 + 478.7)/2 (â falls linearly, test above).
+    assert d.a_mean[0] == pytest.approx(600.524, rel=1e-4)
+
+
+def test_the_half_cycle_measures_need_their_partners():
+    arrays, plant = sliding()
+    with pytest.raises(ParameterError, match="inertia"):
+        drift_of_trace(*arrays, K=K, L=L, skip=0.3, friction=plant["friction"])
+    with pytest.raises(ParameterError, match="z and z_ss"):
+        drift_of_trace(*arrays, K=K, L=L, skip=0.3, z=plant["z"])
+    with pytest.raises(ParameterError, match="same length"):
+        drift_of_trace(*arrays, K=K, L=L, skip=0.3, z=plant["z"][:-1], z_ss=plant["z_ss"])
+    # Without them the measures are left empty, not invented.
+    d = drift_of_trace(*arrays, K=K, L=L, skip=0.3)
+    assert d.coulomb_level == [] and d.bristle_fraction == []
+
+
+def test_windowed_coulomb_level_follows_the_friction_and_breaks_between_holds():
+    arrays, plant = sliding()
+    t, r, theta, w, a = arrays
+    run = FakeResult(t, {"r": r, "w": w, "friction": plant["friction"]}, Gains())
+    run.series = run._series
+    run.scenario.plant = type("P", (), {"J": plant["inertia"]})()
+    mids, levels = windowed_coulomb_level(run, skip=0.3, width=0.5)
+    # [0.3, 5) in 0.5 s stretches from 0.3, 0.8, …, 4.3 (nine; the 0.2 s left from 4.8 on,
+    # shorter than half a stretch, is left out), then a NaN at the hold's end; twice.
+    assert mids.size == 2 * (9 + 1) and np.isnan(levels[9]) and np.isnan(levels[-1])
+    finite = levels[np.isfinite(levels)]
+    assert finite == pytest.approx(500.0, rel=2e-2)  # 50 whole periods per stretch
+    with pytest.raises(ParameterError, match="width"):
+        windowed_coulomb_level(run, skip=0.3, width=0.0)

@@ -63,3 +63,31 @@ def test_pid_table_compares_derived_and_printed_gains():
     assert rows[(220.0, "Kp")][3] == 40.16
     # Printed Kd = 0.04 against the derived 0.04245 at 62.8 rad/s: 5.8 % below.
     assert rows[(62.8, "Kd")][4] == pytest.approx(-5.8, abs=0.1)
+
+
+def test_a_claim_renders_as_its_table_and_one_sentence(tmp_path):
+    from frictionlab.report.document import _claim_blocks, _verdict, claim_table
+    from frictionlab.report.framework import SUPPORTED, Claim, Row
+
+    claim = Claim(
+        key="k",
+        figure="Figure 4",
+        paper="A statement.",
+        criterion="x ≥ 10.",
+        verdict=SUPPORTED,
+        rows=[Row("x, a ratio", "×43", "≥ 10", True), Row("y", "3 N·m")],
+        conclusion="It holds, but it is fragile.",
+        caveat="fragile: ×7.6 at dt/2",
+    )
+    table = claim_table(claim)
+    assert table.header == ["quantity", "value", "criterion", "met"]
+    assert table.rows == [["x, a ratio", "×43", "≥ 10", "✔"], ["y", "3 N·m", "—", "—"]]
+    # The verdict itself says what is fragile.
+    assert _verdict(claim) == "✔ supported (fragile: ×7.6 at dt/2)"
+    md = render_markdown(_claim_blocks([claim], "Figure 4"))
+    assert "| quantity | value | criterion | met |\n|---|---|---|---|\n| x, a ratio | ×43 |" in md
+    assert "**Verdict: ✔ supported (fragile: ×7.6 at dt/2).** It holds, but it is fragile." in md
+    assert "****" not in md  # a table without a title has no empty bold title
+    page = render_html(_claim_blocks([claim], "Figure 4"), tmp_path, title="t")
+    assert "<table><thead>" in page and "<caption>" not in page
+    assert claim.evidence == "x, a ratio: ×43; y: 3 N·m. It holds, but it is fragile."

@@ -102,6 +102,21 @@ def test_drift_of_the_estimate_is_explained_by_the_computations(quick):
     assert 0.1 < n["drift_rate_lugre-62.8"] < 0.3  # "roughly 0.16 /s" (issue 8)
     assert n["dwell_decay_rate_lugre-62.8"] < 0.5 * n["drift_rate_lugre-62.8"]
     assert len(data["drift"]["lugre-62.8"]["a_c_hat_end"]) == 4  # four holds in 20 s
+    # Issue 20: the plant slides in the holds. The quick run: 55 % of each half cycle at
+    # 62.8 (11 % at 220) with z·sgn(w) ≥ 0.9 z_ss, friction of the sign of w 86 % (76 %)
+    # of the time, 5.7 (2.8) bristle lengths per half cycle, and the least-squares Coulomb
+    # level 0.985 (0.94) × the mean â_c of the hold.
+    assert n["bristle_fraction_lugre-62.8"] > 0.4
+    for case in ("lugre-62.8", "lugre-220"):
+        assert n[f"friction_sign_fraction_{case}"] > 0.7, case
+        hold = data["drift"][case]
+        pairs = zip(hold["travel_per_half_cycle_rad"], hold["bristle_length_rad"], strict=True)
+        lengths = [a / b for a, b in pairs]
+        assert min(lengths) > 2, case
+        levels = zip(hold["coulomb_level_least_squares"], hold["a_c_hat_mean"], strict=True)
+        assert all(0.9 < c / a < 1.0 for c, a in levels), case
+    for wrong in ("at rest on its bristles", "consistent with a plant at rest"):
+        assert wrong not in drift.evidence
 
 
 def test_adaptive_observer_tracks_best_by_a_wide_margin(quick):
@@ -198,6 +213,14 @@ def test_report_renders_self_contained_with_figures_and_tables(quick):
     for word in ("Figure 2", "Figure 3", "Figure 4", "Figure 5", "Friedland–Park", "226.19"):
         assert word in md
     assert "not supported" in md
+    # Each claim is a table (quantity, value, criterion, met) and a verdict sentence.
+    assert md.count("| quantity | value | criterion | met |") == len(summary.claims)
+    assert md.count("**Verdict: ") == len(summary.claims)
+    if chatter_free_kind() is not None:
+        # The quick run's chatter-free ratio from 1 s after the jump is ×0.77–×4e4:
+        # fragile, and the verdict says so (in the summary table too).
+        assert claim(summary, "chatter-free").caveat.startswith("fragile: ")
+        assert "✔ supported (fragile: " in md
     # The printed gains (78)-(81) against (72), computed (docs/paper-notes.md): Kp at 62.8
     # is 0.15 % off, the "220" gains are (72) at 70π to 0.003 %.
     assert "printed Kp = 3.28 is +0.15 % off (72)" in md

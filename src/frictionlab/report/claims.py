@@ -382,7 +382,8 @@ def _lugre_chattering(ctx: ClaimContext, t: Mapping[str, float]) -> Decision:
         rows,
         SUPPORTED if ok else NOT_SUPPORTED,
         (
-            "The fixed compensation " + ("chatters" if ok else "does not chatter by the criterion")
+            "The fixed compensation "
+            + ("chatters" if ok else "does not chatter by the criterion")
             + f"; the adaptive observer's relay J â_c sgn(w) also makes the velocity reverse, "
             f"at {ad.reversal_rate:.0f}/s, a high-frequency oscillation of "
             f"{mrad(ad.max_peak_to_peak)} peak-to-peak in the error that the paper does not "
@@ -428,8 +429,11 @@ def _hunting(ctx: ClaimContext, t: Mapping[str, float]) -> Decision:
         rows,
         SUPPORTED if ok else NOT_SUPPORTED,
         "Without compensation the plant "
-        + ("hunts: it slips repeatedly in every hold with a large error" if ok
-           else "does not hunt by the criterion")  # fmt: skip
+        + (
+            "hunts: it slips repeatedly in every hold with a large error"
+            if ok
+            else "does not hunt by the criterion"
+        )  # fmt: skip
         + f", which the adaptive observer reduces to {mrad(ad.max_peak_to_peak)}.",
         {"slips_per_hold": [float(x) for x in s.slips], "peak_to_peak_rad": s.error_peak_to_peak},
     )

@@ -6,12 +6,12 @@ about 0.17 1/s. The computations here explain it:
 1. **The plant slides, in a limit cycle faster than the observer.** The relay
    ``J â_c sgn(w)`` of (3) drives a velocity oscillation of about 1400 reversals per
    second (0.3–2 ms dwell times of ``sgn(w)``) against the bristle stiffness. Each half
-   cycle the axis travels several bristle lengths ``h(w)/σ0`` (:attr:`HoldDrift.
-   travel_per_half_cycle` against :attr:`HoldDrift.bristle_length`), so the bristle
-   state ``z`` swings between about ``±z_ss(w) = ±h(w)/σ0``: for most of each half cycle
-   it is near its sliding deflection in the direction of motion
-   (:data:`BRISTLE_NEAR`, :attr:`HoldDrift.bristle_fraction`) and the friction switches
-   with ``sgn(w)``. Its least-squares Coulomb level ``⟨F sgn w⟩/⟨sgn² w⟩`` over the hold
+   cycle the axis travels several bristle lengths ``h(w)/σ0`` (about 5.7 at
+   ωn = 62.8 rad/s, 2.8 at 220), so the bristle state ``z`` swings towards
+   ``±z_ss(w) = ±h(w)/σ0`` and the friction has the sign of ``w`` for most of each half
+   cycle (:mod:`frictionlab.report.sliding`; the fields ``bristle_fraction``,
+   ``friction_sign_fraction`` and ``travel_per_half_cycle`` of :class:`HoldDrift`). Its
+   least-squares Coulomb level ``⟨F sgn w⟩/⟨sgn² w⟩`` over the hold
    (:attr:`HoldDrift.coulomb_level`, divided by ``J`` to compare with ``â_c``) follows
    ``â_c`` down: the friction meets the relay it is driven by.
 2. **How (12) is biased.** With ``u = u_p + J â_c sgn(w)`` the relay terms cancel in the
@@ -48,11 +48,15 @@ from numpy.typing import ArrayLike, NDArray
 from frictionlab.analysis.decay.periodic import periodic_decay_rate
 from frictionlab.analysis.dwell import switching_instants
 from frictionlab.errors import ParameterError
+from frictionlab.report.sliding import (
+    coulomb_level,
+    half_cycle_measures,
+    plant_series,
+)
 from frictionlab.report.traces import hold_windows
 from frictionlab.sim.result import SimulationResult
 
 __all__ = [
-    "BRISTLE_NEAR",
     "HoldDrift",
     "drift_of_trace",
     "dwell_decay_rate",
@@ -60,17 +64,7 @@ __all__ = [
     "hold_drift",
     "predicted_estimate",
     "total_variation",
-    "windowed_coulomb_level",
 ]
-
-
-#: The bristle state counts as *near its sliding deflection* where
-#: ``z·sgn(w) >= BRISTLE_NEAR · h(w)/σ0``. From a reversal, with ``h`` constant, (74) gives
-#: ``z = z_ss (1 − 2 exp(−s σ0/h))`` after a travel ``s``: 0.9 is reached after
-#: ``ln 20 ≈ 3`` bristle lengths, and above it the bristle force ``σ0 z`` is within 10 %
-#: of the sliding level ``h(w)``, the friction the static map (77) up to ``σ1 z'`` and
-#: ``Fv w``: the plant slides and its friction switches with ``sgn(w)``.
-BRISTLE_NEAR = 0.9
 
 
 def dwell_decay_rate(
@@ -324,8 +318,7 @@ def drift_of_trace(
     }
     if len({x.shape for x in [*arrays, *optional.values()]}) != 1:
         raise ParameterError(
-            "t, r, theta, w, a_c_hat (and friction, z, z_ss where given) must have the same "
-            "length"
+            "t, r, theta, w, a_c_hat (and friction, z, z_ss where given) must have the same length"
         )
     if "friction" in optional and not (inertia is not None and inertia > 0):
         raise ParameterError(f"inertia must be a number > 0 kg·m² with friction, got {inertia!r}")
@@ -371,10 +364,10 @@ def drift_of_trace(
         fields["a_mean"].append(mean_a)
         sign = np.sign(wi)
         if "friction" in optional:
-            level = _coulomb_level(optional["friction"][inside], sign)
+            level = coulomb_level(optional["friction"][inside], sign)
             fields["coulomb_level"].append(level / inertia)
         if "z" in optional:
-            for k, v in _half_cycles(
+            for k, v in half_cycle_measures(
                 theta[inside], sign, optional["z"][inside], optional["z_ss"][inside],
                 optional.get("friction", optional["z"])[inside],
             ).items():  # fmt: skip
@@ -389,35 +382,6 @@ def drift_of_trace(
     return HoldDrift(
         windows=windows, dwells=np.concatenate(all_dwells), K=float(K), L=float(L), **fields
     )
-
-
-def _coulomb_level(friction: NDArray[np.float64], sign: NDArray[np.float64]) -> float:
-    """The least-squares ``c`` of ``friction ≈ c·sign``: ``Σ F sgn / Σ sgn²``, N·m (NaN at rest)."""
-    n = float(np.sum(sign * sign))
-    return float(np.sum(friction * sign)) / n if n > 0 else math.nan
-
-
-def _half_cycles(theta, sign, z, z_ss, friction) -> dict[str, float]:
-    """The half-cycle measures of one hold (see :class:`HoldDrift`); NaN with fewer than
-    two sign changes. ``friction`` may be ``z`` itself where the trace has no friction
-    (its sign is then the bristle force's)."""
-    changes = np.flatnonzero(sign[1:] != sign[:-1]) + 1  # first sample of each new sign
-    keys = ("bristle_fraction", "bristle_fraction_median", "friction_sign_fraction",
-            "travel_per_half_cycle", "bristle_length")  # fmt: skip
-    if changes.size < 2:
-        return dict.fromkeys(keys, math.nan)
-    first, last = int(changes[0]), int(changes[-1])
-    s = slice(first, last)
-    near = z[s] * sign[s] >= BRISTLE_NEAR * z_ss[s]
-    per_cycle = [float(np.mean(near[a - first : b - first])) for a, b in
-                 zip(changes[:-1], changes[1:], strict=True)]  # fmt: skip
-    return {
-        "bristle_fraction": float(np.mean(near)),
-        "bristle_fraction_median": float(np.median(per_cycle)),
-        "friction_sign_fraction": float(np.mean(friction[s] * sign[s] > 0)),
-        "travel_per_half_cycle": total_variation(theta[first:last + 1]) / (changes.size - 1),
-        "bristle_length": float(np.mean(z_ss[s])),
-    }
 
 
 def hold_drift(result: SimulationResult, *, skip: float) -> HoldDrift:
@@ -455,69 +419,8 @@ def hold_drift(result: SimulationResult, *, skip: float) -> HoldDrift:
         K=float(K),
         L=float(L),
         skip=skip,
-        **_plant_series(result),
+        **plant_series(result),
     )
-
-
-def _plant_series(result: SimulationResult) -> dict:
-    """The friction (with ``J``) and the bristle state (with ``h(w)/σ0``) of ``result``,
-    where its trace and its friction model have them."""
-    series = getattr(result, "series", {})
-    out: dict = {}
-    plant = getattr(result.scenario, "plant", None)
-    if "friction" in series and plant is not None:
-        out.update(friction=series["friction"], inertia=float(plant.J))
-    model = getattr(result.scenario, "friction", None)
-    if "z" in series and hasattr(model, "stribeck_curve") and hasattr(model, "sigma0"):
-        w = np.asarray(series["w"], dtype=float)
-        out.update(z=series["z"], z_ss=model.stribeck_curve(w) / model.sigma0)
-    return out
-
-
-def windowed_coulomb_level(
-    result: SimulationResult, *, skip: float, width: float = 0.25
-) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """The least-squares Coulomb level ``Σ F sgn w / Σ sgn² w / J`` over stretches of
-    ``width`` seconds of each hold, to draw beside ``â_c``.
-
-    Parameters
-    ----------
-    result : SimulationResult
-        A run whose trace has the friction (series ``friction``) and a
-        piecewise-constant reference.
-    skip : float
-        Time after each jump left out, s.
-    width : float
-        Length of each stretch, s, ``> 0``.
-
-    Returns
-    -------
-    t, level : ndarray
-        The stretches' mid times (s) and levels (rad/s²), a NaN between holds so that a
-        line drawn through them breaks there.
-
-    Raises
-    ------
-    ParameterError
-        ``width`` not > 0, or no friction in the trace.
-    """
-    if not (math.isfinite(width) and width > 0):
-        raise ParameterError(f"width must be a finite number > 0 s, got {width!r}")
-    plant = _plant_series(result)
-    if "friction" not in plant:
-        raise ParameterError(f"{result.scenario.name!r} has no friction in its trace")
-    t = np.asarray(result.t, dtype=float)
-    w = np.asarray(result["w"], dtype=float)
-    friction = np.asarray(plant["friction"], dtype=float)
-    mids, levels = [], []
-    for start, end in hold_windows(t, result["r"], skip=skip):
-        for a in np.arange(start, end - 0.5 * width, width):
-            inside = (t >= a) & (t < min(a + width, end))
-            mids.append(a + 0.5 * width)
-            levels.append(_coulomb_level(friction[inside], np.sign(w[inside])) / plant["inertia"])
-        mids.append(end)
-        levels.append(math.nan)
-    return np.asarray(mids), np.asarray(levels)
 
 
 def predicted_estimate(result: SimulationResult, *, skip: float) -> NDArray[np.float64]:

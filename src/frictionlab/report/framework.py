@@ -209,9 +209,7 @@ def evaluate_specs(
     given = dict(thresholds or {})
     unknown = set(given) - {s.key for s in specs}
     if unknown:
-        raise ParameterError(
-            f"no claim {sorted(unknown)}; the claims are {[s.key for s in specs]}"
-        )
+        raise ParameterError(f"no claim {sorted(unknown)}; the claims are {[s.key for s in specs]}")
     claims = [s.evaluate(ctx, given.get(s.key)) for s in specs]
     return [c for c in claims if c is not None]
 

@@ -144,10 +144,7 @@ def render_html(blocks: list[Block], folder: str | Path, *, title: str) -> str:
                 for row in t.cells()
             )
             caption = f"<caption>{_inline(t.title)}</caption>" if t.title else ""
-            table = (
-                f"<table>{caption}<thead><tr>{head}</tr></thead>"
-                f"<tbody>{rows}</tbody></table>"
-            )
+            table = f"<table>{caption}<thead><tr>{head}</tr></thead><tbody>{rows}</tbody></table>"
             if block.note:
                 table += f'<p class="note">{_inline(block.note)}</p>'
             body.append(table)

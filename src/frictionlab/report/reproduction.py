@@ -32,10 +32,11 @@ from frictionlab.report.context import (
     ClaimContext,
 )
 from frictionlab.report.document import ReportTables, build_document, step_check_table
-from frictionlab.report.drift import HoldDrift, predicted_estimate, windowed_coulomb_level
+from frictionlab.report.drift import HoldDrift, predicted_estimate
 from frictionlab.report.framework import Claim
 from frictionlab.report.render import render_html, render_markdown
 from frictionlab.report.runs import CASES, Reproduction, ReproductionSettings, run_reproduction
+from frictionlab.report.sliding import windowed_coulomb_level
 from frictionlab.report.tables import (
     design_table,
     friedland_park_table,
