@@ -282,7 +282,7 @@ def plot_drift(
     rate of the drift as a level. Right: â_c(t) as simulated and as (12) predicts it with
     ``e_w = w`` (``â_c(t_0) − L·TV(θ)`` per hold), and, where given, the least-squares
     Coulomb level of the plant's friction, ``⟨F sgn w⟩/J``, over stretches of each hold.
-    The legends stand below their panels, clear of the data.
+    One legend below both panels, clear of the data.
 
     Parameters
     ----------
@@ -305,7 +305,7 @@ def plot_drift(
     from frictionlab.analysis.decay.periodic import periodic_decay_rate
     from frictionlab.plotting._style import PALETTE
 
-    fig = new_figure(10.0, 4.2)
+    fig = new_figure(10.0, 4.8)
     ax_h, ax_a = fig.subplots(1, 2)
     # The axis spans the occupied bins, in whole decades.
     spans = [1e-4, 1e-2]
@@ -328,15 +328,13 @@ def plot_drift(
         ax_r.axhline(rate, color=colour, ls="--", lw=1.0, label=f"drift rate of â_c, {case}")
     ax_h.set_xscale("log")
     ax_h.set_xlim(lo, hi)
-    ax_h.set_xlabel(f"dwell time of sgn(w) in the holds (s), {source}")
+    ax_h.set_xlabel(f"dwell time of sgn(w) in the holds (s)\n{source}")
     ax_h.set_ylabel("count")
     ax_r.set_ylabel("rate (1/s)")
     ax_h.set_title("A: dwell times against the decay-rate curve", loc="left", fontsize=9)
     handles = ax_h.get_legend_handles_labels()
     extra = ax_r.get_legend_handles_labels()
-    below = {"loc": "upper center", "bbox_to_anchor": (0.5, -0.2), "ncol": 2, "fontsize": 7,
-             "frameon": False}  # fmt: skip
-    ax_h.legend(handles[0] + extra[0], handles[1] + extra[1], **below)
+    legend_handles, legend_labels = handles[0] + extra[0], handles[1] + extra[1]
     for i, (case, (t, measured, predicted)) in enumerate(zip(cases, traces, strict=True)):
         colour = PALETTE[i % len(PALETTE)]
         tm, am = envelope(t, measured)
@@ -347,11 +345,13 @@ def plot_drift(
                   label=f"{case}, â_c(t₀) − L·TV(θ)")  # fmt: skip
         if levels is not None:
             ax_a.plot(*levels[i], color=colour, ls="none", marker="o", ms=2.5, zorder=4,
-                      label=f"{case}, friction's Coulomb level ⟨F sgn w⟩/J")  # fmt: skip
+                      label=f"{case}, friction ⟨F sgn w⟩/J")  # fmt: skip
     ax_a.set_xlabel("time t (s)")
     ax_a.set_ylabel("â_c (rad/s²)")
     ax_a.set_title("B: â_c simulated and predicted by (12) with e_w = w", loc="left", fontsize=9)
-    ax_a.legend(**below)
+    more = ax_a.get_legend_handles_labels()
+    # One legend below both panels (the house helper), clear of the histogram and traces.
+    outside_legend(fig, legend_handles + more[0], legend_labels + more[1], ncol=3)
     for ax in (ax_h, ax_a):
         ax.grid(True, lw=0.4, alpha=0.5)
     fig.suptitle("The drift of â_c in the LuGre holds", fontsize=10)
