@@ -408,7 +408,7 @@ def test_chatter_free_verdict_says_its_evidence_is_fragile():
     claim = decide("chatter-free", r)
     assert claim.verdict == SUPPORTED  # ×14 from 2.5 s, ITAE −87 %: the criterion holds
     # From 1 s: 0.56/0.54 = ×1.04 < 10, so the verdict carries the fragility.
-    assert claim.caveat.startswith("fragile: ×1 from 1 s after each jump")
+    assert claim.caveat == "fragile: ×1 from 1 s after the jump in the worst hold"
     assert "the evidence is fragile" in claim.conclusion
     assert claim.numbers["peak_ratio_from_steady_skip"] == pytest.approx([0.56 / 0.54] * 4)
     # A run at dt/2 whose u is 0.0736 N·m peak-to-peak from 2.5 s: ×7.6 (as measured at
@@ -419,10 +419,9 @@ def test_chatter_free_verdict_says_its_evidence_is_fragile():
     r.results[("lugre-62.8", "adaptive")] = paper
     claim = decide("chatter-free", r)
     assert claim.numbers["peak_ratio_half_dt"] == pytest.approx([0.56 / 0.0736] * 4)
-    assert claim.caveat == "fragile: ×7.6 at dt/2"
+    assert claim.caveat == "fragile: ×7.6 at dt/2 in the worst hold"
     # Robust from 1 s and at dt/2 alike: no caveat, and the conclusion says it holds.
     r.extra["chatter-free-half-dt"] = square_run(0.02, 0.13, "adaptive-smooth")
     claim = decide("chatter-free", r)
-    assert claim.caveat == "" and "it holds from 1 s after each jump and at dt/2" in (
-        claim.conclusion
-    )
+    assert claim.caveat == ""
+    assert "it holds from 1 s after each jump and at dt/2 too" in claim.conclusion

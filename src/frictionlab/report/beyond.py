@@ -199,7 +199,7 @@ def _chatter_free(ctx: ClaimContext, t: Mapping[str, float]) -> Decision:
     ]  # fmt: skip
     fragile = []
     if min(early) < t["peak_ratio"]:
-        fragile.append(f"{ratio_text(early)} from {STEADY_SKIP:g} s after each jump")
+        fragile.append(f"×{min(early):.2g} from {STEADY_SKIP:g} s after the jump")
     half = rep.extra.get("chatter-free-half-dt")
     if half is not None:
         refined = rep.refined.get(("lugre-62.8", "adaptive"))
@@ -210,17 +210,18 @@ def _chatter_free(ctx: ClaimContext, t: Mapping[str, float]) -> Decision:
                         f"{half.scenario.settings.dt:g} s", ratio_text(at_half),
                         f"≥ {t['peak_ratio']:g} for a robust result (reported)"))  # fmt: skip
         if min(at_half) < t["peak_ratio"]:
-            fragile.append(f"{ratio_text(at_half)} at dt/2")
+            fragile.append(f"×{min(at_half):.2g} at dt/2")
     rows.append(Row("final â_c, chatter-free and paper form",
                     f"{free.metrics.final_a_c_hat:.4g} and {paper.metrics.final_a_c_hat:.4g} "
                     "rad/s²"))  # fmt: skip
     verdict = SUPPORTED if quieter and as_good else PARTLY if quieter or as_good else NOT_SUPPORTED
-    caveat = "fragile: " + ", ".join(fragile) if fragile else ""
+    caveat = "fragile: " + ", ".join(fragile) + " in the worst hold" if fragile else ""
+    also = f"from {STEADY_SKIP:g} s after each jump" + (" and at dt/2" if half else "")
     robust = (
-        f", but the evidence is fragile: the ratio is {' and '.join(fragile)}, where a slip "
-        "after a move falls inside the window"
+        f", but the evidence is fragile: in the worst hold the ratio is {' and '.join(fragile)}"
+        ", where a slip after a move falls inside the window"
         if fragile
-        else f", and it holds from {STEADY_SKIP:g} s after each jump and at dt/2 too"
+        else f", and it holds {also} too"
     )
     return Decision(
         rows,
