@@ -169,7 +169,7 @@ def _metrics_json(ctx: ClaimContext, claims: list[Claim]) -> dict:
                 for k, r in rep.extra.items()
             },  # fmt: skip
             "drift": _drift_json(ctx.drifts),
-            "claims": [asdict(c) for c in claims],
+            "claims": [{**asdict(c), "evidence": c.evidence} for c in claims],
         }
     )
 
