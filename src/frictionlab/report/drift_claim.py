@@ -141,7 +141,8 @@ def decide_drift(ctx: ClaimContext, t: Mapping[str, float]) -> Decision:
         "fall_rate_ratio_2K": ratio_k,
         "fall_rate_ratio_half_L": ratio_l,
     }
-    return Decision(rows, verdict, _drift_conclusion(passed, slides), numbers)
+    ends = "; ".join(f"{span(d.a_end, _acc)} rad/s² at {c}" for c, d in drifts.items())
+    return Decision(rows, verdict, _drift_conclusion(passed, slides, ends), numbers)
 
 
 def _acc(x: float) -> str:
@@ -188,7 +189,7 @@ def _percent(x: float) -> str:
     return f"{x * 100:.0f} %"
 
 
-def _drift_conclusion(passed: list[bool], slides: list[str]) -> str:
+def _drift_conclusion(passed: list[bool], slides: list[str], ends: str) -> str:
     if not all(passed[1:]):
         return (
             "The computations do not explain the drift: "
@@ -214,8 +215,8 @@ def _drift_conclusion(passed: list[bool], slides: list[str]) -> str:
         + (f" ({slide})" if slide else "")
         + " in an oscillation that the relay J â_c sgn(w) drives and (2) cannot follow, so "
         "e_w ≈ w and (12) lowers â_c by L per radian travelled, whatever the true friction; "
-        "the 'about 340 rad/s²' of figure 4 is where a 5 s hold ends, and the next move "
-        "brings â_c back to Fc/J."
+        f"the 'about 340 rad/s²' of figure 4 is only where a 5 s hold ends ({ends}), and "
+        "the next move raises â_c again."
     )
 
 
