@@ -47,6 +47,7 @@ __all__ = ["decide_drift", "drift_available", "drift_criterion"]
 
 
 def drift_available(ctx: ClaimContext) -> bool:
+    """Whether the runs of the claim (the long hold, the gain runs) are in ``ctx``."""
     return "long-hold" in ctx.rep.extra and all(k in ctx.rep.extra for k in GAIN_RUNS)
 
 
@@ -56,6 +57,13 @@ def _drift_window(ctx: ClaimContext) -> tuple[float, float]:
 
 
 def decide_drift(ctx: ClaimContext, t: Mapping[str, float]) -> Decision:
+    """The claim's table, verdict and conclusion on ``ctx`` with the thresholds ``t``.
+
+    Raises
+    ------
+    ParameterError
+        A measure is missing or not finite (no hold, no reversal, a rise of â_c).
+    """
     name = "lugre-estimate-drift"
     rep = ctx.rep
     drifts = ctx.drifts if ctx.drifts else drift_measures(rep)
@@ -269,7 +277,8 @@ def _friedland_park_row(rep: Reproduction) -> Row | None:
                f"{' and '.join(finals)} rad/s²")  # fmt: skip
 
 
-def drift_criterion(t, ctx) -> str:
+def drift_criterion(t: Mapping[str, float], ctx: ClaimContext) -> str:
+    """The criterion sentence, written from the thresholds ``t``."""
     long = ctx.rep.extra["long-hold"]
     window = _drift_window(ctx)
     return (
