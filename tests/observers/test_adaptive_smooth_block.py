@@ -104,3 +104,64 @@ def test_bad_parameters_are_refused_naming_the_parameter(name):
     kwargs = {"K": 72.0, "L": 1296.0, "epsilon": 0.01, name: 0.0}
     with pytest.raises(ParameterError, match=rf"SmoothAdaptiveObserver\.{name}"):
         SmoothAdaptiveObserver(**kwargs)
+
+
+def _lyapunov_rate(K, L, J, eps, a_c, w, w_hat, a_hat, u_p):
+    """``(V', e_w)`` of ``V = e_w²/2 + (a_c - a_hat)²/(2L)`` on the Coulomb plant.
+
+    The rates come from the block's own functions: the plant is ``J w' = u - J a_c
+    sgn(w)`` with ``u = u_p + F_hat`` (paper (1), (6) with Fv = 0).
+    """
+    p = SmoothAdaptiveObserver(K=K, L=L, epsilon=eps, J=J).block_params(Plant(J=J))
+    s = (w_hat, a_hat)
+    u = u_p + sm.smooth_output(p, (), s, w)
+    w_hat_rate, a_hat_rate = sm.smooth_derivative(p, (), s, w, u, 0.0)
+    sgn_w = (w > 0) - (w < 0)
+    w_rate = u / J - a_c * sgn_w
+    e_w, a_tilde = w - w_hat, a_c - a_hat
+    return e_w * (w_rate - w_hat_rate) + a_tilde * (-a_hat_rate) / L, e_w
+
+
+_STATES = {
+    "a_c": st.floats(0.0, 1000.0),
+    "w": st.one_of(st.just(0.0), st.floats(-1.0, 1.0)),
+    "a_hat": st.floats(-1000.0, 2000.0),
+    "u_p": st.floats(-1.0, 1.0),
+}
+
+
+@given(w_hat=st.floats(0.0100001, 1.0), sign=st.sampled_from((-1.0, 1.0)), **_STATES)
+def test_outside_the_layer_the_lyapunov_function_decreases_lag_included(
+    w_hat, sign, a_c, w, a_hat, u_p
+):
+    # docs/chatter-free-compensation.md step 3: outside |w_hat| > eps, V' <= -K e_w²,
+    # with V' = -K e_w² - 2 a_c |e_w| where w lags (opposite sign) and -a_c |e_w| at w = 0.
+    K, eps = 72.0, 0.01  # the paper's K; Table 2's ws as eps
+    rate, e_w = _lyapunov_rate(K, 1296.0, 3.86e-4, eps, a_c, w, sign * w_hat, a_hat, u_p)
+    scale = 1e-9 * (K * e_w**2 + a_c * abs(e_w) + 1.0)
+    assert rate <= -K * e_w**2 + scale
+    if w * sign < 0:
+        assert rate == pytest.approx(-K * e_w**2 - 2.0 * a_c * abs(e_w), rel=1e-9, abs=1e-9)
+
+
+@given(w_hat=st.floats(-0.01, 0.01), **_STATES)
+def test_the_lyapunov_rate_is_the_documented_formula(w_hat, a_c, w, a_hat, u_p):
+    # V' = -K e_w² - a_tilde e_w (sigma - sigma_a) - a_c e_w (sgn(w) - sigma); in the
+    # layer sigma = w_hat/eps and sigma_a = 0 (the adaptation frozen).
+    K, L, J, eps = 72.0, 1296.0, 3.86e-4, 0.01
+    rate, e_w = _lyapunov_rate(K, L, J, eps, a_c, w, w_hat, a_hat, u_p)
+    sigma = w_hat / eps
+    sgn_w = (w > 0) - (w < 0)
+    formula = -K * e_w**2 - (a_c - a_hat) * e_w * sigma - a_c * e_w * (sgn_w - sigma)
+    assert rate == pytest.approx(formula, rel=1e-9, abs=1e-9 * (abs(formula) + 1.0))
+
+
+def test_inside_the_layer_the_lyapunov_function_can_grow():
+    # The documented counter-example: exact estimate, w_hat = eps/2, 0 < w < w_hat:
+    # V' = -K e_w² + a_c |e_w|/2 > 0 (a_c = Fc/J = 737.9 rad/s², Table 2 / the paper's J).
+    K, eps, a_c = 72.0, 0.01, 737.9
+    w_hat, w = 0.005, 0.002
+    rate, e_w = _lyapunov_rate(K, 1296.0, 3.86e-4, eps, a_c, w, w_hat, a_c, 0.1)
+    assert e_w == pytest.approx(-0.003)
+    assert rate == pytest.approx(-K * e_w**2 + a_c * abs(e_w) / 2, rel=1e-9)
+    assert rate > 0

@@ -1,11 +1,11 @@
 """A chatter-free form of the paper's adaptive compensation, as a closed-loop block.
 
 The paper's compensation ``F_hat = J a_c_hat sgn(w)`` switches by ``2 J a_c_hat`` at
-every sign change of the measured velocity. On the LuGre plant the velocity in a hold
-is a pre-sliding motion around zero, and that relay drives an oscillation against the
-bristle stiffness (about 1366 reversals/s at ωn = 62.8 rad/s). This form switches on the
-observer's own velocity ``w_hat`` through a boundary layer ``sat(w_hat/eps)`` and
-freezes the adaptation inside the layer; see :class:`SmoothAdaptiveObserver` and
+every sign change of the measured velocity. On the LuGre plant that relay drives a limit
+cycle in every hold (about 1366 reversals/s at ωn = 62.8 rad/s, several bristle lengths
+of slip each half cycle). This form switches on the observer's own velocity ``w_hat``
+through a boundary layer ``sat(w_hat/eps)`` and freezes the adaptation inside the layer
+(a velocity-gated freeze); see :class:`SmoothAdaptiveObserver` and
 ``docs/chatter-free-compensation.md``.
 """
 
@@ -75,30 +75,42 @@ class SmoothAdaptiveObserver(Compensator):
     Outside the layer (``|w_hat| > eps``) this is the paper's (2), (3), (12) with
     ``sgn(w_hat)`` in place of ``sgn(w)``.
 
-    The argument, in three steps (``docs/chatter-free-compensation.md`` has it in full
-    with the measurements):
+    The argument (``docs/chatter-free-compensation.md`` has it in full with the
+    measurements):
 
     1. *Continuity.* ``w_hat`` is a state of the observer, continuous in time, and
        ``sat`` is Lipschitz, so ``F_hat`` is a continuous function of the loop's state:
        the control torque has no jump left for the bristle stiffness to turn into an
        oscillation. ``sgn(w_hat)`` alone would still be a relay (a switching surface
        ``w_hat = 0``); the layer removes it.
-    2. *The observer stays exact where it can be.* The same ``sigma`` enters the
-       observer and the compensation, so ``-a_c_hat sigma + u/J = u_p/J`` as in the
-       paper's form: ``w_hat`` is the PID's torque integrated through the nominal
-       inertia, corrected by ``K (w - w_hat)``, whatever ``sigma`` is. On the Coulomb
-       plant the velocity error obeys
-       ``e_w' = -a_tilde sigma - a_c (sgn(w) - sigma) - K e_w``, and with
-       ``V = e_w²/2 + a_tilde²/(2L)``,
-       ``V' = -K e_w² - a_tilde e_w (sigma - sigma_a) - a_c e_w (sgn(w) - sigma)``,
-       ``sigma_a`` the adaptation's sign. Outside the layer, and where ``w`` and
-       ``w_hat`` have the same sign, both extra terms vanish and ``V' = -K e_w²``, the
-       paper's (11); elsewhere they are bounded (``|sigma - sigma_a| <= 1``,
-       ``|sgn(w) - sigma| <= 2``): a bounded perturbation, ultimately bounded errors.
-    3. *No drift in the holds.* Inside the layer the plant is (nearly) at rest and the
-       friction there is pre-sliding, not Coulomb; adapting on it is what takes the
-       paper's estimate from Fc/J down to about 340 rad/s² in the LuGre holds. Freezing
-       ``a_c_hat`` inside the layer keeps the value learnt while moving.
+    2. *The observer sees the PID's torque.* The same ``sigma`` enters the observer and
+       the compensation, so ``-a_c_hat sigma + u/J = u_p/J`` as in the paper's form:
+       ``w_hat`` is the PID's torque integrated through the nominal inertia, corrected
+       by ``K (w - w_hat)``, whatever ``sigma`` is.
+    3. *What is proved.* On the paper's Coulomb plant ``J w' = u - J a_c sgn(w)``
+       (``a_c >= 0``), with ``e_w = w - w_hat``, ``a_tilde = a_c - a_c_hat`` and
+       ``sigma_a`` the adaptation's sign,
+       ``e_w' = -a_tilde sigma - a_c (sgn(w) - sigma) - K e_w``, and
+       ``V = e_w²/2 + a_tilde²/(2L)`` has
+       ``V' = -K e_w² - a_tilde e_w (sigma - sigma_a) - a_c e_w (sgn(w) - sigma)``.
+       Outside the layer ``sigma = sigma_a = sgn(w_hat)``; the last term is 0 where
+       ``w`` and ``w_hat`` have the same sign and ``-2 a_c |e_w| <= 0`` where ``w``
+       lags after a reversal (``-a_c |e_w|`` at ``w = 0``): ``V' <= -K e_w²``
+       everywhere outside the layer. Inside it the adaptation is frozen
+       (``a_tilde`` constant) and ``V`` can grow (``a_tilde = 0``,
+       ``w_hat = eps/2``, ``0 < w < w_hat``: ``V' = -K e_w² + a_c |e_w|/2 > 0``);
+       ``|e_w|`` stays below ``max(|e_w(entry)|, (|a_tilde| + 2 a_c)/K)`` in a visit.
+       What is *not* proved: a bound uniform in time. Each visit to the layer can
+       raise the bound on ``sqrt(V)`` by ``1 + sqrt(L)/K`` (1.5 with the paper's
+       gains), so ultimate boundedness is not shown; on the paper's scenarios it is
+       measured (Notes).
+    4. *No drift in the holds.* The paper's relay drives a limit cycle faster than the
+       observer (``e_w ≈ w``) and (12) then lowers ``a_c_hat`` by about ``L`` per
+       radian travelled, whatever the true friction. Here ``w_hat`` stays inside the
+       layer in a settled hold and ``a_c_hat`` keeps the value learnt while moving.
+       This is a velocity-gated freeze of the adaptation (gated on ``w_hat``), not the
+       dead zone of Ioannou & Sun, which gates on the size of the error against a
+       disturbance bound and comes with a boundedness proof that this gate lacks.
 
     Parameters
     ----------
@@ -123,17 +135,18 @@ class SmoothAdaptiveObserver(Compensator):
     peak-to-peak of ``u`` in the holds (second half of each half period,
     :func:`frictionlab.sim.metrics.hold_peak_to_peak`) is 43 times smaller at
     ωn = 62.8 rad/s (0.00969 against 0.419 N·m) and 9.5e5 times at 220 rad/s, and ITAE
-    is 0.13 and 0.23 of the paper's form. At 62.8 rad/s some moves end with one
-    stick-slip (the chatter no longer dithers the plant through the stiction); its timing
-    depends on the step, and at dt = 5e-7 s one falls into a hold's second half (ratio
-    7.6 there). ``a_c_hat`` settles near Fs/J, not Fc/J.
+    is 0.13 and 0.23 of the paper's form. This evidence is fragile at 62.8 rad/s: some
+    moves end with one stick-slip (the chatter no longer dithers the plant through the
+    stiction) whose timing depends on the step, so at dt = 5e-7 s one falls into a
+    hold's second half and the ratio is 7.6; measured from 1 s after each jump the
+    per-hold ratios are 0.8 to 16. ``a_c_hat`` settles near Fs/J, not Fc/J.
 
     References
     ----------
     Paper eqs. (2), (3), (11), (12); Slotine, J.-J. E. & Li, W. (1991), *Applied
     Nonlinear Control*, Prentice Hall, section 7.2 (boundary layers against chattering);
     Ioannou, P. A. & Sun, J. (1996), *Robust Adaptive Control*, Prentice Hall, chapter
-    8 (dead zones against parameter drift); ``docs/chatter-free-compensation.md``.
+    8 (the dead zone, which this gate is not); ``docs/chatter-free-compensation.md``.
 
     Examples
     --------
