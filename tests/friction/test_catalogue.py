@@ -7,6 +7,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from frictionlab import ParameterError
 from frictionlab.friction import (
@@ -73,6 +75,25 @@ def test_dahl_rate_and_torque(z, w, dz):
     F, (rate,) = m.block_force(w, z)
     assert rate == pytest.approx(dz, rel=1e-13, abs=1e-18)
     assert F == pytest.approx(3.5e4 * z + 0.01 * w, rel=1e-14)  # sigma0 z + Fv w
+
+
+@given(
+    z=st.floats(-2e-5, 2e-5),
+    w=st.floats(-1.0, 1.0),
+    alpha=st.floats(0.1, 4.0),
+)
+def test_dahl_passivity_supply_rate(z, w, alpha):
+    # The docstring's identity: F w - d/dt(sigma0 z²/2) = Fc |w| q (1 - |1-q|^a sgn(1-q))
+    # + Fv w² with q = sigma0 z sgn(w)/Fc, in N·m·rad/s = W; each factor of q's sign.
+    m = Dahl(Fc=FC, sigma0=SIGMA0, alpha=alpha, Fv=0.01)
+    F, (rate,) = m.block_force(w, z)
+    supplied = F * w - 3.5e4 * z * rate
+    q = 3.5e4 * z * np.sign(w) / 0.285
+    r = 1.0 - q
+    expected = 0.285 * abs(w) * q * (1.0 - abs(r) ** alpha * np.sign(r)) + 0.01 * w * w
+    rounding = 1e-12 * (abs(F * w) + abs(3.5e4 * z * rate))  # cancellation in F w - ...
+    assert supplied == pytest.approx(expected, rel=1e-9, abs=rounding)
+    assert supplied >= -rounding
 
 
 # ---- elasto-plastic ------------------------------------------------------------------

@@ -61,9 +61,15 @@ class Dahl(FrictionModel):
 
     Notes
     -----
-    The map ``w -> F`` is passive for every ``alpha > 0``: with the storage
-    ``sigma0 z²/2``, ``F w - d/dt(sigma0 z²/2) = (Fc/sigma0)|w| q (1 - |1-q|^alpha sgn(1-q))
-    + Fv w² >= 0`` with ``q = sigma0 z sgn(w)/Fc`` (each factor has the sign of ``q``).
+    The map ``w -> F`` is passive for every ``alpha > 0``, with the storage
+    ``sigma0 z²/2`` (J). With ``q = sigma0 z sgn(w)/Fc`` (dimensionless) and
+    ``r = 1 - q``, ``sigma0 z w = Fc q |w|`` and ``z' = w |r|^alpha sgn(r)``, so
+
+    ``F w - d/dt(sigma0 z²/2) = sigma0 z w (1 - |r|^alpha sgn(r)) + Fv w²
+    = Fc |w| q (1 - |1-q|^alpha sgn(1-q)) + Fv w² >= 0``,
+
+    in W (N·m times rad/s): ``q`` and ``1 - |1-q|^alpha sgn(1-q)`` have the same sign
+    (both positive for ``q > 0``, both negative for ``q < 0``).
 
     References
     ----------
