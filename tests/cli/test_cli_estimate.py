@@ -98,7 +98,7 @@ def test_friction_figure_content(emps_run):
     out, _ = emps_run
     svg = out / "friction_vs_velocity.svg"
     texts = svg_texts(svg)
-    assert "velocity q' [m/s]" in texts and "friction force [N]" in texts
+    assert "velocity q' (m/s)" in texts and "friction force (N)" in texts
     assert any(t.startswith("measured u − J q'' (24741 samples)") for t in texts)  # 50 + 50 cut
     models = sorted(i for i in svg_ids(svg) if i.startswith("model-"))
     assert models == ["model-adaptive", "model-friedland_park", "model-least_squares",
@@ -110,7 +110,7 @@ def test_estimates_figure_content(emps_run):
     out, _ = emps_run
     svg = out / "estimates_over_time.svg"
     texts = svg_texts(svg)
-    for label in ("time [s]", "Coulomb level [N]", "viscous coefficient [N·s/m]", "offset [N]"):
+    for label in ("time t (s)", "Coulomb level (N)", "viscous coefficient (N·s/m)", "offset (N)"):
         assert label in texts
     ids = svg_ids(svg)
     coulomb = sorted(i for i in ids if i.startswith("estimate-") and i.endswith("-coulomb"))

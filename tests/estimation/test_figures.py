@@ -22,13 +22,14 @@ def result(synthetic_axis_log):
 def test_estimates_over_time_has_a_panel_per_term_and_a_line_per_method(result):
     fig = figures.plot_estimates_over_time(result, reference={"coulomb": 0.5})
     by_label = {ax.get_ylabel(): ax for ax in fig.axes}
-    assert set(by_label) == {"Coulomb level [N·m]", "viscous coefficient [N·m·s/rad]",
-                             "offset [N·m]"}  # fmt: skip
-    gids = {line.get_gid() for line in by_label["Coulomb level [N·m]"].get_lines()}
+    # One unit notation in every figure, "quantity (unit)" (plotting._style.axis_label).
+    assert set(by_label) == {"Coulomb level (N·m)", "viscous coefficient (N·m·s/rad)",
+                             "offset (N·m)"}  # fmt: skip
+    gids = {line.get_gid() for line in by_label["Coulomb level (N·m)"].get_lines()}
     assert gids == {"estimate-adaptive-coulomb", "estimate-multi_parameter-coulomb",
                     "estimate-friedland_park-coulomb", "estimate-least_squares-coulomb",
                     "reference-coulomb"}  # fmt: skip
-    assert fig.axes[-1].get_xlabel() == "time [s]"
+    assert fig.axes[-1].get_xlabel() == "time t (s)"
     # The estimates are drawn as their min/max envelope (the figures' convention, issue 10
     # item 6): 20 001 samples become at most 2 * ENVELOPE_BINS + 2 points, each one a sample
     # of the series, with its extremes kept.
@@ -43,7 +44,7 @@ def test_estimates_over_time_has_a_panel_per_term_and_a_line_per_method(result):
 def test_friction_map_points_and_models(result):
     fig = figures.plot_friction_map(result)
     (ax,) = fig.axes
-    assert ax.get_xlabel() == "velocity q' [rad/s]" and ax.get_ylabel() == "friction torque [N·m]"
+    assert ax.get_xlabel() == "velocity q' (rad/s)" and ax.get_ylabel() == "friction torque (N·m)"
     models = sorted(
         ln.get_gid() for ln in ax.get_lines() if (ln.get_gid() or "").startswith("model")
     )

@@ -8,6 +8,11 @@ Conventions (issue 10, item 6), in one place:
   figure is freed when dropped.
 * Position and tracking error share one unit in a figure, chosen from the position's size
   (:func:`angle_unit`: mrad for the paper's ±20 mrad) and said on the axis.
+* Every axis label is ``quantity (unit)``, the unit in parentheses, made by
+  :func:`axis_label` (``position θ (mrad)``, ``friction F (N·m)``, ``count (–)`` for a
+  pure number); never ``[unit]``.
+* A run's legend entry says what its scenario is (:func:`compensation_label`): a fixed
+  compensation is "misidentified" only when its static map differs from the plant's.
 * Compensation modes keep one colour, label and line width (:data:`MODE_STYLE`), and are
   listed in the paper's order none, fixed, adaptive (:data:`MODE_ORDER`). Legends sit
   outside the axes (:func:`outside_legend`), so they never cover data.
@@ -38,6 +43,8 @@ __all__ = [
     "MODE_STYLE",
     "PALETTE",
     "angle_unit",
+    "axis_label",
+    "compensation_label",
     "envelope",
     "mode_rank",
     "mode_style",
@@ -74,6 +81,47 @@ def mode_style(mode: str, index: int = 0) -> tuple[str, str, float]:
     if mode in MODE_STYLE:
         return MODE_STYLE[mode]
     return (PALETTE[index % len(PALETTE)], mode, 1.0)
+
+
+def axis_label(quantity: str, unit: str) -> str:
+    """The label of an axis, ``"quantity (unit)"``: the one unit notation of every figure.
+
+    Parameters
+    ----------
+    quantity : str
+        What is drawn, with its symbol (``"tracking error e"``).
+    unit : str
+        Its unit as printed (``"mrad"``, ``"N·m"``); ``"–"`` for a pure number.
+    """
+    return f"{quantity} ({unit})"
+
+
+#: Speeds (rad/s) at which a fixed compensation's static map is compared with the
+#: plant's: both signs, from well below to well above the paper's Stribeck velocity.
+_MAP_SPEEDS = np.concatenate([-np.geomspace(10.0, 1e-4, 41), np.geomspace(1e-4, 10.0, 41)])
+
+
+def compensation_label(scenario) -> str:
+    """Legend entry of a run, from what its scenario is.
+
+    The modes' label (:data:`MODE_STYLE`) for the compensator's ``kind``, except for a
+    fixed compensation: "fixed, exact static map" when its model's steady-state torque
+    equals the plant friction's at every speed of ``±[1e-4, 10]`` rad/s (relative 1e-9),
+    "fixed, misidentified" otherwise (the paper's 5 % case); the kind's own name for a
+    compensator without a style.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The run's scenario (its ``compensator`` and ``friction``).
+    """
+    kind = scenario.compensator.kind
+    if kind != "fixed":
+        return mode_style(kind)[1]
+    own = np.asarray(scenario.compensator.friction.force(_MAP_SPEEDS), dtype=float)
+    plant = np.asarray(scenario.friction.force(_MAP_SPEEDS), dtype=float)
+    same = plant.shape == own.shape and np.allclose(own, plant, rtol=1e-9, atol=0.0)
+    return "fixed, exact static map" if same else "fixed, misidentified"
 
 
 def mode_rank(mode: str) -> int:

@@ -16,14 +16,18 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
-from frictionlab.plotting._style import new_figure, save_formats
+from frictionlab.plotting._style import axis_label, new_figure, save_formats
 
 if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
     from frictionlab.analysis.curves import DecayRateCurve
     from frictionlab.analysis.dwell import DwellTimeStatistics
 
 __all__ = [
     "decay_rate_figure",
+    "dwell_time_histogram_figure",
+    "exponential_bound_figure",
     "plot_decay_rate_curve",
     "plot_dwell_time_histogram",
     "plot_exponential_bound_tradeoff",
@@ -55,7 +59,7 @@ def plot_decay_rate_curve(
     return _save(decay_rate_figure(curve), out_dir, stem)
 
 
-def decay_rate_figure(curve: DecayRateCurve):
+def decay_rate_figure(curve: DecayRateCurve) -> Figure:
     """The figure of ``plot_decay_rate_curve``, unsaved (a ``matplotlib.figure.Figure``).
 
     Two panels: the rates of ``e`` (exact periodic, Monte Carlo, the guaranteed lower
@@ -79,24 +83,27 @@ def decay_rate_figure(curve: DecayRateCurve):
         color="k",
         ls="--",
         lw=1,
-        label=f"time-invariant rate −max Re λ(A_i) = {curve.time_invariant_rate:.4g} 1/s",
+        label=(
+            r"time-invariant rate $-\max\,\mathrm{Re}\,\lambda(A_i)$"
+            f" = {curve.time_invariant_rate:.4g} 1/s"
+        ),
     )
     ax.semilogx(
         curve.tau,
         curve.lower_bound,
         "C2:",
         lw=2,
-        label="guaranteed lower bound: max_δ (δ − ln M(δ)/τ), (30)–(32)",
+        label=r"guaranteed lower bound $\max_\delta\,(\delta - \ln M(\delta)/\tau)$, (30)–(32)",
     )
     for a in (ax, ax55):
         a.axvline(
             curve.dwell_time_bound,
             color="0.5",
             lw=1,
-            label=f"dwell-time bound (32) ln M/δ = {curve.dwell_time_bound:.3g} s",
+            label=rf"dwell-time bound (32) $\ln M/\delta$ = {curve.dwell_time_bound:.3g} s",
         )
         a.grid(True, which="both", alpha=0.3)
-    ax.set_ylabel("decay rate of ‖e(t)‖ (1/s)")
+    ax.set_ylabel(axis_label("decay rate of ‖e(t)‖", "1/s"))
     ax.set_title(f"Observer error system (13), K = {curve.K:g} 1/s, L = {curve.L:g} 1/s²")
     finite = np.concatenate([curve.periodic, [curve.time_invariant_rate]])
     ax.set_ylim(0.0, 1.15 * float(np.nanmax(finite)))
@@ -110,22 +117,25 @@ def decay_rate_figure(curve: DecayRateCurve):
         "C3-",
         lw=1.5,
         alpha=0.6,
-        label=f"exact periodic rate of A_σ + L_σC, λ = {lam:.4g} 1/s",
+        label=rf"exact periodic rate of $A_\sigma + L_\sigma C$, $\lambda$ = {lam:.4g} 1/s",
     )
     ax55.semilogx(
         curve.tau,
         curve.injected_bound,
         "C3-.",
         lw=1.5,
-        label="paper (55) μ̂ = λ − ln(Mλ²)/τ, bound for A_σ + L_σC",
+        label=(
+            r"paper (55) $\hat\mu = \lambda - \ln(M\lambda^2)/\tau$, "
+            r"bound for $A_\sigma + L_\sigma C$"
+        ),
     )
     ax55.set_title(
-        "Injected operator A_σ + L_σC of (46), not the error e: (55) is not a bound "
+        r"Injected operator $A_\sigma + L_\sigma C$ of (46), not the error e: (55) is not a bound "
         "on the rate of e",
         fontsize=9,
     )
-    ax55.set_ylabel("decay rate (1/s)")
-    ax55.set_xlabel("dwell time τ (s)")
+    ax55.set_ylabel(axis_label("decay rate", "1/s"))
+    ax55.set_xlabel(axis_label("dwell time τ", "s"))
     top = np.concatenate([curve.injected_periodic, curve.injected_bound, [lam]])
     ax55.set_ylim(0.0, 1.15 * float(np.nanmax(top)))
     ax55.legend(loc="upper left", fontsize=8)
@@ -155,21 +165,31 @@ def plot_exponential_bound_tradeoff(
     -------
     list of Path
     """
+    fig = exponential_bound_figure(deltas, M, delta_default)
+    return _save(fig, out_dir, stem)
+
+
+def exponential_bound_figure(
+    deltas: NDArray[np.float64], M: NDArray[np.float64], delta_default: float
+) -> Figure:
+    """The figure of ``plot_exponential_bound_tradeoff``, unsaved (a matplotlib Figure)."""
     fig = new_figure(7.0, 4.0)
     ax = fig.add_subplot()
-    ax.semilogy(deltas, M, "C0-", lw=2, label="M(δ) = sup_t ‖e^{A_i t}‖₂ e^{δt}")
-    ax.set_xlabel("δ (1/s)")
-    ax.set_ylabel("M (–)")
+    ax.semilogy(deltas, M, "C0-", lw=2,
+                label=r"$M(\delta) = \sup_t\,\|e^{A_i t}\|_2\,e^{\delta t}$")  # fmt: skip
+    ax.set_xlabel(axis_label("δ", "1/s"))
+    ax.set_ylabel(axis_label("M", "–"))
     ax2 = ax.twinx()
-    ax2.semilogy(deltas, np.log(M) / deltas, "C1--", lw=1.5, label="ln M(δ)/δ (s)")
-    ax2.set_ylabel("dwell-time bound ln M/δ (s)")
+    ax2.semilogy(deltas, np.log(M) / deltas, "C1--", lw=1.5,
+                 label=r"$\ln M(\delta)/\delta$ (s)")  # fmt: skip
+    ax2.set_ylabel(axis_label("dwell-time bound ln M/δ", "s"))
     ax.axvline(delta_default, color="0.5", lw=1, label=f"chosen δ = {delta_default:.4g} 1/s")
     ax.grid(True, which="both", alpha=0.3)
     lines = ax.get_legend_handles_labels()
     lines2 = ax2.get_legend_handles_labels()
     ax.legend(lines[0] + lines2[0], lines[1] + lines2[1], loc="upper center", fontsize=8)
     ax.set_title("Exponential bound (30) of the subsystems (14)")
-    return _save(fig, out_dir, stem)
+    return fig
 
 
 def plot_dwell_time_histogram(
@@ -189,6 +209,11 @@ def plot_dwell_time_histogram(
     list of Path
         The PNG and SVG written.
     """
+    return _save(dwell_time_histogram_figure(stats), out_dir, stem)
+
+
+def dwell_time_histogram_figure(stats: DwellTimeStatistics) -> Figure:
+    """The figure of ``plot_dwell_time_histogram``, unsaved (a matplotlib Figure)."""
     fig = new_figure(7.0, 4.0)
     ax = fig.add_subplot()
     if stats.intervals.size:
@@ -211,7 +236,7 @@ def plot_dwell_time_histogram(
             stats.required_dwell_time,
             color="C3",
             lw=1.5,
-            label=f"dwell-time bound (32) ln M/δ = {stats.required_dwell_time:.4g} s",
+            label=rf"dwell-time bound (32) $\ln M/\delta$ = {stats.required_dwell_time:.4g} s",
         )
     verdict = {
         True: "Prop. 2.2 condition holds",
@@ -219,9 +244,9 @@ def plot_dwell_time_histogram(
         None: "Prop. 2.2 condition undetermined",
     }[stats.satisfies_dwell_condition]
     ax.set_title(f"Dwell time of the velocity log, deadband {stats.deadband:g} rad/s\n{verdict}")
-    ax.set_xlabel("interval between sign changes τ (s)")
-    ax.set_ylabel("count (–)")
+    ax.set_xlabel(axis_label("interval between sign changes τ", "s"))
+    ax.set_ylabel(axis_label("count", "–"))
     ax.set_xlim(left=0.0)
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize=8)
-    return _save(fig, out_dir, stem)
+    return fig

@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from frictionlab.plotting._style import PALETTE, envelope, new_figure, save_formats
+from frictionlab.plotting._style import PALETTE, axis_label, envelope, new_figure, save_formats
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -110,11 +110,11 @@ def plot_estimates_over_time(
             (line,) = ax.plot(t[[0, -1]], [reference[term]] * 2, color=PALETTE[0], ls=":",
                               lw=1.5, label=f"reference {reference[term]:.4g}")  # fmt: skip
             line.set_gid(f"reference-{term}")
-        ax.set_ylabel(f"{_TERM_NAMES[term]} [{axis.unit(term)}]")
+        ax.set_ylabel(axis_label(_TERM_NAMES[term], axis.unit(term)))
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, loc="best", ncol=2)
         _clip_to_estimates(ax, result, term)
-    axes[-1, 0].set_xlabel("time [s]")
+    axes[-1, 0].set_xlabel(axis_label("time t", "s"))
     fig.suptitle(
         f"Friction estimates against time: {result.log.path.name}, {axis.kind} axis "
         f"(observers' J = {result.inertia:.5g} {axis.inertia})",
@@ -184,8 +184,8 @@ def plot_friction_map(result: FrictionEstimate) -> Figure:
             label=f"{_LABELS[key]} (final): " + _model_text(run.values, axis),
         )
         line.set_gid(f"model-{key}")
-    ax.set_xlabel(f"velocity q' [{axis.velocity}]")
-    ax.set_ylabel(f"friction {axis.force_name} [{axis.force}]")
+    ax.set_xlabel(axis_label("velocity q'", axis.velocity))
+    ax.set_ylabel(axis_label(f"friction {axis.force_name}", axis.force))
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, loc="upper left")
     ax.set_title(

@@ -15,6 +15,8 @@ from frictionlab.errors import ParameterError
 from frictionlab.plotting._style import (
     PALETTE,
     angle_unit,
+    axis_label,
+    compensation_label,
     envelope,
     mode_rank,
     mode_style,
@@ -60,7 +62,9 @@ def plot_comparison(
     results : sequence of SimulationResult
         Runs on the same time axis, e.g. the three compensation modes of one case.
     labels : sequence of str, optional
-        Legend entries; default: each mode's label (``no compensation``, ...).
+        Legend entries; default: what each scenario is
+        (:func:`~frictionlab.plotting._style.compensation_label`: ``no compensation``,
+        ``fixed, misidentified``, ...).
     title : str, optional
         Figure title.
     path : str or Path, optional
@@ -77,10 +81,12 @@ def plot_comparison(
     """
     modes = [r.scenario.compensator.kind for r in results]
     styles = [mode_style(m, i) for i, m in enumerate(modes)]
+    default_labels = [compensation_label(r.scenario) for r in results]
     if len(set(modes)) < len(modes):
         # Several runs of one mode (a sweep): one colour each, not one per mode.
         styles = [(PALETTE[i % len(PALETTE)], m, 1.1) for i, m in enumerate(modes)]
-    labels = list(labels) if labels is not None else [s[1] for s in styles]
+        default_labels = list(modes)
+    labels = list(labels) if labels is not None else default_labels
     if len(labels) != len(results):
         raise ParameterError(f"{len(labels)} labels for {len(results)} results")
     estimating = [i for i, r in enumerate(results) if r.metrics.final_a_c_hat is not None]
@@ -132,20 +138,26 @@ def plot_comparison(
             axes[panels.index("estimate")].plot(t, a, **kw)
     t, r = envelope(first.t, first["r"])
     (ref,) = ax_pos.plot(t, r * scale, color="k", lw=0.9, ls=(0, (4, 3)), zorder=3)
-    t, rf = envelope(first.t, first["r_f"])
-    (ref_f,) = ax_pos.plot(t, rf * scale, color="0.35", lw=0.9, ls=":", zorder=3)
-    ax_pos.set_ylabel(f"position θ ({unit})")
-    ax_pos.set_title("A: position response", loc="left", fontsize=9)
-    ax_err.set_ylabel(f"tracking error e ({unit})")
-    ax_err.axhline(0.0, color="0.7", lw=0.6, zorder=0)
-    ax_err.set_title("B: tracking error $e = r_f - θ$", loc="left", fontsize=9)
     order = sorted(handles, key=lambda i: (mode_rank(modes[i]), i))
-    entries = [handles[i] for i in order] + [ref, ref_f]
-    names = [labels[i] for i in order] + ["reference r", "pre-filtered $r_f$"]
+    entries = [handles[i] for i in order] + [ref]
+    names = [labels[i] for i in order] + ["reference r"]
+    # Without the pre-filter (73) the controller tracks r itself (r_f = r in the trace).
+    prefiltered = any(res.scenario.controller.prefilter for res in results)
+    if prefiltered:
+        t, rf = envelope(first.t, first["r_f"])
+        (ref_f,) = ax_pos.plot(t, rf * scale, color="0.35", lw=0.9, ls=":", zorder=3)
+        entries.append(ref_f)
+        names.append("pre-filtered $r_f$")
+    ax_pos.set_ylabel(axis_label("position θ", unit))
+    ax_pos.set_title("A: position response", loc="left", fontsize=9)
+    ax_err.set_ylabel(axis_label("tracking error e", unit))
+    ax_err.axhline(0.0, color="0.7", lw=0.6, zorder=0)
+    error = "$e = r_f - θ$" if prefiltered else "$e = r - θ$"
+    ax_err.set_title(f"B: tracking error {error}", loc="left", fontsize=9)
     letters = dict(zip(panels, "ABCD", strict=False))
     if show_control:
         ax_u = axes[panels.index("control")]
-        ax_u.set_ylabel("control torque u (N·m)")
+        ax_u.set_ylabel(axis_label("control torque u", "N·m"))
         ax_u.set_title(f"{letters['control']}: control torque $u = \\hat F + u_p$", loc="left",
                        fontsize=9)  # fmt: skip
     if "estimate" in panels:
@@ -153,12 +165,12 @@ def plot_comparison(
         (target,) = ax_est.plot(
             [first.t[0], first.t[-1]], [first.coulomb_target] * 2, color="k", lw=0.8, ls="--"
         )
-        ax_est.set_ylabel("$\\hat a_c$ (rad/s²)")
+        ax_est.set_ylabel(axis_label("$\\hat a_c$", "rad/s²"))
         ax_est.set_title(f"{letters['estimate']}: Coulomb coefficient estimate", loc="left",
                          fontsize=9)  # fmt: skip
         entries.append(target)
         names.append("true $F_c/J$")
-    axes[-1].set_xlabel("time t (s)")
+    axes[-1].set_xlabel(axis_label("time t", "s"))
     axes[-1].set_xlim(float(first.t[0]), float(first.t[-1]))
     for ax in axes:
         ax.grid(True, lw=0.4, alpha=0.5)
