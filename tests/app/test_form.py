@@ -120,3 +120,98 @@ def test_the_csv_export_is_simulates_trace_csv(tmp_path):
     header, first = written.decode().splitlines()[:2]
     assert header.split(",") == list(result.series)
     np.testing.assert_allclose([float(x) for x in first.split(",")][0], 0.0)
+
+
+def test_the_form_lists_the_whole_catalogue_from_the_registries():
+    from frictionlab.app.form import COMPENSATOR_FIELDS, FRICTION_FIELDS
+    from frictionlab.friction import FRICTION_MODELS
+    from frictionlab.observers import COMPENSATORS
+
+    assert list(FRICTION_FIELDS) == list(FRICTION_MODELS)
+    assert list(COMPENSATOR_FIELDS) == list(COMPENSATORS)
+    # More than the paper's three models and four compensators (issue 20, item 7).
+    assert {"dahl", "gms", "karnopp"} <= set(FRICTION_FIELDS)
+    assert {"adaptive-smooth", "dob", "lugre-observer", "multi-parameter"} <= set(
+        COMPENSATOR_FIELDS
+    )
+
+
+def test_every_model_with_every_compensator_validates_from_the_starting_values():
+    from frictionlab.app.form import COMPENSATOR_FIELDS, FRICTION_FIELDS
+
+    for model in FRICTION_FIELDS:
+        for kind in COMPENSATOR_FIELDS:
+            check = check_form(_form(friction_model=model, compensator=kind))
+            assert check.scenario is not None, (model, kind, check.errors)
+            assert check.scenario.friction.model == model
+            assert check.scenario.compensator.kind == kind
+            assert tomllib.loads(scenario_toml(check.table)) == check.table
+
+
+def test_the_catalogue_controls_reach_the_scenario():
+    # Dahl's alpha, Karnopp's dv: the controls named by the parameter.
+    assert check_form(_form(friction_model="dahl", alpha=2.0)).scenario.friction.alpha == 2.0
+    assert check_form(_form(friction_model="karnopp", dv=5e-4)).scenario.friction.dv == 5e-4
+    # A list typed as text: GMS's stiffnesses, the multi-parameter observer's terms.
+    gms = check_form(_form(friction_model="gms", gms_k="3e4, 1e4")).scenario.friction
+    assert gms.k == (3e4, 1e4)
+    mp = check_form(
+        _form(
+            compensator="multi-parameter",
+            multi_parameter_terms="coulomb, viscous",
+            multi_parameter_gamma="1296, 5184",
+        )  # fmt: skip
+    ).scenario.compensator
+    assert (mp.terms, mp.gamma) == (("coulomb", "viscous"), (1296.0, 5184.0))
+    # A choice keeps its type: the exported TOML says order = 1, not 1.0.
+    check = check_form(_form(compensator="dob", dob_order=1))
+    assert (
+        check.table["compensator"]["order"] == 1
+        and type(check.table["compensator"]["order"]) is int
+    )
+    # The LuGre observer's model of the plant is the friction controls' LuGre.
+    observer = check_form(_form(compensator="lugre-observer")).scenario.compensator
+    assert observer.friction == fl.get_scenario("paper-lugre-62.8-adaptive").friction
+
+
+@pytest.mark.parametrize(
+    ("changes", "control"),
+    [
+        ({"friction_model": "gms", "gms_k": "2e4, -1"}, "gms_k"),  # an item of the list
+        ({"friction_model": "karnopp", "dv": 0.0}, "dv"),
+        (
+            {"compensator": "adaptive-smooth", "adaptive_smooth_epsilon": -1.0},
+            "adaptive_smooth_epsilon",
+        ),  # fmt: skip
+        ({"compensator": "lugre-observer", "sigma0": -1.0}, "sigma0"),  # plant and model
+    ],
+)
+def test_a_bad_catalogue_value_lands_at_its_control(changes, control):
+    check = check_form(_form(**changes))
+    assert check.scenario is None
+    assert control in check.errors, check.errors
+
+
+def test_each_block_shows_its_own_parameters():
+    from frictionlab.app.form import (
+        COMPENSATOR_FIELDS,
+        FRICTION_CONTROLS,
+        FRICTION_FIELDS,
+        shown_controls,
+    )
+
+    for model, fields in FRICTION_FIELDS.items():
+        shown = shown_controls(_form(friction_model=model))
+        assert {c for c in FRICTION_CONTROLS if shown[c]} == set(fields.values()), model
+    shown = shown_controls(_form(compensator="adaptive-smooth"))
+    assert all(shown[c] for c in ("K", "L", "gains_by", "adaptive_smooth_epsilon"))
+    assert not shown["dob_bandwidth"] and not shown["fp_k"] and not shown["fixed_Fc"]
+    shown = shown_controls(_form(compensator="dob"))
+    assert all(shown[c] for c in COMPENSATOR_FIELDS["dob"].values())
+    assert not any(shown[c] for c in ("K", "L", "gains_by", "zeta"))
+    # The observer's gains from ζ and ωn (62)-(63) for any compensator with K and L.
+    shown = shown_controls(_form(compensator="adaptive-smooth", gains_by="ζ, ωn"))
+    assert shown["zeta"] and shown["observer_wn"] and not shown["K"] and not shown["L"]
+    # multi-parameter has K but no L: K itself, no design from ζ, ωn.
+    shown = shown_controls(_form(compensator="multi-parameter", gains_by="ζ, ωn"))
+    assert shown["K"] and not shown["gains_by"] and not shown["zeta"]

@@ -91,7 +91,9 @@ def test_page_loads_with_the_papers_case(browser_page, app_url, timings):
     assert len(t) == 4_001
     expected = _expected()
     np.testing.assert_array_equal(_column(page, "a_c_hat"), expected["a_c_hat"])
-    np.testing.assert_array_equal(_column(page, "e_mrad"), 1e3 * np.asarray(expected["e"]))
+    # Position and error in one unit, mrad for the paper's ±20 mrad (plotting._style).
+    np.testing.assert_array_equal(_column(page, "e"), 1e3 * np.asarray(expected["e"]))
+    np.testing.assert_array_equal(_column(page, "theta"), 1e3 * np.asarray(expected["theta"]))
 
 
 def test_a_change_of_K_updates_the_plot(browser_page, app_url, timings):

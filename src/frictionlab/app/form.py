@@ -13,25 +13,34 @@ from __future__ import annotations
 import math
 import re
 import tempfile
+import typing
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from frictionlab._params import ParameterError
 from frictionlab.analysis import DesignSpecificationError, design_from_damping
+from frictionlab.sim.catalogue import ROLES, block_catalogue
 from frictionlab.sim.result import SimulationResult
 from frictionlab.sim.scenario import Scenario
 
 __all__ = [
+    "BLOCK_CONTROLS",
+    "COMPENSATOR_CONTROLS",
+    "COMPENSATOR_FIELDS",
     "DEFAULTS",
+    "FRICTION_CONTROLS",
+    "FRICTION_FIELDS",
     "INTERACTIVE_DT",
     "MAX_PAGE_STEPS",
     "PAPER_DT",
     "STEP_CHOICES",
+    "BlockControl",
     "FormCheck",
     "check_form",
     "scenario_table",
     "scenario_toml",
+    "shown_controls",
     "trace_csv",
 ]
 
@@ -79,12 +88,167 @@ DEFAULTS: dict[str, object] = {
     "dt": INTERACTIVE_DT,
 }
 
-FRICTION_FIELDS = {
-    "coulomb": ("Fc", "Fv"),
-    "stribeck": ("Fc", "Fs", "ws", "Fv"),
-    "lugre": ("Fc", "Fs", "ws", "Fv", "sigma0", "sigma1"),
-}
 GAINS_BY = ("K, L", "ζ, ωn")
+
+
+@dataclass(frozen=True)
+class BlockControl:
+    """A control for one parameter of a registered friction model or compensator.
+
+    Attributes
+    ----------
+    name : str
+        The control's key in the form's values (and :data:`DEFAULTS`).
+    label, unit : str
+        From the parameter's description (:func:`frictionlab.sim.catalogue.describe_block`).
+    kind : str
+        ``"number"``, ``"numbers"`` (a list, typed as ``2e4, 1e4``), ``"words"`` (a list of
+        names, ``coulomb, viscous``) or ``"choice"`` (one of :attr:`choices`).
+    choices : tuple
+        The allowed values of a ``"choice"`` control.
+    """
+
+    name: str
+    label: str
+    unit: str
+    kind: str
+    choices: tuple = ()
+
+
+# Parameters that have a control of their own on the page rather than one per block: the
+# Table 2 levels and the other friction parameters are one control each, shared by every
+# model that has them (a parameter of one name means one thing across the catalogue);
+# the paper observer's K and L, and Friedland–Park's k and mu, keep their names.
+_SHARED_COMPENSATOR = {"K": "K", "L": "L", "friedland-park.k": "fp_k", "friedland-park.mu": "fp_mu"}
+# Starting values of parameters the classes require without a default: the closed-loop
+# set-ups of tests/friction/test_closed_loop.py (Table 2 levels) and of
+# tests/observers/test_compensators_in_the_loop.py. The multi-parameter observer starts
+# as the paper's observer (one term, gamma = L; docs/multi-parameter-observer.md).
+_STARTING = {
+    "Fc_pos": 0.3,
+    "Fc_neg": 0.25,
+    "dv": 1e-3,
+    "z_ba": 4e-6,
+    "gms_k": (2e4, 1e4),
+    "gms_alpha": (0.6, 0.4),
+    "C": 20.0,
+    "Fbrk": 0.335,
+    "w_brk": 0.01,
+    "adaptive_smooth_epsilon": 0.01,
+    "dob_bandwidth": 200.0,
+    "lugre_observer_k": 1e-3,
+    "multi_parameter_terms": ("coulomb",),
+    "multi_parameter_gamma": (1296.0,),
+}
+# A compensator's table parameter filled from other controls: the fixed compensation's
+# static model (fixed_Fc, fixed_Fs, below) and the LuGre observer's model of the plant
+# (the friction controls' LuGre parameters).
+_TABLE_FIELDS = {("fixed", "friction"), ("lugre-observer", "friction")}
+
+
+def _control_kind(annotation: object) -> tuple[str, tuple] | None:
+    """``(kind, choices)`` of a field's type, None for one the page has no control for."""
+    origin = typing.get_origin(annotation)
+    if origin is typing.Annotated:
+        return _control_kind(typing.get_args(annotation)[0])
+    if origin is typing.Literal:
+        return "choice", typing.get_args(annotation)
+    if annotation in (float, int):
+        return "number", ()
+    if origin is tuple:
+        item = typing.get_args(annotation)[0]
+        if typing.get_origin(item) is typing.Annotated:
+            item = typing.get_args(item)[0]
+        return ("numbers", ()) if item in (float, int) else ("words", ())
+    return None
+
+
+def _block_controls() -> tuple[dict, dict, dict, dict]:
+    """Controls, starting values and the field -> control maps of every registered block.
+
+    Read from the registries through :func:`frictionlab.sim.catalogue.block_catalogue`
+    (labels, units, defaults) and the classes' field types; a parameter whose default is
+    None (the observer's own ``J``: the plant's) or that is a table keeps its default.
+    """
+    controls: dict[str, BlockControl] = {}
+    starting: dict[str, object] = {}
+    fields: dict[str, dict[str, dict[str, str]]] = {"friction": {}, "compensator": {}}
+    for block in block_catalogue():
+        role, name = block["role"], block["name"]
+        cls = ROLES[role][1].get(name)
+        mapping: dict[str, str] = {}
+        for parameter in block["parameters"]:
+            field_name = parameter["name"]
+            if (name, field_name) in _TABLE_FIELDS:
+                continue
+            kind = _control_kind(cls.model_fields[field_name].annotation)
+            if kind is None or (not parameter["required"] and parameter["default"] is None):
+                continue
+            if role == "friction":
+                shared = kind[0] == "number"
+                control = field_name if shared else f"{name}_{field_name}"
+            else:
+                control = _SHARED_COMPENSATOR.get(
+                    f"{name}.{field_name}", _SHARED_COMPENSATOR.get(field_name)
+                )
+                control = control or f"{name}_{field_name}"
+            control = control.replace("-", "_")
+            mapping[field_name] = control
+            if control not in controls:
+                what, unit = parameter["description"] or field_name, parameter["unit"]
+                if kind[0] in ("numbers", "words"):  # typed as text: the whole description
+                    what, unit = cls.model_fields[field_name].description or field_name, ""
+                controls[control] = BlockControl(control, f"{field_name}, {what}", unit, *kind)
+                value = parameter["default"] if not parameter["required"] else None
+                starting[control] = _STARTING.get(control, value)
+        fields[role][name] = mapping
+    return controls, starting, fields["friction"], fields["compensator"]
+
+
+BLOCK_CONTROLS, _BLOCK_STARTING, FRICTION_FIELDS, COMPENSATOR_FIELDS = _block_controls()
+"""``BLOCK_CONTROLS``: control name -> :class:`BlockControl`, for every parameter of every
+registered friction model and compensator; ``FRICTION_FIELDS`` and
+``COMPENSATOR_FIELDS``: block name -> {parameter: control name}."""
+for _name, _value in _BLOCK_STARTING.items():
+    DEFAULTS.setdefault(_name, _value)
+#: The block parameters' controls by role, in the catalogue's order (each once).
+FRICTION_CONTROLS = tuple(dict.fromkeys(c for f in FRICTION_FIELDS.values() for c in f.values()))
+COMPENSATOR_CONTROLS = tuple(
+    dict.fromkeys(c for f in COMPENSATOR_FIELDS.values() for c in f.values())
+)
+
+
+def shown_controls(values: Mapping[str, object]) -> dict[str, bool]:
+    """Which of the block controls the page shows for the chosen model and compensator.
+
+    Parameters
+    ----------
+    values : mapping
+        The form's values (``friction_model``, ``compensator``, ``gains_by`` are read).
+
+    Returns
+    -------
+    dict
+        Control name -> shown, for every control that depends on the choices (the
+        friction and compensator parameters, the observer's gains and their design).
+    """
+    model_controls = set(FRICTION_FIELDS[values["friction_model"]].values())
+    shown = {name: name in model_controls for name in FRICTION_CONTROLS}
+    kind = values["compensator"]
+    controls = set(COMPENSATOR_FIELDS[kind].values())
+    gains = {"K", "L"} <= controls  # the observer's gains, also from ζ, ωn (62)-(63)
+    by_damping = gains and values["gains_by"] == GAINS_BY[1]
+    shown.update({name: name in controls for name in COMPENSATOR_CONTROLS})
+    shown.update(
+        gains_by=gains,
+        K="K" in controls and not by_damping,
+        L="L" in controls and not by_damping,
+        zeta=by_damping,
+        observer_wn=by_damping,
+        fixed_Fc=kind == "fixed",
+        fixed_Fs=kind == "fixed" and values["friction_model"] != "coulomb",
+    )
+    return shown
 
 
 def _number(value: object) -> object:
@@ -95,6 +259,36 @@ def _number(value: object) -> object:
     if isinstance(value, int | float):
         return float(value)
     return value
+
+
+def _list_value(value: object, kind: str) -> object:
+    """A list control's text (``"2e4, 1e4"``) as a list; text that is not a list of
+    numbers passes through, so that the scenario's validation names the parameter."""
+    if isinstance(value, tuple | list):
+        return list(value)
+    if not isinstance(value, str):
+        return value
+    items = [item for item in re.split(r"[,\s]+", value.strip()) if item]
+    if kind == "words":
+        return items
+    try:
+        return [float(item) for item in items]
+    except ValueError:
+        return value
+
+
+def _block_values(v: Mapping[str, object], fields: Mapping[str, str]) -> dict[str, object]:
+    """``{parameter: value}`` of one block from the controls named in ``fields``."""
+    table = {}
+    for name, control in fields.items():
+        kind = BLOCK_CONTROLS[control].kind if control in BLOCK_CONTROLS else "number"
+        value = v.get(control)
+        if kind in ("numbers", "words"):
+            value = _list_value(value, kind)
+        elif kind == "choice":  # the choice itself (order = 2, not the float 2.0)
+            value = next((c for c in BLOCK_CONTROLS[control].choices if c == value), value)
+        table[name] = value
+    return table
 
 
 def _observer_gains(values: Mapping[str, object]) -> tuple[object, object]:
@@ -115,12 +309,13 @@ def scenario_table(values: Mapping[str, object]) -> dict:
     """
     v = {key: _number(value) for key, value in values.items()}
     model = v["friction_model"]
-    friction = {"model": model, **{name: v[name] for name in FRICTION_FIELDS[model]}}
+    friction = {"model": model, **_block_values(v, FRICTION_FIELDS.get(model, {}))}
     kind = v["compensator"]
-    compensator: dict[str, object] = {"kind": kind}
-    if kind == "adaptive":
+    fields = COMPENSATOR_FIELDS.get(kind, {})
+    compensator: dict[str, object] = {"kind": kind, **_block_values(v, fields)}
+    if "K" in fields and "L" in fields:
         compensator["K"], compensator["L"] = _observer_gains(v)
-    elif kind == "fixed":
+    if kind == "fixed":
         # The paper's fixed compensation: the plant's static map with misidentified Fc,
         # Fs (a Coulomb plant gets a Coulomb model); see sim/paper.py.
         if model == "coulomb":
@@ -133,8 +328,9 @@ def scenario_table(values: Mapping[str, object]) -> dict:
                 "ws": v["ws"],
                 "Fv": v["Fv"],
             }
-    elif kind == "friedland-park":
-        compensator.update(k=v["fp_k"], mu=v["fp_mu"])
+    elif kind == "lugre-observer":
+        # The observer's own LuGre model of the plant: the friction controls' values.
+        compensator["friction"] = {"model": "lugre", **_block_values(v, FRICTION_FIELDS["lugre"])}
     t_end = v["t_end"]
     rate = 1000.0
     if isinstance(t_end, float) and math.isfinite(t_end) and t_end > 0:
@@ -168,10 +364,15 @@ _PATHS = {
     "settings.dt": "dt",
     "settings": "t_end",
 }
-for _model in FRICTION_FIELDS:
-    for _name in FRICTION_FIELDS[_model]:
-        _PATHS[f"friction.{_model}.{_name}"] = _name
-    _PATHS[f"friction.{_model}"] = "Fs"
+for _model, _fields in FRICTION_FIELDS.items():
+    for _name, _control in _fields.items():
+        _PATHS[f"friction.{_model}.{_name}"] = _control
+        _PATHS[f"compensator.lugre-observer.friction.{_model}.{_name}"] = _control
+    if _fields:
+        _PATHS[f"friction.{_model}"] = "Fs" if "Fs" in _fields else next(iter(_fields.values()))
+for _kind, _fields in COMPENSATOR_FIELDS.items():
+    for _name, _control in _fields.items():
+        _PATHS.setdefault(f"compensator.{_kind}.{_name}", _control)
 for _model in ("coulomb", "stribeck"):  # the static models a fixed compensation takes
     for _name in FRICTION_FIELDS[_model]:
         _PATHS[f"compensator.fixed.friction.{_model}.{_name}"] = {
@@ -187,8 +388,18 @@ _SOURCE = "scenario"
 
 
 def _control_of(problem: str) -> str | None:
+    """The control of a problem's key path, or of its nearest enclosing table
+    (``friction.gms.k.1``, an item of a list, lands at ``gms_k``)."""
     match = _PATH.match(problem)
-    return _PATHS.get(match.group(1)) if match else None
+    if not match:
+        return None
+    parts = match.group(1).split(".")
+    while parts:
+        control = _PATHS.get(".".join(parts))
+        if control is not None:
+            return control
+        parts.pop()
+    return None
 
 
 @dataclass(frozen=True)

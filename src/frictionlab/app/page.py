@@ -23,7 +23,11 @@ from bokeh.models import ColumnDataSource, Range1d
 from bokeh.plotting import figure
 
 from frictionlab.app.form import (
+    BLOCK_CONTROLS,
+    COMPENSATOR_CONTROLS,
+    COMPENSATOR_FIELDS,
     DEFAULTS,
+    FRICTION_CONTROLS,
     FRICTION_FIELDS,
     GAINS_BY,
     PAPER_DT,
@@ -31,8 +35,10 @@ from frictionlab.app.form import (
     FormCheck,
     check_form,
     scenario_toml,
+    shown_controls,
     trace_csv,
 )
+from frictionlab.plotting._style import angle_unit, axis_label
 from frictionlab.sim.engine import SimulationError, simulate
 from frictionlab.sim.result import SimulationResult
 from frictionlab.sim.scenario import Scenario
@@ -98,7 +104,7 @@ class TuningPage:
         self.status = pn.pane.HTML("", css_classes=["fl-status"], sizing_mode="stretch_width")
         self.general_error = self._note("")
         self.source = ColumnDataSource(
-            {k: np.zeros(0) for k in ("t", "r_f", "theta", "e_mrad", "a_c_hat", "target")},
+            {k: np.zeros(0) for k in ("t", "r_f", "theta", "e", "a_c_hat", "target")},
             name="trace",
         )
         self.figures = self._make_figures()
@@ -140,14 +146,25 @@ class TuningPage:
                 show_value=False, width=210, margin=(5, 5, 5, 10),
             )  # fmt: skip
             w[name] = pn.widgets.FloatInput(value=DEFAULTS[name], width=90, margin=(18, 5, 5, 0))
+        # Every other parameter of the registered blocks (frictionlab.app.form.BLOCK_CONTROLS).
+        for name, control in BLOCK_CONTROLS.items():
+            if name in w:
+                continue
+            label = f"{control.label} ({control.unit})" if control.unit else control.label
+            value = DEFAULTS[name]
+            if control.kind == "choice":
+                w[name] = pn.widgets.Select(name=label, options=list(control.choices), value=value)
+            elif control.kind in ("numbers", "words"):
+                w[name] = pn.widgets.TextInput(name=label, value=", ".join(f"{x}" for x in value))
+            else:
+                w[name] = pn.widgets.FloatInput(name=label, value=value)
+        # The whole catalogue, read from the registries (frictionlab models lists it).
         w["friction_model"] = pn.widgets.Select(
             name="friction model", options=list(FRICTION_FIELDS), value=DEFAULTS["friction_model"]
         )
         w["prefilter"] = pn.widgets.Checkbox(name="pre-filter (73)", value=DEFAULTS["prefilter"])
         w["compensator"] = pn.widgets.Select(
-            name="compensation",
-            options=["none", "fixed", "adaptive", "friedland-park"],
-            value=DEFAULTS["compensator"],
+            name="compensation", options=list(COMPENSATOR_FIELDS), value=DEFAULTS["compensator"]
         )
         w["gains_by"] = pn.widgets.RadioButtonGroup(
             name="observer gains from", options=list(GAINS_BY), value=DEFAULTS["gains_by"]
@@ -177,22 +194,7 @@ class TuningPage:
 
     def _layout_visibility(self) -> None:
         """Show the controls that the chosen model and compensator use."""
-        values = self.values()
-        for name in ("Fs", "ws", "sigma0", "sigma1"):
-            self._rows[name].visible = name in FRICTION_FIELDS[values["friction_model"]]
-        kind = values["compensator"]
-        by_damping = values["gains_by"] == GAINS_BY[1]
-        shown = {
-            "gains_by": kind == "adaptive",
-            "K": kind == "adaptive" and not by_damping,
-            "L": kind == "adaptive" and not by_damping,
-            "zeta": kind == "adaptive" and by_damping,
-            "observer_wn": kind == "adaptive" and by_damping,
-            "fixed_Fc": kind == "fixed",
-            "fixed_Fs": kind == "fixed" and values["friction_model"] != "coulomb",
-            "fp_k": kind == "friedland-park",
-            "fp_mu": kind == "friedland-park",
-        }
+        shown = shown_controls(self.values())
         for name, visible in shown.items():
             self._rows[name].visible = visible
 
@@ -204,15 +206,19 @@ class TuningPage:
     def _make_figures(self) -> list:
         common = {"height": 230, "sizing_mode": "stretch_width", "tools": "pan,box_zoom,reset"}
         shared = Range1d(0.0, float(DEFAULTS["t_end"]))  # one time axis for the three plots
-        pos = figure(title="Position", y_axis_label="rad", name="position", x_range=shared,
-                     **common)  # fmt: skip
+        # Position and error in one unit, the figures' (plotting._style.angle_unit), set
+        # with the data; mrad for the starting set-up's ±20 mrad.
+        pos = figure(title="Position", y_axis_label=axis_label("position θ", "mrad"),
+                     name="position", x_range=shared, **common)  # fmt: skip
         pos.line("t", "r_f", source=self.source, color="#999999", legend_label="r_f (73)")
         pos.line("t", "theta", source=self.source, color="#0072B2", legend_label="θ")
-        err = figure(title="Tracking error e = r_f − θ", y_axis_label="mrad", name="error",
+        err = figure(title="Tracking error e = r_f − θ",
+                     y_axis_label=axis_label("tracking error e", "mrad"), name="error",
                      x_range=shared, **common)  # fmt: skip
-        err.line("t", "e_mrad", source=self.source, color="#D55E00")
-        est = figure(title="Coulomb coefficient estimate â_c", y_axis_label="rad/s²",
-                     x_axis_label="time t (s)", name="estimate", x_range=shared,
+        err.line("t", "e", source=self.source, color="#D55E00")
+        est = figure(title="Coulomb coefficient estimate â_c",
+                     y_axis_label=axis_label("â_c", "rad/s²"),
+                     x_axis_label=axis_label("time t", "s"), name="estimate", x_range=shared,
                      **common)  # fmt: skip
         est.line("t", "target", source=self.source, color="#555555", line_dash="dashed",
                  legend_label="plant Fc/J")  # fmt: skip
@@ -266,14 +272,16 @@ class TuningPage:
         self.runs += 1
         s = result.series
         target = np.full(len(s["t"]), scenario.coulomb_target)
+        scale, unit = angle_unit(s["r"], s["theta"])
         self.source.data = {
             "t": np.asarray(s["t"]),
-            "r_f": np.asarray(s["r_f"]),
-            "theta": np.asarray(s["theta"]),
-            "e_mrad": 1e3 * np.asarray(s["e"]),
+            "r_f": scale * np.asarray(s["r_f"]),
+            "theta": scale * np.asarray(s["theta"]),
+            "e": scale * np.asarray(s["e"]),
             "a_c_hat": np.asarray(s["a_c_hat"]),
             "target": target,
         }
+        self._label_angles(unit, prefiltered=scenario.controller.prefilter)
         self.source.tags = [f"run-{self.runs}"]  # which run the plots show (for tests)
         self.figures[0].x_range.end = scenario.settings.t_end
         self.csv_button.disabled = False
@@ -287,6 +295,16 @@ class TuningPage:
             f"max |e| = {1e3 * m.max_abs_error:.4g} mrad, final â_c = {final} "
             f"(plant Fc/J = {scenario.coulomb_target:.6g} rad/s²)."
         )
+
+    def _label_angles(self, unit: str, *, prefiltered: bool) -> None:
+        """Name the unit of position and error, and the reference the PID tracks."""
+        pos, err, _ = self.figures
+        pos.yaxis.axis_label = axis_label("position θ", unit)
+        err.yaxis.axis_label = axis_label("tracking error e", unit)
+        # Without the pre-filter (73) the trace's r_f is r itself.
+        reference = "r_f (73)" if prefiltered else "r (no pre-filter)"
+        pos.legend.items[0].label = {"value": reference}
+        err.title.text = "Tracking error e = " + ("r_f" if prefiltered else "r") + " − θ"
 
     def _set_status(self, text: str, *, error: bool = False) -> None:
         colour = "#b00020" if error else "#222222"
@@ -312,7 +330,7 @@ class TuningPage:
         r = self._rows
         sections = [
             ("Plant", ["J"]),
-            ("Friction", ["friction_model", "Fc", "Fs", "ws", "Fv", "sigma0", "sigma1"]),
+            ("Friction", ["friction_model", *FRICTION_CONTROLS]),
             ("Controller", ["pid_wn", "prefilter"]),
             (
                 "Compensation",
@@ -325,8 +343,7 @@ class TuningPage:
                     "observer_wn",
                     "fixed_Fc",
                     "fixed_Fs",
-                    "fp_k",
-                    "fp_mu",
+                    *[n for n in COMPENSATOR_CONTROLS if n not in ("K", "L")],
                 ],
             ),  # fmt: skip
             ("Reference and run", ["amplitude", "frequency", "t_end", "dt"]),
