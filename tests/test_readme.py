@@ -46,3 +46,30 @@ def test_streaming_observer_example_estimates_what_its_comment_says():
     assert est["offset"] == pytest.approx(-3.0, rel=0.02)
     trace = namespace["trace"]
     assert trace.F_hat.shape == (namespace["t"].size - 1,)
+
+
+def test_the_compensator_table_covers_the_catalogue():
+    # One row per registered compensator, and every friction model named in the header.
+    import frictionlab.sim.scenario  # noqa: F401  (registers every block)
+    from frictionlab.friction import FRICTION_MODELS
+    from frictionlab.observers import COMPENSATORS
+
+    text = README.read_text(encoding="utf-8")
+    section = text.split("## Which compensator for which friction model", 1)[1]
+    section = section.split("\n## ", 1)[0]
+    rows = [
+        line for line in section.splitlines() if line.startswith("| `") and "| `kind`" not in line
+    ]
+    kinds = [re.match(r"\| `([\w-]+)`", row).group(1) for row in rows]
+    assert sorted(kinds) == sorted(COMPENSATORS)
+    header = next(line for line in section.splitlines() if line.startswith("| `kind`"))
+    assert set(re.findall(r"`([\w-]+)`", header)) - {"kind"} == set(FRICTION_MODELS)
+    # Each row has a cell for each column.
+    assert all(row.count(" | ") == header.count(" | ") for row in rows)
+
+
+def test_the_reproduction_times_say_cold_and_warm_and_the_machine():
+    text = README.read_text(encoding="utf-8")
+    quick = text.split("## Quick start", 1)[1].split("\n## ", 1)[0]
+    assert "| `frictionlab reproduce --out DIR` | cold | warm |" in quick
+    assert "2-core" in quick and "load average" in quick
