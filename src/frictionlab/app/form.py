@@ -135,7 +135,11 @@ _STARTING = {
     "Fbrk": 0.335,
     "w_brk": 0.01,
     "adaptive_smooth_epsilon": 0.01,
-    "dob_bandwidth": 200.0,
+    # The DOB's lagged copy of the friction jump keeps a limit cycle with the PID whose
+    # size goes as 1/wq: on the page's set-up (5 s, dt = 1e-5 s) max |e| in the first
+    # hold's second half is 34, 12, 5.9, 2.9, 1.2 mrad at wq = 200, 500, 1000, 2000, 5000
+    # rad/s on the Coulomb plant (3.1 uncompensated), and the LuGre loop diverges at 200.
+    "dob_bandwidth": 5000.0,
     "lugre_observer_k": 1e-3,
     "multi_parameter_terms": ("coulomb",),
     "multi_parameter_gamma": (1296.0,),
