@@ -9,7 +9,7 @@ import numpy as np
 import frictionlab as fl
 from frictionlab.analysis import decay_rate_curve, dwell_time_statistics, exponential_bound_tradeoff
 from frictionlab.plotting import analysis as stability_figures
-from frictionlab.plotting import plot_comparison
+from frictionlab.plotting import force_velocity_figure, plot_comparison, presliding_figure
 from frictionlab.plotting._style import axis_label, compensation_label
 
 SCENARIO_FILE = Path(__file__).parents[2] / "scenarios" / "my-axis-stribeck-fixed.toml"
@@ -70,6 +70,9 @@ def test_every_axis_label_with_a_unit_says_it_in_parentheses(tmp_path):
     figures = _stability_figures()
     result = fl.simulate(fl.get_scenario("paper-coulomb-62.8-adaptive"), t_end=0.05, dt=1e-5)
     figures.append(plot_comparison([result], show_control=True))
+    dahl = fl.friction.Dahl(Fc=0.285, sigma0=3.5e4)  # Table 2 level and stiffness
+    figures.append(force_velocity_figure({"Dahl": dahl}, samples=101))
+    figures.append(presliding_figure({"Dahl": dahl}, sizes=(0.5,), samples=101))
     for fig in figures:
         for ax in fig.axes:
             for label in (ax.get_xlabel(), ax.get_ylabel()):

@@ -26,7 +26,7 @@ import numpy as np
 
 from frictionlab.errors import ParameterError
 from frictionlab.friction import FrictionModel, GeneralizedMaxwellSlip, Karnopp, friction_response
-from frictionlab.plotting._style import PALETTE, new_figure, save_formats
+from frictionlab.plotting._style import PALETTE, axis_label, new_figure, save_formats
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -150,8 +150,8 @@ def force_velocity_figure(
             )
             ax.plot(r.w, r.F, color=PALETTE[1], lw=0.9, label=f"sweep in {sweep_time:g} s")
         ax.set_title(title, fontsize=9)
-        ax.set_xlabel("velocity w (rad/s)", fontsize=8)
-        ax.set_ylabel("friction F (N·m)", fontsize=8)
+        ax.set_xlabel(axis_label("velocity w", "rad/s"), fontsize=8)
+        ax.set_ylabel(axis_label("friction F", "N·m"), fontsize=8)
         ax.tick_params(labelsize=7)
         ax.axhline(0.0, color="0.8", lw=0.5)
         ax.axvline(0.0, color="0.8", lw=0.5)
@@ -210,8 +210,8 @@ def presliding_figure(
             ax.plot(r.x * 1e6, r.F, color=PALETTE[i % len(PALETTE)], lw=0.9,
                     label=f"X = {size:g} Fc/stiffness")  # fmt: skip
         ax.set_title(title, fontsize=9)
-        ax.set_xlabel("displacement x (µrad)", fontsize=8)
-        ax.set_ylabel("friction F (N·m)", fontsize=8)
+        ax.set_xlabel(axis_label("displacement x", "µrad"), fontsize=8)
+        ax.set_ylabel(axis_label("friction F", "N·m"), fontsize=8)
         ax.tick_params(labelsize=7)
         ax.legend(fontsize=6, frameon=False, loc="lower right")
     return fig
