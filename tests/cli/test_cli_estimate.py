@@ -56,7 +56,10 @@ def test_estimates_json_keys_units_and_values(emps_run):
     assert data["log"]["columns"] == {"time": "t", "position": "qm", "input": "vir"}
     assert data["log"]["input_gain"] == 35.15065188 and data["log"]["axis"] == "linear"
     assert data["settings"]["differentiation"]["method"] == "butterworth"
-    assert data["settings"]["differentiation"]["cutoff_hz"] == 100.0
+    # The authors' 100 Hz design; reported: the pair's -3 dB point (tests/estimation/
+    # test_derivatives.py checks it against the frequency response).
+    assert data["settings"]["differentiation"]["design_cutoff_hz"] == 100.0
+    assert data["settings"]["differentiation"]["cutoff_hz"] == pytest.approx(90.146, rel=1e-4)
     gains = data["settings"]["observers"]["gains"]
     # Defaults: settling time 5 % of 24.84 s; K = 2·6/T, L = (6/T)² by (62)-(63), (66).
     assert gains["settling_time_s"] == pytest.approx(0.05 * 24.84)

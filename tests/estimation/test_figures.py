@@ -50,7 +50,8 @@ def test_friction_map_points_and_models(result):
     assert models == ["model-adaptive", "model-friedland_park", "model-least_squares",
                       "model-multi_parameter"]  # fmt: skip
     points = [ln for ln in ax.get_lines() if ln.get_linestyle() == "None"]
-    assert len(points) == 1 and points[0].get_xdata().size == result.window.stop - 50
+    window = result.window
+    assert len(points) == 1 and points[0].get_xdata().size == window.stop - window.start
 
 
 def test_big_logs_get_a_histogram(result, monkeypatch):

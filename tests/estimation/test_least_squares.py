@@ -167,7 +167,8 @@ def test_decimation_default_is_the_emps_authors_factor(synthetic_axis_log):
     result = estimate_friction(synthetic_log(synthetic_axis_log), observers=())
     assert result.least_squares.decimation == 10
     d = differentiate(synthetic_axis_log["position"], 1e-3)
-    assert result.settings["least_squares"]["border_samples"] == d.border == 50
+    # Five periods of the pair's -3 dB point, 90.15 Hz: ceil(5 · 1000 / 90.15) = 56.
+    assert result.settings["least_squares"]["border_samples"] == d.border == 56
 
 
 def test_a_velocity_log_is_differentiated_once(synthetic_axis_log):

@@ -39,7 +39,7 @@ def _print_summary(result: FrictionEstimate) -> None:
     log = result.log
     typer.echo(
         f"{log.path.name}: {log.n_samples} samples, Ts = {log.sample_time:.6g} s, "
-        f"{axis.kind} axis; {result.derivatives.method} derivatives, cut-off "
+        f"{axis.kind} axis; {result.derivatives.method} derivatives, -3 dB at "
         f"{result.derivatives.cutoff:.4g} Hz"
     )
     for repair in log.repairs:
@@ -117,7 +117,12 @@ def register(app: typer.Typer) -> None:
             str, typer.Option("--differentiation", help="butterworth or savgol.")
         ] = "butterworth",
         cutoff: Annotated[
-            float | None, typer.Option("--cutoff", help="Low-pass cut-off, Hz (default fs/10).")
+            float | None,
+            typer.Option(
+                "--cutoff",
+                help="Butterworth design cut-off, Hz (default fs/10); savgol: the -3 dB point "
+                "the window is chosen for.",
+            ),
         ] = None,
         window: Annotated[
             int | None, typer.Option("--window", help="Savitzky–Golay window (odd), samples.")

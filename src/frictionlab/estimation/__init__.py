@@ -4,7 +4,9 @@ the streaming observers run offline, and the whole comparison (:func:`estimate_f
 from frictionlab.estimation.derivatives import (
     DIFFERENTIATION_METHODS,
     Derivatives,
+    butterworth_cutoff,
     differentiate,
+    savgol_cutoff,
     savgol_window_for,
 )
 from frictionlab.estimation.least_squares import (
@@ -36,11 +38,13 @@ __all__ = [
     "LeastSquaresResult",
     "ObserverGains",
     "ObserverRun",
+    "butterworth_cutoff",
     "default_gains",
     "differentiate",
     "estimate_friction",
     "friction_regressor",
     "identify_least_squares",
     "run_observer",
+    "savgol_cutoff",
     "savgol_window_for",
 ]

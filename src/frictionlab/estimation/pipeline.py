@@ -220,8 +220,9 @@ def estimate_friction(
     method, cutoff, window, polyorder
         Differentiation (:func:`differentiate`).
     decimation : int, optional
-        Least-squares parallel decimation; default ``round(fs / fc)`` (10 at 1 kHz and
-        100 Hz, the EMPS authors' factor).
+        Least-squares parallel decimation; default ``round(fs / fc)`` with ``fc`` the
+        Butterworth's design cut-off (10 at 1 kHz and 100 Hz, the EMPS authors' factor)
+        or the Savitzky–Golay filter's −3 dB point.
     deadband : float
         Least squares leaves out rows with ``|q'|`` at most this.
     settling_time, K, L, gamma, fp_k, fp_mu
@@ -260,7 +261,10 @@ def estimate_friction(
     d = differentiate(signal, Ts, of=of, method=method, cutoff=cutoff, window=window,
                       polyorder=polyorder)  # fmt: skip
     if decimation is None:
-        decimation = max(1, round(1.0 / (d.cutoff * Ts)))
+        # fs / fc: the Butterworth's design cut-off (10 at 1 kHz, the EMPS authors'
+        # factor), the Savitzky-Golay filter's -3 dB point.
+        fc = d.settings.get("design_cutoff_hz", d.cutoff)
+        decimation = max(1, round(1.0 / (fc * Ts)))
     n = log.n_samples
     if 2 * d.border >= n - MIN_SAMPLES // 2:
         raise ParameterError(
