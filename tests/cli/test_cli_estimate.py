@@ -102,7 +102,8 @@ def test_friction_figure_content(emps_run):
     svg = out / "friction_vs_velocity.svg"
     texts = svg_texts(svg)
     assert "velocity q' [m/s]" in texts and "friction force [N]" in texts
-    assert any(t.startswith("measured u − J q'' (24741 samples)") for t in texts)  # 50 + 50 cut
+    # 24841 samples less the border, 56 at each end (five periods of 90.15 Hz).
+    assert any(t.startswith("measured u − J q'' (24729 samples)") for t in texts)
     models = sorted(i for i in svg_ids(svg) if i.startswith("model-"))
     assert models == ["model-adaptive", "model-friedland_park", "model-least_squares",
                       "model-multi_parameter"]  # fmt: skip
