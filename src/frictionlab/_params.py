@@ -114,6 +114,14 @@ def format_validation_error(
                 msg += "; allowed: " + ", ".join(allowed)
         elif err["type"] == "finite_number":
             msg = "must be a finite number (NaN and infinity are not allowed)"
+        elif err["type"] == "union_tag_invalid":
+            # pydantic's own words, with the tag bounded as every echoed value is.
+            ctx = err.get("ctx") or {}
+            msg = (
+                f"Input tag {bounded_repr(str(ctx.get('tag')))} found using "
+                f"{ctx.get('discriminator')} does not match any of the expected tags: "
+                f"{ctx.get('expected_tags')}"
+            )
         detail = f"{where}: {msg}" if where else msg
         if err["type"] not in ("missing",) and not isinstance(got, dict):
             detail += f" (got {bounded_repr(got)})"

@@ -12,6 +12,22 @@ from frictionlab.cli._errors import fail
 __all__ = ["register"]
 
 
+def _check_port(port: int) -> None:
+    """Refuse a port another program listens on, as the server's own bind would (it
+    sets ``SO_REUSEADDR`` too, so a port left in TIME_WAIT is free)."""
+    import socket
+
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
+        probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        try:
+            probe.bind(("127.0.0.1", port))
+        except OSError as exc:
+            raise fail(
+                f"--port {port}: cannot listen on 127.0.0.1:{port} ({exc.strerror or exc}); "
+                "another program uses it: choose another --port"
+            ) from None
+
+
 def register(app: typer.Typer) -> None:
     """Add ``app`` to ``app``."""
 
@@ -30,6 +46,7 @@ def register(app: typer.Typer) -> None:
         the traces as CSV. Exit status 2 when the port is taken or the app extra is
         missing.
         """
+        _check_port(port)  # before the slow imports and the kernel
         try:
             from frictionlab.app.page import serve
         except ImportError as exc:

@@ -17,7 +17,7 @@ def register(app: typer.Typer) -> None:
 
     @app.command()
     def clean(
-        folder: Annotated[Path, typer.Argument(help="An output folder (--out of a run).")],
+        folder: Annotated[str, typer.Argument(help="An output folder (--out of a run).")],
     ) -> None:
         """Restore or remove what an interrupted run left beside FOLDER.
 
@@ -25,10 +25,20 @@ def register(app: typer.Typer) -> None:
         the previous results in .FOLDER.old.*: they are put back. Staging folders
         (.FOLDER.new.*) and other set-aside copies are removed. The next run into FOLDER
         does the same by itself. Waits while another run writes FOLDER. Exit status 0, or 2
-        when FOLDER's parent cannot be written.
+        when FOLDER is empty, the current folder or one above it, or its parent cannot
+        be written.
         """
         from frictionlab.io.atomic import clean_output
 
+        if not folder.strip():
+            raise fail(
+                f"FOLDER: {folder!r} names no folder; give the --out folder of a run"
+            ) from None
+        if Path.cwd().is_relative_to(Path(folder).resolve()):
+            raise fail(
+                f"FOLDER: {folder} is the current folder or one above it, which no run "
+                "writes (--out refuses it); give the --out folder of a run"
+            )
         try:
             actions = clean_output(folder)
         except OSError as exc:

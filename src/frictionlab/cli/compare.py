@@ -128,6 +128,9 @@ def register(app: typer.Typer) -> None:
             chosen = comparison_scenarios(_base_scenario(base, overrides), kinds, values)
         except (KeyError, ParameterError) as exc:
             raise _fail(_message(exc)) from None
+        from frictionlab.cli.simulate import _refuse_unused_step_options
+
+        _refuse_unused_step_options(chosen[0].settings.integrator, dt=dt)
         _check_out(out)
         settings = chosen[0].settings
         import math

@@ -11,6 +11,7 @@ import typer
 from frictionlab.cli._errors import check_out as _check_out
 from frictionlab.cli._errors import fail as _fail
 from frictionlab.cli._errors import staged_out as _staged_out
+from frictionlab.errors import bounded_repr
 
 if TYPE_CHECKING:
     from frictionlab.estimation import FrictionEstimate
@@ -176,6 +177,11 @@ def register(app: typer.Typer) -> None:
         chosen = [] if observers.strip() == "none" else [
             o.strip() for o in observers.split(",") if o.strip()
         ]  # fmt: skip
+        if not chosen and observers.strip() != "none":
+            raise _fail(
+                f"--observers: {bounded_repr(observers)} names no observer; give some of "
+                "adaptive,multi-parameter,friedland-park, or none"
+            )
         gains = _parse_gamma(gamma)
         _check_out(out)
         try:

@@ -29,7 +29,7 @@ def _print_block(console, block: dict) -> None:
     for column in ("parameter", "unit", "range", "default", "what"):
         table.add_column(column)
     for p in block["parameters"]:
-        number = p["type"] == "number"
+        number = p["type"] in ("number", "integer")
         unit = p["unit"] or ("–" if number else p["type"])
         limits = p["range"] or ("any" if number else "–")
         cells = (p["name"], unit, limits, _default_text(p), p["description"])

@@ -37,6 +37,7 @@ def register(app: typer.Typer) -> None:
         is not a finite positive number, an output folder that may not be replaced).
         """
         from frictionlab.cli._errors import exit_code, fail
+        from frictionlab.errors import FrictionLabError
         from frictionlab.report.reproduction import reproduce as run
         from frictionlab.sim.batch import BatchError
 
@@ -48,7 +49,7 @@ def register(app: typer.Typer) -> None:
             exit_now = fail(str(exc), exit_code(exc))
             typer.echo(f"{out} was left unchanged.", err=True)
             raise exit_now from None
-        except (ValueError, OSError) as exc:
+        except (FrictionLabError, ValueError, OSError) as exc:
             # ParameterError is a ValueError; the output folder's checks raise
             # NotADirectoryError / FileExistsError (OSError) or ValueError.
             raise fail(str(exc), exit_code(exc)) from None

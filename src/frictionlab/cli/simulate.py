@@ -84,6 +84,25 @@ def _trace_format(chosen: str | None, n_values: int) -> tuple[str, str]:
     )
 
 
+def _refuse_unused_step_options(integrator: str, **given: float | None) -> None:
+    """Refuse a step option the integrator would ignore: ``--dt`` is RK4's fixed step
+    (dopri5 chooses its own), ``--rtol``/``--atol`` are dopri5's tolerances."""
+    unused = ("dt",) if integrator == "dopri5" else ("rtol", "atol")
+    named = [f"--{name}" for name in unused if given.get(name) is not None]
+    if not named:
+        return
+    if integrator == "dopri5":
+        raise _fail(
+            "--dt is RK4's fixed step and dopri5 chooses its own steps, so it would be "
+            "ignored; drop --dt (dopri5's accuracy is --rtol/--atol) or use --integrator rk4"
+        )
+    verb, what = ("is", "tolerance") if len(named) == 1 else ("are", "tolerances")
+    raise _fail(
+        f"{' and '.join(named)} {verb} dopri5's {what}, which the fixed-step rk4 integrator "
+        "of this run would ignore; drop it or use --integrator dopri5"
+    )
+
+
 def register(app: typer.Typer) -> None:
     """Add ``scenarios`` and ``simulate`` to ``app``."""
 
@@ -192,6 +211,7 @@ def register(app: typer.Typer) -> None:
                 chosen = load_scenario(scenario_file, settings=overrides)
         except (KeyError, ParameterError) as exc:
             raise _fail(_message(exc)) from None
+        _refuse_unused_step_options(chosen.settings.integrator, dt=dt, rtol=rtol, atol=atol)
         chosen_format = _check_format(trace_format)
         _check_out(out)
         from frictionlab.cli._progress import announce_long_run

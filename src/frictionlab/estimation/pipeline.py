@@ -46,6 +46,10 @@ MAX_SERIES_POINTS = 50_000
 """The estimates over time are kept at most this often (every ``stride``-th sample)."""
 MIN_SAMPLES = 100
 """Fewest samples :func:`estimate_friction` accepts (filter padding, then the fit)."""
+MAX_MAGNITUDE = 1e100
+"""Largest ``|value|`` (SI units) of a log's signals, their derivatives and ``J q''``
+that the estimation computes with: their squares, summed over a log, stay far inside
+float64's range (1.8e308); no axis moves or pushes that much."""
 
 
 @dataclass(frozen=True)
@@ -181,6 +185,51 @@ class FrictionEstimate:
         return out
 
 
+def _check_identifiable(log: MeasuredLog, of: str, signal: NDArray[np.float64]) -> None:
+    """Refuse a log from which nothing can be identified: one that does not move, has no
+    input, or holds values too large to compute with; each reason named."""
+    column = log.columns.get(of, of)  # a MeasuredLog built by hand may lack the names
+    source = log.columns.get("input", "input")
+    unit = getattr(log.axis, of)
+    _check_magnitude(_peak(signal), f"column {column!r} ({of})", unit)
+    _check_magnitude(
+        _peak(log.input), f"column {source!r} (input × gain)", log.axis.force
+    )
+    if of == "position" and float(np.ptp(signal)) == 0.0:
+        raise ParameterError(
+            f"{log.path.name}: the position (column {column!r}) never changes (it is "
+            f"{float(signal[0]):.6g} {unit} in all {log.n_samples} samples): a log without "
+            "motion determines neither J nor any friction term; record one that moves"
+        )
+    if of == "velocity" and not np.any(signal):
+        raise ParameterError(
+            f"{log.path.name}: the velocity (column {column!r}) is 0 in all "
+            f"{log.n_samples} samples: a log without motion determines neither J nor any "
+            "friction term; record one that moves"
+        )
+    if not np.any(log.input):
+        raise ParameterError(
+            f"{log.path.name}: the input (column {source!r}) is 0 in all "
+            f"{log.n_samples} samples: nothing drives the axis, so there is no force to "
+            "identify friction from"
+        )
+
+
+def _peak(values: NDArray[np.float64]) -> float:
+    return float(np.max(np.abs(values))) if values.size else 0.0
+
+
+def _check_magnitude(peak: float, what: str, unit: str) -> None:
+    """Refuse a peak ``|value|`` beyond :data:`MAX_MAGNITUDE` (or NaN), naming ``what``."""
+    if not peak <= MAX_MAGNITUDE:  # also NaN: an overflow on the way
+        shown = f"{peak:.3g} {unit}" if math.isfinite(peak) else "beyond float64's range"
+        raise ParameterError(
+            f"{what} reaches {shown}; the estimation computes with values up to "
+            f"{MAX_MAGNITUDE:g} (SI units), beyond which their squares overflow: is the log "
+            "in SI units (--input-gain, --axis), and the inertia in kg·m² or kg?"
+        )
+
+
 def _finite_or_none(x: float) -> float | None:
     return float(x) if math.isfinite(x) else None
 
@@ -238,7 +287,10 @@ def estimate_friction(
     ------
     ParameterError
         No input column, too few samples, an out-of-range setting (each message names
-        it and its range), or gains an observer's discretisation refuses.
+        it and its range), or gains an observer's discretisation refuses; a log that
+        cannot identify anything: a position that never changes, a velocity or an input
+        that is zero throughout, an inertia least squares cannot determine, or values
+        (signals, derivatives, ``J q''``) beyond :data:`MAX_MAGNITUDE`.
     """
     if log.input is None:
         raise ParameterError("--columns: input=NAME is required (the drive's input)")
@@ -258,8 +310,16 @@ def estimate_friction(
     Ts = log.sample_time
     of = "position" if log.position is not None else "velocity"
     signal = log.position if log.position is not None else log.velocity
+    _check_identifiable(log, of, signal)
     d = differentiate(signal, Ts, of=of, method=method, cutoff=cutoff, window=window,
                       polyorder=polyorder)  # fmt: skip
+    axis = log.axis
+    _check_magnitude(_peak(d.velocity), "the velocity q'", axis.velocity)
+    peak_acceleration = _peak(d.acceleration)
+    _check_magnitude(peak_acceleration, "the acceleration q''", axis.acceleration)
+    if inertia is not None and math.isfinite(inertia) and inertia > 0:
+        # A product of Python floats: inf, not a numpy overflow warning.
+        _check_magnitude(inertia * peak_acceleration, f"--inertia {inertia:g}: J·q''", axis.force)
     if decimation is None:
         # fs / fc: the Butterworth's design cut-off (10 at 1 kHz, the EMPS authors'
         # factor), the Savitzky-Golay filter's -3 dB point.
@@ -277,11 +337,18 @@ def estimate_friction(
         decimation=decimation, border=d.border, deadband=deadband,
     )  # fmt: skip
     J = ls.values["inertia"]
+    if not ls.inertia_fixed and not math.isfinite(ls.std["inertia"]):
+        raise ParameterError(
+            "least squares cannot determine the inertia from this log: its acceleration "
+            "q'' is zero or a combination of the friction terms' regressors (condition "
+            f"number {ls.condition_number:.3g}); give --inertia"
+        )
     if not (math.isfinite(J) and J > 0):
         raise ParameterError(
             f"least squares found the inertia {J!r}, not > 0: the log does not determine it; "
             "give --inertia"
         )
+    _check_magnitude(J * peak_acceleration, f"J·q'' with the identified J = {J:.3g}", axis.force)
     duration = float(log.t[-1] - log.t[0])
     gains = default_gains(duration, d.velocity, terms, settling_time=settling_time, K=K, L=L,
                           gamma=gamma, fp_k=fp_k, fp_mu=fp_mu)  # fmt: skip

@@ -83,6 +83,7 @@ def read_csv_columns(path: Path, names: list[str]) -> dict[str, NDArray[np.float
         raise LogError(
             f"{path}: missing column(s) {', '.join(missing)} in the header (found: {shown})"
         )
+    _refuse_nul_bytes(path)
     if sep is not None:
         _check_field_counts(path, sep, len(header))
     index = {n: header.index(n) for n in names}
@@ -107,6 +108,22 @@ def read_csv_columns(path: Path, names: list[str]) -> dict[str, NDArray[np.float
     for name, j in index.items():
         out[name] = frame.iloc[:, wanted.index(j)].to_numpy(dtype=np.float64)
     return out
+
+
+def _refuse_nul_bytes(path: Path) -> None:
+    """Refuse a NUL byte anywhere: no text CSV holds one (a binary or damaged file does),
+    and pandas would read past it in a column that is not mapped."""
+    lines = 1
+    with path.open("rb") as fh:
+        while chunk := fh.read(1 << 24):
+            at = chunk.find(b"\0")
+            if at >= 0:
+                line = lines + chunk.count(b"\n", 0, at)
+                raise LogError(
+                    f"{path}:{line}: a NUL byte (\\x00); a text CSV holds none: the file is "
+                    "binary or damaged"
+                )
+            lines += chunk.count(b"\n")
 
 
 def _check_field_counts(path: Path, sep: str, n_fields: int) -> None:
@@ -194,6 +211,16 @@ def read_mat_columns(path: Path, names: list[str]) -> dict[str, NDArray[np.float
 
 
 def _read_mat73(path: Path, names: list[str]) -> dict[str, NDArray[np.float64]]:
+    try:
+        return _read_hdf5(path, names)
+    except OSError as exc:  # h5py's word for a truncated or damaged file
+        raise LogError(
+            f"{path}: cannot read as a MATLAB v7.3 (HDF5) file, it is truncated or damaged "
+            f"({exc})"
+        ) from None
+
+
+def _read_hdf5(path: Path, names: list[str]) -> dict[str, NDArray[np.float64]]:
     import h5py
 
     with h5py.File(path, "r") as fh:

@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
+from frictionlab.errors import bounded_repr
 from frictionlab.io._logformats import LogError, read_csv_columns, read_mat_columns
 
 __all__ = [
@@ -133,8 +134,9 @@ def parse_columns(spec: str | Mapping[str, str]) -> dict[str, str]:
     Raises
     ------
     LogError
-        An unknown role, an entry without ``=``, an empty name, a role given twice,
-        both or neither of ``position`` and ``velocity``, or no ``time``.
+        An unknown role, an entry without ``=``, a name that is empty or not a string, a
+        role given twice, one column for two roles, both or neither of ``position`` and
+        ``velocity``, or no ``time``.
     """
     if isinstance(spec, Mapping):
         pairs = list(spec.items())
@@ -150,12 +152,26 @@ def parse_columns(spec: str | Mapping[str, str]) -> dict[str, str]:
     columns: dict[str, str] = {}
     for role, name in pairs:
         if role not in ROLES:
-            raise LogError(f"--columns: unknown role {role!r}; allowed: {', '.join(ROLES)}")
+            raise LogError(
+                f"--columns: unknown role {bounded_repr(role)}; allowed: {', '.join(ROLES)}"
+            )
+        if not isinstance(name, str):
+            raise LogError(
+                f"--columns: role {role!r} needs a column name (a string); got "
+                f"{bounded_repr(name)}"
+            )
         if not name:
             raise LogError(f"--columns: role {role!r} has an empty column name")
         if role in columns:
             raise LogError(f"--columns: role {role!r} is given twice")
         columns[role] = name
+    shared = {n: [r for r, m in columns.items() if m == n] for n in columns.values()}
+    for name, roles in shared.items():
+        if len(roles) > 1:
+            raise LogError(
+                f"--columns: column {bounded_repr(name)} is given for {' and '.join(roles)}; "
+                "each role needs a column of its own"
+            )
     if ("position" in columns) == ("velocity" in columns):
         raise LogError("--columns: give exactly one of position=NAME or velocity=NAME")
     if "time" not in columns:
@@ -252,7 +268,7 @@ def read_log(
         if not np.all(same):
             k = int(repeats[np.argmin(same)]) + 1
             raise LogError(
-                f"{where(k)}: time {t[k]!r} s repeats {where(k - 1, short=True)} with "
+                f"{where(k)}: time {float(t[k])!r} s repeats {where(k - 1, short=True)} with "
                 "different values; which one is right cannot be decided"
             )
         if not drop_duplicates:
@@ -277,7 +293,8 @@ def read_log(
     if back.size:
         k = int(back[0]) + 1
         raise LogError(
-            f"{where(k)}: time is not increasing (t = {t[k]!r} s after {t[k - 1]!r} s); "
+            f"{where(k)}: time is not increasing (t = {float(t[k])!r} s after "
+            f"{float(t[k - 1])!r} s); "
             "sort the log by time"
         )
     if uniform:
@@ -338,7 +355,7 @@ def _check_uniform(
         k = int(gaps[0]) + 1
         missing = round(dt[k - 1] / step) - 1
         raise LogError(
-            f"{where(k)}: gap in time: {dt[k - 1]:.6g} s after t = {t[k - 1]!r} s, about "
+            f"{where(k)}: gap in time: {dt[k - 1]:.6g} s after t = {float(t[k - 1])!r} s, about "
             f"{missing} sample(s) missing at the sample time {step:.6g} s ({gaps.size} gap(s) "
             "in all); the estimators need uniform samples"
         )

@@ -22,6 +22,11 @@ K_TS_LIMIT = 2.0
 GAMMA_TS2_LIMIT = 4.0
 """Largest ``phi'Gamma phi·Ts²`` (``L·Ts²`` for the paper's observer): beyond it the
 discrete error poles leave the right half of the unit disc (see the docs page)."""
+OVERFLOW_REASON = (
+    "at this speed the gain it sets overflows a float: no sample time or gain makes it "
+    "stable; the sample is not a speed the axis can have"
+)
+"""The reason given for a speed whose gain is not even a finite number (``|w| = 1e308``)."""
 
 
 @dataclass(frozen=True, eq=False)

@@ -27,6 +27,7 @@ from frictionlab.observers import _streaming_kernels as kern
 from frictionlab.observers._streaming_base import (
     GAMMA_TS2_LIMIT,
     K_TS_LIMIT,
+    OVERFLOW_REASON,
     FriedlandParkSettings,
     MultiParameterSettings,
     ObserverState,
@@ -175,7 +176,9 @@ class StreamingMultiParameterObserver(StreamingObserverBase):
     def _speed_limit_reason(self, speed: float) -> str:
         bounded = self._bounded_gamma_sum()
         g_v = self._term_gamma["viscous"]
-        s = bounded + g_v * speed**2
+        s = bounded + g_v * speed * speed  # inf, not OverflowError, for a speed like 1e308
+        if not math.isfinite(s):
+            return OVERFLOW_REASON
         return (
             f"phi'Gamma phi·Ts² = {s * self._Ts**2:.6g} > {GAMMA_TS2_LIMIT:g}; at this speed "
             f"use Ts <= {2 / math.sqrt(s):.6g} s or gamma[viscous] <= "
@@ -338,7 +341,12 @@ class StreamingFriedlandPark(StreamingObserverBase):
         self.reset()
 
     def _speed_limit_reason(self, speed: float) -> str:
-        G = self._k * self._mu * speed ** (self._mu - 1.0)
+        try:
+            G = self._k * self._mu * speed ** (self._mu - 1.0)
+        except OverflowError:
+            G = math.inf
+        if not math.isfinite(G):
+            return OVERFLOW_REASON
         return (
             f"k·mu·|w|^(mu-1)·Ts = {G * self._Ts:.6g} > {K_TS_LIMIT:g}; at this speed use "
             f"Ts <= {K_TS_LIMIT / G:.6g} s or k <= {K_TS_LIMIT * self._k / (G * self._Ts):.6g}"

@@ -5,7 +5,8 @@
   values when given;
 * :func:`plot_friction_map` — friction force against velocity: the measured points
   ``u − J q''`` (a 2-D histogram above :data:`SCATTER_LIMIT` points), the identified
-  model and each observer's final model.
+  model and each observer's model, its estimates averaged over the last 20 % of the log
+  (``tail_fraction``).
 
 Every drawn estimate or model line carries a ``gid`` (``estimate-<method>-<term>``,
 ``model-<method>``, ``reference-<term>``), which SVG output keeps as the element id, so
@@ -173,6 +174,7 @@ def plot_friction_map(result: FrictionEstimate) -> Figure:
     (line,) = ax.plot(grid, ls.friction(grid), color="black", lw=2.0,
                       label="least squares: " + _model_text(ls.values, axis))  # fmt: skip
     line.set_gid("model-least_squares")
+    tail = 100 * result.settings["observers"]["tail_fraction"]  # run.values: the tail means
     for name, run in result.observers.items():
         key = OBSERVER_KEYS[name]
         (line,) = ax.plot(
@@ -181,7 +183,8 @@ def plot_friction_map(result: FrictionEstimate) -> Figure:
             color=_COLOUR[key],
             lw=1.5,
             ls="--",
-            label=f"{_LABELS[key]} (final): " + _model_text(run.values, axis),
+            label=f"{_LABELS[key]} (mean of the last {tail:.0f} %): "
+            + _model_text(run.values, axis),
         )
         line.set_gid(f"model-{key}")
     ax.set_xlabel(f"velocity q' [{axis.velocity}]")

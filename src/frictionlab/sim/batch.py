@@ -17,7 +17,7 @@ import sys
 from collections.abc import Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 
-from frictionlab.errors import BatchError, ParameterError
+from frictionlab.errors import BatchError, ParameterError, SimulationError
 from frictionlab.sim._interrupts import interrupts_held as _interrupts_held
 from frictionlab.sim.engine import simulate
 from frictionlab.sim.result import SimulationResult
@@ -31,6 +31,12 @@ def warm_kernel(scenarios: Sequence[Scenario] = ()) -> None:
 
     One two-step run per distinct combination in ``scenarios`` (default: the paper's
     LuGre adaptive loop).
+
+    Raises
+    ------
+    BatchError
+        A warm-up run failed (a step beyond RK4's stability limit for a LuGre plant,
+        say): the scenario is named, the :class:`SimulationError` chained.
     """
     from frictionlab.sim.engine import loop_inputs
     from frictionlab.sim.paper import paper_scenario
@@ -41,7 +47,10 @@ def warm_kernel(scenarios: Sequence[Scenario] = ()) -> None:
         layout = (loop_inputs(scenario).layout, scenario.settings.integrator)
         if layout not in seen:
             seen.add(layout)
-            simulate(scenario, t_end=2 * scenario.settings.dt)
+            try:
+                simulate(scenario, t_end=2 * scenario.settings.dt)
+            except SimulationError as exc:  # the run of the batch would fail the same way
+                raise BatchError(scenario.name, str(exc)) from exc
 
 
 def _ignore_interrupts() -> None:

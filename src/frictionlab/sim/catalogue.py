@@ -124,7 +124,12 @@ def describe_block(role: str, name: str, cls: type[BaseModel]) -> dict:
 
 
 def _describe_field(name: str, field) -> dict:
+    type_name = _type_name(field.annotation)
     what, unit, range_text = _split_description(field.description or "")
+    if "number" not in type_name and unit:
+        # Only numbers carry units: after the last comma of a list of names ("from
+        # coulomb, ..., offset") is a word of the text, not a unit.
+        what, unit = f"{what}, {unit}", ""
     bounds = {}
     for meta in field.metadata:
         for kind, key, _ in _BOUNDS:
@@ -135,7 +140,7 @@ def _describe_field(name: str, field) -> dict:
     required = field.is_required()
     return {
         "name": name,
-        "type": _type_name(field.annotation),
+        "type": type_name,
         "unit": unit,
         "range": range_text,
         "bounds": bounds,
@@ -183,6 +188,11 @@ def _type_name(annotation: Any) -> str:
         return "none"
     if isinstance(annotation, type) and issubclass(annotation, BaseModel):
         return f"table: {_tag(annotation)}"
+    if typing.get_origin(annotation) is typing.Literal:
+        kinds = {type(a) for a in typing.get_args(annotation)}
+        if len(kinds) == 1 and kinds <= {int, str, float}:
+            return _type_name(kinds.pop())  # the range says which values
+        return "one of " + ", ".join(map(repr, typing.get_args(annotation)))
     if typing.get_origin(annotation) is tuple:
         return "list of " + _type_name(typing.get_args(annotation)[0]) + "s"
     names = {float: "number", int: "integer", bool: "boolean", str: "string"}

@@ -43,7 +43,7 @@ import numpy as np
 from pydantic import Field, ValidationError, model_validator
 from pydantic.fields import FieldInfo
 
-from frictionlab._params import ParameterError, Params, format_validation_error
+from frictionlab._params import ParameterError, Params, bounded_repr, format_validation_error
 from frictionlab.control.pid import AnyController
 from frictionlab.friction.models import FRICTION_MODELS, FrictionModel
 from frictionlab.observers.compensators import COMPENSATORS, NoCompensation
@@ -299,6 +299,11 @@ class Scenario(Params):
         >>> s.with_values({"plant.J": 2e-3, "compensator.K": 50.0}).compensator.K
         50.0
         """
+        if not isinstance(values, Mapping):
+            raise ParameterError(
+                "with_values: values must be a mapping of dotted paths to values, such as "
+                f"{{'plant.J': 2e-3}}; got a {type(values).__name__} ({bounded_repr(values)})"
+            )
         data = self.model_dump()
         for path, value in values.items():
             _set_path(data, path, value)
