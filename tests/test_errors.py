@@ -153,3 +153,15 @@ def test_cli_exits_2_on_bad_input():
     assert "unknown scenario 'no-such-scenario'" in result.output
     result = runner.invoke(app, ["design", "--zeta", "-1", "--wn", "10"])
     assert result.exit_code == 2
+
+
+@pytest.mark.parametrize("table", ["friction", "compensator", "controller", "reference"])
+def test_an_overlong_tag_is_echoed_bounded(table):
+    # Issue 20: a 100,000-character `model =`/`kind =` came back whole in the message.
+    data = fl.get_scenario("paper-coulomb-62.8-adaptive").model_dump()
+    data[table]["model" if table == "friction" else "kind"] = "x" * 100_000
+    with pytest.raises(fl.ParameterError) as info:
+        fl.Scenario.from_dict(data)
+    text = str(info.value)
+    assert f"{table}: Input tag 'xxx" in text and "(100000 characters)" in text
+    assert len(text) < 1000  # the expected tags are listed, the input is cut

@@ -185,3 +185,19 @@ def test_models_loads_no_kernel_compiler_or_plots():
     ).stdout
     loaded = set(json.loads(out.splitlines()[-1]))
     assert not loaded & {"numba", "matplotlib", "scipy", "xarray", "pandas"}
+
+
+def test_only_numbers_have_a_unit_column_entry():
+    # Issue 20: after the last comma of "from coulomb, ..., offset" came out as the unit of
+    # `terms`, and `order` (Literal[1, 2]) showed its Python type.
+    blocks = {b["name"]: b for b in _json()["compensators"]}
+    params = {p["name"]: p for p in blocks["multi-parameter"]["parameters"]}
+    assert params["terms"]["unit"] == "" and params["terms"]["description"].endswith(
+        "viscous, offset"
+    )
+    dob = {p["name"]: p for p in blocks["dob"]["parameters"]}
+    assert dob["order"]["type"] == "integer" and dob["order"]["range"] == "1 or 2"
+    table = runner.invoke(app, ["models"]).output
+    row = next(line for line in table.splitlines() if line.startswith("│ order"))
+    assert [cell.strip() for cell in row.split("│")[1:4]] == ["order", "–", "1 or 2"]
+    assert "Literal" not in table

@@ -62,3 +62,12 @@ def test_big_logs_get_a_histogram(result, monkeypatch):
     assert fig.axes[1].get_ylabel() == "samples per bin"
     assert not any(ln.get_linestyle() == "None" and ln.get_xdata().size > 0
                    for ln in ax.get_lines())  # fmt: skip
+
+
+def test_observer_models_are_labelled_as_the_tail_mean(result):
+    # Issue 20: the legend said "(final)" for the mean over the last 20 % of the log.
+    fig = figures.plot_friction_map(result)
+    gids = {"model-adaptive", "model-multi_parameter", "model-friedland_park"}
+    labels = [ln.get_label() for ln in fig.axes[0].get_lines() if ln.get_gid() in gids]
+    assert len(labels) == 3
+    assert all("(mean of the last 20 %)" in text and "final" not in text for text in labels)

@@ -238,3 +238,62 @@ def test_the_emps_record_reads_with_its_published_shape(emps_path):
                    axis="linear")  # fmt: skip
     assert log.n_samples == 24841
     assert log.sample_time == pytest.approx(1e-3, rel=1e-9)
+
+
+# --- issue 20, item 5: inputs that ended in a traceback or were accepted though meaningless
+
+
+def truncated_mat73(path):
+    """A MATLAB v7.3 (HDF5) log cut in half, as a copy interrupted on its way."""
+    with h5py.File(path, "w") as fh:
+        for name in ("t", "q", "v"):
+            fh[name] = np.arange(2000.0)[None, :]
+    data = path.read_bytes()
+    path.write_bytes(data[: len(data) // 2])
+    return path
+
+
+def test_truncated_mat73_is_a_log_error_naming_the_file(tmp_path):
+    path = truncated_mat73(tmp_path / "cut.mat")
+    with pytest.raises(LogError, match=r"cut.mat: cannot read as a MATLAB v7.3 \(HDF5\) file, "
+                                       r"it is truncated or damaged"):  # fmt: skip
+        read_log(path, COLUMNS)
+
+
+def test_integer_column_name_is_refused_with_the_role(tmp_path):
+    path = write_csv(tmp_path / "log.csv", good_rows())
+    with pytest.raises(LogError, match=r"role 'time' needs a column name \(a string\); got 1"):
+        read_log(path, {"time": 1, "position": "q"})
+
+
+@pytest.mark.parametrize(
+    ("spec", "roles"),
+    [("time=t,position=t,input=t", "time and position and input"),
+     ("time=t,position=q,input=q", "position and input")],
+)  # fmt: skip
+def test_one_column_for_two_roles_is_refused(spec, roles):
+    with pytest.raises(LogError, match=rf"column '\w' is given for {roles}; each role needs"):
+        parse_columns(spec)
+
+
+@pytest.mark.parametrize("where", ["mapped", "unmapped"])
+def test_nul_byte_in_a_data_line_is_refused_with_its_line(tmp_path, where):
+    # Line 5 (the header is line 1) gets a NUL byte; pandas skipped it silently in a
+    # column that is not read.
+    rows = [(*row, "note") for row in good_rows()]
+    path = write_csv(tmp_path / "log.csv", rows, header="t,q,v,remark")
+    lines = path.read_text(encoding="utf-8").split("\n")
+    lines[4] = lines[4] + "\0" if where == "unmapped" else lines[4].replace(",", "\0,", 1)
+    path.write_text("\n".join(lines), encoding="utf-8")
+    with pytest.raises(LogError, match=r"log.csv:5: a NUL byte \(\\x00\); a text CSV holds none"):
+        read_log(path, COLUMNS)
+
+
+def test_time_in_messages_is_a_plain_number(tmp_path):
+    # Not numpy's repr (np.float64(0.002)).
+    rows = good_rows(6)
+    rows[3] = (0.001, *rows[3][1:])
+    path = write_csv(tmp_path / "log.csv", rows)
+    with pytest.raises(LogError) as info:
+        read_log(path, COLUMNS)
+    assert "(t = 0.001 s after 0.002 s)" in str(info.value) and "np." not in str(info.value)

@@ -219,3 +219,17 @@ def test_strings_and_booleans_are_refused_not_converted(obs):
     obs.reset()
     obs.step(0.2, 1.0)
     assert obs.step(0.5, 3.0) == first  # 0.5 is exact in float32
+
+
+@pytest.mark.parametrize(
+    "make",
+    [lambda: StreamingMultiParameterObserver(J=0.05, K=72.0, gamma=(25.0, 3000.0, 25.0), Ts=1e-3),
+     lambda: StreamingFriedlandPark(J=0.05, k=9.0, mu=3.0, Ts=1e-3)],
+    ids=["multi-parameter", "friedland-park"],
+)  # fmt: skip
+@pytest.mark.parametrize("w", [1e308, -1e200])
+def test_a_speed_whose_gain_overflows_is_refused_in_words(make, w):
+    # Issue 20: |w|² (and |w|^(mu-1)) raised OverflowError while the message was composed.
+    observer = make()
+    with pytest.raises(fl.ParameterError, match=r"exceeds the speed limit .* overflows a float"):
+        observer.step(w, 1e308)

@@ -126,3 +126,14 @@ def test_malformed_files_are_refused_clearly(scenario_dir, setup, reference, mes
     result = CliRunner().invoke(app, ["simulate", str(path), "--out", str(scenario_dir / "o")])
     assert result.exit_code == 2
     assert message in result.output and "Traceback" not in result.output
+
+
+def test_truncated_mat73_file_is_a_parameter_error(tmp_path):
+    # Issue 20: h5py's OSError came through Sampled.from_file.
+    path = tmp_path / "ref.mat"
+    with h5py.File(path, "w") as fh:
+        fh["t"] = np.linspace(0.0, 1.0, 2000)[None, :]
+        fh["pos"] = np.zeros((1, 2000))
+    path.write_bytes(path.read_bytes()[:3000])
+    with pytest.raises(ParameterError, match=r"ref.mat: cannot read as a MATLAB v7.3"):
+        fl.Sampled.from_file(path, column="pos")

@@ -72,3 +72,12 @@ def test_the_result_simulates_like_a_scenario_built_directly(scenario):
     )
     a, b = fl.simulate(by_path), fl.simulate(by_hand)
     assert a.metrics == b.metrics
+
+
+@pytest.mark.parametrize("values", [["plant.J", 2e-3], ("plant.J",), "plant.J=2e-3"])
+def test_values_that_are_not_a_mapping_are_refused(values):
+    # Issue 20: a list raised AttributeError ('list' object has no attribute 'items').
+    scenario = fl.get_scenario("paper-coulomb-62.8-adaptive")
+    with pytest.raises(ParameterError, match=r"with_values: values must be a mapping of dotted "
+                                             r"paths to values"):  # fmt: skip
+        scenario.with_values(values)
