@@ -133,7 +133,8 @@ def campaign_flags(rng: random.Random, n: int, work: Path, bound: float) -> Outc
 # -------------------------------------------------------------------------------- api
 def api_cases(rng: random.Random) -> list[tuple[str, object, str]]:
     """(label, thunk, expectation) with expectation "refuse" (an input the constructors
-    refuse must be refused here too) or "any" (any clean outcome)."""
+    refuse must be refused here too), "family" (it must raise a FrictionLabError) or
+    "any" (any clean outcome)."""
     import numpy as np
 
     import frictionlab as fl
@@ -282,10 +283,89 @@ def api_cases(rng: random.Random) -> list[tuple[str, object, str]]:
                 "any",
             )
         )
+    cases += _log_and_observer_cases(base)
     cases.append(("run_batch jobs=0", lambda: fl.run_batch([base], jobs=0), "any"))
     cases.append(("simulate(dict)", lambda: fl.simulate(base.model_dump()), "any"))
     cases.append(("simulate dt override odd", lambda: fl.simulate(base, dt=3e-5), "any"))
     return cases
+
+
+def _log_and_observer_cases(base) -> list[tuple[str, object, str]]:
+    """The API cases of issue 20's campaign: each must raise a FrictionLabError
+    (expectation "family"), where a TypeError, AttributeError, OSError or OverflowError
+    came out."""
+    import tempfile
+
+    import h5py
+    import numpy as np
+
+    import frictionlab as fl
+    from frictionlab.io.logs import read_log
+
+    def in_folder(make, call):
+        with tempfile.TemporaryDirectory() as folder:
+            return call(make(Path(folder)))
+
+    def truncated_mat(folder: Path) -> Path:
+        path = folder / "cut.mat"
+        with h5py.File(path, "w") as fh:
+            for name in ("t", "q", "u", "pos"):
+                fh[name] = np.arange(3000.0)[None, :]
+        path.write_bytes(path.read_bytes()[:5000])
+        return path
+
+    def csv(text: str):
+        def make(folder: Path) -> Path:
+            (folder / "log.csv").write_text(text, encoding="utf-8")
+            return folder / "log.csv"
+
+        return make
+
+    rows = "".join(f"{k * 1e-3},{k * 1e-4},1,note\n" for k in range(20))
+    columns = "time=t,position=q,input=u"
+    return [
+        ("with_values(list)", lambda: base.with_values(["plant.J", 2e-3]), "family"),
+        ("with_values(str)", lambda: base.with_values("plant.J=2e-3"), "family"),
+        (
+            "StreamingMultiParameterObserver.step(1e308, 1e308)",
+            lambda: fl.StreamingMultiParameterObserver(
+                J=0.05, K=72.0, gamma=(25.0, 3000.0, 25.0), Ts=1e-3
+            ).step(1e308, 1e308),
+            "family",
+        ),
+        (
+            "StreamingFriedlandPark.step(-1e308, 1.0)",
+            lambda: fl.StreamingFriedlandPark(J=0.05, k=9.0, mu=3.0, Ts=1e-3).step(-1e308, 1.0),
+            "family",
+        ),
+        (
+            "read_log(integer column name)",
+            lambda: in_folder(csv("t,q,u,x\n" + rows), lambda p: read_log(p, {"time": 1})),
+            "family",
+        ),
+        (
+            "read_log(NUL byte in a column not mapped)",
+            lambda: in_folder(csv("t,q,u,x\n" + rows.replace("note", "no\0te", 1)),
+                              lambda p: read_log(p, columns)),  # fmt: skip
+            "family",
+        ),
+        (
+            "read_log(one column for three roles)",
+            lambda: in_folder(csv("t,q,u,x\n" + rows),
+                              lambda p: read_log(p, "time=t,position=t,input=t")),  # fmt: skip
+            "family",
+        ),
+        (
+            "read_log(truncated .mat v7.3)",
+            lambda: in_folder(truncated_mat, lambda p: read_log(p, columns)),
+            "family",
+        ),
+        (
+            "Sampled.from_file(truncated .mat v7.3)",
+            lambda: in_folder(truncated_mat, lambda p: fl.Sampled.from_file(p, column="pos")),
+            "family",
+        ),
+    ]
 
 
 class WrongAnswer(Exception):
@@ -308,6 +388,7 @@ def _trace_matches_reference(result, ref) -> None:
 
 def campaign_api(rng: random.Random, n: int, bound: float) -> Outcome:
     from frictionlab._params import ParameterError
+    from frictionlab.errors import FrictionLabError
 
     allowed: tuple[type[BaseException], ...] = (ParameterError, ValueError, TypeError)
     with contextlib.suppress(ImportError):
@@ -343,6 +424,9 @@ def campaign_api(rng: random.Random, n: int, bound: float) -> Outcome:
             outcome.tracebacks.append(f"{label} -> {len(str(error))}-character error message")
         if expect == "refuse" and error is None:
             outcome.wrong.append(f"{label} -> accepted: {_summary(value)}")
+        if expect == "family" and not isinstance(error, FrictionLabError):
+            got = "accepted" if error is None else f"{type(error).__name__}: {str(error)[:100]}"
+            outcome.wrong.append(f"{label} -> {got}, not a FrictionLabError")
     return outcome
 
 
