@@ -70,4 +70,4 @@ def test_observer_models_are_labelled_as_the_tail_mean(result):
     gids = {"model-adaptive", "model-multi_parameter", "model-friedland_park"}
     labels = [ln.get_label() for ln in fig.axes[0].get_lines() if ln.get_gid() in gids]
     assert len(labels) == 3
-    assert all("(mean of the last 20 %)" in text and "final" not in text for text in labels)
+    assert all(", mean of the last 20 %: " in text and "final" not in text for text in labels)

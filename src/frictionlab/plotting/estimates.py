@@ -183,7 +183,7 @@ def plot_friction_map(result: FrictionEstimate) -> Figure:
             color=_COLOUR[key],
             lw=1.5,
             ls="--",
-            label=f"{_LABELS[key]} (mean of the last {tail:.0f} %): "
+            label=f"{_LABELS[key]}, mean of the last {tail:.0f} %: "
             + _model_text(run.values, axis),
         )
         line.set_gid(f"model-{key}")
