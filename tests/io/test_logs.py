@@ -297,3 +297,12 @@ def test_time_in_messages_is_a_plain_number(tmp_path):
     with pytest.raises(LogError) as info:
         read_log(path, COLUMNS)
     assert "(t = 0.001 s after 0.002 s)" in str(info.value) and "np." not in str(info.value)
+
+
+def test_nul_byte_in_a_whitespace_separated_log_is_refused(tmp_path):
+    path = write_csv(tmp_path / "log.txt", good_rows(), sep=" ")
+    lines = path.read_text(encoding="utf-8").split("\n")
+    lines[6] += " \0"
+    path.write_text("\n".join(lines), encoding="utf-8")
+    with pytest.raises(LogError, match=r"log.txt:7: a NUL byte"):
+        read_log(path, COLUMNS)

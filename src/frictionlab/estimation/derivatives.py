@@ -115,9 +115,7 @@ def _first_half_power(grid, amplitude, nyquist: float) -> float:
     below = np.flatnonzero(magnitude < HALF_POWER)
     if below.size == 0:
         return nyquist
-    k = int(below[0])
-    if k == 0:  # below 1/√2 at DC: no filter of this module does that
-        return 0.0
+    k = max(1, int(below[0]))  # both filters pass DC with gain 1: the crossing is above it
     return float(brentq(lambda x: amplitude(x) - HALF_POWER, f[k - 1], f[k], xtol=1e-9 * nyquist))
 
 

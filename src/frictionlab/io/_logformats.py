@@ -83,9 +83,10 @@ def read_csv_columns(path: Path, names: list[str]) -> dict[str, NDArray[np.float
         raise LogError(
             f"{path}: missing column(s) {', '.join(missing)} in the header (found: {shown})"
         )
-    _refuse_nul_bytes(path)
     if sep is not None:
-        _check_field_counts(path, sep, len(header))
+        _check_field_counts(path, sep, len(header))  # refuses a NUL byte on its way
+    else:
+        _refuse_nul_bytes(path)
     index = {n: header.index(n) for n in names}
     wanted = sorted(set(index.values()))
     kwargs = {
@@ -141,6 +142,8 @@ def _check_field_counts(path: Path, sep: str, n_fields: int) -> None:
     last = b""
     with path.open("rb") as fh:
         while chunk := fh.read(1 << 24):
+            if b"\0" in chunk:
+                _refuse_nul_bytes(path)  # raises, naming the line
             seps += chunk.count(delimiter)
             lines += chunk.count(newline)
             last = chunk[-1:]
