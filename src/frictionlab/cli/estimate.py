@@ -11,6 +11,7 @@ import typer
 from frictionlab.cli._errors import check_out as _check_out
 from frictionlab.cli._errors import fail as _fail
 from frictionlab.cli._errors import staged_out as _staged_out
+from frictionlab.errors import bounded_repr
 
 if TYPE_CHECKING:
     from frictionlab.estimation import FrictionEstimate
@@ -39,7 +40,7 @@ def _print_summary(result: FrictionEstimate) -> None:
     log = result.log
     typer.echo(
         f"{log.path.name}: {log.n_samples} samples, Ts = {log.sample_time:.6g} s, "
-        f"{axis.kind} axis; {result.derivatives.method} derivatives, cut-off "
+        f"{axis.kind} axis; {result.derivatives.method} derivatives, -3 dB at "
         f"{result.derivatives.cutoff:.4g} Hz"
     )
     for repair in log.repairs:
@@ -117,7 +118,12 @@ def register(app: typer.Typer) -> None:
             str, typer.Option("--differentiation", help="butterworth or savgol.")
         ] = "butterworth",
         cutoff: Annotated[
-            float | None, typer.Option("--cutoff", help="Low-pass cut-off, Hz (default fs/10).")
+            float | None,
+            typer.Option(
+                "--cutoff",
+                help="Butterworth design cut-off, Hz (default fs/10); savgol: the -3 dB point "
+                "the window is chosen for.",
+            ),
         ] = None,
         window: Annotated[
             int | None, typer.Option("--window", help="Savitzky–Golay window (odd), samples.")
@@ -171,6 +177,11 @@ def register(app: typer.Typer) -> None:
         chosen = [] if observers.strip() == "none" else [
             o.strip() for o in observers.split(",") if o.strip()
         ]  # fmt: skip
+        if not chosen and observers.strip() != "none":
+            raise _fail(
+                f"--observers: {bounded_repr(observers)} names no observer; give some of "
+                "adaptive,multi-parameter,friedland-park, or none"
+            )
         gains = _parse_gamma(gamma)
         _check_out(out)
         try:
