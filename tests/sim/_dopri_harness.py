@@ -5,7 +5,8 @@ function and constant of ``src/frictionlab/sim/loops/*.py`` into the module it w
 a combination of blocks and decorates each function with ``njit``. The tests build such a
 module for small problems from the dopri5 template, with the codegen's own
 transformation (``_template_functions``), and their own ``NX``, ``rhs``, ``as_tuple``,
-``next_jump``, ``stick_level``, ``coulomb_estimate`` and ``record``; :func:`solve` runs
+``next_jump``, ``stick_level``, ``coulomb_estimate`` and ``record`` (``N_SWITCH`` and
+``switches_into``: none, unless a problem declares switching functions); :func:`solve` runs
 ``run_dopri5`` of such a module, or of a module the engine generated.
 """
 
@@ -38,6 +39,14 @@ _OPTIONS = {"cache": True, "error_model": "numpy", "fastmath": {"contract", "arc
 _INLINE = dict(_OPTIONS, inline="always")
 DWELL_PER_OCTAVE = 8
 DWELL_BINS = 320
+AC_SETTLING_BAND = 0.02
+AC_START_TOLERANCE = 1e-12
+N_SWITCH = 0
+
+
+@njit(**_INLINE)
+def switches_into(x, P, g):
+    return None
 """
 
 _MODULES: dict[str, object] = {}
@@ -86,7 +95,7 @@ def solve(
     """Run ``module.run_dopri5`` from ``x0`` at ``t = 0`` to ``t_end`` (in chunks if given)."""
     m = module
     nx = m.NX
-    work = np.zeros(nx + m.D5_N_WORK)
+    work = np.zeros(nx + m.D5_N_WORK + m.N_SWITCH)
     work[:nx] = x0
     t_grid = np.array([0.0, t_end]) if t_grid is None else np.asarray(t_grid, dtype=float)
     out = np.full((t_grid.size, n_columns), np.nan)

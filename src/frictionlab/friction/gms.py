@@ -5,7 +5,8 @@ along the Stribeck curve) plus viscous friction: pre-sliding hysteresis with
 non-local memory, a Stribeck curve, and frictional lag. One state per element, so the
 number of states is the instance's ``N`` (1 to :data:`GMS_MAX_ELEMENTS`).
 
-Why one compiled function per ``N`` (``_gms_force_1`` ... ``_gms_force_8``) and not one
+Why one compiled function per ``N`` (``_gms_force_1`` ... ``_gms_force_8``, and the
+switches ``_gms_switch_1`` ... ``_gms_switch_8``) and not one
 generic loop: a block function returns its derivative as a tuple of the state's length,
 and numba cannot build a tuple of a length known only from its argument's type once the
 function is inlined (``inline="always"``, as the engine compiles block functions: the
@@ -148,6 +149,114 @@ def _gms_force_8(p, a, s, w, u):
     return (f0 + f1 + f2 + f3 + f4 + f5 + f6 + f7) + p[4] * w, (d0, d1, d2, d3, d4, d5, d6, d7)
 
 
+@block_function
+def _element_limit(a, i, z, w, h):
+    """``k_i z_i sgn(w) - alpha_i h``: element ``i`` slips where it is ``>= 0``.
+
+    Its sign change is the element's stick/slip switch (:func:`_element`): loaded in the
+    direction of motion (``z_i w > 0``) at or past its limit ``k_i |z_i| >= alpha_i h``.
+    """
+    return a[0][i] * z * sgn(w) - a[1][i] * h
+
+
+@block_function
+def _gms_switch_1(p, a, s, w):
+    """The stick/slip switch of each of 1 ... 1 elements (role ``switch``)."""
+    h = _stribeck(p, w)
+    return (_element_limit(a, 0, s[0], w, h),)
+
+
+@block_function
+def _gms_switch_2(p, a, s, w):
+    """The stick/slip switch of each of 1 ... 2 elements (role ``switch``)."""
+    h = _stribeck(p, w)
+    return (
+        _element_limit(a, 0, s[0], w, h),
+        _element_limit(a, 1, s[1], w, h),
+    )
+
+
+@block_function
+def _gms_switch_3(p, a, s, w):
+    """The stick/slip switch of each of 1 ... 3 elements (role ``switch``)."""
+    h = _stribeck(p, w)
+    return (
+        _element_limit(a, 0, s[0], w, h),
+        _element_limit(a, 1, s[1], w, h),
+        _element_limit(a, 2, s[2], w, h),
+    )
+
+
+@block_function
+def _gms_switch_4(p, a, s, w):
+    """The stick/slip switch of each of 1 ... 4 elements (role ``switch``)."""
+    h = _stribeck(p, w)
+    return (
+        _element_limit(a, 0, s[0], w, h),
+        _element_limit(a, 1, s[1], w, h),
+        _element_limit(a, 2, s[2], w, h),
+        _element_limit(a, 3, s[3], w, h),
+    )
+
+
+@block_function
+def _gms_switch_5(p, a, s, w):
+    """The stick/slip switch of each of 1 ... 5 elements (role ``switch``)."""
+    h = _stribeck(p, w)
+    return (
+        _element_limit(a, 0, s[0], w, h),
+        _element_limit(a, 1, s[1], w, h),
+        _element_limit(a, 2, s[2], w, h),
+        _element_limit(a, 3, s[3], w, h),
+        _element_limit(a, 4, s[4], w, h),
+    )
+
+
+@block_function
+def _gms_switch_6(p, a, s, w):
+    """The stick/slip switch of each of 1 ... 6 elements (role ``switch``)."""
+    h = _stribeck(p, w)
+    return (
+        _element_limit(a, 0, s[0], w, h),
+        _element_limit(a, 1, s[1], w, h),
+        _element_limit(a, 2, s[2], w, h),
+        _element_limit(a, 3, s[3], w, h),
+        _element_limit(a, 4, s[4], w, h),
+        _element_limit(a, 5, s[5], w, h),
+    )
+
+
+@block_function
+def _gms_switch_7(p, a, s, w):
+    """The stick/slip switch of each of 1 ... 7 elements (role ``switch``)."""
+    h = _stribeck(p, w)
+    return (
+        _element_limit(a, 0, s[0], w, h),
+        _element_limit(a, 1, s[1], w, h),
+        _element_limit(a, 2, s[2], w, h),
+        _element_limit(a, 3, s[3], w, h),
+        _element_limit(a, 4, s[4], w, h),
+        _element_limit(a, 5, s[5], w, h),
+        _element_limit(a, 6, s[6], w, h),
+    )
+
+
+@block_function
+def _gms_switch_8(p, a, s, w):
+    """The stick/slip switch of each of 1 ... 8 elements (role ``switch``)."""
+    h = _stribeck(p, w)
+    return (
+        _element_limit(a, 0, s[0], w, h),
+        _element_limit(a, 1, s[1], w, h),
+        _element_limit(a, 2, s[2], w, h),
+        _element_limit(a, 3, s[3], w, h),
+        _element_limit(a, 4, s[4], w, h),
+        _element_limit(a, 5, s[5], w, h),
+        _element_limit(a, 6, s[6], w, h),
+        _element_limit(a, 7, s[7], w, h),
+    )
+
+
 @FRICTION_MODELS.register("gms")
 class GeneralizedMaxwellSlip(FrictionWithStiction):
     """Generalised Maxwell-slip friction with ``N`` elements (Al-Bender et al., 2005).
@@ -260,7 +369,8 @@ class GeneralizedMaxwellSlip(FrictionWithStiction):
     @property
     def kernel(self) -> BlockKernel:
         """The block's functions: the force function compiled for this ``N``."""
-        return BlockKernel(__name__, {"force": f"_gms_force_{self.n_elements}"})
+        n = self.n_elements
+        return BlockKernel(__name__, {"force": f"_gms_force_{n}", "switch": f"_gms_switch_{n}"})
 
     @property
     def coulomb_level(self) -> float:

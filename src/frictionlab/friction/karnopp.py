@@ -34,6 +34,12 @@ def _karnopp_force(p, a, s, w, u):
     return p[0] * sgn(w) + p[2] * w, ()
 
 
+@block_function
+def _karnopp_switch(p, a, s, w):
+    """The band edges ``(w - dv, w + dv)``: ``force`` jumps where either changes sign."""
+    return w - p[3], w + p[3]
+
+
 @FRICTION_MODELS.register("karnopp")
 class Karnopp(FrictionWithStiction):
     """Karnopp's stick-band friction model.
@@ -84,7 +90,9 @@ class Karnopp(FrictionWithStiction):
     dv: float = Field(gt=0, description="half-width of the stick band, rad/s (> 0)")
 
     state_size: ClassVar[int] = 0
-    kernel: ClassVar[BlockKernel] = BlockKernel(__name__, {"force": "_karnopp_force"})
+    kernel: ClassVar[BlockKernel] = BlockKernel(
+        __name__, {"force": "_karnopp_force", "switch": "_karnopp_switch"}
+    )
     block_param_names: ClassVar[tuple[str, ...]] = ("Fc", "Fs", "Fv", "dv")
 
     @property

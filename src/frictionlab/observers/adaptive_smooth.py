@@ -27,6 +27,7 @@ from frictionlab.plant import Plant
 __all__ = [
     "SmoothAdaptiveObserver",
     "smooth_derivative",
+    "smooth_layer_edges",
     "smooth_output",
     "smooth_switch",
 ]
@@ -61,6 +62,16 @@ def smooth_derivative(p, a, s, w, u, e):
     sigma, adapting = smooth_switch(s[0], p[4])
     ew = w - s[0]
     return (-s[1] * sigma + p[0] * ew + u * p[2], -p[1] * ew * adapting)
+
+
+@block_function
+def smooth_layer_edges(p, a, s, w):
+    """``(w_hat/eps - 1, w_hat/eps + 1)`` (role ``switch``): the layer's edges.
+
+    ``a_c_hat'`` jumps there (the adaptation is frozen inside) and ``sat`` has a kink.
+    """
+    x = s[0] * p[4]
+    return x - 1.0, x + 1.0
 
 
 @COMPENSATORS.register("adaptive-smooth")
@@ -170,6 +181,7 @@ class SmoothAdaptiveObserver(Compensator):
         functions={
             "output": "smooth_output",
             "derivative": "smooth_derivative",
+            "switch": "smooth_layer_edges",
             "estimate": adaptive_estimate,  # the same states as the paper's observer
             "velocity": adaptive_velocity,
         },

@@ -61,8 +61,9 @@ class LoopLayout:
         ``(role -> function)`` pairs of each block, as ``((role, function), ...)``.
     n_friction, n_controller, n_compensator : int
         The blocks' state counts.
-    stick : bool
-        Whether the friction model has an exact stick phase.
+    n_switch_friction, n_switch_compensator : int
+        How many switching functions the friction model's and the compensator's
+        ``switch`` role returns (0 without one; ``docs/blocks.md``).
     constants : tuple of (str, int)
         Index constants of the run loop, copied into the module.
 
@@ -79,10 +80,17 @@ class LoopLayout:
     n_controller: int
     n_compensator: int
     constants: tuple = ()
+    n_switch_friction: int = 0
+    n_switch_compensator: int = 0
 
     @property
     def stick(self) -> bool:
         return any(role == "stick" for role, _ in self.friction)
+
+    @property
+    def n_switches(self) -> int:
+        """Declared switching functions of the whole loop (``N_SWITCH``)."""
+        return self.n_switch_friction + self.n_switch_compensator
 
     @property
     def n_states(self) -> int:
@@ -185,6 +193,7 @@ def _glue(layout: LoopLayout, f: dict, k: dict, c: dict, r: dict) -> str:
     dx = ", ".join(["dth", "dw", *d_f, *d_k, *d_c])
     tup = lambda expr: ", ".join(expr.format(i=i) for i in range(nx))  # noqa: E731
     stick_level = f"{f['stick']}(P[1])" if layout.stick else "math.inf"
+    switches = _switches_body(layout, f, c)
     return f'''
 NX = {nx}
 I_FRICTION = {i_f}
@@ -192,6 +201,7 @@ N_FRICTION = {nf}
 I_CONTROLLER = {i_k}
 I_COMPENSATOR = {i_c}
 HAS_STICK = {layout.stick}
+N_SWITCH = {layout.n_switches}
 
 
 @njit(**_INLINE)
@@ -231,6 +241,11 @@ def velocity_estimate(x, P):
 def stick_level(P):
     return {stick_level}
 
+
+@njit(**_INLINE)
+def switches_into(x, P, g):
+    """The declared switching functions at state ``x`` into ``g[:N_SWITCH]``."""
+{switches}
 
 @njit(**_INLINE)
 def next_jump(P, t):
@@ -300,6 +315,25 @@ def record(out, row, x, t, t_mid, P, stuck):
     out[row, 9] = u
     out[row, 10] = r_f - x[0]
 {"".join(f"    out[row, {11 + i}] = x[{i_f + i}]{chr(10)}" for i in range(nf))}'''
+
+
+def _switches_body(layout: LoopLayout, f: dict, c: dict) -> str:
+    """Body of ``switches_into``: each block's ``switch`` tuple copied into ``g``."""
+    lines = []
+    first = 0
+    i_c = 2 + layout.n_friction + layout.n_controller
+    for role_names, count, i_state, n_state, p, a in (
+        (f, layout.n_switch_friction, 2, layout.n_friction, "P[1]", "P[2]"),
+        (c, layout.n_switch_compensator, i_c, layout.n_compensator, "P[4]", "P[5]"),
+    ):
+        if count == 0:
+            continue
+        name = f"g{first}"
+        state = _unpack(i_state, n_state)
+        lines.append(f"    {name} = {role_names['switch']}({p}, {a}, {state}, x[1])")
+        lines += [f"    g[{first + i}] = {name}[{i}]" for i in range(count)]
+        first += count
+    return "\n".join(lines) + "\n" if lines else "    return None\n"
 
 
 def loop_source(layout: LoopLayout, *, cache: bool = True) -> str:

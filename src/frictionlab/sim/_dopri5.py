@@ -43,9 +43,9 @@ N_EVENTS = 100_000
 """Switching events kept in :attr:`Dopri5Run.events` (all are counted)."""
 STAT_NAMES = (
     "accepted", "rejected", "rhs", "sign", "stick", "slip", "jumps", "free", "forced", "slide",
-    "unslide",
+    "unslide", "switch", "switch_free",
 )  # fmt: skip
-EVENT_COUNTS = ("sign", "stick", "slip", "free", "slide", "unslide")
+EVENT_COUNTS = ("sign", "stick", "slip", "free", "slide", "unslide", "switch", "switch_free")
 
 
 class SlidingModeWarning(FrictionLabWarning):
@@ -73,11 +73,15 @@ class Dopri5Run:
         Accepted and rejected steps, right-hand sides, and the events: ``sign`` (zeros
         of w crossed), ``stick``, ``slip``, ``jumps``, ``slide`` and ``unslide`` (a
         Filippov sliding phase on ``w = 0`` entered and left), ``free`` (switches left
-        to the error control), ``forced`` (steps accepted at the rounding floor there).
+        to the error control), ``forced`` (steps accepted at the rounding floor there),
+        ``switch`` (sign changes of the blocks' declared switching functions located) and
+        ``switch_free`` (times one was left to the error control: both its sides push
+        onto it).
     events : ndarray, shape (m, 3)
         The first :data:`N_EVENTS` switching events ``(t, kind, branch after)`` (kinds:
-        1 sign of w, 2 stick, 3 slip, 5 free branch, 6 slide, 7 end of a slide; branch
-        2 is sliding).
+        1 sign of w, 2 stick, 3 slip, 5 free branch, 6 slide, 7 end of a slide, 8 a
+        declared switch, 9 one freed; branch 2 is sliding; for kinds 8 and 9 the third
+        number is the switch's index in the loop, the friction model's first).
     dwell : ndarray, shape (DWELL_BINS,)
         Dwells of ``sgn(w)`` between reversals, binned as RK4's are but measured from
         the located events in units of the scenario's ``dt`` (not rounded to steps).
@@ -153,7 +157,7 @@ def integrate(
     Hairer, Nørsett & Wanner, *Solving ODEs I* (1993), II.4–II.6.
     """
     nx = loop.NX
-    work = np.zeros(nx + loop.D5_N_WORK)
+    work = np.zeros(nx + loop.D5_N_WORK + loop.N_SWITCH)
     work[:nx] = x0
     t_grid = settings.trace_times()
     out = np.full((t_grid.size, n_columns), np.nan)

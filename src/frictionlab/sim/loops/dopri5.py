@@ -125,6 +125,14 @@ D5_EXPO = 0.2 - 0.04 * 0.75
 D5_SAFETY = 0.9
 D5_FAC_MIN = 0.2
 D5_FAC_MAX = 10.0
+D5_SAMPLES = 4
+"""Equal parts of each accepted step at whose ends every switching function is sampled."""
+D5_SLOPE_SAFETY = 2.0
+"""A part whose two samples ``f_a, f_b`` (same sign) have ``|f_a| + |f_b|`` at most this
+times the largest change of ``f`` over it and its neighbours is bisected (the function
+could reach zero and turn back inside it)."""
+D5_MAX_DEPTH = 8
+"""Bisections of a part at most (``1 / (D5_SAMPLES 2^D5_MAX_DEPTH)`` of the step)."""
 D5_TINY = 1e-300
 """|w| of a stage state held on its branch's side of zero (sgn sees the branch)."""
 D5_SLIDE_MIN = 1e-280
@@ -143,6 +151,9 @@ D5_W_LAST_SIGN = 7
 D5_W_LAST_SWITCH = 8
 D5_W_REVERSALS = 9
 D5_N_WORK = 10
+"""``work`` holds ``NX + D5_N_WORK + N_SWITCH`` numbers: the last, each declared switch's
+side (+1, -1; 0: free, stepped across under error control until it keeps one sign over
+a whole step)."""
 # Layout of ``metrics`` (the first five as the RK4 kernel's).
 D5_M_ITAE = 0
 D5_M_IAE = 1
@@ -168,7 +179,9 @@ D5_S_FREE = 7
 D5_S_FORCED = 8
 D5_S_SLIDE = 9
 D5_S_UNSLIDE = 10
-D5_N_STATS = 11
+D5_S_SWITCH = 11
+D5_S_SWITCH_FREE = 12
+D5_N_STATS = 13
 # Kinds of logged events (``events[i] = (t, kind, mode after)``).
 D5_EV_SIGN = 1.0
 D5_EV_STICK = 2.0
@@ -176,6 +189,8 @@ D5_EV_SLIP = 3.0
 D5_EV_FREE = 5.0
 D5_EV_SLIDE = 6.0
 D5_EV_UNSLIDE = 7.0
+D5_EV_SWITCH = 8.0
+D5_EV_SWITCH_FREE = 9.0
 D5_STATUS_OK = 0
 D5_STATUS_STEP_UNDERFLOW = 2
 
@@ -243,43 +258,76 @@ def d5_weights(s, bw):
     bw[6] = s * s * (D5_P72 + s * (D5_P73 + s * D5_P74))
 
 
-def d5_dense(y, K, h, s, bw, out):
-    """The dense solution at ``t + s h`` into ``out`` (all NX states)."""
-    d5_weights(s, bw)
-    for j in range(NX):
+def d5_dense(y, K, h, bw, out, j0, j1):
+    """States ``j0 .. j1 - 1`` of the dense solution at the weights ``bw`` into ``out``.
+
+    The one dense-output routine: :func:`d5_weights` gives ``bw`` for ``s``.
+    """
+    for j in range(j0, j1):
         out[j] = y[j] + h * (
             bw[0] * K[0, j] + bw[2] * K[2, j] + bw[3] * K[3, j]
             + bw[4] * K[4, j] + bw[5] * K[5, j] + bw[6] * K[6, j]
         )  # fmt: skip
 
 
-def d5_dense_w(y, K, h, s, bw):
-    """The dense solution's velocity ``w`` at ``t + s h``."""
-    d5_weights(s, bw)
-    return y[1] + h * (
-        bw[0] * K[0, 1] + bw[2] * K[2, 1] + bw[3] * K[3, 1]
-        + bw[4] * K[4, 1] + bw[5] * K[5, 1] + bw[6] * K[6, 1]
-    )  # fmt: skip
+def d5_branch_state(y, mode, ys):
+    """``ys = y`` with ``w`` on the branch ``mode``'s side of zero (as every stage)."""
+    for j in range(NX):
+        ys[j] = y[j]
+    if mode == 1 and ys[1] <= 0.0:
+        ys[1] = D5_TINY
+    elif mode == -1 and ys[1] >= 0.0:
+        ys[1] = -D5_TINY
 
 
-def d5_excess(kind, y, K, h, s, bw, yd, t, t_mid, P, level):
-    """The switching function of a held phase on the dense solution at ``t + s h``.
+def d5_sides(y, mode, P, gside, gs, ys, rearm):
+    """Each armed switch's side at ``y`` on branch ``mode`` (``rearm``: the free ones too)."""
+    d5_branch_state(y, mode, ys)
+    switches_into(as_tuple(ys), P, gs)
+    for k in range(N_SWITCH):
+        if gside[k] != 0.0 or rearm:
+            gside[k] = 1.0 if gs[k] > 0.0 else -1.0 if gs[k] < 0.0 else 0.0
 
-    ``kind`` 1 (stick): ``|u| - level``; 2 (sliding): ``max(w'+, -w'-)``. The phase
-    ends where it turns positive.
+
+def d5_funcs(kind, y, K, h, s, bw, yd, t, t_mid, P, lev, mode, gside, gs, vals, stats):
+    """Every switching function on the dense solution at ``t + s h``; an event where < 0.
+
+    ``vals[0]`` is the phase's: ``kind`` 0 (branch ``mode``) ``mode w``; 1 (stick)
+    ``level - |u|``; 2 (sliding) ``-max(w'+, -w'-)``; 3 (free) 1. ``vals[1 + k]`` is the
+    declared switch ``k`` times its side (1 while it is free), ``gs`` the raw values.
     """
-    d5_dense(y, K, h, s, bw, yd)
-    if kind == 1:
-        return abs(d5_signals(yd, t + s * h, t_mid, P, 1)[1]) - level
-    yd[1] = D5_TINY
-    dp = d5_signals(yd, t + s * h, t_mid, P, 0)[0]
-    yd[1] = -D5_TINY
-    dm = d5_signals(yd, t + s * h, t_mid, P, 0)[0]
-    return max(dp, -dm)
+    d5_weights(s, bw)
+    if N_SWITCH > 0 or kind == 1 or kind == 2:
+        d5_dense(y, K, h, bw, yd, 0, NX)
+    elif kind == 0:
+        d5_dense(y, K, h, bw, yd, 1, 2)
+    ts = t + s * h
+    if kind == 0:
+        vals[0] = mode * yd[1]
+    elif kind == 1:
+        vals[0] = lev - abs(d5_signals(yd, ts, t_mid, P, 1)[1])
+        stats[D5_S_RHS] += 1
+    elif kind == 2:
+        w = yd[1]
+        yd[1] = D5_TINY
+        dp = d5_signals(yd, ts, t_mid, P, 0)[0]
+        yd[1] = -D5_TINY
+        dm = d5_signals(yd, ts, t_mid, P, 0)[0]
+        yd[1] = w
+        vals[0] = -max(dp, -dm)
+        stats[D5_S_RHS] += 2
+    else:
+        vals[0] = 1.0
+    if N_SWITCH > 0:
+        switches_into(as_tuple(yd), P, gs)
+        for k in range(N_SWITCH):
+            vals[1 + k] = gside[k] * gs[k] if gside[k] != 0.0 else 1.0
 
 
-def d5_root_w(y, K, h, lo, flo, hi, fhi, bw):
-    """Root of the dense ``w`` in ``[lo, hi]`` (opposite signs), Illinois regula falsi."""
+def d5_root(f, kind, y, K, h, lo, flo, hi, fhi, bw, yd, t, t_mid, P, lev, mode, gside, gs,
+            vals, stats):  # fmt: skip
+    """First ``s`` in ``[lo, hi]`` where ``vals[f] < 0`` (``flo >= 0 > fhi``): the one root
+    finder (Illinois regula falsi on the dense solution, to 4e-16 of the step)."""
     side = 0
     for _ in range(200):
         if hi - lo <= 4e-16:
@@ -287,50 +335,145 @@ def d5_root_w(y, K, h, lo, flo, hi, fhi, bw):
         s = hi - fhi * (hi - lo) / (fhi - flo)
         if not (lo < s < hi):
             s = 0.5 * (lo + hi)
-        f = d5_dense_w(y, K, h, s, bw)
-        if f == 0.0:
-            return s
-        if (f > 0.0) == (fhi > 0.0):
-            hi, fhi = s, f
+        d5_funcs(kind, y, K, h, s, bw, yd, t, t_mid, P, lev, mode, gside, gs, vals, stats)
+        v = vals[f]
+        if v < 0.0:
+            hi, fhi = s, v
             if side == 1:
                 flo *= 0.5
             side = 1
         else:
-            lo, flo = s, f
+            lo, flo = s, v
             if side == -1:
                 fhi *= 0.5
             side = -1
     return hi
 
 
-def d5_root_g(kind, y, K, h, lo, flo, hi, fhi, bw, yd, t, t_mid, P, level):
-    """First ``s`` in ``[lo, hi]`` where :func:`d5_excess` > 0 (``flo <= 0 < fhi``)."""
-    side = 0
-    for _ in range(200):
-        if hi - lo <= 4e-16:
-            break
-        s = hi - fhi * (hi - lo) / (fhi - flo)
-        if not (lo < s < hi):
-            s = 0.5 * (lo + hi)
-        f = d5_excess(kind, y, K, h, s, bw, yd, t, t_mid, P, level)
-        if f > 0.0:
-            hi, fhi = s, f
-            if side == 1:
-                flo *= 0.5
-            side = 1
-        else:
-            lo, flo = s, f
-            if side == -1:
-                fhi *= 0.5
-            side = -1
-    return hi
+def d5_refine(f, slope, lo, flo, hi, fhi, R, kind, y, K, h, bw, yd, t, t_mid, P, lev, mode,
+              gside, gs, vals, stats):  # fmt: skip
+    """Bisect ``[lo, hi]`` (``flo, fhi >= 0``) where ``vals[f]`` could reach zero at the
+    slope ``slope`` per unit ``s``; the first root found (:func:`d5_root`), else -1."""
+    R[0, 0] = lo
+    R[0, 1] = flo
+    R[0, 2] = hi
+    R[0, 3] = fhi
+    R[0, 4] = 0.0
+    n = 1
+    while n > 0:
+        n -= 1
+        a = R[n, 0]
+        fa = R[n, 1]
+        b = R[n, 2]
+        fb = R[n, 3]
+        depth = R[n, 4]
+        if fa + fb > slope * (b - a) or depth >= D5_MAX_DEPTH:
+            continue
+        m = 0.5 * (a + b)
+        d5_funcs(kind, y, K, h, m, bw, yd, t, t_mid, P, lev, mode, gside, gs, vals, stats)
+        fm = vals[f]
+        if fm < 0.0:
+            return d5_root(f, kind, y, K, h, a, fa, m, fm, bw, yd, t, t_mid, P, lev, mode,
+                           gside, gs, vals, stats)  # fmt: skip
+        # The right half below the left, so that the left (earlier) one is searched first.
+        R[n, 0] = m
+        R[n, 1] = fm
+        R[n, 2] = b
+        R[n, 3] = fb
+        R[n, 4] = depth + 1.0
+        R[n + 1, 0] = a
+        R[n + 1, 1] = fa
+        R[n + 1, 2] = m
+        R[n + 1, 3] = fm
+        R[n + 1, 4] = depth + 1.0
+        n += 2
+    return -1.0
+
+
+def d5_scan(kind, y, K, h, bw, yd, t, t_mid, P, lev, mode, gside, gs, vals, V, G, R, stats):
+    """The earliest sign change of any switching function in the step: ``(s, f)`` or -1.
+
+    ``V[0]``, ``V[D5_SAMPLES]`` (and ``G``'s, the raw declared values) hold the step's
+    ends; the parts between are sampled here. A part whose ends differ in sign holds a
+    root; one whose ends are as small as the function's change nearby is bisected
+    (:func:`d5_refine`), so a double crossing between two samples is found too.
+    """
+    nf = 1 + N_SWITCH
+    M = D5_SAMPLES
+    for i in range(1, M):
+        d5_funcs(kind, y, K, h, i / M, bw, yd, t, t_mid, P, lev, mode, gside, gs, vals, stats)
+        for f in range(nf):
+            V[i, f] = vals[f]
+        for k in range(N_SWITCH):
+            G[i, k] = gs[k]
+    delta = 1.0 / M
+    for i in range(M):
+        best = 2.0
+        best_f = -1
+        lo = i * delta
+        hi = (i + 1) * delta if i < M - 1 else 1.0
+        for f in range(nf):
+            a = V[i, f]
+            b = V[i + 1, f]
+            if a < 0.0:
+                continue
+            if b < 0.0:
+                s = d5_root(f, kind, y, K, h, lo, a, hi, b, bw, yd, t, t_mid, P, lev, mode,
+                            gside, gs, vals, stats)  # fmt: skip
+            else:
+                change = abs(b - a)
+                if i > 0:
+                    change = max(change, abs(a - V[i - 1, f]))
+                if i < M - 1:
+                    change = max(change, abs(V[i + 2, f] - b))
+                if a + b > D5_SLOPE_SAFETY * change:
+                    continue
+                slope = D5_SLOPE_SAFETY * change / delta
+                s = d5_refine(f, slope, lo, a, hi, b, R, kind, y, K, h, bw, yd, t, t_mid, P,
+                              lev, mode, gside, gs, vals, stats)  # fmt: skip
+            if 0.0 <= s < best:
+                best = s
+                best_f = f
+        if best_f >= 0:
+            return best, best_f
+    return -1.0, -1
+
+
+def d5_cross(y, t, t_lim, P, stuck, mode, k, gside, gs, ys, K, S):
+    """Step ``y`` across declared switch ``k`` (located at ``t``) onto ``gside[k]``'s side.
+
+    The step that ends on the root ends within its tolerance of it, on either side; the
+    next step's first stage must see the new side. The shortest Euler step along the old
+    side's flow (``16 eps t`` doubled) that puts ``y`` there is taken (its error is
+    second order in a step of rounding size); returns the new time. If none shorter than
+    ``t_lim - t`` does (the flow only touches the surface), the switch is freed.
+    """
+    switches_into(as_tuple(y), P, gs)
+    if gside[k] * gs[k] > 0.0:
+        return t
+    for j in range(NX):
+        ys[j] = y[j]
+    d5_stage(ys, t, t + 0.5 * (t_lim - t), P, stuck, mode, K, 0, S)
+    tau = 16.0 * 2.220446049250313e-16 * max(abs(t), 1.0)
+    while tau < t_lim - t:
+        for j in range(NX):
+            ys[j] = y[j] + tau * K[0, j]
+        switches_into(as_tuple(ys), P, gs)
+        if gside[k] * gs[k] > 0.0:
+            for j in range(NX):
+                y[j] = ys[j]
+            return t + tau
+        tau *= 2.0
+    gside[k] = 0.0
+    return t
 
 
 def d5_log(events, stats, t, kind, mode):
     """Append ``(t, kind, mode)`` to ``events`` while it has room (counted anyway)."""
     n = (
         stats[D5_S_SIGN] + stats[D5_S_STICK] + stats[D5_S_SLIP] + stats[D5_S_FREE]
-        + stats[D5_S_SLIDE] + stats[D5_S_UNSLIDE] - 1
+        + stats[D5_S_SLIDE] + stats[D5_S_UNSLIDE] + stats[D5_S_SWITCH]
+        + stats[D5_S_SWITCH_FREE] - 1
     )  # fmt: skip
     if 0 <= n < events.shape[0]:
         events[n, 0] = t
@@ -445,11 +588,11 @@ def d5_start(work, P, t_end, rtol, atol, h_max, h_init, metrics, stats, events, 
     if target == target:
         a0 = coulomb_estimate(as_tuple(ys), P)
         distance = target - a0
-        if abs(distance) <= 1e-12 * abs(target):
+        if abs(distance) <= AC_START_TOLERANCE * abs(target):
             distance = 0.0  # starts on its target up to rounding (sim.metrics rule)
         metrics[D5_M_AC_DISTANCE] = distance
         metrics[D5_M_AC_TOWARD] = 1.0 if distance > 0 else -1.0 if distance < 0 else 0.0
-        band = 0.02 * (abs(distance) if distance != 0 else abs(target))
+        band = AC_SETTLING_BAND * (abs(distance) if distance != 0 else abs(target))
         metrics[D5_M_AC_BAND] = band
         if abs(a0 - target) > band:
             metrics[D5_M_AC_LAST_OUT] = t
@@ -462,6 +605,11 @@ def d5_start(work, P, t_end, rtol, atol, h_max, h_init, metrics, stats, events, 
     work[NX + D5_W_LAST_SIGN] = float(mode) if (mode == 1 or mode == -1) else 0.0
     work[NX + D5_W_LAST_SWITCH] = t
     work[NX + D5_W_REVERSALS] = 0.0
+    gside = np.zeros(max(N_SWITCH, 1))
+    gs = np.zeros(max(N_SWITCH, 1))
+    d5_sides(y, mode, P, gside, gs, ys, True)
+    for k in range(N_SWITCH):
+        work[NX + D5_N_WORK + k] = gside[k]
 
 
 def d5_estimate_band(metrics, a, t):
@@ -567,6 +715,12 @@ def run_dopri5(
     bw = np.zeros(7)
     bm = np.zeros(7)
     d5_weights(0.5, bm)  # the dense midpoint's weights, used on every step
+    nsw = max(N_SWITCH, 1)
+    V = np.empty((D5_SAMPLES + 1, 1 + N_SWITCH))
+    G = np.empty((D5_SAMPLES + 1, nsw))
+    R = np.empty((D5_MAX_DEPTH + 2, 5))
+    gs = np.empty(nsw)
+    vals = np.empty(1 + N_SWITCH)
     if work[NX + D5_W_STARTED] == 0.0:
         d5_start(work, P, t_end, rtol, atol, h_max, h_init, metrics, stats, events, K, ys, S)
     y = np.empty(NX)
@@ -578,6 +732,10 @@ def run_dopri5(
     stuck = int(work[NX + D5_W_STUCK])
     row = int(work[NX + D5_W_ROW])
     facold = work[NX + D5_W_FACOLD]
+    gside = np.zeros(nsw)
+    for k in range(N_SWITCH):
+        gside[k] = work[NX + D5_N_WORK + k]
+    redo_k = 0
     level = stick_level(P)
     lev = level if level < math.inf else -1.0
     n_rows = t_grid.shape[0]
@@ -687,32 +845,43 @@ def run_dopri5(
                 h = h_next
             facold = max(err, 1e-4)
             rejected = False
-            s_event = -1.0
-            if stuck == 0 and (mode == 1 or mode == -1):
-                wm = y[1] + hh * (
-                    bm[0] * K[0, 1] + bm[2] * K[2, 1] + bm[3] * K[3, 1]
-                    + bm[4] * K[4, 1] + bm[5] * K[5, 1] + bm[6] * K[6, 1]
-                )  # fmt: skip
-                if mode * wm < 0.0:
-                    s_event = d5_root_w(y, K, hh, 0.0, mode * D5_TINY, 0.5, wm, bw)
-                elif mode * ynew[1] < 0.0:
-                    s_event = d5_root_w(y, K, hh, 0.5, wm, 1.0, ynew[1], bw)
-                if s_event >= 0.0:
-                    redo = 1
-            elif stuck == 1 or mode == 2:
-                kind = 1 if stuck == 1 else 2
-                g0 = abs(u0) - lev if kind == 1 else max(dp0, -dm0)
-                g1 = abs(u1) - lev if kind == 1 else max(dp1, -dm1)
-                g_mid = d5_excess(kind, y, K, hh, 0.5, bw, yd, t, tm, P, lev)
-                stats[D5_S_RHS] += kind
-                if g_mid > 0.0:
-                    s_event = d5_root_g(kind, y, K, hh, 0.0, g0, 0.5, g_mid, bw, yd, t, tm,
-                                        P, lev)  # fmt: skip
-                elif g1 > 0.0:
-                    s_event = d5_root_g(kind, y, K, hh, 0.5, g_mid, 1.0, g1, bw, yd, t, tm,
-                                        P, lev)  # fmt: skip
-                if s_event >= 0.0:
-                    redo = kind + 1
+            # Every switching function at the step's ends, then scanned in between.
+            if stuck == 1:
+                kind = 1
+                V[0, 0] = lev - abs(u0)
+                V[D5_SAMPLES, 0] = lev - abs(u1)
+            elif mode == 2:
+                kind = 2
+                V[0, 0] = -max(dp0, -dm0)
+                V[D5_SAMPLES, 0] = -max(dp1, -dm1)
+            elif mode == 1 or mode == -1:
+                kind = 0
+                V[0, 0] = max(mode * y[1], D5_TINY)
+                V[D5_SAMPLES, 0] = mode * ynew[1]
+            else:
+                kind = 3
+                V[0, 0] = 1.0
+                V[D5_SAMPLES, 0] = 1.0
+            if N_SWITCH > 0:
+                d5_branch_state(y, mode, yd)
+                switches_into(as_tuple(yd), P, gs)
+                for k in range(N_SWITCH):
+                    G[0, k] = gs[k]
+                    if gside[k] * gs[k] < 0.0:
+                        gside[k] = -gside[k]  # crossed in a step redone to another event
+                    V[0, 1 + k] = gside[k] * gs[k] if gside[k] != 0.0 else 1.0
+                switches_into(as_tuple(ynew), P, gs)
+                for k in range(N_SWITCH):
+                    G[D5_SAMPLES, k] = gs[k]
+                    V[D5_SAMPLES, 1 + k] = gside[k] * gs[k] if gside[k] != 0.0 else 1.0
+            s_event, f_event = d5_scan(kind, y, K, hh, bw, yd, t, tm, P, lev, mode, gside, gs,
+                                       vals, V, G, R, stats)  # fmt: skip
+            if s_event >= 0.0:
+                if f_event == 0:
+                    redo = 1 if kind == 0 else kind + 1
+                else:
+                    redo = 4
+                    redo_k = f_event - 1
             if redo != 0:
                 h_event = s_event * hh
                 if h_event <= h_min:
@@ -731,20 +900,24 @@ def run_dopri5(
                         mode = 1 if u0 > 0.0 else -1
                         stats[D5_S_SLIP] += 1
                         d5_log(events, stats, t, D5_EV_SLIP, float(mode))
-                    else:
+                    elif redo == 3:
                         mode = 1 if dp0 >= -dm0 else -1
                         stats[D5_S_UNSLIDE] += 1
                         d5_log(events, stats, t, D5_EV_UNSLIDE, float(mode))
+                    else:
+                        # A declared switch that changes sign at once again: both sides
+                        # push onto it (a sliding surface). Left to the error control.
+                        gside[redo_k] = 0.0
+                        stats[D5_S_SWITCH_FREE] += 1
+                        d5_log(events, stats, t, D5_EV_SWITCH_FREE, float(redo_k))
+                    if redo != 4:
+                        d5_sides(y, mode, P, gside, gs, ys, False)
                     redo = 0
                     fsal = False
                 continue
         # Accepted: metrics by Simpson's rule on the dense midpoint, then the trace.
         stats[D5_S_ACCEPTED] += 1
-        for j in range(NX):
-            yd[j] = y[j] + hh * (
-                bm[0] * K[0, j] + bm[2] * K[2, j] + bm[3] * K[3, j]
-                + bm[4] * K[4, j] + bm[5] * K[5, j] + bm[6] * K[6, j]
-            )  # fmt: skip
+        d5_dense(y, K, hh, bm, yd, 0, NX)
         em = rhs(as_tuple(yd), tm, tm, P, stuck)[6]
         stats[D5_S_RHS] += 1
         h6 = hh / 6.0
@@ -764,7 +937,8 @@ def run_dopri5(
         last = t_new >= t_end
         while row < n_rows and (t_grid[row] < t_new or (last and t_grid[row] <= t_end)):
             s = min(max((t_grid[row] - t) / hh, 0.0), 1.0)
-            d5_dense(y, K, hh, s, bw, yd)
+            d5_weights(s, bw)
+            d5_dense(y, K, hh, bw, yd, 0, NX)
             d5_record(out, row, yd, t_grid[row], tm, P, stuck, mode)
             row += 1
         w_start = y[1]
@@ -794,15 +968,39 @@ def run_dopri5(
             stats[D5_S_UNSLIDE] += 1
             d5_log(events, stats, t, D5_EV_UNSLIDE, float(mode))
             fsal = False
+        elif redo == 4:
+            gside[redo_k] = -gside[redo_k]
+            stats[D5_S_SWITCH] += 1
+            d5_log(events, stats, t, D5_EV_SWITCH, float(redo_k))
+            t = d5_cross(y, t, min(next_jump(P, t), t_end), P, stuck, mode, redo_k, gside,
+                         gs, ys, K, S)  # fmt: skip
+            if gside[redo_k] == 0.0:
+                stats[D5_S_SWITCH_FREE] += 1
+                d5_log(events, stats, t, D5_EV_SWITCH_FREE, float(redo_k))
+            fsal = False
         elif mode == 0 and stuck == 0:
             # A free branch ends on a step wholly on one side of w = 0.
             if w_start > 0.0 and w_mid > 0.0 and y[1] > 0.0:
                 mode = 1
             elif w_start < 0.0 and w_mid < 0.0 and y[1] < 0.0:
                 mode = -1
+        if redo == 1 or redo == 2 or redo == 3:
+            d5_sides(y, mode, P, gside, gs, ys, False)
+        elif redo == 0:
+            # A free switch is armed again after a step over which it kept one sign.
+            for k in range(N_SWITCH):
+                if gside[k] == 0.0:
+                    lo = G[0, k]
+                    hi = G[0, k]
+                    for i in range(1, D5_SAMPLES + 1):
+                        lo = min(lo, G[i, k])
+                        hi = max(hi, G[i, k])
+                    gside[k] = 1.0 if lo > 0.0 else -1.0 if hi < 0.0 else 0.0
         redo = 0
     for j in range(NX):
         work[j] = y[j]
+    for k in range(N_SWITCH):
+        work[NX + D5_N_WORK + k] = gside[k]
     work[NX + D5_W_T] = t
     work[NX + D5_W_H] = h
     work[NX + D5_W_MODE] = mode
