@@ -405,17 +405,12 @@ def simulate(
             f"dt = {settings.dt:g} s); state at the start of that step: {state}."
             + _step_hint(scenario)
         )
-    bad = [name for name, v in zip(("ITAE", "IAE", "ISE"), acc[:3], strict=True)
-           if not np.isfinite(v)]  # fmt: skip
-    if bad:
-        raise SimulationError(
-            f"scenario {scenario.name!r}: {', '.join(bad)} overflowed (the loop is unstable: "
-            f"max |theta| reached {abs(out[:, 3]).max():.3g} rad by t = {settings.t_end:g} s)."
-        )
+    _check_integrals(scenario, acc[:3], out[:, 3])
     _check_bristle_stiffness(scenario, float(acc[kernel.M_MAXW]))
     dwell_times = DwellHistogram(
-        counts=dwell.copy(), dt=settings.dt, reversals=int(acc[kernel.C_REVERSALS])
-    )
+        counts=dwell.copy(), dt=settings.dt, reversals=int(acc[kernel.C_REVERSALS]),
+        switch_crossings=int(acc[kernel.C_SWITCHES]),
+    )  # fmt: skip
     return SimulationResult.from_kernel(
         scenario, out, acc[: kernel.N_METRICS], inputs.friction_states, dwell_times
     )
@@ -438,17 +433,11 @@ def _simulate_dopri5(
         target=_estimate_target(scenario), name=scenario.name,
         state_names=inputs.state_names, on_chunk=report,
     )  # fmt: skip
-    bad = [n for n, v in (("ITAE", run.itae), ("IAE", run.iae), ("ISE", run.ise))
-           if not math.isfinite(v)]  # fmt: skip
-    if bad:
-        raise SimulationError(
-            f"scenario {scenario.name!r}: {', '.join(bad)} overflowed (the loop is unstable: "
-            f"max |theta| reached {np.nanmax(np.abs(run.out[:, 3])):.3g} rad by "
-            f"t = {settings.t_end:g} s)."
-        )
+    _check_integrals(scenario, (run.itae, run.iae, run.ise), run.out[:, 3])
     fine = np.zeros(kernel.N_METRICS)
     fine[kernel.M_AC_TARGET] = math.nan  # the a_c_hat metrics are dopri5's, set below
-    dwell = DwellHistogram(counts=run.dwell, dt=settings.dt, reversals=run.reversals)
+    dwell = DwellHistogram(counts=run.dwell, dt=settings.dt, reversals=run.reversals,
+                           switch_crossings=run.stats["switch"])  # fmt: skip
     result = SimulationResult.from_kernel(scenario, run.out, fine, inputs.friction_states, dwell)
     metrics = dataclasses.replace(
         result.metrics,
@@ -460,6 +449,18 @@ def _simulate_dopri5(
         a_c_hat_overshoot_percent=run.a_c_hat_overshoot_percent,
     )
     return dataclasses.replace(result, metrics=metrics)
+
+
+def _check_integrals(scenario: Scenario, integrals, theta: np.ndarray) -> None:
+    """Refuse a run whose ITAE, IAE or ISE overflowed (either integrator), naming them."""
+    bad = [name for name, v in zip(("ITAE", "IAE", "ISE"), integrals, strict=True)
+           if not math.isfinite(v)]  # fmt: skip
+    if bad:
+        raise SimulationError(
+            f"scenario {scenario.name!r}: {', '.join(bad)} overflowed (the loop is unstable: "
+            f"max |theta| reached {np.nanmax(np.abs(theta)):.3g} rad by "
+            f"t = {scenario.settings.t_end:g} s)."
+        )
 
 
 def _warn_unresolved_trace(scenario: Scenario) -> None:

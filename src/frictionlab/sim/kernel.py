@@ -45,7 +45,10 @@ N_METRICS = 8
 C_E_START, C_ROW, C_COUNTDOWN, C_STUCK = 8, 9, 10, 11
 C_LAST_SIGN, C_LAST_SWITCH, C_TOWARD, C_BAND = 12, 13, 14, 15
 C_DISTANCE, C_BEYOND, C_REVERSALS = 16, 17, 18
-N_ACC = 19
+# Sign changes of the blocks' declared switching functions on the step grid (RK4 steps
+# across them; DwellHistogram.switch_crossings).
+C_SWITCHES = 19
+N_ACC = 20
 
 AC_SETTLING_BAND = 0.02
 """Half-width of the settling band of ``a_c_hat``, relative to its initial distance."""

@@ -53,6 +53,10 @@ class DwellHistogram:
         The step, s.
     reversals : int
         Reversals in the run (the first sign change from rest is none).
+    switch_crossings : int
+        Sign changes of the blocks' declared switching functions (``docs/blocks.md``,
+        role ``switch``): on the step grid with RK4, which steps across them; the
+        located ones with dopri5, which restarts at each.
 
     References
     ----------
@@ -62,6 +66,7 @@ class DwellHistogram:
     counts: NDArray[np.float64]
     dt: float
     reversals: int
+    switch_crossings: int = 0
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "counts", _readonly(np.asarray(self.counts, dtype=float)))

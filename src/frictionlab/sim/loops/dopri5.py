@@ -439,6 +439,39 @@ def d5_scan(kind, y, K, h, bw, yd, t, t_mid, P, lev, mode, gside, gs, vals, V, G
     return -1.0, -1
 
 
+def d5_switch_ends(y, ynew, mode, P, gside, gs, yd, V, G):
+    """The declared switches at a step's two ends into ``V`` (times their sides) and ``G``.
+
+    A switch found on the other side at the start was crossed by a step redone to another
+    event; its side is turned there.
+    """
+    if N_SWITCH == 0:
+        return
+    d5_branch_state(y, mode, yd)
+    switches_into(as_tuple(yd), P, gs)
+    for k in range(N_SWITCH):
+        G[0, k] = gs[k]
+        if gside[k] * gs[k] < 0.0:
+            gside[k] = -gside[k]
+        V[0, 1 + k] = gside[k] * gs[k] if gside[k] != 0.0 else 1.0
+    switches_into(as_tuple(ynew), P, gs)
+    for k in range(N_SWITCH):
+        G[D5_SAMPLES, k] = gs[k]
+        V[D5_SAMPLES, 1 + k] = gside[k] * gs[k] if gside[k] != 0.0 else 1.0
+
+
+def d5_switched(y, t, t_end, P, stuck, mode, k, gside, gs, ys, K, S, stats, events):
+    """Declared switch ``k`` changes sign at ``t``: count it, turn its side, cross it."""
+    gside[k] = -gside[k]
+    stats[D5_S_SWITCH] += 1
+    d5_log(events, stats, t, D5_EV_SWITCH, float(k))
+    t_new = d5_cross(y, t, min(next_jump(P, t), t_end), P, stuck, mode, k, gside, gs, ys, K, S)
+    if gside[k] == 0.0:
+        stats[D5_S_SWITCH_FREE] += 1
+        d5_log(events, stats, t_new, D5_EV_SWITCH_FREE, float(k))
+    return t_new
+
+
 def d5_cross(y, t, t_lim, P, stuck, mode, k, gside, gs, ys, K, S):
     """Step ``y`` across declared switch ``k`` (located at ``t``) onto ``gside[k]``'s side.
 
@@ -736,6 +769,8 @@ def run_dopri5(
     for k in range(N_SWITCH):
         gside[k] = work[NX + D5_N_WORK + k]
     redo_k = 0
+    t_crossed = -math.inf  # where declared switch k_crossed was last crossed
+    k_crossed = -1
     level = stick_level(P)
     lev = level if level < math.inf else -1.0
     n_rows = t_grid.shape[0]
@@ -829,6 +864,27 @@ def run_dopri5(
                 break
             stats[D5_S_REJECTED] += 1
             h = hh / min(1.0 / D5_FAC_MIN, err**D5_EXPO / D5_SAFETY)
+            if N_SWITCH > 0 and redo == 0:
+                # A declared switch inside the rejected step: what the error control saw.
+                # The retry ends at its estimate on this step's dense solution (shrinking
+                # by the error alone would step across it again, and again).
+                d5_switch_ends(y, ynew, mode, P, gside, gs, yd, V, G)
+                s_est, f_est = d5_scan(3, y, K, hh, bw, yd, t, tm, P, lev, mode, gside, gs,
+                                       vals, V, G, R, stats)  # fmt: skip
+                if s_est * hh > h_min:
+                    h = s_est * hh
+                elif s_est >= 0.0:  # at the step's start: crossed (or sliding) here
+                    k = f_est - 1
+                    if t == t_crossed and k == k_crossed:
+                        gside[k] = 0.0
+                        stats[D5_S_SWITCH_FREE] += 1
+                        d5_log(events, stats, t, D5_EV_SWITCH_FREE, float(k))
+                    else:
+                        t = d5_switched(y, t, t_end, P, stuck, mode, k, gside, gs, ys, K, S,
+                                        stats, events)  # fmt: skip
+                        t_crossed = t
+                        k_crossed = k
+                    fsal = False
             rejected = True
             redo = 0
             continue
@@ -862,18 +918,7 @@ def run_dopri5(
                 kind = 3
                 V[0, 0] = 1.0
                 V[D5_SAMPLES, 0] = 1.0
-            if N_SWITCH > 0:
-                d5_branch_state(y, mode, yd)
-                switches_into(as_tuple(yd), P, gs)
-                for k in range(N_SWITCH):
-                    G[0, k] = gs[k]
-                    if gside[k] * gs[k] < 0.0:
-                        gside[k] = -gside[k]  # crossed in a step redone to another event
-                    V[0, 1 + k] = gside[k] * gs[k] if gside[k] != 0.0 else 1.0
-                switches_into(as_tuple(ynew), P, gs)
-                for k in range(N_SWITCH):
-                    G[D5_SAMPLES, k] = gs[k]
-                    V[D5_SAMPLES, 1 + k] = gside[k] * gs[k] if gside[k] != 0.0 else 1.0
+            d5_switch_ends(y, ynew, mode, P, gside, gs, yd, V, G)
             s_event, f_event = d5_scan(kind, y, K, hh, bw, yd, t, tm, P, lev, mode, gside, gs,
                                        vals, V, G, R, stats)  # fmt: skip
             if s_event >= 0.0:
@@ -904,12 +949,17 @@ def run_dopri5(
                         mode = 1 if dp0 >= -dm0 else -1
                         stats[D5_S_UNSLIDE] += 1
                         d5_log(events, stats, t, D5_EV_UNSLIDE, float(mode))
-                    else:
-                        # A declared switch that changes sign at once again: both sides
-                        # push onto it (a sliding surface). Left to the error control.
+                    elif t == t_crossed and redo_k == k_crossed:
+                        # The switch just crossed here changes sign at once again: both
+                        # sides push onto it (a sliding surface). Left to the error control.
                         gside[redo_k] = 0.0
                         stats[D5_S_SWITCH_FREE] += 1
                         d5_log(events, stats, t, D5_EV_SWITCH_FREE, float(redo_k))
+                    else:  # the last step ended on the root, a rounding short of it
+                        t = d5_switched(y, t, t_end, P, stuck, mode, redo_k, gside, gs, ys, K,
+                                        S, stats, events)  # fmt: skip
+                        t_crossed = t
+                        k_crossed = redo_k
                     if redo != 4:
                         d5_sides(y, mode, P, gside, gs, ys, False)
                     redo = 0
@@ -969,14 +1019,10 @@ def run_dopri5(
             d5_log(events, stats, t, D5_EV_UNSLIDE, float(mode))
             fsal = False
         elif redo == 4:
-            gside[redo_k] = -gside[redo_k]
-            stats[D5_S_SWITCH] += 1
-            d5_log(events, stats, t, D5_EV_SWITCH, float(redo_k))
-            t = d5_cross(y, t, min(next_jump(P, t), t_end), P, stuck, mode, redo_k, gside,
-                         gs, ys, K, S)  # fmt: skip
-            if gside[redo_k] == 0.0:
-                stats[D5_S_SWITCH_FREE] += 1
-                d5_log(events, stats, t, D5_EV_SWITCH_FREE, float(redo_k))
+            t = d5_switched(y, t, t_end, P, stuck, mode, redo_k, gside, gs, ys, K, S, stats,
+                            events)  # fmt: skip
+            t_crossed = t
+            k_crossed = redo_k
             fsal = False
         elif mode == 0 and stuck == 0:
             # A free branch ends on a step wholly on one side of w = 0.

@@ -9,10 +9,14 @@ to the bit. An exact-stick friction model's events (breakaway, stopping) are loc
 the step by bisection of the step fraction and the step is restarted there; a stop is
 any step in which ``w`` leaves its sign at a stage or at the end (an RK4 step across the
 switch of ``sgn(w)`` can end on the same side, averaging the two frictions, and never
-reach zero).
+reach zero). The blocks' declared switching functions (role ``switch``) are stepped
+across, first order there, and their sign changes on the step grid counted
+(``acc[C_SWITCHES]``, :attr:`DwellHistogram.switch_crossings`).
 """
 
 import math
+
+import numpy as np
 
 
 def leave_rest(x, t, tm, P):
@@ -119,6 +123,11 @@ def run_rk4(x0, P, dt, n_begin, n_end, n_steps, decimation, out, acc, dwell, las
     last_sign = acc[C_LAST_SIGN]
     last_switch = int(acc[C_LAST_SWITCH])
     reversals = int(acc[C_REVERSALS])
+    switches = int(acc[C_SWITCHES])
+    g_last = np.zeros(max(N_SWITCH, 1))
+    g_new = np.zeros(max(N_SWITCH, 1))
+    if N_SWITCH > 0:
+        switches_into(x, P, g_last)
     status = STATUS_OK
     n_done = n_end
     for n in range(n_begin, n_end):
@@ -159,6 +168,14 @@ def run_rk4(x0, P, dt, n_begin, n_end, n_steps, decimation, out, acc, dwell, las
                 reversals += 1
             last_sign = s_new
             last_switch = n + 1
+        if N_SWITCH > 0:
+            # Sign changes of the declared switching functions, which RK4 steps across.
+            switches_into(x, P, g_new)
+            for k in range(N_SWITCH):
+                if g_new[k] != 0.0:
+                    if g_last[k] != 0.0 and (g_new[k] > 0.0) != (g_last[k] > 0.0):
+                        switches += 1
+                    g_last[k] = g_new[k]
         # The next step starts with the reference it will hold; after the last step
         # there is none, and the samples at t_end keep the last step's reference.
         t_mid_next = t_next + half if n + 1 < n_steps else t_next - half
@@ -186,6 +203,7 @@ def run_rk4(x0, P, dt, n_begin, n_end, n_steps, decimation, out, acc, dwell, las
     acc[C_LAST_SIGN] = last_sign
     acc[C_LAST_SWITCH] = last_switch
     acc[C_REVERSALS] = reversals
+    acc[C_SWITCHES] = switches
     if status == STATUS_OK and n_end == n_steps:
         if n_steps % decimation != 0:
             # The final state, with the reference of the last step (no step follows it).
