@@ -198,6 +198,17 @@ class StreamingMultiParameterObserver(StreamingObserverBase):
         """Current velocity estimate, rad/s or m/s."""
         return float(self._state[kern.S_W_HAT])
 
+    def kernel_arguments(self) -> dict[str, Any]:
+        """The arguments of the step kernel before the first sample, less ``w`` and ``u``.
+
+        ``state`` (9,) is the initial state, ``gamma`` the five slots' gains (0 for a term
+        not estimated); :mod:`frictionlab.codegen` bakes them into the generated C.
+        """
+        return {
+            "state": self._initial.copy(), "gamma": tuple(float(g) for g in self._gamma),
+            "K": self._K, "J": self._J, "inv_J": self._inv_J, "Ts": self._Ts,
+        }  # fmt: skip
+
     def step(self, w: float, u: float) -> float:
         """Take one sample: velocity ``w`` (rad/s or m/s), input ``u`` (N·m or N).
 
@@ -358,6 +369,14 @@ class StreamingFriedlandPark(StreamingObserverBase):
     def a_c_hat(self) -> float:
         """Current estimate of ``a_c = Fc/J``, rad/s² or m/s²."""
         return float(self._state[kern.S_A_C_HAT])
+
+    def kernel_arguments(self) -> dict[str, Any]:
+        """The arguments of the step kernel before the first sample, less ``w`` and ``u``
+        (``state`` (4,) the initial state); :mod:`frictionlab.codegen` bakes them in."""
+        return {
+            "state": self._initial.copy(), "k": self._k, "mu": self._mu, "J": self._J,
+            "inv_J": self._inv_J, "Ts": self._Ts,
+        }  # fmt: skip
 
     def step(self, w: float, u: float) -> float:
         """Take one sample ``w`` (rad/s or m/s), ``u`` (N·m or N); returns ``F_hat``, N·m or N."""
