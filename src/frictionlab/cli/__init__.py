@@ -17,7 +17,16 @@ from typing import Annotated
 
 import typer
 
-from frictionlab.cli import analysis, clean, compare, estimate, models, reproduce, simulate
+from frictionlab.cli import (
+    analysis,
+    clean,
+    codegen,
+    compare,
+    estimate,
+    models,
+    reproduce,
+    simulate,
+)
 from frictionlab.cli import app as app_command
 from frictionlab.cli._errors import EXIT_INTERRUPTED, StrictGroup, show_warnings
 
@@ -64,6 +73,7 @@ reproduce.register(app)
 estimate.register(app)
 app_command.register(app)
 clean.register(app)
+codegen.register(app)
 
 
 def main() -> None:

@@ -44,7 +44,10 @@ __all__ = ["Const", "Input", "Precision", "StateStruct", "TranslationError", "Tr
 
 REAL = "real"
 FLAG = "flag"
-_FIXED = re.compile(r"tmp_\d+|\(?-?[0-9.]+(e[-+]?\d+)?f?\)?|\(?-?(INFINITY|HUGE_VAL)\)?|FRICTIONLAB_\w+")
+_FIXED = re.compile(
+    r"tmp_\d+|\(?-?[0-9.]+(e[-+]?\d+)?f?\)?|\(?-?(INFINITY|HUGE_VAL)\)?|FRICTIONLAB_\w+"
+)
+"""C that no assignment can change: a temporary, a literal, a macro."""
 
 C_RESERVED = frozenset(
     """auto break case char const continue default do double else enum extern float for
@@ -332,9 +335,13 @@ class _Body:
     def block(self, stmts: list[ast.stmt], depth: int, top: bool = False) -> list[str]:
         out: list[str] = []
         for i, stmt in enumerate(stmts):
-            if top and i == 0 and isinstance(stmt, ast.Expr) and isinstance(
-                stmt.value, ast.Constant
-            ) and isinstance(stmt.value.value, str):
+            if (
+                top
+                and i == 0
+                and isinstance(stmt, ast.Expr)
+                and isinstance(stmt.value, ast.Constant)
+                and isinstance(stmt.value.value, str)
+            ):
                 continue  # the docstring
             out += self.statement(stmt, depth)
         return out

@@ -107,6 +107,18 @@ class GeneratedObserver:
     state_fields: tuple[str, ...]
     files: Mapping[str, str]
 
+    def write_into(self, folder: str | Path) -> list[Path]:
+        """Write the files into the existing folder ``folder`` (a staging folder: see
+        :func:`write_observer_c` for the whole-or-nothing write); returns their paths."""
+        folder = Path(folder)
+        paths = []
+        for relative, text in self.files.items():
+            path = folder / relative
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text(text, encoding="utf-8")
+            paths.append(path)
+        return paths
+
 
 def observer_from_gains(
     observer: str,
@@ -228,7 +240,8 @@ def generate_observer_c(observer: Any, precision: str = "double") -> GeneratedOb
     kind = getattr(observer, "observer", None)
     if kind not in _KERNELS or not hasattr(observer, "kernel_arguments"):
         raise ParameterError(
-            f"observer: a streaming observer ({', '.join(OBSERVERS)}), got {type(observer).__name__}"
+            f"observer: a streaming observer ({', '.join(OBSERVERS)}); "
+            f"got {type(observer).__name__}"
         )
     prec = Precision(precision)
     step, fields = _KERNELS[kind]
@@ -240,7 +253,8 @@ def generate_observer_c(observer: Any, precision: str = "double") -> GeneratedOb
         if name == "gamma":
             slot_macros = tuple(f"FRICTIONLAB_GAMMA_{t.upper()}" for t in REGRESSOR_TERMS)
             for macro, term, g in zip(slot_macros, REGRESSOR_TERMS, value, strict=True):
-                macros.append((macro, prec.literal(g), f"adaptation gain of {term} (0: not estimated)"))
+                meaning = f"adaptation gain of {term} (0: not estimated)"
+                macros.append((macro, prec.literal(g), meaning))
             bindings[name] = Const(slot_macros)
         else:
             macro = f"FRICTIONLAB_{_MACRO_NAMES[name]}"
@@ -248,7 +262,7 @@ def generate_observer_c(observer: Any, precision: str = "double") -> GeneratedOb
             bindings[name] = Const(macro)
     speed = observer.speed_limit
     macros.append(
-        ("FRICTIONLAB_SPEED_LIMIT", prec.literal(speed), "largest |w| a sample may have, rad/s or m/s")
+        ("FRICTIONLAB_SPEED_LIMIT", prec.literal(speed), "largest |w| of a sample, rad/s or m/s")
     )
     bindings.update(state=StateStruct("state", names), w=Input("w"), u=Input("u"))
     tr = Translator(prec)
@@ -326,8 +340,5 @@ def write_observer_c(generated: GeneratedObserver, out: str | Path) -> list[Path
 
     out = Path(out)
     with atomic_directory(out) as staging:
-        for relative, text in generated.files.items():
-            path = staging / relative
-            path.parent.mkdir(parents=True, exist_ok=True)
-            path.write_text(text, encoding="utf-8")
+        generated.write_into(staging)
     return [out / relative for relative in generated.files]
