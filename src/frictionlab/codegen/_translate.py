@@ -89,7 +89,8 @@ class Precision:
         if math.isinf(value):
             big = "INFINITY" if self.single else "HUGE_VAL"
             return big if value > 0 else f"(-{big})"
-        text = repr(float(np.float32(value))) if self.single else repr(value)
+        # The shortest decimal that reads back as the same float (or double) exactly.
+        text = str(np.float32(value)) if self.single else repr(value)
         if "e" not in text and "." not in text:
             text += ".0"
         if text.startswith("-"):
