@@ -47,7 +47,8 @@ def test_the_observer_object_has_no_globals_no_heap_and_needs_only_libm(
         "frictionlab_observer_step", "frictionlab_observer_sample_ok",
     }  # fmt: skip
     source = generated.files["frictionlab_observer.c"]
-    assert not re.search(r"\b(malloc|calloc|realloc|free|static\s+(?!void|int|frictionlab_real)\w)", source)
+    heap_or_static_data = r"\b(malloc|calloc|realloc|free|static\s+(?!void|int|frictionlab_real)\w)"
+    assert not re.search(heap_or_static_data, source)
 
 
 def test_the_c_is_translated_from_the_kernel_source_not_written_by_hand():
@@ -64,8 +65,8 @@ def test_the_c_is_translated_from_the_kernel_source_not_written_by_hand():
 
 
 def test_float_macros_hold_the_float_rounding_of_the_values():
-    header = generate_observer_c(StreamingAdaptiveObserver(
-        J=3.8623e-4, K=72.0, L=1296.0, Ts=1e-3), "float").files["frictionlab_observer.h"]  # fmt: skip
+    obs = StreamingAdaptiveObserver(J=3.8623e-4, K=72.0, L=1296.0, Ts=1e-3)
+    header = generate_observer_c(obs, "float").files["frictionlab_observer.h"]
     # float32(1e-3) = 0.0010000000474974513, whose shortest float repr is 0.001.
     assert "#define FRICTIONLAB_TS 0.001f " in header
     assert "#define FRICTIONLAB_SPEED_LIMIT INFINITY " in header
@@ -76,7 +77,8 @@ def test_float_macros_hold_the_float_rounding_of_the_values():
     ("build", "message"),
     [
         (dict(observer="adaptive", K=72.0, L=5e6, Ts=1e-3), r"L·Ts² = 5 exceeds 4.*L <= 4e\+06"),
-        (dict(observer="adaptive", K=2500.0, L=1296.0, Ts=1e-3), r"K·Ts = 2.5 exceeds 2.*K <= 2000"),
+        (dict(observer="adaptive", K=2500.0, L=1296.0, Ts=1e-3),
+         r"K·Ts = 2.5 exceeds 2.*K <= 2000"),
         (dict(observer="friedland-park", k=3000.0, Ts=1e-3), r"k·Ts = 3 exceeds 2.*k <= 2000"),
         (
             dict(observer="multi-parameter", K=72.0, gamma={"coulomb": 3e6, "offset": 2e6},
@@ -85,7 +87,8 @@ def test_float_macros_hold_the_float_rounding_of_the_values():
         ),
         (dict(observer="adaptive", K=72.0, L=1296.0, Ts=0.0), r"Ts.*greater than 0"),
         (dict(observer="adaptive", K=72.0, Ts=1e-3), r"L: the adaptive observer needs L"),
-        (dict(observer="adaptive", K=72.0, L=1.0, k=2.0, Ts=1e-3), r"k: the adaptive observer takes no k"),
+        (dict(observer="adaptive", K=72.0, L=1.0, k=2.0, Ts=1e-3),
+         r"k: the adaptive observer takes no k"),
         (dict(observer="lugre", K=72.0, Ts=1e-3), r"observer: one of adaptive, friedland-park"),
         (
             dict(observer="multi-parameter", K=72.0, gamma={"coulomb": 1.0}, Ts=1e-3,

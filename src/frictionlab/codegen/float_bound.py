@@ -254,15 +254,19 @@ def float_error_bound(observer: Any, w: Any, u: Any) -> FloatBound:
             s = state_numbers(x)
             u_m = 0.5 * (up + uk)
             if fp:
-                a, _ = update(s[kern.S_A_C_HAT], const(args["k"]), const(args["mu"]),
-                              const(args["inv_J"]), const(args["Ts"]), wp, wk, u_m)  # fmt: skip
+                a, _ = update(
+                    s[kern.S_A_C_HAT], const(args["k"]), const(args["mu"]),
+                    const(args["inv_J"]), const(args["Ts"]), wp, wk, u_m,
+                )  # fmt: skip
                 new = {kern.S_A_C_HAT: a}
             else:
                 th = tuple(s[kern.S_THETA : kern.S_THETA + kern.N_SLOTS])
                 g = tuple(const(v) for v in args["gamma"])
                 w_m = 0.5 * (wp + wk)
-                w_hat, th, _ = update(s[kern.S_W_HAT], th, g, const(args["K"]),
-                                      const(args["inv_J"]), const(args["Ts"]), w_m, u_m)  # fmt: skip
+                w_hat, th, _ = update(
+                    s[kern.S_W_HAT], th, g, const(args["K"]), const(args["inv_J"]),
+                    const(args["Ts"]), w_m, u_m,
+                )  # fmt: skip
                 new = {kern.S_W_HAT: w_hat}
                 new.update({kern.S_THETA + i: t for i, t in enumerate(th)})
             A = np.array([new[i].d for i in live])
