@@ -29,136 +29,30 @@ from __future__ import annotations
 
 import ast
 import inspect
-import math
 import re
 import textwrap
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
-
-from frictionlab.errors import FrictionLabError
+from frictionlab.codegen._cvalues import (
+    C_RESERVED,
+    FIXED,
+    FLAG,
+    REAL,
+    Const,
+    Input,
+    Precision,
+    StateStruct,
+    TranslationError,
+    Value,
+    flat,
+    leaves,
+    rebuild,
+)
+from frictionlab.codegen._expressions import Expressions, plain
 
 __all__ = ["Const", "Input", "Precision", "StateStruct", "TranslationError", "Translator"]
-
-REAL = "real"
-FLAG = "flag"
-_FIXED = re.compile(
-    r"tmp_\d+|\(?-?[0-9.]+(e[-+]?\d+)?f?\)?|\(?-?(INFINITY|HUGE_VAL)\)?|FRICTIONLAB_\w+"
-)
-"""C that no assignment can change: a temporary, a literal, a macro."""
-
-C_RESERVED = frozenset(
-    """auto break case char const continue default do double else enum extern float for
-    goto if inline int long register restrict return short signed sizeof static struct
-    switch typedef union unsigned void volatile while _Bool _Complex _Imaginary fabs fabsf
-    pow powf state""".split()
-)
-
-
-class TranslationError(FrictionLabError, TypeError):
-    """A kernel uses a construct the C translator does not know (a bug to fix here)."""
-
-
-@dataclass(frozen=True)
-class Precision:
-    """How reals are written in C: ``double`` or ``float``.
-
-    Attributes
-    ----------
-    name : str
-        ``"double"`` or ``"float"``.
-    """
-
-    name: str
-
-    def __post_init__(self) -> None:
-        if self.name not in ("double", "float"):
-            raise TranslationError(f"precision: double or float (got {self.name!r})")
-
-    @property
-    def single(self) -> bool:
-        return self.name == "float"
-
-    def literal(self, value: float) -> str:
-        """``value`` as a C literal of this precision that reads back exactly."""
-        value = float(value)
-        if math.isnan(value):
-            raise TranslationError("a NaN constant cannot be written as a C literal")
-        if math.isinf(value):
-            big = "INFINITY" if self.single else "HUGE_VAL"
-            return big if value > 0 else f"(-{big})"
-        # The shortest decimal that reads back as the same float (or double) exactly.
-        text = str(np.float32(value)) if self.single else repr(value)
-        if "e" not in text and "." not in text:
-            text += ".0"
-        if text.startswith("-"):
-            return f"({text}{'f' if self.single else ''})"
-        return text + ("f" if self.single else "")
-
-    def function(self, name: str) -> str:
-        return name + "f" if self.single else name
-
-
-@dataclass(frozen=True)
-class Input:
-    """A top-level argument that stays an argument of the generated C function."""
-
-    c_name: str
-
-
-@dataclass(frozen=True)
-class Const:
-    """A top-level argument baked in: one macro per scalar (a tuple: one per element)."""
-
-    macros: tuple[str, ...] | str
-
-
-@dataclass(frozen=True)
-class StateStruct:
-    """A top-level state array, in C a pointer to a struct: ``state[i]`` is ``fields[i]``."""
-
-    pointer: str
-    fields: tuple[str, ...]
-
-
-@dataclass
-class _Value:
-    """A translated value: a scalar C expression, a flag, a tuple, or an integer constant."""
-
-    kind: str  # REAL, FLAG, "tuple", "int"
-    c: str = ""
-    items: list[_Value] = field(default_factory=list)
-    number: int = 0
-
-    def signature(self) -> Any:
-        if self.kind == "tuple":
-            return tuple(item.signature() for item in self.items)
-        return REAL if self.kind == "int" else self.kind
-
-
-def _leaves(sig: Any, prefix: str) -> list[tuple[str, str]]:
-    """Flattened (C name, scalar kind) of a value of signature ``sig`` named ``prefix``."""
-    if isinstance(sig, tuple):
-        out = []
-        for i, s in enumerate(sig):
-            out += _leaves(s, f"{prefix}_{i}")
-        return out
-    return [(prefix, sig)]
-
-
-def _rebuild(sig: Any, names: list[str]) -> _Value:
-    """A value of signature ``sig`` whose leaves are the C variables ``names`` (consumed)."""
-    if isinstance(sig, tuple):
-        return _Value("tuple", items=[_rebuild(s, names) for s in sig])
-    return _Value(sig, names.pop(0))
-
-
-def _flat(value: _Value) -> list[_Value]:
-    if value.kind == "tuple":
-        return [leaf for item in value.items for leaf in _flat(item)]
-    return [value]
 
 
 @dataclass
@@ -174,11 +68,6 @@ def _source_tree(function: Callable) -> ast.FunctionDef:
     if not isinstance(node, ast.FunctionDef):
         raise TranslationError(f"{function.__name__}: not a plain function definition")
     return node
-
-
-def _plain(obj: Any) -> Any:
-    """A numba dispatcher's Python function, or ``obj`` itself."""
-    return getattr(obj, "py_func", obj)
 
 
 class Translator:
@@ -216,7 +105,7 @@ class Translator:
         (named in ``c_signature``), a :class:`Const` is replaced by its macro(s), a
         :class:`StateStruct` by the struct's fields. The result must be one scalar.
         """
-        py = _plain(function)
+        py = plain(function)
         node = _source_tree(py)
         names = [a.arg for a in node.args.args]
         if set(names) != set(bindings) or _has_extra_args(node):
@@ -227,23 +116,23 @@ class Translator:
         for name in names:
             bound = bindings[name]
             if isinstance(bound, Input):
-                body.env[name] = _Value(REAL, bound.c_name)
+                body.env[name] = Value(REAL, bound.c_name)
                 body.params.add(bound.c_name)
             elif isinstance(bound, StateStruct):
                 body.state = (name, bound)
             elif isinstance(bound.macros, str):
-                body.env[name] = _Value(REAL, bound.macros)
+                body.env[name] = Value(REAL, bound.macros)
             else:
-                body.env[name] = _Value("tuple", items=[_Value(REAL, m) for m in bound.macros])
+                body.env[name] = Value("tuple", items=[Value(REAL, m) for m in bound.macros])
         text = body.translate()
         if body.result != REAL and body.result != FLAG:
             raise TranslationError(f"{py.__name__}: an entry point must return one scalar")
         return f"{c_signature}\n{text}"
 
     # ----------------------------------------------------------- called functions
-    def call(self, function: Callable, args: Sequence[_Value]) -> _Function:
+    def call(self, function: Callable, args: Sequence[Value]) -> _Function:
         """The C function for ``function`` over arguments of these kinds (translated once)."""
-        py = _plain(function)
+        py = plain(function)
         sig = tuple(a.signature() for a in args)
         key = (py, sig)
         if key in self._functions:
@@ -264,15 +153,15 @@ class Translator:
         real = self._real
         for name, s in zip(names, sig, strict=True):
             _check_name(name, py)
-            leaves = _leaves(s, name)
-            for leaf, kind in leaves:
+            named = leaves(s, name)
+            for leaf, kind in named:
                 params.append(f"{real if kind == REAL else 'int'} {leaf}")
                 body.params.add(leaf)
-            body.env[name] = _rebuild(s, [leaf for leaf, _ in leaves])
+            body.env[name] = rebuild(s, [leaf for leaf, _ in named])
         text = body.translate()
         result = body.result
         if isinstance(result, tuple):
-            outs = _leaves(result, "out")
+            outs = leaves(result, "out")
             params += [f"{real if k == REAL else 'int'} *{leaf}" for leaf, k in outs]
             ret = "void"
         else:
@@ -298,14 +187,14 @@ def _check_name(name: str, py: Callable) -> None:
         raise TranslationError(f"{py.__name__}: the name {name!r} is reserved in the C")
 
 
-class _Body:
+class _Body(Expressions):
     """The translation of one function body: declarations, statements, result kind."""
 
     def __init__(self, translator: Translator, py: Callable, node: ast.FunctionDef) -> None:
         self.tr = translator
         self.py = py
         self.node = node
-        self.env: dict[str, _Value] = {}
+        self.env: dict[str, Value] = {}
         self.params: set[str] = set()
         self.locals: dict[str, Any] = {}  # Python name -> signature
         self.decls: dict[str, str] = {}  # C name -> C type
@@ -385,12 +274,12 @@ class _Body:
         name = stmt.target.id
         out = []
         for i in range(n):
-            self.env[name] = _Value("int", number=i)
+            self.env[name] = Value("int", number=i)
             out += self.block(stmt.body, depth)
         self.env.pop(name)
         return out
 
-    def assign(self, target: ast.expr, value: _Value, pad: str) -> list[str]:
+    def assign(self, target: ast.expr, value: Value, pad: str) -> list[str]:
         if isinstance(target, ast.Tuple):
             if value.kind != "tuple" or len(value.items) != len(target.elts):
                 raise self.fail(target, "unpacking a value of another shape")
@@ -420,19 +309,19 @@ class _Body:
             if known is not None and known != sig:
                 raise self.fail(target, f"{name!r} holding values of two kinds")
             self.locals[name] = sig
-            leaves = _leaves(sig, name)
-            lines, values = [], _flat(value)
+            named = leaves(sig, name)
+            lines, values = [], flat(value)
             for j, v in enumerate(values):
                 # Python builds the whole tuple first: an element that reads a leaf
                 # assigned before it (th = (th[1], th[0])) is held in a temporary.
-                if any(re.search(rf"\b{leaf}\b", v.c) for leaf, _ in leaves[:j]):
+                if any(re.search(rf"\b{leaf}\b", v.c) for leaf, _ in named[:j]):
                     values[j], held = self.hold(v, pad)
                     lines += held
-            for (leaf, kind), v in zip(leaves, values, strict=True):
+            for (leaf, kind), v in zip(named, values, strict=True):
                 if leaf not in self.params:
                     self.decls.setdefault(leaf, self.tr._real if kind == REAL else "int")
                 lines.append(f"{pad}{leaf} = {v.c};")
-            self.env[name] = _rebuild(sig, [leaf for leaf, _ in leaves])
+            self.env[name] = rebuild(sig, [leaf for leaf, _ in named])
             return lines
         if isinstance(target, ast.Subscript):
             field_ = self.state_field(target)
@@ -441,197 +330,30 @@ class _Body:
             return [f"{pad}{field_} = {value.c};"]
         raise self.fail(target, f"assigning to {type(target).__name__}")
 
-    def hold(self, value: _Value, pad: str) -> tuple[_Value, list[str]]:
+    def hold(self, value: Value, pad: str) -> tuple[Value, list[str]]:
         if value.kind == "tuple":
             items, lines = [], []
             for item in value.items:
                 h, ls = self.hold(item, pad)
                 items.append(h)
                 lines += ls
-            return _Value("tuple", items=items), lines
+            return Value("tuple", items=items), lines
         if value.kind == "int":
-            value = _Value(REAL, self.tr.precision.literal(value.number))
-        if _FIXED.fullmatch(value.c):
+            value = Value(REAL, self.tr.precision.literal(value.number))
+        if FIXED.fullmatch(value.c):
             return value, []  # a call's result, a literal, a macro: no target changes it
         name = self.temp(value.kind)
-        return _Value(value.kind, name), [f"{pad}{name} = {value.c};"]
+        return Value(value.kind, name), [f"{pad}{name} = {value.c};"]
 
-    def ret(self, stmt: ast.Return, value: _Value, pad: str) -> list[str]:
+    def ret(self, stmt: ast.Return, value: Value, pad: str) -> list[str]:
         if value.kind == "int":
-            value = _Value(REAL, self.tr.precision.literal(value.number))
+            value = Value(REAL, self.tr.precision.literal(value.number))
         sig = value.signature()
         if self.result is not None and self.result != sig:
             raise self.fail(stmt, "returns of two kinds")
         self.result = sig
         if value.kind != "tuple":
             return [f"{pad}return {value.c};"]
-        outs = [leaf for leaf, _ in _leaves(sig, "out")]
-        lines = [f"{pad}*{o} = {v.c};" for o, v in zip(outs, _flat(value), strict=True)]
+        outs = [leaf for leaf, _ in leaves(sig, "out")]
+        lines = [f"{pad}*{o} = {v.c};" for o, v in zip(outs, flat(value), strict=True)]
         return lines + [f"{pad}return;"]
-
-    # --------------------------------------------------------------- expressions
-    def state_field(self, node: ast.Subscript) -> str:
-        if (
-            self.state is None
-            or not isinstance(node.value, ast.Name)
-            or node.value.id != self.state[0]
-        ):
-            raise self.fail(node, "a subscript of something other than the state")
-        index = self.int_constant(node.slice)
-        struct = self.state[1]
-        if not 0 <= index < len(struct.fields):
-            raise self.fail(node, f"state index {index}")
-        return f"{struct.pointer}->{struct.fields[index]}"
-
-    def int_constant(self, node: ast.expr) -> int:
-        pre: list[str] = []
-        v = self.expr(node, pre, "")
-        if v.kind != "int" or pre:
-            raise self.fail(node, "a subscript or range that is not an integer constant")
-        return v.number
-
-    def condition(self, node: ast.expr, pre: list[str], pad: str) -> str:
-        v = self.expr(node, pre, pad)
-        if v.kind not in (FLAG, REAL):
-            raise self.fail(node, "a condition that is not a scalar")
-        return v.c
-
-    def real(self, node: ast.expr, pre: list[str], pad: str) -> _Value:
-        v = self.expr(node, pre, pad)
-        if v.kind == "int":
-            return _Value(REAL, self.tr.precision.literal(v.number))
-        if v.kind != REAL:
-            raise self.fail(node, "arithmetic on a flag or a tuple")
-        return v
-
-    def expr(self, node: ast.expr, pre: list[str], pad: str) -> _Value:
-        p = self.tr.precision
-        if isinstance(node, ast.Constant):
-            if isinstance(node.value, bool):
-                return _Value(FLAG, "1" if node.value else "0")
-            if isinstance(node.value, int):
-                return _Value("int", number=node.value)
-            if isinstance(node.value, float):
-                return _Value(REAL, p.literal(node.value))
-            raise self.fail(node, f"the constant {node.value!r}")
-        if isinstance(node, ast.Name):
-            return self.name(node)
-        if isinstance(node, ast.Attribute):
-            if isinstance(node.value, ast.Name) and self.py.__globals__.get(node.value.id) is np:
-                if node.attr == "inf":
-                    return _Value(REAL, p.literal(math.inf))
-            raise self.fail(node, "an attribute other than np.inf")
-        if isinstance(node, ast.Tuple):
-            return _Value("tuple", items=[self.expr(e, pre, pad) for e in node.elts])
-        if isinstance(node, ast.Subscript):
-            base = node.value
-            if isinstance(base, ast.Name) and self.state and base.id == self.state[0]:
-                self.used.add(base.id)
-                return _Value(REAL, self.state_field(node))
-            v = self.expr(base, pre, pad)
-            if v.kind != "tuple":
-                raise self.fail(node, "a subscript of a scalar")
-            index = self.int_constant(node.slice)
-            if not -len(v.items) <= index < len(v.items):
-                raise self.fail(node, f"index {index} of a tuple of {len(v.items)}")
-            return v.items[index]
-        if isinstance(node, ast.BinOp):
-            return self.binop(node, pre, pad)
-        if isinstance(node, ast.UnaryOp):
-            if isinstance(node.op, ast.USub):
-                v = self.expr(node.operand, pre, pad)
-                if v.kind == "int":
-                    return _Value("int", number=-v.number)
-                return _Value(REAL, f"(-{self.real(node.operand, pre, pad).c})")
-            if isinstance(node.op, ast.Not):
-                return _Value(FLAG, f"(!{self.condition(node.operand, pre, pad)})")
-            raise self.fail(node, f"the operator {type(node.op).__name__}")
-        if isinstance(node, ast.Compare):
-            if len(node.ops) != 1:
-                raise self.fail(node, "a chained comparison")
-            ops = {ast.Lt: "<", ast.LtE: "<=", ast.Gt: ">", ast.GtE: ">=", ast.Eq: "==",
-                   ast.NotEq: "!="}  # fmt: skip
-            op = ops.get(type(node.ops[0]))
-            if op is None:
-                raise self.fail(node, f"the comparison {type(node.ops[0]).__name__}")
-            a = self.real(node.left, pre, pad)
-            b = self.real(node.comparators[0], pre, pad)
-            return _Value(FLAG, f"({a.c} {op} {b.c})")
-        if isinstance(node, ast.BoolOp):
-            op = " && " if isinstance(node.op, ast.And) else " || "
-            parts = []
-            for value in node.values:
-                v = self.expr(value, pre, pad)
-                if v.kind != FLAG:
-                    raise self.fail(value, "and/or over something other than comparisons")
-                parts.append(v.c)
-            return _Value(FLAG, "(" + op.join(parts) + ")")
-        if isinstance(node, ast.IfExp):
-            test = self.condition(node.test, pre, pad)
-            a, b = self.real(node.body, pre, pad), self.real(node.orelse, pre, pad)
-            return _Value(REAL, f"({test} ? {a.c} : {b.c})")
-        if isinstance(node, ast.Call):
-            return self.callexpr(node, pre, pad)
-        raise self.fail(node, f"the expression {type(node).__name__}")
-
-    def name(self, node: ast.Name) -> _Value:
-        if node.id in self.env:
-            v = self.env[node.id]
-            for leaf in _flat(v):
-                self.used.add(leaf.c)
-            if self.state and node.id == self.state[0]:
-                raise self.fail(node, "the state used other than by a constant subscript")
-            return v
-        if self.state and node.id == self.state[0]:
-            raise self.fail(node, "the state used other than by a constant subscript")
-        g = self.py.__globals__.get(node.id)
-        if isinstance(g, bool) or node.id not in self.py.__globals__:
-            raise self.fail(node, f"the name {node.id!r}")
-        if isinstance(g, int):
-            return _Value("int", number=g)
-        if isinstance(g, float):
-            return _Value(REAL, self.tr.precision.literal(g))
-        raise self.fail(node, f"the global {node.id!r} used as a value")
-
-    def binop(self, node: ast.BinOp, pre: list[str], pad: str) -> _Value:
-        ops = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Div: "/"}
-        a0, b0 = self.expr(node.left, pre, pad), self.expr(node.right, pre, pad)
-        if a0.kind == "int" and b0.kind == "int" and type(node.op) in (ast.Add, ast.Sub):
-            n = a0.number + b0.number if isinstance(node.op, ast.Add) else a0.number - b0.number
-            return _Value("int", number=n)  # index arithmetic, S_THETA + i
-        if isinstance(node.op, ast.Pow):
-            if b0.kind == "int":
-                # numba may expand an integer power into products; refuse rather than differ.
-                raise self.fail(node, "a power with an integer exponent")
-            a, b = self.real(node.left, pre, pad), self.real(node.right, pre, pad)
-            return _Value(REAL, f"{self.tr.precision.function('pow')}({a.c}, {b.c})")
-        op = ops.get(type(node.op))
-        if op is None:
-            raise self.fail(node, f"the operator {type(node.op).__name__}")
-        a, b = self.real(node.left, pre, pad), self.real(node.right, pre, pad)
-        return _Value(REAL, f"({a.c} {op} {b.c})")
-
-    def callexpr(self, node: ast.Call, pre: list[str], pad: str) -> _Value:
-        if node.keywords or not isinstance(node.func, ast.Name):
-            raise self.fail(node, "a call with keywords or of an attribute")
-        fname = node.func.id
-        if fname == "abs" and fname not in self.py.__globals__:
-            if len(node.args) != 1:
-                raise self.fail(node, "abs() of several arguments")
-            a = self.real(node.args[0], pre, pad)
-            return _Value(REAL, f"{self.tr.precision.function('fabs')}({a.c})")
-        target = _plain(self.py.__globals__.get(fname))
-        if not inspect.isfunction(target):
-            raise self.fail(node, f"a call of {fname!r}")
-        args = []
-        for a in node.args:
-            v = self.expr(a, pre, pad)
-            args.append(_Value(REAL, self.tr.precision.literal(v.number)) if v.kind == "int" else v)
-        fn = self.tr.call(target, args)
-        c_args = [leaf.c for a in args for leaf in _flat(a)]
-        if not isinstance(fn.result, tuple):
-            return _Value(fn.result, f"{fn.c_name}({', '.join(c_args)})")
-        outs = [self.temp(kind) for _, kind in _leaves(fn.result, "out")]
-        pre.append(f"{pad}{fn.c_name}({', '.join(c_args + ['&' + o for o in outs])});")
-        self.used.update(outs)
-        return _rebuild(fn.result, list(outs))
