@@ -12,7 +12,10 @@ import frictionlab as fl
 NAMESPACES = [
     "analysis", "control", "errors", "estimation", "friction", "io", "observers", "sim"
 ]
-SUBPACKAGES = [f"frictionlab.{name}" for name in NAMESPACES] + ["frictionlab.report"]
+SUBPACKAGES = [f"frictionlab.{name}" for name in NAMESPACES] + [
+    "frictionlab.report",
+    "frictionlab.codegen",
+]
 
 # Every class and function of the top level has an example or a reference.
 NOT_YET_DOCUMENTED: set[str] = set()
