@@ -14,8 +14,10 @@ with noise, at 1 kHz, held in arrays:
   it: the cost of a call that does no arithmetic), in the same run;
 * **time and cycles per step on this machine**: ``--steps`` steps (default 10⁷) in a
   loop, best of ``--repeats``, CPU time of the process (``clock_gettime(
-  CLOCK_PROCESS_CPUTIME_ID)``; the machine is shared) and, on x86-64, time-stamp-counter
-  ticks (``__rdtsc``, reference cycles at the nominal clock), floor alike;
+  CLOCK_PROCESS_CPUTIME_ID)``; the machine is shared), floor alike; cycles are that
+  time times the time-stamp counter's rate (x86-64 ``__rdtsc`` over 50 ms of the wall clock:
+  reference cycles at the nominal clock), and the raw TSC ticks of the loop are shown
+  too (wall clock: other jobs' time slices inflate them);
 * the Python observer's compiled ``run()`` per sample in this process, for the ratio.
 
 valgrind: when missing, the benchmark installs it with ``apt-get install -y valgrind``
@@ -88,6 +90,13 @@ static double cpu_seconds(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
+static double wall_seconds(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
 static unsigned long long ticks(void)
 {
 #if defined(__x86_64__)
@@ -114,6 +123,15 @@ int main(int argc, char **argv)
         noise = ((double)((seed >> 16) & 0x7fff) / 32767.0 - 0.5) * 0.02;
         w[k] = (frictionlab_real)(0.5 * sin(6.283185307179586 * 2.0 * 1e-3 * (double)k) + noise);
         u[k] = (frictionlab_real)(0.0218 * (w[k] > 0 ? 1.0 : -1.0) + noise);
+    }
+    { /* the time-stamp counter's rate: ticks over 50 ms of the wall clock (the TSC
+         * runs at a constant rate, busy or not) */
+        double t0 = wall_seconds(), t1;
+        unsigned long long c0 = ticks();
+        do {
+            t1 = wall_seconds();
+        } while (t1 - t0 < 0.05);
+        printf("tsc_ghz %.6g 0\n", 1e-9 * (double)(ticks() - c0) / (t1 - t0));
     }
     for (which = 0; which < 2; which++) { /* 0: the observer, 1: the floor */
         double best = 1e300;
@@ -219,8 +237,8 @@ def main() -> None:
     valgrind = ensure_valgrind()
     version = subprocess.run([cc, "--version"], capture_output=True, text=True).stdout
     print(f"{version.splitlines()[0]}; flags {' '.join(CFLAGS)}; {args.steps:.0e} steps")
-    head = ("instr/step", "floor", "ns/step", "floor", "TSC/step", "floor", "numba ns")
-    widths = (12, 8, 10, 8, 10, 8, 11)
+    head = ("instr/step", "floor", "ns/step", "floor", "cycles", "floor", "TSC/step", "numba ns")
+    widths = (12, 8, 10, 8, 9, 8, 10, 11)
     cells = "".join(f"{h:>{n}s}" for h, n in zip(head, widths, strict=True))
     print(f"{'observer':28s}{'precision':>10s}{cells}")
     rows = []
@@ -242,6 +260,7 @@ def main() -> None:
                     line.split()[0]: [float(v) for v in line.split()[1:3]]
                     for line in run.stdout.splitlines()
                 }
+                ghz = timing["tsc_ghz"][0]
                 instr = floor = None
                 if valgrind:
                     instr = callgrind_per_step(
@@ -253,7 +272,9 @@ def main() -> None:
                     "instructions_per_step": instr, "floor_instructions": floor,
                     "ns_per_step": timing["step"][0], "floor_ns": timing["floor"][0],
                     "tsc_per_step": timing["step"][1], "floor_tsc": timing["floor"][1],
-                    "numba_run_ns_per_sample": numba_ns,
+                    "numba_run_ns_per_sample": numba_ns, "tsc_ghz": ghz,
+                    "cycles_per_step": ghz * timing["step"][0],
+                    "floor_cycles": ghz * timing["floor"][0],
                 }  # fmt: skip
                 rows.append(row)
                 count = "n/a" if instr is None else f"{instr:.1f}"
@@ -261,8 +282,13 @@ def main() -> None:
                 print(
                     f"{label:28s}{precision:>10s}{count:>12s}{fl:>8s}"
                     f"{row['ns_per_step']:>10.2f}{row['floor_ns']:>8.2f}"
-                    f"{row['tsc_per_step']:>10.1f}{row['floor_tsc']:>8.1f}{numba_ns:>11.2f}"
+                    f"{row['cycles_per_step']:>9.1f}{row['floor_cycles']:>8.1f}"
+                    f"{row['tsc_per_step']:>10.1f}{numba_ns:>11.2f}"
                 )
+    print(
+        "cycles = CPU ns x the time-stamp counter's rate (its nominal clock); TSC/step: "
+        "ticks of the wall clock, inflated when other jobs share the core"
+    )
     print("expected (issue 19): a few tens of instructions per step")
     if args.json:
         write_text_atomic(args.json, json.dumps(rows, indent=2) + "\n")
