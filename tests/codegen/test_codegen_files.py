@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import re
+import shutil
 import subprocess
 
 import pytest
@@ -173,3 +174,21 @@ def test_cli_codegen_refuses_bad_input_with_exit_2_and_writes_nothing(tmp_path, 
     assert result.exit_code == 2
     assert message in result.output
     assert not out.exists()
+
+
+def test_the_arduino_sketch_compiles_as_cpp_against_a_stub_of_the_core(tmp_path):
+    # An Arduino sketch is C++ with the core's functions declared; the sketch uses micros()
+    # and the setup()/loop() pair only, so a one-line stub of the core stands in for it.
+    gxx = shutil.which("g++")
+    if gxx is None:
+        pytest.skip("no C++ compiler (g++) on PATH: the sketch cannot be compiled")
+    obs = StreamingAdaptiveObserver(J=3.8623e-4, K=72.0, L=1296.0, Ts=1e-3)
+    generate_observer_c(obs, "float").write_into(tmp_path)
+    stub = tmp_path / "Arduino.h"
+    stub.write_text("unsigned long micros(void);\n")
+    sketch = tmp_path / "frictionlab_compensation"
+    subprocess.run(
+        [gxx, "-std=c++11", "-Wall", "-Wextra", "-Werror", "-include", str(stub), "-x", "c++",
+         "-c", "-o", str(tmp_path / "sketch.o"), str(sketch / "frictionlab_compensation.ino")],
+        check=True,
+    )  # fmt: skip

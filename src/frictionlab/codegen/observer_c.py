@@ -54,7 +54,7 @@ _MULTI_FIELDS = (
     ("started", "1", "0 before the first sample, then 1"),
     ("w_hat", _VELOCITY, "velocity estimate"),
 ) + tuple(
-    (f"theta_{t}", "rad/s² or m/s² (viscous: 1/s)", f"{t} parameter divided by J")
+    (f"theta_{t}", "1/s" if t == "viscous" else "rad/s² or m/s²", f"{t} parameter divided by J")
     for t in REGRESSOR_TERMS
 )
 _FP_FIELDS = (
