@@ -7,6 +7,7 @@ import re
 import shutil
 import subprocess
 
+import numpy as np
 import pytest
 from typer.testing import CliRunner
 
@@ -192,3 +193,23 @@ def test_the_arduino_sketch_compiles_as_cpp_against_a_stub_of_the_core(tmp_path)
          "-c", "-o", str(tmp_path / "sketch.o"), str(sketch / "frictionlab_compensation.ino")],
         check=True,
     )  # fmt: skip
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_kernel_arguments_are_what_step_passes_to_the_kernel(tools, case):
+    # The C bakes in kernel_arguments(); the Python step must run the kernel on the same
+    # numbers, or the C would be generated from other gains than the observer uses.
+    from frictionlab.observers import _streaming_kernels as kern
+
+    obs = tools.make_observer(case)
+    arguments = obs.kernel_arguments()
+    kernel = kern.friedland_park_step if obs.observer == "friedland-park" else (
+        kern.multi_parameter_step
+    )  # fmt: skip
+    state = arguments.pop("state")
+    if "gamma" in arguments:
+        arguments["gamma"] = np.array(arguments["gamma"])
+    w, u = tools.reversing_sequence(200)
+    for a, b in zip(w.tolist(), u.tolist(), strict=True):
+        assert kernel(state, w=a, u=b, **arguments) == obs.step(a, b)
+        np.testing.assert_array_equal(state, obs._state)

@@ -149,3 +149,68 @@ def test_literals_read_back_exactly_in_each_precision():
     assert Precision("double").literal(float("-inf")) == "(-HUGE_VAL)"
     with pytest.raises(TranslationError, match="NaN"):
         Precision("double").literal(float("nan"))
+
+
+def _random_expression(rng, names, depth):
+    """A random float expression over ``names``: + - * /, unary -, abs, ** (float
+    exponent), a conditional; divisions and powers kept away from 0 and overflow, since
+    plain Python raises there where numba's error model (the translator's) gives inf."""
+    if depth == 0 or rng.random() < 0.2:
+        if rng.random() < 0.6:
+            return str(rng.choice(names))
+        return repr(float(rng.choice([-1.0, 1.0]) * rng.uniform(0.1, 10.0)))
+    a = _random_expression(rng, names, depth - 1)
+    b = _random_expression(rng, names, depth - 1)
+    kind = rng.integers(0, 8)
+    if kind == 0:
+        return f"({a} + {b})"
+    if kind == 1:
+        return f"({a} - {b})"
+    if kind == 2:
+        return f"({a} * {b})"
+    if kind == 3:
+        return f"({a} / (abs({b}) + 0.5))"
+    if kind == 4:
+        return f"(-{a})"
+    if kind == 5:
+        return f"((abs({a}) + 0.5) ** {rng.uniform(-1.5, 1.5)!r})"
+    if kind == 6:
+        return f"({a} if {a} < {b} else {b})"
+    return f"{a} + {b} - {a} * {b}"  # Python's own left-to-right nesting, no parentheses
+
+
+def test_random_expressions_give_pythons_numbers_bit_for_bit(cc, tmp_path):
+    # 40 seeded random functions of three statements each, translated, compiled into one
+    # program and evaluated at 6 points: the C must print exactly Python's doubles.
+    import importlib.util
+
+    rng = np.random.default_rng(2019)
+    lines = []
+    for i in range(40):
+        x = _random_expression(rng, ["a", "b", "c"], 3)
+        y = _random_expression(rng, ["a", "b", "x"], 3)
+        r = _random_expression(rng, ["x", "y", "c"], 2)
+        lines += [
+            f"def f{i}(a, b, c):", f"    x = {x}", f"    y = {y}",
+            "    if x > y:", f"        y = {y} - x", f"    return {r}", "",
+        ]  # fmt: skip
+    path = tmp_path / "random_functions.py"
+    path.write_text("\n".join(lines))
+    spec = importlib.util.spec_from_file_location("random_functions", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    tr = Translator(Precision("double"))
+    tops = [
+        tr.top_level(getattr(module, f"f{i}"), {n: Input(n) for n in "abc"},
+                     f"static double f{i}(double a, double b, double c)")
+        for i in range(40)
+    ]  # fmt: skip
+    points = rng.uniform(-3.0, 3.0, size=(6, 3))
+    calls = [
+        f'    printf("%.17g\\n", f{i}({p[0]!r}, {p[1]!r}, {p[2]!r}));'
+        for i in range(40) for p in points.tolist()
+    ]  # fmt: skip
+    got = _compile_and_run(cc, tmp_path, tr.static_functions() + "\n".join(tops), "\n".join(calls))
+    want = [getattr(module, f"f{i}")(*p) for i in range(40) for p in points.tolist()]
+    assert len(got) == len(want)
+    assert all(g == w or (np.isnan(g) and np.isnan(w)) for g, w in zip(got, want, strict=True))
