@@ -16,7 +16,7 @@ from frictionlab.errors import FrictionLabError
 
 __all__ = [
     "C_RESERVED", "FIXED", "FLAG", "REAL", "Const", "Input", "Precision", "StateStruct",
-    "TranslationError", "Value", "flat", "leaves", "rebuild",
+    "TranslationError", "Value", "flat", "leaves", "rebuild", "wrapped_call",
 ]  # fmt: skip
 
 REAL = "real"
@@ -136,3 +136,21 @@ def flat(value: Value) -> list[Value]:
     if value.kind == "tuple":
         return [leaf for item in value.items for leaf in flat(item)]
     return [value]
+
+
+def wrapped_call(head: str, args: list[str], tail: str, pad: str, width: int = 96) -> str:
+    """``head(arg, arg, ...)tail`` on one line, or its arguments wrapped under ``head``
+    (one C line at most ``width`` characters where the arguments allow)."""
+    line = f"{pad}{head}({', '.join(args)}){tail}"
+    if len(line) <= width:
+        return line
+    inner = pad + "    "
+    rows, row = [], inner
+    for arg in args:
+        piece = arg + ","
+        if row.strip() and len(row) + 1 + len(piece) > width:
+            rows.append(row.rstrip())
+            row = inner
+        row += piece + " "
+    rows.append(row.rstrip()[:-1] + ")" + tail)
+    return f"{pad}{head}(\n" + "\n".join(rows)

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from frictionlab.codegen._cvalues import FLAG, REAL, Value, flat, leaves, rebuild
+from frictionlab.codegen._cvalues import FLAG, REAL, Value, flat, leaves, rebuild, wrapped_call
 
 __all__ = ["Expressions"]
 
@@ -196,6 +196,6 @@ class Expressions:
         if not isinstance(fn.result, tuple):
             return Value(fn.result, f"{fn.c_name}({', '.join(c_args)})")
         outs = [self.temp(kind) for _, kind in leaves(fn.result, "out")]
-        pre.append(f"{pad}{fn.c_name}({', '.join(c_args + ['&' + o for o in outs])});")
+        pre.append(wrapped_call(fn.c_name, c_args + ["&" + o for o in outs], ";", pad))
         self.used.update(outs)
         return rebuild(fn.result, list(outs))

@@ -49,6 +49,7 @@ from frictionlab.codegen._cvalues import (
     flat,
     leaves,
     rebuild,
+    wrapped_call,
 )
 from frictionlab.codegen._expressions import Expressions, plain
 
@@ -166,7 +167,8 @@ class Translator:
             ret = "void"
         else:
             ret = real if result == REAL else "int"
-        head = f"/* {py.__module__}.{py.__name__} */\nstatic {ret} {c_name}({', '.join(params)})"
+        signature = wrapped_call(f"static {ret} {c_name}", params, "", "")
+        head = f"/* {py.__module__}.{py.__name__} */\n{signature}"
         fn = _Function(c_name, result, f"{head}\n{text}\n")
         self._functions[key] = fn
         self._order.append(fn)

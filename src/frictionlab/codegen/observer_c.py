@@ -268,8 +268,8 @@ def generate_observer_c(observer: Any, precision: str = "double") -> GeneratedOb
     tr = Translator(prec)
     step_c = tr.top_level(
         step, bindings,
-        "frictionlab_real frictionlab_observer_step(frictionlab_observer_state *state, "
-        "frictionlab_real w, frictionlab_real u)",
+        "frictionlab_real frictionlab_observer_step(frictionlab_observer_state *state,\n"
+        "                                           frictionlab_real w, frictionlab_real u)",
     )  # fmt: skip
     check_c = tr.top_level(
         _SAMPLE_CHECK,
