@@ -92,3 +92,22 @@ def test_the_loop_with_the_c_observer_is_the_loop_with_the_python_one(cc, tools,
     # reset() returns the C state to init's: the next loop is the same loop again.
     library.frictionlab_observer_reset(ctypes.byref(state))
     np.testing.assert_array_equal(_closed_loop(c_step, J, Ts)[1], F_c)
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_the_float_library_through_ctypes_stays_within_the_derived_bound(cc, tools, tmp_path, case):
+    # The same record the harness test runs, now sample by sample through ctypes.
+    from frictionlab.codegen import generate_observer_c
+    from frictionlab.codegen.float_bound import float_error_bound
+
+    obs = tools.make_observer(case)
+    library, state = _load(cc, tools, generate_observer_c(obs, "float"), tmp_path)
+    w, u = tools.reversing_sequence()
+    F_c = np.array([
+        library.frictionlab_observer_step(ctypes.byref(state), a, b)
+        for a, b in zip(w.tolist(), u.tolist(), strict=True)
+    ])  # fmt: skip
+    F_py = tools.python_reference(case, w, u)[:, 0]
+    bound = float_error_bound(tools.make_observer(case), w, u).F_hat
+    assert np.all(np.abs(F_c - F_py) <= bound)
+    assert np.max(np.abs(F_c - F_py)) > 0.0  # it ran in float
