@@ -29,21 +29,30 @@ FLOAT_FLAGS = ["-Wdouble-promotion", "-Wfloat-conversion"]
 # L / (0.5 rad/s)^2 (the sequence's speed scale, docs/multi-parameter-observer.md), the
 # offset lower; Friedland-Park's k = 50 with mu = 2 exercises pow and a speed limit
 # (k mu |w| Ts <= 2: |w| <= 20 rad/s), and k = 100, mu = 1 the paper's linear g(w).
+# The "-fast" cases sit near the discretisation's limits (K Ts = 1.8 or 1.5 of 2, L Ts^2 =
+# 3.5 of 4, (gamma_coulomb + gamma_offset) Ts^2 = 3 of 4, k Ts = 1.9 of 2), where the
+# propagation of rounding errors is the least damped.
 J_PAPER, TS = 3.8623e-4, 1e-3
 OBSERVER_GAINS = {
-    "adaptive": {"K": 72.0, "L": 1296.0},
-    "multi-parameter": {
-        "K": 72.0,
-        "gamma": {"coulomb": 1296.0, "viscous": 1296.0 / 0.5**2, "offset": 100.0},
-    },
-    "friedland-park-mu2": {"k": 50.0, "mu": 2.0},
-    "friedland-park-mu1": {"k": 100.0, "mu": 1.0},
+    "adaptive": ("adaptive", {"K": 72.0, "L": 1296.0}),
+    "multi-parameter": (
+        "multi-parameter",
+        {"K": 72.0, "gamma": {"coulomb": 1296.0, "viscous": 1296.0 / 0.5**2, "offset": 100.0}},
+    ),
+    "friedland-park-mu2": ("friedland-park", {"k": 50.0, "mu": 2.0}),
+    "friedland-park-mu1": ("friedland-park", {"k": 100.0, "mu": 1.0}),
+    "adaptive-fast": ("adaptive", {"K": 1800.0, "L": 3.5e6}),
+    "multi-parameter-fast": (
+        "multi-parameter",
+        {"K": 1500.0, "gamma": {"coulomb": 2e6, "viscous": 1.5e6, "offset": 1e6}},
+    ),
+    "friedland-park-fast": ("friedland-park", {"k": 1900.0, "mu": 1.0}),
 }
 
 
 def make_observer(case: str):
-    kind = case.removesuffix("-mu2").removesuffix("-mu1")
-    return observer_from_gains(kind, J=J_PAPER, Ts=TS, **OBSERVER_GAINS[case])
+    kind, gains = OBSERVER_GAINS[case]
+    return observer_from_gains(kind, J=J_PAPER, Ts=TS, **gains)
 
 
 @pytest.fixture(scope="session")
