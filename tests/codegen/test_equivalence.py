@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from frictionlab.codegen.float_bound import float_error_bound
 
@@ -48,3 +50,50 @@ def test_single_precision_c_stays_within_the_derived_bound(built, tools, case):
     # of it at the paper-like gains, 2.5e-3 for the multi-parameter observer near the
     # limits; docs/codegen.md).
     assert np.max(bound.F_hat) < 1e-2 * np.max(np.abs(py[:, 0]))
+
+
+@settings(
+    max_examples=8, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+@given(
+    kind=st.sampled_from(["adaptive", "multi-parameter", "friedland-park"]),
+    J=st.floats(1e-6, 1e3),
+    Ts=st.floats(1e-5, 1e-1),
+    K_frac=st.floats(0.01, 1.0),
+    L_frac=st.floats(0.01, 1.0),
+    mu=st.sampled_from([1.0, 1.5, 2.0, 3.0]),
+    seed=st.integers(0, 2**16),
+)
+def test_any_gains_inside_the_limits_give_the_python_numbers(
+    cc, tools, tmp_path_factory, kind, J, Ts, K_frac, L_frac, mu, seed
+):
+    # Gains drawn as fractions of their limits (K Ts <= 2, L Ts^2 <= 4; Friedland-Park's
+    # k mu |w|^(mu-1) Ts <= 2 at the record's largest speed), any inertia and sample time.
+    from frictionlab.codegen import generate_observer_c, observer_from_gains
+
+    rng = np.random.default_rng(seed)
+    n = 300
+    w = np.cumsum(rng.standard_normal(n)) * 0.05
+    u = J * rng.standard_normal(n)
+    K, L = 2.0 * K_frac / Ts, 4.0 * L_frac / Ts**2
+    if kind == "adaptive":
+        obs = observer_from_gains(kind, J=J, Ts=Ts, K=K, L=L)
+    elif kind == "multi-parameter":
+        # Half of the limit to the bounded terms, half to the viscous one at the record's
+        # largest speed: phi'Gamma phi Ts^2 <= 4 L_frac at every sample.
+        v2 = max(float(np.max(w**2)), 1e-6)
+        gamma = {"coulomb": 0.3 * L, "offset": 0.2 * L, "viscous": 0.5 * L / v2}
+        obs = observer_from_gains(kind, J=J, Ts=Ts, K=K, gamma=gamma)
+    else:
+        speed = max(float(np.max(np.abs(w))), 1e-3)
+        k = 2.0 * K_frac / (mu * speed ** (mu - 1.0) * Ts)
+        obs = observer_from_gains(kind, J=J, Ts=Ts, k=k, mu=mu)
+    generated = generate_observer_c(obs, "double")
+    harness = tools.write_and_build(cc, generated, tmp_path_factory.mktemp("any"))
+    c = tools.run_harness(harness, w, u)
+    py = []
+    for a, b in zip(w.tolist(), u.tolist(), strict=True):
+        F = obs.step(a, b)
+        py.append([F, *obs._state])
+    py = np.array(py)
+    assert np.all(np.abs(c - py) <= 1e-12 * np.max(np.abs(py), axis=0))
