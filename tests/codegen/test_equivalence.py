@@ -59,8 +59,8 @@ def test_single_precision_c_stays_within_the_derived_bound(built, tools, case):
     kind=st.sampled_from(["adaptive", "multi-parameter", "friedland-park"]),
     J=st.floats(1e-6, 1e3),
     Ts=st.floats(1e-5, 1e-1),
-    K_frac=st.floats(0.01, 1.0),
-    L_frac=st.floats(0.01, 1.0),
+    K_frac=st.floats(0.01, 0.99),
+    L_frac=st.floats(0.01, 0.99),
     mu=st.sampled_from([1.0, 1.5, 2.0, 3.0]),
     seed=st.integers(0, 2**16),
 )
@@ -68,7 +68,9 @@ def test_any_gains_inside_the_limits_give_the_python_numbers(
     cc, tools, tmp_path_factory, kind, J, Ts, K_frac, L_frac, mu, seed
 ):
     # Gains drawn as fractions of their limits (K Ts <= 2, L Ts^2 <= 4; Friedland-Park's
-    # k mu |w|^(mu-1) Ts <= 2 at the record's largest speed), any inertia and sample time.
+    # k mu |w|^(mu-1) Ts <= 2 at the record's largest speed), any inertia and sample time;
+    # at most 0.99 of a limit, since at the limit itself rounding decides (both the C and
+    # the Python observer then refuse the same sample).
     from frictionlab.codegen import generate_observer_c, observer_from_gains
 
     rng = np.random.default_rng(seed)
