@@ -99,3 +99,31 @@ def test_any_gains_inside_the_limits_give_the_python_numbers(
         py.append([F, *obs._state])
     py = np.array(py)
     assert np.all(np.abs(c - py) <= 1e-12 * np.max(np.abs(py), axis=0))
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_initial_estimates_are_baked_in_and_covered_by_the_bound(cc, tools, tmp_path, precision):
+    # a_c_hat0 = 56.4 rad/s^2 (the paper's Fc/J = 0.0218/3.8623e-4) and w_hat0 = 0.1 rad/s:
+    # neither is a float exactly, so the float bound starts from their rounding.
+    from frictionlab.codegen import generate_observer_c
+    from frictionlab.observers import StreamingAdaptiveObserver
+
+    def make():
+        return StreamingAdaptiveObserver(
+            J=3.8623e-4, K=72.0, L=1296.0, Ts=1e-3, a_c_hat0=0.0218 / 3.8623e-4, w_hat0=0.1
+        )
+
+    harness = tools.write_and_build(cc, generate_observer_c(make(), precision), tmp_path)
+    w, u = tools.reversing_sequence(500)
+    c = tools.run_harness(harness, w, u)
+    obs, py = make(), []
+    for a, b in zip(w.tolist(), u.tolist(), strict=True):
+        py.append([obs.step(a, b), *obs._state])
+    py = np.array(py)
+    assert py[0, 0] == pytest.approx(0.0218 * np.sign(w[0]))  # the first estimate: F_hat0
+    if precision == "double":
+        assert np.all(np.abs(c - py) <= 1e-12 * np.max(np.abs(py), axis=0))
+    else:
+        bound = float_error_bound(make(), w, u)
+        assert np.all(np.abs(c[:, 0] - py[:, 0]) <= bound.F_hat)
+        assert np.all(np.abs(c[:, 1:] - py[:, 1:]) <= bound.state)

@@ -16,9 +16,10 @@ bounds the difference at every sample, to first order in ``u``, in two parts
    (``x_{k+1} = A_k x_k + b_k``), so the deviation obeys ``d_{k+1} = A_k d_k + delta_k``
    with ``|delta_k| <= beta_k``, hence ``|d_n| <= sum_j |A_{n-1} ... A_{j+1}| beta_j``.
    The same numbers carry the derivative with respect to the state, which gives ``A_k``
-   exactly. The products are formed signed, not in absolute value: the error system
-   contracts over a dwell time but not at every step in any fixed norm (the switching
-   of ``sgn(w)``), so a per-step norm bound would grow without limit.
+   exactly; ``d_0`` is the rounding of the initial state to ``float``. The products
+   are formed signed, not in absolute value: the error system contracts over a dwell
+   time but not at every step in any fixed norm (the switching of ``sgn(w)``), so a
+   per-step norm bound would grow without limit.
 
 The estimate ``F_hat`` adds its own local error and ``|dF/dx| |d_n|``. Terms of second
 order in ``u`` (a rounding error times another) are left out, and the double reference's
@@ -238,9 +239,12 @@ def float_error_bound(observer: Any, w: Any, u: Any) -> FloatBound:
     n = w.shape[0]
     bound_state = np.zeros((n, x.shape[0]))
     bound_F = np.zeros(n)
-    stack = np.zeros((0, m, m))  # Phi(k, j+1) for every earlier step j
-    local = np.zeros((0, m))
-    dev = np.zeros(m)  # the propagated bound on the live fields
+    # Phi(k, j+1) for every earlier step j, and beta_j; the first entry is the rounding
+    # of the initial state to float (zero for the usual zero initial estimates).
+    initial = np.array([abs(float(np.float32(x[i])) - x[i]) for i in live])
+    stack = np.eye(m)[None]
+    local = initial[None]
+    dev = initial.copy()  # the propagated bound on the live fields
     started = False
     for k in range(n):
         wk, uk = const(w[k]), const(u[k])
