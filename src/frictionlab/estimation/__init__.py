@@ -1,5 +1,6 @@
 """Friction identification on measured logs: derivatives of a position, least squares,
-the streaming observers run offline, and the whole comparison (:func:`estimate_friction`)."""
+the streaming observers run offline, and the whole comparison (:func:`estimate_friction`);
+the steady-state map from constant-velocity plateaus (:func:`estimate_map`)."""
 
 from frictionlab.estimation.derivatives import (
     DIFFERENTIATION_METHODS,
@@ -14,6 +15,7 @@ from frictionlab.estimation.least_squares import (
     friction_regressor,
     identify_least_squares,
 )
+from frictionlab.estimation.map_result import MapFit, MapSelection, StaticMapFit
 from frictionlab.estimation.offline import (
     OBSERVER_KEYS,
     OBSERVERS,
@@ -23,22 +25,39 @@ from frictionlab.estimation.offline import (
     run_observer,
 )
 from frictionlab.estimation.pipeline import Estimate, FrictionEstimate, estimate_friction
+from frictionlab.estimation.plateaus import Plateau, PlateauSearch, find_plateaus
+from frictionlab.estimation.static_map import (
+    STATIC_MAPS,
+    STEADY_STATE_OF,
+    estimate_map,
+    fit_static_map,
+)
 
 __all__ = [
     "DIFFERENTIATION_METHODS",
     "FRICTION_TERMS",
     "OBSERVERS",
     "OBSERVER_KEYS",
+    "STATIC_MAPS",
+    "STEADY_STATE_OF",
     "Derivatives",
     "Estimate",
     "ExcitationWarning",
     "FrictionEstimate",
     "LeastSquaresResult",
+    "MapFit",
+    "MapSelection",
     "ObserverGains",
     "ObserverRun",
+    "Plateau",
+    "PlateauSearch",
+    "StaticMapFit",
     "default_gains",
     "differentiate",
     "estimate_friction",
+    "estimate_map",
+    "find_plateaus",
+    "fit_static_map",
     "friction_regressor",
     "identify_least_squares",
     "run_observer",

@@ -21,7 +21,7 @@ from frictionlab.io.atomic import atomic_path, write_text_atomic
 if TYPE_CHECKING:
     from frictionlab.estimation.pipeline import FrictionEstimate
 
-__all__ = ["ascii_unit", "write_estimate_files"]
+__all__ = ["ascii_unit", "json_safe", "write_estimate_files"]
 
 
 def ascii_unit(unit: str) -> str:
@@ -29,11 +29,12 @@ def ascii_unit(unit: str) -> str:
     return unit.replace("·", " ").replace("²", "^2").replace("−", "-")
 
 
-def _json_safe(value: Any) -> Any:
+def json_safe(value: Any) -> Any:
+    """``value`` with numpy numbers as Python ones and non-finite floats as ``None``."""
     if isinstance(value, dict):
-        return {k: _json_safe(v) for k, v in value.items()}
+        return {k: json_safe(v) for k, v in value.items()}
     if isinstance(value, list | tuple):
-        return [_json_safe(v) for v in value]
+        return [json_safe(v) for v in value]
     if isinstance(value, float | np.floating):
         return float(value) if math.isfinite(value) else None
     if isinstance(value, np.integer):
@@ -52,7 +53,7 @@ def write_estimate_files(result: FrictionEstimate, folder: str | Path) -> list[P
     import xarray as xr
 
     folder = Path(folder)
-    payload = _json_safe(result.to_dict())
+    payload = json_safe(result.to_dict())
     text = json.dumps(payload, indent=2, allow_nan=False, ensure_ascii=False) + "\n"
     written = [write_text_atomic(folder / "estimates.json", text)]
 

@@ -31,6 +31,7 @@ from frictionlab.plotting.friction import (
 )
 from frictionlab.plotting.report import plot_case, plot_designs, plot_friedland_park, save_both
 from frictionlab.plotting.simulation import plot_comparison, plot_result
+from frictionlab.plotting.static_map import plot_static_map, save_static_map_figure
 
 __all__ = [
     "MODE_ORDER",
@@ -50,9 +51,11 @@ __all__ = [
     "plot_exponential_bound_tradeoff",
     "plot_friedland_park",
     "plot_result",
+    "plot_static_map",
     "presliding_figure",
     "save_estimate_figures",
     "save_both",
     "save_figure",
     "save_formats",
+    "save_static_map_figure",
 ]
