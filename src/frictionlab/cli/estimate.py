@@ -42,6 +42,8 @@ def _print_summary(result: FrictionEstimate) -> None:
         f"{axis.kind} axis; {result.derivatives.method} derivatives, cut-off "
         f"{result.derivatives.cutoff:.4g} Hz"
     )
+    if log.units:
+        typer.echo("  units read: " + ", ".join(f"{r} {u}" for r, u in log.units.items()))
     for repair in log.repairs:
         typer.echo(f"  repair: {repair}")
     from frictionlab.estimation import FRICTION_TERMS
@@ -147,6 +149,21 @@ def register(app: typer.Typer) -> None:
         drop_duplicates: Annotated[
             bool, typer.Option("--drop-duplicates", help="Drop rows that repeat the previous one.")
         ] = False,
+        time_unit: Annotated[
+            str | None, typer.Option("--time-unit", help="s, ms or us (default: units row, s).")
+        ] = None,
+        velocity_unit: Annotated[
+            str | None,
+            typer.Option("--velocity-unit", help="rad/s, rpm, deg/s, m/s or mm/s (to SI)."),
+        ] = None,
+        position_unit: Annotated[
+            str | None,
+            typer.Option("--position-unit", help="rad, deg, m, mm or counts (to SI)."),
+        ] = None,
+        counts_per_unit: Annotated[
+            float | None,
+            typer.Option("--counts-per-unit", help="Encoder counts per rad (or per m)."),
+        ] = None,
         time_tolerance: Annotated[
             float,
             typer.Option("--time-tolerance", help="Allowed time-step deviation, fraction of Ts."),
@@ -177,6 +194,8 @@ def register(app: typer.Typer) -> None:
             log = read_log(
                 log_file, columns, input_gain=input_gain, axis=axis,
                 drop_duplicates=drop_duplicates, time_tolerance=time_tolerance,
+                time_unit=time_unit, velocity_unit=velocity_unit, position_unit=position_unit,
+                counts_per_unit=counts_per_unit,
             )  # fmt: skip
             with warnings.catch_warnings(record=True) as caught:
                 warnings.simplefilter("always", ExcitationWarning)

@@ -21,9 +21,13 @@ def _print_summary(fit: StaticMapFit) -> None:
     """Points, then one row per model: parameters ± std, RMS, LOO RMS, BIC."""
     axis = fit.axis
     typer.echo(
-        f"{len(fit.points)} plateau(s) from {len(fit.files)} file(s); velocity "
+        f"{len(fit.points)} plateau(s) from {len(fit.sources)} file(s); velocity "
         f"[{axis.velocity}], {axis.force_name} [{axis.force}]"
     )
+    for source in fit.sources:
+        if source["units"]:
+            units = ", ".join(f"{r} {u}" for r, u in source["units"].items())
+            typer.echo(f"  {Path(source['file']).name}: units read: {units}")
     for p in fit.points:
         extra = f", {p.n_outliers} outlier(s) set aside" if p.n_outliers else ""
         typer.echo(
@@ -100,6 +104,13 @@ def register(app: typer.Typer) -> None:
         drop_duplicates: Annotated[
             bool, typer.Option("--drop-duplicates", help="Drop rows that repeat the previous one.")
         ] = False,
+        time_unit: Annotated[
+            str | None, typer.Option("--time-unit", help="s, ms or us (default: units row, s).")
+        ] = None,
+        velocity_unit: Annotated[
+            str | None,
+            typer.Option("--velocity-unit", help="rad/s, rpm, deg/s, m/s or mm/s (to SI)."),
+        ] = None,
         out: Annotated[Path, typer.Option("--out", help="Output folder.")] = Path(
             "frictionlab-map"
         ),
@@ -122,7 +133,8 @@ def register(app: typer.Typer) -> None:
             fit = fit_map(
                 runs, columns, settle=settle, models=chosen, offset=offset,
                 min_samples=min_samples, input_gain=input_gain, axis=axis,
-                drop_duplicates=drop_duplicates,
+                drop_duplicates=drop_duplicates, time_unit=time_unit,
+                velocity_unit=velocity_unit,
             )  # fmt: skip
         except FrictionLabError as exc:
             from frictionlab.cli._errors import message

@@ -148,6 +148,9 @@ class StaticMapFit:
         Steady stretches of the logs that were not used, with the reason.
     settle : float or None
         The transient cut, s (``None``: 20 % of each plateau).
+    sources : tuple of dict
+        Per log read: ``file``, ``samples``, ``units`` (role -> the unit it was written
+        in, converted to SI), ``metadata`` (its ``Key:;value`` lines).
     """
 
     points: tuple[Plateau, ...]
@@ -157,7 +160,7 @@ class StaticMapFit:
     offset: bool
     skipped: tuple[str, ...] = ()
     settle: float | None = None
-    files: tuple[str, ...] = field(default=())
+    sources: tuple[dict[str, Any], ...] = field(default=())
 
     @property
     def selected(self) -> str:
@@ -183,7 +186,7 @@ class StaticMapFit:
                 "viscous": self.axis.viscous,
             },
             "skipped": list(self.skipped),
-            "files": list(self.files),
+            "sources": [dict(s) for s in self.sources],
         }
 
     def evaluate(self, name: str, velocity: ArrayLike) -> NDArray[np.float64]:

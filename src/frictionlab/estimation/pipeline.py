@@ -143,6 +143,8 @@ class FrictionEstimate:
                 "columns": dict(log.columns),
                 "input_gain": log.input_gain,
                 "repairs": list(log.repairs),
+                "units_read": dict(log.units),
+                "metadata": dict(log.metadata),
             },
             "units": {
                 "inertia": axis.inertia,

@@ -42,6 +42,7 @@ Statistical Association 90(430), 773–795 (the ΔBIC evidence scale). Schwarz, 
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
@@ -379,9 +380,9 @@ def fit_static_map(
     else:
         delta = fits[ranked[1]].bic - fits[ranked[0]].bic
         selection = MapSelection(ranked[0], ranked[1], float(delta), _evidence(delta))
-    files = tuple(dict.fromkeys(str(p.file) for p in points))
+    sources = tuple({"file": f} for f in dict.fromkeys(str(p.file) for p in points))
     return StaticMapFit(
-        tuple(points), fits, selection, axis_obj, offset, tuple(skipped), settle, files
+        tuple(points), fits, selection, axis_obj, offset, tuple(skipped), settle, sources
     )
 
 
@@ -435,14 +436,20 @@ def estimate_map(
     read_options.setdefault("uniform", False)
     points: list[Plateau] = []
     skipped: list[str] = []
+    sources: list[dict[str, Any]] = []
     axis = read_options.get("axis", "rotary")
     for path in paths:
         log = read_log(path, columns, **read_options)
+        sources.append(
+            {"file": str(log.path), "samples": log.n_samples, "units": dict(log.units),
+             "metadata": dict(log.metadata)}
+        )  # fmt: skip
         search = find_plateaus(log, settle=settle, min_samples=min_samples)
         points += search.plateaus
         skipped += search.skipped
         if not search.plateaus:
             skipped.append(f"{log.path.name}: no plateau found")
-    return fit_static_map(
+    fit = fit_static_map(
         points, models=models, offset=offset, axis=axis, skipped=skipped, settle=settle
     )
+    return dataclasses.replace(fit, sources=tuple(sources))

@@ -1,4 +1,5 @@
-"""Raw readers of measured logs: CSV (delimiter sniffed, header row) and MATLAB ``.mat``.
+"""Raw readers of measured logs: CSV (a recorder export: :mod:`frictionlab.io._exports`)
+and MATLAB ``.mat``.
 
 Each reader returns only the requested columns, as float64 arrays, each read once: a
 CSV goes through pandas' C parser with ``usecols`` (the other columns are skipped while
@@ -10,17 +11,19 @@ caller's, in :mod:`frictionlab.io.logs`.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
 from frictionlab.errors import FrictionLabError
 
-__all__ = ["LogError", "read_csv_columns", "read_mat_columns", "sniff_delimiter"]
+if TYPE_CHECKING:
+    from frictionlab.io._exports import CsvLayout
 
-_CANDIDATES = (",", ";", "\t", "|")
-_SNIFF_LINES = 20
+__all__ = ["CsvColumns", "LogError", "read_csv_columns", "read_csv_export", "read_mat_columns"]
 
 
 class LogError(FrictionLabError, ValueError):
@@ -28,69 +31,63 @@ class LogError(FrictionLabError, ValueError):
     line, row or column at fault, and the opt-in repair where there is one."""
 
 
-def _head_lines(path: Path, count: int) -> list[str]:
-    lines: list[str] = []
-    try:
-        with path.open(encoding="utf-8-sig", newline="") as fh:
-            for line in fh:
-                if line.strip():
-                    lines.append(line.rstrip("\r\n"))
-                if len(lines) >= count:
-                    break
-    except UnicodeDecodeError as exc:
-        raise LogError(
-            f"{path}: not a UTF-8 text file (byte {exc.start}: {exc.reason}); save the CSV as UTF-8"
-        ) from None
-    return lines
+@dataclass(frozen=True)
+class CsvColumns:
+    """Columns read from a CSV, with where they came from.
 
-
-def sniff_delimiter(lines: list[str]) -> str | None:
-    """The delimiter of a CSV from its first lines; ``None`` means runs of whitespace.
-
-    A candidate (``,`` ``;`` tab ``|``) qualifies when it occurs in the header and the
-    same number of times on every one of the first lines; of those the one with the
-    most fields wins. Without one, whitespace-separated fields are assumed when the
-    header has several words, else a single column (``","``).
+    Attributes
+    ----------
+    columns : dict of str to ndarray
+        Spec (name or index digits) -> float64 values, one per data row.
+    layout : CsvLayout
+        Header, units row, metadata, delimiter, decimal mark, first data line.
+    positions : dict of str to int
+        Spec -> 0-based column position.
     """
-    if not lines:
-        return ","
-    best, best_count = None, 0
-    for cand in _CANDIDATES:
-        count = lines[0].count(cand)
-        if count > best_count and all(line.count(cand) == count for line in lines[1:]):
-            best, best_count = cand, count
-    if best is not None:
-        return best
-    return None if len(lines[0].split()) > 1 else ","
+
+    columns: dict[str, NDArray[np.float64]]
+    layout: CsvLayout
+    positions: dict[str, int]
+
+    def unit(self, spec: str) -> str:
+        """The units row's cell of a column, ``""`` without one."""
+        units = self.layout.units
+        return "" if units is None else units[self.positions[spec]]
 
 
 def read_csv_columns(path: Path, names: list[str]) -> dict[str, NDArray[np.float64]]:
-    """The columns ``names`` of the CSV ``path`` (header row first) as float64 arrays.
+    """The columns ``names`` (header names or 0-based indices) of the CSV ``path``.
 
-    Blank lines are kept as rows of missing values, so that the row of a value is its
-    line in the file minus one (the header is line 1).
+    See :func:`read_csv_export`, which also returns the layout (units row, metadata).
+    """
+    return read_csv_export(path, names).columns
+
+
+def read_csv_export(path: Path, names: list[str]) -> CsvColumns:
+    """The columns ``names`` of a CSV (a recorder export or a plain table) as float64.
+
+    The layout (metadata lines, header, units row, delimiter, decimal commas) is found
+    by :func:`frictionlab.io._exports.sniff_layout`. Blank lines in the data are kept as
+    rows of missing values, so that row ``k`` is line ``first_data_line + k``.
     """
     import pandas as pd
 
-    lines = _head_lines(path, _SNIFF_LINES)
-    if not lines:
-        raise LogError(f"{path}: the file is empty")
-    sep = sniff_delimiter(lines)
-    header = [h.strip() for h in (lines[0].split(sep) if sep else lines[0].split())]
-    missing = [n for n in names if n not in header]
-    if missing:
-        shown = "none" if not any(header) else ", ".join(header)
-        raise LogError(
-            f"{path}: missing column(s) {', '.join(missing)} in the header (found: {shown})"
-        )
+    from frictionlab.io._exports import column_positions, sniff_layout
+
+    layout = sniff_layout(path)
+    positions = column_positions(path, layout, names)
+    sep = layout.delimiter
+    widest = len(layout.header)
     if sep is not None:
-        _check_field_counts(path, sep, len(header))
-    index = {n: header.index(n) for n in names}
-    wanted = sorted(set(index.values()))
+        widest = max(widest, _check_field_counts(path, sep, layout, positions))
+    wanted = sorted(set(positions.values()))
     kwargs = {
         "sep": sep if sep is not None else r"\s+",
-        "header": 0,
+        "header": None,
+        "names": list(range(widest)),
+        "skiprows": layout.first_data_line - 1,
         "usecols": wanted,
+        "decimal": layout.decimal,
         "encoding": "utf-8-sig",
         "skip_blank_lines": False,
         "engine": "c",
@@ -102,27 +99,33 @@ def read_csv_columns(path: Path, names: list[str]) -> dict[str, NDArray[np.float
     except pd.errors.ParserError as exc:
         raise LogError(f"{path}: {str(exc).strip()}") from None
     except ValueError:
-        raise _locate_non_number(path, kwargs, header, wanted) from None
+        raise _locate_non_number(path, kwargs, layout, wanted) from None
     out = {}
-    for name, j in index.items():
-        out[name] = frame.iloc[:, wanted.index(j)].to_numpy(dtype=np.float64)
-    return out
+    for name, j in positions.items():
+        out[name] = frame[j].to_numpy(dtype=np.float64)
+    return CsvColumns(out, layout, positions)
 
 
-def _check_field_counts(path: Path, sep: str, n_fields: int) -> None:
-    """Refuse a row with more or fewer fields than the header (its values would shift).
+def _check_field_counts(path: Path, sep: str, layout: CsvLayout, positions: dict) -> int:
+    """Refuse a data row whose values would shift; return the most fields of a row.
 
-    pandas does not check rows when it reads only some columns; a count of delimiters and
-    line ends in binary chunks (fast) says whether every line has ``n_fields`` fields, and
-    only when it does not (or blank lines or quotes blur the count) are the lines read one
-    by one to find the first wrong one.
+    A row may have the header's number of fields, fewer when the missing ones are
+    trailing and not read (an empty notes column), or more when the extra ones are
+    empty (trailing delimiters). pandas does not check rows when it reads only some
+    columns; a count of delimiters and line ends in binary chunks (fast) says whether
+    every data line has the header's count, and only when it does not (or blank lines
+    or quotes blur the count) are the lines read one by one.
     """
     import csv
 
+    n_fields = len(layout.header)
+    needed = max(positions.values()) + 1
     delimiter, newline = sep.encode(), b"\n"
     seps = lines = 0
     last = b""
     with path.open("rb") as fh:
+        for _ in range(layout.first_data_line - 1):
+            fh.readline()
         while chunk := fh.read(1 << 24):
             seps += chunk.count(delimiter)
             lines += chunk.count(newline)
@@ -130,30 +133,43 @@ def _check_field_counts(path: Path, sep: str, n_fields: int) -> None:
     if last not in (b"\n", b""):
         lines += 1  # a last line without its line end
     if seps == (n_fields - 1) * lines:
-        return
+        return n_fields
+    widest = n_fields
     with path.open(encoding="utf-8-sig", newline="") as fh:
-        for lineno, row in enumerate(csv.reader(fh, delimiter=sep), start=1):
-            if row and any(cell.strip() for cell in row) and len(row) != n_fields:
+        rows = csv.reader(fh, delimiter=sep)
+        for lineno, row in enumerate(rows, start=1):
+            if lineno < layout.first_data_line or not any(cell.strip() for cell in row):
+                continue
+            widest = max(widest, len(row))
+            filled = len(row)
+            while filled and not row[filled - 1].strip():
+                filled -= 1
+            if filled > n_fields or len(row) < needed:
                 raise LogError(
-                    f"{path}:{lineno}: {len(row)} fields, the header has {n_fields}; a "
-                    "missing or extra delimiter would shift the values"
+                    f"{path}:{lineno}: {filled if filled > n_fields else len(row)} fields, "
+                    f"the header has {n_fields}; a missing or extra delimiter would shift "
+                    "the values"
                 )
+    return widest
 
 
-def _locate_non_number(path: Path, kwargs: dict, header: list[str], wanted: list[int]) -> LogError:
+def _locate_non_number(path: Path, kwargs: dict, layout: CsvLayout, wanted: list[int]) -> LogError:
     """The first cell that is not a number, found by a second, text-only pass (error path)."""
     import pandas as pd
 
+    kwargs = {k: v for k, v in kwargs.items() if k != "decimal"}
     start = 0
     for chunk in pd.read_csv(path, dtype=str, chunksize=1_000_000, keep_default_na=False, **kwargs):
-        for k, j in enumerate(wanted):
-            text = chunk.iloc[:, k].str.strip()
-            values = pd.to_numeric(text, errors="coerce")
+        for j in wanted:
+            text = chunk[j].str.strip()
+            numeric = text.str.replace(",", ".", regex=False) if layout.decimal == "," else text
+            values = pd.to_numeric(numeric, errors="coerce")
             bad = values.isna() & (text != "") & ~text.str.lower().isin(["nan", "na", "n/a"])
             if bad.any():
                 row = int(np.argmax(bad.to_numpy()))
+                name = layout.header[j] or f"column {j}"
                 return LogError(
-                    f"{path}:{start + row + 2}: column {header[j]!r} holds "
+                    f"{path}:{layout.first_data_line + start + row}: column {name!r} holds "
                     f"{text.iloc[row]!r}, not a number"
                 )
         start += len(chunk)

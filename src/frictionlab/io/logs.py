@@ -16,13 +16,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
 
-from frictionlab.io._logformats import LogError, read_csv_columns, read_mat_columns
+from frictionlab.io._logformats import LogError, read_csv_export, read_mat_columns
 
 __all__ = [
     "AXES",
@@ -108,6 +108,11 @@ class MeasuredLog:
     axis : Axis
     repairs : tuple of str
         The opt-in repairs that were applied, in words (empty when none).
+    units : dict of str to str
+        Role -> the unit the column was written in (from the units row or the
+        ``*_unit`` options), for the roles that name one; the arrays are in SI.
+    metadata : dict of str to str
+        The ``Key:;value`` lines above a CSV's header.
     """
 
     path: Path
@@ -120,6 +125,8 @@ class MeasuredLog:
     input_gain: float
     axis: Axis
     repairs: tuple[str, ...] = ()
+    units: dict[str, str] = field(default_factory=dict)
+    metadata: dict[str, str] = field(default_factory=dict)
 
     @property
     def n_samples(self) -> int:
@@ -129,6 +136,8 @@ class MeasuredLog:
 
 def parse_columns(spec: str | Mapping[str, str]) -> dict[str, str]:
     """Parse a column mapping ``"time=t,position=qm,input=vir"`` into a dict.
+
+    A name of digits only is a 0-based column index of a CSV (``time=0,velocity=1``).
 
     Raises
     ------
@@ -173,17 +182,24 @@ def read_log(
     uniform: bool = True,
     time_tolerance: float = DEFAULT_TIME_TOLERANCE,
     min_samples: int = 2,
+    time_unit: str | None = None,
+    velocity_unit: str | None = None,
+    position_unit: str | None = None,
+    counts_per_unit: float | None = None,
 ) -> MeasuredLog:
     """Read and check a measured log.
 
     Parameters
     ----------
     path : str or Path
-        ``*.mat`` is read as MATLAB (v5 or v7.3); anything else as CSV with a header row.
+        ``*.mat`` is read as MATLAB (v5 or v7.3); anything else as CSV with a header row,
+        possibly a recorder export: metadata lines above the header, a units row under
+        it, ``;`` with decimal commas, notes, trailing delimiters, quotes, a BOM, CRLF
+        (:mod:`frictionlab.io._exports`).
     columns : str or mapping
-        Role -> column name, e.g. ``"time=t,position=qm,input=vir"`` (see
-        :func:`parse_columns`). ``input`` is optional here (a command that needs it
-        says so).
+        Role -> column name, e.g. ``"time=t,position=qm,input=vir"``, or a CSV column's
+        0-based index, ``"time=0,velocity=1,input=2"`` (see :func:`parse_columns`).
+        ``input`` is optional here (a command that needs it says so).
     input_gain : float, optional
         ``u = input_gain · column``; finite and non-zero. Default 1.
     axis : {"rotary", "linear"}, optional
@@ -200,6 +216,12 @@ def read_log(
         more is reported as a gap.
     min_samples : int, optional
         Fewest samples accepted, at least 2.
+    time_unit, velocity_unit, position_unit : str, optional
+        The units the columns are written in (``s|ms|us``; ``rad/s|rpm|deg/s|m/s|mm/s``;
+        ``rad|deg|m|mm|counts``, :mod:`frictionlab.io.units`), converted to SI. Without
+        one, a CSV's units row says it, else SI is assumed. Given both, they must agree.
+    counts_per_unit : float, optional
+        Encoder counts per rad (rotary) or per m (linear), for a position in counts.
 
     Returns
     -------
@@ -208,8 +230,10 @@ def read_log(
     Raises
     ------
     LogError
-        A missing file, unreadable content, a missing column (a ``.mat`` file's
-        variables are listed), a non-number, NaN or infinity (with its line or row),
+        A missing file, unreadable content, metadata without a header row, a missing
+        column or column index (a ``.mat`` file's variables are listed), a unit that
+        is unknown or disagrees with an option (with the units row's line), a
+        non-number, NaN or infinity (with its line or row),
         duplicated rows, time going back, gaps or non-uniform time (with the line, the
         step and the tolerance), too few samples, or an out-of-range gain or tolerance.
     """
@@ -230,8 +254,24 @@ def read_log(
 
     is_mat = path.suffix.lower() == ".mat"
     names = list(dict.fromkeys(mapping.values()))
-    data = read_mat_columns(path, names) if is_mat else read_csv_columns(path, names)
-    where = _Locator(path, is_mat)
+    options = {"time": time_unit, "velocity": velocity_unit, "position": position_unit}
+    written: dict[str, str] = {}
+    metadata: dict[str, str] = {}
+    if is_mat:
+        indices = [n for n in names if n.isdigit()]
+        if indices:
+            raise LogError(
+                f"{path}: column index {indices[0]} given; a .mat file's variables are "
+                "named (give their names)"
+            )
+        data = read_mat_columns(path, names)
+        where = _Locator(path, is_mat)
+    else:
+        export = read_csv_export(path, names)
+        data, metadata = export.columns, dict(export.layout.metadata)
+        written = {role: export.unit(name) for role, name in mapping.items() if export.unit(name)}
+        where = _Locator(path, is_mat, first_line=export.layout.first_data_line)
+    units, factors = _units(path, mapping, written, options, axis, counts_per_unit, where)
     lengths = {name: data[name].size for name in names}
     if len(set(lengths.values())) > 1:
         shown = ", ".join(f"{k} {v}" for k, v in lengths.items())
@@ -239,7 +279,7 @@ def read_log(
     for name in names:
         _check_finite(data[name], name, where)
 
-    arrays = {role: data[name] for role, name in mapping.items()}
+    arrays = {role: data[name] * factors.get(role, 1.0) for role, name in mapping.items()}
     repairs: list[str] = []
     t = arrays["time"]
     dt = np.diff(t)
@@ -298,24 +338,81 @@ def read_log(
         input_gain=float(input_gain),
         axis=AXES[axis],
         repairs=tuple(repairs),
+        units=units,
+        metadata=metadata,
     )
 
 
-class _Locator:
-    """Names sample ``k`` as ``path:LINE`` (CSV; header is line 1) or ``path: row R``."""
+def _units(path, mapping, written, options, axis, counts_per_unit, where):
+    """The unit of each role (option, else units row) and its factor to SI."""
+    from frictionlab.errors import FrictionLabError
+    from frictionlab.io.units import canonical_unit, si_factor
 
-    def __init__(self, path: Path, is_mat: bool, kept: NDArray[np.intp] | None = None) -> None:
-        self.path, self.is_mat, self.kept = path, is_mat, kept
+    units: dict[str, str] = {}
+    factors: dict[str, float] = {}
+    for role in mapping:
+        given, found = options.get(role), written.get(role)
+        if role == "input":
+            if found:
+                units[role] = found  # reported; --input-gain scales the column
+            continue
+        unit = given if given is not None else found
+        if unit is None:
+            continue
+        try:
+            factor = si_factor(role, unit, axis=axis, counts_per_unit=counts_per_unit)
+        except FrictionLabError as exc:
+            if given is None:  # the file's units row
+                raise LogError(
+                    f"{where.units_row()}: column {mapping[role]!r} ({role}): {exc}; or pass "
+                    f"--{role}-unit"
+                ) from None
+            raise LogError(f"--{role}-unit: {exc}") from None
+        if given is not None and found:
+            try:
+                same = (
+                    canonical_unit(found) == canonical_unit(given)
+                    or si_factor(role, found, axis=axis, counts_per_unit=counts_per_unit) == factor
+                )
+            except FrictionLabError:
+                same = True  # the row's unit is unknown: the option says what it is
+            if not same:
+                raise LogError(
+                    f"{where.units_row()}: column {mapping[role]!r} is in {found!r} by the "
+                    f"units row, --{role}-unit says {given!r}; which is right cannot be decided"
+                )
+        units[role], factors[role] = unit, factor
+    return units, factors
+
+
+class _Locator:
+    """Names sample ``k`` as ``path:LINE`` (CSV; the first data row is ``first_line``) or
+    ``path: row R`` (.mat)."""
+
+    def __init__(
+        self,
+        path: Path,
+        is_mat: bool,
+        kept: NDArray[np.intp] | None = None,
+        first_line: int = 2,
+    ) -> None:
+        self.path, self.is_mat, self.kept, self.first_line = path, is_mat, kept, first_line
 
     def after_dropping(self, kept: NDArray[np.intp]) -> _Locator:
-        return _Locator(self.path, self.is_mat, kept if self.kept is None else self.kept[kept])
+        kept = kept if self.kept is None else self.kept[kept]
+        return _Locator(self.path, self.is_mat, kept, self.first_line)
+
+    def units_row(self) -> str:
+        """``path:LINE`` of the units row (the line above the data)."""
+        return f"{self.path}:{self.first_line - 1}"
 
     def __call__(self, k: int, *, short: bool = False) -> str:
         original = int(k if self.kept is None else self.kept[k])
         if self.is_mat:
             text = f"row {original + 1}"
             return text if short else f"{self.path}: {text}"
-        return f"line {original + 2}" if short else f"{self.path}:{original + 2}"
+        line = original + self.first_line
+        return f"line {line}" if short else f"{self.path}:{line}"
 
 
 def _check_finite(values: NDArray[np.float64], name: str, where: _Locator) -> None:
