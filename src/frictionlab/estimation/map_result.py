@@ -212,9 +212,11 @@ class StaticMapFit:
         name = self.selected if name is None else name
         fit = self.models[name]
         if fit.steady_state_of is not None:
+            unseen = [n for n in fit.notes if n.startswith("not seen in steady sliding")]
             raise ParameterError(
-                f"{name!r}: its steady state fixes only {', '.join(fit.parameters)}; a "
-                "[friction] table needs its other parameters too (fit them from a log)"
+                f"{name!r}: its steady state fixes only {', '.join(fit.parameters)} "
+                f"({'; '.join(unseen) or 'the rest is dynamic'}); a [friction] table needs "
+                f"every parameter: use {fit.steady_state_of!r}'s, or fit {name!r} on a log"
             )
         table: dict[str, Any] = {"model": name}
         table.update({k: e.value for k, e in fit.parameters.items() if k != "offset"})

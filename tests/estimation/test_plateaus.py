@@ -1,0 +1,105 @@
+"""Plateaus of constant-velocity logs: detection, the transient cut, robust levels."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from frictionlab.errors import ParameterError
+from frictionlab.estimation import find_plateaus
+from frictionlab.estimation.plateaus import DEFAULT_SETTLE_FRACTION, robust_level
+from frictionlab.io.logs import AXES, LogError, MeasuredLog
+
+TS = 1e-3  # s, sample time of the synthetic logs
+V_NOISE, U_NOISE = 2e-4, 3e-3  # rad/s, N·m: Gaussian noise on velocity and input
+
+
+def log_of(t, v, u, name="run.csv"):
+    return MeasuredLog(Path(name), t, TS, None, v, u, {}, 1.0, AXES["rotary"])
+
+
+def staircase(levels, hold=0.4, ramp=0.05, seed=0):
+    """Velocity plateaus joined by linear ramps, from rest; u = 0.3 sgn(v) + 0.02 v."""
+    rng = np.random.default_rng(seed)
+    pieces, last = [], 0.0
+    for level in levels:
+        pieces.append(np.linspace(last, level, int(ramp / TS), endpoint=False))
+        pieces.append(np.full(int(hold / TS), level))
+        last = level
+    v_true = np.concatenate(pieces)
+    t = np.arange(v_true.size) * TS
+    u = 0.3 * np.sign(v_true) + 0.02 * v_true
+    v = v_true + rng.normal(0.0, V_NOISE, t.size)
+    return t, v, u + rng.normal(0.0, U_NOISE, t.size)
+
+
+def test_one_log_with_several_plateaus_gives_each_of_them():
+    levels = [0.5, 0.05, -0.02, -1.0, 2.0]
+    search = find_plateaus(log_of(*staircase(levels)))
+    assert [round(p.velocity, 3) for p in search.plateaus] == levels
+    for p, level in zip(search.plateaus, levels, strict=True):
+        assert p.force == pytest.approx(0.3 * np.sign(level) + 0.02 * level, abs=4 * U_NOISE)
+        # the spread is the noise's (robust detection must not take in a ramp)
+        assert p.velocity_std == pytest.approx(V_NOISE, rel=0.2)
+        assert p.force_std == pytest.approx(U_NOISE, rel=0.2)
+
+
+def test_the_default_cut_is_a_fifth_of_each_plateau_and_settle_overrides_it():
+    t, v, u = staircase([0.5])
+    (p,) = find_plateaus(log_of(t, v, u)).plateaus
+    kept = p.n + p.n_outliers
+    assert p.n_cut / (p.n_cut + kept) == pytest.approx(DEFAULT_SETTLE_FRACTION, abs=0.01)
+    (q,) = find_plateaus(log_of(t, v, u), settle=0.2).plateaus
+    assert q.t_start - (p.t_start - p.n_cut * TS) == pytest.approx(0.2, abs=2 * TS)
+
+
+def test_a_corrupt_sample_does_not_move_the_plateau():
+    t, v, u = staircase([0.5])
+    clean = find_plateaus(log_of(t, v, u)).plateaus[0]
+    k = int(np.searchsorted(t, 0.5 * (clean.t_start + clean.t_end)))
+    bad_u, bad_v = u.copy(), v.copy()
+    bad_u[k] = u[k] * 10.0  # a digit too many in the input
+    bad_v[k + 7] = v[k + 7] / 10.0  # a dropped digit in the velocity
+    (corrupt,) = find_plateaus(log_of(t, bad_v, bad_u)).plateaus
+    assert corrupt.n_outliers == 2 and corrupt.n == clean.n - 2
+    assert {round(o[0], 9) for o in corrupt.outliers} == {round(t[k], 9), round(t[k + 7], 9)}
+    # the levels are those of the clean samples without the two set aside ...
+    window = (t >= corrupt.t_start) & (t <= corrupt.t_end)
+    kept = window.copy()
+    kept[[k, k + 7]] = False
+    assert corrupt.force == pytest.approx(u[kept].mean(), rel=1e-12)
+    assert corrupt.velocity == pytest.approx(v[kept].mean(), rel=1e-12)
+    # ... so they move by less than half their own standard error std/sqrt(n) ...
+    se_u, se_v = clean.force_std / np.sqrt(clean.n), clean.velocity_std / np.sqrt(clean.n)
+    assert abs(corrupt.force - clean.force) < 0.5 * se_u
+    assert abs(corrupt.velocity - clean.velocity) < 0.5 * se_v
+    # ... where the plain mean of the same samples moves by 9 u[k] / n: 50 times that
+    assert abs(bad_u[window].mean() - u[window].mean()) > 50 * se_u
+
+
+def test_rest_is_not_a_plateau():
+    t, v, u = staircase([0.0, 0.3])
+    search = find_plateaus(log_of(t, v, u))
+    assert [round(p.velocity, 2) for p in search.plateaus] == [0.3]
+    assert any("at rest" in s for s in search.skipped)
+
+
+def test_too_short_after_the_cut_is_reported():
+    t, v, u = staircase([0.3], hold=0.05)
+    search = find_plateaus(log_of(t, v, u), settle=0.045)
+    assert search.plateaus == ()
+    assert "fewer than 10" in search.skipped[0]
+
+
+def test_robust_level_of_a_quantised_signal():
+    # MAD 0 (most samples equal): the mean absolute deviation takes over.
+    med, scale, keep = robust_level(np.array([1.0] * 20 + [1.001, 0.999, 5.0]))
+    assert med == 1.0 and scale > 0 and keep.tolist() == [True] * 22 + [False]
+
+
+def test_bad_input():
+    t, v, u = staircase([0.3])
+    with pytest.raises(LogError, match="needs the velocity and the input"):
+        find_plateaus(MeasuredLog(Path("p.csv"), t, TS, v, None, u, {}, 1.0, AXES["rotary"]))
+    with pytest.raises(ParameterError, match="--settle must be a finite time >= 0 s"):
+        find_plateaus(log_of(t, v, u), settle=-1.0)
