@@ -155,6 +155,15 @@ def test_leave_one_out_rms_exceeds_the_fit_rms():
         assert model.cv_rms > model.rms
 
 
+def test_a_model_with_more_parameters_than_points_is_left_out():
+    fit = fit_static_map(points()[:3])  # 3 plateaus: no Stribeck (4 parameters)
+    assert set(fit.not_fitted) == {"stribeck", "tanh", "lugre", "elasto-plastic", "gms"}
+    assert fit.not_fitted["stribeck"] == "4 parameters, 3 plateau(s)"
+    assert set(fit.models) == {"coulomb", "asymmetric", "dahl", "karnopp", "coulomb-stick"}
+    with pytest.raises(ParameterError, match="cannot determine any of the maps"):
+        fit_static_map(points()[:3], models=["stribeck"])
+
+
 @pytest.mark.parametrize(
     ("kwargs", "error", "message"),
     [

@@ -173,3 +173,16 @@ def test_index_columns_in_a_mat_file_are_refused(tmp_path):
     savemat(path, {"t": np.arange(3.0), "w": np.ones(3)})
     with pytest.raises(LogError, match=r"column index 0 given; a .mat file's variables are named"):
         read_log(path, "time=0,velocity=w")
+
+
+def test_numpy_savetxt_commented_header_names_the_columns(tmp_path):
+    path = tmp_path / "log.csv"
+    np.savetxt(
+        path,
+        np.column_stack([np.arange(4) * 1e-3, np.ones(4), np.zeros(4)]),
+        delimiter=",",
+        header="t,w,u",
+    )  # fmt: skip  (writes "# t,w,u")
+    assert path.read_text().startswith("# t,w,u")
+    log = read_log(path, {"time": "t", "velocity": "w", "input": 2})  # an int is an index
+    np.testing.assert_allclose(log.velocity, np.ones(4))

@@ -151,6 +151,8 @@ class StaticMapFit:
     sources : tuple of dict
         Per log read: ``file``, ``samples``, ``units`` (role -> the unit it was written
         in, converted to SI), ``metadata`` (its ``Key:;value`` lines).
+    not_fitted : dict of str to str
+        Models asked for but not fitted (more parameters than points), with the reason.
     """
 
     points: tuple[Plateau, ...]
@@ -161,6 +163,7 @@ class StaticMapFit:
     skipped: tuple[str, ...] = ()
     settle: float | None = None
     sources: tuple[dict[str, Any], ...] = field(default=())
+    not_fitted: dict[str, str] = field(default_factory=dict)
 
     @property
     def selected(self) -> str:
@@ -186,6 +189,7 @@ class StaticMapFit:
                 "viscous": self.axis.viscous,
             },
             "skipped": list(self.skipped),
+            "not_fitted": dict(self.not_fitted),
             "sources": [dict(s) for s in self.sources],
         }
 

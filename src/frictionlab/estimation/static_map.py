@@ -309,7 +309,9 @@ def fit_static_map(
     UnknownNameError
         A model name the catalogue does not know.
     ParameterError
-        A model without a steady-state map, fewer than 2 points, or too few for a model.
+        A model without a steady-state map, fewer than 2 points, or too few for every
+        model asked for (a model with more parameters than points is left out and
+        listed in ``not_fitted``).
 
     Examples
     --------
@@ -354,14 +356,20 @@ def fit_static_map(
     floor = 0.1 * float(np.median(positive)) if positive.size else 1.0
     weights = 1.0 / np.maximum(spread, floor)
     fits: dict[str, MapFit] = {}
+    not_fitted: dict[str, str] = {}
     for name in wanted_static:
         spec = STATIC_MAPS[name]
         k = len(spec.x_names) + (offset and name != "asymmetric")
         if v.size < k:
-            raise ParameterError(
-                f"{name!r} has {k} parameters; {v.size} plateau(s) cannot determine them"
-            )
+            not_fitted[name] = f"{k} parameters, {v.size} plateau(s)"
+            continue
         fits[name], _ = _fit_one(spec, v, F, weights, offset and name != "asymmetric", axis_obj)
+    if not fits:
+        raise ParameterError(
+            f"{v.size} plateau(s) cannot determine any of the maps asked for "
+            f"({'; '.join(f'{n}: {why}' for n, why in not_fitted.items())})"
+        )
+    wanted_static = [s for s in wanted_static if s in fits]
     if offset and "asymmetric" in fits:
         asym = fits["asymmetric"]
         fits["asymmetric"] = MapFit(
@@ -371,7 +379,10 @@ def fit_static_map(
         )  # fmt: skip
     for name in names:
         if name in STEADY_STATE_OF:
-            fits[name] = _alias(name, fits[STEADY_STATE_OF[name]])
+            if STEADY_STATE_OF[name] in fits:
+                fits[name] = _alias(name, fits[STEADY_STATE_OF[name]])
+            else:
+                not_fitted[name] = f"its map, {STEADY_STATE_OF[name]!r}, was not fitted"
     ranked = sorted(
         wanted_static, key=lambda s: (fits[s].bic, fits[s].n_parameters, wanted_static.index(s))
     )
@@ -382,8 +393,9 @@ def fit_static_map(
         selection = MapSelection(ranked[0], ranked[1], float(delta), _evidence(delta))
     sources = tuple({"file": f} for f in dict.fromkeys(str(p.file) for p in points))
     return StaticMapFit(
-        tuple(points), fits, selection, axis_obj, offset, tuple(skipped), settle, sources
-    )
+        tuple(points), fits, selection, axis_obj, offset, tuple(skipped), settle, sources,
+        not_fitted,
+    )  # fmt: skip
 
 
 def estimate_map(

@@ -2,7 +2,8 @@
 
 :func:`sniff_layout` reads the first :data:`HEAD_LINES` lines and finds, from the top:
 
-* **metadata lines** before the header: blank lines, ``#`` comments, ``Key:;value``
+* **metadata lines** before the header: blank lines, ``#`` comments (but a comment
+  right above the data, as ``numpy.savetxt`` writes ``# t,w,u``, is the header), ``Key:;value``
   lines (a first cell ending in ``:``) and title lines (one non-empty cell where the
   data has several), kept as ``metadata`` (key -> the rest of the line);
 * **the header row**: the first other line; its first name may be empty;
@@ -135,10 +136,14 @@ def sniff_layout(path: Path) -> CsvLayout:
     preamble = 0
     header_at = None
     several = any(len([c for c in _split(line, sep) if c]) > 1 for line in lines)
+    comment_at = None
     for i, line in enumerate(lines):
         cells = _split(line, sep)
         filled = [c for c in cells if c]
-        if not filled or line.lstrip().startswith("#"):
+        if not filled:
+            continue
+        if line.lstrip().startswith("#"):
+            comment_at = i
             continue
         if cells[0].endswith(":") or (len(filled) == 1 and several and cells[0]):
             key = cells[0].rstrip(":").strip()
@@ -152,6 +157,16 @@ def sniff_layout(path: Path) -> CsvLayout:
             f"{path}: {preamble} metadata line(s) and no header row (the names of the columns)"
         )
     header = _split(lines[header_at], sep)
+    if comment_at is not None and all(_is_number(c) for c in header if c):
+        # numpy.savetxt's "# t,w,u": the comment just above the data names the columns
+        named = _split(lines[comment_at].lstrip()[1:], sep)
+        if len(named) == len(header) and comment_at == header_at - 1:
+            return _finish(path, lines, sep, named, comment_at, metadata, preamble)
+    return _finish(path, lines, sep, header, header_at, metadata, preamble)
+
+
+def _finish(path, lines, sep, header, header_at, metadata, preamble) -> CsvLayout:
+    """The units row, the first data line and the decimal mark under the header."""
     while len(header) > 1 and not header[-1]:
         header.pop()  # trailing empty fields
     if preamble and all(_is_number(c) for c in header if c):

@@ -146,7 +146,10 @@ def parse_columns(spec: str | Mapping[str, str]) -> dict[str, str]:
         both or neither of ``position`` and ``velocity``, or no ``time``.
     """
     if isinstance(spec, Mapping):
-        pairs = list(spec.items())
+        # an int value is a column index, as the digits of the text form
+        pairs = [
+            (role, str(name) if isinstance(name, int) else name) for role, name in spec.items()
+        ]
     else:
         pairs = []
         for item in (s.strip() for s in spec.split(",")):
