@@ -103,3 +103,37 @@ def test_bad_input():
         find_plateaus(MeasuredLog(Path("p.csv"), t, TS, v, None, u, {}, 1.0, AXES["rotary"]))
     with pytest.raises(ParameterError, match="--settle must be a finite time >= 0 s"):
         find_plateaus(log_of(t, v, u), settle=-1.0)
+
+
+def test_a_quantised_position_log_gives_the_stribeck_map(tmp_path):
+    # An encoder of 2^17 counts/rev at 1 kHz moves 0.048 rad/s per count and sample: the
+    # slowest plateaus (0.005 rad/s) advance one count every 10 samples. Differentiated
+    # at the default 20 Hz, the plateaus' means still give Table 2's map.
+    from frictionlab.estimation import estimate_map
+
+    q = 2 * np.pi / 2**17
+    rng = np.random.default_rng(1)
+    levels = [0.005, 0.01, 0.02, 0.05, 0.1, 0.5]
+    pieces, last = [], 0.0
+    for level in levels + [-x for x in levels]:
+        pieces += [np.linspace(last, level, 50, endpoint=False), np.full(800, level)]
+        last = level
+    v_true = np.concatenate(pieces)
+    t = np.arange(v_true.size) * TS
+    counts = np.round(np.cumsum(v_true) * TS / q)
+    u = (0.285 + 0.05 * np.exp(-((v_true / 0.01) ** 2))) * np.sign(v_true) + 0.018 * v_true
+    u += rng.normal(0.0, U_NOISE, t.size)
+    path = tmp_path / "encoder.csv"
+    np.savetxt(path, np.column_stack([t, counts, u]), delimiter=",", header="t,counts,u",
+               comments="", fmt="%.12g")  # fmt: skip
+    fit = estimate_map([path], "time=t,position=counts,input=u", position_unit="counts",
+                       counts_per_unit=1 / q)  # fmt: skip
+    assert len(fit.points) == 12 and fit.selected == "stribeck"
+    p = fit.models["stribeck"].parameters
+    # 1 % for the levels: the noise on each of 12 levels of ~600 samples is
+    # 3e-3/sqrt(600) = 1.2e-4 N·m (0.04 %), and the counts' rounding averages out
+    for name, true in (("Fc", 0.285), ("Fs", 0.335), ("ws", 0.01)):
+        assert p[name].value == pytest.approx(true, rel=0.01), name
+    # the viscous slope shows only as 0.009 N·m at 0.5 rad/s: within 4 of its std
+    assert abs(p["Fv"].value - 0.018) < 4 * p["Fv"].std
+    assert sum(pt.n_outliers for pt in fit.points) <= 3  # the ripple is no outlier

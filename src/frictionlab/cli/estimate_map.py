@@ -76,7 +76,8 @@ def register(app: typer.Typer) -> None:
             str,
             typer.Option(
                 "--columns",
-                help="time=NAME,velocity=NAME,input=NAME; a NAME may be a 0-based index.",
+                help="time=NAME,velocity=NAME|position=NAME,input=NAME; a NAME may be a "
+                "0-based index.",
             ),
         ],
         input_gain: Annotated[
@@ -113,6 +114,20 @@ def register(app: typer.Typer) -> None:
             str | None,
             typer.Option("--velocity-unit", help="rad/s, rpm, deg/s, m/s or mm/s (to SI)."),
         ] = None,
+        position_unit: Annotated[
+            str | None,
+            typer.Option("--position-unit", help="rad, deg, m, mm or counts (to SI)."),
+        ] = None,
+        counts_per_unit: Annotated[
+            float | None,
+            typer.Option("--counts-per-unit", help="Encoder counts per rad (or per m)."),
+        ] = None,
+        cutoff: Annotated[
+            float | None,
+            typer.Option(
+                "--cutoff", help="A position log's derivative cut-off, Hz (default 20 or fs/10)."
+            ),
+        ] = None,
         out: Annotated[Path, typer.Option("--out", help="Output folder.")] = Path(
             "frictionlab-map"
         ),
@@ -136,7 +151,8 @@ def register(app: typer.Typer) -> None:
                 runs, columns, settle=settle, models=chosen, offset=offset,
                 min_samples=min_samples, input_gain=input_gain, axis=axis,
                 drop_duplicates=drop_duplicates, time_unit=time_unit,
-                velocity_unit=velocity_unit,
+                velocity_unit=velocity_unit, position_unit=position_unit,
+                counts_per_unit=counts_per_unit, cutoff=cutoff,
             )  # fmt: skip
         except FrictionLabError as exc:
             from frictionlab.cli._errors import message

@@ -27,6 +27,7 @@ from frictionlab.estimation.offline import (
 from frictionlab.estimation.pipeline import Estimate, FrictionEstimate, estimate_friction
 from frictionlab.estimation.plateaus import Plateau, PlateauSearch, find_plateaus
 from frictionlab.estimation.static_map import (
+    POSITION_CUTOFF,
     STATIC_MAPS,
     STEADY_STATE_OF,
     estimate_map,
@@ -38,6 +39,7 @@ __all__ = [
     "FRICTION_TERMS",
     "OBSERVERS",
     "OBSERVER_KEYS",
+    "POSITION_CUTOFF",
     "STATIC_MAPS",
     "STEADY_STATE_OF",
     "Derivatives",

@@ -10,10 +10,12 @@ plateaus, cuts the transient at the start of each, and reduces each to robust le
    :data:`WINDOW_FRACTION` of the log (5 to 51 samples, odd), is immune to single
    corrupt samples. A sample is steady where the range of ``v_m`` over that window is
    within ``max(STEADY_NOISE · sigma, STEADY_RELATIVE · |v_m|)``, with ``sigma`` the
-   robust noise (MAD of ``v − v_m``). Runs of steady samples are the plateaus; one at
-   rest (``|v| <= STEADY_NOISE · sigma``: no sliding friction there), one with fewer
-   than ``min_samples`` samples after the cut and one whose level still drifts after
-   it by more than twice that tolerance (a slow ramp) are set aside, with the reason.
+   robust noise (MAD of ``v − v_m``, at least the velocity's resolution: a velocity
+   differenced from encoder counts moves in whole steps). Runs of steady samples are
+   the plateaus; one at rest (``|v| <= STEADY_NOISE · sigma``: no sliding friction
+   there), one with fewer than ``min_samples`` samples after the cut and one whose
+   level still drifts after it by more than twice that tolerance (a slow ramp) are set
+   aside, with the reason.
 2. **Transient cut.** The first ``settle`` seconds of each plateau are dropped; by
    default (``settle=None``) the first :data:`DEFAULT_SETTLE_FRACTION` (20 %) of its
    duration, which removes a controller's overshoot after a step and keeps most of the
@@ -50,6 +52,7 @@ __all__ = [
     "Plateau",
     "PlateauSearch",
     "find_plateaus",
+    "resolution",
     "robust_level",
 ]
 
@@ -144,23 +147,32 @@ class PlateauSearch:
 
 
 def robust_level(values: NDArray[np.float64]) -> tuple[float, float, NDArray[np.bool_]]:
-    """Median and MAD of ``values``, and which samples are within :data:`OUTLIER_Z`.
+    """Median and MAD of ``values``, and which samples are not corrupt spikes.
+
+    A sample is set aside when it lies more than :data:`OUTLIER_Z` robust sigmas
+    (``scale``) off the median *and* jumps away from both its neighbours by more than
+    :data:`OUTLIER_Z` robust sigmas of the sample-to-sample differences (``1.4826 ·
+    MAD(diff) / sqrt(2)``, at least the resolution): a spike, as a hand-edited value or
+    a dropped digit makes. The second condition keeps the peaks of a smooth ripple (an
+    encoder's quantisation through a filter, a cogging torque), which are far in the
+    tails of the level's distribution but move with their neighbours.
 
     Returns
     -------
     median, scale : float
         The median and ``1.4826 · MAD`` (the mean absolute deviation scaled by
-        ``sqrt(pi/2)`` when the MAD is 0, as for a quantised signal; 0 if both are).
+        ``sqrt(pi/2)`` when the MAD is 0), at least the signal's :func:`resolution`
+        (a quantised signal's step is no outlier); 0 for a constant signal.
     inliers : ndarray of bool
-        ``|x − median| <= OUTLIER_Z · scale``.
+        The samples that are not spikes.
 
     Examples
     --------
     >>> import numpy as np
     >>> from frictionlab.estimation.plateaus import robust_level
-    >>> med, scale, keep = robust_level(np.array([1.0, 1.1, 0.9, 1.0, 50.0]))
+    >>> med, scale, keep = robust_level(np.array([1.0, 1.1, 0.9, 50.0, 1.0, 1.05]))
     >>> float(med), keep.tolist()
-    (1.0, [True, True, True, True, False])
+    (1.025, [True, True, True, False, True, True])
     """
     x = np.asarray(values, dtype=np.float64)
     med = float(np.median(x))
@@ -168,9 +180,39 @@ def robust_level(values: NDArray[np.float64]) -> tuple[float, float, NDArray[np.
     scale = _MAD_SCALE * float(np.median(dev))
     if scale == 0.0:
         scale = float(np.sqrt(np.pi / 2.0) * np.mean(dev))
-    if scale == 0.0:
-        return med, 0.0, np.ones(x.size, dtype=bool)
-    return med, scale, dev <= OUTLIER_Z * scale
+    # A quantised signal (an encoder's velocity, a current in steps) moves by whole steps:
+    # a step is not an outlier, so the scale is at least the signal's resolution.
+    step = resolution(x)
+    scale = max(scale, step)
+    if scale == 0.0 or x.size < 3:
+        return med, scale, np.ones(x.size, dtype=bool)
+    d = np.diff(x)
+    jump = max(_MAD_SCALE * float(np.median(np.abs(d))) / np.sqrt(2.0), step)
+    left = x - np.concatenate(([x[1]], x[:-1]))  # the first sample: against its one neighbour
+    right = x - np.concatenate((x[1:], [x[-2]]))
+    spike = (np.sign(left) == np.sign(right)) & (
+        np.minimum(np.abs(left), np.abs(right)) > OUTLIER_Z * jump
+    )
+    return med, scale, ~(spike & (dev > OUTLIER_Z * scale))
+
+
+def resolution(values: NDArray[np.float64]) -> float:
+    """The smallest difference between two values: a quantised signal's step.
+
+    Differences below 1e-6 of the largest ``|value|`` (rounding) do not count.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from frictionlab.estimation.plateaus import resolution
+    >>> resolution(np.array([0.0, 0.5, 0.5, 1.5, 0.0]))
+    0.5
+    """
+    x = np.unique(values)
+    steps = np.diff(x)
+    # rounding leaves differences of a few ulps between equal steps: not a resolution
+    steps = steps[steps > 1e-6 * float(np.max(np.abs(x)))] if x.size else steps
+    return float(steps.min()) if steps.size else 0.0
 
 
 def _window(n: int) -> int:
@@ -226,7 +268,7 @@ def find_plateaus(
     n = t.size
     w = _window(n)
     v_m = median_filter(v, size=w, mode="nearest")
-    sigma = _MAD_SCALE * float(np.median(np.abs(v - v_m)))
+    sigma = max(_MAD_SCALE * float(np.median(np.abs(v - v_m))), resolution(v))
     floor = 1e-9 * max(float(np.max(np.abs(v_m))), 1e-300)
     noise = max(STEADY_NOISE * sigma, floor)
     tol = np.maximum(noise, STEADY_RELATIVE * np.abs(v_m))
@@ -239,7 +281,10 @@ def find_plateaus(
         span = f"{log.path.name} t = {t[a]:.6g} to {t[b - 1]:.6g} s"
         level = float(np.median(v_m[a:b]))
         if abs(level) <= noise:
-            skipped.append(f"{span}: at rest (|v| within the noise), no sliding friction")
+            skipped.append(
+                f"{span}: at rest (|v| within {STEADY_NOISE:g} x the noise or the "
+                f"velocity's step, {noise:.3g} {log.axis.velocity}), no sliding friction"
+            )
             continue
         cut = DEFAULT_SETTLE_FRACTION * (t[b - 1] - t[a]) if settle is None else settle
         start = a + int(np.searchsorted(t[a:b], t[a] + cut, side="left"))

@@ -64,8 +64,13 @@ from frictionlab.estimation.pipeline import Estimate
 from frictionlab.estimation.plateaus import Plateau
 from frictionlab.io.logs import AXES, Axis
 
-__all__ = ["STATIC_MAPS", "STEADY_STATE_OF", "estimate_map", "fit_static_map"]
+__all__ = ["POSITION_CUTOFF", "STATIC_MAPS", "STEADY_STATE_OF", "estimate_map", "fit_static_map"]
 
+
+POSITION_CUTOFF = 20.0
+"""Default cut-off (Hz) of a position log's derivative: a plateau lasts a good part of a
+second, so 20 Hz (settled in about 50 ms) loses nothing of it, and it averages an
+encoder's quantisation over ~25 ms where ``estimate``'s ``fs/10`` keeps it as ripple."""
 
 STEADY_STATE_OF = {
     "lugre": "stribeck",
@@ -398,6 +403,20 @@ def fit_static_map(
     )  # fmt: skip
 
 
+def _velocity_of_position(log, cutoff: float | None):
+    """The log with the velocity of its position (the filter's border samples dropped)."""
+    from frictionlab.estimation.derivatives import differentiate
+
+    if cutoff is None:
+        cutoff = min(0.1 / log.sample_time, POSITION_CUTOFF)
+    d = differentiate(log.position, log.sample_time, of="position", cutoff=cutoff)
+    keep = slice(d.border, log.n_samples - d.border)
+    return dataclasses.replace(
+        log, t=log.t[keep], position=log.position[keep], velocity=d.velocity[keep],
+        input=None if log.input is None else log.input[keep],
+    )  # fmt: skip
+
+
 def estimate_map(
     paths: Sequence[str | Path],
     columns: str | Mapping[str, str],
@@ -406,6 +425,7 @@ def estimate_map(
     models: Sequence[str] | None = None,
     offset: bool = False,
     min_samples: int = 10,
+    cutoff: float | None = None,
     **read_options: Any,
 ) -> StaticMapFit:
     """Read constant-velocity runs, find their plateaus and fit every static map.
@@ -416,7 +436,11 @@ def estimate_map(
         One or more logs; each holds one plateau (one file per speed) or several.
     columns : str or mapping
         ``time=…,velocity=…,input=…`` (names or 0-based indices,
-        :func:`frictionlab.io.logs.parse_columns`).
+        :func:`frictionlab.io.logs.parse_columns`), or ``position=…`` in place of the
+        velocity: then the velocity is the position's derivative by ``estimate``'s
+        zero-phase Butterworth filter and central differences
+        (:func:`frictionlab.estimation.differentiate`; the filter's border samples at
+        each end are dropped), which also averages an encoder's quantisation.
     settle : float, optional
         Transient cut at the start of each plateau, s; default 20 % of each plateau
         (:func:`frictionlab.estimation.plateaus.find_plateaus`).
@@ -424,6 +448,9 @@ def estimate_map(
         As for :func:`fit_static_map`.
     min_samples : int, optional
         Fewest samples a plateau keeps after the cut.
+    cutoff : float, optional
+        The Butterworth cut-off for a position log, Hz; default
+        ``min(0.1/Ts, POSITION_CUTOFF)`` (20 Hz).
     **read_options
         Passed to :func:`frictionlab.io.logs.read_log` (``input_gain``, ``axis``,
         ``velocity_unit``, ``time_unit``, ``drop_duplicates``, ...). Time need not be
@@ -441,17 +468,21 @@ def estimate_map(
         Fewer than 2 plateaus in all, or an option out of range.
     """
     from frictionlab.estimation.plateaus import find_plateaus
-    from frictionlab.io.logs import read_log
+    from frictionlab.io.logs import parse_columns, read_log
 
     if not paths:
         raise ParameterError("estimate-map needs at least one RUN (a log file)")
-    read_options.setdefault("uniform", False)
+    mapping = parse_columns(columns)
+    # A position is differentiated (uniform samples needed); a velocity is used as it is.
+    read_options.setdefault("uniform", "position" in mapping)
     points: list[Plateau] = []
     skipped: list[str] = []
     sources: list[dict[str, Any]] = []
     axis = read_options.get("axis", "rotary")
     for path in paths:
-        log = read_log(path, columns, **read_options)
+        log = read_log(path, mapping, **read_options)
+        if log.velocity is None:
+            log = _velocity_of_position(log, cutoff)
         sources.append(
             {"file": str(log.path), "samples": log.n_samples, "units": dict(log.units),
              "metadata": dict(log.metadata)}
