@@ -175,3 +175,14 @@ def test_bad_requests(kwargs, error, message):
     pts = points()[: kwargs.pop("points", 24)]
     with pytest.raises(error, match=message):
         fit_static_map(pts, **kwargs)
+
+
+def test_the_std_from_the_jacobian_matches_the_scatter_over_noise_draws():
+    # 100 seeds of Coulomb + viscous data (no dip): the spread of the estimates over the
+    # draws and the std each fit reports from its Jacobian must agree; the spread of 100
+    # draws is itself uncertain by 1/sqrt(2·99) = 7 %, so a 25 % band cannot fail by chance.
+    fits = [fit_static_map(points(dip=0.0, seed=s), models=["coulomb"]) for s in range(100)]
+    for name in ("Fc", "Fv"):
+        values = np.array([f.models["coulomb"].parameters[name].value for f in fits])
+        stds = np.array([f.models["coulomb"].parameters[name].std for f in fits])
+        assert np.std(values, ddof=1) == pytest.approx(np.mean(stds), rel=0.25), name

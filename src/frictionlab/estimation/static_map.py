@@ -156,19 +156,17 @@ def _information(rss_w: float, n: int, k: int, scale: float) -> tuple[float, flo
     return ll + 2 * k, ll + k * math.log(n)
 
 
-def _covariance_std(jac: NDArray, rss_w: float, n: int) -> NDArray[np.float64]:
-    """Per-fit-vector standard deviations; ``inf`` where the points do not determine it."""
+def _covariance(jac: NDArray, rss_w: float, n: int) -> tuple[NDArray, NDArray[np.bool_]]:
+    """``s² (JᵀJ)⁺`` over the determined directions, and which of x the points do not
+    determine (a component in a direction of zero singular value, or no degrees of
+    freedom left)."""
     k = jac.shape[1]
     if n <= k:
-        return np.full(k, np.inf)
+        return np.zeros((k, k)), np.ones(k, dtype=bool)
     _, s, vt = np.linalg.svd(jac, full_matrices=False)
-    keep = s > s[0] * 1e-8 if s.size and s[0] > 0 else np.zeros(k, dtype=bool)
-    s2 = rss_w / (n - k)
-    cov = (vt[keep].T / s[keep] ** 2) @ vt[keep] * s2
-    std = np.sqrt(np.clip(np.diag(cov), 0.0, None))
-    undetermined = np.sum(vt[~keep] ** 2, axis=0) > 1e-6
-    std[undetermined] = np.inf
-    return std
+    keep = s > s[0] * 1e-8 if s.size and s[0] > 0 else np.zeros(s.size, dtype=bool)
+    cov = (vt[keep].T / s[keep] ** 2) @ vt[keep] * (rss_w / (n - k))
+    return cov, np.sum(vt[~keep] ** 2, axis=0) > 1e-6
 
 
 def _fit_one(spec: _Map, v, F, weights, offset: bool, axis: Axis) -> tuple[MapFit, Callable]:
@@ -195,11 +193,8 @@ def _fit_one(spec: _Map, v, F, weights, offset: bool, axis: Axis) -> tuple[MapFi
     x = best.x
     n, k = v.size, x.size
     rss_w = 2.0 * float(best.cost)
-    std_x = _covariance_std(best.jac, rss_w, n)
     predicted = predict(x, v)
-    # The reported fields are linear in x (Fs = Fc + (Fs - Fc), ...): their covariance
-    # is A cov Aᵀ, not a function of std_x alone.
-    parameters = _reported(spec, x, best.jac, rss_w, n, std_x, offset, axis)
+    parameters = _reported(spec, x, *_covariance(best.jac, rss_w, n), offset, axis)
     rms = float(np.sqrt(np.mean((predicted - F) ** 2)))
     aic, bic = _information(rss_w, n, k, float(np.mean((F * weights) ** 2)) or 1.0)
     cv = None
@@ -214,32 +209,30 @@ def _fit_one(spec: _Map, v, F, weights, offset: bool, axis: Axis) -> tuple[MapFi
     return fit, predict
 
 
-def _reported(spec, x, jac, rss_w, n, std_x, offset, axis) -> dict[str, Estimate]:
+def _reported(spec, x, cov, undetermined, offset, axis) -> dict[str, Estimate]:
+    """The model's fields with their std: linear in x (``Fs = Fc + (Fs − Fc)``), so
+    their covariance is ``A cov Aᵀ``; a field that reads an undetermined x has none."""
     m = len(spec.x_names)
     base = spec.fields(x[:m])
     names = list(base)
-    A = np.zeros((len(names), x.size))
+    A = np.zeros((len(names) + offset, x.size))
     for j in range(m):
         e = np.array(x[:m], dtype=float)
         e[j] += 1.0
         shifted = spec.fields(e)
-        A[:, j] = [shifted[nm] - base[nm] for nm in names]
-    k = x.size
-    if n > k:
-        _, s, vt = np.linalg.svd(jac, full_matrices=False)
-        keep = s > s[0] * 1e-8 if s.size and s[0] > 0 else np.zeros(k, dtype=bool)
-        cov = (vt[keep].T / s[keep] ** 2) @ vt[keep] * (rss_w / (n - k))
-        var = np.einsum("ij,jk,ik->i", A, cov, A)
-        bad = (np.abs(A) > 0) & ~np.isfinite(std_x)
-        std = np.where(bad.any(axis=1), np.inf, np.sqrt(np.clip(var, 0.0, None)))
-    else:
-        std = np.full(len(names), np.inf)
+        A[: len(names), j] = [shifted[nm] - base[nm] for nm in names]
+    if offset:
+        A[-1, m] = 1.0
+    var = np.einsum("ij,jk,ik->i", A, cov, A)
+    std = np.where(
+        (np.abs(A[:, undetermined]) > 0).any(axis=1), np.inf, np.sqrt(np.clip(var, 0.0, None))
+    )
     out = {
         nm: Estimate(float(base[nm]), _finite(std[i]), _unit(axis, spec.roles[nm]))
         for i, nm in enumerate(names)
     }
     if offset:
-        out["offset"] = Estimate(float(x[m]), _finite(std_x[m]), axis.force)
+        out["offset"] = Estimate(float(x[m]), _finite(std[-1]), axis.force)
     return out
 
 
