@@ -86,7 +86,7 @@ def test_the_offset_is_fitted_when_asked_and_the_asymmetric_model_absorbs_it():
     off = fit.models["stribeck"].parameters["offset"]
     assert abs(off.value - 0.04) < 4 * off.std
     assert "offset" not in fit.models["asymmetric"].parameters
-    assert "F0 cannot be told" in fit.models["asymmetric"].notes[0]
+    assert any("F0 cannot be told" in n for n in fit.models["asymmetric"].notes)
 
 
 @pytest.mark.parametrize("name", list(STATIC_MAPS))

@@ -47,6 +47,8 @@ def _print_summary(fit: StaticMapFit) -> None:
         cv = "n/a" if model.cv_rms is None else f"{model.cv_rms:.4g}"
         mark = "*" if name == fit.selected else " "
         typer.echo(f"{mark}{name:14s}{model.bic:>10.2f}{model.rms:>11.4g}{cv:>11s}  {params}")
+        for note in model.notes:
+            typer.echo(f"{'':15s}({note})")
     for name, why in fit.not_fitted.items():
         typer.echo(f"not fitted: {name} ({why})")
     twins = [f"{n} -> {m.steady_state_of}" for n, m in fit.models.items() if m.steady_state_of]

@@ -205,7 +205,16 @@ def _fit_one(spec: _Map, v, F, weights, offset: bool, axis: Axis) -> tuple[MapFi
             xi = solve(x, mask).x
             errors[i] = predict(xi, v[i : i + 1])[0] - F[i]
         cv = float(np.sqrt(np.mean(errors**2)))
-    fit = MapFit(spec.model, parameters, rms, aic, bic, cv, predicted, k)
+    names = (*spec.x_names, "offset")
+    bounded = [
+        f"{names[j]} = {lower[j] if a < 0 else upper[j]:g}"
+        for j, a in enumerate(best.active_mask)
+        if a != 0
+    ]
+    notes = (f"at a bound of the fit (its std ignores the bound): {', '.join(bounded)}",)
+    fit = MapFit(
+        spec.model, parameters, rms, aic, bic, cv, predicted, k, notes=notes if bounded else ()
+    )
     return fit, predict
 
 
@@ -370,11 +379,13 @@ def fit_static_map(
     wanted_static = [s for s in wanted_static if s in fits]
     if offset and "asymmetric" in fits:
         asym = fits["asymmetric"]
-        fits["asymmetric"] = MapFit(
-            asym.name, asym.parameters, asym.rms, asym.aic, asym.bic, asym.cv_rms,
-            asym.predicted, asym.n_parameters,
-            notes=("no offset: F0 cannot be told from Fc_pos and Fc_neg in moving data",),
-        )  # fmt: skip
+        fits["asymmetric"] = dataclasses.replace(
+            asym,
+            notes=(
+                *asym.notes,
+                "no offset: F0 cannot be told from Fc_pos and Fc_neg in moving data",
+            ),
+        )
     for name in names:
         if name in STEADY_STATE_OF:
             if STEADY_STATE_OF[name] in fits:
