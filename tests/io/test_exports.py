@@ -128,8 +128,8 @@ def test_non_numeric_cells(tmp_path):
 def test_a_unit_that_contradicts_the_option(tmp_path):
     path = tmp_path / "log.csv"
     path.write_text("t,w,u\ns,rpm,V\n0,1,0\n0.001,2,0\n")
-    with pytest.raises(LogError, match=r"log.csv:2: column 'w' is in 'rpm' by the units row, "
-                       r"--velocity-unit says 'deg/s'"):  # fmt: skip
+    with pytest.raises(LogError, match=r"log.csv:2: column 'w' is in 'rpm' by the file \(units "
+                       r"row or name\), --velocity-unit says 'deg/s'"):  # fmt: skip
         read_log(path, "time=t,velocity=w,input=u", velocity_unit="deg/s")
 
 
@@ -186,3 +186,18 @@ def test_numpy_savetxt_commented_header_names_the_columns(tmp_path):
     assert path.read_text().startswith("# t,w,u")
     log = read_log(path, {"time": "t", "velocity": "w", "input": 2})  # an int is an index
     np.testing.assert_allclose(log.velocity, np.ones(4))
+
+
+def test_a_known_unit_in_brackets_in_the_name(tmp_path):
+    # frictionlab's own estimates_over_time.csv names its columns "velocity [m/s]"
+    path = tmp_path / "log.csv"
+    path.write_text("t [ms],velocity [rpm],u [V],w [filtered]\n0,60,1,0\n1,60,1,0\n")
+    log = read_log(path, "time=0,velocity=1,input=2")
+    assert log.units == {
+        "time": "ms",
+        "velocity": "rpm",
+    }  # a name's [V]: an input unit is not read from names
+    np.testing.assert_allclose(log.velocity, [2 * math.pi, 2 * math.pi], rtol=1e-15)
+    np.testing.assert_allclose(log.t, [0.0, 1e-3])
+    other = read_log(path, "time=0,velocity=3,input=2")  # [filtered] is no unit: ignored
+    assert "velocity" not in other.units

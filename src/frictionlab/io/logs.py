@@ -15,6 +15,7 @@ MATLAB does) or the column; duplicated rows can be dropped on request
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -222,7 +223,9 @@ def read_log(
     time_unit, velocity_unit, position_unit : str, optional
         The units the columns are written in (``s|ms|us``; ``rad/s|rpm|deg/s|m/s|mm/s``;
         ``rad|deg|m|mm|counts``, :mod:`frictionlab.io.units`), converted to SI. Without
-        one, a CSV's units row says it, else SI is assumed. Given both, they must agree.
+        one, a CSV's units row says it, or a known unit in brackets at the end of the
+        column's name (``velocity [rpm]``), else SI is assumed. Given both, they must
+        agree.
     counts_per_unit : float, optional
         Encoder counts per rad (rotary) or per m (linear), for a position in counts.
 
@@ -273,6 +276,10 @@ def read_log(
         export = read_csv_export(path, names)
         data, metadata = export.columns, dict(export.layout.metadata)
         written = {role: export.unit(name) for role, name in mapping.items() if export.unit(name)}
+        for role, name in mapping.items():  # "velocity [rpm]": a known unit in the name
+            header = export.layout.header[export.positions[name]]
+            if role not in written and (unit := _unit_in_name(role, header)):
+                written[role] = unit
         where = _Locator(path, is_mat, first_line=export.layout.first_data_line)
     units, factors = _units(path, mapping, written, options, axis, counts_per_unit, where)
     lengths = {name: data[name].size for name in names}
@@ -346,6 +353,17 @@ def read_log(
     )
 
 
+def _unit_in_name(role: str, name: str) -> str | None:
+    """The unit in brackets at the end of a column name (``velocity [m/s]``), if known."""
+    from frictionlab.io.units import POSITION_UNITS, TIME_UNITS, VELOCITY_UNITS, canonical_unit
+
+    found = re.search(r"\[([^\[\]]+)\]\s*$", name)
+    known = {"time": TIME_UNITS, "velocity": VELOCITY_UNITS, "position": POSITION_UNITS}
+    if found is None or role not in known:
+        return None
+    return found.group(1) if canonical_unit(found.group(1)) in known[role] else None
+
+
 def _units(path, mapping, written, options, axis, counts_per_unit, where):
     """The unit of each role (option, else units row) and its factor to SI."""
     from frictionlab.errors import FrictionLabError
@@ -381,8 +399,9 @@ def _units(path, mapping, written, options, axis, counts_per_unit, where):
                 same = True  # the row's unit is unknown: the option says what it is
             if not same:
                 raise LogError(
-                    f"{where.units_row()}: column {mapping[role]!r} is in {found!r} by the "
-                    f"units row, --{role}-unit says {given!r}; which is right cannot be decided"
+                    f"{where.units_row()}: column {mapping[role]!r} is in {found!r} by the file "
+                    f"(units row or name), --{role}-unit says {given!r}; which is right cannot "
+                    "be decided"
                 )
         units[role], factors[role] = unit, factor
     return units, factors
