@@ -156,12 +156,25 @@ def test_leave_one_out_rms_exceeds_the_fit_rms():
 
 
 def test_a_model_with_more_parameters_than_points_is_left_out():
-    fit = fit_static_map(points()[:3])  # 3 plateaus: no Stribeck (4 parameters)
+    pts = points()
+    three = [pts[0], pts[12], pts[23]]  # both directions, too few for 4 parameters
+    fit = fit_static_map(three)
     assert set(fit.not_fitted) == {"stribeck", "tanh", "lugre", "elasto-plastic", "gms"}
     assert fit.not_fitted["stribeck"] == "4 parameters, 3 plateau(s)"
     assert set(fit.models) == {"coulomb", "asymmetric", "dahl", "karnopp", "coulomb-stick"}
     with pytest.raises(ParameterError, match="cannot determine any of the maps"):
-        fit_static_map(points()[:3], models=["stribeck"])
+        fit_static_map(three, models=["stribeck"])
+
+
+def test_one_direction_fits_no_offset_and_no_asymmetry():
+    forwards = [p for p in points(offset=0.04) if p.velocity > 0]
+    fit = fit_static_map(forwards, offset=True)
+    assert "offset" not in fit.models["stribeck"].parameters
+    assert set(fit.not_fitted) == {"offset", "asymmetric"}
+    assert "cannot be told from the Coulomb level" in fit.not_fitted["offset"]
+    # the offset is then inside Fc and Fs: Table 2's values plus 0.04 N·m
+    p = fit.models["stribeck"].parameters
+    assert p["Fc"].value == pytest.approx(FC + 0.04, abs=4 * p["Fc"].std)
 
 
 @pytest.mark.parametrize(

@@ -16,6 +16,7 @@ from frictionlab.estimation.least_squares import (
     identify_least_squares,
 )
 from frictionlab.estimation.map_result import MapFit, MapSelection, StaticMapFit
+from frictionlab.estimation.map_runs import POSITION_CUTOFF, estimate_map
 from frictionlab.estimation.offline import (
     OBSERVER_KEYS,
     OBSERVERS,
@@ -26,13 +27,7 @@ from frictionlab.estimation.offline import (
 )
 from frictionlab.estimation.pipeline import Estimate, FrictionEstimate, estimate_friction
 from frictionlab.estimation.plateaus import Plateau, PlateauSearch, find_plateaus
-from frictionlab.estimation.static_map import (
-    POSITION_CUTOFF,
-    STATIC_MAPS,
-    STEADY_STATE_OF,
-    estimate_map,
-    fit_static_map,
-)
+from frictionlab.estimation.static_map import STATIC_MAPS, STEADY_STATE_OF, fit_static_map
 
 __all__ = [
     "DIFFERENTIATION_METHODS",

@@ -44,10 +44,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from pathlib import Path
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -64,13 +62,8 @@ from frictionlab.estimation.pipeline import Estimate
 from frictionlab.estimation.plateaus import Plateau
 from frictionlab.io.logs import AXES, Axis
 
-__all__ = ["POSITION_CUTOFF", "STATIC_MAPS", "STEADY_STATE_OF", "estimate_map", "fit_static_map"]
+__all__ = ["STATIC_MAPS", "STEADY_STATE_OF", "fit_static_map"]
 
-
-POSITION_CUTOFF = 20.0
-"""Default cut-off (Hz) of a position log's derivative: a plateau lasts a good part of a
-second, so 20 Hz (settled in about 50 ms) loses nothing of it, and it averages an
-encoder's quantisation over ~25 ms where ``estimate``'s ``fs/10`` keeps it as ripple."""
 
 STEADY_STATE_OF = {
     "lugre": "stribeck",
@@ -301,7 +294,9 @@ def fit_static_map(
         Catalogue names (``frictionlab models``); default all of :data:`STATIC_MAPS`
         and :data:`STEADY_STATE_OF`. A dynamic model brings its static twin in.
     offset : bool, optional
-        Fit a constant offset (a load) with each map. Default False.
+        Fit a constant offset (a load) with each map. Default False. Not fitted (and
+        said so in ``not_fitted``) when every point moves the same way, nor is the
+        asymmetric model.
     axis : {"rotary", "linear"} or Axis
         Units of the parameters.
     skipped, settle
@@ -364,6 +359,15 @@ def fit_static_map(
     weights = 1.0 / np.maximum(spread, floor)
     fits: dict[str, MapFit] = {}
     not_fitted: dict[str, str] = {}
+    if np.all(v > 0) or np.all(v < 0):
+        # sgn(v) is one constant: an offset is the Coulomb level, Fc_neg (or Fc_pos) unseen
+        one_way = "the plateaus are all in one direction"
+        if offset:
+            offset = False
+            not_fitted["offset"] = f"{one_way}: it cannot be told from the Coulomb level"
+        if "asymmetric" in wanted_static:
+            wanted_static.remove("asymmetric")
+            not_fitted["asymmetric"] = f"{one_way}: the other direction's level is not seen"
     for name in wanted_static:
         spec = STATIC_MAPS[name]
         k = len(spec.x_names) + (offset and name != "asymmetric")
@@ -405,98 +409,3 @@ def fit_static_map(
         tuple(points), fits, selection, axis_obj, offset, tuple(skipped), settle, sources,
         not_fitted,
     )  # fmt: skip
-
-
-def _velocity_of_position(log, cutoff: float | None):
-    """The log with the velocity of its position (the filter's border samples dropped)."""
-    from frictionlab.estimation.derivatives import differentiate
-
-    if cutoff is None:
-        cutoff = min(0.1 / log.sample_time, POSITION_CUTOFF)
-    d = differentiate(log.position, log.sample_time, of="position", cutoff=cutoff)
-    keep = slice(d.border, log.n_samples - d.border)
-    return dataclasses.replace(
-        log, t=log.t[keep], position=log.position[keep], velocity=d.velocity[keep],
-        input=None if log.input is None else log.input[keep],
-    )  # fmt: skip
-
-
-def estimate_map(
-    paths: Sequence[str | Path],
-    columns: str | Mapping[str, str],
-    *,
-    settle: float | None = None,
-    models: Sequence[str] | None = None,
-    offset: bool = False,
-    min_samples: int = 10,
-    cutoff: float | None = None,
-    **read_options: Any,
-) -> StaticMapFit:
-    """Read constant-velocity runs, find their plateaus and fit every static map.
-
-    Parameters
-    ----------
-    paths : sequence of str or Path
-        One or more logs; each holds one plateau (one file per speed) or several.
-    columns : str or mapping
-        ``time=…,velocity=…,input=…`` (names or 0-based indices,
-        :func:`frictionlab.io.logs.parse_columns`), or ``position=…`` in place of the
-        velocity: then the velocity is the position's derivative by ``estimate``'s
-        zero-phase Butterworth filter and central differences
-        (:func:`frictionlab.estimation.differentiate`; the filter's border samples at
-        each end are dropped), which also averages an encoder's quantisation.
-    settle : float, optional
-        Transient cut at the start of each plateau, s; default 20 % of each plateau
-        (:func:`frictionlab.estimation.plateaus.find_plateaus`).
-    models, offset
-        As for :func:`fit_static_map`.
-    min_samples : int, optional
-        Fewest samples a plateau keeps after the cut.
-    cutoff : float, optional
-        The Butterworth cut-off for a position log, Hz; default
-        ``min(0.1/Ts, POSITION_CUTOFF)`` (20 Hz).
-    **read_options
-        Passed to :func:`frictionlab.io.logs.read_log` (``input_gain``, ``axis``,
-        ``velocity_unit``, ``time_unit``, ``drop_duplicates``, ...). Time need not be
-        uniform (``uniform=False``): a plateau's level does not depend on it.
-
-    Returns
-    -------
-    StaticMapFit
-
-    Raises
-    ------
-    LogError
-        A log that cannot be read, or one without a velocity or an input column.
-    ParameterError
-        Fewer than 2 plateaus in all, or an option out of range.
-    """
-    from frictionlab.estimation.plateaus import find_plateaus
-    from frictionlab.io.logs import parse_columns, read_log
-
-    if not paths:
-        raise ParameterError("estimate-map needs at least one RUN (a log file)")
-    mapping = parse_columns(columns)
-    # A position is differentiated (uniform samples needed); a velocity is used as it is.
-    read_options.setdefault("uniform", "position" in mapping)
-    points: list[Plateau] = []
-    skipped: list[str] = []
-    sources: list[dict[str, Any]] = []
-    axis = read_options.get("axis", "rotary")
-    for path in paths:
-        log = read_log(path, mapping, **read_options)
-        if log.velocity is None:
-            log = _velocity_of_position(log, cutoff)
-        sources.append(
-            {"file": str(log.path), "samples": log.n_samples, "units": dict(log.units),
-             "metadata": dict(log.metadata)}
-        )  # fmt: skip
-        search = find_plateaus(log, settle=settle, min_samples=min_samples)
-        points += search.plateaus
-        skipped += search.skipped
-        if not search.plateaus:
-            skipped.append(f"{log.path.name}: no plateau found")
-    fit = fit_static_map(
-        points, models=models, offset=offset, axis=axis, skipped=skipped, settle=settle
-    )
-    return dataclasses.replace(fit, sources=tuple(sources))
