@@ -263,7 +263,7 @@ def find_plateaus(
     if settle is not None and not (np.isfinite(settle) and settle >= 0.0):
         raise ParameterError(f"--settle must be a finite time >= 0 s; got {settle!r}")
     if min_samples < 3:
-        raise ParameterError(f"min_samples must be at least 3; got {min_samples}")
+        raise ParameterError(f"--min-samples must be at least 3; got {min_samples}")
     t, v, u = log.t, log.velocity, log.input
     n = t.size
     w = _window(n)

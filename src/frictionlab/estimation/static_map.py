@@ -333,6 +333,9 @@ def fit_static_map(
 
     axis_obj = AXES[axis] if isinstance(axis, str) else axis
     names = list(STATIC_MAPS) + list(STEADY_STATE_OF) if models is None else list(models)
+    capable = ", ".join([*STATIC_MAPS, *STEADY_STATE_OF])
+    if not names:
+        raise ParameterError(f"--models: no model given; static-capable: {capable}")
     for name in names:
         if name not in FRICTION_MODELS:
             raise UnknownNameError(
@@ -340,8 +343,7 @@ def fit_static_map(
             )
         if name not in STATIC_MAPS and name not in STEADY_STATE_OF:
             raise ParameterError(
-                f"--models: {name!r} has no steady-state map to fit; static-capable: "
-                f"{', '.join([*STATIC_MAPS, *STEADY_STATE_OF])}"
+                f"--models: {name!r} has no steady-state map to fit; static-capable: {capable}"
             )
     wanted_static = [
         s for s in STATIC_MAPS if s in names or any(STEADY_STATE_OF.get(n) == s for n in names)

@@ -263,6 +263,7 @@ def read_log(
     options = {"time": time_unit, "velocity": velocity_unit, "position": position_unit}
     written: dict[str, str] = {}
     metadata: dict[str, str] = {}
+    shown: dict[str, str] = {}
     if is_mat:
         indices = [n for n in names if n.isdigit()]
         if indices:
@@ -281,13 +282,19 @@ def read_log(
             if role not in written and (unit := _unit_in_name(role, header)):
                 written[role] = unit
         where = _Locator(path, is_mat, first_line=export.layout.first_data_line)
+        header = export.layout.header
+        shown = {  # an index is named by its header name in messages
+            n: f"{header[j]} (index {j})" if header[j] else f"index {j}"
+            for n, j in export.positions.items()
+            if n.isdigit() and header[j] != n
+        }
     units, factors = _units(path, mapping, written, options, axis, counts_per_unit, where)
     lengths = {name: data[name].size for name in names}
     if len(set(lengths.values())) > 1:
         shown = ", ".join(f"{k} {v}" for k, v in lengths.items())
         raise LogError(f"{path}: the columns have different lengths ({shown})")
     for name in names:
-        _check_finite(data[name], name, where)
+        _check_finite(data[name], shown.get(name, name), where)
 
     arrays = {role: data[name] * factors.get(role, 1.0) for role, name in mapping.items()}
     repairs: list[str] = []
