@@ -398,13 +398,15 @@ def fit_static_map(
                 fits[name] = _alias(name, fits[STEADY_STATE_OF[name]])
             else:
                 not_fitted[name] = f"its map, {STEADY_STATE_OF[name]!r}, was not fitted"
+    # Equal BIC to 1e-6 (the same map fitted twice, to the optimiser's tolerance) is a tie.
     ranked = sorted(
-        wanted_static, key=lambda s: (fits[s].bic, fits[s].n_parameters, wanted_static.index(s))
+        wanted_static,
+        key=lambda s: (round(fits[s].bic, 6), fits[s].n_parameters, wanted_static.index(s)),
     )
     if len(ranked) == 1:
         selection = MapSelection(ranked[0], None, None, "only model")
     else:
-        delta = fits[ranked[1]].bic - fits[ranked[0]].bic
+        delta = max(0.0, fits[ranked[1]].bic - fits[ranked[0]].bic)  # >= 0 but for a tie
         selection = MapSelection(ranked[0], ranked[1], float(delta), _evidence(delta))
     sources = tuple({"file": f} for f in dict.fromkeys(str(p.file) for p in points))
     return StaticMapFit(
