@@ -62,6 +62,8 @@ class CsvLayout:
         1-based line of the first data row.
     metadata : dict of str to str
         ``Key`` -> value of the ``Key:;value`` lines above the header.
+    header_width : int
+        Fields of the header line as written (trailing empty ones included).
     """
 
     delimiter: str | None
@@ -72,6 +74,7 @@ class CsvLayout:
     units_line: int | None
     first_data_line: int
     metadata: dict[str, str] = field(default_factory=dict)
+    header_width: int = 0
 
 
 def _read_head(path: Path) -> list[str]:
@@ -167,6 +170,7 @@ def sniff_layout(path: Path) -> CsvLayout:
 
 def _finish(path, lines, sep, header, header_at, metadata, preamble) -> CsvLayout:
     """The units row, the first data line and the decimal mark under the header."""
+    width = len(header)
     while len(header) > 1 and not header[-1]:
         header.pop()  # trailing empty fields
     if preamble and all(_is_number(c) for c in header if c):
@@ -190,8 +194,9 @@ def _finish(path, lines, sep, header, header_at, metadata, preamble) -> CsvLayou
         if any(_DECIMAL_COMMA.match(c) for c in body):
             decimal = ","
     return CsvLayout(
-        sep, decimal, tuple(header), header_at + 1, units, units_line, data_at + 1, metadata
-    )
+        sep, decimal, tuple(header), header_at + 1, units, units_line, data_at + 1, metadata,
+        width,
+    )  # fmt: skip
 
 
 def column_positions(path: Path, layout: CsvLayout, specs: list[str]) -> dict[str, int]:

@@ -81,11 +81,14 @@ def read_csv_export(path: Path, names: list[str]) -> CsvColumns:
     if sep is not None:
         widest = max(widest, _check_field_counts(path, sep, layout, positions))
     wanted = sorted(set(positions.values()))
+    # pandas is fastest with the header line as its header (a plain CSV: as before);
+    # numbered columns otherwise (a units row above the data, rows wider than the header).
+    plain = layout.units is None and widest == len(layout.header) == layout.header_width
     kwargs = {
         "sep": sep if sep is not None else r"\s+",
-        "header": None,
-        "names": list(range(widest)),
-        "skiprows": layout.first_data_line - 1,
+        "header": 0 if plain else None,
+        "names": None if plain else list(range(widest)),
+        "skiprows": layout.header_line - 1 if plain else layout.first_data_line - 1,
         "usecols": wanted,
         "decimal": layout.decimal,
         "encoding": "utf-8-sig",
@@ -102,7 +105,7 @@ def read_csv_export(path: Path, names: list[str]) -> CsvColumns:
         raise _locate_non_number(path, kwargs, layout, wanted) from None
     out = {}
     for name, j in positions.items():
-        out[name] = frame[j].to_numpy(dtype=np.float64)
+        out[name] = frame.iloc[:, wanted.index(j)].to_numpy(dtype=np.float64)
     return CsvColumns(out, layout, positions)
 
 
@@ -160,8 +163,8 @@ def _locate_non_number(path: Path, kwargs: dict, layout: CsvLayout, wanted: list
     kwargs = {k: v for k, v in kwargs.items() if k != "decimal"}
     start = 0
     for chunk in pd.read_csv(path, dtype=str, chunksize=1_000_000, keep_default_na=False, **kwargs):
-        for j in wanted:
-            text = chunk[j].str.strip()
+        for k, j in enumerate(wanted):
+            text = chunk.iloc[:, k].str.strip()
             numeric = text.str.replace(",", ".", regex=False) if layout.decimal == "," else text
             values = pd.to_numeric(numeric, errors="coerce")
             bad = values.isna() & (text != "") & ~text.str.lower().isin(["nan", "na", "n/a"])
