@@ -81,14 +81,30 @@ def test_rest_is_not_a_plateau():
     t, v, u = staircase([0.0, 0.3])
     search = find_plateaus(log_of(t, v, u))
     assert [round(p.velocity, 2) for p in search.plateaus] == [0.3]
-    assert any("at rest" in s for s in search.skipped)
+    assert any("no sliding (at rest" in s for s in search.skipped)
 
 
 def test_too_short_after_the_cut_is_reported():
     t, v, u = staircase([0.3], hold=0.05)
-    search = find_plateaus(log_of(t, v, u), settle=0.045)
+    search = find_plateaus(log_of(t, v, u), settle=0.04)
     assert search.plateaus == ()
-    assert "fewer than 10" in search.skipped[0]
+    assert "fewer than 20" in search.skipped[0]
+
+
+def test_stick_slip_is_not_a_plateau():
+    # A stretch at 0.05 rad/s that sticks and slips (the velocity swings by its own size)
+    # is no point of the sliding map. Slow (20 Hz), the running median follows it: not
+    # steady. Fast (210 Hz, one file for that speed), it swamps the noise estimate: no
+    # sliding.
+    t, v, u = staircase([0.05, 0.5])
+    slow = (t > 0.05) & (t < 0.45)
+    v[slow] = 0.05 * (1 + np.sin(2 * np.pi * 20.0 * t[slow]))
+    assert [round(p.velocity, 2) for p in find_plateaus(log_of(t, v, u)).plateaus] == [0.5]
+    t, v, u = staircase([0.05])
+    moving = t > 0.05
+    v[moving] = 0.05 * (1 + np.sin(2 * np.pi * 210.0 * t[moving]))
+    search = find_plateaus(log_of(t, v, u))
+    assert search.plateaus == () and "no sliding" in search.skipped[0]
 
 
 def test_robust_level_of_a_quantised_signal():

@@ -105,7 +105,7 @@ def register(app: typer.Typer) -> None:
         ] = False,
         min_samples: Annotated[
             int, typer.Option("--min-samples", help="Fewest samples a plateau keeps.")
-        ] = 10,
+        ] = 20,
         drop_duplicates: Annotated[
             bool, typer.Option("--drop-duplicates", help="Drop rows that repeat the previous one.")
         ] = False,

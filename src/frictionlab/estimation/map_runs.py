@@ -44,7 +44,7 @@ def estimate_map(
     settle: float | None = None,
     models: Sequence[str] | None = None,
     offset: bool = False,
-    min_samples: int = 10,
+    min_samples: int = 20,
     cutoff: float | None = None,
     **read_options: Any,
 ) -> StaticMapFit:

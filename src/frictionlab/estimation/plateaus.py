@@ -15,7 +15,10 @@ plateaus, cuts the transient at the start of each, and reduces each to robust le
    the plateaus; one at rest (``|v| <= STEADY_NOISE · sigma``: no sliding friction
    there), one with fewer than ``min_samples`` samples after the cut and one whose
    level still drifts after it by more than twice that tolerance (a slow ramp) are set
-   aside, with the reason.
+   aside, with the reason. Stick-slip or a limit cycle is no plateau: the running median
+   follows a slow one, and a fast one makes the noise estimate as large as the speed
+   (then "no sliding"). A position differentiated at a low cut-off can hide a fast one:
+   prefer the velocity column where the drive records one.
 2. **Transient cut.** The first ``settle`` seconds of each plateau are dropped; by
    default (``settle=None``) the first :data:`DEFAULT_SETTLE_FRACTION` (20 %) of its
    duration, which removes a controller's overshoot after a step and keeps most of the
@@ -228,7 +231,7 @@ def _runs(mask: NDArray[np.bool_]) -> list[tuple[int, int]]:
 
 
 def find_plateaus(
-    log: MeasuredLog, *, settle: float | None = None, min_samples: int = 10
+    log: MeasuredLog, *, settle: float | None = None, min_samples: int = 20
 ) -> PlateauSearch:
     """The constant-velocity plateaus of ``log``, each reduced to robust levels.
 
@@ -240,7 +243,7 @@ def find_plateaus(
         Transient cut at the start of each plateau, s, ``>= 0``. Default: the first
         :data:`DEFAULT_SETTLE_FRACTION` (20 %) of each plateau's duration.
     min_samples : int, optional
-        Fewest samples a plateau keeps after the cut, at least 3; default 10.
+        Fewest samples a plateau keeps after the cut, at least 3; default 20.
 
     Returns
     -------
@@ -282,8 +285,8 @@ def find_plateaus(
         level = float(np.median(v_m[a:b]))
         if abs(level) <= noise:
             skipped.append(
-                f"{span}: at rest (|v| within {STEADY_NOISE:g} x the noise or the "
-                f"velocity's step, {noise:.3g} {log.axis.velocity}), no sliding friction"
+                f"{span}: no sliding (at rest, or stick-slip: |v| within {STEADY_NOISE:g} x "
+                f"the noise or the velocity's step, {noise:.3g} {log.axis.velocity})"
             )
             continue
         cut = DEFAULT_SETTLE_FRACTION * (t[b - 1] - t[a]) if settle is None else settle
