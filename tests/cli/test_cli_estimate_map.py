@@ -91,6 +91,7 @@ def test_the_summary_names_the_units_the_selection_and_the_rule(runs, tmp_path):
     result = runner.invoke(app, args)
     assert result.exit_code == 0, result.output
     assert "units read: time ms, velocity rpm, input Nm" in result.stdout
+    assert "transient cut: the first 20 % of each plateau (the default" in result.stdout
     assert "selected: stribeck by BIC" in result.stdout
     assert "Kass & Raftery 1995" in result.stdout
 

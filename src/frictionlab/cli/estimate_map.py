@@ -24,6 +24,12 @@ def _print_summary(fit: StaticMapFit) -> None:
         f"{len(fit.points)} plateau(s) from {len(fit.sources)} file(s); velocity "
         f"[{axis.velocity}], {axis.force_name} [{axis.force}]"
     )
+    cut = (
+        "the first 20 % of each plateau (the default; --settle S for S seconds)"
+        if fit.settle is None
+        else f"the first {fit.settle:g} s of each plateau (--settle)"
+    )
+    typer.echo(f"transient cut: {cut}; levels: median/MAD, spikes set aside, mean ± std")
     for source in fit.sources:
         if source["units"]:
             units = ", ".join(f"{r} {u}" for r, u in source["units"].items())
