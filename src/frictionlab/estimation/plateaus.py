@@ -327,7 +327,7 @@ def _reduce(path: Path, t, v, u, a: int, start: int, b: int) -> Plateau:
         force=float(np.mean(uv[keep])),
         force_std=float(np.std(uv[keep], ddof=ddof)),
         n=m,
-        n_cut=start - a,
+        n_cut=int(start - a),
         outliers=listed,
         n_outliers=int(out.size),
     )
