@@ -162,7 +162,7 @@ def _covariance(jac: NDArray, rss_w: float, n: int) -> tuple[NDArray, NDArray[np
     return cov, np.sum(vt[~keep] ** 2, axis=0) > 1e-6
 
 
-def _fit_one(spec: _Map, v, F, weights, offset: bool, axis: Axis) -> tuple[MapFit, Callable]:
+def _fit_one(spec: _Map, v, F, weights, offset: bool, axis: Axis) -> MapFit:
     from scipy.optimize import least_squares
 
     evaluate = block_evaluator(spec.model)
@@ -208,7 +208,7 @@ def _fit_one(spec: _Map, v, F, weights, offset: bool, axis: Axis) -> tuple[MapFi
     fit = MapFit(
         spec.model, parameters, rms, aic, bic, cv, predicted, k, notes=notes if bounded else ()
     )
-    return fit, predict
+    return fit
 
 
 def _reported(spec, x, cov, undetermined, offset, axis) -> dict[str, Estimate]:
@@ -376,7 +376,7 @@ def fit_static_map(
         if v.size < k:
             not_fitted[name] = f"{k} parameters, {v.size} plateau(s)"
             continue
-        fits[name], _ = _fit_one(spec, v, F, weights, offset and name != "asymmetric", axis_obj)
+        fits[name] = _fit_one(spec, v, F, weights, offset and name != "asymmetric", axis_obj)
     if not fits:
         raise ParameterError(
             f"{v.size} plateau(s) cannot determine any of the maps asked for "
