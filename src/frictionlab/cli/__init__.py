@@ -23,6 +23,7 @@ from frictionlab.cli import (
     codegen,
     compare,
     estimate,
+    estimate_map,
     models,
     reproduce,
     simulate,
@@ -71,6 +72,7 @@ models.register(app)
 analysis.register(app)
 reproduce.register(app)
 estimate.register(app)
+estimate_map.register(app)
 app_command.register(app)
 clean.register(app)
 codegen.register(app)
