@@ -260,10 +260,19 @@ def test_truncated_mat73_is_a_log_error_naming_the_file(tmp_path):
         read_log(path, COLUMNS)
 
 
-def test_integer_column_name_is_refused_with_the_role(tmp_path):
+@pytest.mark.parametrize("name", [1.5, None, True])
+def test_a_column_name_that_is_no_string_nor_index_is_refused_with_the_role(tmp_path, name):
+    # issue 20 item 5: a TypeError once; an int is a 0-based index (issue 17), a bool is not
     path = write_csv(tmp_path / "log.csv", good_rows())
-    with pytest.raises(LogError, match=r"role 'time' needs a column name \(a string\); got 1"):
-        read_log(path, {"time": 1, "position": "q"})
+    with pytest.raises(LogError, match=r"role 'time' needs a column name \(a string\); got "):
+        read_log(path, {"time": name, "position": "q"})
+
+
+def test_an_integer_column_name_is_a_column_index(tmp_path):
+    path = write_csv(tmp_path / "log.csv", good_rows())
+    by_name = read_log(path, COLUMNS)
+    by_index = read_log(path, {"time": 0, "position": "q", "input": "v"})
+    np.testing.assert_array_equal(by_index.t, by_name.t)
 
 
 @pytest.mark.parametrize(

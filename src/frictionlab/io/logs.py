@@ -151,7 +151,8 @@ def parse_columns(spec: str | Mapping[str, str]) -> dict[str, str]:
     if isinstance(spec, Mapping):
         # an int value is a column index, as the digits of the text form
         pairs = [
-            (role, str(name) if isinstance(name, int) else name) for role, name in spec.items()
+            (role, str(name) if isinstance(name, int) and not isinstance(name, bool) else name)
+            for role, name in spec.items()
         ]
     else:
         pairs = []
