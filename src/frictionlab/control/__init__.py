@@ -1,6 +1,8 @@
-"""ITAE prototypes (Graham–Lathrop), PID design (72) and the reference pre-filter (73)."""
+"""ITAE prototypes (Graham–Lathrop), PID design (72), the reference pre-filter (73), and
+the open loop that drives a simulated axis by a measured input."""
 
 from frictionlab.control.itae import GRAHAM_LATHROP_STEP, itae_pid_gains, itae_polynomial
+from frictionlab.control.open_loop import OpenLoop
 from frictionlab.control.pid import ITAEPID, PID, AnyController
 
 __all__ = [
@@ -8,6 +10,7 @@ __all__ = [
     "ITAEPID",
     "PID",
     "AnyController",
+    "OpenLoop",
     "itae_pid_gains",
     "itae_polynomial",
 ]

@@ -1,0 +1,514 @@
+"""Output-error identification: fit a catalogue friction model by simulating the axis.
+
+The axis ``J q'' = u − offset − F(q', z)`` is simulated with the log's measured input
+``u`` through the compiled engine (:func:`frictionlab.sim.engine.simulate`): the input
+samples are a :class:`~frictionlab.sim.reference.Sampled` reference (linear
+interpolation between samples) and the controller is
+:class:`~frictionlab.control.OpenLoop` (``u_p = r − offset``), so the simulated axis is
+a scenario like any other, RK4 at a step chosen from the model's stiffness
+(:func:`integration_step`). The model's parameters minimise the **velocity** error
+
+    e_k = v̂_k − v_k,
+
+``v`` the log's velocity as the estimator sees it (the position differentiated, or the
+velocity smoothed, by :func:`~frictionlab.estimation.derivatives.differentiate`) and
+``v̂`` the simulated position (or velocity) passed through the same differentiator with
+the same settings, so the filter's lag and attenuation apply to both and the bristle
+mode's ringing above the cut-off is compared with nothing. Velocity, not position: the
+position of an integrating plant driven open loop drifts with any error of the offset
+or of ``Fc`` (the error grows like ``t``), so a position fit weighs the end of a window
+most and trades every parameter against the drift; the velocity of a damped axis
+(viscous friction, stick) forgets its errors, which is why output-error friction
+identification uses it (Gautier, Janot, Vandanjon 2013, DIDIM).
+
+Closed-loop logs (a position loop, as EMPS): the measured input is used as the
+open-loop input of the simulated axis, which then drifts from the measured one. The
+fit is made on ``windows`` windows, each simulated from the measured position and
+velocity at its start (multiple shooting with the states re-initialised from the
+measurement, friction states at rest), so a drift can grow for one window only. This
+needs no knowledge of the controller (DIDIM simulates the closed loop with it); its
+limit is that a window must be long enough for the friction to show (several
+reversals or a stick) and short enough for the drift to stay small.
+
+The fit is ``scipy.optimize.least_squares`` (trust-region reflective, bounds) in the
+internal coordinates of :mod:`frictionlab.estimation.oe_parameters`, from the
+least-squares estimates; its Jacobian is forward differences computed as **one batch**
+of perturbed simulations per evaluation (:func:`frictionlab.sim.batch.run_batch`,
+parallel over the cores). It uses the first ``1 − validation_fraction`` of the log;
+the rest (25 % by default) is the held-out validation, simulated with the fitted
+parameters.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import warnings
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from frictionlab._params import ParameterError
+from frictionlab.control.open_loop import OpenLoop
+from frictionlab.errors import BatchError, SimulationError
+from frictionlab.estimation.derivatives import Derivatives, differentiate
+from frictionlab.estimation.oe_parameters import (
+    FITTABLE_MODELS,
+    ParameterSpace,
+    parameter_space,
+    unit_of,
+    with_start,
+)
+from frictionlab.estimation.pipeline import Estimate
+from frictionlab.io.logs import MeasuredLog
+from frictionlab.plant import Plant
+from frictionlab.sim.batch import run_batch
+from frictionlab.sim.reference import Sampled
+from frictionlab.sim.scenario import Scenario, SimulationSettings
+
+__all__ = [
+    "DEFAULT_VALIDATION_FRACTION",
+    "OutputErrorFit",
+    "fit_output_error",
+    "integration_step",
+    "parse_models",
+]
+
+DEFAULT_VALIDATION_FRACTION = 0.25
+"""The last quarter of the log is held out: simulated with the fitted parameters only."""
+JACOBIAN_STEP = 2e-3
+"""Forward-difference step in the internal coordinates (0.2 % of a positive parameter)."""
+MAX_EVALUATIONS = 40
+"""Most residual evaluations of one fit (each one simulation per window)."""
+MAX_ROUNDS = 3
+"""A fit that ends on a stiffness bound is run again from its result, at most this often."""
+RK4_MARGIN = 2.0
+"""``dt`` times the fastest real mode stays below this (RK4's limit is 2.785)."""
+OSCILLATION_STEPS = 2.0
+"""``dt`` times the pre-sliding frequency ``sqrt(σ0/J)`` stays below ``1/`` this."""
+MIN_WINDOW_BORDERS = 6
+"""A window holds at least this many filter borders (see :class:`Derivatives`)."""
+CHATTER_FRACTION = 1e-3
+"""A model with a jump at ``q' = 0`` (``sgn``) chatters there by ``Fs dt / J`` in velocity
+on RK4's grid; the step keeps that below this fraction of the largest ``|q'|``."""
+START_DEADBAND_FRACTION = 0.01
+"""The start's least squares leaves out ``|q'|`` below this fraction of the largest: at
+rest ``sgn(q')`` of the measured velocity is noise and pulls ``Fc`` down (on the LuGre
+test log 0.109 instead of 0.285 N·m without it, 0.285 with it)."""
+_JUMP_AT_ZERO = ("coulomb", "stribeck", "asymmetric", "tanh")
+
+
+@dataclass(frozen=True, eq=False)
+class OutputErrorFit:
+    """One model fitted by output error (:func:`fit_output_error`).
+
+    Attributes
+    ----------
+    model : str
+        Catalogue name (``lugre``).
+    parameters : dict
+        Name -> :class:`~frictionlab.estimation.pipeline.Estimate`: the model's fitted
+        fields, ``offset`` (when fitted) and ``inertia`` (std 0 when given).
+    friction : FrictionModel
+        The fitted model.
+    fit_rms, validation_rms : float
+        RMS velocity error on the fitting windows and on the held-out part, rad/s or m/s.
+    fit_percent, validation_percent : float
+        The same as a percentage of the RMS of the measured velocity there.
+    simulations : int
+        Simulations the fit took (residuals, Jacobians, the validation).
+    velocity, simulated : ndarray, shape (n,)
+        The measured velocity and the simulated one (NaN outside the windows).
+    settings : dict
+        Step, windows, validation fraction, optimiser's outcome.
+    """
+
+    model: str
+    parameters: dict[str, Estimate]
+    friction: Any
+    fit_rms: float
+    fit_percent: float
+    validation_rms: float
+    validation_percent: float
+    simulations: int
+    velocity: NDArray[np.float64] = field(repr=False)
+    simulated: NDArray[np.float64] = field(repr=False)
+    settings: dict = field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        """``{PARAM: {value, std, unit}, ..., "fit": {...}, "validation": {...}, ...}``."""
+        out: dict[str, Any] = {name: e.as_dict() for name, e in self.parameters.items()}
+        out["fit"] = {"rms": self.fit_rms, "percent": self.fit_percent,
+                      "samples": self.settings["fit_samples"]}  # fmt: skip
+        out["validation"] = {
+            "rms": self.validation_rms,
+            "percent": self.validation_percent,
+            "samples": self.settings["validation_samples"],
+            "fraction": self.settings["validation_fraction"],
+        }
+        out["simulations"] = self.simulations
+        out["settings"] = self.settings
+        return out
+
+
+def parse_models(text: str) -> tuple[str, ...]:
+    """``"lugre,dahl"`` or ``"all"`` -> model names, checked against :data:`FITTABLE_MODELS`."""
+    names = [s.strip() for s in text.split(",") if s.strip()]
+    if names == ["all"]:
+        return FITTABLE_MODELS
+    unknown = [n for n in names if n not in FITTABLE_MODELS]
+    if unknown or not names:
+        raise ParameterError(
+            f"--fit-model: unknown model(s) {', '.join(unknown) or repr(text)}; allowed: "
+            f"{', '.join(FITTABLE_MODELS)} or all"
+        )
+    return tuple(dict.fromkeys(names))
+
+
+def integration_step(
+    space: ParameterSpace, sample_time: float, max_speed: float, inertia: float
+) -> float:
+    """RK4 step for fitting ``space``: the log's sample time divided by a whole number.
+
+    The step keeps RK4 stable and accurate for the stiffest parameters the bounds allow:
+    ``dt σ0 |q'|max / Fc <= 2`` (the bristle relaxation, the engine's own check for
+    LuGre), ``dt sqrt(σ0/J) <= 1/2`` (the pre-sliding oscillation), ``dt σ1/J <= 2``.
+    A model with a jump at rest (``sgn``) keeps its chatter ``Fs dt / J`` below
+    :data:`CHATTER_FRACTION` of the largest speed. Otherwise the sample time.
+    """
+    upper = space.values(space.bounds[1])
+    start = space.values(space.x0)
+    J = space.values(space.bounds[0]).get("inertia", inertia)  # the smallest J tried
+    rates = []
+    if "sigma0" in upper:
+        sigma0 = upper["sigma0"]
+        Fc = start["Fc"]
+        rates.append(sigma0 * max_speed / Fc / RK4_MARGIN)
+        rates.append(OSCILLATION_STEPS * math.sqrt(sigma0 / J))
+    if "sigma1" in upper:
+        rates.append(upper["sigma1"] / J / RK4_MARGIN)
+    if space.model in _JUMP_AT_ZERO:
+        level = max(v for k, v in upper.items() if k in ("Fc", "Fs", "Fbrk", "Fc_pos", "Fc_neg"))
+        rates.append(level / (J * CHATTER_FRACTION * max_speed))
+    fastest = max(rates, default=0.0)
+    k = max(1, math.ceil(sample_time * fastest))
+    return sample_time / k
+
+
+@dataclass(frozen=True)
+class _Window:
+    first: int  # sample index of the start
+    last: int  # sample index of the end (inclusive)
+
+
+def _windows(begin: int, end: int, count: int, min_length: int) -> list[_Window]:
+    length = (end - begin) // count
+    if length < min_length:
+        raise ParameterError(
+            f"--oe-windows: {count} window(s) over {end - begin} samples give {length} "
+            f"samples each; at least {min_length} are needed (fewer windows, or a longer log)"
+        )
+    edges = [begin + i * length for i in range(count)] + [end]
+    return [_Window(edges[i], edges[i + 1] - 1) for i in range(count)]
+
+
+class _Problem:
+    """The residuals of one model's fit, one batch of simulations per evaluation."""
+
+    def __init__(self, log, d, space, J, dt, windows, jobs, name):
+        self.log, self.d, self.space, self.J, self.dt = log, d, space, J, dt
+        self.windows, self.jobs, self.name = windows, jobs, name
+        self.simulations = 0
+        self._cache: dict[bytes, np.ndarray] = {}
+        self._inputs = {
+            (w.first, w.last): Sampled.from_arrays(
+                log.t[w.first : w.last + 1] - log.t[w.first], log.input[w.first : w.last + 1]
+            )
+            for w in windows
+        }
+
+    def scenario(self, x: np.ndarray, window: _Window, inputs=None) -> Scenario:
+        values = self.space.values(x)
+        J = values.get("inertia", self.J)
+        position = self.log.position
+        theta0 = float(position[window.first]) if position is not None else 0.0
+        reference = (inputs or self._inputs)[(window.first, window.last)]
+        return Scenario(
+            name=f"{self.name} {window.first}-{window.last}",
+            plant=Plant(J=J, theta0=theta0, w0=float(self.d.velocity[window.first])),
+            friction=self.space.friction(values),
+            controller=OpenLoop(offset=values.get("offset", 0.0)),
+            reference=reference,
+            settings=SimulationSettings(
+                t_end=(window.last - window.first) * self.log.sample_time,
+                dt=self.dt,
+                output_rate=1.0 / self.log.sample_time,
+            ),
+        )
+
+    def simulate(self, points: Sequence[np.ndarray], windows=None, inputs=None) -> list:
+        """Simulated velocity of each point on each window, as the differentiator sees it."""
+        windows = windows or self.windows
+        scenarios = [self.scenario(x, w, inputs) for x in points for w in windows]
+        try:
+            results = run_batch(scenarios, jobs=self.jobs, progress=False)
+        except BatchError as exc:
+            cause = exc.__cause__
+            if isinstance(cause, SimulationError):
+                raise SimulationError(
+                    f"output error, {self.space.model}: a simulation failed at the "
+                    f"parameters {self.space.values(points[0])} ({cause}); give a smaller "
+                    f"--oe-dt than {self.dt:g} s"
+                ) from None
+            raise
+        self.simulations += len(scenarios)
+        out = []
+        for i in range(len(points)):
+            per = []
+            for j, w in enumerate(windows):
+                result = results[i * len(windows) + j]
+                signal = result["theta"] if self.log.position is not None else result["w"]
+                n = w.last - w.first + 1
+                per.append(_like(np.asarray(signal[:n]), self.log.sample_time, self.d))
+            out.append(per)
+        return out
+
+    def residual_of(self, velocities: list, windows=None) -> np.ndarray:
+        windows = windows or self.windows
+        b = self.d.border
+        parts = [
+            (v[b:-b] - self.d.velocity[w.first + b : w.last + 1 - b])
+            for v, w in zip(velocities, windows, strict=True)
+        ]
+        return np.concatenate(parts)
+
+    def residuals(self, x: np.ndarray) -> np.ndarray:
+        key = x.tobytes()
+        if key not in self._cache:
+            self._cache = {key: self.residual_of(self.simulate([x])[0])}
+        return self._cache[key]
+
+    def jacobian(self, x: np.ndarray) -> np.ndarray:
+        base = self.residuals(x)
+        lower, upper = self.space.bounds
+        steps = []
+        points = []
+        for j in range(len(x)):
+            h = JACOBIAN_STEP if x[j] + JACOBIAN_STEP <= upper[j] else -JACOBIAN_STEP
+            p = x.copy()
+            p[j] += h
+            steps.append(h)
+            points.append(p)
+        simulated = self.simulate(points)
+        columns = [(self.residual_of(v) - base) / h for v, h in zip(simulated, steps, strict=True)]
+        return np.column_stack(columns)
+
+
+def _like(signal: np.ndarray, sample_time: float, d: Derivatives) -> np.ndarray:
+    """``signal`` through the differentiator ``d`` was made with (its settings)."""
+    s = d.settings
+    return differentiate(
+        signal, sample_time, of=s["differentiated"], method=s["method"],
+        cutoff=s.get("cutoff_hz") if s["method"] == "butterworth" else None,
+        window=s.get("window"), polyorder=s.get("polyorder", 3),
+    ).velocity  # fmt: skip
+
+
+def _rms(x: np.ndarray) -> float:
+    return float(np.sqrt(np.mean(np.square(x)))) if x.size else math.nan
+
+
+def fit_output_error(
+    log: MeasuredLog,
+    model: str,
+    *,
+    derivatives: Derivatives | None = None,
+    inertia: float | None = None,
+    least_squares: Any = None,
+    windows: int = 1,
+    validation_fraction: float = DEFAULT_VALIDATION_FRACTION,
+    dt: float | None = None,
+    jobs: int | None = None,
+) -> OutputErrorFit:
+    """Fit the catalogue friction model ``model`` to ``log`` by output error.
+
+    Parameters
+    ----------
+    log : MeasuredLog
+        With an input column and a position (or a velocity).
+    model : str
+        One of :data:`~frictionlab.estimation.oe_parameters.FITTABLE_MODELS`.
+    derivatives : Derivatives, optional
+        The log's velocity (default: :func:`differentiate` with its defaults); the
+        simulated signal goes through the same settings.
+    inertia : float, optional
+        Known ``J``, kg·m² or kg; ``None`` fits it too, from least squares.
+    least_squares : LeastSquaresResult, optional
+        The start (default: :func:`identify_least_squares` with coulomb, viscous and
+        offset, leaving out ``|q'|`` below :data:`START_DEADBAND_FRACTION` of the
+        largest); its ``offset`` term, when it has one, is fitted.
+    windows : int
+        Fitting windows, each simulated from the measured state at its start (>= 1;
+        see the module docstring: more for a closed-loop log that drifts).
+    validation_fraction : float
+        The last part of the log held out, in ``[0.1, 0.5]``.
+    dt : float, optional
+        RK4 step, s; default :func:`integration_step` (a divisor of the sample time).
+    jobs : int, optional
+        Worker processes of each batch; default the number of cores.
+
+    Returns
+    -------
+    OutputErrorFit
+
+    Raises
+    ------
+    ParameterError
+        An unknown model, a setting out of range (named with its range), a log too
+        short for the windows.
+    SimulationError
+        A simulation failed at parameters the optimiser tried (the message gives them).
+
+    References
+    ----------
+    Gautier, M., Janot, A. & Vandanjon, P.-O. (2013), "A new closed-loop output error
+    method for parameter identification of robot dynamics", IEEE Trans. Control Systems
+    Technology 21(2); Janot, Gautier & Brunot (2019), the EMPS benchmark.
+    """
+    from scipy.optimize import least_squares as solve
+
+    from frictionlab.estimation.least_squares import ExcitationWarning, identify_least_squares
+
+    if log.input is None:
+        raise ParameterError("--columns: input=NAME is required (the drive's input)")
+    if not (isinstance(windows, int) and windows >= 1):
+        raise ParameterError(f"--oe-windows must be an integer >= 1; got {windows!r}")
+    if not (math.isfinite(validation_fraction) and 0.1 <= validation_fraction <= 0.5):
+        raise ParameterError(
+            f"--oe-validation must be in [0.1, 0.5]; got {validation_fraction!r}"
+        )
+    Ts = log.sample_time
+    if dt is not None and not (math.isfinite(dt) and 0 < dt <= Ts):
+        raise ParameterError(f"--oe-dt must be in (0, Ts = {Ts:g} s]; got {dt!r}")
+    if derivatives is None:
+        signal = log.position if log.position is not None else log.velocity
+        of = "position" if log.position is not None else "velocity"
+        derivatives = differentiate(signal, Ts, of=of)
+    d = derivatives
+    n, b = log.n_samples, d.border
+    max_speed = float(np.max(np.abs(d.velocity[b : n - b])))
+    if least_squares is None:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", ExcitationWarning)  # the caller's LS warns
+            least_squares = identify_least_squares(
+                d.velocity, d.acceleration, log.input, inertia=inertia, border=d.border,
+                deadband=START_DEADBAND_FRACTION * max_speed,
+            )  # fmt: skip
+    ls = least_squares.values
+    J = float(inertia) if inertia is not None else float(ls["inertia"])
+    if not (math.isfinite(J) and J > 0):
+        raise ParameterError(f"least squares found the inertia {J!r}, not > 0; give --inertia")
+    n_fit = round((1.0 - validation_fraction) * n)
+    min_length = MIN_WINDOW_BORDERS * b
+    fit_windows = _windows(b, n_fit, windows, min_length)
+    val_count = max(1, round(windows * validation_fraction / (1.0 - validation_fraction)))
+    val_windows = _windows(n_fit, n - b, val_count, min_length)
+    coulomb = ls.get("coulomb")
+    if coulomb is None:
+        coulomb = 0.5 * (ls.get("coulomb_positive", 0.0) + ls.get("coulomb_negative", 0.0))
+    space = parameter_space(
+        model, inertia=J, coulomb=coulomb, viscous=ls.get("viscous", 0.0),
+        offset=ls.get("offset"), max_speed=max_speed, fit_inertia=inertia is None,
+    )  # fmt: skip
+    jobs = jobs or os.cpu_count() or 1
+    earlier = 0  # simulations of the rounds before the last
+    rounds = 0
+    while True:
+        rounds += 1
+        step = dt if dt is not None else integration_step(space, Ts, max_speed, J)
+        problem = _Problem(log, d, space, J, step, fit_windows, jobs, f"oe-{model}")
+        result = solve(
+            problem.residuals, space.x0, jac=problem.jacobian, bounds=space.bounds,
+            method="trf", x_scale=1.0, max_nfev=MAX_EVALUATIONS, ftol=1e-6, xtol=1e-6,
+            gtol=1e-8,
+        )  # fmt: skip
+        values = space.values(result.x)
+        stiff = [c for c in space.coordinates if c.name == "sigma0"]
+        on_bound = bool(stiff) and result.x[space.names.index("sigma0")] > stiff[0].upper - 1e-3
+        if not on_bound or rounds >= MAX_ROUNDS or dt is not None:
+            break
+        earlier += problem.simulations
+        space = with_start(space, values)
+    # The covariance in the internal coordinates, then by the map's Jacobian G.
+    residual = result.fun
+    m, p = residual.size, result.x.size
+    sigma2 = float(residual @ residual) / max(1, m - p)
+    A = result.jac
+    cov_x = sigma2 * np.linalg.pinv(A.T @ A)
+    G = space.jacobian(result.x)
+    cov = G @ cov_x @ G.T
+    std = np.sqrt(np.clip(np.diag(cov), 0.0, None))
+    axis = log.axis
+    parameters = {
+        name: Estimate(values[name], float(s), unit_of(name, axis))
+        for name, s in zip(space.names, std, strict=True)
+    }
+    if "inertia" not in parameters:
+        parameters["inertia"] = Estimate(J, 0.0, axis.inertia)
+    # The held-out part, and the whole picture for the figure.
+    val_inputs = {
+        (w.first, w.last): Sampled.from_arrays(
+            log.t[w.first : w.last + 1] - log.t[w.first], log.input[w.first : w.last + 1]
+        )
+        for w in val_windows
+    }
+    simulated_fit = problem.simulate([result.x])[0]
+    simulated_val = problem.simulate([result.x], windows=val_windows, inputs=val_inputs)[0]
+    simulations = earlier + problem.simulations
+    fit_res = problem.residual_of(simulated_fit)
+    val_res = problem.residual_of(simulated_val, val_windows)
+    simulated = np.full(n, np.nan)
+    fit_ref, val_ref = [], []
+    for v, w in [*zip(simulated_fit, fit_windows, strict=True),
+                 *zip(simulated_val, val_windows, strict=True)]:  # fmt: skip
+        simulated[w.first + b : w.last + 1 - b] = v[b:-b]
+    for w in fit_windows:
+        fit_ref.append(d.velocity[w.first + b : w.last + 1 - b])
+    for w in val_windows:
+        val_ref.append(d.velocity[w.first + b : w.last + 1 - b])
+    fit_scale = _rms(np.concatenate(fit_ref))
+    val_scale = _rms(np.concatenate(val_ref))
+    settings = {
+        "error": "velocity (the simulated position through the log's differentiator)",
+        "integrator": "rk4",
+        "dt": step,
+        "steps_per_sample": round(Ts / step),
+        "input": "linear interpolation of the log's input (Sampled reference, OpenLoop)",
+        "fit_windows": [[float(log.t[w.first]), float(log.t[w.last])] for w in fit_windows],
+        "validation_windows": [[float(log.t[w.first]), float(log.t[w.last])]
+                               for w in val_windows],  # fmt: skip
+        "validation_fraction": validation_fraction,
+        "fit_samples": int(fit_res.size),
+        "validation_samples": int(val_res.size),
+        "fixed": dict(space.fixed),
+        "start": space.values(space.x0),
+        "inertia_fixed": inertia is not None,
+        "optimizer": {
+            "method": "scipy.optimize.least_squares, trf",
+            "status": int(result.status),
+            "message": str(result.message),
+            "evaluations": int(result.nfev),
+            "jacobians": int(result.njev or 0),
+            "rounds": rounds,
+            "jacobian_step": JACOBIAN_STEP,
+        },
+    }
+    return OutputErrorFit(
+        model=model, parameters=parameters, friction=space.friction(values),
+        fit_rms=_rms(fit_res), fit_percent=100.0 * _rms(fit_res) / fit_scale,
+        validation_rms=_rms(val_res), validation_percent=100.0 * _rms(val_res) / val_scale,
+        simulations=simulations, velocity=d.velocity, simulated=simulated, settings=settings,
+    )  # fmt: skip
