@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Annotated
 import typer
 
 from frictionlab.cli._errors import check_out as _check_out
+from frictionlab.cli._errors import exit_code as _exit_code
 from frictionlab.cli._errors import fail as _fail
 from frictionlab.cli._errors import staged_out as _staged_out
 
@@ -72,6 +73,35 @@ def _print_summary(result: FrictionEstimate) -> None:
     typer.echo(
         "(least squares: ± 1 std; observers: mean ± std over the last "
         f"{100 * result.settings['observers']['tail_fraction']:.0f} % of the log)"
+    )
+
+
+def _print_output_error(result: FrictionEstimate) -> None:
+    """The output-error fits, best first: parameters, fit and held-out errors."""
+    if not result.output_error:
+        return
+    axis = result.log.axis
+    first = next(iter(result.output_error.values()))
+    fraction = first.settings["validation_fraction"]
+    typer.echo(
+        f"output error (velocity, RK4 through the engine; fit on the first "
+        f"{100 * (1 - fraction):.0f} %, validated on the last {100 * fraction:.0f} %), "
+        "best first:"
+    )
+    typer.echo(f"{'rank':>4s}  {'model':15s}{'fit':>9s}{'validation':>12s}{'sims':>6s}  parameters")
+    for rank, (model, fit) in enumerate(result.output_error.items(), start=1):
+        params = ", ".join(
+            f"{name} = {e.value:.5g}" + ("" if not e.std else f" ± {e.std:.2g}")
+            for name, e in fit.parameters.items()
+            if name != "inertia" or not fit.settings["inertia_fixed"]
+        )
+        typer.echo(
+            f"{rank:>4d}  {model:15s}{fit.fit_percent:>8.2f}%{fit.validation_percent:>11.2f}%"
+            f"{fit.simulations:>6d}  {params}"
+        )
+    typer.echo(
+        f"(errors: RMS velocity error as % of the RMS velocity, {axis.velocity}; ± 1 std "
+        "from the Jacobian)"
     )
 
 
@@ -144,6 +174,33 @@ def register(app: typer.Typer) -> None:
         ] = None,
         fp_k: Annotated[float | None, typer.Option("--fp-k", help="Friedland–Park k.")] = None,
         fp_mu: Annotated[float, typer.Option("--fp-mu", help="Friedland–Park μ (>= 1).")] = 1.0,
+        fit_model: Annotated[
+            str | None,
+            typer.Option(
+                "--fit-model",
+                help="Fit catalogue model(s) by output error: lugre,dahl,elasto-plastic,"
+                "stribeck,coulomb,tanh,karnopp,coulomb-stick,asymmetric, or all.",
+            ),
+        ] = None,
+        oe_windows: Annotated[
+            int,
+            typer.Option(
+                "--oe-windows",
+                help="Output error: windows, each simulated from the measured state (>= 1).",
+            ),
+        ] = 1,
+        oe_validation: Annotated[
+            float,
+            typer.Option("--oe-validation", help="Output error: held-out end of the log, 0.1-0.5."),
+        ] = 0.25,
+        oe_dt: Annotated[
+            float | None,
+            typer.Option("--oe-dt", help="Output error: RK4 step, s (default from the model)."),
+        ] = None,
+        jobs: Annotated[
+            int | None,
+            typer.Option("--jobs", help="Output error: worker processes (default: the cores)."),
+        ] = None,
         drop_duplicates: Annotated[
             bool, typer.Option("--drop-duplicates", help="Drop rows that repeat the previous one.")
         ] = False,
@@ -159,11 +216,14 @@ def register(app: typer.Typer) -> None:
         """Estimate friction from a measured log: least squares and the observers.
 
         Writes into OUT (replaced whole): estimates.json, estimates_over_time.csv and .nc,
-        estimates_over_time.png/.svg and friction_vs_velocity.png/.svg. Exit status 0,
-        2 on bad input.
+        estimates_over_time.png/.svg and friction_vs_velocity.png/.svg, and with
+        --fit-model output_error.png/.svg. Exit status 0, 2 on bad input, 1 when an
+        output-error simulation fails.
         """
         from frictionlab._params import ParameterError
+        from frictionlab.errors import SimulationError
         from frictionlab.estimation import ExcitationWarning, estimate_friction
+        from frictionlab.estimation.output_error import parse_models
         from frictionlab.io.estimates import write_estimate_files
         from frictionlab.io.logs import LogError, read_log
         from frictionlab.plotting.estimates import save_estimate_figures
@@ -172,6 +232,12 @@ def register(app: typer.Typer) -> None:
             o.strip() for o in observers.split(",") if o.strip()
         ]  # fmt: skip
         gains = _parse_gamma(gamma)
+        try:
+            models = parse_models(fit_model) if fit_model is not None else ()
+        except ParameterError as exc:
+            raise _fail(str(exc)) from None
+        if jobs is not None and jobs < 1:
+            raise _fail(f"--jobs must be >= 1; got {jobs}")
         _check_out(out)
         try:
             log = read_log(
@@ -185,10 +251,13 @@ def register(app: typer.Typer) -> None:
                     observers=tuple(chosen), method=differentiation, cutoff=cutoff,
                     window=window, polyorder=polyorder, decimation=decimation,
                     deadband=deadband, settling_time=settling_time, K=K, L=L, gamma=gains,
-                    fp_k=fp_k, fp_mu=fp_mu,
+                    fp_k=fp_k, fp_mu=fp_mu, fit_models=models, oe_windows=oe_windows,
+                    oe_validation=oe_validation, oe_dt=oe_dt, jobs=jobs,
                 )  # fmt: skip
         except (LogError, ParameterError) as exc:
             raise _fail(str(exc)) from None
+        except SimulationError as exc:
+            raise _fail(str(exc), _exit_code(exc)) from None
         for w in caught:
             if issubclass(w.category, ExcitationWarning):
                 typer.echo(f"warning: {w.message}", err=True)
@@ -201,4 +270,5 @@ def register(app: typer.Typer) -> None:
             typer.echo((out / "estimates.json").read_text(encoding="utf-8"), nl=False)
             return
         _print_summary(result)
+        _print_output_error(result)
         typer.echo(f"wrote {', '.join(str(out / p.name) for p in files)}")

@@ -1,5 +1,6 @@
 """Friction identification on measured logs: derivatives of a position, least squares,
-the streaming observers run offline, and the whole comparison (:func:`estimate_friction`)."""
+the streaming observers run offline, output-error fits of the catalogue models
+(:func:`fit_output_error`), and the whole comparison (:func:`estimate_friction`)."""
 
 from frictionlab.estimation.derivatives import (
     DIFFERENTIATION_METHODS,
@@ -14,6 +15,7 @@ from frictionlab.estimation.least_squares import (
     friction_regressor,
     identify_least_squares,
 )
+from frictionlab.estimation.oe_parameters import FITTABLE_MODELS
 from frictionlab.estimation.offline import (
     OBSERVER_KEYS,
     OBSERVERS,
@@ -22,10 +24,12 @@ from frictionlab.estimation.offline import (
     default_gains,
     run_observer,
 )
+from frictionlab.estimation.output_error import OutputErrorFit, fit_output_error
 from frictionlab.estimation.pipeline import Estimate, FrictionEstimate, estimate_friction
 
 __all__ = [
     "DIFFERENTIATION_METHODS",
+    "FITTABLE_MODELS",
     "FRICTION_TERMS",
     "OBSERVERS",
     "OBSERVER_KEYS",
@@ -36,9 +40,11 @@ __all__ = [
     "LeastSquaresResult",
     "ObserverGains",
     "ObserverRun",
+    "OutputErrorFit",
     "default_gains",
     "differentiate",
     "estimate_friction",
+    "fit_output_error",
     "friction_regressor",
     "identify_least_squares",
     "run_observer",

@@ -220,10 +220,10 @@ def parameter_space(
         "ws": _log("ws", w_s, 100.0, 20.0),
         # tanh's slope Fbrk / w_brk at rest is a stiffness RK4 must resolve.
         "w_brk": _log("w_brk", w_s, 20.0, 20.0),
-        # The stiffness may rise 3-fold only: the integration step is chosen for the upper
+        # The stiffness may double only: the integration step is chosen for the upper
         # bound (frictionlab.estimation.output_error.integration_step), and a fit that
         # ends there is run again from its result.
-        "sigma0": _log("sigma0", sigma0, 100.0, 3.0),
+        "sigma0": _log("sigma0", sigma0, 100.0, 2.0),
         "sigma1": _log("sigma1", BRISTLE_DAMPING_RATIO * 2 * math.sqrt(sigma0 * inertia),
                        1e3, 10.0),  # fmt: skip
         "F0": Coordinate("F0", "linear", (offset or 0.0) / Fc, -20.0, 20.0, scale=Fc),

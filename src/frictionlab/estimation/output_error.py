@@ -85,8 +85,9 @@ MAX_EVALUATIONS = 40
 """Most residual evaluations of one fit (each one simulation per window)."""
 MAX_ROUNDS = 3
 """A fit that ends on a stiffness bound is run again from its result, at most this often."""
-RK4_MARGIN = 2.0
-"""``dt`` times the fastest real mode stays below this (RK4's limit is 2.785)."""
+RK4_MARGIN = 2.5
+"""``dt`` times the fastest real mode stays below this: RK4's limit is 2.785, and 2.5
+is the engine's own check of LuGre's bristle mode (``engine.BRISTLE_STIFFNESS_LIMIT``)."""
 OSCILLATION_STEPS = 2.0
 """``dt`` times the pre-sliding frequency ``sqrt(σ0/J)`` stays below ``1/`` this."""
 MIN_WINDOW_BORDERS = 6
@@ -174,7 +175,7 @@ def integration_step(
     """RK4 step for fitting ``space``: the log's sample time divided by a whole number.
 
     The step keeps RK4 stable and accurate for the stiffest parameters the bounds allow:
-    ``dt σ0 |q'|max / Fc <= 2`` (the bristle relaxation, the engine's own check for
+    ``dt σ0 |q'|max / Fc <= 2.5`` (the bristle relaxation, the engine's own check for
     LuGre), ``dt sqrt(σ0/J) <= 1/2`` (the pre-sliding oscillation), ``dt σ1/J <= 2``.
     A model with a jump at rest (``sgn``) keeps its chatter ``Fs dt / J`` below
     :data:`CHATTER_FRACTION` of the largest speed. Otherwise the sample time.
@@ -191,7 +192,10 @@ def integration_step(
     if "sigma1" in upper:
         rates.append(upper["sigma1"] / J / RK4_MARGIN)
     if space.model in _JUMP_AT_ZERO:
-        level = max(v for k, v in upper.items() if k in ("Fc", "Fs", "Fbrk", "Fc_pos", "Fc_neg"))
+        # Twice the start's level: the Coulomb bounds are wide (a factor 20) and the
+        # chatter is an error of the simulation, not its stability.
+        levels = ("Fc", "Fs", "Fbrk", "Fc_pos", "Fc_neg")
+        level = 2 * max(v for k, v in start.items() if k in levels)
         rates.append(level / (J * CHATTER_FRACTION * max_speed))
     fastest = max(rates, default=0.0)
     k = max(1, math.ceil(sample_time * fastest))
@@ -432,7 +436,7 @@ def fit_output_error(
         problem = _Problem(log, d, space, J, step, fit_windows, jobs, f"oe-{model}")
         result = solve(
             problem.residuals, space.x0, jac=problem.jacobian, bounds=space.bounds,
-            method="trf", x_scale=1.0, max_nfev=MAX_EVALUATIONS, ftol=1e-6, xtol=1e-6,
+            method="trf", x_scale=1.0, max_nfev=MAX_EVALUATIONS, ftol=1e-5, xtol=1e-6,
             gtol=1e-8,
         )  # fmt: skip
         values = space.values(result.x)

@@ -10,7 +10,11 @@
    :func:`frictionlab.estimation.offline.default_gains`;
 4. for every method the relative force reconstruction error
    ``‖u − û‖ / ‖u‖`` with ``û = J q'' + F̂(q')`` and ``F̂`` its final model, on the
-   samples free of filter transients.
+   samples free of filter transients;
+5. each catalogue model of ``fit_models`` fitted by output error
+   (:func:`frictionlab.estimation.output_error.fit_output_error`): the axis simulated
+   with the log's input, its velocity error minimised, and ranked by the error on the
+   held-out end of the log.
 """
 
 from __future__ import annotations
@@ -82,6 +86,9 @@ class FrictionEstimate:
         Samples used for fitting and errors (the filters' transients left out).
     warnings : tuple of str
     settings : dict
+    output_error : dict
+        Model name -> :class:`~frictionlab.estimation.output_error.OutputErrorFit`,
+        best first (smallest validation error); empty unless ``fit_models`` was given.
     """
 
     log: MeasuredLog
@@ -95,6 +102,7 @@ class FrictionEstimate:
     window: slice
     warnings: tuple[str, ...] = ()
     settings: dict = field(default_factory=dict)
+    output_error: dict[str, Any] = field(default_factory=dict)
 
     @property
     def estimates(self) -> dict[str, dict[str, Estimate]]:
@@ -128,6 +136,8 @@ class FrictionEstimate:
             for term, values in run.series.items():
                 unit = axis.force if term == "F_hat" else axis.unit(term)
                 out[f"{key}_{term}"] = (values, unit)
+        for model, fit in self.output_error.items():
+            out[f"output_error_{model}_velocity"] = (fit.simulated[::s], axis.velocity)
         return out
 
     def to_dict(self) -> dict[str, Any]:
@@ -176,6 +186,13 @@ class FrictionEstimate:
                 for name, run in self.observers.items()
             },
         }
+        if self.output_error:
+            out["output_error"] = {m: fit.to_dict() for m, fit in self.output_error.items()}
+            out["output_error_ranking"] = [
+                {"model": m, "validation_percent": fit.validation_percent,
+                 "fit_percent": fit.fit_percent}  # fmt: skip
+                for m, fit in self.output_error.items()
+            ]
         out["warnings"] = list(self.warnings)
         out["settings"] = self.settings
         return out
@@ -204,6 +221,11 @@ def estimate_friction(
     fp_k: float | None = None,
     fp_mu: float = 1.0,
     tail_fraction: float = 0.2,
+    fit_models: tuple[str, ...] = (),
+    oe_windows: int = 1,
+    oe_validation: float = 0.25,
+    oe_dt: float | None = None,
+    jobs: int | None = None,
 ) -> FrictionEstimate:
     """Identify the friction of a measured log by least squares and by the observers.
 
@@ -228,6 +250,12 @@ def estimate_friction(
         Observer gains (:func:`default_gains`).
     tail_fraction : float
         In ``(0, 1)``: the observers are summarised over this last part of the log.
+    fit_models : tuple of str
+        Catalogue models to fit by output error (``FITTABLE_MODELS`` of
+        :mod:`frictionlab.estimation.oe_parameters`); none by default.
+    oe_windows, oe_validation, oe_dt, jobs
+        The output-error fit's windows, held-out fraction, RK4 step and worker
+        processes (:func:`~frictionlab.estimation.output_error.fit_output_error`).
 
     Returns
     -------
@@ -238,6 +266,8 @@ def estimate_friction(
     ParameterError
         No input column, too few samples, an out-of-range setting (each message names
         it and its range), or gains an observer's discretisation refuses.
+    SimulationError
+        An output-error simulation failed (the message names the parameters).
     """
     if log.input is None:
         raise ParameterError("--columns: input=NAME is required (the drive's input)")
@@ -248,6 +278,10 @@ def estimate_friction(
     if not (math.isfinite(tail_fraction) and 0 < tail_fraction < 1):
         raise ParameterError(f"tail fraction must be in (0, 1); got {tail_fraction!r}")
     terms = check_terms(terms)
+    if fit_models:
+        from frictionlab.estimation.output_error import parse_models
+
+        fit_models = parse_models(",".join(fit_models))
     unknown = [o for o in observers if o not in OBSERVERS]
     if unknown:
         raise ParameterError(
@@ -296,6 +330,16 @@ def estimate_friction(
     for name, run in runs.items():
         errors[OBSERVER_KEYS[name]] = relative_rms(measured - run.friction(v_used), u_used)
     del measured
+    fits = {}
+    if fit_models:
+        from frictionlab.estimation.output_error import fit_output_error
+
+        for model in fit_models:
+            fits[model] = fit_output_error(
+                log, model, derivatives=d, inertia=inertia, windows=oe_windows,
+                validation_fraction=oe_validation, dt=oe_dt, jobs=jobs,
+            )  # fmt: skip
+        fits = dict(sorted(fits.items(), key=lambda item: item[1].validation_percent))
     settings = {
         "differentiation": dict(d.settings),
         "least_squares": {
@@ -319,4 +363,5 @@ def estimate_friction(
     return FrictionEstimate(
         log=log, derivatives=d, least_squares=ls, observers=runs, inertia=J, gains=gains,
         errors=errors, stride=stride, window=used, warnings=ls.warnings, settings=settings,
+        output_error=fits,
     )  # fmt: skip

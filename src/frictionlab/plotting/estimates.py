@@ -5,7 +5,10 @@
   values when given;
 * :func:`plot_friction_map` — friction force against velocity: the measured points
   ``u − J q''`` (a 2-D histogram above :data:`SCATTER_LIMIT` points), the identified
-  model and each observer's final model.
+  model and each observer's final model;
+* :func:`plot_output_error` — the measured velocity against the velocity simulated
+  with each model fitted by output error (best first, with its fit and held-out
+  errors), and the simulation error of each, the held-out part shaded.
 
 Every drawn estimate or model line carries a ``gid`` (``estimate-<method>-<term>``,
 ``model-<method>``, ``reference-<term>``), which SVG output keeps as the element id, so
@@ -31,6 +34,7 @@ __all__ = [
     "SCATTER_LIMIT",
     "plot_estimates_over_time",
     "plot_friction_map",
+    "plot_output_error",
     "save_estimate_figures",
 ]
 
@@ -194,6 +198,49 @@ def plot_friction_map(result: FrictionEstimate) -> Figure:
     return fig
 
 
+def plot_output_error(result: FrictionEstimate) -> Figure:
+    """Measured against simulated velocity for each output-error fit, and the errors.
+
+    Top: the measured velocity (as the differentiator sees it) and each model's
+    simulated velocity, ranked (best first) with its fit and validation errors in the
+    legend; bottom: each model's simulation error. The held-out part is shaded; the
+    gaps are the filter borders of the windows.
+    """
+    axis = result.log.axis
+    fits = result.output_error
+    t = result.log.t
+    fig = new_figure(8.0, 6.0)
+    top, bottom = fig.subplots(2, 1, sharex=True, height_ratios=(3, 2))
+    first = next(iter(fits.values()))
+    start = first.settings["validation_windows"][0][0]
+    for ax in (top, bottom):
+        ax.axvspan(start, t[-1], color=PALETTE[4], alpha=0.12, lw=0)
+    (line,) = top.plot(*envelope(t, first.velocity), color="0.35", lw=1.6, label="measured")
+    line.set_gid("velocity-measured")
+    for rank, (model, fit) in enumerate(fits.items()):
+        colour = PALETTE[rank % len(PALETTE)] if rank < 6 else f"C{rank}"
+        label = (f"{rank + 1}. {model}: fit {fit.fit_percent:.2f} %, "
+                 f"validation {fit.validation_percent:.2f} %")  # fmt: skip
+        (line,) = top.plot(*envelope(t, fit.simulated), color=colour, lw=1.0, ls="--",
+                           label=label)  # fmt: skip
+        line.set_gid(f"velocity-{model}")
+        (line,) = bottom.plot(*envelope(t, fit.simulated - fit.velocity), color=colour, lw=0.8)
+        line.set_gid(f"error-{model}")
+    top.plot([], [], "s", color=PALETTE[4], alpha=0.3, label="held out (validation)")
+    top.set_ylabel(f"velocity [{axis.velocity}]")
+    top.legend(fontsize=7, loc="best")
+    bottom.set_ylabel(f"simulated − measured [{axis.velocity}]")
+    bottom.set_xlabel("time [s]")
+    for ax in (top, bottom):
+        ax.grid(alpha=0.3)
+    fig.suptitle(
+        f"Output error: {result.log.path.name}, the axis simulated with the log's input "
+        f"(best first)",
+        fontsize=10,
+    )
+    return fig
+
+
 def _model_text(values: Mapping[str, float], axis) -> str:
     short = {"coulomb": "Fc", "coulomb_positive": "Fc+", "coulomb_negative": "Fc−",
              "viscous": "Fv", "offset": "off"}  # fmt: skip
@@ -204,8 +251,9 @@ def _model_text(values: Mapping[str, float], axis) -> str:
 def save_estimate_figures(
     result: FrictionEstimate, folder: str | Path, *, reference: Mapping[str, float] | None = None
 ) -> list[Path]:
-    """Write ``estimates_over_time`` and ``friction_vs_velocity`` as PNG and SVG into
-    ``folder`` (each file atomically); SVG keeps text as text and the lines' gids."""
+    """Write ``estimates_over_time`` and ``friction_vs_velocity`` (and ``output_error``
+    when models were fitted) as PNG and SVG into ``folder`` (each file atomically); SVG
+    keeps text as text and the lines' gids."""
     import matplotlib
 
     folder = Path(folder)
@@ -216,4 +264,7 @@ def save_estimate_figures(
             ("friction_vs_velocity", plot_friction_map(result)),
         ):
             written += save_formats(fig, folder / name, ("png", "svg"))
+        if result.output_error:
+            written += save_formats(plot_output_error(result), folder / "output_error",
+                                    ("png", "svg"))  # fmt: skip
     return written

@@ -138,8 +138,20 @@ def note_uncached() -> None:
     )
 
 
+_LOOPS: dict[tuple, ModuleType] = {}
+
+
 def compiled_loop(layout) -> ModuleType:
-    """The generated, compiled module of a :class:`~frictionlab.sim._codegen.LoopLayout`."""
+    """The generated, compiled module of a :class:`~frictionlab.sim._codegen.LoopLayout`.
+
+    Kept per layout for the process: writing the module's source costs about 70 ms
+    (every block function's source read and unparsed), which many short runs of one
+    combination (an output-error fit: hundreds) would otherwise pay each time. A layout
+    names its functions themselves, so a block edited and re-imported is a new layout.
+    """
     from frictionlab.sim._codegen import compose
 
-    return compose(layout, cache=cache_available())
+    key = (layout, cache_available())
+    if key not in _LOOPS:
+        _LOOPS[key] = compose(layout, cache=key[1])
+    return _LOOPS[key]

@@ -89,9 +89,31 @@ def sampled_value(p, a, t, t_mid):
         return rs[0], 0.0
     if t >= ts[n - 1]:
         return rs[n - 1], 0.0
-    i = np.searchsorted(ts, t, side="right") - 1
+    i = _sample_interval(ts, t)
     slope = (rs[i + 1] - rs[i]) / (ts[i + 1] - ts[i])
     return rs[i] + slope * (t - ts[i]), slope
+
+
+@block_function
+def _sample_interval(ts, t):
+    """The largest ``i`` with ``ts[i] <= t``, for ``ts[0] < t < ts[-1]``.
+
+    ``searchsorted(ts, t, side="right") - 1``, found in O(1) for samples that are close
+    to uniform (a measured log: the guess from the mean spacing is the interval or a
+    neighbour), else by bisection: a binary search at every RK4 stage made a run driven
+    by a 5,000-sample log five times slower than one by a sine.
+    """
+    n = ts.shape[0]
+    i = int((t - ts[0]) / (ts[n - 1] - ts[0]) * (n - 1))
+    i = min(max(i, 0), n - 2)
+    for _ in range(4):
+        if ts[i] > t:
+            i -= 1
+        elif ts[i + 1] <= t:
+            i += 1
+        else:
+            return i
+    return np.searchsorted(ts, t, side="right") - 1
 
 
 @block_function

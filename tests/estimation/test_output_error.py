@@ -1,0 +1,166 @@
+"""Output-error identification (issue 17, item 3): a catalogue model fitted by simulating
+the axis with the log's input through the compiled engine."""
+
+import json
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from frictionlab._params import ParameterError
+from frictionlab.cli import app
+from frictionlab.control import OpenLoop
+from frictionlab.estimation import FITTABLE_MODELS, fit_output_error
+from frictionlab.estimation.oe_parameters import parameter_space, with_start
+from frictionlab.estimation.output_error import integration_step, parse_models
+from frictionlab.io.logs import read_log
+from frictionlab.sim import Sampled, Scenario, SimulationSettings
+from frictionlab.sim.engine import simulate
+from frictionlab.sim.paper import PAPER_LUGRE, PAPER_PLANT
+
+runner = CliRunner()
+
+FS = 5000.0  # Hz, the issue's sampling rate
+NOISE = 1e-7  # rad, the issue's position noise (seeded below)
+
+
+@pytest.fixture(scope="module")
+def lugre_log(tmp_path_factory):
+    """The paper's LuGre axis (Table 2: J, Fc, Fs, ws, Fv, sigma0, sigma1) driven open loop.
+
+    The torque, 0.33 N·m at 2.5 Hz plus 0.03 N·m at 11 Hz, breaks the axis away just
+    above Fs = 0.335 N·m near each peak (speeds up to 2.8 rad/s) and holds it in
+    pre-sliding between: Fc, Fv from the slips, Fs and ws from the breakaways, sigma0
+    from the pre-sliding. 1.6 s: the fit's first 75 % (1.2 s) is three whole periods,
+    so both directions weigh alike and the offset is determined; the held-out last
+    0.4 s is one more. Simulated at dt = 1 us (the paper's step), recorded at 5 kHz.
+    """
+    t_end = 1.6
+    t = np.arange(round(t_end * FS) + 1) / FS
+    u = 0.33 * np.sin(2 * np.pi * 2.5 * t) + 0.03 * np.sin(2 * np.pi * 11.0 * t)
+    scenario = Scenario(
+        plant=PAPER_PLANT, friction=PAPER_LUGRE, controller=OpenLoop(),
+        reference=Sampled.from_arrays(t, u),
+        settings=SimulationSettings(t_end=t_end, dt=1e-6, output_rate=FS),
+    )  # fmt: skip
+    result = simulate(scenario)
+    theta = result["theta"] + NOISE * np.random.default_rng(17).standard_normal(t.size)
+    path = tmp_path_factory.mktemp("oe") / "lugre.csv"
+    np.savetxt(path, np.column_stack([t, theta, u]), delimiter=",", header="t,theta,u",
+               comments="")  # fmt: skip
+    return path
+
+
+@pytest.fixture(scope="module")
+def lugre_fit(lugre_log, tmp_path_factory):
+    out = tmp_path_factory.mktemp("oe-out") / "estimate"
+    result = runner.invoke(app, [
+        "estimate", str(lugre_log), "--columns", "time=t,position=theta,input=u",
+        "--inertia", str(PAPER_PLANT.J), "--fit-model", "lugre", "--observers", "none",
+        "--out", str(out), "--json",
+    ])  # fmt: skip
+    assert result.exit_code == 0, result.output
+    return out, json.loads(result.stdout)
+
+
+# The issue's tolerances: Fc and Fs 5 %, Fv 10 %, sigma0 25 %, ws 30 %.
+TOLERANCES = {"Fc": 0.05, "Fs": 0.05, "Fv": 0.10, "sigma0": 0.25, "ws": 0.30}
+
+
+@pytest.mark.parametrize("name", list(TOLERANCES))
+def test_fit_model_lugre_recovers_table_2(lugre_fit, name):
+    _, data = lugre_fit
+    entry = data["output_error"]["lugre"][name]
+    assert entry["value"] == pytest.approx(getattr(PAPER_LUGRE, name), rel=TOLERANCES[name])
+    assert entry["std"] > 0
+
+
+def test_estimates_json_holds_the_fit_and_the_held_out_error(lugre_fit):
+    out, data = lugre_fit
+    lugre = data["output_error"]["lugre"]
+    units = {"Fc": "N·m", "Fs": "N·m", "ws": "rad/s", "Fv": "N·m·s/rad", "sigma0": "N·m/rad",
+             "sigma1": "N·m·s/rad", "offset": "N·m", "inertia": "kg·m²"}  # fmt: skip
+    for name, unit in units.items():
+        assert set(lugre[name]) == {"value", "std", "unit"} and lugre[name]["unit"] == unit
+    assert lugre["inertia"] == {"value": PAPER_PLANT.J, "std": 0.0, "unit": "kg·m²"}
+    # The model is the one that made the data, so the simulation errors are the noise's:
+    # 1e-7 rad through the 500 Hz differentiator is about 1e-4 rad/s, 0.01 % of the RMS
+    # velocity; 1 % leaves room and still fails any wrong parameter set.
+    assert lugre["fit"]["percent"] < 1.0 and lugre["validation"]["percent"] < 1.0
+    assert lugre["validation"]["fraction"] == 0.25
+    fit_end = lugre["settings"]["fit_windows"][-1][1]
+    assert fit_end < lugre["settings"]["validation_windows"][0][0]  # held out: disjoint
+    assert lugre["simulations"] > 10
+    assert data["output_error_ranking"][0]["model"] == "lugre"
+    assert (out / "output_error.png").is_file() and (out / "output_error.svg").is_file()
+    svg = (out / "output_error.svg").read_text(encoding="utf-8")
+    assert 'id="velocity-lugre"' in svg and 'id="velocity-measured"' in svg
+
+
+def test_a_static_model_fits_the_lugre_axis_worse(lugre_log):
+    # Coulomb + viscous has no pre-sliding and no stiction: between the slips it
+    # creeps or sticks where the LuGre axis deflects, so its error is far above the
+    # noise (measured here: about 10 % on this log).
+    log = read_log(lugre_log, "time=t,position=theta,input=u")
+    fit = fit_output_error(log, "coulomb", inertia=PAPER_PLANT.J)
+    assert fit.fit_percent > 2.0 and fit.validation_percent > 2.0
+    assert set(fit.parameters) == {"Fc", "Fv", "offset", "inertia"}
+
+
+def test_parse_models():
+    assert parse_models("lugre, dahl,lugre") == ("lugre", "dahl")
+    assert parse_models("all") == FITTABLE_MODELS
+    with pytest.raises(ParameterError, match=r"--fit-model: unknown model\(s\) bristles"):
+        parse_models("lugre,bristles")
+
+
+def test_gms_is_refused_by_name():
+    with pytest.raises(ParameterError, match="'gms' is not fitted by output error"):
+        parameter_space("gms", inertia=1.0, coulomb=1.0, viscous=0.1, offset=None,
+                        max_speed=1.0, fit_inertia=False)  # fmt: skip
+
+
+def test_the_coordinates_keep_stiction_above_coulomb_and_map_back():
+    space = parameter_space("lugre", inertia=1e-3, coulomb=0.3, viscous=0.02, offset=0.01,
+                            max_speed=2.0, fit_inertia=True)  # fmt: skip
+    lower, upper = space.bounds
+    for x in (lower, upper, space.x0):
+        values = space.values(x)
+        assert values["Fs"] >= values["Fc"]
+        space.friction(values)  # a valid model everywhere in the box
+    target = {"Fc": 0.25, "Fs": 0.3, "ws": 0.02, "Fv": 0.01, "sigma0": 4e4, "sigma1": 0.2,
+              "offset": -0.02, "inertia": 1.2e-3}  # fmt: skip
+    moved = with_start(space, target)
+    assert moved.values(moved.x0) == pytest.approx(target, rel=1e-12)
+
+
+def test_the_step_resolves_the_stiffest_bristles_the_bounds_allow():
+    space = parameter_space("lugre", inertia=PAPER_PLANT.J, coulomb=0.285, viscous=0.018,
+                            offset=None, max_speed=2.8, fit_inertia=False)  # fmt: skip
+    dt = integration_step(space, 1 / FS, 2.8, PAPER_PLANT.J)
+    sigma0_max = space.values(space.bounds[1])["sigma0"]
+    assert dt * sigma0_max * 2.8 / 0.285 <= 2.5  # the engine's own LuGre check
+    assert round((1 / FS) / dt) * dt == pytest.approx(1 / FS, rel=1e-12)  # divides Ts
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"windows": 0}, r"--oe-windows must be an integer >= 1"),
+        ({"windows": 100}, r"--oe-windows: 100 window\(s\) over"),
+        ({"validation_fraction": 0.9}, r"--oe-validation must be in \[0.1, 0.5\]"),
+        ({"dt": 1.0}, r"--oe-dt must be in \(0, Ts = 0.0002 s\]"),
+    ],
+)
+def test_bad_settings_are_named(lugre_log, kwargs, message):
+    log = read_log(lugre_log, "time=t,position=theta,input=u")
+    with pytest.raises(ParameterError, match=message):
+        fit_output_error(log, "coulomb", inertia=PAPER_PLANT.J, **kwargs)
+
+
+def test_the_cli_refuses_an_unknown_model_before_reading_the_log(tmp_path):
+    result = runner.invoke(app, ["estimate", str(tmp_path / "missing.csv"), "--columns",
+                                 "time=t,position=q,input=u", "--fit-model", "lugre,foo",
+                                 "--out", str(tmp_path / "o")])  # fmt: skip
+    assert result.exit_code == 2
+    assert "--fit-model: unknown model(s) foo" in result.output
