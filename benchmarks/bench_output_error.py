@@ -58,8 +58,9 @@ def cpu_seconds() -> tuple[float, float]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seconds", type=float, default=10.0,
-                        help="log length, s (10: 50,001 samples)")
+    parser.add_argument(
+        "--seconds", type=float, default=10.0, help="log length, s (10: 50,001 samples)"
+    )
     parser.add_argument("--jobs", type=int, default=None, help="batch workers (default: the cores)")
     args = parser.parse_args()
 
@@ -88,12 +89,12 @@ def main() -> None:
     load_after = os.getloadavg()
 
     # The baseline: one simulation of the whole log at the fit's step, in this process.
-    from frictionlab.estimation.output_error import _Problem, _Window
+    from frictionlab.estimation._oe_runs import OutputErrorRuns, Window
 
     space = parameter_space("lugre", inertia=PAPER_PLANT.J, coulomb=0.285, viscous=0.018,
                             offset=0.0, max_speed=3.0, fit_inertia=False)  # fmt: skip
-    window = _Window(0, log.n_samples - 1)
-    problem = _Problem(log, fit_velocity_of(fit, log), space, PAPER_PLANT.J,
+    window = Window(0, log.n_samples - 1)
+    problem = OutputErrorRuns(log, fit_velocity_of(fit, log), space, PAPER_PLANT.J,
                        fit.settings["dt"], [window], 1, "baseline")  # fmt: skip
     problem.simulate([space.x0])
     t0 = time.perf_counter()

@@ -125,7 +125,7 @@ class ParameterSpace:
             if c.kind == "log":
                 out[c.name] = math.exp(xi)
             elif c.kind == "linear":
-                out[c.name] = c.scale * xi
+                out[c.name] = float(c.scale * xi)
             elif c.kind == "excess":
                 out[c.name] = out[c.of] + math.exp(xi)
             else:  # fraction of Fc/sigma0
@@ -224,8 +224,9 @@ def parameter_space(
         # bound (frictionlab.estimation.output_error.integration_step), and a fit that
         # ends there is run again from its result.
         "sigma0": _log("sigma0", sigma0, 100.0, 2.0),
-        "sigma1": _log("sigma1", BRISTLE_DAMPING_RATIO * 2 * math.sqrt(sigma0 * inertia),
-                       1e3, 10.0),  # fmt: skip
+        "sigma1": _log(
+            "sigma1", BRISTLE_DAMPING_RATIO * 2 * math.sqrt(sigma0 * inertia), 1e3, 10.0
+        ),  # fmt: skip
         "F0": Coordinate("F0", "linear", (offset or 0.0) / Fc, -20.0, 20.0, scale=Fc),
     }
     coordinates = []
@@ -264,8 +265,9 @@ def with_start(space: ParameterSpace, values: Mapping[str, float]) -> ParameterS
             frac = v * values["sigma0"] / values["Fc"]
             x.append(math.log(frac / (1.0 - frac)))
     coordinates = tuple(
-        Coordinate(c.name, c.kind, xi, xi + (c.lower - c.start), xi + (c.upper - c.start),
-                   c.of, c.scale)  # fmt: skip
+        Coordinate(
+            c.name, c.kind, xi, xi + (c.lower - c.start), xi + (c.upper - c.start), c.of, c.scale
+        )  # fmt: skip
         for c, xi in zip(space.coordinates, x, strict=True)
     )
     return ParameterSpace(space.model, coordinates, space.fixed)

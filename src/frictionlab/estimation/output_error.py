@@ -44,7 +44,6 @@ from __future__ import annotations
 import math
 import os
 import warnings
-from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -52,8 +51,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from frictionlab._params import ParameterError
-from frictionlab.control.open_loop import OpenLoop
-from frictionlab.errors import BatchError, SimulationError
+from frictionlab.estimation._oe_runs import JACOBIAN_STEP, OutputErrorRuns, rms, split_windows
 from frictionlab.estimation.derivatives import Derivatives, differentiate
 from frictionlab.estimation.oe_parameters import (
     FITTABLE_MODELS,
@@ -64,10 +62,7 @@ from frictionlab.estimation.oe_parameters import (
 )
 from frictionlab.estimation.pipeline import Estimate
 from frictionlab.io.logs import MeasuredLog
-from frictionlab.plant import Plant
-from frictionlab.sim.batch import run_batch
 from frictionlab.sim.reference import Sampled
-from frictionlab.sim.scenario import Scenario, SimulationSettings
 
 __all__ = [
     "DEFAULT_VALIDATION_FRACTION",
@@ -79,8 +74,6 @@ __all__ = [
 
 DEFAULT_VALIDATION_FRACTION = 0.25
 """The last quarter of the log is held out: simulated with the fitted parameters only."""
-JACOBIAN_STEP = 2e-3
-"""Forward-difference step in the internal coordinates (0.2 % of a positive parameter)."""
 MAX_EVALUATIONS = 40
 """Most residual evaluations of one fit (each one simulation per window)."""
 MAX_ROUNDS = 3
@@ -99,7 +92,7 @@ START_DEADBAND_FRACTION = 0.01
 """The start's least squares leaves out ``|q'|`` below this fraction of the largest: at
 rest ``sgn(q')`` of the measured velocity is noise and pulls ``Fc`` down (on the LuGre
 test log 0.109 instead of 0.285 N·m without it, 0.285 with it)."""
-_JUMP_AT_ZERO = ("coulomb", "stribeck", "asymmetric", "tanh")
+_JUMP_AT_ZERO = ("coulomb", "stribeck", "asymmetric", "tanh", "karnopp")
 
 
 @dataclass(frozen=True, eq=False)
@@ -202,129 +195,6 @@ def integration_step(
     return sample_time / k
 
 
-@dataclass(frozen=True)
-class _Window:
-    first: int  # sample index of the start
-    last: int  # sample index of the end (inclusive)
-
-
-def _windows(begin: int, end: int, count: int, min_length: int) -> list[_Window]:
-    length = (end - begin) // count
-    if length < min_length:
-        raise ParameterError(
-            f"--oe-windows: {count} window(s) over {end - begin} samples give {length} "
-            f"samples each; at least {min_length} are needed (fewer windows, or a longer log)"
-        )
-    edges = [begin + i * length for i in range(count)] + [end]
-    return [_Window(edges[i], edges[i + 1] - 1) for i in range(count)]
-
-
-class _Problem:
-    """The residuals of one model's fit, one batch of simulations per evaluation."""
-
-    def __init__(self, log, d, space, J, dt, windows, jobs, name):
-        self.log, self.d, self.space, self.J, self.dt = log, d, space, J, dt
-        self.windows, self.jobs, self.name = windows, jobs, name
-        self.simulations = 0
-        self._cache: dict[bytes, np.ndarray] = {}
-        self._inputs = {
-            (w.first, w.last): Sampled.from_arrays(
-                log.t[w.first : w.last + 1] - log.t[w.first], log.input[w.first : w.last + 1]
-            )
-            for w in windows
-        }
-
-    def scenario(self, x: np.ndarray, window: _Window, inputs=None) -> Scenario:
-        values = self.space.values(x)
-        J = values.get("inertia", self.J)
-        position = self.log.position
-        theta0 = float(position[window.first]) if position is not None else 0.0
-        reference = (inputs or self._inputs)[(window.first, window.last)]
-        return Scenario(
-            name=f"{self.name} {window.first}-{window.last}",
-            plant=Plant(J=J, theta0=theta0, w0=float(self.d.velocity[window.first])),
-            friction=self.space.friction(values),
-            controller=OpenLoop(offset=values.get("offset", 0.0)),
-            reference=reference,
-            settings=SimulationSettings(
-                t_end=(window.last - window.first) * self.log.sample_time,
-                dt=self.dt,
-                output_rate=1.0 / self.log.sample_time,
-            ),
-        )
-
-    def simulate(self, points: Sequence[np.ndarray], windows=None, inputs=None) -> list:
-        """Simulated velocity of each point on each window, as the differentiator sees it."""
-        windows = windows or self.windows
-        scenarios = [self.scenario(x, w, inputs) for x in points for w in windows]
-        try:
-            results = run_batch(scenarios, jobs=self.jobs, progress=False)
-        except BatchError as exc:
-            cause = exc.__cause__
-            if isinstance(cause, SimulationError):
-                raise SimulationError(
-                    f"output error, {self.space.model}: a simulation failed at the "
-                    f"parameters {self.space.values(points[0])} ({cause}); give a smaller "
-                    f"--oe-dt than {self.dt:g} s"
-                ) from None
-            raise
-        self.simulations += len(scenarios)
-        out = []
-        for i in range(len(points)):
-            per = []
-            for j, w in enumerate(windows):
-                result = results[i * len(windows) + j]
-                signal = result["theta"] if self.log.position is not None else result["w"]
-                n = w.last - w.first + 1
-                per.append(_like(np.asarray(signal[:n]), self.log.sample_time, self.d))
-            out.append(per)
-        return out
-
-    def residual_of(self, velocities: list, windows=None) -> np.ndarray:
-        windows = windows or self.windows
-        b = self.d.border
-        parts = [
-            (v[b:-b] - self.d.velocity[w.first + b : w.last + 1 - b])
-            for v, w in zip(velocities, windows, strict=True)
-        ]
-        return np.concatenate(parts)
-
-    def residuals(self, x: np.ndarray) -> np.ndarray:
-        key = x.tobytes()
-        if key not in self._cache:
-            self._cache = {key: self.residual_of(self.simulate([x])[0])}
-        return self._cache[key]
-
-    def jacobian(self, x: np.ndarray) -> np.ndarray:
-        base = self.residuals(x)
-        lower, upper = self.space.bounds
-        steps = []
-        points = []
-        for j in range(len(x)):
-            h = JACOBIAN_STEP if x[j] + JACOBIAN_STEP <= upper[j] else -JACOBIAN_STEP
-            p = x.copy()
-            p[j] += h
-            steps.append(h)
-            points.append(p)
-        simulated = self.simulate(points)
-        columns = [(self.residual_of(v) - base) / h for v, h in zip(simulated, steps, strict=True)]
-        return np.column_stack(columns)
-
-
-def _like(signal: np.ndarray, sample_time: float, d: Derivatives) -> np.ndarray:
-    """``signal`` through the differentiator ``d`` was made with (its settings)."""
-    s = d.settings
-    return differentiate(
-        signal, sample_time, of=s["differentiated"], method=s["method"],
-        cutoff=s.get("cutoff_hz") if s["method"] == "butterworth" else None,
-        window=s.get("window"), polyorder=s.get("polyorder", 3),
-    ).velocity  # fmt: skip
-
-
-def _rms(x: np.ndarray) -> float:
-    return float(np.sqrt(np.mean(np.square(x)))) if x.size else math.nan
-
-
 def fit_output_error(
     log: MeasuredLog,
     model: str,
@@ -391,9 +261,7 @@ def fit_output_error(
     if not (isinstance(windows, int) and windows >= 1):
         raise ParameterError(f"--oe-windows must be an integer >= 1; got {windows!r}")
     if not (math.isfinite(validation_fraction) and 0.1 <= validation_fraction <= 0.5):
-        raise ParameterError(
-            f"--oe-validation must be in [0.1, 0.5]; got {validation_fraction!r}"
-        )
+        raise ParameterError(f"--oe-validation must be in [0.1, 0.5]; got {validation_fraction!r}")
     Ts = log.sample_time
     if dt is not None and not (math.isfinite(dt) and 0 < dt <= Ts):
         raise ParameterError(f"--oe-dt must be in (0, Ts = {Ts:g} s]; got {dt!r}")
@@ -417,9 +285,9 @@ def fit_output_error(
         raise ParameterError(f"least squares found the inertia {J!r}, not > 0; give --inertia")
     n_fit = round((1.0 - validation_fraction) * n)
     min_length = MIN_WINDOW_BORDERS * b
-    fit_windows = _windows(b, n_fit, windows, min_length)
+    fit_windows = split_windows(b, n_fit, windows, min_length)
     val_count = max(1, round(windows * validation_fraction / (1.0 - validation_fraction)))
-    val_windows = _windows(n_fit, n - b, val_count, min_length)
+    val_windows = split_windows(n_fit, n - b, val_count, min_length)
     coulomb = ls.get("coulomb")
     if coulomb is None:
         coulomb = 0.5 * (ls.get("coulomb_positive", 0.0) + ls.get("coulomb_negative", 0.0))
@@ -433,7 +301,7 @@ def fit_output_error(
     while True:
         rounds += 1
         step = dt if dt is not None else integration_step(space, Ts, max_speed, J)
-        problem = _Problem(log, d, space, J, step, fit_windows, jobs, f"oe-{model}")
+        problem = OutputErrorRuns(log, d, space, J, step, fit_windows, jobs, f"oe-{model}")
         result = solve(
             problem.residuals, space.x0, jac=problem.jacobian, bounds=space.bounds,
             method="trf", x_scale=1.0, max_nfev=MAX_EVALUATIONS, ftol=1e-5, xtol=1e-6,
@@ -457,7 +325,7 @@ def fit_output_error(
     std = np.sqrt(np.clip(np.diag(cov), 0.0, None))
     axis = log.axis
     parameters = {
-        name: Estimate(values[name], float(s), unit_of(name, axis))
+        name: Estimate(float(values[name]), float(s), unit_of(name, axis))
         for name, s in zip(space.names, std, strict=True)
     }
     if "inertia" not in parameters:
@@ -483,8 +351,8 @@ def fit_output_error(
         fit_ref.append(d.velocity[w.first + b : w.last + 1 - b])
     for w in val_windows:
         val_ref.append(d.velocity[w.first + b : w.last + 1 - b])
-    fit_scale = _rms(np.concatenate(fit_ref))
-    val_scale = _rms(np.concatenate(val_ref))
+    fit_scale = rms(np.concatenate(fit_ref))
+    val_scale = rms(np.concatenate(val_ref))
     settings = {
         "error": "velocity (the simulated position through the log's differentiator)",
         "integrator": "rk4",
@@ -492,8 +360,9 @@ def fit_output_error(
         "steps_per_sample": round(Ts / step),
         "input": "linear interpolation of the log's input (Sampled reference, OpenLoop)",
         "fit_windows": [[float(log.t[w.first]), float(log.t[w.last])] for w in fit_windows],
-        "validation_windows": [[float(log.t[w.first]), float(log.t[w.last])]
-                               for w in val_windows],  # fmt: skip
+        "validation_windows": [
+            [float(log.t[w.first]), float(log.t[w.last])] for w in val_windows
+        ],  # fmt: skip
         "validation_fraction": validation_fraction,
         "fit_samples": int(fit_res.size),
         "validation_samples": int(val_res.size),
@@ -512,7 +381,7 @@ def fit_output_error(
     }
     return OutputErrorFit(
         model=model, parameters=parameters, friction=space.friction(values),
-        fit_rms=_rms(fit_res), fit_percent=100.0 * _rms(fit_res) / fit_scale,
-        validation_rms=_rms(val_res), validation_percent=100.0 * _rms(val_res) / val_scale,
+        fit_rms=rms(fit_res), fit_percent=100.0 * rms(fit_res) / fit_scale,
+        validation_rms=rms(val_res), validation_percent=100.0 * rms(val_res) / val_scale,
         simulations=simulations, velocity=d.velocity, simulated=simulated, settings=settings,
     )  # fmt: skip
