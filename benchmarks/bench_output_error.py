@@ -77,10 +77,8 @@ def main() -> None:
     print(f"log: {log.n_samples} samples at {1 / log.sample_time:g} Hz; "
           f"load average before {load_before[0]:.2f} on {os.cpu_count()} cores")  # fmt: skip
 
-    # Warm up the fit's loop (compiled or loaded from the cache) on a short piece.
-    warm = fit_output_error(log, "coulomb", inertia=PAPER_PLANT.J, jobs=1)
-    del warm
-
+    # The fit's loop is compiled (or loaded from numba's cache) by run_batch's warm-up,
+    # inside the timed part: after the tests have run it is a cache load (about 0.5 s).
     own0, kids0 = cpu_seconds()
     start = time.perf_counter()
     fit = fit_output_error(log, "lugre", inertia=PAPER_PLANT.J, jobs=args.jobs)

@@ -36,12 +36,31 @@ def warm_kernel(scenarios: Sequence[Scenario] = ()) -> None:
     from frictionlab.sim.paper import paper_scenario
 
     seen = set()
+    kinds = set()
     for scenario in scenarios or [paper_scenario("lugre-62.8", "adaptive")]:
+        # loop_inputs validates the whole scenario again (70 ms with a 100,000-sample
+        # reference): only once per kind of blocks, which decides the layout.
+        kind = _block_kind(scenario)
+        if kind in kinds:
+            continue
+        kinds.add(kind)
         # dopri5's functions compile on their first call, apart from RK4's.
         layout = (loop_inputs(scenario).layout, scenario.settings.integrator)
         if layout not in seen:
             seen.add(layout)
             simulate(scenario, t_end=2 * scenario.settings.dt)
+
+
+def _block_kind(scenario: Scenario) -> tuple:
+    """What decides a scenario's loop layout: each block's functions and state count."""
+    blocks = (scenario.friction, scenario.controller.resolve(scenario.plant.J),
+              scenario.compensator, scenario.reference)  # fmt: skip
+    key = []
+    for block in blocks:
+        kernel = block.kernel
+        states = len(block.block_states()) if hasattr(block, "block_states") else 0
+        key.append((type(block), kernel.module, tuple(sorted(kernel.functions.items())), states))
+    return (*key, scenario.settings.integrator)
 
 
 def _ignore_interrupts() -> None:
