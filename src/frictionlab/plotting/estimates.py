@@ -23,7 +23,13 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from frictionlab.plotting._style import PALETTE, envelope, new_figure, save_formats
+from frictionlab.plotting._style import (
+    PALETTE,
+    envelope,
+    new_figure,
+    outside_legend,
+    save_formats,
+)
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -209,7 +215,7 @@ def plot_output_error(result: FrictionEstimate) -> Figure:
     axis = result.log.axis
     fits = result.output_error
     t = result.log.t
-    fig = new_figure(8.0, 6.0)
+    fig = new_figure(8.0, 6.5 + 0.15 * len(fits))
     top, bottom = fig.subplots(2, 1, sharex=True, height_ratios=(3, 2))
     first = next(iter(fits.values()))
     start = first.settings["validation_windows"][0][0]
@@ -217,22 +223,26 @@ def plot_output_error(result: FrictionEstimate) -> Figure:
         ax.axvspan(start, t[-1], color=PALETTE[4], alpha=0.12, lw=0)
     (line,) = top.plot(*envelope(t, first.velocity), color="0.35", lw=1.6, label="measured")
     line.set_gid("velocity-measured")
+    colours = [c for i, c in enumerate(PALETTE) if i != 4] + ["#8C564B", "#7F7F7F"]
     for rank, (model, fit) in enumerate(fits.items()):
-        colour = PALETTE[rank % len(PALETTE)] if rank < 6 else f"C{rank}"
+        colour = colours[rank % len(colours)]
+        style = "--" if rank < len(colours) // 2 else ":"
         label = (f"{rank + 1}. {model}: fit {fit.fit_percent:.2f} %, "
                  f"validation {fit.validation_percent:.2f} %")  # fmt: skip
-        (line,) = top.plot(*envelope(t, fit.simulated), color=colour, lw=1.0, ls="--",
+        (line,) = top.plot(*envelope(t, fit.simulated), color=colour, lw=1.0, ls=style,
                            label=label)  # fmt: skip
         line.set_gid(f"velocity-{model}")
-        (line,) = bottom.plot(*envelope(t, fit.simulated - fit.velocity), color=colour, lw=0.8)
+        (line,) = bottom.plot(*envelope(t, fit.simulated - fit.velocity), color=colour,
+                              lw=0.8, ls=style)  # fmt: skip
         line.set_gid(f"error-{model}")
     top.plot([], [], "s", color=PALETTE[4], alpha=0.3, label="held out (validation)")
     top.set_ylabel(f"velocity [{axis.velocity}]")
-    top.legend(fontsize=7, loc="best")
     bottom.set_ylabel(f"simulated − measured [{axis.velocity}]")
     bottom.set_xlabel("time [s]")
     for ax in (top, bottom):
         ax.grid(alpha=0.3)
+    handles, labels = top.get_legend_handles_labels()
+    outside_legend(fig, handles, labels, ncol=2)
     fig.suptitle(
         f"Output error: {result.log.path.name}, the axis simulated with the log's input "
         f"(best first)",
