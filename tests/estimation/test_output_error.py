@@ -56,7 +56,7 @@ def lugre_fit(lugre_log, tmp_path_factory):
     out = tmp_path_factory.mktemp("oe-out") / "estimate"
     result = runner.invoke(app, [
         "estimate", str(lugre_log), "--columns", "time=t,position=theta,input=u",
-        "--inertia", str(PAPER_PLANT.J), "--fit-model", "lugre", "--observers", "none",
+        "--inertia", str(PAPER_PLANT.J), "--fit-model", "coulomb,lugre", "--observers", "none",
         "--out", str(out), "--json",
     ])  # fmt: skip
     assert result.exit_code == 0, result.output
@@ -97,14 +97,19 @@ def test_estimates_json_holds_the_fit_and_the_held_out_error(lugre_fit):
     assert 'id="velocity-lugre"' in svg and 'id="velocity-measured"' in svg
 
 
-def test_a_static_model_fits_the_lugre_axis_worse(lugre_log):
+def test_a_static_model_fits_the_lugre_axis_worse_and_ranks_below(lugre_fit):
     # Coulomb + viscous has no pre-sliding and no stiction: between the slips it
     # creeps or sticks where the LuGre axis deflects, so its error is far above the
-    # noise (measured here: about 10 % on this log).
-    log = read_log(lugre_log, "time=t,position=theta,input=u")
-    fit = fit_output_error(log, "coulomb", inertia=PAPER_PLANT.J)
-    assert fit.fit_percent > 2.0 and fit.validation_percent > 2.0
-    assert set(fit.parameters) == {"Fc", "Fv", "offset", "inertia"}
+    # noise (measured here: 16.5 % fit, 9.1 % held out), and the ranking (by the
+    # held-out error) puts LuGre first although it was named second.
+    out, data = lugre_fit
+    coulomb = data["output_error"]["coulomb"]
+    assert coulomb["fit"]["percent"] > 2.0 and coulomb["validation"]["percent"] > 2.0
+    assert set(coulomb) - {"fit", "validation", "simulations", "settings"} == {
+        "Fc", "Fv", "offset", "inertia"}  # fmt: skip
+    assert [r["model"] for r in data["output_error_ranking"]] == ["lugre", "coulomb"]
+    svg = (out / "output_error.svg").read_text(encoding="utf-8")
+    assert 'id="velocity-coulomb"' in svg and 'id="error-coulomb"' in svg
 
 
 def test_parse_models():

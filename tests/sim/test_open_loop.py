@@ -9,7 +9,12 @@ from frictionlab.friction import Coulomb
 from frictionlab.plant import Plant
 from frictionlab.sim import Sampled, Scenario, SimulationSettings
 from frictionlab.sim.engine import simulate
-from frictionlab.sim.reference import _sample_interval, sampled_value
+from frictionlab.sim.reference import (
+    guess_is_near,
+    near_uniform_interval,
+    sampled_value,
+    sampled_value_near_uniform,
+)
 
 
 def test_open_loop_passes_the_reference_as_torque_less_the_offset():
@@ -19,18 +24,44 @@ def test_open_loop_passes_the_reference_as_torque_less_the_offset():
     assert OpenLoop(offset=0.25).block_params(None) == (0.25,)
 
 
-@pytest.mark.parametrize("spacing", ["uniform", "jittered", "uneven"])
-def test_sample_interval_is_searchsorted(spacing):
+def _samples(spacing):
     rng = np.random.default_rng(3)
     if spacing == "uniform":
-        ts = np.arange(101) * 1e-3
-    elif spacing == "jittered":  # a logger's 1 % timing jitter
-        ts = np.arange(101) * 1e-3 + rng.uniform(-5e-6, 5e-6, 101)
-    else:  # far from uniform: the guess is off by many samples, bisection answers
-        ts = np.cumsum(rng.exponential(1.0, 101) ** 3)
-    queries = np.concatenate([rng.uniform(ts[0], ts[-1], 500), ts[1:-1]])  # samples too
+        return np.arange(101) * 1e-3
+    if spacing == "jittered":  # a logger's 1 % timing jitter
+        return np.arange(101) * 1e-3 + rng.uniform(-1e-5, 1e-5, 101)
+    return np.cumsum(rng.exponential(1.0, 101) ** 3)  # far from uniform
+
+
+@pytest.mark.parametrize("spacing", ["uniform", "jittered"])
+def test_the_branch_free_interval_is_searchsorted_on_near_uniform_samples(spacing):
+    ts = _samples(spacing)
+    assert guess_is_near(ts)
+    rng = np.random.default_rng(5)
+    queries = np.concatenate([rng.uniform(ts[0], ts[-1], 2000), ts[:-1]])  # samples too
     for t in queries:
-        assert _sample_interval(ts, t) == np.searchsorted(ts, t, side="right") - 1
+        assert near_uniform_interval(ts, t) == np.searchsorted(ts, t, side="right") - 1
+
+
+@pytest.mark.parametrize("spacing", ["uniform", "jittered"])
+def test_the_branch_free_value_is_the_general_one_to_the_bit(spacing):
+    ts = _samples(spacing)
+    rs = np.sin(7.0 * ts)
+    rng = np.random.default_rng(6)
+    span = ts[-1] - ts[0]
+    queries = np.concatenate([rng.uniform(ts[0] - 0.1 * span, ts[-1] + 0.1 * span, 2000), ts])
+    for t in queries:
+        assert sampled_value_near_uniform((0.0,), (ts, rs), t, t) == sampled_value(
+            (0.0,), (ts, rs), t, t
+        )
+
+
+def test_the_sampled_block_picks_its_function_by_the_spacing():
+    near = Sampled.from_arrays(_samples("jittered"), np.zeros(101))
+    uneven = Sampled.from_arrays(_samples("uneven"), np.zeros(101))
+    assert not guess_is_near(_samples("uneven"))
+    assert near.kernel.functions["value"] == "sampled_value_near_uniform"
+    assert uneven.kernel.functions["value"] == "sampled_value"
 
 
 def test_sampled_value_interpolates_linearly_between_samples():

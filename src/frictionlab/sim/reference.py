@@ -89,31 +89,58 @@ def sampled_value(p, a, t, t_mid):
         return rs[0], 0.0
     if t >= ts[n - 1]:
         return rs[n - 1], 0.0
-    i = _sample_interval(ts, t)
+    i = np.searchsorted(ts, t, side="right") - 1
     slope = (rs[i + 1] - rs[i]) / (ts[i + 1] - ts[i])
     return rs[i] + slope * (t - ts[i]), slope
 
 
 @block_function
-def _sample_interval(ts, t):
-    """The largest ``i`` with ``ts[i] <= t``, for ``ts[0] < t < ts[-1]``.
+def sampled_value_near_uniform(p, a, t, t_mid):
+    """:func:`sampled_value` for samples close to uniform, without a branch.
 
-    ``searchsorted(ts, t, side="right") - 1``, found in O(1) for samples that are close
-    to uniform (a measured log: the guess from the mean spacing is the interval or a
-    neighbour), else by bisection: a binary search at every RK4 stage made a run driven
-    by a 5,000-sample log five times slower than one by a sine.
+    The interval is guessed from the mean spacing and corrected twice by comparisons
+    (:func:`near_uniform_interval`), which :meth:`Sampled.kernel` has checked is exact for
+    these samples; the value is held outside the span as in :func:`sampled_value`, to the
+    bit. Branch-free because the inlined loop is: with an early ``return`` or a search
+    inside it, a run driven by a 5,000-sample log took 720 ns per RK4 step against 250
+    for one driven by a sine (the same LuGre axis, the same machine); this costs what the
+    sine does.
     """
+    ts = a[0]
+    rs = a[1]
+    n = ts.shape[0]
+    tc = min(max(t, ts[0]), ts[n - 1])
+    i = near_uniform_interval(ts, tc)
+    slope = (rs[i + 1] - rs[i]) / (ts[i + 1] - ts[i])
+    value = rs[i] + slope * (tc - ts[i])
+    above = 1.0 * (t >= ts[n - 1])  # held at the last sample, exactly
+    inside = (t > ts[0]) * (t < ts[n - 1])
+    return value * (1.0 - above) + rs[n - 1] * above, slope * inside
+
+
+@block_function
+def near_uniform_interval(ts, t):
+    """``searchsorted(ts, t, side="right") - 1`` in ``[0, n - 2]`` for ``ts[0] <= t <= ts[-1]``,
+    where the guess from the mean spacing is within one interval of the answer."""
     n = ts.shape[0]
     i = int((t - ts[0]) / (ts[n - 1] - ts[0]) * (n - 1))
     i = min(max(i, 0), n - 2)
-    for _ in range(4):
-        if ts[i] > t:
-            i -= 1
-        elif ts[i + 1] <= t:
-            i += 1
-        else:
-            return i
-    return np.searchsorted(ts, t, side="right") - 1
+    i = min(max(i - (ts[i] > t) + (ts[i + 1] <= t), 0), n - 2)
+    return min(max(i - (ts[i] > t) + (ts[i + 1] <= t), 0), n - 2)
+
+
+def guess_is_near(ts: NDArray[np.float64]) -> bool:
+    """Whether the mean-spacing guess of :func:`near_uniform_interval` is within one
+    interval of the right one for every ``t`` in the span of ``ts`` (the guess is monotone
+    in ``t``, so checking the samples themselves bounds it everywhere)."""
+    n = ts.size
+    if n < 3:
+        return True
+    guess = np.floor((ts - ts[0]) / (ts[-1] - ts[0]) * (n - 1))
+    k = np.arange(n)
+    # In [ts[k], ts[k+1]) the answer is k; the guess runs from guess[k] to guess[k+1].
+    deviation = np.maximum(np.abs(guess[:-1] - k[:-1]), np.abs(guess[1:] - k[:-1]))
+    return bool(deviation.max() <= 1)
 
 
 @block_function
@@ -333,9 +360,12 @@ class Sampled(_Reference):
         columns = read_columns(path, [time_column, column])
         return cls.from_arrays(columns[time_column], columns[column])
 
-    kernel: ClassVar[BlockKernel] = BlockKernel(
-        __name__, {"value": "sampled_value", "next_jump": "sampled_next_jump"}
-    )
+    @property
+    def kernel(self) -> BlockKernel:
+        """The compiled functions: branch-free for samples close to uniform (a log)."""
+        if guess_is_near(np.asarray(self.t, dtype=float)):
+            return _SAMPLED_NEAR_UNIFORM
+        return _SAMPLED
 
     def block_params(self) -> tuple[float, ...]:
         return (0.0,)
@@ -351,5 +381,10 @@ class Sampled(_Reference):
         ts, rs = self.samples()
         return np.interp(np.asarray(t, dtype=float), ts, rs)
 
+
+_SAMPLED = BlockKernel(__name__, {"value": "sampled_value", "next_jump": "sampled_next_jump"})
+_SAMPLED_NEAR_UNIFORM = BlockKernel(
+    __name__, {"value": "sampled_value_near_uniform", "next_jump": "sampled_next_jump"}
+)
 
 AnyReference = Annotated[SquareWave | Step | Sine | Sampled, Field(discriminator="kind")]
