@@ -72,10 +72,15 @@ class OutputErrorRuns:
         position = self.log.position
         theta0 = float(position[window.first]) if position is not None else 0.0
         reference = (inputs or self._inputs)[(window.first, window.last)]
+        w0 = float(self.d.velocity[window.first])
+        friction = self.space.friction(values)
+        if "z0" in type(friction).model_fields and "sigma0" in values:
+            z0 = self._deflection(values, J, w0, window)
+            friction = self.space.friction({**values, "z0": z0})
         return Scenario(
             name=f"{self.name} {window.first}-{window.last}",
-            plant=Plant(J=J, theta0=theta0, w0=float(self.d.velocity[window.first])),
-            friction=self.space.friction(values),
+            plant=Plant(J=J, theta0=theta0, w0=w0),
+            friction=friction,
             controller=OpenLoop(offset=values.get("offset", 0.0)),
             reference=reference,
             settings=SimulationSettings(
@@ -84,6 +89,20 @@ class OutputErrorRuns:
                 output_rate=1.0 / self.log.sample_time,
             ),
         )
+
+    def _deflection(self, values: dict, J: float, w0: float, window: Window) -> float:
+        """A bristle model's state at a window's start, from the measured force balance.
+
+        The friction the log shows there, ``u − offset − J q'' − Fv q'``, is taken as the
+        bristles' ``σ0 z`` (quasi-static: ``σ1 z'`` neglected), within the sliding level
+        ``Fs`` (or ``Fc``), so a window that starts in pre-sliding starts deflected as
+        the axis is, not at rest.
+        """
+        k = window.first
+        force = (self.log.input[k] - values.get("offset", 0.0) - J * self.d.acceleration[k]
+                 - values.get("Fv", 0.0) * w0)  # fmt: skip
+        level = values.get("Fs", values["Fc"])
+        return float(np.clip(force, -level, level) / values["sigma0"])
 
     def simulate(self, points: Sequence[np.ndarray], windows=None, inputs=None) -> list:
         """Simulated velocity of each point on each window, as the differentiator sees it."""
