@@ -213,7 +213,7 @@ def register(app: typer.Typer) -> None:
         ),
         as_json: Annotated[bool, typer.Option("--json", help="Print estimates.json.")] = False,
     ) -> None:
-        """Estimate friction from a measured log: least squares and the observers.
+        """Estimate friction from a measured log: least squares, observers, output error.
 
         Writes into OUT (replaced whole): estimates.json, estimates_over_time.csv and .nc,
         estimates_over_time.png/.svg and friction_vs_velocity.png/.svg, and with
