@@ -189,3 +189,27 @@ def test_emps_coulomb_viscous_within_5_percent_of_idim_ls(emps_path):
         assert fit.parameters[name].value == pytest.approx(ls.least_squares.values[term],
                                                             rel=0.05)  # fmt: skip
     assert fit.fit_percent < 6.0 and fit.validation_percent < 6.0  # measured 4.5, 4.8
+
+
+@pytest.mark.parametrize(("signal", "windows"), [("position", 1), ("velocity", 4)])
+def test_a_log_from_inside_a_position_loop(synthetic_axis_log, signal, windows):
+    # tests/conftest.py's axis: Coulomb + viscous under a PID at wn = 60 rad/s, 20 s at
+    # 1 kHz, a 16-bit encoder, the recorded input the controller's output plus a
+    # 0.05 N·m offset and 0.01 N·m of noise. Its input drives the simulated axis open
+    # loop (one window, or four re-started from the measured state; from the position or
+    # from a velocity log). J is fitted too. Measured: every parameter within 0.05 % of
+    # the truth, velocity error 0.05-0.1 %; 1 % is the tolerance least squares meets on
+    # this log (test_least_squares.py), which OE, simulating the true model, must too.
+    from pathlib import Path
+
+    from frictionlab.io.logs import AXES, MeasuredLog
+
+    d, truth = synthetic_axis_log, synthetic_axis_log["truth"]
+    position, velocity = (d["position"], None) if signal == "position" else (None, d["w"])
+    log = MeasuredLog(Path("synthetic.csv"), d["t"], 1e-3, position, velocity, d["input"], {},
+                      1.0, AXES["rotary"])  # fmt: skip
+    fit = fit_output_error(log, "coulomb", windows=windows)
+    assert len(fit.settings["fit_windows"]) == windows
+    for name, term in (("Fc", "Fc"), ("Fv", "Fv"), ("inertia", "J"), ("offset", "offset")):
+        assert fit.parameters[name].value == pytest.approx(truth[term], rel=0.01)
+    assert fit.validation_percent < 1.0
