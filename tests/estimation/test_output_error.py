@@ -112,6 +112,25 @@ def test_a_static_model_fits_the_lugre_axis_worse_and_ranks_below(lugre_fit):
     assert 'id="velocity-coulomb"' in svg and 'id="error-coulomb"' in svg
 
 
+@pytest.mark.parametrize(
+    "kwargs",
+    [{}, {"cutoff": 40.0}, {"method": "savgol"}, {"method": "savgol", "window": 31},
+     {"of": "velocity"}],
+)  # fmt: skip
+def test_the_simulated_signal_goes_through_the_logs_own_differentiator(kwargs):
+    # The simulated position is differentiated with the measured one's settings, so the
+    # error compares like with like. On the log's own signal that must give back the
+    # log's velocity exactly; after the -3 dB point became cutoff_hz, the Butterworth was
+    # re-designed at it (90 Hz instead of 100 Hz, -3 dB at 81 Hz instead of 90 Hz).
+    from frictionlab.estimation._oe_runs import like
+    from frictionlab.estimation.derivatives import differentiate
+
+    t = np.arange(3000) * 1e-3
+    signal = np.sin(2 * np.pi * 1.3 * t) + 0.01 * np.sin(2 * np.pi * 70.0 * t)
+    d = differentiate(signal, 1e-3, **kwargs)
+    assert np.array_equal(like(signal, 1e-3, d), d.velocity)
+
+
 def test_parse_models():
     assert parse_models("lugre, dahl,lugre") == ("lugre", "dahl")
     assert parse_models("all") == FITTABLE_MODELS

@@ -167,7 +167,7 @@ def like(signal: np.ndarray, sample_time: float, d: Derivatives) -> np.ndarray:
     s = d.settings
     return differentiate(
         signal, sample_time, of=s["differentiated"], method=s["method"],
-        cutoff=s.get("cutoff_hz") if s["method"] == "butterworth" else None,
+        cutoff=s.get("design_cutoff_hz") if s["method"] == "butterworth" else None,
         window=s.get("window"), polyorder=s.get("polyorder", 3),
     ).velocity  # fmt: skip
 
