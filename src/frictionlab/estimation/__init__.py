@@ -1,5 +1,7 @@
 """Friction identification on measured logs: derivatives of a position, least squares,
-the streaming observers run offline, and the whole comparison (:func:`estimate_friction`)."""
+the streaming observers run offline, output-error fits of the catalogue models
+(:func:`fit_output_error`), the whole comparison (:func:`estimate_friction`), and
+the steady-state map from constant-velocity plateaus (:func:`estimate_map`)."""
 
 from frictionlab.estimation.derivatives import (
     DIFFERENTIATION_METHODS,
@@ -16,6 +18,9 @@ from frictionlab.estimation.least_squares import (
     friction_regressor,
     identify_least_squares,
 )
+from frictionlab.estimation.map_result import MapFit, MapSelection, StaticMapFit
+from frictionlab.estimation.map_runs import POSITION_CUTOFF, estimate_map
+from frictionlab.estimation.oe_parameters import FITTABLE_MODELS
 from frictionlab.estimation.offline import (
     OBSERVER_KEYS,
     OBSERVERS,
@@ -24,24 +29,41 @@ from frictionlab.estimation.offline import (
     default_gains,
     run_observer,
 )
+from frictionlab.estimation.output_error import OutputErrorFit, fit_output_error
 from frictionlab.estimation.pipeline import Estimate, FrictionEstimate, estimate_friction
+from frictionlab.estimation.plateaus import Plateau, PlateauSearch, find_plateaus
+from frictionlab.estimation.static_map import STATIC_MAPS, STEADY_STATE_OF, fit_static_map
 
 __all__ = [
     "DIFFERENTIATION_METHODS",
+    "FITTABLE_MODELS",
     "FRICTION_TERMS",
     "OBSERVERS",
     "OBSERVER_KEYS",
+    "POSITION_CUTOFF",
+    "STATIC_MAPS",
+    "STEADY_STATE_OF",
     "Derivatives",
     "Estimate",
     "ExcitationWarning",
     "FrictionEstimate",
     "LeastSquaresResult",
+    "MapFit",
+    "MapSelection",
     "ObserverGains",
     "ObserverRun",
+    "OutputErrorFit",
+    "Plateau",
+    "PlateauSearch",
+    "StaticMapFit",
     "butterworth_cutoff",
     "default_gains",
     "differentiate",
     "estimate_friction",
+    "estimate_map",
+    "find_plateaus",
+    "fit_output_error",
+    "fit_static_map",
     "friction_regressor",
     "identify_least_squares",
     "run_observer",
