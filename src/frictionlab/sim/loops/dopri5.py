@@ -6,8 +6,9 @@ generator copies whole into each loop module; split, its parts would not read al
 
 A loop template (``docs/generated.md``): never imported; the engine's code generator
 copies its top-level functions and constants into each generated loop module, where the
-names ``NX``, ``rhs``, ``as_tuple``, ``next_jump``, ``stick_level``, ``coulomb_estimate``
-and ``record`` are defined, and decorates every function with ``njit``.
+names ``NX``, ``rhs``, ``as_tuple``, ``next_jump``, ``stick_level``, ``coulomb_estimate``,
+``record``, ``N_SWITCH`` and ``switches_into`` (the blocks' declared switching functions)
+are defined, and decorates every function with ``njit``.
 
 The method (Dormand & Prince 1980; Hairer, Nørsett & Wanner, *Solving ODEs I*, 2nd ed.,
 II.4–II.6): the 7-stage FSAL pair, the error of the 4th-order embedded solution in the
@@ -17,14 +18,26 @@ continuous extension (the ``P`` matrix of scipy's ``RK45``) for the trace and ev
 
 The right-hand side of the closed loop is only piecewise smooth. Each discontinuity is
 an event located inside the step, and the step is redone to end exactly there, so no
-step ever integrates across one (which would cut the method to first order):
+step integrates across one (which would cut the method to first order), but for a
+declared surface both sides push onto (below). Every switching function is sampled on
+the dense solution at the step's ends and quarter points; a part whose samples come as
+close to zero as the function's change nearby is bisected (:func:`d5_scan`), so a double
+crossing between two samples is found; the first sign change is located by the one root
+finder :func:`d5_root`:
+
+* **declared switches** (``switches_into``: Karnopp's band edges, GMS element stick/slip,
+  the chatter-free observer's layer). Each has a side (``gside``); after its crossing
+  the run steps over it by the shortest Euler step of rounding size
+  (:func:`d5_cross`), so the next step's stages see the new side. One that changes sign
+  again at once (both sides push onto it: a sliding mode) is *free*, left to the error
+  control, until it keeps one sign over a whole step. A step rejected by the error
+  control with a declared switch inside is retried up to the switch.
 
 * **sign of w.** Each step carries a *branch* ``mode`` = +1 / -1: every stage state's
   ``w`` is held on that side of zero (``±D5_TINY`` where a stage overshoots), so every
   ``sgn(w)`` the blocks evaluate is the branch's. When the dense solution's ``w``
   changes sign inside an accepted step, the crossing is found on the continuous
-  extension (Illinois regula falsi), the step is redone to end there, and the branch
-  flips.
+  extension, the step is redone to end there, and the branch flips.
 * **sliding** (Filippov 1988, *Differential equations with discontinuous right-hand
   sides*, §2.4). If at a zero of ``w`` both branches drive ``w`` back to it (a Coulomb
   plant below breakaway, a relay compensator weaker than the friction), the loop slides
@@ -439,6 +452,51 @@ def d5_scan(kind, y, K, h, bw, yd, t, t_mid, P, lev, mode, gside, gs, vals, V, G
     return -1.0, -1
 
 
+def d5_switched(y, t, h_last, P, stuck, mode, k, gside, gs, ys, K, S, stats, events):
+    """Declared switch ``k`` changes sign at ``t``: cross it, count it; the new time.
+
+    Returns -1 where the state cannot be stepped across it within rounding (the flow
+    only touches the surface, or the sign change was on a rejected step's dense solution
+    alone); nothing is changed then.
+    """
+    t_new = d5_cross(y, t, h_last, P, stuck, mode, k, -gside[k], gs, ys, K, S)
+    if t_new < 0.0:
+        return -1.0
+    gside[k] = -gside[k]
+    stats[D5_S_SWITCH] += 1
+    d5_log(events, stats, t, D5_EV_SWITCH, float(k))
+    return t_new
+
+
+def d5_cross(y, t, h_last, P, stuck, mode, k, side, gs, ys, K, S):
+    """Step ``y`` across declared switch ``k`` (located at ``t``) onto the side ``side``.
+
+    The step that ends on the root ends within its tolerance of it, on either side; the
+    next step's first stage must see the new side. The shortest Euler step along the old
+    side's flow (``16 eps t``, doubled up to ``1e-6`` of the last step) that puts ``y``
+    there is taken (its error is second order in a step of rounding size); returns the
+    new time, or -1 (``y`` unchanged) if none does.
+    """
+    switches_into(as_tuple(y), P, gs)
+    if side * gs[k] > 0.0:
+        return t
+    for j in range(NX):
+        ys[j] = y[j]
+    d5_stage(ys, t, t, P, stuck, mode, K, 0, S)
+    tau = 16.0 * 2.220446049250313e-16 * max(abs(t), 1.0)
+    tau_max = max(1e-6 * h_last, 64.0 * tau)
+    while tau <= tau_max:
+        for j in range(NX):
+            ys[j] = y[j] + tau * K[0, j]
+        switches_into(as_tuple(ys), P, gs)
+        if side * gs[k] > 0.0:
+            for j in range(NX):
+                y[j] = ys[j]
+            return t + tau
+        tau *= 2.0
+    return -1.0
+
+
 def d5_switch_ends(y, ynew, mode, P, gside, gs, yd, V, G):
     """The declared switches at a step's two ends into ``V`` (times their sides) and ``G``.
 
@@ -458,47 +516,6 @@ def d5_switch_ends(y, ynew, mode, P, gside, gs, yd, V, G):
     for k in range(N_SWITCH):
         G[D5_SAMPLES, k] = gs[k]
         V[D5_SAMPLES, 1 + k] = gside[k] * gs[k] if gside[k] != 0.0 else 1.0
-
-
-def d5_switched(y, t, t_end, P, stuck, mode, k, gside, gs, ys, K, S, stats, events):
-    """Declared switch ``k`` changes sign at ``t``: count it, turn its side, cross it."""
-    gside[k] = -gside[k]
-    stats[D5_S_SWITCH] += 1
-    d5_log(events, stats, t, D5_EV_SWITCH, float(k))
-    t_new = d5_cross(y, t, min(next_jump(P, t), t_end), P, stuck, mode, k, gside, gs, ys, K, S)
-    if gside[k] == 0.0:
-        stats[D5_S_SWITCH_FREE] += 1
-        d5_log(events, stats, t_new, D5_EV_SWITCH_FREE, float(k))
-    return t_new
-
-
-def d5_cross(y, t, t_lim, P, stuck, mode, k, gside, gs, ys, K, S):
-    """Step ``y`` across declared switch ``k`` (located at ``t``) onto ``gside[k]``'s side.
-
-    The step that ends on the root ends within its tolerance of it, on either side; the
-    next step's first stage must see the new side. The shortest Euler step along the old
-    side's flow (``16 eps t`` doubled) that puts ``y`` there is taken (its error is
-    second order in a step of rounding size); returns the new time. If none shorter than
-    ``t_lim - t`` does (the flow only touches the surface), the switch is freed.
-    """
-    switches_into(as_tuple(y), P, gs)
-    if gside[k] * gs[k] > 0.0:
-        return t
-    for j in range(NX):
-        ys[j] = y[j]
-    d5_stage(ys, t, t + 0.5 * (t_lim - t), P, stuck, mode, K, 0, S)
-    tau = 16.0 * 2.220446049250313e-16 * max(abs(t), 1.0)
-    while tau < t_lim - t:
-        for j in range(NX):
-            ys[j] = y[j] + tau * K[0, j]
-        switches_into(as_tuple(ys), P, gs)
-        if gside[k] * gs[k] > 0.0:
-            for j in range(NX):
-                y[j] = ys[j]
-            return t + tau
-        tau *= 2.0
-    gside[k] = 0.0
-    return t
 
 
 def d5_log(events, stats, t, kind, mode):
@@ -771,6 +788,7 @@ def run_dopri5(
     redo_k = 0
     t_crossed = -math.inf  # where declared switch k_crossed was last crossed
     k_crossed = -1
+    t_retried = -math.inf  # the step start whose retry ended at a switch's estimate
     level = stick_level(P)
     lev = level if level < math.inf else -1.0
     n_rows = t_grid.shape[0]
@@ -871,20 +889,11 @@ def run_dopri5(
                 d5_switch_ends(y, ynew, mode, P, gside, gs, yd, V, G)
                 s_est, f_est = d5_scan(3, y, K, hh, bw, yd, t, tm, P, lev, mode, gside, gs,
                                        vals, V, G, R, stats)  # fmt: skip
-                if s_est * hh > h_min:
+                # Once per step start, and only where the step's own end crossed.
+                if (s_est * hh > h_min and V[D5_SAMPLES, f_est] < 0.0 and t != t_retried
+                        and s_est * hh < h):  # fmt: skip
                     h = s_est * hh
-                elif s_est >= 0.0:  # at the step's start: crossed (or sliding) here
-                    k = f_est - 1
-                    if t == t_crossed and k == k_crossed:
-                        gside[k] = 0.0
-                        stats[D5_S_SWITCH_FREE] += 1
-                        d5_log(events, stats, t, D5_EV_SWITCH_FREE, float(k))
-                    else:
-                        t = d5_switched(y, t, t_end, P, stuck, mode, k, gside, gs, ys, K, S,
-                                        stats, events)  # fmt: skip
-                        t_crossed = t
-                        k_crossed = k
-                    fsal = False
+                    t_retried = t
             rejected = True
             redo = 0
             continue
@@ -949,17 +958,22 @@ def run_dopri5(
                         mode = 1 if dp0 >= -dm0 else -1
                         stats[D5_S_UNSLIDE] += 1
                         d5_log(events, stats, t, D5_EV_UNSLIDE, float(mode))
-                    elif t == t_crossed and redo_k == k_crossed:
-                        # The switch just crossed here changes sign at once again: both
-                        # sides push onto it (a sliding surface). Left to the error control.
-                        gside[redo_k] = 0.0
-                        stats[D5_S_SWITCH_FREE] += 1
-                        d5_log(events, stats, t, D5_EV_SWITCH_FREE, float(redo_k))
-                    else:  # the last step ended on the root, a rounding short of it
-                        t = d5_switched(y, t, t_end, P, stuck, mode, redo_k, gside, gs, ys, K,
-                                        S, stats, events)  # fmt: skip
-                        t_crossed = t
-                        k_crossed = redo_k
+                    else:
+                        # The last step ended on the root, a rounding short of it: cross it
+                        # here. If it was just crossed here, or cannot be, both sides push
+                        # onto it (a sliding surface): left to the error control.
+                        t_switch = -1.0
+                        if not (t == t_crossed and redo_k == k_crossed):
+                            t_switch = d5_switched(y, t, hh, P, stuck, mode, redo_k, gside, gs,
+                                                   ys, K, S, stats, events)  # fmt: skip
+                        if t_switch >= 0.0:
+                            t = t_switch
+                            t_crossed = t
+                            k_crossed = redo_k
+                        else:
+                            gside[redo_k] = 0.0
+                            stats[D5_S_SWITCH_FREE] += 1
+                            d5_log(events, stats, t, D5_EV_SWITCH_FREE, float(redo_k))
                     if redo != 4:
                         d5_sides(y, mode, P, gside, gs, ys, False)
                     redo = 0
@@ -1019,10 +1033,16 @@ def run_dopri5(
             d5_log(events, stats, t, D5_EV_UNSLIDE, float(mode))
             fsal = False
         elif redo == 4:
-            t = d5_switched(y, t, t_end, P, stuck, mode, redo_k, gside, gs, ys, K, S, stats,
-                            events)  # fmt: skip
-            t_crossed = t
-            k_crossed = redo_k
+            t_switch = d5_switched(y, t, hh, P, stuck, mode, redo_k, gside, gs, ys, K, S,
+                                   stats, events)  # fmt: skip
+            if t_switch >= 0.0:
+                t = t_switch
+                t_crossed = t
+                k_crossed = redo_k
+            else:  # the flow only touches it: left to the error control for now
+                gside[redo_k] = 0.0
+                stats[D5_S_SWITCH_FREE] += 1
+                d5_log(events, stats, t, D5_EV_SWITCH_FREE, float(redo_k))
             fsal = False
         elif mode == 0 and stuck == 0:
             # A free branch ends on a step wholly on one side of w = 0.

@@ -1,0 +1,226 @@
+"""Declared switching surfaces (issue 16, item 3): located by dopri5, counted by RK4.
+
+A block may declare functions whose sign change is a discontinuity of its right-hand side
+(role ``switch``, ``docs/blocks.md``). dopri5 samples every switching function on the
+dense solution of each step, bisects where one could cross zero and come back between two
+samples, locates the first sign change with its one root finder and restarts there.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+from typing import ClassVar, Literal
+
+import numpy as np
+import pytest
+from pydantic import Field
+from scipy.integrate import solve_ivp
+
+import frictionlab as fl
+from frictionlab._block import BlockKernel, State, block_function
+from frictionlab.friction.models import FRICTION_MODELS, FrictionModel
+from frictionlab.sim._codegen import BlockCompositionError
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))  # pytest's importlib mode
+from _dopri_harness import compose, solve  # noqa: E402
+
+
+def _definitions(derivative: str, *, switches: tuple[str, ...] = ()) -> str:
+    """Generated names for a 3-state problem ``(theta, w, q)`` with declared switches."""
+    body = "\n".join(f"    g[{i}] = {expr}" for i, expr in enumerate(switches)) or "    return None"
+    return f"""
+NX = 3
+N_SWITCH = {len(switches)}
+
+
+@njit(**_INLINE)
+def switches_into(x, P, g):
+{body}
+
+
+@njit(**_INLINE)
+def rhs(x, t, t_mid, P, stuck):
+    dx = {derivative}
+    return dx, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+
+
+@njit(**_INLINE)
+def as_tuple(a):
+    return (a[0], a[1], a[2])
+
+
+@njit(**_INLINE)
+def next_jump(P, t):
+    return math.inf
+
+
+@njit(**_INLINE)
+def stick_level(P):
+    return math.inf
+
+
+@njit(**_INLINE)
+def coulomb_estimate(x, P):
+    return np.nan
+
+
+@njit(**_INLINE)
+def record(out, row, x, t, t_mid, P, stuck):
+    out[row, 0] = t
+    out[row, 1] = x[0]
+    out[row, 2] = x[1]
+    out[row, 3] = x[2]
+"""
+
+
+SGN_W = "(1.0 if x[1] > 0.0 else -1.0 if x[1] < 0.0 else 0.0)"
+
+
+def test_a_double_zero_of_w_inside_one_step_is_found():
+    # w' = 2t - 0.61 from w(0) = 0.093: w = (t - 0.3)(t - 0.31), two zeros 10 ms apart,
+    # and q' = sgn(w), so q(1) = 0.3 - 0.01 + 0.69 = 0.98 (hand solution). Steps of
+    # 0.25 s (the solution is a polynomial dopri5 integrates exactly, so the step
+    # controller would take them anyway): the step [0.25, 0.5] holds both zeros and w is
+    # positive at its midpoint and its end, where a two-point check looks.
+    module = compose(_definitions(f"(x[1], 2.0 * t - 0.61, {SGN_W})"))
+    r = solve(module, [0.0, 0.093, 0.0], (), 1.0, rtol=1e-10, atol=1e-13, h_init=0.25,
+              h_max=0.25)  # fmt: skip
+    assert r["stats"]["sign"] == 2
+    np.testing.assert_allclose(r["events"][:, 0], [0.3, 0.31], rtol=0, atol=1e-12)
+    assert abs(r["x"][2] - 0.98) < 1e-12
+
+
+def test_a_declared_switch_crossed_twice_inside_one_step_is_found():
+    # theta = sin t (theta'' = -theta from (0, 1)); the declared switch theta - 0.999
+    # is positive only for t in (asin 0.999, pi - asin 0.999), 89 ms around the peak,
+    # and q' = [theta > 0.999] there (hand solution: q(2) is that width). Steps of up
+    # to 0.5 s hold both crossings; the switch is negative at the step's quarter points.
+    g = "x[0] - 0.999"
+    module = compose(_definitions(f"(x[1], -x[0], 1.0 if {g} > 0.0 else 0.0)", switches=(g,)))
+    r = solve(module, [0.0, 1.0, 0.0], (), 2.0, rtol=1e-10, atol=1e-13, h_max=0.5)
+    lo = math.asin(0.999)
+    switch = r["events"][r["events"][:, 1] == 8.0]
+    np.testing.assert_allclose(switch[:, 0], [lo, math.pi - lo], rtol=0, atol=1e-9)
+    assert r["stats"]["switch"] == 2 and r["stats"]["switch_free"] == 0
+    assert abs(r["x"][2] - (math.pi - 2.0 * lo)) < 1e-9
+
+
+# --- a toy block with a declared switch, simulated from a dict --------------------------
+
+
+@block_function
+def toy_band_force(p, a, s, w, u):
+    """Viscous friction whose coefficient jumps at the band edges ``|w| = wb``."""
+    if abs(w) < p[2]:
+        return p[0] * w, ()
+    return p[1] * w, ()
+
+
+@block_function
+def toy_band_switch(p, a, s, w):
+    """``(w - wb, w + wb)``."""
+    return w - p[2], w + p[2]
+
+
+@block_function
+def toy_bad_switch(p, a, s, w):
+    """Not a tuple: refused when the loop is composed."""
+    return w
+
+
+@FRICTION_MODELS.register("toy-band-viscous")
+class ToyBandViscous(FrictionModel):
+    """Test-only model: viscous ``c_in w`` inside ``|w| < wb``, ``c_out w`` outside."""
+
+    model: Literal["toy-band-viscous"] = "toy-band-viscous"
+    c_in: float = Field(gt=0, description="viscous coefficient inside the band, N·m·s/rad")
+    c_out: float = Field(gt=0, description="viscous coefficient outside the band, N·m·s/rad")
+    wb: float = Field(gt=0, description="half-width of the band, rad/s")
+    bad: bool = Field(default=False, description="declare the malformed switch")
+
+    @property
+    def kernel(self) -> BlockKernel:
+        switch = "toy_bad_switch" if self.bad else "toy_band_switch"
+        return BlockKernel(__name__, {"force": "toy_band_force", "switch": switch})
+
+    @property
+    def coulomb_level(self) -> float:
+        return 0.0
+
+    def block_states(self) -> tuple[State, ...]:
+        return ()
+
+    def block_params(self, plant):
+        return (self.c_in, self.c_out, self.wb)
+
+
+J = 3.8623e-4  # Table 2's inertia, kg·m²
+PID = fl.PID(Kp=0.5, Ki=5.0, Kd=0.01, prefilter=False)
+TOY = {"model": "toy-band-viscous", "c_in": 0.002, "c_out": 0.02, "wb": 0.02}
+
+
+def _toy_scenario(**friction) -> fl.Scenario:
+    return fl.Scenario.from_dict(
+        {
+            "name": "toy-band",
+            "plant": {"J": J},
+            "friction": {**TOY, **friction},
+            "controller": PID.model_dump(),
+            "reference": {"kind": "step", "amplitude": 0.01},
+            "settings": {"t_end": 0.5, "dt": 1e-5, "output_rate": 1000.0,
+                         "integrator": "dopri5", "rtol": 1e-10, "atol": 1e-13},
+        }  # fmt: skip
+    )
+
+
+def test_a_toy_block_with_a_declared_switch_matches_solve_ivp_with_events():
+    result = fl.simulate(_toy_scenario())
+
+    # The same loop written out by hand (theta, w, integral of e), integrated by scipy's
+    # DOP853 one band region at a time: each edge crossing is a terminal event, and the
+    # run restarts there with the other coefficient.
+    c_in, c_out, wb = TOY["c_in"], TOY["c_out"], TOY["wb"]
+    inside = [True]
+
+    def rhs(t, y):
+        theta, w, xi = y
+        e = 0.01 - theta
+        u = PID.Kp * e + PID.Ki * xi + PID.Kd * (0.0 - w)
+        F = (c_in if inside[0] else c_out) * w
+        return [w, (u - F) / J, e]
+
+    def upper(t, y):
+        return y[1] - wb
+
+    def lower(t, y):
+        return y[1] + wb
+
+    upper.terminal = lower.terminal = True
+    t0, y, crossings, pieces = 0.0, [0.0, 0.0, 0.0], [], []
+    while t0 < 0.5:
+        sol = solve_ivp(rhs, (t0, 0.5), y, method="DOP853", rtol=1e-12, atol=1e-15,
+                        events=(upper, lower), dense_output=True)  # fmt: skip
+        pieces.append(sol)
+        t0, y = sol.t[-1], sol.y[:, -1]
+        if sol.status == 1:
+            crossings.append(t0)
+            inside[0] = not inside[0]
+    assert len(crossings) >= 4  # the step response leaves and re-enters the band
+    ends = np.array([p.t[-1] for p in pieces])
+    which = np.minimum(np.searchsorted(ends, result.t), len(pieces) - 1)
+    theta = np.array([pieces[i].sol(t)[0] for i, t in zip(which, result.t, strict=True)])
+    # dopri5 at rtol 1e-10 against DOP853 at 1e-12, both restarted at each crossing:
+    # theta ~ 0.01 rad, both errors ~1e-12 rad (measured 2e-13 rad).
+    assert np.max(np.abs(result["theta"] - theta)) < 1e-10
+    assert result.dwell.switch_crossings == len(crossings)
+
+    # RK4 at 1e-5 s steps across each edge and counts it on the step grid.
+    rk4 = fl.simulate(_toy_scenario(), integrator="rk4")
+    assert rk4.dwell.switch_crossings == len(crossings)
+
+
+def test_a_switch_that_returns_no_tuple_is_refused_by_block_and_name():
+    with pytest.raises(BlockCompositionError, match=r"ToyBandViscous.*toy_bad_switch.*tuple"):
+        fl.simulate(_toy_scenario(bad=True))
