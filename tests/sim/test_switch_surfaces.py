@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 import sys
 from pathlib import Path
-from typing import ClassVar, Literal
+from typing import Literal
 
 import numpy as np
 import pytest
@@ -224,3 +224,41 @@ def test_a_toy_block_with_a_declared_switch_matches_solve_ivp_with_events():
 def test_a_switch_that_returns_no_tuple_is_refused_by_block_and_name():
     with pytest.raises(BlockCompositionError, match=r"ToyBandViscous.*toy_bad_switch.*tuple"):
         fl.simulate(_toy_scenario(bad=True))
+
+
+# --- the catalogue's loops over 2 s --------------------------------------------------------
+
+LOOPS = {
+    # Rejected steps at the default tolerances (rtol 1e-8, atol 1e-11) over 2 s of the
+    # paper's LuGre adaptive scenario with this friction or compensator, measured on
+    # main before the declared switches (b02852a) and with them: Karnopp 1036 -> 619,
+    # adaptive-smooth 3672 -> 3647 (most of its rejections are the LuGre plant's).
+    "karnopp": ({"friction": {"model": "karnopp", "Fc": 0.285, "Fs": 0.335, "Fv": 0.018,
+                              "dv": 1e-3}}, 1036),
+    "adaptive-smooth": ({"compensator": {"kind": "adaptive-smooth", "K": 72.0, "L": 1296.0,
+                                         "epsilon": 0.01}}, 3672),
+}  # fmt: skip
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", sorted(LOOPS))
+def test_default_tolerances_converge_across_the_declared_switches(name):
+    from frictionlab.sim import _dopri5, engine, kernel
+
+    change, rejected_before = LOOPS[name]
+    data = fl.get_scenario("paper-lugre-62.8-adaptive").model_dump(mode="json")
+    data.update(change)
+    data["settings"]["t_end"] = 2.0
+    base = fl.Scenario.from_dict(data)
+    runs = {}
+    for rtol, atol in ((1e-8, 1e-11), (1e-11, 1e-14)):
+        s = base.with_settings(integrator="dopri5", rtol=rtol, atol=atol)
+        inputs = engine.loop_inputs(s)
+        module = kernel.compiled_loop(inputs.layout)
+        columns = kernel.N_OUT + len(inputs.friction_states)
+        runs[rtol] = _dopri5.integrate(module, inputs.x0, inputs.P, s.settings, n_columns=columns)
+    default, tight = runs[1e-8], runs[1e-11]
+    assert default.stats["switch"] > 0
+    # Measured: Karnopp 2.1e-9 rad.
+    assert np.max(np.abs(default.out[:, 3] - tight.out[:, 3])) < 1e-6
+    assert default.stats["rejected"] < rejected_before
