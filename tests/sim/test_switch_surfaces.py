@@ -259,6 +259,6 @@ def test_default_tolerances_converge_across_the_declared_switches(name):
         runs[rtol] = _dopri5.integrate(module, inputs.x0, inputs.P, s.settings, n_columns=columns)
     default, tight = runs[1e-8], runs[1e-11]
     assert default.stats["switch"] > 0
-    # Measured: Karnopp 2.1e-9 rad.
+    # Measured: Karnopp 2.1e-9 rad, adaptive-smooth 9.3e-12 rad.
     assert np.max(np.abs(default.out[:, 3] - tight.out[:, 3])) < 1e-6
     assert default.stats["rejected"] < rejected_before

@@ -41,7 +41,7 @@ import numpy as np
 
 from frictionlab.errors import FrictionLabError
 
-__all__ = ["BlockCompositionError", "LoopLayout", "compose", "loop_module"]
+__all__ = ["BlockCompositionError", "LoopLayout", "compose", "loop_module", "switch_count"]
 
 _LOOPS = Path(__file__).with_name("loops")
 _ALLOWED_MODULES = {"math": math, "np": np}
@@ -62,8 +62,7 @@ class LoopLayout:
     n_friction, n_controller, n_compensator : int
         The blocks' state counts.
     n_switch_friction, n_switch_compensator : int
-        How many switching functions the friction model's and the compensator's
-        ``switch`` role returns (0 without one; ``docs/blocks.md``).
+        Switching functions of the friction's and compensator's ``switch`` (0: none).
     constants : tuple of (str, int)
         Index constants of the run loop, copied into the module.
 
@@ -88,13 +87,36 @@ class LoopLayout:
         return any(role == "stick" for role, _ in self.friction)
 
     @property
-    def n_switches(self) -> int:
-        """Declared switching functions of the whole loop (``N_SWITCH``)."""
+    def n_switches(self) -> int:  # N_SWITCH of the generated module
         return self.n_switch_friction + self.n_switch_compensator
 
     @property
     def n_states(self) -> int:
         return 2 + self.n_friction + self.n_controller + self.n_compensator
+
+
+def switch_count(
+    block: str, owner: object, functions: tuple, p: tuple, a: tuple, s: tuple, w: float
+) -> int:
+    """How many switching functions the block's ``switch`` returns, called once at the
+    initial state: a non-empty tuple of finite floats (``docs/blocks.md``); 0 without one."""
+    switch = dict(functions).get("switch")
+    if switch is None:
+        return 0
+    try:
+        values = switch(p, a, s, w)
+    except Exception as exc:  # a block's own bug, named with the block
+        raise BlockCompositionError(
+            f"{block} {type(owner).__name__}: its switch function {switch.__name__} failed "
+            f"at the initial state ({type(exc).__name__}: {exc})"
+        ) from None
+    if not (isinstance(values, tuple) and values and all(
+            isinstance(v, float | int) and math.isfinite(v) for v in values)):  # fmt: skip
+        raise BlockCompositionError(
+            f"{block} {type(owner).__name__}: its switch function {switch.__name__} must "
+            f"return a non-empty tuple of finite floats, got {values!r} at the initial state"
+        )
+    return len(values)
 
 
 def _module_alias(module: str) -> str:

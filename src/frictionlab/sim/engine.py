@@ -16,7 +16,7 @@ from frictionlab.errors import FrictionLabWarning, SimulationError
 from frictionlab.friction.models import LuGre
 from frictionlab.observers.compensators import AdaptiveObserver, FriedlandPark
 from frictionlab.sim import kernel
-from frictionlab.sim._codegen import BlockCompositionError, LoopLayout
+from frictionlab.sim._codegen import LoopLayout, switch_count
 from frictionlab.sim._interrupts import interrupts_held
 from frictionlab.sim.result import DwellHistogram, SimulationResult
 from frictionlab.sim.scenario import Scenario
@@ -178,33 +178,6 @@ def _inputs_of_checked(scenario: Scenario) -> LoopInputs:
 _STATEFUL = ("friction", "controller", "compensator")
 
 
-def _switch_count(
-    block: str, owner: object, functions: tuple, p: tuple, a: tuple, s: tuple, w: float
-) -> int:
-    """How many switching functions the block's ``switch`` role returns (0 without one).
-
-    The plain-Python function is called once at the initial state: it must return a
-    non-empty tuple of finite floats (``docs/blocks.md``).
-    """
-    switch = dict(functions).get("switch")
-    if switch is None:
-        return 0
-    try:
-        values = switch(p, a, s, w)
-    except Exception as exc:  # a block's own bug, named with the block
-        raise BlockCompositionError(
-            f"{block} {type(owner).__name__}: its switch function {switch.__name__} failed "
-            f"at the initial state ({type(exc).__name__}: {exc})"
-        ) from None
-    if not (isinstance(values, tuple) and values
-            and all(isinstance(v, float | int) and math.isfinite(v) for v in values)):  # fmt: skip
-        raise BlockCompositionError(
-            f"{block} {type(owner).__name__}: its switch function {switch.__name__} must "
-            f"return a non-empty tuple of finite floats, got {values!r} at the initial state"
-        )
-    return len(values)
-
-
 def _loop_inputs(scenario: Scenario) -> LoopInputs:
     plant = scenario.plant
     blocks = {
@@ -247,11 +220,11 @@ def _loop_inputs(scenario: Scenario) -> LoopInputs:
         n_controller=len(states["controller"]),
         n_compensator=len(states["compensator"]),
         constants=kernel.LOOP_CONSTANTS,
-        n_switch_friction=_switch_count(
+        n_switch_friction=switch_count(
             "friction", blocks["friction"], functions["friction"], params["friction"],
             arrays["friction"], initial["friction"], plant.w0,
         ),
-        n_switch_compensator=_switch_count(
+        n_switch_compensator=switch_count(
             "compensator", blocks["compensator"], functions["compensator"],
             params["compensator"], arrays["compensator"], initial["compensator"], plant.w0,
         ),
