@@ -771,6 +771,9 @@ def run_dopri5(
     R = np.empty((D5_MAX_DEPTH + 2, 5))
     gs = np.empty(nsw)
     vals = np.empty(1 + N_SWITCH)
+    BQ = np.zeros((D5_SAMPLES + 1, 7))  # the dense weights at the sample points
+    for i in range(1, D5_SAMPLES):
+        d5_weights(i / D5_SAMPLES, BQ[i])
     if work[NX + D5_W_STARTED] == 0.0:
         d5_start(work, P, t_end, rtol, atol, h_max, h_init, metrics, stats, events, K, ys, S)
     y = np.empty(NX)
@@ -928,8 +931,31 @@ def run_dopri5(
                 V[0, 0] = 1.0
                 V[D5_SAMPLES, 0] = 1.0
             d5_switch_ends(y, ynew, mode, P, gside, gs, yd, V, G)
-            s_event, f_event = d5_scan(kind, y, K, hh, bw, yd, t, tm, P, lev, mode, gside, gs,
-                                       vals, V, G, R, stats)  # fmt: skip
+            quiet = False
+            if N_SWITCH == 0 and kind == 0:
+                # The hot path, without a call: w alone, and d5_scan only where w could
+                # reach zero (the same samples and test).
+                for i in range(1, D5_SAMPLES):
+                    V[i, 0] = mode * (y[1] + hh * (
+                        BQ[i, 0] * K[0, 1] + BQ[i, 2] * K[2, 1] + BQ[i, 3] * K[3, 1]
+                        + BQ[i, 4] * K[4, 1] + BQ[i, 5] * K[5, 1] + BQ[i, 6] * K[6, 1]
+                    ))  # fmt: skip
+                quiet = True
+                for i in range(D5_SAMPLES):
+                    a = V[i, 0]
+                    b = V[i + 1, 0]
+                    change = abs(b - a)
+                    if i > 0:
+                        change = max(change, abs(a - V[i - 1, 0]))
+                    if i < D5_SAMPLES - 1:
+                        change = max(change, abs(V[i + 2, 0] - b))
+                    if b < 0.0 or a + b <= D5_SLOPE_SAFETY * change:
+                        quiet = False
+            s_event = -1.0
+            f_event = -1
+            if not quiet:
+                s_event, f_event = d5_scan(kind, y, K, hh, bw, yd, t, tm, P, lev, mode, gside,
+                                           gs, vals, V, G, R, stats)  # fmt: skip
             if s_event >= 0.0:
                 if f_event == 0:
                     redo = 1 if kind == 0 else kind + 1
