@@ -930,7 +930,8 @@ def run_dopri5(
                 kind = 3
                 V[0, 0] = 1.0
                 V[D5_SAMPLES, 0] = 1.0
-            d5_switch_ends(y, ynew, mode, P, gside, gs, yd, V, G)
+            if N_SWITCH > 0:
+                d5_switch_ends(y, ynew, mode, P, gside, gs, yd, V, G)
             quiet = False
             if N_SWITCH == 0 and kind == 0:
                 # The hot path, without a call: w alone, and d5_scan only where w could
