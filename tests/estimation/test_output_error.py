@@ -192,10 +192,10 @@ def test_the_cli_refuses_an_unknown_model_before_reading_the_log(tmp_path):
 
 def test_emps_coulomb_viscous_within_5_percent_of_idim_ls(emps_path):
     # EMPS is logged inside a position loop: its measured force drives the simulated
-    # axis open loop (one window: the viscous axis forgets its velocity errors, and the
-    # loop holds it at rest between moves, where the simulated axis sticks too). J is
-    # least squares' (as the observers take it); with J fitted too, OE finds J 1.4 %
-    # lower and Fc 5.8 % above least squares (measured; docs/measured-data.md).
+    # axis open loop (one window: the viscous axis forgets its velocity errors within
+    # J/Fv = 0.47 s; the log is at rest for 1 % of its samples only). J is
+    # least squares' (as the observers take it); with J fitted too, OE finds J 1.3 %
+    # lower and Fc 5.7 % above least squares (measured; docs/measured-data.md).
     from frictionlab.estimation import estimate_friction
 
     log = read_log(emps_path, "time=t,position=qm,input=vir", input_gain=35.15065188,
@@ -204,10 +204,12 @@ def test_emps_coulomb_viscous_within_5_percent_of_idim_ls(emps_path):
     J = ls.least_squares.values["inertia"]
     fit = fit_output_error(log, "coulomb", derivatives=ls.derivatives, inertia=J)
     for term, name in (("coulomb", "Fc"), ("viscous", "Fv")):
-        # The issue's criterion: 5 % of IDIM-LS (measured: +4.7 % and -4.2 %).
+        # The issue's criterion: 5 % of IDIM-LS. Measured: Fc +5.5 %, Fv -5.0 % (it
+        # fails): OE fits the constant-velocity plateaus, as least squares restricted to
+        # them does (Fc +6.1 %, Fv -5.6 %); see docs/measured-data.md.
         assert fit.parameters[name].value == pytest.approx(ls.least_squares.values[term],
                                                             rel=0.05)  # fmt: skip
-    assert fit.fit_percent < 6.0 and fit.validation_percent < 6.0  # measured 4.5, 4.8
+    assert fit.fit_percent < 6.0 and fit.validation_percent < 6.0  # measured 4.55, 4.75
 
 
 @pytest.mark.parametrize(("signal", "windows"), [("position", 1), ("velocity", 4)])
