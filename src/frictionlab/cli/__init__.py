@@ -17,7 +17,16 @@ from typing import Annotated
 
 import typer
 
-from frictionlab.cli import analysis, clean, compare, estimate, models, reproduce, simulate
+from frictionlab.cli import (
+    analysis,
+    clean,
+    compare,
+    estimate,
+    experiment,
+    models,
+    reproduce,
+    simulate,
+)
 from frictionlab.cli import app as app_command
 from frictionlab.cli._errors import EXIT_INTERRUPTED, StrictGroup, show_warnings
 
@@ -62,6 +71,7 @@ models.register(app)
 analysis.register(app)
 reproduce.register(app)
 estimate.register(app)
+experiment.register(app)
 app_command.register(app)
 clean.register(app)
 

@@ -1,4 +1,5 @@
-"""Read named numeric columns from a CSV or MATLAB ``.mat`` file (a sampled reference).
+"""Named numeric columns in a CSV or MATLAB ``.mat`` file: read (a sampled reference) and
+written (:func:`write_columns`: the files of ``frictionlab experiment``).
 
 The files are read by the measured logs' readers (:mod:`frictionlab.io._logformats`): a
 CSV file has a header row of names (delimiter sniffed, a UTF-8 byte-order mark allowed)
@@ -10,16 +11,18 @@ so that a scenario file's reference reports it as its own key's error.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from frictionlab._params import ParameterError
 from frictionlab.io._logformats import LogError, read_csv_columns, read_mat_columns
+from frictionlab.io.atomic import atomic_path
 
-__all__ = ["ColumnFileError", "read_columns"]
+__all__ = ["ColumnFileError", "read_columns", "write_columns"]
 
 
 class ColumnFileError(ParameterError):
@@ -69,3 +72,60 @@ def read_columns(path: str | Path, names: Sequence[str]) -> dict[str, NDArray[np
     if len(set(lengths.values())) > 1:
         raise ColumnFileError(f"{path}: the columns differ in length {lengths}")
     return columns
+
+
+def write_columns(
+    path: str | Path,
+    columns: Mapping[str, NDArray[np.float64]],
+    *,
+    extra: Mapping[str, Any] | None = None,
+) -> Path:
+    """Write equal-length columns as a CSV (header row of names) or a ``.mat`` file, atomically.
+
+    What :func:`read_columns` and the measured-log reader
+    (:func:`frictionlab.io.logs.read_log`) read back: a CSV with ``,`` between the cells,
+    one header row and each number as ``%.12g`` (12 significant digits: a time stamp
+    ``k / 1000`` and a position of 20 rad at 1e-9 rad resolution are exact); a ``.mat``
+    file (v5, compressed) with each column an ``n × 1`` float64 variable.
+
+    Parameters
+    ----------
+    path : str or Path
+        ``*.csv`` or ``*.mat``; written completely or not at all (:mod:`frictionlab.io.atomic`).
+    columns : mapping of str to ndarray, each shape (n,)
+        Column names (valid MATLAB names for ``.mat``) and values.
+    extra : mapping, optional
+        More ``.mat`` variables (text, a struct of units); ignored for CSV.
+
+    Returns
+    -------
+    Path
+
+    Raises
+    ------
+    ColumnFileError
+        No columns, columns of different lengths, or an unknown suffix.
+    """
+    path = Path(path)
+    if not columns:
+        raise ColumnFileError(f"{path}: no columns to write")
+    arrays = {name: np.asarray(v, dtype=float).ravel() for name, v in columns.items()}
+    lengths = {name: v.size for name, v in arrays.items()}
+    if len(set(lengths.values())) > 1:
+        raise ColumnFileError(f"{path}: the columns differ in length {lengths}")
+    suffix = path.suffix.lower()
+    if suffix == ".csv":
+        table = np.column_stack(list(arrays.values()))
+        with atomic_path(path) as tmp:
+            np.savetxt(tmp, table, delimiter=",", header=",".join(arrays), comments="",
+                       fmt="%.12g")  # fmt: skip
+    elif suffix == ".mat":
+        from scipy.io import savemat
+
+        data: dict[str, Any] = {name: v.reshape(-1, 1) for name, v in arrays.items()}
+        data.update(extra or {})
+        with atomic_path(path) as tmp, tmp.open("wb") as fh:
+            savemat(fh, data, do_compression=True)
+    else:
+        raise ColumnFileError(f"{path}: unknown format {path.suffix!r}; use a .csv or .mat file")
+    return path

@@ -1,0 +1,575 @@
+"""Experiments to run on a new axis: the reference trajectories that identify its friction.
+
+Three designs, each a position reference for the axis's own position loop, sampled at the
+drive's logging rate:
+
+* :func:`constant_velocity_experiment` — log-spaced constant-velocity plateaus in both
+  directions (the static map ``F(v)``: Coulomb, viscous, the Stribeck dip). Each plateau
+  is reached with a bounded acceleration, held for a settle time (the loop's transient,
+  left out of the measurement) and then for the measurement time, and left back to rest;
+  ``+v`` and ``-v`` alternate, so the axis returns to where it started after each pair.
+* :func:`presliding_experiment` — a position sine at rest whose torque stays below
+  breakaway (half of ``Fc`` by default), so the contact's stiffness ``sigma0`` alone
+  balances it (pre-sliding).
+* :func:`breakaway_experiment` — slow position ramps forward and back from rest: the
+  loop's torque rises until the axis breaks away, so the log shows the breakaway torque.
+
+Every design is an :class:`ExperimentDesign`: the samples ``t, r, r'``, the segments to
+measure (with their settle times) and the values the design was made with. The defaults
+follow from the axis (``J``, ``Fc``) and the position loop's bandwidth ``wn``:
+
+* settle time :data:`SETTLE_WN` ``/ wn`` (= 0.16 s at the paper's 62.8 rad/s): the ITAE
+  loop (72) with its pre-filter (73) tracks a velocity step to within 2 % in under
+  ``7 / wn`` on the paper's Coulomb and LuGre axes (``tests/estimation/test_experiments.py``
+  measures it); 10/wn leaves a margin for an axis tuned less well;
+* acceleration ``Fc / J``: the acceleration torque stays at the Coulomb level, so the
+  drive's torque never exceeds about twice the friction it measures;
+* measurement time 1 s per plateau, speeds 0.01–10 rad/s (rotary) or 0.001–0.5 m/s
+  (linear), 8 per direction.
+
+:func:`frictionlab.estimation.experiment_data.simulate_experiment` runs a design on a
+simulated axis, to check the identification pipeline before touching hardware.
+
+References
+----------
+Armstrong-Hélouvry, Dupont & Canudas de Wit (1994), *A survey of models, analysis tools
+and compensation methods for the control of machines with friction*, Automatica 30(7)
+(constant-velocity tests, breakaway tests); Canudas de Wit, Olsson, Åström & Lischinsky
+(1995), IEEE TAC 40(3) (pre-sliding and ``sigma0``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from frictionlab.control.itae import itae_pid_gains
+from frictionlab.errors import ParameterError
+
+__all__ = [
+    "DEFAULT_RANGES",
+    "EXPERIMENTS",
+    "MAX_LEVELS",
+    "MAX_SAMPLES",
+    "SETTLE_WN",
+    "ExperimentDesign",
+    "Segment",
+    "breakaway_experiment",
+    "breakaway_wait",
+    "check_range",
+    "constant_velocity_experiment",
+    "presliding_experiment",
+]
+
+EXPERIMENTS = ("constant-velocity", "pre-sliding", "breakaway")
+"""The experiment kinds, as ``frictionlab experiment`` names them."""
+
+SETTLE_WN = 10.0
+"""Default settle time times the position loop's ``wn`` (10/wn s)."""
+
+DEFAULT_RANGES = {"rotary": (0.01, 10.0), "linear": (0.001, 0.5)}
+"""Default plateau speeds, SI (rad/s, m/s), by axis kind."""
+
+MAX_LEVELS = 50
+"""Most plateau speeds per direction."""
+
+MAX_DECADES = 6.0
+"""Widest plateau range, decades (v_max / v_min <= 1e6)."""
+
+MAX_SAMPLES = 20_000_000
+"""Most samples of one design (the trace limit of a simulation)."""
+
+DEFAULT_WN = 62.8
+"""Default position-loop bandwidth, rad/s (the paper's ITAE design, section 4)."""
+
+
+@dataclass(frozen=True)
+class Segment:
+    """One stretch of an experiment to measure.
+
+    Attributes
+    ----------
+    kind : str
+        ``"plateau"`` (constant velocity), ``"sine"`` (pre-sliding) or ``"ramp"``
+        (breakaway).
+    start : float
+        When the segment's motion begins, s: a plateau's speed is reached, a sine or a
+        ramp starts.
+    settled : float
+        The end of the settle time, s: the measurement window is ``[settled, end]``.
+    end : float
+        End of the segment, s.
+    velocity : float
+        A plateau's commanded velocity, a ramp's rate, or a sine's peak velocity,
+        rad/s or m/s, signed.
+    """
+
+    kind: str
+    start: float
+    settled: float
+    end: float
+    velocity: float
+
+    def as_dict(self) -> dict[str, Any]:
+        """The segment as plain numbers (``experiment.json``)."""
+        return {
+            "kind": self.kind,
+            "start": self.start,
+            "settled": self.settled,
+            "end": self.end,
+            "velocity": self.velocity,
+        }
+
+
+@dataclass(frozen=True, eq=False)
+class ExperimentDesign:
+    """A reference trajectory for the axis's position loop, and what to measure on it.
+
+    Attributes
+    ----------
+    kind : str
+        One of :data:`EXPERIMENTS`.
+    t : ndarray, shape (n,)
+        Sample times, s, uniform at ``sample_rate``, from 0.
+    position : ndarray, shape (n,)
+        The position reference ``r(t)``, rad or m.
+    velocity : ndarray, shape (n,)
+        Its derivative ``r'(t)``, rad/s or m/s.
+    segments : tuple of Segment
+        The stretches to measure, in time order.
+    axis : str
+        ``"rotary"`` or ``"linear"``.
+    sample_rate : float
+        Hz.
+    parameters : dict
+        The values the design was made with, defaults filled in (SI).
+    """
+
+    kind: str
+    t: NDArray[np.float64]
+    position: NDArray[np.float64]
+    velocity: NDArray[np.float64]
+    segments: tuple[Segment, ...]
+    axis: str
+    sample_rate: float
+    parameters: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def duration(self) -> float:
+        """The experiment's length, s."""
+        return float(self.t[-1])
+
+    @property
+    def travel(self) -> tuple[float, float]:
+        """The lowest and highest reference position, rad or m."""
+        return float(self.position.min()), float(self.position.max())
+
+    def reference(self):
+        """The design as a ``sampled`` position reference (:class:`~frictionlab.sim.
+        reference.Sampled`) for a scenario."""
+        from frictionlab.sim.reference import Sampled
+
+        return Sampled.from_arrays(self.t, self.position)
+
+    def summary(self) -> dict[str, Any]:
+        """The design in plain numbers: kind, axis, rate, duration, travel, parameters,
+        segments (``experiment.json``)."""
+        low, high = self.travel
+        return {
+            "kind": self.kind,
+            "axis": self.axis,
+            "sample_rate": self.sample_rate,
+            "duration": self.duration,
+            "samples": int(self.t.size),
+            "travel": [low, high],
+            "parameters": dict(self.parameters),
+            "segments": [s.as_dict() for s in self.segments],
+        }
+
+
+def _positive(name: str, value: float, *, upper: float | None = None) -> float:
+    """``value`` as a float in ``(0, upper]``, else a ParameterError naming ``name``."""
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise ParameterError(f"{name} must be a number > 0; got {value!r}") from None
+    if not (math.isfinite(x) and x > 0):
+        bound = "" if upper is None else f" and <= {upper:g}"
+        raise ParameterError(f"{name} must be a finite number > 0{bound}; got {value!r}")
+    if upper is not None and x > upper:
+        raise ParameterError(f"{name} must be <= {upper:g}; got {value!r}")
+    return x
+
+
+def _count(name: str, value: int, low: int, high: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, int | np.integer) or not (
+        low <= value <= high
+    ):
+        raise ParameterError(f"{name} must be a whole number in [{low}, {high}]; got {value!r}")
+    return int(value)
+
+
+def _axis(axis: str) -> str:
+    if axis not in DEFAULT_RANGES:
+        raise ParameterError(f"axis must be one of {', '.join(DEFAULT_RANGES)}; got {axis!r}")
+    return axis
+
+
+def _common(J: float, Fc: float, wn: float, sample_rate: float, settle: float | None):
+    J = _positive("J", J)
+    Fc = _positive("Fc", Fc)
+    wn = _positive("wn", wn)
+    sample_rate = _positive("sample_rate", sample_rate, upper=1e6)
+    settle = SETTLE_WN / wn if settle is None else _positive("settle", settle)
+    return J, Fc, wn, sample_rate, settle
+
+
+def check_range(velocity_range: tuple[float, float], axis: str = "rotary") -> tuple[float, float]:
+    """The plateau range ``(v_min, v_max)`` checked: ``0 < v_min < v_max``, at most
+    :data:`MAX_DECADES` decades wide.
+
+    Raises
+    ------
+    ParameterError
+        Naming ``velocity_range``, the unit and the allowed limits.
+    """
+    unit = "rad/s" if axis == "rotary" else "m/s"
+    try:
+        low, high = (float(v) for v in velocity_range)
+    except (TypeError, ValueError):
+        raise ParameterError(
+            f"velocity_range (--range) must be two numbers V_MIN,V_MAX in {unit}; got "
+            f"{velocity_range!r}"
+        ) from None
+    if not (math.isfinite(low) and math.isfinite(high) and 0 < low < high):
+        raise ParameterError(
+            f"velocity_range (--range) must satisfy 0 < V_MIN < V_MAX (finite, {unit}); got "
+            f"{low:g},{high:g}"
+        )
+    if math.log10(high / low) > MAX_DECADES:
+        raise ParameterError(
+            f"velocity_range (--range) {low:g},{high:g} {unit} spans {math.log10(high / low):.3g} "
+            f"decades; at most {MAX_DECADES:g} (V_MAX / V_MIN <= 1e{MAX_DECADES:g})"
+        )
+    return low, high
+
+
+class _Profile:
+    """A velocity profile built piece by piece: constant-acceleration ramps and holds.
+
+    The position is the exact integral (piecewise quadratic); both are evaluated on the
+    sample grid at the end.
+    """
+
+    def __init__(self) -> None:
+        self.knots_t = [0.0]
+        self.knots_v = [0.0]
+
+    @property
+    def now(self) -> float:
+        return self.knots_t[-1]
+
+    @property
+    def speed(self) -> float:
+        return self.knots_v[-1]
+
+    def ramp_to(self, v: float, acceleration: float) -> None:
+        duration = abs(v - self.speed) / acceleration
+        if duration > 0:
+            self.knots_t.append(self.now + duration)
+            self.knots_v.append(v)
+
+    def hold(self, duration: float) -> None:
+        self.knots_t.append(self.now + duration)
+        self.knots_v.append(self.speed)
+
+    def sample(self, sample_rate: float) -> tuple[NDArray, NDArray, NDArray]:
+        n = math.ceil(self.now * sample_rate - 1e-9) + 1
+        t = np.arange(n) / sample_rate
+        kt = np.asarray(self.knots_t)
+        kv = np.asarray(self.knots_v)
+        v = np.interp(t, kt, kv)
+        # Exact position: the integral of the piecewise-linear velocity up to each knot,
+        # then the partial trapezoid inside the knot interval.
+        knot_pos = np.concatenate([[0.0], np.cumsum(np.diff(kt) * (kv[1:] + kv[:-1]) / 2)])
+        i = np.clip(np.searchsorted(kt, t, side="right") - 1, 0, kt.size - 1)
+        r = knot_pos[i] + (t - kt[i]) * (kv[i] + v) / 2
+        # The sums of +v and -v legs leave rounding (1e-17 rad) where the axis is back at 0.
+        r[np.abs(r) < 1e-12 * max(1.0, float(np.max(np.abs(r))))] = 0.0
+        return t, r, v
+
+
+def breakaway_wait(J: float, Fc: float, wn: float, speed: float) -> float:
+    """The extra settle time of a plateau at ``speed`` reached from rest, s.
+
+    ``2 sqrt(2 Fc / (Ki |v|))`` with ``Ki = J wn³`` the ITAE loop's integral gain (72):
+    from rest the axis sticks while the position error grows as ``v t`` and the integral
+    action as ``Ki v t² / 2``, so the loop needs ``sqrt(2 Fc / (Ki v))`` to build the
+    Coulomb torque, then catches up. On a Coulomb + viscous axis the velocity was within
+    2 % of ``v`` after ``10 / wn`` plus 0.7 to 1.7 times that build-up time, 0.01 to
+    10 rad/s (``tests/estimation/test_experiments.py``); the factor 2 is the margin.
+    """
+    return 2.0 * math.sqrt(2.0 * Fc / (J * wn**3 * abs(speed)))
+
+
+def _check_size(duration: float, sample_rate: float) -> None:
+    if duration * sample_rate > MAX_SAMPLES:
+        raise ParameterError(
+            f"the experiment lasts {duration:.4g} s, {duration * sample_rate:.3g} samples at "
+            f"{sample_rate:g} Hz; at most {MAX_SAMPLES:.0e} (fewer levels, a shorter hold "
+            "or a lower sample_rate)"
+        )
+
+
+def constant_velocity_experiment(
+    J: float,
+    Fc: float,
+    *,
+    velocity_range: tuple[float, float] | None = None,
+    levels: int = 8,
+    hold: float = 1.0,
+    settle: float | None = None,
+    acceleration: float | None = None,
+    wn: float = DEFAULT_WN,
+    sample_rate: float = 1000.0,
+    axis: str = "rotary",
+) -> ExperimentDesign:
+    """Log-spaced constant-velocity plateaus in both directions.
+
+    For each speed, slowest first: accelerate to ``+v`` at ``acceleration``, settle, hold
+    for ``hold`` seconds, decelerate to rest, rest for ``settle``; then the same at
+    ``-v``. Each pair of plateaus returns the axis to its start.
+
+    Parameters
+    ----------
+    J : float
+        The axis's inertia (kg·m²) or mass (kg), > 0: with ``Fc`` it sets the default
+        acceleration.
+    Fc : float
+        Its Coulomb friction, roughly (N·m or N), > 0.
+    velocity_range : (float, float), optional
+        ``(v_min, v_max)``, rad/s or m/s, ``0 < v_min < v_max``, at most 6 decades.
+        Default 0.01–10 rad/s (rotary), 0.001–0.5 m/s (linear).
+    levels : int
+        Speeds per direction, log-spaced over the range, 2 to 50. Default 8.
+    hold : float
+        Measurement time per plateau after its settle time, s, > 0. Default 1.
+    settle : float, optional
+        Settle time of every plateau, s, > 0. Default: ``10 / wn`` (:data:`SETTLE_WN`)
+        plus :func:`breakaway_wait` at the plateau's speed. The rest between plateaus is
+        ``10 / wn`` (or ``settle``).
+    acceleration : float, optional
+        rad/s² or m/s², > 0; default ``Fc / J``.
+    wn : float
+        Bandwidth of the axis's position loop, rad/s, > 0 (default 62.8, the paper's).
+    sample_rate : float
+        Logging rate, Hz, in (0, 1e6]. Default 1000.
+    axis : {"rotary", "linear"}
+
+    Returns
+    -------
+    ExperimentDesign
+        One ``"plateau"`` segment per speed and direction: ``+v1, -v1, +v2, -v2, ...``.
+
+    Raises
+    ------
+    ParameterError
+        A value out of its range, named with the range.
+    """
+    axis = _axis(axis)
+    fixed_settle = settle is not None
+    J, Fc, wn, sample_rate, settle = _common(J, Fc, wn, sample_rate, settle)
+    low, high = check_range(DEFAULT_RANGES[axis] if velocity_range is None else velocity_range,
+                            axis)  # fmt: skip
+    levels = _count("levels", levels, 2, MAX_LEVELS)
+    hold = _positive("hold", hold)
+    acceleration = Fc / J if acceleration is None else _positive("acceleration", acceleration)
+    speeds = np.geomspace(low, high, levels)
+    rest = settle
+    profile = _Profile()
+    profile.hold(rest)  # at rest: the log starts with a zero-velocity stretch
+    segments = []
+    settles = []
+    for v in speeds:
+        wait = settle if fixed_settle else settle + breakaway_wait(J, Fc, wn, float(v))
+        settles.append(wait)
+        for signed in (float(v), -float(v)):
+            profile.ramp_to(signed, acceleration)
+            start = profile.now
+            profile.hold(wait + hold)
+            segments.append(Segment("plateau", start, start + wait, profile.now, signed))
+            profile.ramp_to(0.0, acceleration)
+            profile.hold(rest)
+    _check_size(profile.now, sample_rate)
+    t, r, v = profile.sample(sample_rate)
+    parameters = {
+        "J": J, "Fc": Fc, "wn": wn, "velocity_range": [low, high], "levels": levels,
+        "speeds": speeds.tolist(), "hold": hold, "settle": settles, "rest": rest,
+        "acceleration": acceleration,
+    }  # fmt: skip
+    return ExperimentDesign("constant-velocity", t, r, v, tuple(segments), axis, sample_rate,
+                            parameters)  # fmt: skip
+
+
+def presliding_experiment(
+    J: float,
+    Fc: float,
+    *,
+    amplitude: float | None = None,
+    torque_fraction: float = 0.5,
+    frequency: float = 1.0,
+    cycles: int = 5,
+    settle: float | None = None,
+    wn: float = DEFAULT_WN,
+    sample_rate: float = 1000.0,
+    axis: str = "rotary",
+) -> ExperimentDesign:
+    """A position sine at rest whose torque stays below breakaway: the stiffness ``sigma0``.
+
+    Below breakaway the friction is the contact's spring, ``F ≈ sigma0 · theta``: the
+    ratio of the loop's torque to the displacement it causes is ``sigma0``. The sine is
+    designed for its **torque**, not its motion, so that it stays below breakaway
+    whatever ``sigma0`` is: with the axis held by its bristles, the ITAE loop (72) and
+    its pre-filter (73) turn a reference ``r`` into the torque ``(Ki / s) r`` (the
+    pre-filter cancels the PID's zeros), so a reference amplitude
+    ``torque_fraction · Fc · 2 pi f / Ki`` (``Ki = J wn³``) gives a torque amplitude of
+    ``torque_fraction · Fc`` on a stiff contact and less on a soft one; the axis moves
+    about ``torque_fraction · Fc / sigma0``. The reference is ``amplitude · cos(2 pi f
+    (t - t0))`` over whole periods: its integral, and so the torque, has no mean (a
+    sine's would, and peak at twice the aim); the step to ``amplitude`` at ``t0`` is no
+    torque step (``Ki / s`` has no direct feed-through). On the paper's LuGre axis the default
+    (half of ``Fc``, 1 Hz) is a reference of 9.4 mrad and a motion of 4 µrad, and
+    the torque peaks at 0.5 ``Fc`` (``tests/estimation/test_experiments.py``).
+
+    Parameters
+    ----------
+    J, Fc : float
+        The axis's inertia and rough Coulomb level, > 0.
+    amplitude : float, optional
+        The reference's amplitude, rad or m, > 0, at most 1; default from
+        ``torque_fraction`` as above.
+    torque_fraction : float
+        The torque amplitude aimed at, as a fraction of ``Fc``, in (0, 1). Default 0.5.
+    frequency : float
+        Hz, > 0, at most ``sample_rate / 20`` (20 samples a period). Default 1.
+    cycles : int
+        Periods, 1 to 1000. Default 5.
+    settle : float, optional
+        Rest before and after the sine, s; default ``10 / wn``.
+    wn, sample_rate, axis
+        As for :func:`constant_velocity_experiment`.
+
+    Returns
+    -------
+    ExperimentDesign
+        One ``"sine"`` segment; its settle time is the first period.
+
+    Raises
+    ------
+    ParameterError
+        A value out of its range.
+    """
+    axis = _axis(axis)
+    J, Fc, wn, sample_rate, settle = _common(J, Fc, wn, sample_rate, settle)
+    frequency = _positive("frequency", frequency, upper=sample_rate / 20)
+    fraction = float(torque_fraction)
+    if not (math.isfinite(fraction) and 0 < fraction < 1):
+        raise ParameterError(f"torque_fraction must be in (0, 1); got {torque_fraction!r}")
+    om = 2 * math.pi * frequency
+    _, Ki, _ = itae_pid_gains(J, wn)
+    if amplitude is None:
+        amplitude = fraction * Fc * om / Ki
+    amplitude = _positive("amplitude", amplitude, upper=1.0)
+    cycles = _count("cycles", cycles, 1, 1000)
+    period = 1.0 / frequency
+    duration = settle + cycles * period + settle
+    _check_size(duration, sample_rate)
+    n = math.ceil(duration * sample_rate - 1e-9) + 1
+    t = np.arange(n) / sample_rate
+    end = settle + cycles * period
+    inside = (t >= settle) & (t <= end)
+    # A cosine, not a sine: the torque is the reference's integral, and the integral of
+    # cos from its start has no mean (a sine's, (1 - cos) / om, would double the peak).
+    phase = om * (t - settle)
+    r = np.where(inside, amplitude * np.cos(phase), 0.0)
+    v = np.where(inside, -amplitude * om * np.sin(phase), 0.0)
+    segments = (Segment("sine", settle, settle + period, end, amplitude * om),)
+    parameters = {
+        "J": J, "Fc": Fc, "wn": wn, "amplitude": amplitude, "torque_fraction": fraction,
+        "expected_torque": amplitude * Ki / om, "frequency": frequency, "cycles": cycles,
+        "settle": settle,
+    }  # fmt: skip
+    return ExperimentDesign("pre-sliding", t, r, v, segments, axis, sample_rate, parameters)
+
+
+def breakaway_experiment(
+    J: float,
+    Fc: float,
+    *,
+    rate: float | None = None,
+    ramp_time: float = 2.0,
+    repeats: int = 2,
+    settle: float | None = None,
+    wn: float = DEFAULT_WN,
+    sample_rate: float = 1000.0,
+    axis: str = "rotary",
+) -> ExperimentDesign:
+    """Slow position ramps from rest, forward and back: the breakaway torque.
+
+    Each ramp starts from rest at a constant slow rate; in stick the position error, and
+    with it the loop's torque, grows until the torque reaches breakaway and the axis
+    slips. After each ramp the reference rests for ``settle``, then ramps back the other
+    way. ``repeats`` pairs (forward, back).
+
+    Parameters
+    ----------
+    J, Fc : float
+        The axis's inertia and rough Coulomb level, > 0.
+    rate : float, optional
+        Ramp speed, rad/s or m/s, > 0; default the slowest default plateau speed
+        (0.01 rad/s, 0.001 m/s).
+    ramp_time : float
+        Duration of each ramp, s, > 0. Default 2.
+    repeats : int
+        Forward-and-back pairs, 1 to 100. Default 2.
+    settle : float, optional
+        Rest before and between the ramps, s; default ``10 / wn``.
+    wn, sample_rate, axis
+        As for :func:`constant_velocity_experiment`.
+
+    Returns
+    -------
+    ExperimentDesign
+        One ``"ramp"`` segment per ramp, signed by its direction; its settle time is 0
+        (the breakaway is the transient measured).
+    """
+    axis = _axis(axis)
+    J, Fc, wn, sample_rate, settle = _common(J, Fc, wn, sample_rate, settle)
+    rate = DEFAULT_RANGES[axis][0] if rate is None else _positive("rate", rate)
+    ramp_time = _positive("ramp_time", ramp_time)
+    repeats = _count("repeats", repeats, 1, 100)
+    duration = settle + 2 * repeats * (ramp_time + settle)
+    _check_size(duration, sample_rate)
+    # A position ramp's velocity steps from 0 to the rate: knots one sample apart.
+    step = 1.0 / sample_rate
+    profile = _Profile()
+    profile.hold(settle)
+    segments = []
+    for _ in range(repeats):
+        for signed in (rate, -rate):
+            start = profile.now
+            profile.ramp_to(signed, rate / step)
+            profile.hold(ramp_time - step)
+            profile.ramp_to(0.0, rate / step)
+            segments.append(Segment("ramp", start, start, profile.now, signed))
+            profile.hold(settle - step)
+    t, r, v = profile.sample(sample_rate)
+    parameters = {
+        "J": J, "Fc": Fc, "wn": wn, "rate": rate, "ramp_time": ramp_time,
+        "repeats": repeats, "settle": settle,
+    }  # fmt: skip
+    return ExperimentDesign("breakaway", t, r, v, tuple(segments), axis, sample_rate, parameters)
