@@ -152,8 +152,8 @@ def register(app: typer.Typer) -> None:
         levels: Annotated[
             int | None,
             typer.Option(
-                "--levels", help="constant-velocity: log-spaced speeds per direction, 2-50 "
-                "(default 8)."
+                "--levels",
+                help="constant-velocity: log-spaced speeds per direction, 2-50 (default 8).",
             ),
         ] = None,
         hold: Annotated[

@@ -41,14 +41,22 @@ and compensation methods for the control of machines with friction*, Automatica 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from frictionlab.control.itae import itae_pid_gains
 from frictionlab.errors import ParameterError
+from frictionlab.estimation._design import (
+    MAX_SAMPLES,
+    ExperimentDesign,
+    Profile,
+    Segment,
+    check_axis,
+    check_size,
+    common_checks,
+    positive,
+    whole_number,
+)
 
 __all__ = [
     "DEFAULT_RANGES",
@@ -80,152 +88,8 @@ MAX_LEVELS = 50
 MAX_DECADES = 6.0
 """Widest plateau range, decades (v_max / v_min <= 1e6)."""
 
-MAX_SAMPLES = 20_000_000
-"""Most samples of one design (the trace limit of a simulation)."""
-
 DEFAULT_WN = 62.8
 """Default position-loop bandwidth, rad/s (the paper's ITAE design, section 4)."""
-
-
-@dataclass(frozen=True)
-class Segment:
-    """One stretch of an experiment to measure.
-
-    Attributes
-    ----------
-    kind : str
-        ``"plateau"`` (constant velocity), ``"sine"`` (pre-sliding) or ``"ramp"``
-        (breakaway).
-    start : float
-        When the segment's motion begins, s: a plateau's speed is reached, a sine or a
-        ramp starts.
-    settled : float
-        The end of the settle time, s: the measurement window is ``[settled, end]``.
-    end : float
-        End of the segment, s.
-    velocity : float
-        A plateau's commanded velocity, a ramp's rate, or a sine's peak velocity,
-        rad/s or m/s, signed.
-    """
-
-    kind: str
-    start: float
-    settled: float
-    end: float
-    velocity: float
-
-    def as_dict(self) -> dict[str, Any]:
-        """The segment as plain numbers (``experiment.json``)."""
-        return {
-            "kind": self.kind,
-            "start": self.start,
-            "settled": self.settled,
-            "end": self.end,
-            "velocity": self.velocity,
-        }
-
-
-@dataclass(frozen=True, eq=False)
-class ExperimentDesign:
-    """A reference trajectory for the axis's position loop, and what to measure on it.
-
-    Attributes
-    ----------
-    kind : str
-        One of :data:`EXPERIMENTS`.
-    t : ndarray, shape (n,)
-        Sample times, s, uniform at ``sample_rate``, from 0.
-    position : ndarray, shape (n,)
-        The position reference ``r(t)``, rad or m.
-    velocity : ndarray, shape (n,)
-        Its derivative ``r'(t)``, rad/s or m/s.
-    segments : tuple of Segment
-        The stretches to measure, in time order.
-    axis : str
-        ``"rotary"`` or ``"linear"``.
-    sample_rate : float
-        Hz.
-    parameters : dict
-        The values the design was made with, defaults filled in (SI).
-    """
-
-    kind: str
-    t: NDArray[np.float64]
-    position: NDArray[np.float64]
-    velocity: NDArray[np.float64]
-    segments: tuple[Segment, ...]
-    axis: str
-    sample_rate: float
-    parameters: dict[str, Any] = field(default_factory=dict)
-
-    @property
-    def duration(self) -> float:
-        """The experiment's length, s."""
-        return float(self.t[-1])
-
-    @property
-    def travel(self) -> tuple[float, float]:
-        """The lowest and highest reference position, rad or m."""
-        return float(self.position.min()), float(self.position.max())
-
-    def reference(self):
-        """The design as a ``sampled`` position reference (:class:`~frictionlab.sim.
-        reference.Sampled`) for a scenario."""
-        from frictionlab.sim.reference import Sampled
-
-        return Sampled.from_arrays(self.t, self.position)
-
-    def summary(self) -> dict[str, Any]:
-        """The design in plain numbers: kind, axis, rate, duration, travel, parameters,
-        segments (``experiment.json``)."""
-        low, high = self.travel
-        return {
-            "kind": self.kind,
-            "axis": self.axis,
-            "sample_rate": self.sample_rate,
-            "duration": self.duration,
-            "samples": int(self.t.size),
-            "travel": [low, high],
-            "parameters": dict(self.parameters),
-            "segments": [s.as_dict() for s in self.segments],
-        }
-
-
-def _positive(name: str, value: float, *, upper: float | None = None) -> float:
-    """``value`` as a float in ``(0, upper]``, else a ParameterError naming ``name``."""
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name} must be a number > 0; got {value!r}") from None
-    if not (math.isfinite(x) and x > 0):
-        bound = "" if upper is None else f" and <= {upper:g}"
-        raise ParameterError(f"{name} must be a finite number > 0{bound}; got {value!r}")
-    if upper is not None and x > upper:
-        raise ParameterError(f"{name} must be <= {upper:g}; got {value!r}")
-    return x
-
-
-def _count(name: str, value: int, low: int, high: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, int | np.integer) or not (
-        low <= value <= high
-    ):
-        raise ParameterError(f"{name} must be a whole number in [{low}, {high}]; got {value!r}")
-    return int(value)
-
-
-def _axis(axis: str) -> str:
-    if axis not in DEFAULT_RANGES:
-        raise ParameterError(f"axis must be one of {', '.join(DEFAULT_RANGES)}; got {axis!r}")
-    return axis
-
-
-def _common(J: float, Fc: float, wn: float, sample_rate: float, settle: float | None):
-    J = _positive("J", J)
-    Fc = _positive("Fc", Fc)
-    wn = _positive("wn", wn)
-    sample_rate = _positive("sample_rate", sample_rate, upper=1e6)
-    settle = SETTLE_WN / wn if settle is None else _positive("settle", settle)
-    return J, Fc, wn, sample_rate, settle
 
 
 def check_range(velocity_range: tuple[float, float], axis: str = "rotary") -> tuple[float, float]:
@@ -258,51 +122,6 @@ def check_range(velocity_range: tuple[float, float], axis: str = "rotary") -> tu
     return low, high
 
 
-class _Profile:
-    """A velocity profile built piece by piece: constant-acceleration ramps and holds.
-
-    The position is the exact integral (piecewise quadratic); both are evaluated on the
-    sample grid at the end.
-    """
-
-    def __init__(self) -> None:
-        self.knots_t = [0.0]
-        self.knots_v = [0.0]
-
-    @property
-    def now(self) -> float:
-        return self.knots_t[-1]
-
-    @property
-    def speed(self) -> float:
-        return self.knots_v[-1]
-
-    def ramp_to(self, v: float, acceleration: float) -> None:
-        duration = abs(v - self.speed) / acceleration
-        if duration > 0:
-            self.knots_t.append(self.now + duration)
-            self.knots_v.append(v)
-
-    def hold(self, duration: float) -> None:
-        self.knots_t.append(self.now + duration)
-        self.knots_v.append(self.speed)
-
-    def sample(self, sample_rate: float) -> tuple[NDArray, NDArray, NDArray]:
-        n = math.ceil(self.now * sample_rate - 1e-9) + 1
-        t = np.arange(n) / sample_rate
-        kt = np.asarray(self.knots_t)
-        kv = np.asarray(self.knots_v)
-        v = np.interp(t, kt, kv)
-        # Exact position: the integral of the piecewise-linear velocity up to each knot,
-        # then the partial trapezoid inside the knot interval.
-        knot_pos = np.concatenate([[0.0], np.cumsum(np.diff(kt) * (kv[1:] + kv[:-1]) / 2)])
-        i = np.clip(np.searchsorted(kt, t, side="right") - 1, 0, kt.size - 1)
-        r = knot_pos[i] + (t - kt[i]) * (kv[i] + v) / 2
-        # The sums of +v and -v legs leave rounding (1e-17 rad) where the axis is back at 0.
-        r[np.abs(r) < 1e-12 * max(1.0, float(np.max(np.abs(r))))] = 0.0
-        return t, r, v
-
-
 def breakaway_wait(J: float, Fc: float, wn: float, speed: float) -> float:
     """The extra settle time of a plateau at ``speed`` reached from rest, s.
 
@@ -316,13 +135,8 @@ def breakaway_wait(J: float, Fc: float, wn: float, speed: float) -> float:
     return 2.0 * math.sqrt(2.0 * Fc / (J * wn**3 * abs(speed)))
 
 
-def _check_size(duration: float, sample_rate: float) -> None:
-    if duration * sample_rate > MAX_SAMPLES:
-        raise ParameterError(
-            f"the experiment lasts {duration:.4g} s, {duration * sample_rate:.3g} samples at "
-            f"{sample_rate:g} Hz; at most {MAX_SAMPLES:.0e} (fewer levels, a shorter hold "
-            "or a lower sample_rate)"
-        )
+def _common(J, Fc, wn, sample_rate, settle):
+    return common_checks(J, Fc, wn, sample_rate, settle, SETTLE_WN)
 
 
 def constant_velocity_experiment(
@@ -380,17 +194,17 @@ def constant_velocity_experiment(
     ParameterError
         A value out of its range, named with the range.
     """
-    axis = _axis(axis)
+    axis = check_axis(axis)
     fixed_settle = settle is not None
     J, Fc, wn, sample_rate, settle = _common(J, Fc, wn, sample_rate, settle)
     low, high = check_range(DEFAULT_RANGES[axis] if velocity_range is None else velocity_range,
                             axis)  # fmt: skip
-    levels = _count("levels", levels, 2, MAX_LEVELS)
-    hold = _positive("hold", hold)
-    acceleration = Fc / J if acceleration is None else _positive("acceleration", acceleration)
+    levels = whole_number("levels", levels, 2, MAX_LEVELS)
+    hold = positive("hold", hold)
+    acceleration = Fc / J if acceleration is None else positive("acceleration", acceleration)
     speeds = np.geomspace(low, high, levels)
     rest = settle
-    profile = _Profile()
+    profile = Profile()
     profile.hold(rest)  # at rest: the log starts with a zero-velocity stretch
     segments = []
     settles = []
@@ -404,7 +218,7 @@ def constant_velocity_experiment(
             segments.append(Segment("plateau", start, start + wait, profile.now, signed))
             profile.ramp_to(0.0, acceleration)
             profile.hold(rest)
-    _check_size(profile.now, sample_rate)
+    check_size(profile.now, sample_rate)
     t, r, v = profile.sample(sample_rate)
     parameters = {
         "J": J, "Fc": Fc, "wn": wn, "velocity_range": [low, high], "levels": levels,
@@ -473,9 +287,9 @@ def presliding_experiment(
     ParameterError
         A value out of its range.
     """
-    axis = _axis(axis)
+    axis = check_axis(axis)
     J, Fc, wn, sample_rate, settle = _common(J, Fc, wn, sample_rate, settle)
-    frequency = _positive("frequency", frequency, upper=sample_rate / 20)
+    frequency = positive("frequency", frequency, upper=sample_rate / 20)
     fraction = float(torque_fraction)
     if not (math.isfinite(fraction) and 0 < fraction < 1):
         raise ParameterError(f"torque_fraction must be in (0, 1); got {torque_fraction!r}")
@@ -483,21 +297,22 @@ def presliding_experiment(
     _, Ki, _ = itae_pid_gains(J, wn)
     if amplitude is None:
         amplitude = fraction * Fc * om / Ki
-    amplitude = _positive("amplitude", amplitude, upper=1.0)
-    cycles = _count("cycles", cycles, 1, 1000)
+    amplitude = positive("amplitude", amplitude, upper=1.0)
+    cycles = whole_number("cycles", cycles, 1, 1000)
     period = 1.0 / frequency
-    duration = settle + cycles * period + settle
-    _check_size(duration, sample_rate)
+    start = math.ceil(settle * sample_rate - 1e-9) / sample_rate  # on a sample: r(start) = A
+    end = start + cycles * period
+    duration = end + settle
+    check_size(duration, sample_rate)
     n = math.ceil(duration * sample_rate - 1e-9) + 1
     t = np.arange(n) / sample_rate
-    end = settle + cycles * period
-    inside = (t >= settle) & (t <= end)
+    inside = (t >= start) & (t <= end)
     # A cosine, not a sine: the torque is the reference's integral, and the integral of
     # cos from its start has no mean (a sine's, (1 - cos) / om, would double the peak).
-    phase = om * (t - settle)
+    phase = om * (t - start)
     r = np.where(inside, amplitude * np.cos(phase), 0.0)
     v = np.where(inside, -amplitude * om * np.sin(phase), 0.0)
-    segments = (Segment("sine", settle, settle + period, end, amplitude * om),)
+    segments = (Segment("sine", start, start + period, end, amplitude * om),)
     parameters = {
         "J": J, "Fc": Fc, "wn": wn, "amplitude": amplitude, "torque_fraction": fraction,
         "expected_torque": amplitude * Ki / om, "frequency": frequency, "cycles": cycles,
@@ -547,16 +362,16 @@ def breakaway_experiment(
         One ``"ramp"`` segment per ramp, signed by its direction; its settle time is 0
         (the breakaway is the transient measured).
     """
-    axis = _axis(axis)
+    axis = check_axis(axis)
     J, Fc, wn, sample_rate, settle = _common(J, Fc, wn, sample_rate, settle)
-    rate = DEFAULT_RANGES[axis][0] if rate is None else _positive("rate", rate)
-    ramp_time = _positive("ramp_time", ramp_time)
-    repeats = _count("repeats", repeats, 1, 100)
+    rate = DEFAULT_RANGES[axis][0] if rate is None else positive("rate", rate)
+    ramp_time = positive("ramp_time", ramp_time)
+    repeats = whole_number("repeats", repeats, 1, 100)
     duration = settle + 2 * repeats * (ramp_time + settle)
-    _check_size(duration, sample_rate)
+    check_size(duration, sample_rate)
     # A position ramp's velocity steps from 0 to the rate: knots one sample apart.
     step = 1.0 / sample_rate
-    profile = _Profile()
+    profile = Profile()
     profile.hold(settle)
     segments = []
     for _ in range(repeats):

@@ -1,0 +1,184 @@
+"""Experiment designs (issue 17, item 4): plateaus, pre-sliding sine, breakaway ramps, and
+the log a simulated axis gives on them."""
+
+import math
+
+import numpy as np
+import pytest
+
+from frictionlab.errors import ParameterError
+from frictionlab.estimation.experiment_data import (
+    MeasurementNoise,
+    axis_scenario,
+    experiment_step,
+    simulate_experiment,
+)
+from frictionlab.estimation.experiments import (
+    SETTLE_WN,
+    breakaway_experiment,
+    breakaway_wait,
+    constant_velocity_experiment,
+    presliding_experiment,
+)
+from frictionlab.friction.models import Coulomb, LuGre
+from frictionlab.io.experiments import DATA_COLUMNS, write_experiment_files
+from frictionlab.io.logs import read_log
+
+# The paper's plant and LuGre friction (Table 2): kg·m², N·m, N·m, rad/s, N·m·s/rad,
+# N·m/rad, N·m·s/rad; its ITAE loop at wn = 62.8 rad/s (section 4).
+J = 3.8623e-4
+LUGRE = LuGre(Fc=0.285, Fs=0.335, ws=0.01, Fv=0.018, sigma0=3.5e4, sigma1=0.1)
+COULOMB_VISCOUS = Coulomb(Fc=0.285, Fv=0.018)
+WN = 62.8
+
+
+@pytest.fixture(scope="module")
+def plateaus():
+    """Three speeds a direction, 0.01-10 rad/s, 0.3 s measured: 7.6 s simulated at 1e-5 s."""
+    design = constant_velocity_experiment(J, 0.285, velocity_range=(0.01, 10.0), levels=3,
+                                          hold=0.3)  # fmt: skip
+    return design, simulate_experiment(design, axis_scenario(J, COULOMB_VISCOUS, wn=WN))
+
+
+def test_plateaus_are_at_the_speeds_asked_both_ways(plateaus):
+    design, _ = plateaus
+    speeds = [s.velocity for s in design.segments]
+    expected = np.geomspace(0.01, 10.0, 3)
+    assert speeds == pytest.approx(np.column_stack([expected, -expected]).ravel(), rel=1e-12)
+    for seg in design.segments:
+        inside = (design.t >= seg.start) & (design.t <= seg.end)
+        assert design.velocity[inside] == pytest.approx(seg.velocity, rel=1e-12)
+        # the measured window is the hold asked for, after the settle time
+        assert seg.end - seg.settled == pytest.approx(0.3, abs=1e-12)
+        wait = SETTLE_WN / WN + breakaway_wait(J, 0.285, WN, seg.velocity)
+        assert seg.settled - seg.start == pytest.approx(wait, rel=1e-12)
+    # each +v, -v pair brings the reference back to where it started
+    assert design.position[-1] == pytest.approx(0.0, abs=1e-12)
+    assert design.t[1] - design.t[0] == pytest.approx(1e-3)
+
+
+def test_the_settle_time_is_long_enough_on_a_simulated_axis(plateaus):
+    """After each settle time the simulated Coulomb + viscous axis is within 2 % of the
+    plateau's speed (1.2 % measured at worst when written, at 1.4 rad/s; the 2 % is the
+    band the settle rule was set by), and its mean torque is the friction F(v) (0.01 %)."""
+    design, data = plateaus
+    for seg in design.segments:
+        window = (data.t >= seg.settled) & (data.t <= seg.end)
+        assert np.abs(data.true_velocity[window] / seg.velocity - 1).max() < 0.02
+        force = float(COULOMB_VISCOUS.force(seg.velocity))
+        assert data.input[window].mean() == pytest.approx(force, rel=1e-3)
+
+
+def test_presliding_sine_stays_below_breakaway():
+    """On the paper's LuGre axis the default sine aims the torque at 0.5 Fc: it peaks
+    at 0.502 Fc (measured when written), the axis moves less than Fc / sigma0
+    (8.1 µrad, the bristles' breakaway deflection), so it never slides."""
+    design = presliding_experiment(J, 0.285, cycles=2)
+    data = simulate_experiment(design, axis_scenario(J, LUGRE, wn=WN))
+    peak = np.abs(data.input).max()
+    assert peak == pytest.approx(0.5 * 0.285, rel=0.05)
+    assert peak < LUGRE.Fc
+    assert np.abs(data.true_position).max() < LUGRE.Fc / LUGRE.sigma0
+    # the reference itself is a cosine of whole periods at the designed amplitude
+    amplitude = 0.5 * 0.285 * 2 * math.pi / (J * WN**3)
+    assert design.parameters["amplitude"] == pytest.approx(amplitude, rel=1e-12)
+    assert np.abs(design.position).max() == pytest.approx(amplitude, rel=1e-9)
+
+
+def test_breakaway_ramps_reach_the_breakaway_torque():
+    """Slow ramps on the LuGre axis: the torque in each ramp rises past Fc and breaks away
+    below Fs · 1.02 (0.332 N·m measured when written, Fs = 0.335)."""
+    design = breakaway_experiment(J, 0.285, repeats=1, ramp_time=1.5)
+    assert [s.velocity for s in design.segments] == [0.01, -0.01]
+    data = simulate_experiment(design, axis_scenario(J, LUGRE, wn=WN))
+    for seg in design.segments:
+        ramp = (data.t >= seg.start) & (data.t <= seg.end)
+        peak = float(np.max(np.sign(seg.velocity) * data.input[ramp]))
+        assert LUGRE.Fc < peak < 1.02 * LUGRE.Fs
+
+
+@pytest.mark.parametrize(
+    ("velocity_range", "words"),
+    [
+        ((10.0, 1.0), "0 < V_MIN < V_MAX"),
+        ((0.0, 1.0), "0 < V_MIN < V_MAX"),
+        ((-1.0, 1.0), "0 < V_MIN < V_MAX"),
+        ((1.0, math.inf), "0 < V_MIN < V_MAX"),
+        ((1e-7, 1.0), "at most 6 (V_MAX / V_MIN <= 1e6)"),
+        (("a", 1.0), "two numbers"),
+    ],
+)
+def test_bad_ranges_are_refused_with_the_limits_named(velocity_range, words):
+    with pytest.raises(ParameterError, match="velocity_range") as info:
+        constant_velocity_experiment(J, 0.285, velocity_range=velocity_range)
+    assert words in str(info.value)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "name"),
+    [
+        ({"levels": 1}, "levels"),
+        ({"levels": 51}, "levels"),
+        ({"hold": 0.0}, "hold"),
+        ({"settle": -1.0}, "settle"),
+        ({"wn": math.nan}, "wn"),
+        ({"sample_rate": 2e6}, "sample_rate"),
+        ({"axis": "spherical"}, "axis"),
+    ],
+)
+def test_bad_design_values_name_the_parameter(kwargs, name):
+    with pytest.raises(ParameterError, match=name):
+        constant_velocity_experiment(J, 0.285, **kwargs)
+
+
+def test_presliding_and_breakaway_refuse_bad_values():
+    with pytest.raises(ParameterError, match=r"torque_fraction must be in \(0, 1\)"):
+        presliding_experiment(J, 0.285, torque_fraction=1.5)
+    with pytest.raises(ParameterError, match="frequency must be <= 50"):
+        presliding_experiment(J, 0.285, frequency=60.0)  # 20 samples a period at 1 kHz
+    with pytest.raises(ParameterError, match=r"repeats must be a whole number in \[1, 100\]"):
+        breakaway_experiment(J, 0.285, repeats=0)
+    with pytest.raises(ParameterError, match="J must be a finite number > 0"):
+        breakaway_experiment(-1.0, 0.285)
+
+
+def test_files_round_trip_through_the_log_reader(plateaus, tmp_path):
+    design, data = plateaus
+    files = write_experiment_files(design, data, tmp_path)
+    assert {p.name for p in files} == {"reference.csv", "reference.mat", "data.csv",
+                                       "data.mat", "experiment.json"}  # fmt: skip
+    for name in ("data.csv", "data.mat"):
+        log = read_log(tmp_path / name, DATA_COLUMNS)
+        assert log.sample_time == pytest.approx(1e-3, rel=1e-9)
+        np.testing.assert_allclose(log.t, data.t, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(log.velocity, data.velocity, rtol=1e-11, atol=1e-15)
+        np.testing.assert_allclose(log.input, data.input, rtol=1e-11, atol=1e-15)
+        log = read_log(tmp_path / name, "time=t,position=position,input=input")
+        np.testing.assert_allclose(log.position, data.position, rtol=1e-11, atol=1e-15)
+    reference = read_log(tmp_path / "reference.mat", "time=t,position=position")
+    np.testing.assert_array_equal(reference.position, design.position)
+
+
+def test_noise_is_seeded_and_the_encoder_counts():
+    short = constant_velocity_experiment(J, 0.285, velocity_range=(1.0, 2.0), levels=2, hold=0.1)
+    axis = axis_scenario(J, COULOMB_VISCOUS, wn=WN)
+    noise = MeasurementNoise(position=1e-6, velocity=1e-3, input=1e-3, resolution=1e-4, seed=7)
+    a = simulate_experiment(short, axis, noise=noise)
+    b = simulate_experiment(short, axis, noise=noise)
+    c = simulate_experiment(short, axis, noise=MeasurementNoise(input=1e-3, seed=8))
+    np.testing.assert_array_equal(a.input, b.input)
+    assert not np.array_equal(a.input, c.input)
+    counts = a.position / 1e-4
+    np.testing.assert_allclose(counts, np.round(counts), atol=1e-6)
+    assert np.abs(a.position - a.true_position).max() < 1e-4 + 6e-6  # one count + 6 sigma
+
+
+def test_a_stiff_contact_gets_a_smaller_step():
+    """LuGre at 10 rad/s: the bristle mode sigma0 |w| / h(w) needs dt <= 2 Fc / (sigma0
+    1.5 v) = 1.09e-6 s, so the step is 1e-6 (1000 a sample); a Coulomb axis keeps 1e-5."""
+    design = constant_velocity_experiment(J, 0.285, velocity_range=(1.0, 10.0), levels=2,
+                                          hold=0.1)  # fmt: skip
+    assert experiment_step(design, axis_scenario(J, LUGRE)) == pytest.approx(1e-6)
+    assert experiment_step(design, axis_scenario(J, COULOMB_VISCOUS)) == pytest.approx(1e-5)
+    with pytest.raises(ParameterError, match="must divide the sample time"):
+        simulate_experiment(design, axis_scenario(J, COULOMB_VISCOUS), dt=3e-4)
