@@ -22,7 +22,11 @@ from frictionlab.cli import (
     clean,
     compare,
     estimate,
+<<<<<<< HEAD
     experiment,
+=======
+    estimate_map,
+>>>>>>> i17-map
     models,
     reproduce,
     simulate,
@@ -71,7 +75,11 @@ models.register(app)
 analysis.register(app)
 reproduce.register(app)
 estimate.register(app)
+<<<<<<< HEAD
 experiment.register(app)
+=======
+estimate_map.register(app)
+>>>>>>> i17-map
 app_command.register(app)
 clean.register(app)
 

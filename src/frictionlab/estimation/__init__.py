@@ -1,6 +1,7 @@
 """Friction identification on measured logs: derivatives of a position, least squares,
 the streaming observers run offline, and the whole comparison (:func:`estimate_friction`);
-the experiments to run on a new axis and the log a simulated axis gives on them."""
+the steady-state map from constant-velocity plateaus (:func:`estimate_map`); the
+experiments to run on a new axis and the log a simulated axis gives on them."""
 
 from frictionlab.estimation.derivatives import (
     DIFFERENTIATION_METHODS,
@@ -29,6 +30,7 @@ from frictionlab.estimation.least_squares import (
     friction_regressor,
     identify_least_squares,
 )
+from frictionlab.estimation.map_result import MapFit, MapSelection, StaticMapFit
 from frictionlab.estimation.offline import (
     OBSERVER_KEYS,
     OBSERVERS,
@@ -38,6 +40,13 @@ from frictionlab.estimation.offline import (
     run_observer,
 )
 from frictionlab.estimation.pipeline import Estimate, FrictionEstimate, estimate_friction
+from frictionlab.estimation.plateaus import Plateau, PlateauSearch, find_plateaus
+from frictionlab.estimation.static_map import (
+    STATIC_MAPS,
+    STEADY_STATE_OF,
+    estimate_map,
+    fit_static_map,
+)
 
 __all__ = [
     "DIFFERENTIATION_METHODS",
@@ -45,23 +54,33 @@ __all__ = [
     "FRICTION_TERMS",
     "OBSERVERS",
     "OBSERVER_KEYS",
+    "STATIC_MAPS",
+    "STEADY_STATE_OF",
     "Derivatives",
     "Estimate",
     "ExcitationWarning",
     "ExperimentDesign",
     "FrictionEstimate",
     "LeastSquaresResult",
+    "MapFit",
+    "MapSelection",
     "MeasurementNoise",
     "ObserverGains",
     "ObserverRun",
+    "Plateau",
+    "PlateauSearch",
     "Segment",
     "SimulatedExperiment",
+    "StaticMapFit",
     "axis_scenario",
     "breakaway_experiment",
     "constant_velocity_experiment",
     "default_gains",
     "differentiate",
     "estimate_friction",
+    "estimate_map",
+    "find_plateaus",
+    "fit_static_map",
     "friction_regressor",
     "identify_least_squares",
     "presliding_experiment",
