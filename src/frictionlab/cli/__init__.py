@@ -22,11 +22,8 @@ from frictionlab.cli import (
     clean,
     compare,
     estimate,
-<<<<<<< HEAD
-    experiment,
-=======
     estimate_map,
->>>>>>> i17-map
+    experiment,
     models,
     reproduce,
     simulate,
@@ -75,11 +72,8 @@ models.register(app)
 analysis.register(app)
 reproduce.register(app)
 estimate.register(app)
-<<<<<<< HEAD
-experiment.register(app)
-=======
 estimate_map.register(app)
->>>>>>> i17-map
+experiment.register(app)
 app_command.register(app)
 clean.register(app)
 
