@@ -51,7 +51,7 @@ def test_reference_only_writes_no_log(tmp_path):
     assert result.exit_code == 0, result.output
     assert not (out / "data.csv").exists()
     assert "simulated_axis" not in json.loads((out / "experiment.json").read_text())
-    assert "pre-sliding experiment: 1 segment(s)" in result.stdout
+    assert "pre-sliding experiment (position drive): 1 segment(s)" in result.stdout
 
 
 @pytest.mark.parametrize(

@@ -27,6 +27,7 @@ _KIND_OPTIONS = {
     "--frequency": "pre-sliding",
     "--cycles": "pre-sliding",
     "--rate": "breakaway",
+    "--torque-peak": "breakaway",
     "--ramp-time": "breakaway",
     "--repeats": "breakaway",
 }
@@ -54,31 +55,36 @@ def _design(kind: str, common: dict[str, Any], specific: dict[str, Any]):
         if value is not None and _KIND_OPTIONS[option] != kind:
             raise _fail(f"{option} applies to the {_KIND_OPTIONS[option]} experiment, not {kind}")
     given = {k.lstrip("-").replace("-", "_"): v for k, v in specific.items() if v is not None}
+    drive = common.pop("drive")
     if kind == "constant-velocity":
+        if drive != "position":
+            raise _fail("--drive torque: a constant-velocity experiment needs the position "
+                        "loop (--drive position)")  # fmt: skip
         if "range" in given:
             given["velocity_range"] = given.pop("range")
         return constant_velocity_experiment(**common, **given)
     if kind == "pre-sliding":
-        return presliding_experiment(**common, **given)
-    return breakaway_experiment(**common, **given)
+        return presliding_experiment(**common, **given, drive=drive)
+    return breakaway_experiment(**common, **given, drive=drive)
 
 
 def _print_summary(design, data, files: list[Path]) -> None:
     length = "rad" if design.axis == "rotary" else "m"
-    low, high = design.travel
+    force = "N·m" if design.axis == "rotary" else "N"
+    travel = design.travel
+    where = "" if travel is None else f"; travel {travel[0]:.4g} to {travel[1]:.4g} {length}"
     typer.echo(
-        f"{design.kind} experiment: {len(design.segments)} segment(s), {design.duration:.4g} s, "
-        f"{design.t.size} samples at {design.sample_rate:g} Hz; travel {low:.4g} to {high:.4g} "
-        f"{length}"
+        f"{design.kind} experiment ({design.drive} drive): {len(design.segments)} segment(s), "
+        f"{design.duration:.4g} s, {design.t.size} samples at {design.sample_rate:g} Hz{where}"
     )
+    unit = f"{length}/s" if design.drive == "position" else force
     for seg in design.segments:
         typer.echo(
-            f"  {seg.kind:8s} {seg.velocity:+11.4g} {length}/s  from {seg.start:8.3f} s, "
+            f"  {seg.kind:8s} {seg.velocity:+11.4g} {unit:5s}  from {seg.start:8.3f} s, "
             f"measured {seg.settled:8.3f} to {seg.end:8.3f} s"
         )
     if data is not None:
         summary = data.summary()
-        force = "N·m" if design.axis == "rotary" else "N"
         typer.echo(
             f"simulated axis: {data.scenario.friction.model} friction, dt = {summary['dt']:g} s, "
             f"peak |input| {summary['peak_input']:.4g} {force} (Coulomb level "
@@ -120,6 +126,15 @@ def register(app: typer.Typer) -> None:
         axis: Annotated[str, typer.Option("--axis", help="rotary (rad, N·m) or linear (m, N).")] = (
             "rotary"
         ),
+        drive: Annotated[
+            str,
+            typer.Option(
+                "--drive",
+                metavar="position|torque",
+                help="pre-sliding and breakaway: through the axis's position loop, or the "
+                "torque applied open loop (reference.csv then holds t, torque).",
+            ),
+        ] = "position",
         wn: Annotated[
             float,
             typer.Option(
@@ -200,6 +215,13 @@ def register(app: typer.Typer) -> None:
                 help="breakaway: position ramp speed, rad/s (m/s); default 0.01 (0.001).",
             ),
         ] = None,
+        torque_peak: Annotated[
+            float | None,
+            typer.Option(
+                "--torque-peak",
+                help="breakaway, --drive torque: peak torque, times Fc, in (1, 10] (default 1.5).",
+            ),
+        ] = None,
         ramp_time: Annotated[
             float | None,
             typer.Option("--ramp-time", help="breakaway: duration of each ramp, s (default 2)."),
@@ -270,7 +292,9 @@ def register(app: typer.Typer) -> None:
         in turn, each from rest at the acceleration Fc/J, settled, held --hold seconds).
         pre-sliding: a position cosine at rest whose torque stays at --torque-fraction of
         Fc (sigma0). breakaway: slow position ramps forward and back from rest (the
-        breakaway torque). OUT gets reference.csv/.mat (t, position, velocity: what to give
+        breakaway torque). --drive torque applies a torque sine (pre-sliding) or torque
+        ramps to --torque-peak times Fc and back (breakaway) open loop instead: the log
+        for estimate --fit-model. OUT gets reference.csv/.mat (t, position, velocity: what to give
         the drive), data.csv/.mat (t, reference, position, velocity, input: what the
         simulated axis logs, read by estimate and estimate-map with --columns
         time=t,velocity=velocity,input=input), experiment.json (the design, its segments
@@ -309,11 +333,11 @@ def register(app: typer.Typer) -> None:
                 "--range": _parse_range(velocity_range), "--levels": levels, "--hold": hold,
                 "--acceleration": acceleration, "--amplitude": amplitude,
                 "--torque-fraction": torque_fraction, "--frequency": frequency,
-                "--cycles": cycles, "--rate": rate, "--ramp-time": ramp_time,
-                "--repeats": repeats,
+                "--cycles": cycles, "--rate": rate, "--torque-peak": torque_peak,
+                "--ramp-time": ramp_time, "--repeats": repeats,
             }  # fmt: skip
             common = {"J": J, "Fc": Fc, "wn": wn, "sample_rate": sample_rate,
-                      "settle": settle, "axis": axis}  # fmt: skip
+                      "settle": settle, "axis": axis, "drive": drive}  # fmt: skip
             design = _design(kind, common, specific)
             axis_model = None
             if not reference_only:

@@ -14,11 +14,13 @@ from frictionlab.errors import ParameterError
 
 __all__ = [
     "AXES",
+    "DRIVES",
     "MAX_SAMPLES",
     "ExperimentDesign",
     "Profile",
     "Segment",
     "check_axis",
+    "check_drive",
     "check_size",
     "common_checks",
     "positive",
@@ -47,7 +49,8 @@ class Segment:
         End of the segment, s.
     velocity : float
         A plateau's commanded velocity, a ramp's rate, or a sine's peak velocity,
-        rad/s or m/s, signed.
+        rad/s or m/s, signed; for a torque drive the ramp's or sine's peak torque,
+        N·m or N, signed.
     """
 
     kind: str
@@ -67,9 +70,14 @@ class Segment:
         }
 
 
+DRIVES = ("position", "torque")
+"""How a design drives the axis: its position loop tracks a position reference, or the
+torque (force) is applied open loop."""
+
+
 @dataclass(frozen=True, eq=False)
 class ExperimentDesign:
-    """A reference trajectory for the axis's position loop, and what to measure on it.
+    """A reference for the axis (a position for its loop, or a torque), and what to measure.
 
     Attributes
     ----------
@@ -77,10 +85,10 @@ class ExperimentDesign:
         One of :data:`EXPERIMENTS`.
     t : ndarray, shape (n,)
         Sample times, s, uniform at ``sample_rate``, from 0.
-    position : ndarray, shape (n,)
-        The position reference ``r(t)``, rad or m.
-    velocity : ndarray, shape (n,)
-        Its derivative ``r'(t)``, rad/s or m/s.
+    position : ndarray, shape (n,) or None
+        The position reference ``r(t)``, rad or m (``drive="position"``).
+    velocity : ndarray, shape (n,) or None
+        Its derivative ``r'(t)``, rad/s or m/s (``drive="position"``).
     segments : tuple of Segment
         The stretches to measure, in time order.
     axis : str
@@ -89,16 +97,22 @@ class ExperimentDesign:
         Hz.
     parameters : dict
         The values the design was made with, defaults filled in (SI).
+    drive : {"position", "torque"}
+        The axis's position loop tracks ``position``, or ``torque`` is applied open loop.
+    torque : ndarray, shape (n,) or None
+        The torque (force) to apply, N·m or N (``drive="torque"``).
     """
 
     kind: str
     t: NDArray[np.float64]
-    position: NDArray[np.float64]
-    velocity: NDArray[np.float64]
+    position: NDArray[np.float64] | None
+    velocity: NDArray[np.float64] | None
     segments: tuple[Segment, ...]
     axis: str
     sample_rate: float
     parameters: dict[str, Any] = field(default_factory=dict)
+    drive: str = "position"
+    torque: NDArray[np.float64] | None = None
 
     @property
     def duration(self) -> float:
@@ -106,28 +120,38 @@ class ExperimentDesign:
         return float(self.t[-1])
 
     @property
-    def travel(self) -> tuple[float, float]:
-        """The lowest and highest reference position, rad or m."""
+    def travel(self) -> tuple[float, float] | None:
+        """The lowest and highest reference position, rad or m (None for a torque drive)."""
+        if self.position is None:
+            return None
         return float(self.position.min()), float(self.position.max())
 
     def reference(self):
-        """The design as a ``sampled`` position reference (:class:`~frictionlab.sim.
-        reference.Sampled`) for a scenario."""
+        """The design as a ``sampled`` reference (:class:`~frictionlab.sim.reference.
+        Sampled`): positions for the position loop, or torques for an open loop."""
         from frictionlab.sim.reference import Sampled
 
-        return Sampled.from_arrays(self.t, self.position)
+        values = self.position if self.drive == "position" else self.torque
+        return Sampled.from_arrays(self.t, values)
+
+    def columns(self) -> dict[str, NDArray[np.float64]]:
+        """The reference file's columns: ``t, position, velocity`` or ``t, torque``."""
+        if self.drive == "position":
+            return {"t": self.t, "position": self.position, "velocity": self.velocity}
+        return {"t": self.t, "torque": self.torque}
 
     def summary(self) -> dict[str, Any]:
-        """The design in plain numbers: kind, axis, rate, duration, travel, parameters,
-        segments (``experiment.json``)."""
-        low, high = self.travel
+        """The design in plain numbers: kind, drive, axis, rate, duration, travel,
+        parameters, segments (``experiment.json``)."""
+        travel = self.travel
         return {
             "kind": self.kind,
+            "drive": self.drive,
             "axis": self.axis,
             "sample_rate": self.sample_rate,
             "duration": self.duration,
             "samples": int(self.t.size),
-            "travel": [low, high],
+            "travel": None if travel is None else list(travel),
             "parameters": dict(self.parameters),
             "segments": [s.as_dict() for s in self.segments],
         }
@@ -158,6 +182,12 @@ def whole_number(name: str, value: int, low: int, high: int) -> int:
 
 
 AXES = ("rotary", "linear")
+
+
+def check_drive(drive: str) -> str:
+    if drive not in DRIVES:
+        raise ParameterError(f"drive must be one of {', '.join(DRIVES)}; got {drive!r}")
+    return drive
 
 
 def check_axis(axis: str) -> str:

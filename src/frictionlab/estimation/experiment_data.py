@@ -92,8 +92,9 @@ class SimulatedExperiment:
     t : ndarray, shape (n,)
         Sample times, s (the design's).
     reference, position, velocity, input : ndarray, shape (n,)
-        The logged signals: position reference, measured position (noise, counts),
-        velocity (noise), the commanded torque or force (noise).
+        The logged signals: the reference (position, or torque for a torque drive),
+        measured position (noise, counts), velocity (noise), the torque or force the
+        drive applied (noise).
     true_position, true_velocity, friction : ndarray, shape (n,)
         The simulated axis's own position, velocity and friction force.
     """
@@ -201,12 +202,28 @@ def _stiffness(friction: FrictionModel) -> float:
     return 0.0
 
 
+def _peak_speed(design: ExperimentDesign, axis: Scenario) -> float:
+    """The design's peak speed, rad/s or m/s: its reference's, or for a torque drive the
+    speed the axis's own steady-state friction balances the peak torque at (at most what
+    the torque above the Coulomb level could accelerate the axis to in the design)."""
+    if design.velocity is not None:
+        return float(np.max(np.abs(design.velocity)))
+    peak = float(np.max(np.abs(design.torque)))
+    level = float(axis.friction.coulomb_level)
+    bound = max(peak - level, 0.0) * design.duration / axis.plant.J
+    speeds = np.geomspace(1e-9, max(bound, 1e-9), 400)
+    force = np.abs(np.asarray(axis.friction.force(speeds), dtype=float))
+    above = np.flatnonzero(force >= peak)
+    return float(speeds[above[0]]) if above.size else bound
+
+
 def experiment_step(design: ExperimentDesign, axis: Scenario) -> float:
     """The default RK4 step for simulating ``design`` on ``axis``, s.
 
     At most :data:`MAX_DT`; for a model with a contact stiffness ``sigma0`` (LuGre,
     Dahl, elasto-plastic, the sum of the Maxwell-slip elements' ``k``) also at most
-    ``2 Fc / (sigma0 v)`` at 1.5 times the design's peak speed ``v`` (the bristle mode
+    ``2 Fc / (sigma0 v)`` at 1.5 times the design's peak speed ``v`` (a torque drive's:
+    where the model's steady-state friction balances the peak torque) (the bristle mode
     ``sigma0 |w| / h(w)`` inside RK4's stability limit 2.785, with ``h >= Fc``) and
     ``2 sqrt(J / sigma0)`` (the contact's oscillation). A whole number of steps per
     sample: ``1 / (sample_rate k)`` with ``k`` the next of 1, 2, 5, 10, 20, ….
@@ -214,7 +231,7 @@ def experiment_step(design: ExperimentDesign, axis: Scenario) -> float:
     limit = MAX_DT
     sigma0 = _stiffness(axis.friction)
     if sigma0 > 0:
-        v_peak = 1.5 * float(np.max(np.abs(design.velocity)))
+        v_peak = 1.5 * _peak_speed(design, axis)
         level = max(float(axis.friction.coulomb_level), 1e-300)
         if v_peak > 0:
             limit = min(limit, 2.0 * level / (sigma0 * v_peak))
@@ -241,7 +258,9 @@ def simulate_experiment(
     axis : Scenario
         Plant, friction model and controller of the simulated axis (e.g.
         :func:`axis_scenario`); its reference and settings are replaced, its
-        compensator is kept (none, for an identification run).
+        compensator is kept (none, for an identification run). A torque drive replaces
+        the controller by :class:`~frictionlab.control.OpenLoop` and the compensator by
+        none: the design's torque is what the plant gets.
     noise : MeasurementNoise, optional
         Default: none.
     dt : float, optional
@@ -273,10 +292,16 @@ def simulate_experiment(
             f"times; e.g. {sample_time / math.ceil(per_sample):.6g} s"
         )
     samples = design.t.size
+    values = design.position if design.drive == "position" else design.torque
+    changes: dict[str, Any] = {}
+    if design.drive == "torque":  # open loop: the reference's value is the torque
+        changes["controller"] = {"kind": "open-loop"}
+        changes["compensator"] = {"kind": "none"}
     scenario = axis.with_values(
         {
+            **changes,
             "name": f"experiment-{design.kind}",
-            "reference": {"kind": "sampled", "t": design.t.tolist(), "r": design.position.tolist()},
+            "reference": {"kind": "sampled", "t": design.t.tolist(), "r": values.tolist()},
             "settings": {
                 "t_end": float((samples - 1) * sample_time), "dt": float(dt),
                 "output_rate": float(design.sample_rate), "integrator": "rk4",
@@ -303,7 +328,7 @@ def simulate_experiment(
         scenario=scenario,
         noise=noise,
         t=design.t.copy(),
-        reference=design.position.copy(),
+        reference=values.copy(),
         position=position,
         velocity=velocity,
         input=torque,

@@ -52,6 +52,7 @@ from frictionlab.estimation._design import (
     Profile,
     Segment,
     check_axis,
+    check_drive,
     check_size,
     common_checks,
     positive,
@@ -235,6 +236,7 @@ def presliding_experiment(
     *,
     amplitude: float | None = None,
     torque_fraction: float = 0.5,
+    drive: str = "position",
     frequency: float = 1.0,
     cycles: int = 5,
     settle: float | None = None,
@@ -268,6 +270,10 @@ def presliding_experiment(
         ``torque_fraction`` as above.
     torque_fraction : float
         The torque amplitude aimed at, as a fraction of ``Fc``, in (0, 1). Default 0.5.
+    drive : {"position", "torque"}
+        ``"torque"``: no position loop, the torque ``torque_fraction · Fc · sin(2 pi f
+        (t - t0))`` applied open loop (the cleanest pre-sliding test: nothing but the
+        contact holds the axis; ``amplitude`` does not apply). Default ``"position"``.
     frequency : float
         Hz, > 0, at most ``sample_rate / 20`` (20 samples a period). Default 1.
     cycles : int
@@ -288,6 +294,7 @@ def presliding_experiment(
         A value out of its range.
     """
     axis = check_axis(axis)
+    drive = check_drive(drive)
     J, Fc, wn, sample_rate, settle = _common(J, Fc, wn, sample_rate, settle)
     frequency = positive("frequency", frequency, upper=sample_rate / 20)
     fraction = float(torque_fraction)
@@ -295,6 +302,9 @@ def presliding_experiment(
         raise ParameterError(f"torque_fraction must be in (0, 1); got {torque_fraction!r}")
     om = 2 * math.pi * frequency
     _, Ki, _ = itae_pid_gains(J, wn)
+    if drive == "torque" and amplitude is not None:
+        raise ParameterError("amplitude applies to the position drive; the torque drive "
+                             "is sized by torque_fraction")  # fmt: skip
     if amplitude is None:
         amplitude = fraction * Fc * om / Ki
     amplitude = positive("amplitude", amplitude, upper=1.0)
@@ -312,11 +322,20 @@ def presliding_experiment(
     phase = om * (t - start)
     r = np.where(inside, amplitude * np.cos(phase), 0.0)
     v = np.where(inside, -amplitude * om * np.sin(phase), 0.0)
+    if drive == "torque":
+        torque = np.where(inside, fraction * Fc * np.sin(phase), 0.0)
+        segments = (Segment("sine", start, start + period, end, fraction * Fc),)
+        parameters = {
+            "J": J, "Fc": Fc, "drive": drive, "torque_fraction": fraction,
+            "frequency": frequency, "cycles": cycles, "settle": settle,
+        }  # fmt: skip
+        return ExperimentDesign("pre-sliding", t, None, None, segments, axis, sample_rate,
+                                parameters, drive="torque", torque=torque)  # fmt: skip
     segments = (Segment("sine", start, start + period, end, amplitude * om),)
     parameters = {
-        "J": J, "Fc": Fc, "wn": wn, "amplitude": amplitude, "torque_fraction": fraction,
-        "expected_torque": amplitude * Ki / om, "frequency": frequency, "cycles": cycles,
-        "settle": settle,
+        "J": J, "Fc": Fc, "wn": wn, "drive": drive, "amplitude": amplitude,
+        "torque_fraction": fraction, "expected_torque": amplitude * Ki / om,
+        "frequency": frequency, "cycles": cycles, "settle": settle,
     }  # fmt: skip
     return ExperimentDesign("pre-sliding", t, r, v, segments, axis, sample_rate, parameters)
 
@@ -325,7 +344,9 @@ def breakaway_experiment(
     J: float,
     Fc: float,
     *,
+    drive: str = "position",
     rate: float | None = None,
+    torque_peak: float = 1.5,
     ramp_time: float = 2.0,
     repeats: int = 2,
     settle: float | None = None,
@@ -333,22 +354,31 @@ def breakaway_experiment(
     sample_rate: float = 1000.0,
     axis: str = "rotary",
 ) -> ExperimentDesign:
-    """Slow position ramps from rest, forward and back: the breakaway torque.
+    """Slow ramps from rest, forward and back: the breakaway torque.
 
-    Each ramp starts from rest at a constant slow rate; in stick the position error, and
-    with it the loop's torque, grows until the torque reaches breakaway and the axis
-    slips. After each ramp the reference rests for ``settle``, then ramps back the other
-    way. ``repeats`` pairs (forward, back).
+    ``drive="position"``: each ramp of the position reference starts from rest at a
+    constant slow ``rate``; in stick the position error, and with it the loop's torque,
+    grows until the torque reaches breakaway and the axis slips. ``drive="torque"``
+    (open loop): the torque rises linearly from 0 to ``torque_peak · Fc`` in
+    ``ramp_time`` and falls back to 0 in as long; the axis breaks away where the torque
+    passes the breakaway level, slides, and sticks again as the torque falls. After
+    each ramp ``settle`` at rest, then the same the other way; ``repeats`` pairs.
 
     Parameters
     ----------
     J, Fc : float
         The axis's inertia and rough Coulomb level, > 0.
+    drive : {"position", "torque"}
+        Through the axis's position loop, or open loop. Default ``"position"``.
     rate : float, optional
-        Ramp speed, rad/s or m/s, > 0; default the slowest default plateau speed
-        (0.01 rad/s, 0.001 m/s).
+        Position drive: ramp speed, rad/s or m/s, > 0; default the slowest default
+        plateau speed (0.01 rad/s, 0.001 m/s).
+    torque_peak : float
+        Torque drive: the peak torque as a multiple of ``Fc``, in (1, 10]: above any
+        breakaway level the axis may have (stiction is rarely above 1.5 ``Fc``).
+        Default 1.5.
     ramp_time : float
-        Duration of each ramp, s, > 0. Default 2.
+        Duration of each ramp (of each half of a torque ramp), s, > 0. Default 2.
     repeats : int
         Forward-and-back pairs, 1 to 100. Default 2.
     settle : float, optional
@@ -359,32 +389,51 @@ def breakaway_experiment(
     Returns
     -------
     ExperimentDesign
-        One ``"ramp"`` segment per ramp, signed by its direction; its settle time is 0
-        (the breakaway is the transient measured).
+        One ``"ramp"`` segment per ramp, signed by its direction (``velocity``: the
+        rate, or for a torque drive the peak torque); its settle time is 0 (the
+        breakaway is the transient measured).
     """
     axis = check_axis(axis)
+    drive = check_drive(drive)
     J, Fc, wn, sample_rate, settle = _common(J, Fc, wn, sample_rate, settle)
     rate = DEFAULT_RANGES[axis][0] if rate is None else positive("rate", rate)
+    peak = positive("torque_peak", torque_peak, upper=10.0)
+    if peak <= 1.0:
+        raise ParameterError(f"torque_peak must be in (1, 10] (times Fc); got {torque_peak!r}")
     ramp_time = positive("ramp_time", ramp_time)
     repeats = whole_number("repeats", repeats, 1, 100)
-    duration = settle + 2 * repeats * (ramp_time + settle)
-    check_size(duration, sample_rate)
-    # A position ramp's velocity steps from 0 to the rate: knots one sample apart.
     step = 1.0 / sample_rate
-    profile = Profile()
+    settle = max(settle, 2 * step)
+    halves = 2 if drive == "torque" else 1
+    duration = settle + 2 * repeats * (halves * ramp_time + settle)
+    check_size(duration, sample_rate)
+    profile = Profile()  # the position drive's velocity, or the torque drive's torque
     profile.hold(settle)
     segments = []
     for _ in range(repeats):
-        for signed in (rate, -rate):
+        for sign in (1.0, -1.0):
             start = profile.now
-            profile.ramp_to(signed, rate / step)
-            profile.hold(ramp_time - step)
-            profile.ramp_to(0.0, rate / step)
-            segments.append(Segment("ramp", start, start, profile.now, signed))
-            profile.hold(settle - step)
+            if drive == "position":
+                # A position ramp's velocity steps from 0 to the rate: knots a sample apart.
+                profile.ramp_to(sign * rate, rate / step)
+                profile.hold(ramp_time - step)
+                profile.ramp_to(0.0, rate / step)
+                level = sign * rate
+            else:
+                level = sign * peak * Fc
+                profile.ramp_to(level, peak * Fc / ramp_time)
+                profile.ramp_to(0.0, peak * Fc / ramp_time)
+            segments.append(Segment("ramp", start, start, profile.now, level))
+            profile.hold(settle - (step if drive == "position" else 0.0))
     t, r, v = profile.sample(sample_rate)
     parameters = {
-        "J": J, "Fc": Fc, "wn": wn, "rate": rate, "ramp_time": ramp_time,
+        "J": J, "Fc": Fc, "wn": wn, "drive": drive, "ramp_time": ramp_time,
         "repeats": repeats, "settle": settle,
     }  # fmt: skip
-    return ExperimentDesign("breakaway", t, r, v, tuple(segments), axis, sample_rate, parameters)
+    if drive == "position":
+        parameters["rate"] = rate
+        return ExperimentDesign("breakaway", t, r, v, tuple(segments), axis, sample_rate,
+                                parameters)  # fmt: skip
+    parameters["torque_peak"] = peak
+    return ExperimentDesign("breakaway", t, None, None, tuple(segments), axis, sample_rate,
+                            parameters, drive="torque", torque=v)  # fmt: skip

@@ -3,9 +3,11 @@
 Written into one folder, each file atomically (:mod:`frictionlab.io.atomic`):
 
 * ``reference.csv`` and ``reference.mat``: ``t`` (s), ``position`` and ``velocity``
-  (rad, rad/s or m, m/s): the trajectory to give the axis's position loop;
+  (rad, rad/s or m, m/s): the trajectory to give the axis's position loop; or, for a
+  torque drive, ``t`` and ``torque`` (N·m or N), to apply open loop;
 * ``data.csv`` and ``data.mat``: the log a simulated axis gives on it, ``t``,
-  ``reference``, ``position``, ``velocity``, ``input`` (N·m or N), in SI units, read as
+  ``reference`` (the position or torque reference), ``position``, ``velocity``,
+  ``input`` (N·m or N), in SI units, read as
   it is by ``frictionlab estimate`` and ``estimate-map``
   (``--columns time=t,velocity=velocity,input=input``);
 * ``experiment.json``: the design (kind, parameters with their defaults filled in,
@@ -79,8 +81,11 @@ def write_experiment_files(
     """
     folder = Path(folder)
     units = _units(design.axis)
-    reference = {"t": design.t, "position": design.position, "velocity": design.velocity}
-    ref_units = {k: units[k] for k in ("t", "position", "velocity")}
+    reference = design.columns()
+    if design.drive == "torque":
+        units["reference"] = units["input"]
+        units["torque"] = units["input"]
+    ref_units = {k: units[k] for k in reference}
     written = [
         write_columns(folder / "reference.csv", reference),
         write_columns(folder / "reference.mat", reference, extra={"units": ref_units}),

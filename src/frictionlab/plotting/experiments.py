@@ -37,13 +37,15 @@ def plot_experiment(design: ExperimentDesign, data: SimulatedExperiment | None =
     """
     rotary = design.axis == "rotary"
     length = "rad" if rotary else "m"
-    rows = 3 if data is not None else 2
+    rows = 3 if data is not None or design.drive == "torque" else 2
     fig = new_figure(7.5, 2.0 * rows + 0.8)
     axes = fig.subplots(rows, 1, sharex=True)
     signals = [("position", length, design.position), ("velocity", f"{length}/s", design.velocity)]
     handles, labels = [], []
     for ax, (name, unit, ref) in zip(axes, signals, strict=False):
-        (h_ref,) = ax.plot(*envelope(design.t, ref), color="0.55", lw=1.0)
+        h_ref = None
+        if ref is not None:
+            (h_ref,) = ax.plot(*envelope(design.t, ref), color="0.55", lw=1.0)
         if data is not None:
             measured = data.position if name == "position" else data.velocity
             target = ax
@@ -52,20 +54,29 @@ def plot_experiment(design: ExperimentDesign, data: SimulatedExperiment | None =
                 target.set_ylabel(f"measured [{unit}]", color=PALETTE[0])
             (h_meas,) = target.plot(*envelope(data.t, measured), color=PALETTE[0], lw=0.8)
             if name == "position":
-                handles += [h_ref, h_meas]
-                labels += ["reference", "simulated axis (measured)"]
-        elif name == "position":
+                if h_ref is not None:
+                    handles.append(h_ref)
+                    labels.append("reference")
+                handles.append(h_meas)
+                labels.append("simulated axis (measured)")
+        elif name == "position" and h_ref is not None:
             handles.append(h_ref)
             labels.append("reference")
         ax.set_ylabel(f"{name} [{unit}]")
+    ax = axes[-1]
+    if design.torque is not None:
+        (h_t,) = ax.plot(*envelope(design.t, design.torque), color="0.55", lw=1.0)
+        if data is None:
+            handles.append(h_t)
+            labels.append("reference (applied open loop)")
     if data is not None:
-        ax = axes[2]
         (h_u,) = ax.plot(*envelope(data.t, data.input), color=PALETTE[1], lw=0.8)
         level = float(data.scenario.friction.coulomb_level)
         for sign in (1.0, -1.0):
             ax.axhline(sign * level, color="0.3", lw=0.6, ls="--")
         handles.append(h_u)
         labels.append("logged torque" if rotary else "logged force")
+    if rows == 3:
         ax.set_ylabel(f"{'torque [N·m]' if rotary else 'force [N]'}")
     for ax in axes:
         for seg in design.segments:
@@ -85,7 +96,7 @@ def plot_experiment(design: ExperimentDesign, data: SimulatedExperiment | None =
     axes[-1].set_xlabel("time [s]")
     axes[-1].set_xlim(0.0, float(np.max(design.t)))
     fig.suptitle(
-        f"{design.kind} experiment: {len(design.segments)} segment(s), "
+        f"{design.kind} experiment ({design.drive} drive): {len(design.segments)} segment(s), "
         f"{design.duration:.4g} s at {design.sample_rate:g} Hz",
         fontsize=10,
     )
