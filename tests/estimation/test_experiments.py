@@ -182,3 +182,41 @@ def test_a_stiff_contact_gets_a_smaller_step():
     assert experiment_step(design, axis_scenario(J, COULOMB_VISCOUS)) == pytest.approx(1e-5)
     with pytest.raises(ParameterError, match="must divide the sample time"):
         simulate_experiment(design, axis_scenario(J, COULOMB_VISCOUS), dt=3e-4)
+
+
+def test_torque_drive_breakaway_is_a_triangle_applied_open_loop():
+    """Open loop: the torque rises to 1.5 Fc and back, each way. On a heavy Stribeck axis
+    (J = 0.05 kg·m², Fs = 0.7 N·m) the axis holds (RK4's chatter of sgn only, Fs dt / J =
+    1.4e-4 rad/s; 3e-5 rad/s measured) until the torque passes Fs, then slides."""
+    from frictionlab.friction.models import StribeckViscous
+
+    heavy = 0.05
+    friction = StribeckViscous(Fc=0.5, Fs=0.7, ws=0.1, Fv=0.2)
+    design = breakaway_experiment(heavy, 0.5, drive="torque", repeats=1, ramp_time=1.0)
+    assert design.position is None and design.travel is None
+    assert design.torque.max() == pytest.approx(0.75, rel=1e-9)  # 1.5 Fc
+    assert design.torque.min() == pytest.approx(-0.75, rel=1e-9)
+    assert [s.velocity for s in design.segments] == pytest.approx([0.75, -0.75])
+    data = simulate_experiment(design, axis_scenario(heavy, friction))
+    np.testing.assert_allclose(data.input, design.torque, atol=1e-12)  # no loop: u is r
+    first = design.segments[0]
+    before = (data.t >= first.start) & (np.abs(data.input) < 0.9 * friction.Fs)
+    before &= data.t < first.start + 1.0  # the rising half
+    assert np.abs(data.true_velocity[before]).max() < 1e-3
+    # then it slides, well past the Stribeck velocity (0.42 rad/s measured when written)
+    sliding = data.true_velocity[(data.t > first.start) & (data.t < first.end)].max()
+    assert sliding > 2 * friction.ws
+
+
+def test_torque_drive_presliding_deflects_the_bristles_only():
+    """A torque sine of 0.5 Fc on the paper's LuGre axis, open loop: the axis moves about
+    0.5 Fc / sigma0 = 4.1 µrad (4.3 µrad measured when written: the bristle damping and
+    the nonlinear z' add a little) and never reaches the breakaway deflection Fc/sigma0."""
+    design = presliding_experiment(J, 0.285, drive="torque", cycles=2)
+    assert np.abs(design.torque).max() == pytest.approx(0.5 * 0.285, rel=1e-6)
+    with pytest.raises(ParameterError, match="amplitude applies to the position drive"):
+        presliding_experiment(J, 0.285, drive="torque", amplitude=1e-3)
+    data = simulate_experiment(design, axis_scenario(J, LUGRE))
+    peak = np.abs(data.true_position).max()
+    assert peak == pytest.approx(0.5 * LUGRE.Fc / LUGRE.sigma0, rel=0.25)
+    assert peak < LUGRE.Fc / LUGRE.sigma0

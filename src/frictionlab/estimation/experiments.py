@@ -378,11 +378,13 @@ def breakaway_experiment(
         breakaway level the axis may have (stiction is rarely above 1.5 ``Fc``).
         Default 1.5.
     ramp_time : float
-        Duration of each ramp (of each half of a torque ramp), s, > 0. Default 2.
+        Duration of each ramp (of each half of a torque ramp), s, > 0, rounded to whole
+        samples. Default 2.
     repeats : int
         Forward-and-back pairs, 1 to 100. Default 2.
     settle : float, optional
-        Rest before and between the ramps, s; default ``10 / wn``.
+        Rest before and between the ramps, s, rounded up to whole samples; default
+        ``10 / wn``.
     wn, sample_rate, axis
         As for :func:`constant_velocity_experiment`.
 
@@ -403,7 +405,9 @@ def breakaway_experiment(
     ramp_time = positive("ramp_time", ramp_time)
     repeats = whole_number("repeats", repeats, 1, 100)
     step = 1.0 / sample_rate
-    settle = max(settle, 2 * step)
+    # On the sample grid, so that a ramp's end (the peak torque) is a sample.
+    settle = max(math.ceil(settle * sample_rate - 1e-9), 2) * step
+    ramp_time = max(round(ramp_time * sample_rate), 2) * step
     halves = 2 if drive == "torque" else 1
     duration = settle + 2 * repeats * (halves * ramp_time + settle)
     check_size(duration, sample_rate)
