@@ -209,14 +209,14 @@ def test_torque_drive_breakaway_is_a_triangle_applied_open_loop():
 
 
 def test_torque_drive_presliding_deflects_the_bristles_only():
-    """A torque sine of 0.5 Fc on the paper's LuGre axis, open loop: the axis moves about
-    0.5 Fc / sigma0 = 4.1 µrad (4.3 µrad measured when written: the bristle damping and
-    the nonlinear z' add a little) and never reaches the breakaway deflection Fc/sigma0."""
+    """A torque sine of 0.5 Fc on the paper's LuGre axis, open loop: the axis moves at
+    least the linear spring's 0.5 Fc / sigma0 = 4.1 µrad (5.3 µrad measured when written:
+    LuGre's pre-sliding stiffness falls as z grows, sigma0 (1 - sigma0 |z| / g(w))) and
+    stays below the breakaway deflection Fc / sigma0 = 8.1 µrad."""
     design = presliding_experiment(J, 0.285, drive="torque", cycles=2)
     assert np.abs(design.torque).max() == pytest.approx(0.5 * 0.285, rel=1e-6)
     with pytest.raises(ParameterError, match="amplitude applies to the position drive"):
         presliding_experiment(J, 0.285, drive="torque", amplitude=1e-3)
     data = simulate_experiment(design, axis_scenario(J, LUGRE))
     peak = np.abs(data.true_position).max()
-    assert peak == pytest.approx(0.5 * LUGRE.Fc / LUGRE.sigma0, rel=0.25)
-    assert peak < LUGRE.Fc / LUGRE.sigma0
+    assert 0.5 * LUGRE.Fc / LUGRE.sigma0 < peak < LUGRE.Fc / LUGRE.sigma0
