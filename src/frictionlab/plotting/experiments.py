@@ -49,7 +49,7 @@ def plot_experiment(design: ExperimentDesign, data: SimulatedExperiment | None =
         if data is not None:
             measured = data.position if name == "position" else data.velocity
             target = ax
-            if _much_smaller(measured, ref):  # pre-sliding: the axis moves µrad, not mrad
+            if ref is not None and _much_smaller(measured, ref):  # pre-sliding: µrad, not mrad
                 target = ax.twinx()
                 target.set_ylabel(f"measured [{unit}]", color=PALETTE[0])
             (h_meas,) = target.plot(*envelope(data.t, measured), color=PALETTE[0], lw=0.8)
