@@ -1,6 +1,7 @@
 """Friction identification on measured logs: derivatives of a position, least squares,
-the streaming observers run offline, and the whole comparison (:func:`estimate_friction`);
-the steady-state map from constant-velocity plateaus (:func:`estimate_map`); the
+the streaming observers run offline, output-error fits of the catalogue models
+(:func:`fit_output_error`), and the whole comparison (:func:`estimate_friction`); the
+steady-state map from constant-velocity plateaus (:func:`estimate_map`); the
 experiments to run on a new axis and the log a simulated axis gives on them."""
 
 from frictionlab.estimation.derivatives import (
@@ -31,6 +32,7 @@ from frictionlab.estimation.least_squares import (
     identify_least_squares,
 )
 from frictionlab.estimation.map_result import MapFit, MapSelection, StaticMapFit
+from frictionlab.estimation.oe_parameters import FITTABLE_MODELS
 from frictionlab.estimation.offline import (
     OBSERVER_KEYS,
     OBSERVERS,
@@ -39,6 +41,7 @@ from frictionlab.estimation.offline import (
     default_gains,
     run_observer,
 )
+from frictionlab.estimation.output_error import OutputErrorFit, fit_output_error
 from frictionlab.estimation.pipeline import Estimate, FrictionEstimate, estimate_friction
 from frictionlab.estimation.plateaus import Plateau, PlateauSearch, find_plateaus
 from frictionlab.estimation.static_map import (
@@ -51,6 +54,7 @@ from frictionlab.estimation.static_map import (
 __all__ = [
     "DIFFERENTIATION_METHODS",
     "EXPERIMENTS",
+    "FITTABLE_MODELS",
     "FRICTION_TERMS",
     "OBSERVERS",
     "OBSERVER_KEYS",
@@ -67,6 +71,7 @@ __all__ = [
     "MeasurementNoise",
     "ObserverGains",
     "ObserverRun",
+    "OutputErrorFit",
     "Plateau",
     "PlateauSearch",
     "Segment",
@@ -80,6 +85,7 @@ __all__ = [
     "estimate_friction",
     "estimate_map",
     "find_plateaus",
+    "fit_output_error",
     "fit_static_map",
     "friction_regressor",
     "identify_least_squares",
