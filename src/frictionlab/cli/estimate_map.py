@@ -21,9 +21,13 @@ def _print_summary(fit: StaticMapFit) -> None:
     """Points, then one row per model: parameters ± std, RMS, LOO RMS, BIC."""
     axis = fit.axis
     typer.echo(
-        f"{len(fit.points)} plateau(s) from {len(fit.files)} file(s); velocity "
+        f"{len(fit.points)} plateau(s) from {len(fit.sources)} file(s); velocity "
         f"[{axis.velocity}], {axis.force_name} [{axis.force}]"
     )
+    for source in fit.sources:
+        if source["units"]:
+            units = ", ".join(f"{r} {u}" for r, u in source["units"].items())
+            typer.echo(f"  {Path(source['file']).name}: units read: {units}")
     for p in fit.points:
         extra = f", {p.n_outliers} outlier(s) set aside" if p.n_outliers else ""
         typer.echo(
@@ -43,6 +47,10 @@ def _print_summary(fit: StaticMapFit) -> None:
         cv = "n/a" if model.cv_rms is None else f"{model.cv_rms:.4g}"
         mark = "*" if name == fit.selected else " "
         typer.echo(f"{mark}{name:14s}{model.bic:>10.2f}{model.rms:>11.4g}{cv:>11s}  {params}")
+        for note in model.notes:
+            typer.echo(f"{'':15s}({note})")
+    for name, why in fit.not_fitted.items():
+        typer.echo(f"not fitted: {name} ({why})")
     twins = [f"{n} -> {m.steady_state_of}" for n, m in fit.models.items() if m.steady_state_of]
     if twins:
         typer.echo(f"steady state of the dynamic models: {', '.join(twins)}")
@@ -70,7 +78,8 @@ def register(app: typer.Typer) -> None:
             str,
             typer.Option(
                 "--columns",
-                help="time=NAME,velocity=NAME,input=NAME; a NAME may be a 0-based index.",
+                help="time=NAME,velocity=NAME|position=NAME,input=NAME; a NAME may be a "
+                "0-based index.",
             ),
         ],
         input_gain: Annotated[
@@ -100,6 +109,27 @@ def register(app: typer.Typer) -> None:
         drop_duplicates: Annotated[
             bool, typer.Option("--drop-duplicates", help="Drop rows that repeat the previous one.")
         ] = False,
+        time_unit: Annotated[
+            str | None, typer.Option("--time-unit", help="s, ms or us (default: units row, s).")
+        ] = None,
+        velocity_unit: Annotated[
+            str | None,
+            typer.Option("--velocity-unit", help="rad/s, rpm, deg/s, m/s or mm/s (to SI)."),
+        ] = None,
+        position_unit: Annotated[
+            str | None,
+            typer.Option("--position-unit", help="rad, deg, m, mm or counts (to SI)."),
+        ] = None,
+        counts_per_unit: Annotated[
+            float | None,
+            typer.Option("--counts-per-unit", help="Encoder counts per rad (or per m)."),
+        ] = None,
+        cutoff: Annotated[
+            float | None,
+            typer.Option(
+                "--cutoff", help="A position log's derivative cut-off, Hz (default 20 or fs/10)."
+            ),
+        ] = None,
         out: Annotated[Path, typer.Option("--out", help="Output folder.")] = Path(
             "frictionlab-map"
         ),
@@ -122,7 +152,9 @@ def register(app: typer.Typer) -> None:
             fit = fit_map(
                 runs, columns, settle=settle, models=chosen, offset=offset,
                 min_samples=min_samples, input_gain=input_gain, axis=axis,
-                drop_duplicates=drop_duplicates,
+                drop_duplicates=drop_duplicates, time_unit=time_unit,
+                velocity_unit=velocity_unit, position_unit=position_unit,
+                counts_per_unit=counts_per_unit, cutoff=cutoff,
             )  # fmt: skip
         except FrictionLabError as exc:
             from frictionlab.cli._errors import message

@@ -45,6 +45,7 @@ from frictionlab.estimation.output_error import OutputErrorFit, fit_output_error
 from frictionlab.estimation.pipeline import Estimate, FrictionEstimate, estimate_friction
 from frictionlab.estimation.plateaus import Plateau, PlateauSearch, find_plateaus
 from frictionlab.estimation.static_map import (
+    POSITION_CUTOFF,
     STATIC_MAPS,
     STEADY_STATE_OF,
     estimate_map,
@@ -58,6 +59,7 @@ __all__ = [
     "FRICTION_TERMS",
     "OBSERVERS",
     "OBSERVER_KEYS",
+    "POSITION_CUTOFF",
     "STATIC_MAPS",
     "STEADY_STATE_OF",
     "Derivatives",

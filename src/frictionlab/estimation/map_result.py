@@ -148,6 +148,11 @@ class StaticMapFit:
         Steady stretches of the logs that were not used, with the reason.
     settle : float or None
         The transient cut, s (``None``: 20 % of each plateau).
+    sources : tuple of dict
+        Per log read: ``file``, ``samples``, ``units`` (role -> the unit it was written
+        in, converted to SI), ``metadata`` (its ``Key:;value`` lines).
+    not_fitted : dict of str to str
+        Models asked for but not fitted (more parameters than points), with the reason.
     """
 
     points: tuple[Plateau, ...]
@@ -157,7 +162,8 @@ class StaticMapFit:
     offset: bool
     skipped: tuple[str, ...] = ()
     settle: float | None = None
-    files: tuple[str, ...] = field(default=())
+    sources: tuple[dict[str, Any], ...] = field(default=())
+    not_fitted: dict[str, str] = field(default_factory=dict)
 
     @property
     def selected(self) -> str:
@@ -183,7 +189,8 @@ class StaticMapFit:
                 "viscous": self.axis.viscous,
             },
             "skipped": list(self.skipped),
-            "files": list(self.files),
+            "not_fitted": dict(self.not_fitted),
+            "sources": [dict(s) for s in self.sources],
         }
 
     def evaluate(self, name: str, velocity: ArrayLike) -> NDArray[np.float64]:
@@ -209,9 +216,11 @@ class StaticMapFit:
         name = self.selected if name is None else name
         fit = self.models[name]
         if fit.steady_state_of is not None:
+            unseen = [n for n in fit.notes if n.startswith("not seen in steady sliding")]
             raise ParameterError(
-                f"{name!r}: its steady state fixes only {', '.join(fit.parameters)}; a "
-                "[friction] table needs its other parameters too (fit them from a log)"
+                f"{name!r}: its steady state fixes only {', '.join(fit.parameters)} "
+                f"({'; '.join(unseen) or 'the rest is dynamic'}); a [friction] table needs "
+                f"every parameter: use {fit.steady_state_of!r}'s, or fit {name!r} on a log"
             )
         table: dict[str, Any] = {"model": name}
         table.update({k: e.value for k, e in fit.parameters.items() if k != "offset"})

@@ -42,6 +42,7 @@ Statistical Association 90(430), 773–795 (the ΔBIC evidence scale). Schwarz, 
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
@@ -63,8 +64,13 @@ from frictionlab.estimation.pipeline import Estimate
 from frictionlab.estimation.plateaus import Plateau
 from frictionlab.io.logs import AXES, Axis
 
-__all__ = ["STATIC_MAPS", "STEADY_STATE_OF", "estimate_map", "fit_static_map"]
+__all__ = ["POSITION_CUTOFF", "STATIC_MAPS", "STEADY_STATE_OF", "estimate_map", "fit_static_map"]
 
+
+POSITION_CUTOFF = 20.0
+"""Default cut-off (Hz) of a position log's derivative: a plateau lasts a good part of a
+second, so 20 Hz (settled in about 50 ms) loses nothing of it, and it averages an
+encoder's quantisation over ~25 ms where ``estimate``'s ``fs/10`` keeps it as ripple."""
 
 STEADY_STATE_OF = {
     "lugre": "stribeck",
@@ -150,19 +156,17 @@ def _information(rss_w: float, n: int, k: int, scale: float) -> tuple[float, flo
     return ll + 2 * k, ll + k * math.log(n)
 
 
-def _covariance_std(jac: NDArray, rss_w: float, n: int) -> NDArray[np.float64]:
-    """Per-fit-vector standard deviations; ``inf`` where the points do not determine it."""
+def _covariance(jac: NDArray, rss_w: float, n: int) -> tuple[NDArray, NDArray[np.bool_]]:
+    """``s² (JᵀJ)⁺`` over the determined directions, and which of x the points do not
+    determine (a component in a direction of zero singular value, or no degrees of
+    freedom left)."""
     k = jac.shape[1]
     if n <= k:
-        return np.full(k, np.inf)
+        return np.zeros((k, k)), np.ones(k, dtype=bool)
     _, s, vt = np.linalg.svd(jac, full_matrices=False)
-    keep = s > s[0] * 1e-8 if s.size and s[0] > 0 else np.zeros(k, dtype=bool)
-    s2 = rss_w / (n - k)
-    cov = (vt[keep].T / s[keep] ** 2) @ vt[keep] * s2
-    std = np.sqrt(np.clip(np.diag(cov), 0.0, None))
-    undetermined = np.sum(vt[~keep] ** 2, axis=0) > 1e-6
-    std[undetermined] = np.inf
-    return std
+    keep = s > s[0] * 1e-8 if s.size and s[0] > 0 else np.zeros(s.size, dtype=bool)
+    cov = (vt[keep].T / s[keep] ** 2) @ vt[keep] * (rss_w / (n - k))
+    return cov, np.sum(vt[~keep] ** 2, axis=0) > 1e-6
 
 
 def _fit_one(spec: _Map, v, F, weights, offset: bool, axis: Axis) -> tuple[MapFit, Callable]:
@@ -189,11 +193,8 @@ def _fit_one(spec: _Map, v, F, weights, offset: bool, axis: Axis) -> tuple[MapFi
     x = best.x
     n, k = v.size, x.size
     rss_w = 2.0 * float(best.cost)
-    std_x = _covariance_std(best.jac, rss_w, n)
     predicted = predict(x, v)
-    # The reported fields are linear in x (Fs = Fc + (Fs - Fc), ...): their covariance
-    # is A cov Aᵀ, not a function of std_x alone.
-    parameters = _reported(spec, x, best.jac, rss_w, n, std_x, offset, axis)
+    parameters = _reported(spec, x, *_covariance(best.jac, rss_w, n), offset, axis)
     rms = float(np.sqrt(np.mean((predicted - F) ** 2)))
     aic, bic = _information(rss_w, n, k, float(np.mean((F * weights) ** 2)) or 1.0)
     cv = None
@@ -204,36 +205,43 @@ def _fit_one(spec: _Map, v, F, weights, offset: bool, axis: Axis) -> tuple[MapFi
             xi = solve(x, mask).x
             errors[i] = predict(xi, v[i : i + 1])[0] - F[i]
         cv = float(np.sqrt(np.mean(errors**2)))
-    fit = MapFit(spec.model, parameters, rms, aic, bic, cv, predicted, k)
+    names = (*spec.x_names, "offset")
+    bounded = [
+        f"{names[j]} = {lower[j] if a < 0 else upper[j]:g}"
+        for j, a in enumerate(best.active_mask)
+        if a != 0
+    ]
+    notes = (f"at a bound of the fit (its std ignores the bound): {', '.join(bounded)}",)
+    fit = MapFit(
+        spec.model, parameters, rms, aic, bic, cv, predicted, k, notes=notes if bounded else ()
+    )
     return fit, predict
 
 
-def _reported(spec, x, jac, rss_w, n, std_x, offset, axis) -> dict[str, Estimate]:
+def _reported(spec, x, cov, undetermined, offset, axis) -> dict[str, Estimate]:
+    """The model's fields with their std: linear in x (``Fs = Fc + (Fs − Fc)``), so
+    their covariance is ``A cov Aᵀ``; a field that reads an undetermined x has none."""
     m = len(spec.x_names)
     base = spec.fields(x[:m])
     names = list(base)
-    A = np.zeros((len(names), x.size))
+    A = np.zeros((len(names) + offset, x.size))
     for j in range(m):
         e = np.array(x[:m], dtype=float)
         e[j] += 1.0
         shifted = spec.fields(e)
-        A[:, j] = [shifted[nm] - base[nm] for nm in names]
-    k = x.size
-    if n > k:
-        _, s, vt = np.linalg.svd(jac, full_matrices=False)
-        keep = s > s[0] * 1e-8 if s.size and s[0] > 0 else np.zeros(k, dtype=bool)
-        cov = (vt[keep].T / s[keep] ** 2) @ vt[keep] * (rss_w / (n - k))
-        var = np.einsum("ij,jk,ik->i", A, cov, A)
-        bad = (np.abs(A) > 0) & ~np.isfinite(std_x)
-        std = np.where(bad.any(axis=1), np.inf, np.sqrt(np.clip(var, 0.0, None)))
-    else:
-        std = np.full(len(names), np.inf)
+        A[: len(names), j] = [shifted[nm] - base[nm] for nm in names]
+    if offset:
+        A[-1, m] = 1.0
+    var = np.einsum("ij,jk,ik->i", A, cov, A)
+    std = np.where(
+        (np.abs(A[:, undetermined]) > 0).any(axis=1), np.inf, np.sqrt(np.clip(var, 0.0, None))
+    )
     out = {
         nm: Estimate(float(base[nm]), _finite(std[i]), _unit(axis, spec.roles[nm]))
         for i, nm in enumerate(names)
     }
     if offset:
-        out["offset"] = Estimate(float(x[m]), _finite(std_x[m]), axis.force)
+        out["offset"] = Estimate(float(x[m]), _finite(std[-1]), axis.force)
     return out
 
 
@@ -308,7 +316,9 @@ def fit_static_map(
     UnknownNameError
         A model name the catalogue does not know.
     ParameterError
-        A model without a steady-state map, fewer than 2 points, or too few for a model.
+        A model without a steady-state map, fewer than 2 points, or too few for every
+        model asked for (a model with more parameters than points is left out and
+        listed in ``not_fitted``).
 
     Examples
     --------
@@ -353,24 +363,35 @@ def fit_static_map(
     floor = 0.1 * float(np.median(positive)) if positive.size else 1.0
     weights = 1.0 / np.maximum(spread, floor)
     fits: dict[str, MapFit] = {}
+    not_fitted: dict[str, str] = {}
     for name in wanted_static:
         spec = STATIC_MAPS[name]
         k = len(spec.x_names) + (offset and name != "asymmetric")
         if v.size < k:
-            raise ParameterError(
-                f"{name!r} has {k} parameters; {v.size} plateau(s) cannot determine them"
-            )
+            not_fitted[name] = f"{k} parameters, {v.size} plateau(s)"
+            continue
         fits[name], _ = _fit_one(spec, v, F, weights, offset and name != "asymmetric", axis_obj)
+    if not fits:
+        raise ParameterError(
+            f"{v.size} plateau(s) cannot determine any of the maps asked for "
+            f"({'; '.join(f'{n}: {why}' for n, why in not_fitted.items())})"
+        )
+    wanted_static = [s for s in wanted_static if s in fits]
     if offset and "asymmetric" in fits:
         asym = fits["asymmetric"]
-        fits["asymmetric"] = MapFit(
-            asym.name, asym.parameters, asym.rms, asym.aic, asym.bic, asym.cv_rms,
-            asym.predicted, asym.n_parameters,
-            notes=("no offset: F0 cannot be told from Fc_pos and Fc_neg in moving data",),
-        )  # fmt: skip
+        fits["asymmetric"] = dataclasses.replace(
+            asym,
+            notes=(
+                *asym.notes,
+                "no offset: F0 cannot be told from Fc_pos and Fc_neg in moving data",
+            ),
+        )
     for name in names:
         if name in STEADY_STATE_OF:
-            fits[name] = _alias(name, fits[STEADY_STATE_OF[name]])
+            if STEADY_STATE_OF[name] in fits:
+                fits[name] = _alias(name, fits[STEADY_STATE_OF[name]])
+            else:
+                not_fitted[name] = f"its map, {STEADY_STATE_OF[name]!r}, was not fitted"
     ranked = sorted(
         wanted_static, key=lambda s: (fits[s].bic, fits[s].n_parameters, wanted_static.index(s))
     )
@@ -379,10 +400,25 @@ def fit_static_map(
     else:
         delta = fits[ranked[1]].bic - fits[ranked[0]].bic
         selection = MapSelection(ranked[0], ranked[1], float(delta), _evidence(delta))
-    files = tuple(dict.fromkeys(str(p.file) for p in points))
+    sources = tuple({"file": f} for f in dict.fromkeys(str(p.file) for p in points))
     return StaticMapFit(
-        tuple(points), fits, selection, axis_obj, offset, tuple(skipped), settle, files
-    )
+        tuple(points), fits, selection, axis_obj, offset, tuple(skipped), settle, sources,
+        not_fitted,
+    )  # fmt: skip
+
+
+def _velocity_of_position(log, cutoff: float | None):
+    """The log with the velocity of its position (the filter's border samples dropped)."""
+    from frictionlab.estimation.derivatives import differentiate
+
+    if cutoff is None:
+        cutoff = min(0.1 / log.sample_time, POSITION_CUTOFF)
+    d = differentiate(log.position, log.sample_time, of="position", cutoff=cutoff)
+    keep = slice(d.border, log.n_samples - d.border)
+    return dataclasses.replace(
+        log, t=log.t[keep], position=log.position[keep], velocity=d.velocity[keep],
+        input=None if log.input is None else log.input[keep],
+    )  # fmt: skip
 
 
 def estimate_map(
@@ -393,6 +429,7 @@ def estimate_map(
     models: Sequence[str] | None = None,
     offset: bool = False,
     min_samples: int = 10,
+    cutoff: float | None = None,
     **read_options: Any,
 ) -> StaticMapFit:
     """Read constant-velocity runs, find their plateaus and fit every static map.
@@ -403,7 +440,11 @@ def estimate_map(
         One or more logs; each holds one plateau (one file per speed) or several.
     columns : str or mapping
         ``time=…,velocity=…,input=…`` (names or 0-based indices,
-        :func:`frictionlab.io.logs.parse_columns`).
+        :func:`frictionlab.io.logs.parse_columns`), or ``position=…`` in place of the
+        velocity: then the velocity is the position's derivative by ``estimate``'s
+        zero-phase Butterworth filter and central differences
+        (:func:`frictionlab.estimation.differentiate`; the filter's border samples at
+        each end are dropped), which also averages an encoder's quantisation.
     settle : float, optional
         Transient cut at the start of each plateau, s; default 20 % of each plateau
         (:func:`frictionlab.estimation.plateaus.find_plateaus`).
@@ -411,6 +452,9 @@ def estimate_map(
         As for :func:`fit_static_map`.
     min_samples : int, optional
         Fewest samples a plateau keeps after the cut.
+    cutoff : float, optional
+        The Butterworth cut-off for a position log, Hz; default
+        ``min(0.1/Ts, POSITION_CUTOFF)`` (20 Hz).
     **read_options
         Passed to :func:`frictionlab.io.logs.read_log` (``input_gain``, ``axis``,
         ``velocity_unit``, ``time_unit``, ``drop_duplicates``, ...). Time need not be
@@ -428,21 +472,31 @@ def estimate_map(
         Fewer than 2 plateaus in all, or an option out of range.
     """
     from frictionlab.estimation.plateaus import find_plateaus
-    from frictionlab.io.logs import read_log
+    from frictionlab.io.logs import parse_columns, read_log
 
     if not paths:
         raise ParameterError("estimate-map needs at least one RUN (a log file)")
-    read_options.setdefault("uniform", False)
+    mapping = parse_columns(columns)
+    # A position is differentiated (uniform samples needed); a velocity is used as it is.
+    read_options.setdefault("uniform", "position" in mapping)
     points: list[Plateau] = []
     skipped: list[str] = []
+    sources: list[dict[str, Any]] = []
     axis = read_options.get("axis", "rotary")
     for path in paths:
-        log = read_log(path, columns, **read_options)
+        log = read_log(path, mapping, **read_options)
+        if log.velocity is None:
+            log = _velocity_of_position(log, cutoff)
+        sources.append(
+            {"file": str(log.path), "samples": log.n_samples, "units": dict(log.units),
+             "metadata": dict(log.metadata)}
+        )  # fmt: skip
         search = find_plateaus(log, settle=settle, min_samples=min_samples)
         points += search.plateaus
         skipped += search.skipped
         if not search.plateaus:
             skipped.append(f"{log.path.name}: no plateau found")
-    return fit_static_map(
+    fit = fit_static_map(
         points, models=models, offset=offset, axis=axis, skipped=skipped, settle=settle
     )
+    return dataclasses.replace(fit, sources=tuple(sources))
