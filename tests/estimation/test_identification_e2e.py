@@ -1,20 +1,20 @@
 """The end-to-end loop of issue 17: experiment -> a simulated axis with known parameters
-(seeded noise, encoder quantisation) -> estimate-map and the output-error fit ->
-the parameters back, each within a tolerance justified beside it.
+(seeded noise, encoder quantisation) -> estimate-map and estimate --fit-model -> the
+parameters back, each within a tolerance justified beside it. All through the CLI.
 
-The axis is a heavy Stribeck + viscous one (J = 0.05 kg·m²): its ITAE loop at
-wn = 62.8 rad/s has Kd = 1.75 J wn = 5.5 N·m·s/rad of damping, more than the steepest
-negative slope of its Stribeck dip (Fs - Fc) sqrt(2/e) / ws = 0.17... 1.7 N·m·s/rad, so
-every plateau, in the dip too, is stable (on the paper's light axis the loop stick-slips
-below 0.2 rad/s and the plateaus there are set aside). The sensors: a 16-bit encoder
-(2 pi / 65536 rad a count) after 1 µrad of position noise, 2 mrad/s of velocity noise,
-2 mN·m of torque noise, seeded.
+The axis is a heavy LuGre one (J = 0.05 kg·m²): its ITAE loop at wn = 62.8 rad/s has
+Kd = 1.75 J wn = 5.5 N·m·s/rad of damping, more than the steepest negative slope of its
+Stribeck dip, (Fs - Fc) sqrt(2/e) / ws = 1.7 N·m·s/rad, so every plateau, in the dip
+too, is stable (on the paper's light axis the loop stick-slips below 0.2 rad/s and the
+plateaus there are set aside). Two experiments, as on a real axis: constant-velocity
+plateaus for the steady-state map (LuGre's is the Stribeck map: Fc, Fs, ws, Fv), and
+open-loop torque ramps through breakaway for the dynamic parameters (sigma0, sigma1
+with the rest). The sensors: 0.1 µrad of position noise, then an encoder of 0.1 µrad a
+count; 2 mrad/s of velocity noise; 1-2 mN·m of torque noise; seeded.
 """
 
 import json
-import math
 
-import numpy as np
 import pytest
 from typer.testing import CliRunner
 
@@ -22,12 +22,14 @@ from frictionlab.cli import app
 
 runner = CliRunner()
 
-TRUTH = {"Fc": 0.5, "Fs": 0.7, "ws": 0.1, "Fv": 0.2}  # N·m, N·m, rad/s, N·m·s/rad
+# N·m, N·m, rad/s, N·m·s/rad, N·m/rad, N·m·s/rad: breakaway deflection Fc / sigma0 =
+# 50 µrad, bristle mode sqrt(sigma0 / J) = 447 rad/s with damping ratio 0.045.
+TRUTH = {"Fc": 0.5, "Fs": 0.7, "ws": 0.1, "Fv": 0.2, "sigma0": 1e4, "sigma1": 2.0}
 J = 0.05  # kg·m²
-COUNT = 2 * math.pi / 2**16  # rad, a 16-bit encoder
-AXIS = ["--J", str(J), "--Fc", "0.5", "--model", "stribeck",
+COUNT = 1e-7  # rad: an interpolated optical encoder of 2^26 counts a turn (9.4e-8 rad)
+AXIS = ["--J", str(J), "--Fc", "0.5", "--model", "lugre",
         *[f"--set=friction.{k}={v}" for k, v in TRUTH.items() if k != "Fc"],
-        "--position-noise", "1e-6", "--resolution", repr(COUNT)]  # fmt: skip
+        "--position-noise", "1e-7", "--resolution", repr(COUNT)]  # fmt: skip
 
 
 def _run(args):
@@ -54,12 +56,13 @@ def static_map(folders):
 
 
 def test_estimate_map_selects_stribeck_and_finds_its_parameters(static_map):
-    """Tolerances: Fc, Fs, Fv within 1 %, ws within 5 %. A plateau's torque level
-    averages some 400 samples of 2 mN·m noise (0.1 mN·m, 0.02 % of Fc) and the fit's own
-    std is 0.04 % (Fc) to 0.3 % (ws): the tolerances leave room for what the noise does
-    not show, a transient not quite settled at the plateau's start and the creeping
-    points the detector finds as the axis stops (0.002 %, 0.02 %, 0.01 %, 0.14 % off
-    measured when written)."""
+    """LuGre settles on the Stribeck map, so stribeck is selected. Tolerances: Fc, Fs, Fv
+    within 1 %, ws within 5 %. A plateau's torque level averages some 400 samples of
+    2 mN·m noise (0.1 mN·m, 0.02 % of Fc) and the fit's own std is 0.04 % (Fc) to 0.3 %
+    (ws): the tolerances leave room for what the noise does not show, a transient not
+    quite settled at the plateau's start and the creeping points the detector finds as
+    the axis stops (on the Stribeck axis of the same map: 0.002 %, 0.02 %, 0.01 %,
+    0.14 % off)."""
     assert static_map["selected"] == "stribeck"
     fitted = static_map["models"]["stribeck"]["parameters"]
     for name, rel in (("Fc", 0.01), ("Fs", 0.01), ("Fv", 0.01), ("ws", 0.05)):
@@ -83,35 +86,34 @@ def test_the_friction_table_simulates_the_identified_axis(static_map, folders):
     loaded = load_scenario(scenario)
     assert loaded.friction.model == "stribeck"
     assert loaded.friction.Fs == pytest.approx(TRUTH["Fs"], rel=0.01)
+    assert loaded.plant.J == J
 
 
 @pytest.fixture(scope="module")
 def output_error(folders):
-    """Torque ramps to 2 Fc and back, each way, open loop: 4.5 s at 1 kHz."""
-    from frictionlab.estimation.output_error import fit_output_error
-    from frictionlab.io.logs import read_log
-
+    """Torque ramps to 2 Fc and back, each way, twice, open loop: 4.8 s at 5 kHz; the
+    output-error fit of LuGre with the inertia known (133 simulations when written)."""
     _run(["experiment", "breakaway", *AXIS, "--drive", "torque", "--torque-peak", "2",
-          "--ramp-time", "1", "--repeats", "1", "--input-noise", "2e-3", "--seed", "2",
-          "--out", str(folders / "br")])  # fmt: skip
-    log = read_log(folders / "br" / "data.csv", "time=t,position=position,input=input")
-    # RK4 at 5e-5 s (20 steps a sample), one worker: 6 s of CPU when written.
-    return fit_output_error(log, "stribeck", inertia=J, dt=5e-5, jobs=1)
+          "--ramp-time", "0.5", "--repeats", "2", "--sample-rate", "5000",
+          "--input-noise", "1e-3", "--seed", "2", "--out", str(folders / "br")])  # fmt: skip
+    result = _run(["estimate", str(folders / "br" / "data.csv"), "--columns",
+                   "time=t,position=position,input=input", "--inertia", str(J),
+                   "--fit-model", "lugre", "--observers", "none", "--out",
+                   str(folders / "oe"), "--json"])  # fmt: skip
+    return json.loads(result.stdout)["output_error"]["lugre"]
 
 
-def test_output_error_on_the_torque_ramps_finds_the_stribeck_levels(output_error):
-    """Tolerances: Fc, Fs and Fv within 5 %, ws within a factor 2, simulation error
-    under 1 % of the velocity. The log is the quantised position (16 bits) of a 4.5 s
-    open-loop run, fitted by simulating at 5e-5 s where the axis was made at 1e-5 s:
-    RK4's chatter of sgn(w) at rest differs between the two steps, which biases the
-    levels by 1-2 % (1.0 %, 2.3 %, 1.8 % measured when written). The ramps cross the
-    Stribeck dip in tens of milliseconds at breakaway and stop, so its width ws is the
-    least determined parameter (-42 % measured); the plateaus of estimate-map are the
-    experiment that finds it (within 0.2 %, above)."""
-    fitted = output_error.parameters
-    for name in ("Fc", "Fs", "Fv"):
-        assert fitted[name].value == pytest.approx(TRUTH[name], rel=0.05), name
-    assert TRUTH["ws"] / 2 < fitted["ws"].value < 2 * TRUTH["ws"]
-    assert output_error.fit_percent < 1.0
-    assert output_error.validation_percent < 1.0
-    assert np.isfinite(output_error.simulated).any()
+# Tolerances of the output-error fit, against the 0.01-0.5 % measured when written. The
+# fit's velocity error is 0.015 % of the velocity (the noise floor), so the margin is for
+# what the noise does not show: the optimiser's stopping rule (ftol 1e-6), and the
+# simulated axis made at dt = 1e-5 s where the fit simulates at Ts / 19 = 1.05e-5 s. The
+# bristle damping sigma1 is seen only in the ringing after each breakaway: 25 %.
+OE_TOLERANCES = {"Fc": 0.02, "Fs": 0.02, "Fv": 0.02, "ws": 0.10, "sigma0": 0.10,
+                 "sigma1": 0.25}  # fmt: skip
+
+
+@pytest.mark.parametrize("name", list(OE_TOLERANCES))
+def test_output_error_on_the_torque_ramps_finds_the_lugre_parameters(output_error, name):
+    entry = output_error[name]
+    assert entry["value"] == pytest.approx(TRUTH[name], rel=OE_TOLERANCES[name])
+    assert entry["std"] > 0
