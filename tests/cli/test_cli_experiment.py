@@ -67,6 +67,16 @@ def test_reference_only_writes_no_log(tmp_path):
         (["constant-velocity", *AXIS, "--model", "stribeck"], "friction.stribeck.Fs"),
         (["constant-velocity", *AXIS, "--model", "nope"], "nope"),
         (["constant-velocity", *AXIS, "--resolution", "-1"], "resolution must be"),
+        (["constant-velocity", *AXIS, "--drive", "torque"], "needs the position loop"),
+        (
+            ["pre-sliding", *AXIS, "--drive", "torque", "--amplitude", "1e-3"],
+            "amplitude applies to the position drive",
+        ),
+        (["breakaway", *AXIS, "--drive", "sideways"], "drive must be one of position, torque"),
+        (
+            ["breakaway", *AXIS, "--drive", "torque", "--torque-peak", "0.5"],
+            "torque_peak must be in (1, 10]",
+        ),
     ],
 )
 def test_bad_input_is_one_error_line_and_exit_2(tmp_path, args, words):
