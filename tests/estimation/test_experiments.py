@@ -220,3 +220,19 @@ def test_torque_drive_presliding_deflects_the_bristles_only():
     data = simulate_experiment(design, axis_scenario(J, LUGRE))
     peak = np.abs(data.true_position).max()
     assert 0.5 * LUGRE.Fc / LUGRE.sigma0 < peak < LUGRE.Fc / LUGRE.sigma0
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "words"),
+    [
+        ({"wn": 1e-300}, "integral gain J wn^3 = 0.0 is out of range"),
+        ({"wn": 1e300}, "integral gain J wn^3 = inf is out of range"),
+        ({"sample_rate": 1e-300}, r"sample_rate must be in \[1, 1e6\] Hz"),
+        ({"hold": 1e9}, "at most 2e\\+07"),
+    ],
+)
+def test_extreme_values_are_refused_not_overflowed(kwargs, words):
+    """The values the command line let through before these checks: a ZeroDivisionError,
+    an OverflowError, a simulation of no samples, a design of 1e13 samples."""
+    with pytest.raises(ParameterError, match=words):
+        constant_velocity_experiment(J, 0.285, **kwargs)

@@ -199,10 +199,21 @@ def check_axis(axis: str) -> str:
 def common_checks(
     J: float, Fc: float, wn: float, sample_rate: float, settle: float | None, settle_wn: float
 ):
+    """``J``, ``Fc``, ``wn``, ``sample_rate`` and ``settle`` checked (ParameterError naming
+    the one out of range); ``settle`` defaults to ``settle_wn / wn``."""
     J = positive("J", J)
     Fc = positive("Fc", Fc)
     wn = positive("wn", wn)
     sample_rate = positive("sample_rate", sample_rate, upper=1e6)
+    if sample_rate < 1.0:
+        raise ParameterError(f"sample_rate must be in [1, 1e6] Hz; got {sample_rate!r}")
+    # The ITAE loop's integral gain J wn³ (72) sizes the settle times and the sine.
+    Ki = J * wn**3 if wn < 1e100 else math.inf
+    if not (math.isfinite(Ki) and Ki > 0 and math.isfinite(Fc / Ki)):
+        raise ParameterError(
+            f"wn = {wn!r} rad/s with J = {J!r}: the loop's integral gain J wn^3 = {Ki!r} "
+            "is out of range (not a finite number > 0); check J and wn"
+        )
     settle = settle_wn / wn if settle is None else positive("settle", settle)
     return J, Fc, wn, sample_rate, settle
 
@@ -256,6 +267,6 @@ def check_size(duration: float, sample_rate: float) -> None:
     if duration * sample_rate > MAX_SAMPLES:
         raise ParameterError(
             f"the experiment lasts {duration:.4g} s, {duration * sample_rate:.3g} samples at "
-            f"{sample_rate:g} Hz; at most {MAX_SAMPLES:.0e} (fewer levels, a shorter hold "
-            "or a lower sample_rate)"
+            f"{sample_rate:g} Hz; at most {MAX_SAMPLES:.0e} (a shorter experiment: fewer "
+            "levels or cycles, shorter holds or ramps; or a lower sample_rate)"
         )
