@@ -225,8 +225,8 @@ def test_torque_drive_presliding_deflects_the_bristles_only():
 @pytest.mark.parametrize(
     ("kwargs", "words"),
     [
-        ({"wn": 1e-300}, "integral gain J wn^3 = 0.0 is out of range"),
-        ({"wn": 1e300}, "integral gain J wn^3 = inf is out of range"),
+        ({"wn": 1e-300}, r"integral gain J wn\^3 = 0.0 is out of range"),
+        ({"wn": 1e300}, r"integral gain J wn\^3 = inf is out of range"),
         ({"sample_rate": 1e-300}, r"sample_rate must be in \[1, 1e6\] Hz"),
         ({"hold": 1e9}, "at most 2e\\+07"),
     ],
