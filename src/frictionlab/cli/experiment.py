@@ -22,6 +22,7 @@ _KIND_OPTIONS = {
     "--levels": "constant-velocity",
     "--hold": "constant-velocity",
     "--acceleration": "constant-velocity",
+    "--travel": "constant-velocity",
     "--amplitude": "pre-sliding",
     "--torque-fraction": "pre-sliding",
     "--frequency": "pre-sliding",
@@ -52,8 +53,15 @@ def _design(kind: str, common: dict[str, Any], specific: dict[str, Any]):
     )
 
     for option, value in specific.items():
+        if option == "--travel" and kind == "breakaway":
+            continue  # it applies to the position ramps too
         if value is not None and _KIND_OPTIONS[option] != kind:
-            raise _fail(f"{option} applies to the {_KIND_OPTIONS[option]} experiment, not {kind}")
+            which = (
+                "constant-velocity and breakaway experiments"
+                if option == "--travel"
+                else (f"{_KIND_OPTIONS[option]} experiment")
+            )
+            raise _fail(f"{option} applies to the {which}, not {kind}")
     given = {k.lstrip("-").replace("-", "_"): v for k, v in specific.items() if v is not None}
     drive = common.pop("drive")
     if kind == "constant-velocity":
@@ -182,6 +190,14 @@ def register(app: typer.Typer) -> None:
             typer.Option(
                 "--acceleration",
                 help="constant-velocity: rad/s^2 (m/s^2) between plateaus (default Fc/J).",
+            ),
+        ] = None,
+        travel: Annotated[
+            float | None,
+            typer.Option(
+                "--travel",
+                help="constant-velocity and breakaway: the axis's usable travel, rad (m); a "
+                "design that needs more is refused (default: unlimited).",
             ),
         ] = None,
         amplitude: Annotated[
@@ -331,7 +347,7 @@ def register(app: typer.Typer) -> None:
                 raise _fail(f"{missing}: required (or give --scenario FILE)")
             specific = {
                 "--range": _parse_range(velocity_range), "--levels": levels, "--hold": hold,
-                "--acceleration": acceleration, "--amplitude": amplitude,
+                "--acceleration": acceleration, "--travel": travel, "--amplitude": amplitude,
                 "--torque-fraction": torque_fraction, "--frequency": frequency,
                 "--cycles": cycles, "--rate": rate, "--torque-peak": torque_peak,
                 "--ramp-time": ramp_time, "--repeats": repeats,

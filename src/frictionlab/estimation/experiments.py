@@ -152,6 +152,7 @@ def constant_velocity_experiment(
     wn: float = DEFAULT_WN,
     sample_rate: float = 1000.0,
     axis: str = "rotary",
+    travel: float | None = None,
 ) -> ExperimentDesign:
     """Log-spaced constant-velocity plateaus in both directions.
 
@@ -182,8 +183,12 @@ def constant_velocity_experiment(
     wn : float
         Bandwidth of the axis's position loop, rad/s, > 0 (default 62.8, the paper's).
     sample_rate : float
-        Logging rate, Hz, in (0, 1e6]. Default 1000.
+        Logging rate, Hz, in [1, 1e6]. Default 1000.
     axis : {"rotary", "linear"}
+    travel : float, optional
+        The axis's usable travel, rad or m, > 0: a design whose reference spans more is
+        refused, naming the plateau that does not fit. Default: unlimited (a rotary
+        axis).
 
     Returns
     -------
@@ -221,10 +226,28 @@ def constant_velocity_experiment(
             profile.hold(rest)
     check_size(profile.now, sample_rate)
     t, r, v = profile.sample(sample_rate)
+    if travel is not None:
+        travel = positive("travel", travel)
+        span = float(np.ptp(r))
+        if span > travel:
+            # Each +v, -v pair starts at 0: the fastest plateau goes furthest.
+            fast = float(speeds[-1])
+            reach = fast**2 / acceleration + fast * (settles[-1] + hold)
+            fits = [float(u) for u, w in zip(speeds, settles, strict=True)
+                    if u**2 / acceleration + u * (w + hold) <= travel]  # fmt: skip
+            ramps = fast**2 / acceleration
+            raise ParameterError(
+                f"travel: the plateaus need {span:.4g}, the axis has {travel:g}; the plateau at "
+                f"{fast:g} travels {reach:.4g} (accelerating and braking {ramps:.4g}, "
+                f"settle and hold {fast * (settles[-1] + hold):.4g}); the fastest of its speeds "
+                "that fits is "
+                + (f"{fits[-1]:.4g}" if fits else "none of the speeds")
+                + ": lower V_MAX (--range) or the hold, or raise the acceleration"
+            )
     parameters = {
         "J": J, "Fc": Fc, "wn": wn, "velocity_range": [low, high], "levels": levels,
         "speeds": speeds.tolist(), "hold": hold, "settle": settles, "rest": rest,
-        "acceleration": acceleration,
+        "acceleration": acceleration, "travel": travel,
     }  # fmt: skip
     return ExperimentDesign("constant-velocity", t, r, v, tuple(segments), axis, sample_rate,
                             parameters)  # fmt: skip
@@ -353,6 +376,7 @@ def breakaway_experiment(
     wn: float = DEFAULT_WN,
     sample_rate: float = 1000.0,
     axis: str = "rotary",
+    travel: float | None = None,
 ) -> ExperimentDesign:
     """Slow ramps from rest, forward and back: the breakaway torque.
 
@@ -385,8 +409,9 @@ def breakaway_experiment(
     settle : float, optional
         Rest before and between the ramps, s, rounded up to whole samples; default
         ``10 / wn``.
-    wn, sample_rate, axis
-        As for :func:`constant_velocity_experiment`.
+    wn, sample_rate, axis, travel
+        As for :func:`constant_velocity_experiment` (``travel``: the position drive's
+        ramps; a torque drive's motion is the axis's own).
 
     Returns
     -------
@@ -430,6 +455,13 @@ def breakaway_experiment(
             segments.append(Segment("ramp", start, start, profile.now, level))
             profile.hold(settle - (step if drive == "position" else 0.0))
     t, r, v = profile.sample(sample_rate)
+    if travel is not None and drive == "position":
+        travel = positive("travel", travel)
+        if rate * ramp_time > travel:
+            raise ParameterError(
+                f"travel: each ramp moves {rate * ramp_time:.4g}, the axis has {travel:g}: "
+                f"lower the rate or ramp_time (at most {travel / rate:.4g} s at this rate)"
+            )
     parameters = {
         "J": J, "Fc": Fc, "wn": wn, "drive": drive, "ramp_time": ramp_time,
         "repeats": repeats, "settle": settle,
