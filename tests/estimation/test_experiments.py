@@ -236,3 +236,17 @@ def test_extreme_values_are_refused_not_overflowed(kwargs, words):
     an OverflowError, a simulation of no samples, a design of 1e13 samples."""
     with pytest.raises(ParameterError, match=words):
         constant_velocity_experiment(J, 0.285, **kwargs)
+
+
+def test_a_design_longer_than_the_travel_is_refused_naming_what_fits():
+    """EMPS-like linear axis (95 kg, 20 N): at 0.5 m/s the plateau needs 1.77 m with the
+    default acceleration Fc/J = 0.21 m/s² (1.19 m of it accelerating and braking)."""
+    with pytest.raises(
+        ParameterError, match=r"travel: the plateaus need 1\.769, the axis has 0\.3"
+    ):
+        constant_velocity_experiment(95.0, 20.0, axis="linear", travel=0.3)
+    short = constant_velocity_experiment(95.0, 20.0, axis="linear", travel=0.3,
+                                         velocity_range=(0.001, 0.08))  # fmt: skip
+    assert np.ptp(short.position) <= 0.3
+    with pytest.raises(ParameterError, match="each ramp moves 0.002"):
+        breakaway_experiment(95.0, 20.0, axis="linear", travel=0.001)
