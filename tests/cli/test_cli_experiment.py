@@ -74,6 +74,11 @@ def test_reference_only_writes_no_log(tmp_path):
         ),
         (["breakaway", *AXIS, "--drive", "sideways"], "drive must be one of position, torque"),
         (
+            ["pre-sliding", *AXIS, "--travel", "1"],
+            "--travel applies to the constant-velocity and breakaway experiments",
+        ),
+        (["constant-velocity", *AXIS, "--travel", "0.1"], "travel: the plateaus need"),
+        (
             ["breakaway", *AXIS, "--drive", "torque", "--torque-peak", "0.5"],
             "torque_peak must be in (1, 10]",
         ),
