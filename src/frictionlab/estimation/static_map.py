@@ -162,7 +162,7 @@ def _covariance(jac: NDArray, rss_w: float, n: int) -> tuple[NDArray, NDArray[np
     return cov, np.sum(vt[~keep] ** 2, axis=0) > 1e-6
 
 
-def _fit_one(spec: _Map, v, F, weights, offset: bool, axis: Axis) -> tuple[MapFit, Callable]:
+def _fit_one(spec: _Map, v, F, weights, offset: bool, axis: Axis) -> MapFit:
     from scipy.optimize import least_squares
 
     evaluate = block_evaluator(spec.model)
@@ -208,7 +208,7 @@ def _fit_one(spec: _Map, v, F, weights, offset: bool, axis: Axis) -> tuple[MapFi
     fit = MapFit(
         spec.model, parameters, rms, aic, bic, cv, predicted, k, notes=notes if bounded else ()
     )
-    return fit, predict
+    return fit
 
 
 def _reported(spec, x, cov, undetermined, offset, axis) -> dict[str, Estimate]:
@@ -333,6 +333,9 @@ def fit_static_map(
 
     axis_obj = AXES[axis] if isinstance(axis, str) else axis
     names = list(STATIC_MAPS) + list(STEADY_STATE_OF) if models is None else list(models)
+    capable = ", ".join([*STATIC_MAPS, *STEADY_STATE_OF])
+    if not names:
+        raise ParameterError(f"--models: no model given; static-capable: {capable}")
     for name in names:
         if name not in FRICTION_MODELS:
             raise UnknownNameError(
@@ -340,8 +343,7 @@ def fit_static_map(
             )
         if name not in STATIC_MAPS and name not in STEADY_STATE_OF:
             raise ParameterError(
-                f"--models: {name!r} has no steady-state map to fit; static-capable: "
-                f"{', '.join([*STATIC_MAPS, *STEADY_STATE_OF])}"
+                f"--models: {name!r} has no steady-state map to fit; static-capable: {capable}"
             )
     wanted_static = [
         s for s in STATIC_MAPS if s in names or any(STEADY_STATE_OF.get(n) == s for n in names)
@@ -374,7 +376,7 @@ def fit_static_map(
         if v.size < k:
             not_fitted[name] = f"{k} parameters, {v.size} plateau(s)"
             continue
-        fits[name], _ = _fit_one(spec, v, F, weights, offset and name != "asymmetric", axis_obj)
+        fits[name] = _fit_one(spec, v, F, weights, offset and name != "asymmetric", axis_obj)
     if not fits:
         raise ParameterError(
             f"{v.size} plateau(s) cannot determine any of the maps asked for "
@@ -396,13 +398,15 @@ def fit_static_map(
                 fits[name] = _alias(name, fits[STEADY_STATE_OF[name]])
             else:
                 not_fitted[name] = f"its map, {STEADY_STATE_OF[name]!r}, was not fitted"
+    # Equal BIC to 1e-6 (the same map fitted twice, to the optimiser's tolerance) is a tie.
     ranked = sorted(
-        wanted_static, key=lambda s: (fits[s].bic, fits[s].n_parameters, wanted_static.index(s))
+        wanted_static,
+        key=lambda s: (round(fits[s].bic, 6), fits[s].n_parameters, wanted_static.index(s)),
     )
     if len(ranked) == 1:
         selection = MapSelection(ranked[0], None, None, "only model")
     else:
-        delta = fits[ranked[1]].bic - fits[ranked[0]].bic
+        delta = max(0.0, fits[ranked[1]].bic - fits[ranked[0]].bic)  # >= 0 but for a tie
         selection = MapSelection(ranked[0], ranked[1], float(delta), _evidence(delta))
     sources = tuple({"file": f} for f in dict.fromkeys(str(p.file) for p in points))
     return StaticMapFit(
