@@ -57,12 +57,11 @@ def static_map(folders):
 
 def test_estimate_map_selects_stribeck_and_finds_its_parameters(static_map):
     """LuGre settles on the Stribeck map, so stribeck is selected. Tolerances: Fc, Fs, Fv
-    within 1 %, ws within 5 %. A plateau's torque level averages some 400 samples of
-    2 mN·m noise (0.1 mN·m, 0.02 % of Fc) and the fit's own std is 0.04 % (Fc) to 0.3 %
+    within 1 %, ws within 5 %. A plateau's torque level averages some 500 samples of
+    2 mN·m noise (0.1 mN·m, 0.02 % of Fc) and the fit's own std is 0.04 % (Fc) to 0.2 %
     (ws): the tolerances leave room for what the noise does not show, a transient not
-    quite settled at the plateau's start and the creeping points the detector finds as
-    the axis stops (on the Stribeck axis of the same map: 0.002 %, 0.02 %, 0.01 %,
-    0.14 % off)."""
+    quite settled after the plateau's cut and the bristles' lag behind the plateau's
+    speed (+0.05 %, +0.006 %, -0.15 %, -0.2 % off measured when written)."""
     assert static_map["selected"] == "stribeck"
     fitted = static_map["models"]["stribeck"]["parameters"]
     for name, rel in (("Fc", 0.01), ("Fs", 0.01), ("Fv", 0.01), ("ws", 0.05)):
