@@ -35,6 +35,7 @@ def test_constant_velocity_writes_the_reference_the_log_and_the_design(tmp_path)
     assert payload["simulated_axis"]["friction"] == {"model": "coulomb", "Fc": 0.285,
                                                      "Fv": 0.018}  # fmt: skip
     assert payload["simulated_axis"]["noise"]["seed"] == 3
+    assert read_log(out / "data.mat", payload["columns_position"]).position is not None
     log = read_log(out / "data.csv", payload["columns"])
     assert log.n_samples == design["samples"]
     # 2 s plateau, measured window: the velocity column there is the plateau's speed.

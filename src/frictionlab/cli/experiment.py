@@ -98,9 +98,12 @@ def _print_summary(design, data, files: list[Path]) -> None:
             f"peak |input| {summary['peak_input']:.4g} {force} (Coulomb level "
             f"{summary['coulomb_level']:.4g} {force})"
         )
-        from frictionlab.io.experiments import DATA_COLUMNS
+        from frictionlab.io.experiments import DATA_COLUMNS, POSITION_COLUMNS
 
-        typer.echo(f"read data.csv with --columns {DATA_COLUMNS}")
+        typer.echo(
+            f"read data.csv with --columns {DATA_COLUMNS} (estimate-map), or "
+            f"{POSITION_COLUMNS} (estimate --fit-model)"
+        )
     typer.echo(f"wrote {', '.join(map(str, files))}")
 
 

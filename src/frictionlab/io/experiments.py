@@ -9,7 +9,8 @@ Written into one folder, each file atomically (:mod:`frictionlab.io.atomic`):
   ``reference`` (the position or torque reference), ``position``, ``velocity``,
   ``input`` (N·m or N), in SI units, read as
   it is by ``frictionlab estimate`` and ``estimate-map``
-  (``--columns time=t,velocity=velocity,input=input``);
+  (``--columns time=t,velocity=velocity,input=input``, or ``position=position`` in place
+  of the velocity);
 * ``experiment.json``: the design (kind, parameters with their defaults filled in,
   segments with their settle times), the simulated axis (plant, friction model,
   controller, step, noise and seed) and the column mapping to read ``data.csv`` with.
@@ -31,11 +32,14 @@ if TYPE_CHECKING:
     from frictionlab.estimation.experiment_data import SimulatedExperiment
     from frictionlab.estimation.experiments import ExperimentDesign
 
-__all__ = ["DATA_COLUMNS", "write_experiment_files"]
+__all__ = ["DATA_COLUMNS", "POSITION_COLUMNS", "write_experiment_files"]
 
 DATA_COLUMNS = "time=t,velocity=velocity,input=input"
-"""The ``--columns`` mapping that reads ``data.csv`` (use ``position=position`` in place
-of the velocity for a position log)."""
+"""The ``--columns`` mapping that reads ``data.csv`` with the drive's velocity (what
+``estimate-map`` takes)."""
+POSITION_COLUMNS = "time=t,position=position,input=input"
+"""The mapping with the encoder's position instead (what ``estimate --fit-model`` takes:
+the velocity is then the position's derivative, as on a drive that logs counts)."""
 
 
 def _units(axis: str) -> dict[str, str]:
@@ -100,6 +104,7 @@ def write_experiment_files(
         payload["simulated_axis"] = data.summary()
         payload["data_units"] = units
         payload["columns"] = DATA_COLUMNS
+        payload["columns_position"] = POSITION_COLUMNS
     text = json.dumps(_finite(payload), indent=2, allow_nan=False, ensure_ascii=False) + "\n"
     written.append(write_text_atomic(folder / "experiment.json", text))
     return written
