@@ -10,7 +10,8 @@ plateaus there are set aside). Two experiments, as on a real axis: constant-velo
 plateaus for the steady-state map (LuGre's is the Stribeck map: Fc, Fs, ws, Fv), and
 open-loop torque ramps through breakaway for the dynamic parameters (sigma0, sigma1
 with the rest). The sensors: 0.1 µrad of position noise, then an encoder of 0.1 µrad a
-count; 2 mrad/s of velocity noise; 1-2 mN·m of torque noise; seeded.
+count; 2 mrad/s of velocity noise; 1-2 mN·m of torque noise; seeded. About 30 s of
+wall time on the shared 2-core machine, most of it the output-error fit.
 """
 
 import json
@@ -90,10 +91,12 @@ def test_the_friction_table_simulates_the_identified_axis(static_map, folders):
 
 @pytest.fixture(scope="module")
 def output_error(folders):
-    """Torque ramps to 2 Fc and back, each way, twice, open loop: 4.8 s at 5 kHz; the
-    output-error fit of LuGre with the inertia known (133 simulations when written)."""
+    """Torque ramps to 2 Fc and back, each way, open loop: 2.5 s at 2 kHz (at 1 kHz the
+    71 Hz bristle mode is too near the differentiator's 100 Hz cut-off, and sigma0 came
+    out 2.5 times too stiff); the output-error fit of LuGre with the inertia known
+    (138 simulations when written)."""
     _run(["experiment", "breakaway", *AXIS, "--drive", "torque", "--torque-peak", "2",
-          "--ramp-time", "0.5", "--repeats", "2", "--sample-rate", "5000",
+          "--ramp-time", "0.5", "--repeats", "1", "--sample-rate", "2000",
           "--input-noise", "1e-3", "--seed", "2", "--out", str(folders / "br")])  # fmt: skip
     result = _run(["estimate", str(folders / "br" / "data.csv"), "--columns",
                    "time=t,position=position,input=input", "--inertia", str(J),
@@ -102,11 +105,12 @@ def output_error(folders):
     return json.loads(result.stdout)["output_error"]["lugre"]
 
 
-# Tolerances of the output-error fit, against the 0.01-0.5 % measured when written. The
-# fit's velocity error is 0.015 % of the velocity (the noise floor), so the margin is for
-# what the noise does not show: the optimiser's stopping rule (ftol 1e-6), and the
-# simulated axis made at dt = 1e-5 s where the fit simulates at Ts / 19 = 1.05e-5 s. The
-# bristle damping sigma1 is seen only in the ringing after each breakaway: 25 %.
+# Tolerances of the output-error fit, against what was measured when written: Fc, Fs,
+# ws, Fv within 0.07 %, sigma0 -0.17 %, sigma1 +2 %. The fit's velocity error is 0.015 %
+# of the velocity (the noise floor), so the margin is for what the noise does not show:
+# the optimiser's stopping rule (ftol 1e-6), and the simulated axis made at dt = 1e-5 s
+# where the fit simulates at its own step (about 1.1e-5 s). The bristle damping sigma1 is
+# seen only in the ringing after each breakaway: 25 %.
 OE_TOLERANCES = {"Fc": 0.02, "Fs": 0.02, "Fv": 0.02, "ws": 0.10, "sigma0": 0.10,
                  "sigma1": 0.25}  # fmt: skip
 
