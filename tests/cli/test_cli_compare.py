@@ -137,3 +137,24 @@ def test_metrics_table_formats():
         "b,2.0,1e-09",
     ]
     assert md.splitlines()[2:] == ["| a | 0.33333 | n/a |", "| b | 2 | 1e-09 |"]
+
+
+def test_a_compensator_that_estimates_no_coulomb_level_has_no_final_estimate(tmp_path):
+    """The LuGre observer's estimate role is NaN (it estimates the bristle state, not
+    a_c): its final_a_c_hat is null, and metrics.json is written (it was refused as
+    'Out of range float values are not JSON compliant: nan', exit 2)."""
+    out = tmp_path / "cmp"
+    lugre = (
+        '{model = "lugre", Fc = 0.285, Fs = 0.335, ws = 0.01, Fv = 0.018, '
+        "sigma0 = 3.5e4, sigma1 = 0.1}"
+    )
+    result = runner.invoke(
+        app,
+        ["compare", "lugre-62.8", "--compensators", "none,lugre-observer",
+         "--set", f"lugre-observer.friction={lugre}", "--set", "lugre-observer.k=10",
+         *SHORT, "--out", str(out)],
+    )  # fmt: skip
+    assert result.exit_code == 0, result.output
+    metrics = json.loads((out / "metrics.json").read_text(encoding="utf-8"))
+    assert [m["final_a_c_hat"] for m in metrics.values()] == [None, None]
+    assert all(m["itae"] > 0 for m in metrics.values())

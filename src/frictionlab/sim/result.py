@@ -307,7 +307,11 @@ def _metrics(
 
     comp = scenario.compensator
     a_c_hat = series["a_c_hat"]
-    final = None if isinstance(comp, NoCompensation) else float(a_c_hat[-1])
+    # None where it does not apply: no compensation, or a compensator that estimates no
+    # Coulomb level (its estimate role returns NaN: LuGre observer, DOB, ...).
+    final = float(a_c_hat[-1])
+    if isinstance(comp, NoCompensation) or not math.isfinite(final):
+        final = None
     ts = po = None
     if math.isfinite(fine[kernel.M_AC_TARGET]):  # an estimating compensator (engine)
         # On the step grid, as settling_time / percent_overshoot define them on a trace.
