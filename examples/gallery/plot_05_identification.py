@@ -29,6 +29,7 @@ from frictionlab.estimation import (
 )
 from frictionlab.io.experiments import DATA_COLUMNS, write_experiment_files
 from frictionlab.io.logs import read_log
+from frictionlab.observers import LuGreObserver
 from frictionlab.plotting import plot_comparison
 from frictionlab.plotting.experiments import plot_experiment
 from frictionlab.plotting.static_map import plot_static_map
@@ -79,9 +80,10 @@ for name in ("Fc", "Fs", "ws", "Fv", "sigma0", "sigma1"):
 
 # %%
 # 4. A scenario of the identified axis (the output-error LuGre model as its friction)
-# and three compensators on it: none, the identified static map, the paper's adaptive
-# observer. On this stiff loop the uncompensated axis tracks best; the static map's
-# ``Fs sgn(w)`` keeps the axis hunting at every hold.
+# and four compensators on it: none, the identified static map, the identified LuGre
+# model as an observer, the paper's adaptive observer. On this stiff loop the
+# uncompensated axis already tracks well; the static map's ``Fs sgn(w)`` keeps the axis
+# hunting at every hold, and the LuGre observer is the one that does not make it worse.
 
 identified = fl.Scenario(
     name="identified-axis",
@@ -95,6 +97,7 @@ static_map = fl.StribeckViscous(**{k: e.value for k, e in chosen.parameters.item
 compensators = {
     "none": fl.NoCompensation(),
     "fixed": fl.FixedCompensation(friction=static_map),
+    "lugre-observer": LuGreObserver(friction=dynamic.friction, k=0.0),
     "adaptive": fl.AdaptiveObserver(K=72.0, L=1296.0),
 }
 results = [
@@ -102,5 +105,5 @@ results = [
     for c in compensators.values()
 ]
 for name, result in zip(compensators, results, strict=True):
-    print(f"{name:9s} ITAE {result.metrics.itae:.4g} rad·s²")
+    print(f"{name:15s} ITAE {result.metrics.itae:.4g} rad·s², IAE {result.metrics.iae:.4g} rad·s")
 fig = plot_comparison(results, list(compensators), title="identified axis: dt = 1e-05 s")
