@@ -1,7 +1,8 @@
 """Friction identification on measured logs: derivatives of a position, least squares,
 the streaming observers run offline, output-error fits of the catalogue models
-(:func:`fit_output_error`), the whole comparison (:func:`estimate_friction`), and
-the steady-state map from constant-velocity plateaus (:func:`estimate_map`)."""
+(:func:`fit_output_error`), and the whole comparison (:func:`estimate_friction`); the
+steady-state map from constant-velocity plateaus (:func:`estimate_map`); the
+experiments to run on a new axis and the log a simulated axis gives on them."""
 
 from frictionlab.estimation.derivatives import (
     DIFFERENTIATION_METHODS,
@@ -10,6 +11,20 @@ from frictionlab.estimation.derivatives import (
     differentiate,
     savgol_cutoff,
     savgol_window_for,
+)
+from frictionlab.estimation.experiment_data import (
+    MeasurementNoise,
+    SimulatedExperiment,
+    axis_scenario,
+    simulate_experiment,
+)
+from frictionlab.estimation.experiments import (
+    EXPERIMENTS,
+    ExperimentDesign,
+    Segment,
+    breakaway_experiment,
+    constant_velocity_experiment,
+    presliding_experiment,
 )
 from frictionlab.estimation.least_squares import (
     FRICTION_TERMS,
@@ -36,6 +51,7 @@ from frictionlab.estimation.static_map import STATIC_MAPS, STEADY_STATE_OF, fit_
 
 __all__ = [
     "DIFFERENTIATION_METHODS",
+    "EXPERIMENTS",
     "FITTABLE_MODELS",
     "FRICTION_TERMS",
     "OBSERVERS",
@@ -46,17 +62,24 @@ __all__ = [
     "Derivatives",
     "Estimate",
     "ExcitationWarning",
+    "ExperimentDesign",
     "FrictionEstimate",
     "LeastSquaresResult",
     "MapFit",
     "MapSelection",
+    "MeasurementNoise",
     "ObserverGains",
     "ObserverRun",
     "OutputErrorFit",
     "Plateau",
     "PlateauSearch",
+    "Segment",
+    "SimulatedExperiment",
     "StaticMapFit",
+    "axis_scenario",
+    "breakaway_experiment",
     "butterworth_cutoff",
+    "constant_velocity_experiment",
     "default_gains",
     "differentiate",
     "estimate_friction",
@@ -66,7 +89,9 @@ __all__ = [
     "fit_static_map",
     "friction_regressor",
     "identify_least_squares",
+    "presliding_experiment",
     "run_observer",
     "savgol_cutoff",
     "savgol_window_for",
+    "simulate_experiment",
 ]
