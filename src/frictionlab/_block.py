@@ -15,11 +15,20 @@ from typing import Any
 
 __all__ = [
     "FASTMATH",
+    "NO_CAPABILITIES",
+    "RK4_STABILITY_MARGIN",
     "BlockKernel",
+    "Capabilities",
     "State",
     "block_function",
+    "capabilities",
+    "loop_parameter_name",
     "sgn",
 ]
+
+RK4_STABILITY_MARGIN = 2.5
+"""RK4's stability interval on the negative real axis is (-2.785, 0): a friction block's
+``rk4_step_limit`` keeps its fastest mode's ``rate dt`` below this, with a margin."""
 
 FASTMATH = frozenset({"contract", "arcp"})
 """Fused multiply-add and reciprocal arithmetic only: no assumption about NaN or infinity,
@@ -50,6 +59,54 @@ class State:
 
 
 @dataclass(frozen=True)
+class Capabilities:
+    """What a block declares it does, beyond the roles its kernel names.
+
+    The engine, the results, the reports and the app read these (and the roles: a
+    compensator with an ``estimate`` function reports a Coulomb coefficient, one with a
+    ``velocity`` function a velocity estimate, a friction model with a ``stick``
+    function has an exact stick phase); none of them asks for a block's type. A
+    metric that needs a capability the block does not declare is ``None`` (``null`` in
+    JSON, "n/a" in tables), decided before the run.
+
+    Parameters
+    ----------
+    adapts_coulomb : bool
+        Its ``estimate`` converges to the plant's ``Fc/J`` (an adaptive estimate): the
+        settling time and overshoot of ``a_c_hat`` apply.
+    friction_state : str or None
+        The name of the plant friction model's state its own state estimates (the LuGre
+        observer's ``z_hat`` estimates ``z``), ``None`` if none.
+    lyapunov : bool
+        It is the paper's adaptive observer, whose Lyapunov function (7)
+        :meth:`~frictionlab.sim.result.SimulationResult.lyapunov` evaluates.
+
+    References
+    ----------
+    ``docs/blocks.md`` ("Capabilities").
+    """
+
+    adapts_coulomb: bool = False
+    friction_state: str | None = None
+    lyapunov: bool = False
+
+
+NO_CAPABILITIES = Capabilities()
+"""What a block that declares nothing gets."""
+
+
+def capabilities(block: object) -> Capabilities:
+    """The :class:`Capabilities` a block declares (its ``capabilities``), else none."""
+    declared = getattr(block, "capabilities", NO_CAPABILITIES)
+    return declared if isinstance(declared, Capabilities) else NO_CAPABILITIES
+
+
+def loop_parameter_name(field: str) -> str:
+    """How a field of a block's parameter tuple reads in messages: ``inv_ws`` is ``1/ws``."""
+    return f"1/{field[4:]}" if field.startswith("inv_") else field
+
+
+@dataclass(frozen=True)
 class BlockKernel:
     """Where a block's compiled functions live: an importable module and a name per role.
 
@@ -72,6 +129,11 @@ class BlockKernel:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "functions", MappingProxyType(dict(self.functions)))
+
+    @property
+    def roles(self) -> frozenset:
+        """The roles the block defines (a role it lacks is absent, never a stub)."""
+        return frozenset(self.functions)
 
     def has(self, role: str) -> bool:
         """Whether the block defines the optional function ``role``."""
@@ -96,7 +158,16 @@ def block_function(function):
     ``inline="always"``, ``error_model="numpy"``, :data:`FASTMATH`). So a block module
     imports no numba, and each function keeps a pure-Python twin that tests call with
     floats. A marked function may use ``math``, ``numpy as np``, numeric module
-    constants and other marked functions, nothing else.
+    constants and other marked functions, nothing else; no closure, nested function,
+    lambda or default argument (the engine refuses them, naming the block, the function
+    and the name).
+
+    A role function reads its parameters by name, ``p.Fc``: ``block_params`` returns a
+    :class:`typing.NamedTuple` (declared once per block), which the plain-Python twin
+    reads as it is and the generated code as a plain tuple (``p.Fc`` becomes ``p[0]``).
+    It unpacks its states by name, ``w_hat, a_c_hat = s``, checked against
+    ``block_states``. ``tuple(f(i) for i in range(len(s)))`` and
+    ``sum(f(i) for i in range(len(s)))`` are unrolled for the instance's state count.
 
     Examples
     --------

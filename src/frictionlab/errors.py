@@ -13,7 +13,10 @@ Every error the package raises on purpose derives from :class:`FrictionLabError`
     │   └── VelocityLogError                     a velocity log that cannot be read
     │                                            (frictionlab.analysis.velocity_log)
     ├── SimulationError (also a RuntimeError)    the integration went non-finite, or a
-    │                                            LuGre run outran RK4's stability
+    │                                            run outran a block's declared RK4 limit
+    ├── BlockCompositionError                    a block's compiled functions break the
+    │                                            contract (docs/blocks.md); names the
+    │                                            block, the function and the name
     └── BatchError (also a RuntimeError)         one scenario of a batch failed
 
 The second base keeps ``except ValueError`` and ``except RuntimeError`` of older code
@@ -40,6 +43,7 @@ from __future__ import annotations
 __all__ = [
     "MAX_ECHO",
     "BatchError",
+    "BlockCompositionError",
     "DesignSpecificationError",
     "FrictionLabError",
     "FrictionLabWarning",
@@ -156,6 +160,19 @@ class SimulationError(FrictionLabError, RuntimeError):
     ----------
     ``docs/architecture.md``, "Why fixed-step RK4 and what it costs" (the LuGre bristle
     mode and RK4's stability limit).
+    """
+
+
+class BlockCompositionError(FrictionLabError):
+    """A block's functions cannot be composed into the compiled loop.
+
+    The message names the block, the function and the name at fault (a closure
+    variable, a global that is not ``math``, ``np``, a numeric constant or a marked block
+    function, a parameter the block does not declare, ...).
+
+    References
+    ----------
+    ``docs/blocks.md`` (the contract); :mod:`frictionlab.sim._blocksource`.
     """
 
 

@@ -6,6 +6,7 @@ import re
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 from typer.testing import CliRunner
 
@@ -26,8 +27,12 @@ def test_format_writes_the_trace_in_that_format(tmp_path, fmt):
     files = sorted(p.name for p in out.iterdir())
     assert files == sorted([".frictionlab-output", "figure.png", "metrics.json", f"trace.{fmt}"])
     stored = read_trace(out / f"trace.{fmt}")
-    assert list(stored.series) == list(SERIES)
-    assert stored.units == {n: UNITS[n] for n in SERIES}
+    # The fixed series, then the adaptive observer's states with their declared units
+    # (issue 16, item 6), in every format; CSV's from the blocks' declarations.
+    observer = {"compensator_w_hat": "rad/s", "compensator_a_c_hat": "rad/s^2"}
+    assert list(stored.series) == [*SERIES, *observer]
+    assert stored.units == {**{n: UNITS[n] for n in SERIES}, **observer}
+    np.testing.assert_array_equal(stored.series["compensator_a_c_hat"], stored.series["a_c_hat"])
     assert stored.series["t"][-1] == pytest.approx(0.2)
     assert f"trace.{fmt}" in result.output
 

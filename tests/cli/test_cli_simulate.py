@@ -37,7 +37,7 @@ def test_simulate_builtin_writes_metrics_trace_and_figure(tmp_path):
         "a_c_hat_settling_time", "a_c_hat_overshoot_percent",
     }  # fmt: skip
     header = (out / "trace.csv").read_text().splitlines()[0].split(",")
-    assert header == list(SERIES)
+    assert header == [*SERIES, "compensator_w_hat", "compensator_a_c_hat"]
     table = np.genfromtxt(out / "trace.csv", delimiter=",", names=True)
     assert table["t"][-1] == pytest.approx(0.5)
     assert (out / "figure.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -168,7 +168,9 @@ def test_gms_states_follow_the_instance():
     m = GeneralizedMaxwellSlip(**{**GMS, "k": (1.0,) * 5, "alpha": (0.2,) * 5, "sigma": None})
     assert [s.name for s in m.block_states()] == ["z_0", "z_1", "z_2", "z_3", "z_4"]
     assert m.block_initial(None) == (0.0,) * 5
-    assert m.kernel.functions["force"] == "_gms_force_5"
+    # One force function for every N: the generator unrolls it for the instance's count.
+    assert m.kernel.functions["force"] == "_gms_force"
+    assert len(m.block_force(1e-3, (0.0,) * 5)[1]) == 5
 
 
 # ---- Simscape's smooth Stribeck ------------------------------------------------------

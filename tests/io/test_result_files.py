@@ -12,6 +12,9 @@ from frictionlab.io import atomic_directory, atomic_path, save_result, write_met
 from frictionlab.io.results import read_trace
 from frictionlab.sim.series import SERIES, UNITS
 
+# The LuGre bristle state, then the adaptive observer's (issue 16, item 6), with units.
+STATES = {"z": "rad", "compensator_w_hat": "rad/s", "compensator_a_c_hat": "rad/s^2"}
+
 
 @pytest.fixture(scope="module")
 def lugre_result():
@@ -19,10 +22,10 @@ def lugre_result():
 
 
 def test_series_and_containers(lugre_result):
-    assert list(lugre_result.series) == [*SERIES, "z"]
+    assert list(lugre_result.series) == [*SERIES, *STATES]
     frame = lugre_result.to_pandas()
     # Indexed by time (issue 10, item 7): t is the index, the other series the columns.
-    assert list(frame.columns) == [*SERIES[1:], "z"]
+    assert list(frame.columns) == [*SERIES[1:], *STATES]
     assert frame.index.name == "t"
     np.testing.assert_array_equal(frame.index.to_numpy(), lugre_result.t)
     assert len(frame) == 201  # 0.2 s at 1 kHz, both ends
@@ -62,11 +65,11 @@ def test_file_round_trips(lugre_result, tmp_path):
 def test_each_format_reads_back_with_units(lugre_result, tmp_path, fmt):
     path = lugre_result.save(tmp_path / f"trace.{fmt}")
     stored = read_trace(path)
-    names = [*SERIES, "z"]
+    names = [*SERIES, *STATES]
     assert list(stored.series) == names
     # Units: from the file for nc, mat and parquet; CSV has no units row, its columns
-    # carry the schema's SI units by contract.
-    assert stored.units == {n: UNITS[n] for n in names}
+    # carry the schema's SI units and the blocks' declared ones by contract.
+    assert stored.units == {n: {**UNITS, **STATES}[n] for n in names}
     for name in names:
         # CSV holds 10 significant digits (%.10g); the binary formats are exact.
         if fmt == "csv":

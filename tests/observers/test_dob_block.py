@@ -127,5 +127,6 @@ def test_the_compiled_functions_give_the_twins_numbers(compile_blocks):
     p = DisturbanceObserver(bandwidth=10.0, order=2, zeta=0.5).block_params(Plant(J=2.0))
     assert fns["dob_derivative"](p, (), (3.0, 4.0), 0.5, 1.0, 0.0) == (-126.0, -200.0)
     assert fns["dob_output"](p, (), (3.0, 4.0), 0.5) == 3.0
-    assert math.isnan(fns["dob_estimate"](p, (), (3.0, 4.0), 0.5))
-    assert math.isnan(fns["dob_velocity"](p, (), (3.0, 4.0)))
+    # No estimate and no velocity estimate: the roles are absent, not NaN stubs.
+    assert set(fns) == {"dob_output", "dob_derivative"}
+    assert DisturbanceObserver.kernel.roles == {"output", "derivative"}

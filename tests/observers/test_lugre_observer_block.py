@@ -64,9 +64,10 @@ def test_the_model_part_is_the_friction_models_own_lugre(w, z):
     assert force == pytest.approx(MODEL.dynamic_force(w, z), rel=1e-12, abs=1e-12)
 
 
-def test_estimate_and_velocity_are_nan():
-    assert math.isnan(lo.lugre_observer_estimate(P, (), (0.0,), 1.0))
-    assert math.isnan(lo.lugre_observer_velocity(P, (), (0.0,)))
+def test_estimate_and_velocity_are_declared_absent():
+    # Issue 16: a role a block lacks is absent (no NaN stub); the trace's a_c_hat and
+    # w_hat are then NaN and final_a_c_hat is None, decided by the engine.
+    assert lo.LuGreObserver.kernel.roles == {"output", "derivative"}
 
 
 def test_the_compiled_functions_give_the_twins_numbers(compile_blocks):
@@ -78,7 +79,6 @@ def test_the_compiled_functions_give_the_twins_numbers(compile_blocks):
         assert fns["lugre_observer_derivative"](P, (), (0.25,), w, 0.0, 0.1) == (
             lo.lugre_observer_derivative(P, (), (0.25,), w, 0.0, 0.1)
         )
-    assert math.isnan(fns["lugre_observer_estimate"](P, (), (0.0,), 1.0))
 
 
 def test_z_hat_converges_to_the_bristle_state_on_a_lugre_plant_of_its_model():

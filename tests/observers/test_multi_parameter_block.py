@@ -15,9 +15,9 @@ from frictionlab.observers import MultiParameterObserver, _streaming_kernels, re
 from frictionlab.observers import multi_parameter as mp
 from frictionlab.plant import Plant
 
-# Parameters (K, 1/J, J, gamma in slot order) for K = 2, J = 0.5 and the terms coulomb
+# Parameters (K, 1/J, J, gamma in slot order; a named tuple, issue 16) for K = 2, J = 0.5 and the terms coulomb
 # (gain 10), viscous (4) and offset (3); the per-direction slots are absent (gain 0).
-P = (2.0, 2.0, 0.5, 10.0, 0.0, 0.0, 4.0, 3.0)
+P = mp.MultiParameterParams(2.0, 2.0, 0.5, 10.0, 0.0, 0.0, 4.0, 3.0)
 # w_hat = 0.5; theta: coulomb 1.0, viscous 0.2, offset -0.3 (force / J).
 S = (0.5, 1.0, 0.0, 0.0, 0.2, -0.3)
 
@@ -68,7 +68,7 @@ def test_at_rest_only_the_offset_acts():
 
 def test_per_direction_levels_each_act_in_their_direction():
     # Slots: coulomb_positive 2.0, coulomb_negative 3.0 (force / J), gains 5 and 7.
-    p = (1.0, 1.0, 1.0, 0.0, 5.0, 7.0, 0.0, 0.0)
+    p = mp.MultiParameterParams(1.0, 1.0, 1.0, 0.0, 5.0, 7.0, 0.0, 0.0)
     s = (0.0, 0.0, 2.0, 3.0, 0.0, 0.0)
     # Forward: F_hat = +2 (the positive level); backward: -3 (friction -Fc⁻).
     assert mp.multi_parameter_output(p, (), s, 0.1) == 2.0

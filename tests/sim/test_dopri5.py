@@ -250,7 +250,10 @@ def test_agrees_with_solve_ivp_on_a_short_lugre_run():
     P, x0 = inputs.P, inputs.x0
     t_end = 0.3
     grid = np.linspace(0.0, t_end, 61)
-    r = solve(module, x0, P, t_end, rtol=1e-10, atol=1e-13, t_grid=grid, n_columns=12)
+    # The trace's columns: the fixed ones, the friction state z, the observer's two states.
+    assert inputs.trace_columns == 14
+    r = solve(module, x0, P, t_end, rtol=1e-10, atol=1e-13, t_grid=grid,
+              n_columns=inputs.trace_columns)  # fmt: skip
     assert r["stats"]["sign"] == 8
 
     branch = [1.0]

@@ -188,8 +188,10 @@ def test_coulomb_estimate_of_each_compensator():
     for name, comp in COMPENSATORS.items():
         scenario = _scenario(FRICTIONS["coulomb"], comp, fl.Step(amplitude=0.01))
         got = _coulomb_estimate(scenario, -0.4, 2.0, 35.0)
+        if name == "none":  # no estimate role (issue 16: absent, not a stub): NaN
+            assert math.isnan(got), name
+            continue
         expected = {
-            "none": 0.0,
             "fixed": 0.02 / J,  # Fc_hat / J
             "adaptive": 35.0,  # a_c_hat is the state
             "friedland-park": 2.0 - 36.0 * 0.4**1.5,  # (56): z - k|w|^mu

@@ -24,11 +24,17 @@ def _comment_names(text: str, table: str, key: str) -> set[str]:
     return {name.strip() for name in re.split(r"\|", listed) if name.strip()}
 
 
+def _package_blocks(registry) -> set[str]:
+    """The registered names of the package's own blocks (not a test's toy block, which
+    tests/sim/test_toy_block.py registers at import, in the same session)."""
+    return {n for n in registry if registry.get(n).__module__.startswith("frictionlab.")}
+
+
 @pytest.mark.parametrize("path", FILES, ids=[p.name for p in FILES])
 def test_the_comments_name_every_registered_block(path):
     text = path.read_text(encoding="utf-8")
-    assert _comment_names(text, "friction", "model") == set(FRICTION_MODELS)
-    assert _comment_names(text, "compensator", "kind") == set(COMPENSATORS)
+    assert _comment_names(text, "friction", "model") == _package_blocks(FRICTION_MODELS)
+    assert _comment_names(text, "compensator", "kind") == _package_blocks(COMPENSATORS)
 
 
 def test_there_are_scenario_files():

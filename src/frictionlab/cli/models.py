@@ -41,9 +41,25 @@ def _print_block(console, block: dict) -> None:
     console.print(f"  states: {escape(_states_text(block))}", highlight=False)
     if block["exact_stick"]:
         console.print("  exact stick phase: w held at 0 while |u| stays below breakaway")
+    if block["role"] == "compensator":
+        console.print(f"  {escape(_estimates_text(block))}", highlight=False)
     source = block["source"] or "(no References section)"
     console.print(f"  source: {escape(source)}", highlight=False)
     console.print()
+
+
+def _estimates_text(block: dict) -> str:
+    """What a compensator estimates, from its declared roles and capabilities."""
+    roles, caps = set(block["roles"]), block["capabilities"]
+    parts = []
+    if "estimate" in roles:
+        adapting = " (adapting: settling time and overshoot apply)" if caps["adapts_coulomb"] else ""
+        parts.append("the Coulomb coefficient a_c_hat" + adapting)
+    if "velocity" in roles:
+        parts.append("the velocity w_hat")
+    if caps["friction_state"]:
+        parts.append(f"the friction state {caps['friction_state']}")
+    return "estimates: " + ("; ".join(parts) if parts else "nothing (a_c_hat and w_hat are n/a)")
 
 
 def _states_text(block: dict) -> str:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Annotated, ClassVar, Literal
+from typing import Annotated, Literal, NamedTuple
 
 from pydantic import Field, model_validator
 
@@ -13,31 +13,41 @@ from frictionlab.control.itae import itae_pid_gains
 __all__ = ["PID", "AnyController", "ITAEPID"]
 
 
+class PIDParams(NamedTuple):
+    """The numbers of the PID block functions."""
+
+    Kp: float  # N·m/rad
+    Ki: float  # N·m/(rad·s)
+    Kd: float  # N·m·s/rad
+    inv_Kd: float  # rad/(N·m·s); 0 without a derivative gain
+
+
 @block_function
 def pid_prefiltered(p, s, r, r_dot, theta, w):
-    """PID (70) behind the pre-filter (73), ``p = (Kp, Ki, Kd, 1/Kd)``, ``s = (r_f, r_f', xi)``.
+    """PID (70) behind the pre-filter (73).
 
     ``Kd r_f'' + Kp r_f' + Ki r_f = Ki r``; ``u_p = Kp e + Ki xi + Kd (r_f' - w)``.
     """
-    rf = s[0]
-    rfd = s[1]
-    drfd = (p[1] * (r - rf) - p[0] * rfd) * p[3]
-    e = rf - theta
-    u_p = p[0] * e + p[1] * s[2] + p[2] * (rfd - w)
-    return u_p, e, rf, (rfd, drfd, e)
+    r_f, r_f_dot, pid_integral = s
+    drfd = (p.Ki * (r - r_f) - p.Kp * r_f_dot) * p.inv_Kd
+    e = r_f - theta
+    u_p = p.Kp * e + p.Ki * pid_integral + p.Kd * (r_f_dot - w)
+    return u_p, e, r_f, (r_f_dot, drfd, e)
 
 
 @block_function
 def pid_prefiltered_error(p, s, r, theta):
     """``e = r_f - theta``."""
-    return s[0] - theta
+    r_f, r_f_dot, pid_integral = s
+    return r_f - theta
 
 
 @block_function
 def pid_direct(p, s, r, r_dot, theta, w):
     """PID (70) on the reference itself: ``r_f = r``; the pre-filter states stay at rest."""
+    r_f, r_f_dot, pid_integral = s
     e = r - theta
-    u_p = p[0] * e + p[1] * s[2] + p[2] * (r_dot - w)
+    u_p = p.Kp * e + p.Ki * pid_integral + p.Kd * (r_dot - w)
     return u_p, e, r, (0.0, 0.0, e)
 
 
@@ -122,10 +132,8 @@ class PID(Params):
         # function block with zero initial state does for theta0 = 0.
         return (plant.theta0, 0.0, 0.0)
 
-    block_param_names: ClassVar[tuple[str, ...]] = ("Kp", "Ki", "Kd", "1/Kd")
-
-    def block_params(self, plant) -> tuple[float, ...]:
-        return (self.Kp, self.Ki, self.Kd, 1.0 / self.Kd if self.Kd > 0 else 0.0)
+    def block_params(self, plant) -> PIDParams:
+        return PIDParams(self.Kp, self.Ki, self.Kd, 1.0 / self.Kd if self.Kd > 0 else 0.0)
 
 
 _PREFILTERED = BlockKernel(

@@ -7,7 +7,7 @@ estimates with the regressor terms ``coulomb_positive``, ``coulomb_negative``,
 
 from __future__ import annotations
 
-from typing import ClassVar, Literal
+from typing import ClassVar, Literal, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -20,14 +20,23 @@ from frictionlab.plant import Plant
 __all__ = ["AsymmetricCoulomb"]
 
 
+class AsymmetricParams(NamedTuple):
+    """The numbers of :func:`_asymmetric_force`."""
+
+    Fc_pos: float  # N·m
+    Fc_neg: float  # N·m
+    Fv: float  # N·m·s/rad
+    F0: float  # N·m
+
+
 @block_function
 def _asymmetric_force(p, a, s, w, u):
-    """``p = (Fc_pos, Fc_neg, Fv, F0)``; no state."""
-    F = p[2] * w + p[3]
+    """Direction-dependent Coulomb levels, viscous term and offset; no state."""
+    F = p.Fv * w + p.F0
     if w > 0.0:
-        F += p[0]
+        F += p.Fc_pos
     elif w < 0.0:
-        F -= p[1]
+        F -= p.Fc_neg
     return F, ()
 
 
@@ -88,7 +97,6 @@ class AsymmetricCoulomb(FrictionModel):
 
     state_size: ClassVar[int] = 0
     kernel: ClassVar[BlockKernel] = BlockKernel(__name__, {"force": "_asymmetric_force"})
-    block_param_names: ClassVar[tuple[str, ...]] = ("Fc_pos", "Fc_neg", "Fv", "F0")
 
     @property
     def coulomb_level(self) -> float:
@@ -113,9 +121,9 @@ class AsymmetricCoulomb(FrictionModel):
         """None: the model is static."""
         return ()
 
-    def block_params(self, plant: Plant | None) -> tuple[float, ...]:
+    def block_params(self, plant: Plant | None) -> AsymmetricParams:
         """``(Fc_pos, Fc_neg, Fv, F0)``."""
-        return (self.Fc_pos, self.Fc_neg, self.Fv, self.F0)
+        return AsymmetricParams(self.Fc_pos, self.Fc_neg, self.Fv, self.F0)
 
     def block_arrays(self) -> tuple[np.ndarray, ...]:
         """None."""

@@ -12,7 +12,7 @@ as events and the step is restarted there (``frictionlab.sim.loops``).
 
 from __future__ import annotations
 
-from typing import ClassVar, Literal
+from typing import ClassVar, Literal, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -24,10 +24,18 @@ from frictionlab.friction.models import FRICTION_MODELS, FrictionModel, coulomb_
 __all__ = ["CoulombStick"]
 
 
+class CoulombStickParams(NamedTuple):
+    """The numbers of :func:`~frictionlab.friction.models.coulomb_force` and the breakaway."""
+
+    Fc: float  # N·m
+    Fv: float  # N·m·s/rad
+    Fs: float  # breakaway, N·m
+
+
 @block_function
 def coulomb_stick_breakaway(p):
-    """The breakaway torque ``Fs`` of ``p = (Fc, Fv, Fs)``."""
-    return p[2]
+    """The breakaway torque ``Fs``, N·m."""
+    return p.Fs
 
 
 @FRICTION_MODELS.register("coulomb-stick")
@@ -71,7 +79,6 @@ class CoulombStick(FrictionModel):
     kernel: ClassVar[BlockKernel] = BlockKernel(
         __name__, {"force": coulomb_force, "stick": "coulomb_stick_breakaway"}
     )
-    block_param_names: ClassVar[tuple[str, ...]] = ("Fc", "Fv", "Fs")
 
     @model_validator(mode="after")
     def _breakaway_above_coulomb(self) -> CoulombStick:
@@ -94,5 +101,5 @@ class CoulombStick(FrictionModel):
         w = np.asarray(w, dtype=float)
         return self.Fc * np.sign(w) + self.Fv * w
 
-    def block_params(self, plant) -> tuple[float, ...]:
-        return (self.Fc, self.Fv, self.breakaway)
+    def block_params(self, plant) -> CoulombStickParams:
+        return CoulombStickParams(self.Fc, self.Fv, self.breakaway)

@@ -8,7 +8,7 @@ displacement like the LuGre and elasto-plastic bristle states.
 
 from __future__ import annotations
 
-from typing import ClassVar, Literal
+from typing import ClassVar, Literal, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -21,13 +21,22 @@ from frictionlab.plant import Plant
 __all__ = ["Dahl"]
 
 
+class DahlParams(NamedTuple):
+    """The numbers of :func:`_dahl_force`."""
+
+    sigma0: float  # N·m/rad
+    inv_Fc: float  # 1/(N·m)
+    alpha: float  # 1
+    Fv: float  # N·m·s/rad
+
+
 @block_function
 def _dahl_force(p, a, s, w, u):
-    """Dahl's torque and ``z'``; ``p = (sigma0, 1/Fc, alpha, Fv)``, ``s = (z,)``."""
-    z = s[0]
-    r = 1.0 - p[0] * z * sgn(w) * p[1]
-    dz = w * abs(r) ** p[2] * sgn(r)
-    return p[0] * z + p[3] * w, (dz,)
+    """Dahl's torque and ``z'`` at the deflection ``z``."""
+    (z,) = s
+    r = 1.0 - p.sigma0 * z * sgn(w) * p.inv_Fc
+    dz = w * abs(r) ** p.alpha * sgn(r)
+    return p.sigma0 * z + p.Fv * w, (dz,)
 
 
 @FRICTION_MODELS.register("dahl")
@@ -100,7 +109,6 @@ class Dahl(FrictionModel):
 
     state_size: ClassVar[int] = 1
     kernel: ClassVar[BlockKernel] = BlockKernel(__name__, {"force": "_dahl_force"})
-    block_param_names: ClassVar[tuple[str, ...]] = ("sigma0", "1/Fc", "alpha", "Fv")
 
     @property
     def coulomb_level(self) -> float:
@@ -124,9 +132,9 @@ class Dahl(FrictionModel):
         """``(z0,)``."""
         return (self.z0,)
 
-    def block_params(self, plant: Plant | None) -> tuple[float, ...]:
+    def block_params(self, plant: Plant | None) -> DahlParams:
         """``(sigma0, 1/Fc, alpha, Fv)``."""
-        return (self.sigma0, 1.0 / self.Fc, self.alpha, self.Fv)
+        return DahlParams(sigma0=self.sigma0, inv_Fc=1.0 / self.Fc, alpha=self.alpha, Fv=self.Fv)
 
     def block_arrays(self) -> tuple[np.ndarray, ...]:
         """None."""

@@ -9,7 +9,7 @@ the steady deflection ``z_ss(w) = h(w)/sigma0`` it turns plastic along a sine.
 from __future__ import annotations
 
 import math
-from typing import ClassVar, Literal
+from typing import ClassVar, Literal, NamedTuple
 
 import numpy as np
 from pydantic import Field, model_validator
@@ -34,15 +34,28 @@ def _breakaway(z, w, z_ba, z_max):
     return 0.5 * math.sin(math.pi * (m - 0.5 * (z_max + z_ba)) / (z_max - z_ba)) + 0.5
 
 
+class ElastoPlasticParams(NamedTuple):
+    """The numbers of :func:`_elasto_plastic_force`."""
+
+    Fc: float  # N·m
+    dF: float  # Fs - Fc, N·m
+    inv_ws: float  # s/rad
+    Fv: float  # N·m·s/rad
+    sigma0: float  # N·m/rad
+    sigma1: float  # N·m·s/rad
+    z_ba: float  # rad
+    inv_sigma0: float  # rad/(N·m)
+
+
 @block_function
 def _elasto_plastic_force(p, a, s, w, u):
-    """Torque and ``z'``; ``p = (Fc, Fs - Fc, 1/ws, Fv, sigma0, sigma1, z_ba, 1/sigma0)``."""
-    z = s[0]
-    x = w * p[2]
-    h = p[0] + p[1] * math.exp(-(x * x))
-    alpha = _breakaway(z, w, p[6], h * p[7])
-    dz = w - alpha * p[4] * abs(w) * z / h
-    return p[4] * z + p[5] * dz + p[3] * w, (dz,)
+    """Torque and ``z'`` at the bristle deflection ``z``."""
+    (z,) = s
+    x = w * p.inv_ws
+    h = p.Fc + p.dF * math.exp(-(x * x))
+    alpha = _breakaway(z, w, p.z_ba, h * p.inv_sigma0)
+    dz = w - alpha * p.sigma0 * abs(w) * z / h
+    return p.sigma0 * z + p.sigma1 * dz + p.Fv * w, (dz,)
 
 
 @FRICTION_MODELS.register("elasto-plastic")
@@ -108,16 +121,6 @@ class ElastoPlastic(_StribeckParams):
 
     state_size: ClassVar[int] = 1
     kernel: ClassVar[BlockKernel] = BlockKernel(__name__, {"force": "_elasto_plastic_force"})
-    block_param_names: ClassVar[tuple[str, ...]] = (
-        "Fc",
-        "Fs - Fc",
-        "1/ws",
-        "Fv",
-        "sigma0",
-        "sigma1",
-        "z_ba",
-        "1/sigma0",
-    )
 
     @model_validator(mode="after")
     def _breakaway_below_the_elastic_limit(self) -> ElastoPlastic:
@@ -141,9 +144,9 @@ class ElastoPlastic(_StribeckParams):
         """``(z0,)``."""
         return (self.z0,)
 
-    def block_params(self, plant: Plant | None) -> tuple[float, ...]:
+    def block_params(self, plant: Plant | None) -> ElastoPlasticParams:
         """``(Fc, Fs - Fc, 1/ws, Fv, sigma0, sigma1, z_ba, 1/sigma0)``."""
-        return (
+        return ElastoPlasticParams(
             self.Fc,
             self.Fs - self.Fc,
             1.0 / self.ws,

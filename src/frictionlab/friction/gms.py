@@ -5,18 +5,17 @@ along the Stribeck curve) plus viscous friction: pre-sliding hysteresis with
 non-local memory, a Stribeck curve, and frictional lag. One state per element, so the
 number of states is the instance's ``N`` (1 to :data:`GMS_MAX_ELEMENTS`).
 
-Why one compiled function per ``N`` (``_gms_force_1`` ... ``_gms_force_8``) and not one
-generic loop: a block function returns its derivative as a tuple of the state's length,
-and numba cannot build a tuple of a length known only from its argument's type once the
-function is inlined (``inline="always"``, as the engine compiles block functions: the
-branch on ``len(s)`` is then not pruned and the recursion alternative never ends).
-:attr:`GeneralizedMaxwellSlip.kernel` names the function of the instance's ``N``.
+One force function for every ``N``: its per-element tuple and sum,
+``tuple(... for i in range(len(s)))`` and ``sum(...)``, are unrolled by the code
+generator for the instance's state count (numba cannot build a tuple whose length comes
+only from an argument's type once the function is inlined); the plain-Python twin runs
+them as they are.
 """
 
 from __future__ import annotations
 
 import math
-from typing import Annotated, ClassVar, Literal
+from typing import Annotated, ClassVar, Literal, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -29,123 +28,55 @@ from frictionlab.plant import Plant
 __all__ = ["GMS_MAX_ELEMENTS", "GeneralizedMaxwellSlip"]
 
 GMS_MAX_ELEMENTS = 8
-"""Most elements of one model (one compiled force function per count)."""
+"""Most elements of one model (one compiled loop per count)."""
 
 _Positive = Annotated[float, Field(gt=0)]
 _NonNegative = Annotated[float, Field(ge=0)]
 
 
-@block_function
-def _stribeck(p, w):
-    """``|s(w)| = Fc + (Fs - Fc) exp(-|w/ws|^delta)``; ``p = (Fc, Fs - Fc, 1/ws, delta, Fv)``."""
-    return p[0] + p[1] * math.exp(-(abs(w * p[2]) ** p[3]))
+class GMSParams(NamedTuple):
+    """The numbers of :func:`_gms_force` (the element tables are its arrays)."""
+
+    Fc: float  # N·m
+    dF: float  # Fs - Fc, N·m
+    inv_ws: float  # s/rad
+    delta: float  # 1
+    Fv: float  # N·m·s/rad
 
 
 @block_function
-def _element(a, i, z, w, h):
-    """``(k_i z_i + sigma_i z_i', z_i')`` of element ``i``; ``a = (k, alpha, sigma, C/k)``.
+def _stribeck(Fc, dF, inv_ws, delta, w):
+    """``|s(w)| = Fc + (Fs - Fc) exp(-|w/ws|^delta)``, N·m."""
+    return Fc + dF * math.exp(-(abs(w * inv_ws) ** delta))
+
+
+@block_function
+def _element_rate(a, i, z, w, h):
+    """``z_i'`` of element ``i``; ``a = (k, alpha, sigma, C/k)``.
 
     Slipping while loaded in the direction of motion at (or past) its limit
     ``k_i |z_i| >= alpha_i h``; sticking (``z_i' = w``) otherwise.
     """
     k = a[0][i]
-    dz = w
     if z * w > 0.0 and k * abs(z) >= a[1][i] * h:
         # dF_i/dt = sgn(w) C (alpha_i - F_i/s(w)) with F_i = k_i z_i, s(w) = sgn(w) h.
-        dz = sgn(w) * a[3][i] * (a[1][i] - k * abs(z) / h)
-    return k * z + a[2][i] * dz, dz
+        return sgn(w) * a[3][i] * (a[1][i] - k * abs(z) / h)
+    return w
 
 
 @block_function
-def _gms_force_1(p, a, s, w, u):
-    """GMS with 1 element: ``(F, (z_0', ...))``."""
-    h = _stribeck(p, w)
-    f0, d0 = _element(a, 0, s[0], w, h)
-    return (f0) + p[4] * w, (d0,)
+def _element_force(a, i, z, dz):
+    """``k_i z_i + sigma_i z_i'``, N·m."""
+    return a[0][i] * z + a[2][i] * dz
 
 
 @block_function
-def _gms_force_2(p, a, s, w, u):
-    """GMS with 2 elements: ``(F, (z_0', ...))``."""
-    h = _stribeck(p, w)
-    f0, d0 = _element(a, 0, s[0], w, h)
-    f1, d1 = _element(a, 1, s[1], w, h)
-    return (f0 + f1) + p[4] * w, (d0, d1)
-
-
-@block_function
-def _gms_force_3(p, a, s, w, u):
-    """GMS with 3 elements: ``(F, (z_0', ...))``."""
-    h = _stribeck(p, w)
-    f0, d0 = _element(a, 0, s[0], w, h)
-    f1, d1 = _element(a, 1, s[1], w, h)
-    f2, d2 = _element(a, 2, s[2], w, h)
-    return (f0 + f1 + f2) + p[4] * w, (d0, d1, d2)
-
-
-@block_function
-def _gms_force_4(p, a, s, w, u):
-    """GMS with 4 elements: ``(F, (z_0', ...))``."""
-    h = _stribeck(p, w)
-    f0, d0 = _element(a, 0, s[0], w, h)
-    f1, d1 = _element(a, 1, s[1], w, h)
-    f2, d2 = _element(a, 2, s[2], w, h)
-    f3, d3 = _element(a, 3, s[3], w, h)
-    return (f0 + f1 + f2 + f3) + p[4] * w, (d0, d1, d2, d3)
-
-
-@block_function
-def _gms_force_5(p, a, s, w, u):
-    """GMS with 5 elements: ``(F, (z_0', ...))``."""
-    h = _stribeck(p, w)
-    f0, d0 = _element(a, 0, s[0], w, h)
-    f1, d1 = _element(a, 1, s[1], w, h)
-    f2, d2 = _element(a, 2, s[2], w, h)
-    f3, d3 = _element(a, 3, s[3], w, h)
-    f4, d4 = _element(a, 4, s[4], w, h)
-    return (f0 + f1 + f2 + f3 + f4) + p[4] * w, (d0, d1, d2, d3, d4)
-
-
-@block_function
-def _gms_force_6(p, a, s, w, u):
-    """GMS with 6 elements: ``(F, (z_0', ...))``."""
-    h = _stribeck(p, w)
-    f0, d0 = _element(a, 0, s[0], w, h)
-    f1, d1 = _element(a, 1, s[1], w, h)
-    f2, d2 = _element(a, 2, s[2], w, h)
-    f3, d3 = _element(a, 3, s[3], w, h)
-    f4, d4 = _element(a, 4, s[4], w, h)
-    f5, d5 = _element(a, 5, s[5], w, h)
-    return (f0 + f1 + f2 + f3 + f4 + f5) + p[4] * w, (d0, d1, d2, d3, d4, d5)
-
-
-@block_function
-def _gms_force_7(p, a, s, w, u):
-    """GMS with 7 elements: ``(F, (z_0', ...))``."""
-    h = _stribeck(p, w)
-    f0, d0 = _element(a, 0, s[0], w, h)
-    f1, d1 = _element(a, 1, s[1], w, h)
-    f2, d2 = _element(a, 2, s[2], w, h)
-    f3, d3 = _element(a, 3, s[3], w, h)
-    f4, d4 = _element(a, 4, s[4], w, h)
-    f5, d5 = _element(a, 5, s[5], w, h)
-    f6, d6 = _element(a, 6, s[6], w, h)
-    return (f0 + f1 + f2 + f3 + f4 + f5 + f6) + p[4] * w, (d0, d1, d2, d3, d4, d5, d6)
-
-
-@block_function
-def _gms_force_8(p, a, s, w, u):
-    """GMS with 8 elements: ``(F, (z_0', ...))``."""
-    h = _stribeck(p, w)
-    f0, d0 = _element(a, 0, s[0], w, h)
-    f1, d1 = _element(a, 1, s[1], w, h)
-    f2, d2 = _element(a, 2, s[2], w, h)
-    f3, d3 = _element(a, 3, s[3], w, h)
-    f4, d4 = _element(a, 4, s[4], w, h)
-    f5, d5 = _element(a, 5, s[5], w, h)
-    f6, d6 = _element(a, 6, s[6], w, h)
-    f7, d7 = _element(a, 7, s[7], w, h)
-    return (f0 + f1 + f2 + f3 + f4 + f5 + f6 + f7) + p[4] * w, (d0, d1, d2, d3, d4, d5, d6, d7)
+def _gms_force(p, a, s, w, u):
+    """GMS with ``len(s)`` elements: ``(F, (z_0', ...))``, unrolled per element count."""
+    h = _stribeck(p.Fc, p.dF, p.inv_ws, p.delta, w)
+    dz = tuple(_element_rate(a, i, s[i], w, h) for i in range(len(s)))
+    F = sum(_element_force(a, i, s[i], dz[i]) for i in range(len(s)))
+    return F + p.Fv * w, dz
 
 
 @FRICTION_MODELS.register("gms")
@@ -214,7 +145,7 @@ class GeneralizedMaxwellSlip(FrictionWithStiction):
     ...     k=(2e4, 1e4), alpha=(0.6, 0.4), Fc=0.285, Fs=0.335, ws=0.01, C=20.0
     ... )
     >>> len(m.block_states()), m.kernel.functions["force"]
-    (2, '_gms_force_2')
+    (2, '_gms_force')
     >>> F, dz = m.block_force(w=1e-3, z=(1e-6, 1e-6))  # both stick: z' = w
     >>> round(float(F), 12), dz
     (0.03, (0.001, 0.001))
@@ -236,8 +167,6 @@ class GeneralizedMaxwellSlip(FrictionWithStiction):
         default=None, description="initial element deflections, rad (zeros if omitted)"
     )
 
-    block_param_names: ClassVar[tuple[str, ...]] = ("Fc", "Fs - Fc", "1/ws", "delta", "Fv")
-
     @model_validator(mode="after")
     def _consistent(self) -> GeneralizedMaxwellSlip:
         n = len(self.k)
@@ -257,10 +186,7 @@ class GeneralizedMaxwellSlip(FrictionWithStiction):
         """Number of elements ``N``."""
         return len(self.k)
 
-    @property
-    def kernel(self) -> BlockKernel:
-        """The block's functions: the force function compiled for this ``N``."""
-        return BlockKernel(__name__, {"force": f"_gms_force_{self.n_elements}"})
+    kernel: ClassVar[BlockKernel] = BlockKernel(__name__, {"force": "_gms_force"})
 
     @property
     def coulomb_level(self) -> float:
@@ -280,8 +206,7 @@ class GeneralizedMaxwellSlip(FrictionWithStiction):
 
     def block_force(self, w: float, z: tuple[float, ...]) -> tuple[float, tuple[float, ...]]:
         """``(F, (z_0', ...))`` at velocity ``w`` (rad/s) and deflections ``z`` (rad)."""
-        function = globals()[self.kernel.functions["force"]]
-        return function(self.block_params(None), self.block_arrays(), tuple(z), w, 0.0)
+        return _gms_force(self.block_params(None), self.block_arrays(), tuple(z), w, 0.0)
 
     def block_states(self) -> tuple[State, ...]:
         """One deflection ``z_i`` per element."""
@@ -294,9 +219,9 @@ class GeneralizedMaxwellSlip(FrictionWithStiction):
         """``z0``, zeros if omitted."""
         return tuple(self.z0) if self.z0 is not None else (0.0,) * self.n_elements
 
-    def block_params(self, plant: Plant | None) -> tuple[float, ...]:
+    def block_params(self, plant: Plant | None) -> GMSParams:
         """``(Fc, Fs - Fc, 1/ws, delta, Fv)``."""
-        return (self.Fc, self.Fs - self.Fc, 1.0 / self.ws, self.delta, self.Fv)
+        return GMSParams(self.Fc, self.Fs - self.Fc, 1.0 / self.ws, self.delta, self.Fv)
 
     def block_arrays(self) -> tuple[np.ndarray, ...]:
         """``(k, alpha, sigma, C/k)``, float64, shape (N,) each."""

@@ -7,7 +7,7 @@ The block's ``force`` function reads that applied torque ``u`` (``docs/blocks.md
 
 from __future__ import annotations
 
-from typing import ClassVar, Literal
+from typing import ClassVar, Literal, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -20,18 +20,27 @@ from frictionlab.plant import Plant
 __all__ = ["Karnopp"]
 
 
+class KarnoppParams(NamedTuple):
+    """The numbers of :func:`_karnopp_force`."""
+
+    Fc: float  # N·m
+    Fs: float  # N·m
+    Fv: float  # N·m·s/rad
+    dv: float  # rad/s
+
+
 @block_function
 def _karnopp_force(p, a, s, w, u):
-    """Karnopp's friction torque; ``p = (Fc, Fs, Fv, dv)``, no state."""
-    if abs(w) < p[3]:
+    """Karnopp's friction torque; no state."""
+    if abs(w) < p.dv:
         # Stick band: the friction takes up the applied torque, at most Fs either way.
         F = u
-        if u > p[1]:
-            F = p[1]
-        elif u < -p[1]:
-            F = -p[1]
+        if u > p.Fs:
+            F = p.Fs
+        elif u < -p.Fs:
+            F = -p.Fs
         return F, ()
-    return p[0] * sgn(w) + p[2] * w, ()
+    return p.Fc * sgn(w) + p.Fv * w, ()
 
 
 @FRICTION_MODELS.register("karnopp")
@@ -85,7 +94,6 @@ class Karnopp(FrictionWithStiction):
 
     state_size: ClassVar[int] = 0
     kernel: ClassVar[BlockKernel] = BlockKernel(__name__, {"force": "_karnopp_force"})
-    block_param_names: ClassVar[tuple[str, ...]] = ("Fc", "Fs", "Fv", "dv")
 
     @property
     def coulomb_level(self) -> float:
@@ -111,9 +119,9 @@ class Karnopp(FrictionWithStiction):
         """None: the model is static."""
         return ()
 
-    def block_params(self, plant: Plant | None) -> tuple[float, ...]:
+    def block_params(self, plant: Plant | None) -> KarnoppParams:
         """``(Fc, Fs, Fv, dv)``."""
-        return (self.Fc, self.Fs, self.Fv, self.dv)
+        return KarnoppParams(self.Fc, self.Fs, self.Fv, self.dv)
 
     def block_arrays(self) -> tuple[np.ndarray, ...]:
         """None."""

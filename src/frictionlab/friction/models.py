@@ -17,13 +17,13 @@ own torque at rest through its dynamics (LuGre) and not through ``sgn``.
 from __future__ import annotations
 
 import math
-from typing import ClassVar, Literal
+from typing import ClassVar, Literal, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from pydantic import Field, model_validator
 
-from frictionlab._block import BlockKernel, State, block_function, sgn
+from frictionlab._block import RK4_STABILITY_MARGIN, BlockKernel, State, block_function, sgn
 from frictionlab._params import Params
 from frictionlab._registry import Registry
 
@@ -49,30 +49,57 @@ def stribeck_torque(w, Fc, Fs, inv_ws):
     return Fc + (Fs - Fc) * math.exp(-v * v)
 
 
+class CoulombParams(NamedTuple):
+    """The numbers of :func:`coulomb_force`."""
+
+    Fc: float  # N·m
+    Fv: float  # N·m·s/rad
+
+
+class StribeckParams(NamedTuple):
+    """The numbers of the static map (77)."""
+
+    Fc: float  # N·m
+    Fs: float  # N·m
+    inv_ws: float  # s/rad
+    Fv: float  # N·m·s/rad
+
+
+class LuGreParams(NamedTuple):
+    """The numbers of :func:`lugre_force`."""
+
+    sigma0: float  # N·m/rad
+    sigma1: float  # N·m·s/rad
+    Fv: float  # N·m·s/rad
+    table_scale: float  # table rows per rad/s
+    table_size: float  # rows of the 1/h table
+    inv_Fc: float  # 1/(N·m)
+
+
 @block_function
 def coulomb_force(p, a, s, w, u):
-    """Coulomb + viscous, ``p = (Fc, Fv)``: ``F = Fc sgn(w) + Fv w``."""
-    return p[0] * sgn(w) + p[1] * w, ()
+    """Coulomb + viscous: ``F = Fc sgn(w) + Fv w``."""
+    return p.Fc * sgn(w) + p.Fv * w, ()
 
 
 @block_function
 def stribeck_force(p, a, s, w, u):
-    """Static map (77), ``p = (Fc, Fs, 1/ws, Fv)``: ``F = h(w) sgn(w) + Fv w``."""
-    return stribeck_torque(w, p[0], p[1], p[2]) * sgn(w) + p[3] * w, ()
+    """Static map (77): ``F = h(w) sgn(w) + Fv w``."""
+    return stribeck_torque(w, p.Fc, p.Fs, p.inv_ws) * sgn(w) + p.Fv * w, ()
 
 
 @block_function
 def lugre_force(p, a, s, w, u):
-    """LuGre (74)-(75), ``p = (sigma0, sigma1, Fv, table scale, table size, 1/Fc)``.
+    """LuGre (74)-(75) with the bristle deflection ``z``.
 
     ``1/h(w)`` is read from the table ``a[0]`` (shape (n, 6),
     :mod:`frictionlab.friction.tables`); beyond it ``1/h = 1/Fc``.
     """
     gtab = a[0]
-    z = s[0]
+    (z,) = s
     aw = abs(w)
-    x = aw * p[3]
-    if x < p[4]:
+    x = aw * p.table_scale
+    if x < p.table_size:
         i = int(x)
         t = x - i
         t2 = t * t
@@ -80,10 +107,10 @@ def lugre_force(p, a, s, w, u):
             (gtab[i, 2] + gtab[i, 3] * t) + t2 * (gtab[i, 4] + gtab[i, 5] * t)
         )
     else:
-        inv_h = p[5]
-    s0 = p[0]
+        inv_h = p.inv_Fc
+    s0 = p.sigma0
     zdot = w - s0 * aw * z * inv_h
-    return s0 * z + p[1] * zdot + p[2] * w, (zdot,)
+    return s0 * z + p.sigma1 * zdot + p.Fv * w, (zdot,)
 
 
 class FrictionModel(Params):
@@ -91,8 +118,6 @@ class FrictionModel(Params):
 
     state_size: ClassVar[int] = 0
     kernel: ClassVar[BlockKernel]
-    block_param_names: ClassVar[tuple[str, ...]] = ()
-    """Names of :meth:`block_params`' numbers, for error messages (``"1/ws"``)."""
 
     def block_states(self) -> tuple[State, ...]:
         """The model's states (``docs/blocks.md``); none for a static model."""
@@ -103,7 +128,8 @@ class FrictionModel(Params):
         return tuple(0.0 for _ in self.block_states())
 
     def block_params(self, plant) -> tuple[float, ...]:
-        """The numbers the compiled ``force`` reads, by position."""
+        """The numbers the compiled ``force`` reads: a :class:`typing.NamedTuple` whose
+        fields the functions read by name (``p.Fc``) and the errors name."""
         raise NotImplementedError
 
     def block_arrays(self) -> tuple[np.ndarray, ...]:
@@ -169,14 +195,13 @@ class Coulomb(FrictionModel):
         return self.Fc * np.sign(w) + self.Fv * w
 
     kernel: ClassVar[BlockKernel] = BlockKernel(__name__, {"force": "coulomb_force"})
-    block_param_names: ClassVar[tuple[str, ...]] = ("Fc", "Fv")
 
-    def block_params(self, plant) -> tuple[float, ...]:
-        return (self.Fc, self.Fv)
+    def block_params(self, plant) -> CoulombParams:
+        return CoulombParams(Fc=self.Fc, Fv=self.Fv)
 
-    def static_params(self) -> tuple[float, float, float, float]:
-        """``(Fc, Fs, 1/ws, Fv)`` of the static map (77) this model is (``Fs = Fc``)."""
-        return (self.Fc, self.Fc, 1.0, self.Fv)
+    def static_params(self) -> StribeckParams:
+        """The static map (77) this model is (``Fs = Fc``)."""
+        return StribeckParams(Fc=self.Fc, Fs=self.Fc, inv_ws=1.0, Fv=self.Fv)
 
 
 class FrictionWithStiction(FrictionModel):
@@ -238,14 +263,13 @@ class StribeckViscous(_StribeckParams):
     model: Literal["stribeck"] = "stribeck"
 
     kernel: ClassVar[BlockKernel] = BlockKernel(__name__, {"force": "stribeck_force"})
-    block_param_names: ClassVar[tuple[str, ...]] = ("Fc", "Fs", "1/ws", "Fv")
 
-    def block_params(self, plant) -> tuple[float, ...]:
+    def block_params(self, plant) -> StribeckParams:
         return self.static_params()
 
-    def static_params(self) -> tuple[float, float, float, float]:
-        """``(Fc, Fs, 1/ws, Fv)`` of the static map (77)."""
-        return (self.Fc, self.Fs, 1.0 / self.ws, self.Fv)
+    def static_params(self) -> StribeckParams:
+        """The numbers of the static map (77)."""
+        return StribeckParams(Fc=self.Fc, Fs=self.Fs, inv_ws=1.0 / self.ws, Fv=self.Fv)
 
 
 @FRICTION_MODELS.register("lugre")
@@ -291,14 +315,6 @@ class LuGre(_StribeckParams):
     state_size: ClassVar[int] = 1
 
     kernel: ClassVar[BlockKernel] = BlockKernel(__name__, {"force": "lugre_force"})
-    block_param_names: ClassVar[tuple[str, ...]] = (
-        "sigma0",
-        "sigma1",
-        "Fv",
-        "table scale (per rad/s)",
-        "table size",
-        "1/Fc",
-    )
 
     def block_states(self) -> tuple[State, ...]:
         return (State("z", "rad", "LuGre bristle deflection"),)
@@ -306,11 +322,30 @@ class LuGre(_StribeckParams):
     def block_initial(self, plant) -> tuple[float, ...]:
         return (self.z0,)
 
-    def block_params(self, plant) -> tuple[float, ...]:
+    def block_params(self, plant) -> LuGreParams:
         from frictionlab.friction.tables import inverse_stribeck_table
 
         _, per_unit_v, n = inverse_stribeck_table(self.Fc, self.Fs)
-        return (self.sigma0, self.sigma1, self.Fv, per_unit_v / self.ws, float(n), 1.0 / self.Fc)
+        return LuGreParams(
+            sigma0=self.sigma0, sigma1=self.sigma1, Fv=self.Fv,
+            table_scale=per_unit_v / self.ws, table_size=float(n), inv_Fc=1.0 / self.Fc,
+        )  # fmt: skip
+
+    def rk4_step_limit(self, max_speed: float) -> tuple[float, str]:
+        """The largest stable RK4 step at the peak speed ``max_speed`` (rad/s), s, and
+        what limits it: the bristle mode of rate ``sigma0 |w| / h(w)`` (a declared check
+        the engine runs after a run, ``docs/blocks.md``)."""
+        rate = self.sigma0 * max_speed / float(self.stribeck_curve(max_speed))
+        what = f"the LuGre bristle mode sigma0|w|/h(w) = {rate:.4g} 1/s"
+        return (RK4_STABILITY_MARGIN / rate if rate > 0 else math.inf), what
+
+    def rk4_hint(self) -> str:
+        """What limits explicit RK4 on this model (said after a blow-up)."""
+        return (
+            "LuGre's bristle mode, of rate sigma0|w|/h(w), limits explicit RK4 to dt below "
+            "about 2.5 h(w)/(sigma0 |w|) at the run's peak speed; the paper's LuGre cases "
+            "need dt <= 1e-5 s at wn = 62.8 rad/s and 5e-6 s at 220."
+        )
 
     def block_arrays(self) -> tuple[np.ndarray, ...]:
         from frictionlab.friction.tables import inverse_stribeck_table

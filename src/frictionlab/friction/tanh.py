@@ -7,7 +7,7 @@ hump gives the breakaway peak, so an integrator meets no switch at ``w = 0``.
 from __future__ import annotations
 
 import math
-from typing import ClassVar, Literal
+from typing import ClassVar, Literal, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -22,11 +22,21 @@ __all__ = ["SmoothStribeck"]
 _SQRT_2E = math.sqrt(2.0 * math.e)
 
 
+class TanhParams(NamedTuple):
+    """The numbers of :func:`_tanh_force`."""
+
+    peak: float  # sqrt(2e)(Fbrk - Fc), N·m
+    inv_w_St: float  # s/rad
+    Fc: float  # N·m
+    inv_w_Coul: float  # s/rad
+    Fv: float  # N·m·s/rad
+
+
 @block_function
 def _tanh_force(p, a, s, w, u):
-    """``p = (sqrt(2e)(Fbrk - Fc), 1/w_St, Fc, 1/w_Coul, Fv)``; no state."""
-    x = w * p[1]
-    return p[0] * math.exp(-(x * x)) * x + p[2] * math.tanh(w * p[3]) + p[4] * w, ()
+    """The smooth breakaway curve; no state."""
+    x = w * p.inv_w_St
+    return p.peak * math.exp(-(x * x)) * x + p.Fc * math.tanh(w * p.inv_w_Coul) + p.Fv * w, ()
 
 
 @FRICTION_MODELS.register("tanh")
@@ -76,13 +86,6 @@ class SmoothStribeck(FrictionModel):
 
     state_size: ClassVar[int] = 0
     kernel: ClassVar[BlockKernel] = BlockKernel(__name__, {"force": "_tanh_force"})
-    block_param_names: ClassVar[tuple[str, ...]] = (
-        "sqrt(2e)(Fbrk - Fc)",
-        "1/w_St",
-        "Fc",
-        "1/w_Coul",
-        "Fv",
-    )
 
     @model_validator(mode="after")
     def _breakaway_above_coulomb(self) -> SmoothStribeck:
@@ -126,9 +129,9 @@ class SmoothStribeck(FrictionModel):
         """None: the model is static."""
         return ()
 
-    def block_params(self, plant: Plant | None) -> tuple[float, ...]:
+    def block_params(self, plant: Plant | None) -> TanhParams:
         """``(sqrt(2e)(Fbrk - Fc), 1/w_St, Fc, 1/w_Coul, Fv)``."""
-        return (
+        return TanhParams(
             _SQRT_2E * (self.Fbrk - self.Fc),
             1.0 / self.w_St,
             self.Fc,

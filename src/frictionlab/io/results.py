@@ -170,7 +170,8 @@ class StoredTrace:
         Each series, shape (n,), in the file's column order.
     units : dict of str to str
         Unit of each series; read from the file (netCDF, .mat, Parquet) or, for CSV, which
-        has no units row, the schema's SI units of the names found.
+        has no units row, the schema's SI units of the names found and, for a block's
+        state (``z``, ``compensator_w_hat``), the unit the registered blocks declare.
     metrics : dict
         The run's metrics (None where one does not apply); empty for CSV.
     """
@@ -188,7 +189,12 @@ def read_trace(path: str | Path) -> StoredTrace:
         table = np.genfromtxt(path, delimiter=",", names=True)
         names = list(table.dtype.names or ())
         series = {n: np.asarray(table[n], dtype=float) for n in names}
-        return StoredTrace(series, {n: UNITS[n] for n in names if n in UNITS})
+        units = dict(UNITS)
+        if any(n not in UNITS for n in names):  # block states: their declared units
+            from frictionlab.sim.catalogue import declared_state_units
+
+            units.update({k: v for k, v in declared_state_units().items() if k not in UNITS})
+        return StoredTrace(series, {n: units[n] for n in names if n in units})
     if name == "nc":
         from scipy.io import netcdf_file
 

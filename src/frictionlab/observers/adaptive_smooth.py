@@ -11,11 +11,11 @@ through a boundary layer ``sat(w_hat/eps)`` and freezes the adaptation inside th
 
 from __future__ import annotations
 
-from typing import ClassVar, Literal
+from typing import ClassVar, Literal, NamedTuple
 
 from pydantic import Field
 
-from frictionlab._block import BlockKernel, State, block_function
+from frictionlab._block import BlockKernel, Capabilities, State, block_function
 from frictionlab.observers.compensators import (
     COMPENSATORS,
     Compensator,
@@ -31,7 +31,14 @@ __all__ = [
     "smooth_switch",
 ]
 
-# Parameter tuple p: (K, L, 1/J, J, 1/eps). States s: (w_hat, a_c_hat).
+class SmoothAdaptiveParams(NamedTuple):
+    """The numbers of the chatter-free observer."""
+
+    K: float  # 1/s
+    L: float  # 1/s²
+    inv_J: float  # 1/(kg·m²)
+    J: float  # kg·m²
+    inv_epsilon: float  # s/rad
 
 
 @block_function
@@ -51,16 +58,18 @@ def smooth_switch(w_hat, inv_eps):
 @block_function
 def smooth_output(p, a, s, w):
     """``F_hat = J a_c_hat sat(w_hat/eps)``, N·m (role ``output``)."""
-    sigma, _ = smooth_switch(s[0], p[4])
-    return p[3] * s[1] * sigma
+    w_hat, a_c_hat = s
+    sigma, _ = smooth_switch(w_hat, p.inv_epsilon)
+    return p.J * a_c_hat * sigma
 
 
 @block_function
 def smooth_derivative(p, a, s, w, u, e):
     """``(w_hat', a_c_hat')`` (role ``derivative``); ``u`` the total control torque."""
-    sigma, adapting = smooth_switch(s[0], p[4])
-    ew = w - s[0]
-    return (-s[1] * sigma + p[0] * ew + u * p[2], -p[1] * ew * adapting)
+    w_hat, a_c_hat = s
+    sigma, adapting = smooth_switch(w_hat, p.inv_epsilon)
+    ew = w - w_hat
+    return (-a_c_hat * sigma + p.K * ew + u * p.inv_J, -p.L * ew * adapting)
 
 
 @COMPENSATORS.register("adaptive-smooth")
@@ -163,8 +172,6 @@ class SmoothAdaptiveObserver(Compensator):
     a_c_hat0: float = Field(default=0.0, description="initial a_c estimate, rad/s²")
     J: float | None = Field(default=None, gt=0, description="observer inertia, kg·m² (> 0)")
 
-    block_param_names: ClassVar[tuple[str, ...]] = ("K", "L", "1/J", "J", "1/epsilon")
-
     kernel: ClassVar[BlockKernel] = BlockKernel(
         module=__name__,
         functions={
@@ -174,22 +181,25 @@ class SmoothAdaptiveObserver(Compensator):
             "velocity": adaptive_velocity,
         },
     )
+    capabilities: ClassVar[Capabilities] = Capabilities(adapts_coulomb=True)
 
     def block_states(self) -> tuple[State, ...]:
         """``w_hat`` and ``a_c_hat``."""
         return (
             State("w_hat", "rad/s", "velocity estimate"),
-            State("a_c_hat", "rad/s²", "Coulomb-coefficient estimate"),
+            State("a_c_hat", "rad/s^2", "Coulomb-coefficient estimate"),
         )
 
     def block_initial(self, plant: Plant) -> tuple[float, ...]:
         """``(w_hat0, a_c_hat0)``."""
         return (float(self.w_hat0), float(self.a_c_hat0))
 
-    def block_params(self, plant: Plant) -> tuple[float, ...]:
+    def block_params(self, plant: Plant) -> SmoothAdaptiveParams:
         """``(K, L, 1/J, J, 1/epsilon)``."""
         J = self.observer_inertia(plant)
-        return (float(self.K), float(self.L), 1.0 / J, float(J), 1.0 / self.epsilon)
+        return SmoothAdaptiveParams(
+            float(self.K), float(self.L), 1.0 / J, float(J), 1.0 / self.epsilon
+        )
 
     def block_arrays(self) -> tuple:
         """None."""

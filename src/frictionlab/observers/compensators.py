@@ -12,12 +12,11 @@ Each compensator uses its own model of the inertia, ``J`` (default: the plant's)
 
 from __future__ import annotations
 
-import math
-from typing import Annotated, ClassVar, Literal
+from typing import Annotated, ClassVar, Literal, NamedTuple
 
 from pydantic import Field
 
-from frictionlab._block import BlockKernel, State, block_function, sgn
+from frictionlab._block import BlockKernel, Capabilities, State, block_function, sgn
 from frictionlab._params import Params
 from frictionlab._registry import Registry
 from frictionlab.friction.models import Coulomb, StribeckViscous, stribeck_torque
@@ -35,20 +34,18 @@ __all__ = [
 COMPENSATORS: Registry[type[Params]] = Registry("compensator")
 """Compensator classes by name (the ``kind`` key of a scenario's ``[compensator]``)."""
 
-_NAN = math.nan
-
-
 class Compensator(Params):
     """Base of the compensators: the block members of ``docs/blocks.md``.
 
-    A compensator's ``kernel`` names four compiled functions: ``output`` (the torque
-    ``F_hat``), ``derivative`` (of its states), ``estimate`` (its Coulomb coefficient
-    ``a_c_hat``, NaN if it has none) and ``velocity`` (its ``w_hat``, NaN if none).
+    A compensator's ``kernel`` names its compiled functions: ``output`` (the torque
+    ``F_hat``), ``derivative`` (of its states; absent without states), and, where it has
+    them, ``estimate`` (its Coulomb coefficient ``a_c_hat``) and ``velocity`` (its
+    ``w_hat``). A role it lacks is absent: its series is NaN and its metrics ``None``.
+    ``capabilities`` declares the rest (:class:`~frictionlab._block.Capabilities`).
     """
 
     kernel: ClassVar[BlockKernel]
-    block_param_names: ClassVar[tuple[str, ...]] = ()
-    """Names of :meth:`block_params`' numbers, for error messages (``"1/J"``)."""
+    capabilities: ClassVar[Capabilities] = Capabilities()
 
     def block_states(self) -> tuple[State, ...]:
         """The compensator's states; none by default."""
@@ -78,60 +75,74 @@ def no_output(p, a, s, w):
     return 0.0
 
 
-@block_function
-def no_derivative(p, a, s, w, u, e):
-    """No states."""
-    return ()
+class FixedParams(NamedTuple):
+    """The numbers of :func:`fixed_output`: the static map (77) and its ``Fc/J``."""
+
+    Fc: float  # N·m
+    Fs: float  # N·m
+    inv_ws: float  # s/rad
+    Fv: float  # N·m·s/rad
+    Fc_over_J: float  # rad/s²
 
 
-@block_function
-def no_estimate(p, a, s, w):
-    """No compensation: its Coulomb coefficient is 0 (the trace of ``a_c_hat`` reads 0)."""
-    return 0.0
+class AdaptiveParams(NamedTuple):
+    """The numbers of the paper's observer (2), (3), (12)."""
+
+    K: float  # 1/s
+    L: float  # 1/s²
+    J: float  # kg·m²
+    inv_J: float  # 1/(kg·m²)
 
 
-@block_function
-def no_velocity(p, a, s):
-    """No velocity estimate."""
-    return _NAN
+class FriedlandParkParams(NamedTuple):
+    """The numbers of the Friedland–Park observer (56)–(57)."""
+
+    k: float
+    mu: float
+    J: float  # kg·m²
+    inv_J: float  # 1/(kg·m²)
 
 
 @block_function
 def fixed_output(p, a, s, w):
-    """Static model (77) at the measured ``w``, ``p = (Fc, Fs, 1/ws, Fv, Fc/J)``."""
-    return stribeck_torque(w, p[0], p[1], p[2]) * sgn(w) + p[3] * w
+    """Static model (77) at the measured ``w``."""
+    return stribeck_torque(w, p.Fc, p.Fs, p.inv_ws) * sgn(w) + p.Fv * w
 
 
 @block_function
 def fixed_estimate(p, a, s, w):
     """The fixed model's ``Fc / J``."""
-    return p[4]
+    return p.Fc_over_J
 
 
 @block_function
 def adaptive_output(p, a, s, w):
-    """(3): ``F_hat = J a_c_hat sgn(w)``, ``p = (K, L, J, 1/J)``, ``s = (w_hat, a_c_hat)``."""
-    return p[2] * s[1] * sgn(w)
+    """(3): ``F_hat = J a_c_hat sgn(w)``."""
+    w_hat, a_c_hat = s
+    return p.J * a_c_hat * sgn(w)
 
 
 @block_function
 def adaptive_derivative(p, a, s, w, u, e):
     """(2) and (12), with the observer's own inertia."""
+    w_hat, a_c_hat = s
     sw = sgn(w)
-    ew = w - s[0]
-    return (-s[1] * sw + p[0] * ew + u * p[3], -p[1] * ew * sw)
+    ew = w - w_hat
+    return (-a_c_hat * sw + p.K * ew + u * p.inv_J, -p.L * ew * sw)
 
 
 @block_function
 def adaptive_estimate(p, a, s, w):
     """``a_c_hat``, the state."""
-    return s[1]
+    w_hat, a_c_hat = s
+    return a_c_hat
 
 
 @block_function
 def adaptive_velocity(p, a, s):
     """``w_hat``, the state."""
-    return s[0]
+    w_hat, a_c_hat = s
+    return w_hat
 
 
 @block_function
@@ -148,28 +159,28 @@ def _power(x, a):
 
 @block_function
 def friedland_park_output(p, a, s, w):
-    """``F_hat = J (z - k|w|^mu) sgn(w)``, ``p = (k, mu, J, 1/J)``, ``s = (z,)``."""
-    return p[2] * (s[0] - p[0] * _power(abs(w), p[1])) * sgn(w)
+    """``F_hat = J (z - k|w|^mu) sgn(w)``."""
+    (z_fp,) = s
+    return p.J * (z_fp - p.k * _power(abs(w), p.mu)) * sgn(w)
 
 
 @block_function
 def friedland_park_derivative(p, a, s, w, u, e):
     """``z' = g'(w) (u/J - a_c_hat sgn(w))``, ``g = k|w|^mu``."""
+    (z_fp,) = s
     sw = sgn(w)
-    k = p[0]
-    mu = p[1]
+    k = p.k
+    mu = p.mu
     aw = abs(w)
-    a_hat = s[0] - k * _power(aw, mu)
-    return (k * mu * _power(aw, mu - 1.0) * sw * (u * p[3] - a_hat * sw),)
+    a_hat = z_fp - k * _power(aw, mu)
+    return (k * mu * _power(aw, mu - 1.0) * sw * (u * p.inv_J - a_hat * sw),)
 
 
 @block_function
 def friedland_park_estimate(p, a, s, w):
     """``a_c_hat = z - k|w|^mu``."""
-    return s[0] - p[0] * _power(abs(w), p[1])
-
-
-_NO_STATE = {"derivative": "no_derivative", "velocity": "no_velocity"}
+    (z_fp,) = s
+    return z_fp - p.k * _power(abs(w), p.mu)
 
 
 @COMPENSATORS.register("none")
@@ -183,9 +194,7 @@ class NoCompensation(Compensator):
 
     kind: Literal["none"] = "none"
 
-    kernel: ClassVar[BlockKernel] = BlockKernel(
-        __name__, {"output": "no_output", "estimate": "no_estimate", **_NO_STATE}
-    )
+    kernel: ClassVar[BlockKernel] = BlockKernel(__name__, {"output": "no_output"})
 
 
 @COMPENSATORS.register("fixed")
@@ -208,13 +217,11 @@ class FixedCompensation(Compensator):
     friction: Annotated[Coulomb | StribeckViscous, Field(discriminator="model")]
 
     kernel: ClassVar[BlockKernel] = BlockKernel(
-        __name__, {"output": "fixed_output", "estimate": "fixed_estimate", **_NO_STATE}
+        __name__, {"output": "fixed_output", "estimate": "fixed_estimate"}
     )
 
-    block_param_names: ClassVar[tuple[str, ...]] = ("Fc", "Fs", "1/ws", "Fv", "Fc/J")
-
-    def block_params(self, plant) -> tuple[float, ...]:
-        return (*self.friction.static_params(), self.friction.Fc * (1.0 / plant.J))
+    def block_params(self, plant) -> FixedParams:
+        return FixedParams(*self.friction.static_params(), self.friction.Fc * (1.0 / plant.J))
 
 
 @COMPENSATORS.register("adaptive")
@@ -259,6 +266,7 @@ class AdaptiveObserver(Compensator):
             "velocity": "adaptive_velocity",
         },
     )
+    capabilities: ClassVar[Capabilities] = Capabilities(adapts_coulomb=True, lyapunov=True)
 
     def block_states(self) -> tuple[State, ...]:
         return (
@@ -269,11 +277,9 @@ class AdaptiveObserver(Compensator):
     def block_initial(self, plant) -> tuple[float, ...]:
         return (self.w_hat0, self.a_c_hat0)
 
-    block_param_names: ClassVar[tuple[str, ...]] = ("K", "L", "J", "1/J")
-
-    def block_params(self, plant) -> tuple[float, ...]:
+    def block_params(self, plant) -> AdaptiveParams:
         J = self.observer_inertia(plant)
-        return (self.K, self.L, J, 1.0 / J)
+        return AdaptiveParams(K=self.K, L=self.L, J=J, inv_J=1.0 / J)
 
 
 @COMPENSATORS.register("friedland-park")
@@ -315,9 +321,9 @@ class FriedlandPark(Compensator):
             "output": "friedland_park_output",
             "derivative": "friedland_park_derivative",
             "estimate": "friedland_park_estimate",
-            "velocity": "no_velocity",
         },
     )
+    capabilities: ClassVar[Capabilities] = Capabilities(adapts_coulomb=True)
 
     def block_states(self) -> tuple[State, ...]:
         return (State("z_fp", "rad/s^2", "Friedland-Park state z = a_c_hat + g(w)"),)
@@ -326,11 +332,9 @@ class FriedlandPark(Compensator):
         # z(0) = a_c_hat(0) + g(w(0)), so that a_c_hat(0) is the requested value.
         return (self.a_c_hat0 + self.k * abs(plant.w0) ** self.mu,)
 
-    block_param_names: ClassVar[tuple[str, ...]] = ("k", "mu", "J", "1/J")
-
-    def block_params(self, plant) -> tuple[float, ...]:
+    def block_params(self, plant) -> FriedlandParkParams:
         J = self.observer_inertia(plant)
-        return (self.k, self.mu, J, 1.0 / J)
+        return FriedlandParkParams(k=self.k, mu=self.mu, J=J, inv_J=1.0 / J)
 
 
 AnyCompensator = Compensator

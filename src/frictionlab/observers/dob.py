@@ -19,9 +19,8 @@ order 1; so both orders share one compiled loop.
 from __future__ import annotations
 
 import math
-from typing import ClassVar, Literal
+from typing import ClassVar, Literal, NamedTuple
 
-import numpy as np
 from pydantic import Field
 
 from frictionlab._block import BlockKernel, State, block_function
@@ -31,39 +30,36 @@ from frictionlab.plant import Plant
 __all__ = [
     "DisturbanceObserver",
     "dob_derivative",
-    "dob_estimate",
     "dob_output",
-    "dob_velocity",
 ]
 
-# Parameter tuple p: (a1, a0, cu, cw, b0, D). States s: (q1, q2).
+
+class DobParams(NamedTuple):
+    """The coefficients of the shared form (module docstring)."""
+
+    a1: float  # 1/s
+    a0: float  # 1/s²
+    cu: float  # 1/s
+    cw: float  # N·m·s/rad per s (J wq²)
+    b0: float  # 1/s²
+    D: float  # N·m·s/rad (J wq)
 
 
 @block_function
 def dob_output(p, a, s, w):
     """``F_hat = d_hat = q1 + D w``, N·m (role ``output``)."""
-    return s[0] + p[5] * w
+    q1, q2 = s
+    return q1 + p.D * w
 
 
 @block_function
 def dob_derivative(p, a, s, w, u, e):
     """``(q1', q2')`` (role ``derivative``); ``u`` the total control torque."""
+    q1, q2 = s
     return (
-        -p[0] * s[0] + s[1] + p[2] * u + p[3] * w,
-        -p[1] * s[0] + p[4] * u,
+        -p.a1 * q1 + q2 + p.cu * u + p.cw * w,
+        -p.a0 * q1 + p.b0 * u,
     )
-
-
-@block_function
-def dob_estimate(p, a, s, w):
-    """NaN: the DOB estimates the lumped disturbance, no Coulomb coefficient."""
-    return np.nan
-
-
-@block_function
-def dob_velocity(p, a, s):
-    """NaN: the DOB has no velocity estimate."""
-    return np.nan
 
 
 @COMPENSATORS.register("dob")
@@ -107,7 +103,7 @@ class DisturbanceObserver(Compensator):
     --------
     >>> from frictionlab.plant import Plant
     >>> dob = DisturbanceObserver(bandwidth=200.0, order=1)
-    >>> dob.block_params(Plant(J=1e-3))
+    >>> tuple(dob.block_params(Plant(J=1e-3)))
     (200.0, 0.0, 200.0, 40.0, 0.0, -0.2)
     """
 
@@ -119,25 +115,20 @@ class DisturbanceObserver(Compensator):
     )
     J: float | None = Field(default=None, gt=0, description="nominal inertia, kg·m² (> 0)")
 
-    block_param_names: ClassVar[tuple[str, ...]] = (
-        "a1", "a0", "cu (from bandwidth)", "cw (J bandwidth²)", "b0", "D (J bandwidth)"
-    )
 
     kernel: ClassVar[BlockKernel] = BlockKernel(
         module=__name__,
         functions={
             "output": "dob_output",
             "derivative": "dob_derivative",
-            "estimate": "dob_estimate",
-            "velocity": "dob_velocity",
         },
     )
 
     def block_states(self) -> tuple[State, ...]:
         """The two filter states (N·m and N·m/s)."""
         return (
-            State("q1", "N·m", "Q-filter state (order 2: d_hat itself)"),
-            State("q2", "N·m/s", "Q-filter state (order 1: always 0)"),
+            State("q1", "N m", "Q-filter state (order 2: d_hat itself)"),
+            State("q2", "N m/s", "Q-filter state (order 1: always 0)"),
         )
 
     def block_initial(self, plant: Plant) -> tuple[float, ...]:
@@ -147,12 +138,12 @@ class DisturbanceObserver(Compensator):
             return (J * wq * plant.w0, 0.0)
         return (0.0, J * wq * wq * plant.w0)
 
-    def block_params(self, plant: Plant) -> tuple[float, ...]:
+    def block_params(self, plant: Plant) -> DobParams:
         """``(a1, a0, cu, cw, b0, D)`` of the shared form (module docstring)."""
         J, wq = self.observer_inertia(plant), self.bandwidth
         if self.order == 1:
-            return (wq, 0.0, wq, J * wq * wq, 0.0, -J * wq)
-        return (2.0 * self.zeta * wq, wq * wq, 0.0, -J * wq * wq, wq * wq, 0.0)
+            return DobParams(wq, 0.0, wq, J * wq * wq, 0.0, -J * wq)
+        return DobParams(2.0 * self.zeta * wq, wq * wq, 0.0, -J * wq * wq, wq * wq, 0.0)
 
     def block_arrays(self) -> tuple:
         """None."""

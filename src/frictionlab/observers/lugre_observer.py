@@ -12,12 +12,11 @@ with ``e = r_f - theta`` the loop's tracking error.
 from __future__ import annotations
 
 import math
-from typing import ClassVar, Literal
+from typing import ClassVar, Literal, NamedTuple
 
-import numpy as np
 from pydantic import Field
 
-from frictionlab._block import BlockKernel, State, block_function
+from frictionlab._block import BlockKernel, Capabilities, State, block_function
 from frictionlab.friction.models import LuGre
 from frictionlab.observers.compensators import COMPENSATORS, Compensator
 from frictionlab.plant import Plant
@@ -26,45 +25,43 @@ __all__ = [
     "LuGreObserver",
     "lugre_observer_bristle_rate",
     "lugre_observer_derivative",
-    "lugre_observer_estimate",
     "lugre_observer_output",
-    "lugre_observer_velocity",
 ]
 
-# Parameter tuple p: (sigma0, sigma1, Fv, Fc, Fs - Fc, 1/ws, k). State s: (z_hat,).
+
+class LuGreObserverParams(NamedTuple):
+    """The numbers of the observer's LuGre model and its gain."""
+
+    sigma0: float  # N·m/rad
+    sigma1: float  # N·m·s/rad
+    Fv: float  # N·m·s/rad
+    Fc: float  # N·m
+    dF: float  # Fs - Fc, N·m
+    inv_ws: float  # s/rad
+    k: float  # 1/s
 
 
 @block_function
-def lugre_observer_bristle_rate(p, z_hat, w):
+def lugre_observer_bristle_rate(sigma0, Fc, dF, inv_ws, z_hat, w):
     """The model's bristle rate ``w - sigma0 |w| z_hat / h(w)`` at ``z_hat``, rad/s."""
-    v = w * p[5]
-    h = p[3] + p[4] * math.exp(-v * v)
-    return w - p[0] * abs(w) * z_hat / h
+    v = w * inv_ws
+    h = Fc + dF * math.exp(-v * v)
+    return w - sigma0 * abs(w) * z_hat / h
 
 
 @block_function
 def lugre_observer_output(p, a, s, w):
     """``F_hat = sigma0 z_hat + sigma1 z_hat'_model + Fv w``, N·m (role ``output``)."""
-    z_hat = s[0]
-    return p[0] * z_hat + p[1] * lugre_observer_bristle_rate(p, z_hat, w) + p[2] * w
+    (z_hat,) = s
+    rate = lugre_observer_bristle_rate(p.sigma0, p.Fc, p.dF, p.inv_ws, z_hat, w)
+    return p.sigma0 * z_hat + p.sigma1 * rate + p.Fv * w
 
 
 @block_function
 def lugre_observer_derivative(p, a, s, w, u, e):
     """``(z_hat',)`` with ``z_hat' = bristle rate + k e`` (role ``derivative``)."""
-    return (lugre_observer_bristle_rate(p, s[0], w) + p[6] * e,)
-
-
-@block_function
-def lugre_observer_estimate(p, a, s, w):
-    """NaN: this observer estimates the bristle state, not a Coulomb coefficient."""
-    return np.nan
-
-
-@block_function
-def lugre_observer_velocity(p, a, s):
-    """NaN: this observer has no velocity estimate."""
-    return np.nan
+    (z_hat,) = s
+    return (lugre_observer_bristle_rate(p.sigma0, p.Fc, p.dF, p.inv_ws, z_hat, w) + p.k * e,)
 
 
 @COMPENSATORS.register("lugre-observer")
@@ -121,20 +118,14 @@ class LuGreObserver(Compensator):
     k: float = Field(ge=0, description="gain of the position error in z_hat', 1/s (>= 0)")
     z_hat0: float = Field(default=0.0, description="initial bristle-state estimate, rad")
 
-    block_param_names: ClassVar[tuple[str, ...]] = (
-        "friction.sigma0", "friction.sigma1", "friction.Fv", "friction.Fc",
-        "friction.Fs - friction.Fc", "1/friction.ws", "k",
-    )  # fmt: skip
-
     kernel: ClassVar[BlockKernel] = BlockKernel(
         module=__name__,
         functions={
             "output": "lugre_observer_output",
             "derivative": "lugre_observer_derivative",
-            "estimate": "lugre_observer_estimate",
-            "velocity": "lugre_observer_velocity",
         },
     )
+    capabilities: ClassVar[Capabilities] = Capabilities(friction_state="z")
 
     def block_states(self) -> tuple[State, ...]:
         """The bristle-state estimate ``z_hat``."""
@@ -144,10 +135,12 @@ class LuGreObserver(Compensator):
         """``(z_hat0,)``."""
         return (float(self.z_hat0),)
 
-    def block_params(self, plant: Plant | None) -> tuple[float, ...]:
+    def block_params(self, plant: Plant | None) -> LuGreObserverParams:
         """``(sigma0, sigma1, Fv, Fc, Fs - Fc, 1/ws, k)``; the plant is not read."""
         f = self.friction
-        return (f.sigma0, f.sigma1, f.Fv, f.Fc, f.Fs - f.Fc, 1.0 / f.ws, float(self.k))
+        return LuGreObserverParams(
+            f.sigma0, f.sigma1, f.Fv, f.Fc, f.Fs - f.Fc, 1.0 / f.ws, float(self.k)
+        )
 
     def block_arrays(self) -> tuple:
         """None."""

@@ -15,11 +15,11 @@ one compiled loop serves every choice of terms.
 
 from __future__ import annotations
 
-from typing import ClassVar, Literal
+from typing import ClassVar, Literal, NamedTuple
 
 from pydantic import Field, model_validator
 
-from frictionlab._block import BlockKernel, State, block_function
+from frictionlab._block import BlockKernel, Capabilities, State, block_function
 from frictionlab.observers.compensators import COMPENSATORS, Compensator
 from frictionlab.observers.regressor import (
     REGRESSOR_TERMS,
@@ -37,30 +37,47 @@ __all__ = [
     "multi_parameter_velocity",
 ]
 
-# Layouts read by the block functions below. Parameters p: (K, 1/J, J, gamma_0..gamma_4),
-# the gains in REGRESSOR_TERMS order. States s: (w_hat, theta_0..theta_4), theta = force/J.
+class MultiParameterParams(NamedTuple):
+    """The observer's numbers; the gains in :data:`REGRESSOR_TERMS` order (0: not estimated)."""
+
+    K: float  # 1/s
+    inv_J: float  # 1/(kg·m²)
+    J: float  # kg·m²
+    gamma_coulomb: float
+    gamma_coulomb_positive: float
+    gamma_coulomb_negative: float
+    gamma_viscous: float
+    gamma_offset: float
 
 
 @block_function
 def multi_parameter_output(p, a, s, w):
     """``F_hat = J phi(w)'theta_hat``, N·m (role ``output``)."""
+    (w_hat, theta_coulomb, theta_coulomb_positive, theta_coulomb_negative, theta_viscous,
+     theta_offset) = s  # fmt: skip
     sg, pos, neg = regressors(w)
-    return p[2] * regressor_friction((s[1], s[2], s[3], s[4], s[5]), sg, pos, neg, w)
+    th = (theta_coulomb, theta_coulomb_positive, theta_coulomb_negative, theta_viscous,
+          theta_offset)  # fmt: skip
+    return p.J * regressor_friction(th, sg, pos, neg, w)
 
 
 @block_function
 def multi_parameter_derivative(p, a, s, w, u, e):
     """``(w_hat', theta_hat')`` (role ``derivative``); ``u`` the total control torque."""
+    (w_hat, theta_coulomb, theta_coulomb_positive, theta_coulomb_negative, theta_viscous,
+     theta_offset) = s  # fmt: skip
     sg, pos, neg = regressors(w)
-    ew = w - s[0]
-    phi_theta = regressor_friction((s[1], s[2], s[3], s[4], s[5]), sg, pos, neg, w)
+    ew = w - w_hat
+    th = (theta_coulomb, theta_coulomb_positive, theta_coulomb_negative, theta_viscous,
+          theta_offset)  # fmt: skip
+    phi_theta = regressor_friction(th, sg, pos, neg, w)
     return (
-        -phi_theta + p[0] * ew + u * p[1],
-        -p[3] * sg * ew,
-        -p[4] * pos * ew,
-        -p[5] * neg * ew,
-        -p[6] * w * ew,
-        -p[7] * ew,
+        -phi_theta + p.K * ew + u * p.inv_J,
+        -p.gamma_coulomb * sg * ew,
+        -p.gamma_coulomb_positive * pos * ew,
+        -p.gamma_coulomb_negative * neg * ew,
+        -p.gamma_viscous * w * ew,
+        -p.gamma_offset * ew,
     )
 
 
@@ -72,13 +89,17 @@ def multi_parameter_estimate(p, a, s, w):
     ``coulomb`` term itself, or the mean of the two per-direction levels (the slots of
     terms not estimated hold 0, so one formula serves every choice).
     """
-    return s[1] + 0.5 * (s[2] + s[3])
+    (w_hat, theta_coulomb, theta_coulomb_positive, theta_coulomb_negative, theta_viscous,
+     theta_offset) = s  # fmt: skip
+    return theta_coulomb + 0.5 * (theta_coulomb_positive + theta_coulomb_negative)
 
 
 @block_function
 def multi_parameter_velocity(p, a, s):
     """``w_hat``, rad/s (role ``velocity``)."""
-    return s[0]
+    (w_hat, theta_coulomb, theta_coulomb_positive, theta_coulomb_negative, theta_viscous,
+     theta_offset) = s  # fmt: skip
+    return w_hat
 
 
 @COMPENSATORS.register("multi-parameter")
@@ -145,10 +166,6 @@ class MultiParameterObserver(Compensator):
     w_hat0: float = Field(default=0.0, description="initial velocity estimate, rad/s")
     J: float | None = Field(default=None, gt=0, description="observer inertia, kg·m² (> 0)")
 
-    block_param_names: ClassVar[tuple[str, ...]] = (
-        "K", "1/J", "J", *(f"gamma[{term}]" for term in REGRESSOR_TERMS)
-    )
-
     kernel: ClassVar[BlockKernel] = BlockKernel(
         module=__name__,
         functions={
@@ -158,6 +175,7 @@ class MultiParameterObserver(Compensator):
             "velocity": "multi_parameter_velocity",
         },
     )
+    capabilities: ClassVar[Capabilities] = Capabilities(adapts_coulomb=True)
 
     @model_validator(mode="after")
     def _check_terms(self) -> MultiParameterObserver:
@@ -182,7 +200,7 @@ class MultiParameterObserver(Compensator):
 
     def block_states(self) -> tuple[State, ...]:
         """``w_hat`` and the five parameter slots (parameters divided by ``J``)."""
-        units = ("rad/s²", "rad/s²", "rad/s²", "1/s", "rad/s²")
+        units = ("rad/s^2", "rad/s^2", "rad/s^2", "1/s", "rad/s^2")
         return (State("w_hat", "rad/s", "velocity estimate"),) + tuple(
             State(f"theta_{term}", unit, f"{term} estimate divided by J")
             for term, unit in zip(REGRESSOR_TERMS, units, strict=True)
@@ -194,10 +212,10 @@ class MultiParameterObserver(Compensator):
         J = self.observer_inertia(plant)
         return (float(self.w_hat0), *(v / J for v in self._slots(theta0)))
 
-    def block_params(self, plant: Plant) -> tuple[float, ...]:
+    def block_params(self, plant: Plant) -> MultiParameterParams:
         """``(K, 1/J, J, gamma in slot order)``; a term not estimated has gain 0."""
         J = self.observer_inertia(plant)
-        return (float(self.K), 1.0 / J, float(J), *self._slots(self.gamma))
+        return MultiParameterParams(float(self.K), 1.0 / J, float(J), *self._slots(self.gamma))
 
     def block_arrays(self) -> tuple:
         """None."""

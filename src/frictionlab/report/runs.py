@@ -279,7 +279,8 @@ def plan_runs(settings: ReproductionSettings) -> tuple[list[str], list[Scenario]
 def run_reproduction(settings: ReproductionSettings, *, progress: bool = True) -> Reproduction:
     """Run every simulation of the reproduction in parallel and collect the results."""
     keys, scenarios = plan_runs(settings)
-    cost = [s.settings.n_steps * (2 if s.friction.model == "lugre" else 1) for s in scenarios]
+    # A friction model with states (LuGre's bristle) costs about twice a static one.
+    cost = [s.settings.n_steps * (2 if s.friction.block_states() else 1) for s in scenarios]
     # Longest runs first, so that the pool's last jobs are short ones.
     order = sorted(range(len(scenarios)), key=lambda i: -cost[i])
     start = time.perf_counter()

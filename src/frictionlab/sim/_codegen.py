@@ -26,29 +26,26 @@ from __future__ import annotations
 import ast
 import hashlib
 import importlib.util
-import inspect
-import math
 import os
 import sys
 import tempfile
-import textwrap
 import types
-from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
+from frictionlab.errors import BlockCompositionError
+from frictionlab.sim._blocksource import Bundle, RoleSpec
 
-from frictionlab.errors import FrictionLabError
-
-__all__ = ["BlockCompositionError", "LoopLayout", "compose", "loop_module"]
+__all__ = [
+    "BlockCompositionError",
+    "LoopLayout",
+    "bundle_source",
+    "compose",
+    "loop_module",
+    "source_module",
+]
 
 _LOOPS = Path(__file__).with_name("loops")
-_ALLOWED_MODULES = {"math": math, "np": np}
-
-
-class BlockCompositionError(FrictionLabError):
-    """A block's functions cannot be composed into the compiled loop (names the block)."""
 
 
 @dataclass(frozen=True)
@@ -65,6 +62,9 @@ class LoopLayout:
         Whether the friction model has an exact stick phase.
     constants : tuple of (str, int)
         Index constants of the run loop, copied into the module.
+    names : tuple
+        ``((block, parameter fields or None, state names), ...)``: what each block's
+        role functions read by name (``p.Fc``, ``w_hat, a_c_hat = s``).
 
     References
     ----------
@@ -79,6 +79,16 @@ class LoopLayout:
     n_controller: int
     n_compensator: int
     constants: tuple = ()
+    names: tuple = ()
+
+    def spec(self, block: str) -> RoleSpec:
+        """The parameter and state names the role functions of ``block`` read."""
+        for name, params, states in self.names:
+            if name == block:
+                return RoleSpec(params, tuple(states))
+        count = {"friction": self.n_friction, "controller": self.n_controller,
+                 "compensator": self.n_compensator}.get(block, 0)  # fmt: skip
+        return RoleSpec(None, tuple(f"s{i}" for i in range(count)))
 
     @property
     def stick(self) -> bool:
@@ -91,70 +101,6 @@ class LoopLayout:
 
 def _module_alias(module: str) -> str:
     return module.removeprefix("frictionlab.").replace(".", "_")
-
-
-class _Bundle:
-    """Collects block functions and their dependencies as renamed source."""
-
-    def __init__(self) -> None:
-        self.names: dict[int, str] = {}
-        self.functions: list[str] = []
-        self.constants: dict[str, str] = {}
-
-    def add(self, function: Callable, owner: str) -> str:
-        """Copy ``function`` (and what it calls) in; return its name in the module."""
-        if id(function) in self.names:
-            return self.names[id(function)]
-        if not getattr(function, "__block_function__", False):
-            raise BlockCompositionError(
-                f"{owner}: {getattr(function, '__qualname__', function)!r} is not marked "
-                "@frictionlab._block.block_function"
-            )
-        name = f"_b_{_module_alias(function.__module__)}__{function.__name__}"
-        self.names[id(function)] = name
-        try:
-            source = textwrap.dedent(inspect.getsource(function))
-        except (OSError, TypeError) as exc:
-            raise BlockCompositionError(
-                f"{owner}: the source of {function.__qualname__} cannot be read ({exc})"
-            ) from None
-        tree = ast.parse(source)
-        node = tree.body[0]
-        if not isinstance(node, ast.FunctionDef):
-            raise BlockCompositionError(f"{owner}: {function.__qualname__} is not a plain def")
-        node.decorator_list = []
-        node.name = name
-        node.returns = None
-        for arg in (*node.args.posonlyargs, *node.args.args, *node.args.kwonlyargs):
-            arg.annotation = None
-        globals_ = function.__globals__
-        for sub in ast.walk(node):
-            if not (isinstance(sub, ast.Name) and isinstance(sub.ctx, ast.Load)):
-                continue
-            if sub.id not in globals_:
-                continue  # a local, an argument or a builtin (abs, int, range, ...)
-            value = globals_[sub.id]
-            if isinstance(value, types.ModuleType):
-                if _ALLOWED_MODULES.get(sub.id) is not value:
-                    raise BlockCompositionError(
-                        f"{owner}: {function.__qualname__} uses the module {sub.id!r}; a block "
-                        "function may use only math and numpy (as np)"
-                    )
-            elif callable(value) and getattr(value, "__block_function__", False):
-                sub.id = self.add(value, owner)
-            elif isinstance(value, bool | int | float) and not isinstance(value, np.ndarray):
-                constant = f"_c_{_module_alias(function.__module__)}__{sub.id}"
-                text = repr(value)
-                self.constants[constant] = text if math.isfinite(value) else f"float({text!r})"
-                sub.id = constant
-            else:
-                raise BlockCompositionError(
-                    f"{owner}: {function.__qualname__} reads the global {sub.id!r} "
-                    f"({type(value).__name__}); a block function may read only math, np, "
-                    "numeric constants and other @block_function functions"
-                )
-        self.functions.append(ast.unparse(node))
-        return name
 
 
 def _unpack(first: int, count: int) -> str:
@@ -185,6 +131,11 @@ def _glue(layout: LoopLayout, f: dict, k: dict, c: dict, r: dict) -> str:
     dx = ", ".join(["dth", "dw", *d_f, *d_k, *d_c])
     tup = lambda expr: ", ".join(expr.format(i=i) for i in range(nx))  # noqa: E731
     stick_level = f"{f['stick']}(P[1])" if layout.stick else "math.inf"
+    sc_ = _unpack(i_c, nc)
+    # A role the block lacks is absent: the glue stands in (NaN: no such estimate).
+    estimate = f"{c['estimate']}(P[4], P[5], {sc_}, x[1])" if "estimate" in c else "math.nan"
+    velocity = f"{c['velocity']}(P[4], P[5], {sc_})" if "velocity" in c else "math.nan"
+    next_jump = f"{r['next_jump']}(P[6], P[7], t)" if "next_jump" in r else "math.inf"
     return f'''
 NX = {nx}
 I_FRICTION = {i_f}
@@ -207,7 +158,7 @@ def rhs(x, t, t_mid, P, stuck):
     F_hat = {c["output"]}(pc, ac, sc, w)
     u = u_p + F_hat
     F, df = {f["force"]}(pf, af, sf, w, u)
-    dc = {c["derivative"]}(pc, ac, sc, w, u, e)
+    dc = {c["derivative"] + "(pc, ac, sc, w, u, e)" if "derivative" in c else "()"}
 {stuck_branch}    return ({dx},), r, r_f, F, F_hat, u, e
 
 
@@ -219,12 +170,12 @@ def tracking_error(x, t, t_mid, P):
 
 @njit(**_INLINE)
 def coulomb_estimate(x, P):
-    return {c["estimate"]}(P[4], P[5], {_unpack(i_c, nc)}, x[1])
+    return {estimate}
 
 
 @njit(**_INLINE)
 def velocity_estimate(x, P):
-    return {c["velocity"]}(P[4], P[5], {_unpack(i_c, nc)})
+    return {velocity}
 
 
 @njit(**_INLINE)
@@ -234,7 +185,7 @@ def stick_level(P):
 
 @njit(**_INLINE)
 def next_jump(P, t):
-    return {r["next_jump"]}(P[6], P[7], t)
+    return {next_jump}
 
 
 @njit(**_INLINE)
@@ -299,42 +250,67 @@ def record(out, row, x, t, t_mid, P, stuck):
     out[row, 8] = F_hat
     out[row, 9] = u
     out[row, 10] = r_f - x[0]
-{"".join(f"    out[row, {11 + i}] = x[{i_f + i}]{chr(10)}" for i in range(nf))}'''
+{"".join(f"    out[row, {11 + i}] = x[{i_f + i}]{chr(10)}" for i in range(nf))}\
+{"".join(f"    out[row, {11 + nf + i}] = x[{i_c + i}]{chr(10)}" for i in range(nc))}'''
+
+
+def _header(docstring: str, *, cache: bool, fastmath: bool = True) -> list[str]:
+    math_flags = '{"contract", "arcp"}' if fastmath else "False"
+    options = f'{{"cache": {bool(cache)!r}, "error_model": "numpy", "fastmath": {math_flags}}}'
+    return [
+        f'"""{docstring}',
+        '"""',
+        "",
+        "import math",
+        "",
+        "import numpy as np",
+        "from numba import njit",
+        "",
+        f"_OPTIONS = {options}",
+        '_INLINE = dict(_OPTIONS, inline="always")',
+        "",
+    ]
+
+
+def bundle_source(bundle: Bundle, *, cache: bool = True, fastmath: bool = True) -> str:
+    """A module of ``bundle``'s functions alone, each ``njit(inline="always")``.
+
+    What the differential test compiles (``tests/sim/test_block_codegen.py``): each
+    block function as the loop module has it, callable from Python. ``fastmath=False``
+    leaves out the contraction, so the compiled function must give its plain-Python
+    twin's numbers to the bit.
+    """
+    parts = _header(
+        "Generated by frictionlab.sim._codegen: block functions (named by a hash of the text).",
+        cache=cache, fastmath=fastmath,
+    )  # fmt: skip
+    parts += [f"{name} = {value}" for name, value in sorted(bundle.constants.items())]
+    parts += [f"\n\n@njit(**_INLINE)\n{source}" for source in bundle.functions]
+    return "\n".join(parts) + "\n"
 
 
 def loop_source(layout: LoopLayout, *, cache: bool = True) -> str:
     """The whole text of the generated module for ``layout`` (``cache``: numba's disk cache)."""
-    bundle = _Bundle()
+    bundle = Bundle()
     names = {}
     for block in ("friction", "controller", "compensator", "reference"):
+        spec = layout.spec(block)
         names[block] = {
-            role: bundle.add(function, f"{block} block")
+            role: bundle.add(function, f"{block} block", spec)
             for role, function in getattr(layout, block)
         }
     def named(pairs: tuple) -> str:
         return ", ".join(f"{role}={fn.__module__}.{fn.__name__}" for role, fn in pairs)
 
-    fastmath = '{"contract", "arcp"}'
-    options = f'{{"cache": {bool(cache)!r}, "error_model": "numpy", "fastmath": {fastmath}}}'
     header = "\n".join(
-        [
-            '"""Generated by frictionlab.sim._codegen; do not edit (named by a hash of its text).',
-            "",
-            f"friction: {named(layout.friction)}",
-            f"controller: {named(layout.controller)}",
-            f"compensator: {named(layout.compensator)}",
-            f"reference: {named(layout.reference)}",
-            '"""',
-            "",
-            "import math",
-            "",
-            "import numpy as np",
-            "from numba import njit",
-            "",
-            f"_OPTIONS = {options}",
-            '_INLINE = dict(_OPTIONS, inline="always")',
-            "",
-        ]
+        _header(
+            "Generated by frictionlab.sim._codegen; do not edit (named by a hash of its text).\n"
+            f"\nfriction: {named(layout.friction)}"
+            f"\ncontroller: {named(layout.controller)}"
+            f"\ncompensator: {named(layout.compensator)}"
+            f"\nreference: {named(layout.reference)}",
+            cache=cache,
+        )
     )
     parts = [header]
     parts += [f"{name} = {value}" for name, value in layout.constants]
@@ -402,7 +378,11 @@ def loop_module(layout: LoopLayout, *, cache: bool = True) -> types.ModuleType:
     The file is written atomically (a temporary file renamed), so concurrent processes
     (a batch's workers) that generate the same combination never read half a file.
     """
-    source = loop_source(layout, cache=cache)
+    return source_module(loop_source(layout, cache=cache))
+
+
+def source_module(source: str) -> types.ModuleType:
+    """Import generated ``source`` from its hash-named file (written once, atomically)."""
     digest = hashlib.sha256(source.encode()).hexdigest()[:20]
     if digest in _MODULES:
         return _MODULES[digest]
@@ -430,8 +410,8 @@ def compose(layout: LoopLayout, *, cache: bool = True) -> types.ModuleType:
     need = {
         "friction": ("force",),
         "controller": ("control", "error"),
-        "compensator": ("output", "derivative", "estimate", "velocity"),
-        "reference": ("value", "next_jump"),
+        "compensator": ("output", *(("derivative",) if layout.n_compensator else ())),
+        "reference": ("value",),
     }
     for block, roles in need.items():
         given = dict(getattr(layout, block))

@@ -11,6 +11,7 @@ section of its docstring — so a newly registered class is listed without an ed
 from __future__ import annotations
 
 import ast
+import dataclasses
 import inspect
 import math
 import textwrap
@@ -24,10 +25,13 @@ from pydantic import BaseModel
 # The scenario holds every block type a scenario file can name: importing it registers
 # them all (the friction and observer packages import their modules).
 import frictionlab.sim.scenario  # noqa: F401
+from frictionlab._block import capabilities
 from frictionlab.friction.models import FRICTION_MODELS
 from frictionlab.observers.compensators import COMPENSATORS
+from frictionlab.sim.series import compensator_column
 
-__all__ = ["ROLES", "block_catalogue", "describe_block", "docstring_section"]
+__all__ = ["ROLES", "block_catalogue", "declared_state_units", "describe_block",
+           "docstring_section"]  # fmt: skip
 
 ROLES = {"friction": ("model", FRICTION_MODELS), "compensator": ("kind", COMPENSATORS)}
 """Role -> (the TOML key that names a block of that role, the registry)."""
@@ -92,8 +96,10 @@ def describe_block(role: str, name: str, cls: type[BaseModel]) -> dict:
         where the class declares none or they cannot be listed without parameters),
         ``states_vary`` (their number depends on the instance's parameters),
         ``states_note``, ``exact_stick`` (a friction model with a ``stick`` function:
-        the velocity is held at zero below breakaway) and ``source`` (the docstring's
-        References section).
+        the velocity is held at zero below breakaway), ``roles`` (the compiled roles it
+        defines; a role it lacks is absent), ``capabilities`` (its declared
+        :class:`~frictionlab._block.Capabilities` as a dict) and ``source`` (the
+        docstring's References section).
 
     References
     ----------
@@ -119,6 +125,8 @@ def describe_block(role: str, name: str, cls: type[BaseModel]) -> dict:
         "states_vary": varies,
         "states_note": note,
         "exact_stick": _has_stick(cls, instance),
+        "roles": sorted(_kernel(cls, instance).roles) if _kernel(cls, instance) else [],
+        "capabilities": dataclasses.asdict(capabilities(cls)),
         "source": docstring_section(doc, "References"),
     }
 
@@ -228,20 +236,45 @@ def _default_instance(cls: type[BaseModel]) -> BaseModel:
         return cls.model_construct()
 
 
-def _has_stick(cls: type[BaseModel], instance: BaseModel) -> bool:
-    """Whether the block's kernel has a ``stick`` function (an exact stick phase).
+def _kernel(cls: type[BaseModel], instance: BaseModel):
+    """The block's :class:`~frictionlab._block.BlockKernel`, or None.
 
     ``kernel`` is a class attribute, or a property of the instance where the functions
-    depend on the parameters (read from the default instance, False if it cannot be).
+    depend on the parameters (read from the default instance, None if it cannot be).
     """
     kernel = cls.__dict__.get("kernel", getattr(cls, "kernel", None))
     if isinstance(kernel, property):
         try:
             kernel = instance.kernel
         except (AttributeError, TypeError, ValueError, KeyError):
-            return False
-    has = getattr(kernel, "has", None)
-    return bool(has("stick")) if callable(has) else False
+            return None
+    return kernel if callable(getattr(kernel, "has", None)) else None
+
+
+def _has_stick(cls: type[BaseModel], instance: BaseModel) -> bool:
+    """Whether the block's kernel has a ``stick`` function (an exact stick phase)."""
+    kernel = _kernel(cls, instance)
+    return bool(kernel.has("stick")) if kernel is not None else False
+
+
+def declared_state_units() -> dict[str, str]:
+    """Trace column -> unit of every registered block's declared states.
+
+    A friction model's state is its own column (``z``), a compensator's is prefixed
+    (:func:`~frictionlab.sim.series.compensator_column`). What a CSV trace, which has no
+    units row, reads its state columns' units from (:func:`frictionlab.io.read_trace`);
+    a name two blocks declare with different units is left out.
+    """
+    units: dict[str, str] = {}
+    clash: set[str] = set()
+    for block in block_catalogue():
+        for state in block["states"] or ():
+            name = state["name"]
+            if block["role"] == "compensator":
+                name = compensator_column(name)
+            if units.setdefault(name, state["unit"]) != state["unit"]:
+                clash.add(name)
+    return {name: unit for name, unit in units.items() if name not in clash}
 
 
 def _states(cls: type[BaseModel], instance: BaseModel) -> tuple[list[dict] | None, bool, str]:

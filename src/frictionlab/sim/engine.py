@@ -8,13 +8,13 @@ import time
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
+from frictionlab._block import RK4_STABILITY_MARGIN, capabilities, loop_parameter_name
 from frictionlab._params import ParameterError, bounded_repr
 from frictionlab.errors import FrictionLabWarning, SimulationError
-from frictionlab.friction.models import LuGre
-from frictionlab.observers.compensators import AdaptiveObserver, FriedlandPark
 from frictionlab.sim import kernel
 from frictionlab.sim._codegen import LoopLayout
 from frictionlab.sim._interrupts import interrupts_held
@@ -93,6 +93,9 @@ class LoopInputs:
         A name per state (``theta``, ``w``, ``friction.z``, ``controller.r_f``, ...).
     friction_states : tuple of State
         The friction model's states, recorded in the trace after the fixed columns.
+    compensator_states : tuple of State
+        The compensator's states, recorded after the friction model's
+        (:func:`frictionlab.sim.series.compensator_column` names their columns).
 
     References
     ----------
@@ -104,6 +107,12 @@ class LoopInputs:
     x0: np.ndarray
     state_names: tuple
     friction_states: tuple
+    compensator_states: tuple = ()
+
+    @property
+    def trace_columns(self) -> int:
+        """Columns of the trace array the loop fills."""
+        return kernel.N_OUT + len(self.friction_states) + len(self.compensator_states)
 
 
 def _functions(block: str, kernel_ref, owner: object) -> tuple:
@@ -116,14 +125,15 @@ def _functions(block: str, kernel_ref, owner: object) -> tuple:
         ) from None
 
 
-def _floats(
-    scenario: Scenario, block: str, owner: object, values: tuple, names: tuple = ()
-) -> tuple:
+def _floats(scenario: Scenario, block: str, owner: object, values: tuple) -> tuple:
+    """``values`` as a plain tuple of floats, each finite; a named tuple's fields name
+    the one that is not (``1/friction.ws`` for the field ``inv_ws``)."""
+    names = getattr(values, "_fields", ())
     numbers = tuple(float(v) for v in values)
     for i, value in enumerate(numbers):
         if not math.isfinite(value):
             if i < len(names):
-                name = names[i]
+                name = loop_parameter_name(names[i])
                 what = f"1/{block}.{name[2:]}" if name.startswith("1/") else f"{block}.{name}"
             else:
                 what = f"number {i} of {block} ({type(owner).__name__})"
@@ -178,6 +188,11 @@ def _inputs_of_checked(scenario: Scenario) -> LoopInputs:
 _STATEFUL = ("friction", "controller", "compensator")
 
 
+class _PlantParams(NamedTuple):
+    J: float
+    inv_J: float
+
+
 def _loop_inputs(scenario: Scenario) -> LoopInputs:
     plant = scenario.plant
     blocks = {
@@ -188,6 +203,10 @@ def _loop_inputs(scenario: Scenario) -> LoopInputs:
     }
     functions = {name: _functions(name, block.kernel, block) for name, block in blocks.items()}
     states = {name: tuple(blocks[name].block_states()) for name in _STATEFUL}
+    raw = {
+        name: block.block_params() if name == "reference" else block.block_params(plant)
+        for name, block in blocks.items()
+    }
     initial = {}
     for name in _STATEFUL:
         initial[name] = _floats(scenario, name, blocks[name], blocks[name].block_initial(plant))
@@ -205,15 +224,14 @@ def _loop_inputs(scenario: Scenario) -> LoopInputs:
         n_controller=len(states["controller"]),
         n_compensator=len(states["compensator"]),
         constants=kernel.LOOP_CONSTANTS,
-    )
+        names=tuple(
+            (name, getattr(raw[name], "_fields", None),
+             tuple(s.name for s in states.get(name, ())))
+            for name in blocks
+        ),
+    )  # fmt: skip
     params = {
-        name: _floats(
-            scenario,
-            name,
-            block,
-            block.block_params() if name == "reference" else block.block_params(plant),
-            getattr(block, "block_param_names", ()),
-        )
+        name: _floats(scenario, name, block, raw[name])
         or (0.0,)  # numba needs a typed tuple; an unused 0 stands for "no numbers"
         for name, block in blocks.items()
     }
@@ -222,7 +240,7 @@ def _loop_inputs(scenario: Scenario) -> LoopInputs:
         for name in ("friction", "compensator", "reference")
     }
     P = (
-        _floats(scenario, "plant", plant, (plant.J, 1.0 / plant.J), ("J", "1/J")),
+        _floats(scenario, "plant", plant, _PlantParams(plant.J, 1.0 / plant.J)),
         params["friction"],
         arrays["friction"],
         params["controller"],
@@ -237,7 +255,7 @@ def _loop_inputs(scenario: Scenario) -> LoopInputs:
     names = ("theta", "w") + tuple(
         f"{block}.{state.name}" for block in _STATEFUL for state in states[block]
     )
-    return LoopInputs(layout, P, x0, names, states["friction"])
+    return LoopInputs(layout, P, x0, names, states["friction"], states["compensator"])
 
 
 CHUNK_SECONDS = 0.1
@@ -355,7 +373,7 @@ def simulate(
     if settings.integrator == "dopri5":
         return _simulate_dopri5(scenario, inputs, module, progress)
     n_steps = settings.n_steps
-    columns = kernel.N_OUT + len(inputs.friction_states)
+    columns = inputs.trace_columns
     out = np.empty((kernel.trace_rows(n_steps, settings.decimation), columns))
     acc = np.zeros(kernel.N_ACC)
     acc[kernel.M_AC_TARGET] = _estimate_target(scenario)
@@ -377,13 +395,14 @@ def simulate(
             f"scenario {scenario.name!r}: {', '.join(bad)} overflowed (the loop is unstable: "
             f"max |theta| reached {abs(out[:, 3]).max():.3g} rad by t = {settings.t_end:g} s)."
         )
-    _check_bristle_stiffness(scenario, float(acc[kernel.M_MAXW]))
+    _check_rk4_limit(scenario, float(acc[kernel.M_MAXW]))
     dwell_times = DwellHistogram(
         counts=dwell.copy(), dt=settings.dt, reversals=int(acc[kernel.C_REVERSALS])
     )
     return SimulationResult.from_kernel(
-        scenario, out, acc[: kernel.N_METRICS], inputs.friction_states, dwell_times
-    )
+        scenario, out, acc[: kernel.N_METRICS], inputs.friction_states, dwell_times,
+        inputs.compensator_states,
+    )  # fmt: skip
 
 
 def _simulate_dopri5(
@@ -399,7 +418,7 @@ def _simulate_dopri5(
         report = lambda t: progress(min(total, round(t * 1e6)), total)  # noqa: E731
     run = _dopri5.integrate(
         module, inputs.x0, inputs.P, settings,
-        n_columns=kernel.N_OUT + len(inputs.friction_states),
+        n_columns=inputs.trace_columns,
         target=_estimate_target(scenario), name=scenario.name,
         state_names=inputs.state_names, on_chunk=report,
     )  # fmt: skip
@@ -414,7 +433,9 @@ def _simulate_dopri5(
     fine = np.zeros(kernel.N_METRICS)
     fine[kernel.M_AC_TARGET] = math.nan  # the a_c_hat metrics are dopri5's, set below
     dwell = DwellHistogram(counts=run.dwell, dt=settings.dt, reversals=run.reversals)
-    result = SimulationResult.from_kernel(scenario, run.out, fine, inputs.friction_states, dwell)
+    result = SimulationResult.from_kernel(
+        scenario, run.out, fine, inputs.friction_states, dwell, inputs.compensator_states
+    )
     metrics = dataclasses.replace(
         result.metrics,
         itae=run.itae,
@@ -441,43 +462,37 @@ def _warn_unresolved_trace(scenario: Scenario) -> None:
 
 
 def _estimate_target(scenario: Scenario) -> float:
-    """Fc/J, the value the estimating compensators' a_c_hat approaches; NaN for others."""
+    """Fc/J, the value an adapting compensator's a_c_hat approaches; NaN for others:
+    decided before the run from its declaration (``Capabilities.adapts_coulomb``)."""
     target = scenario.coulomb_target
-    if isinstance(scenario.compensator, AdaptiveObserver | FriedlandPark) and target > 0:
+    compensator = scenario.compensator
+    adapts = capabilities(compensator).adapts_coulomb and compensator.kernel.has("estimate")
+    if adapts and target > 0:
         return target
     return math.nan
 
 
-# RK4's stability interval on the negative real axis is (-2.785, 0); stay inside it with
-# a margin. Below it RK4's amplification of a decaying mode is positive, so the bristle
-# state cannot overshoot its bound Fs/sigma0.
-BRISTLE_STIFFNESS_LIMIT = 2.5
-
-
 def _step_hint(scenario: Scenario) -> str:
-    """What to try after a blow-up."""
-    if isinstance(scenario.friction, LuGre):
-        return (
-            " LuGre's bristle mode, of rate sigma0|w|/h(w), limits explicit RK4 to dt below "
-            "about 2.5 h(w)/(sigma0 |w|) at the run's peak speed; the paper's LuGre cases "
-            "need dt <= 1e-5 s at wn = 62.8 rad/s and 5e-6 s at 220. Otherwise the loop "
-            "itself may be unstable."
-        )
+    """What to try after a blow-up: the friction block's own word on RK4, if it has one."""
+    hint = getattr(scenario.friction, "rk4_hint", None)
+    if callable(hint):
+        return f" {hint()} Otherwise the loop itself may be unstable."
     return " The loop may be unstable, or dt too large for its fastest mode."
 
 
-def _check_bristle_stiffness(scenario: Scenario, max_speed: float) -> None:
-    """Refuse a LuGre run whose bristle mode ``sigma0 |w| / h(w)`` outran RK4's stability."""
-    friction = scenario.friction
-    if not isinstance(friction, LuGre):
+def _check_rk4_limit(scenario: Scenario, max_speed: float) -> None:
+    """Refuse a run beyond the friction block's declared ``rk4_step_limit(max_speed)``:
+    ``(dt_max, what)``, the largest stable RK4 step at the peak ``|w|`` and what limits it."""
+    limit = getattr(scenario.friction, "rk4_step_limit", None)
+    if not callable(limit):
         return
     dt = scenario.settings.dt
-    rate = friction.sigma0 * max_speed / float(friction.stribeck_curve(max_speed))
-    if rate * dt > BRISTLE_STIFFNESS_LIMIT:
-        dt_max = BRISTLE_STIFFNESS_LIMIT / rate
+    dt_max, what = limit(max_speed)
+    if dt > dt_max:
         raise SimulationError(
-            f"scenario {scenario.name!r}: at the peak speed |w| = {max_speed:.4g} rad/s the "
-            f"LuGre bristle mode sigma0|w|/h(w) = {rate:.4g} 1/s times dt = {dt:g} s is "
-            f"{rate * dt:.3g}, beyond RK4's stability limit ({BRISTLE_STIFFNESS_LIMIT}); the "
-            f"result would be wrong. Use dt <= {dt_max:.3g} s."
+            f"scenario {scenario.name!r}: at the peak speed |w| = {max_speed:.4g} rad/s "
+            f"{what} times dt = {dt:g} s is {dt / dt_max * RK4_STABILITY_MARGIN:.3g}, "
+            f"beyond RK4's stability limit ({RK4_STABILITY_MARGIN}); the result would be "
+            f"wrong. Use dt <= {dt_max:.3g} s."
         )
+

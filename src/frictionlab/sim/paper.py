@@ -55,6 +55,12 @@ PAPER_CASES = {
     "lugre-220": (PAPER_LUGRE, 220.0),
 }
 MODES = ("none", "fixed", "adaptive", "friedland-park")
+_PLANT_MODELS = {
+    "coulomb": ("Coulomb", PAPER_FIXED_COULOMB),
+    "lugre": ("LuGre", PAPER_FIXED_LUGRE),
+}
+"""Per plant friction model (its registered name): its name in the description and the
+misidentified fixed compensation of section 4."""
 
 SCENARIOS: Registry[Scenario] = Registry("scenario")
 """The built-in scenarios by name (``frictionlab scenarios`` lists them)."""
@@ -79,15 +85,15 @@ def paper_scenario(case: str, mode: str) -> Scenario:
             f"unknown paper case {bounded_repr(case)}; known: {', '.join(PAPER_CASES)}"
         )
     friction, wn = PAPER_CASES[case]
+    model, fixed = _PLANT_MODELS[friction.model]
     compensators = {
         "none": NoCompensation(),
-        "fixed": PAPER_FIXED_COULOMB if isinstance(friction, Coulomb) else PAPER_FIXED_LUGRE,
+        "fixed": fixed,
         "adaptive": PAPER_ADAPTIVE,
         "friedland-park": PAPER_FRIEDLAND_PARK,
     }
     if mode not in compensators:
         raise UnknownNameError(f"unknown mode {bounded_repr(mode)}; known: {', '.join(MODES)}")
-    model = "Coulomb" if isinstance(friction, Coulomb) else "LuGre"
     return Scenario(
         name=f"paper-{case}-{mode}",
         description=(

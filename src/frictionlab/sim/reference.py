@@ -32,7 +32,7 @@ def square_value(p, a, t, t_mid):
     The level is the one at the step midpoint ``t_mid``, so a jump falls on a step boundary.
     """
     phase = p[1] * t_mid
-    phase -= math.floor(phase)
+    phase -= np.floor(phase)  # a float: math.floor gives an int64, which overflows
     if phase < 0.5:
         return p[2] + p[0], 0.0
     return p[2] - p[0], 0.0
@@ -42,7 +42,7 @@ def square_value(p, a, t, t_mid):
 def square_next_jump(p, a, t):
     """The first half period boundary ``k / (2 f)`` after ``t``."""
     two_f = 2.0 * p[1]
-    k = math.floor(t * two_f) + 1.0
+    k = np.floor(t * two_f) + 1.0
     jump = k / two_f
     if jump <= t:  # rounding of t * 2f
         jump = (k + 1.0) / two_f

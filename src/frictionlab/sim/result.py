@@ -18,12 +18,9 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from frictionlab._block import capabilities
 from frictionlab.errors import ParameterError
-from frictionlab.observers.compensators import (
-    AdaptiveObserver,
-    NoCompensation,
-)
-from frictionlab.sim.series import DESCRIPTIONS, UNITS
+from frictionlab.sim.series import DESCRIPTIONS, UNITS, compensator_column
 
 if TYPE_CHECKING:
     import pandas
@@ -96,11 +93,13 @@ class Metrics:
         ``max |e|`` on the full RK4 grid, rad.
     final_a_c_hat : float or None
         The compensator's ``a_c`` at ``t_end``, rad/s² (fixed compensation: its
-        ``Fc_hat / J``); None without compensation.
+        ``Fc_hat / J``); None for a compensator without an ``estimate`` role (none,
+        the DOB, the LuGre observer).
     a_c_hat_settling_time : float or None
         2 % settling time of ``a_c_hat`` towards the plant's ``Fc / J``, s, for the
-        estimating compensators (adaptive, Friedland–Park); None where it does not
-        apply or the estimate has not settled by ``t_end``.
+        compensators that declare an adapting estimate (``Capabilities.adapts_coulomb``:
+        adaptive, adaptive-smooth, Friedland–Park, multi-parameter); None where it does
+        not apply or the estimate has not settled by ``t_end``.
     a_c_hat_overshoot_percent : float or None
         Percent overshoot of ``a_c_hat`` past ``Fc / J``, same conditions. Both on the
         full step grid, as :func:`frictionlab.sim.metrics.settling_time` and
@@ -141,8 +140,10 @@ class SimulationResult:
         What was simulated, with the settings used.
     series : Mapping[str, ndarray]
         Each series of :data:`frictionlab.sim.series.SERIES`, then the friction model's
-        states by name (``z`` for LuGre),
-        shape (n,), SI units (:data:`frictionlab.sim.series.UNITS`).
+        states by name (``z`` for LuGre), then the compensator's, prefixed
+        (``compensator_w_hat``, :func:`~frictionlab.sim.series.compensator_column`),
+        shape (n,), SI units (:data:`frictionlab.sim.series.UNITS` and the blocks'
+        declared states).
     metrics : Metrics
 
     References
@@ -163,11 +164,17 @@ class SimulationResult:
         fine_metrics: NDArray[np.float64],
         friction_states: tuple = (),
         dwell: DwellHistogram | None = None,
+        compensator_states: tuple = (),
     ) -> SimulationResult:
-        """Wrap the loop's trace array (fixed columns, then the friction states) and metrics."""
+        """Wrap the loop's trace array (fixed columns, the friction states, the
+        compensator's states) and metrics."""
         from frictionlab.sim import kernel
 
-        names = [*kernel.OUT_COLUMNS, *(state.name for state in friction_states)]
+        names = [
+            *kernel.OUT_COLUMNS,
+            *(state.name for state in friction_states),
+            *(compensator_column(state.name) for state in compensator_states),
+        ]
         series = {name: _readonly(out[:, col].copy()) for col, name in enumerate(names)}
         t_end = scenario.settings.n_steps * scenario.settings.dt
         metrics = _metrics(scenario, series, fine_metrics, t_end)
@@ -175,16 +182,26 @@ class SimulationResult:
             scenario=scenario, series=MappingProxyType(series), metrics=metrics, dwell=dwell
         )
 
+    def _declared_states(self) -> dict:
+        """Column name -> declared :class:`~frictionlab._block.State` of a block state."""
+        states = {s.name: s for s in self.scenario.friction.block_states()}
+        states.update(
+            (compensator_column(s.name), s) for s in self.scenario.compensator.block_states()
+        )
+        return states
+
     @property
     def units(self) -> Mapping[str, str]:
-        """SI unit of each series (the friction model's states from its block)."""
-        extra = {state.name: state.unit for state in self.scenario.friction.block_states()}
+        """SI unit of each series (the blocks' states from their declarations)."""
+        extra = {name: state.unit for name, state in self._declared_states().items()}
         return MappingProxyType({name: UNITS.get(name) or extra[name] for name in self.series})
 
     @property
     def descriptions(self) -> Mapping[str, str]:
         """One line on each series."""
-        extra = {s.name: s.description for s in self.scenario.friction.block_states()}
+        extra = {
+            name: state.description or name for name, state in self._declared_states().items()
+        }
         return MappingProxyType(
             {name: DESCRIPTIONS.get(name) or extra[name] for name in self.series}
         )
@@ -216,7 +233,7 @@ class SimulationResult:
         largest where the axis sticks and ``w`` chatters around 0 at the step rate.
         """
         comp = self.scenario.compensator
-        if not isinstance(comp, AdaptiveObserver):
+        if not capabilities(comp).lyapunov:
             raise ParameterError(
                 "lyapunov: the Lyapunov function (7) is defined for the adaptive observer, "
                 f"not {type(comp).__name__}"
@@ -307,7 +324,7 @@ def _metrics(
 
     comp = scenario.compensator
     a_c_hat = series["a_c_hat"]
-    final = None if isinstance(comp, NoCompensation) else float(a_c_hat[-1])
+    final = float(a_c_hat[-1]) if comp.kernel.has("estimate") else None
     ts = po = None
     if math.isfinite(fine[kernel.M_AC_TARGET]):  # an estimating compensator (engine)
         # On the step grid, as settling_time / percent_overshoot define them on a trace.

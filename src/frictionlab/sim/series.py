@@ -7,11 +7,31 @@ so that none of them imports another to learn what a column is.
 
 from __future__ import annotations
 
-__all__ = ["DESCRIPTIONS", "METRIC_UNITS", "SERIES", "UNITS", "pretty_unit"]
+__all__ = [
+    "COMPENSATOR_PREFIX",
+    "DESCRIPTIONS",
+    "METRIC_UNITS",
+    "SERIES",
+    "UNITS",
+    "compensator_column",
+    "pretty_unit",
+]
 
 SERIES = ("t", "r", "r_f", "theta", "w", "w_hat", "a_c_hat", "friction", "friction_hat", "u", "e")
-"""Names of the recorded series, in the column order of ``trace.csv`` (``z``, the LuGre
-bristle deflection, follows on a LuGre plant)."""
+"""Names of the recorded series, in the column order of ``trace.csv``. The friction
+model's states follow by name (``z``, the LuGre bristle deflection), then the
+compensator's, each named by :func:`compensator_column` (``compensator_w_hat``), with
+the units their blocks declare (``docs/blocks.md``)."""
+
+COMPENSATOR_PREFIX = "compensator_"
+"""Prefix of a compensator state's column: its names (``w_hat``, ``a_c_hat``) may be
+those of fixed series, and a column name must be an identifier in every trace format
+(MATLAB, the CSV header that ``numpy.genfromtxt`` reads)."""
+
+
+def compensator_column(state: str) -> str:
+    """The trace column of the compensator state ``state``: ``compensator_<state>``."""
+    return COMPENSATOR_PREFIX + state
 
 UNITS = {
     "t": "s",
