@@ -15,8 +15,9 @@ from frictionlab.observers import MultiParameterObserver, _streaming_kernels, re
 from frictionlab.observers import multi_parameter as mp
 from frictionlab.plant import Plant
 
-# Parameters (K, 1/J, J, gamma in slot order; a named tuple, issue 16) for K = 2, J = 0.5 and the terms coulomb
-# (gain 10), viscous (4) and offset (3); the per-direction slots are absent (gain 0).
+# Parameters (K, 1/J, J, gamma in slot order; a named tuple since issue 16) for K = 2,
+# J = 0.5 and the terms coulomb (gain 10), viscous (4) and offset (3); the per-direction
+# slots are absent (gain 0).
 P = mp.MultiParameterParams(2.0, 2.0, 0.5, 10.0, 0.0, 0.0, 4.0, 3.0)
 # w_hat = 0.5; theta: coulomb 1.0, viscous 0.2, offset -0.3 (force / J).
 S = (0.5, 1.0, 0.0, 0.0, 0.2, -0.3)

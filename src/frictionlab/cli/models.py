@@ -53,8 +53,9 @@ def _estimates_text(block: dict) -> str:
     roles, caps = set(block["roles"]), block["capabilities"]
     parts = []
     if "estimate" in roles:
-        adapting = " (adapting: settling time and overshoot apply)" if caps["adapts_coulomb"] else ""
-        parts.append("the Coulomb coefficient a_c_hat" + adapting)
+        adapting = caps["adapts_coulomb"]
+        parts.append("the Coulomb coefficient a_c_hat"
+                     + (" (adapting: settling time and overshoot apply)" if adapting else ""))  # fmt: skip
     if "velocity" in roles:
         parts.append("the velocity w_hat")
     if caps["friction_state"]:
