@@ -53,9 +53,8 @@ def _estimates_text(block: dict) -> str:
     roles, caps = set(block["roles"]), block["capabilities"]
     parts = []
     if "estimate" in roles:
-        adapting = caps["adapts_coulomb"]
-        parts.append("the Coulomb coefficient a_c_hat"
-                     + (" (adapting: settling time and overshoot apply)" if adapting else ""))  # fmt: skip
+        adapting = " (adapting: settling time and overshoot apply)"
+        parts.append("the Coulomb coefficient a_c_hat" + (adapting if caps["adapts_coulomb"] else ""))
     if "velocity" in roles:
         parts.append("the velocity w_hat")
     if caps["friction_state"]:
