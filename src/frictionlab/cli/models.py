@@ -54,7 +54,8 @@ def _estimates_text(block: dict) -> str:
     parts = []
     if "estimate" in roles:
         adapting = " (adapting: settling time and overshoot apply)"
-        parts.append("the Coulomb coefficient a_c_hat" + (adapting if caps["adapts_coulomb"] else ""))
+        text = "the Coulomb coefficient a_c_hat"
+        parts.append(text + adapting if caps["adapts_coulomb"] else text)
     if "velocity" in roles:
         parts.append("the velocity w_hat")
     if caps["friction_state"]:
