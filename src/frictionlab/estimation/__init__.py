@@ -1,5 +1,6 @@
 """Friction identification on measured logs: derivatives of a position, least squares,
-the streaming observers run offline, and the whole comparison (:func:`estimate_friction`)."""
+the streaming observers run offline, and the whole comparison (:func:`estimate_friction`);
+the steady-state map from constant-velocity plateaus (:func:`estimate_map`)."""
 
 from frictionlab.estimation.derivatives import (
     DIFFERENTIATION_METHODS,
@@ -16,6 +17,8 @@ from frictionlab.estimation.least_squares import (
     friction_regressor,
     identify_least_squares,
 )
+from frictionlab.estimation.map_result import MapFit, MapSelection, StaticMapFit
+from frictionlab.estimation.map_runs import POSITION_CUTOFF, estimate_map
 from frictionlab.estimation.offline import (
     OBSERVER_KEYS,
     OBSERVERS,
@@ -25,23 +28,36 @@ from frictionlab.estimation.offline import (
     run_observer,
 )
 from frictionlab.estimation.pipeline import Estimate, FrictionEstimate, estimate_friction
+from frictionlab.estimation.plateaus import Plateau, PlateauSearch, find_plateaus
+from frictionlab.estimation.static_map import STATIC_MAPS, STEADY_STATE_OF, fit_static_map
 
 __all__ = [
     "DIFFERENTIATION_METHODS",
     "FRICTION_TERMS",
     "OBSERVERS",
     "OBSERVER_KEYS",
+    "POSITION_CUTOFF",
+    "STATIC_MAPS",
+    "STEADY_STATE_OF",
     "Derivatives",
     "Estimate",
     "ExcitationWarning",
     "FrictionEstimate",
     "LeastSquaresResult",
+    "MapFit",
+    "MapSelection",
     "ObserverGains",
     "ObserverRun",
+    "Plateau",
+    "PlateauSearch",
+    "StaticMapFit",
     "butterworth_cutoff",
     "default_gains",
     "differentiate",
     "estimate_friction",
+    "estimate_map",
+    "find_plateaus",
+    "fit_static_map",
     "friction_regressor",
     "identify_least_squares",
     "run_observer",
