@@ -40,13 +40,14 @@ def test_format_writes_the_trace_in_that_format(tmp_path, fmt):
 def test_netcdf_is_the_default_above_the_size_and_says_so(tmp_path, monkeypatch):
     import frictionlab.io.results as results
 
-    # 0.2 s at 1 kHz: 201 samples x 11 series = 2211 values, above a limit of 1000.
+    # 0.2 s at 1 kHz: 201 samples x 13 series (11, and the observer's w_hat and a_c_hat
+    # states since issue 16) = 2613 values, above a limit of 1000.
     monkeypatch.setattr(results, "CSV_MAX_VALUES", 1000)
     out = tmp_path / "o"
     result = runner.invoke(app, ["simulate", *SHORT, "--out", str(out)])
     assert result.exit_code == 0, result.output
     assert (out / "trace.nc").exists() and not (out / "trace.csv").exists()
-    assert "trace.nc: netCDF, the default for a trace of 2.21e+03 values" in result.output
+    assert "trace.nc: netCDF, the default for a trace of 2.61e+03 values" in result.output
     assert "--format csv" in result.output
     forced = runner.invoke(app, ["simulate", *SHORT, "--out", str(out), "--format", "csv"])
     assert forced.exit_code == 0 and (out / "trace.csv").exists()
