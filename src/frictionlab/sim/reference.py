@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Annotated, ClassVar, Literal
+from typing import Annotated, ClassVar, Literal, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -25,23 +25,48 @@ _EMPTY = np.zeros(1)
 _INF = math.inf
 
 
+class PeriodicParams(NamedTuple):
+    """The numbers of a square wave."""
+
+    amplitude: float  # rad
+    frequency: float  # Hz
+    offset: float  # rad
+
+
+class StepParams(NamedTuple):
+    """The numbers of a step."""
+
+    amplitude: float  # rad
+    offset: float  # rad
+    time: float  # s
+
+
+class SineParams(NamedTuple):
+    """The numbers of a sine."""
+
+    amplitude: float  # rad
+    frequency: float  # Hz
+    offset: float  # rad
+    phase: float  # rad
+
+
 @block_function
 def square_value(p, a, t, t_mid):
-    """Square wave, ``p = (amplitude, frequency, offset)``, high on the first half period.
+    """Square wave, high on the first half period.
 
     The level is the one at the step midpoint ``t_mid``, so a jump falls on a step boundary.
     """
-    phase = p[1] * t_mid
+    phase = p.frequency * t_mid
     phase -= np.floor(phase)  # a float: math.floor gives an int64, which overflows
     if phase < 0.5:
-        return p[2] + p[0], 0.0
-    return p[2] - p[0], 0.0
+        return p.offset + p.amplitude, 0.0
+    return p.offset - p.amplitude, 0.0
 
 
 @block_function
 def square_next_jump(p, a, t):
     """The first half period boundary ``k / (2 f)`` after ``t``."""
-    two_f = 2.0 * p[1]
+    two_f = 2.0 * p.frequency
     k = np.floor(t * two_f) + 1.0
     jump = k / two_f
     if jump <= t:  # rounding of t * 2f
@@ -51,32 +76,26 @@ def square_next_jump(p, a, t):
 
 @block_function
 def step_value(p, a, t, t_mid):
-    """Step, ``p = (amplitude, offset, time)``; the level at the step midpoint ``t_mid``."""
-    if t_mid >= p[2]:
-        return p[1] + p[0], 0.0
-    return p[1], 0.0
+    """Step; the level at the step midpoint ``t_mid``."""
+    if t_mid >= p.time:
+        return p.offset + p.amplitude, 0.0
+    return p.offset, 0.0
 
 
 @block_function
 def step_next_jump(p, a, t):
     """The step time if it is after ``t``."""
-    if t < p[2]:
-        return p[2]
+    if t < p.time:
+        return p.time
     return _INF
 
 
 @block_function
 def sine_value(p, a, t, t_mid):
-    """Sine, ``p = (amplitude, frequency, offset, phase)``, at the stage time ``t``."""
-    om = 2.0 * math.pi * p[1]
-    arg = om * t + p[3]
-    return p[2] + p[0] * math.sin(arg), p[0] * om * math.cos(arg)
-
-
-@block_function
-def no_jump(p, a, t):
-    """A smooth reference: no discontinuity."""
-    return _INF
+    """Sine at the stage time ``t`` (smooth: no ``next_jump`` role)."""
+    om = 2.0 * math.pi * p.frequency
+    arg = om * t + p.phase
+    return p.offset + p.amplitude * math.sin(arg), p.amplitude * om * math.cos(arg)
 
 
 @block_function
@@ -110,7 +129,7 @@ class _Reference(Params):
     kernel: ClassVar[BlockKernel]
 
     def block_params(self) -> tuple[float, ...]:
-        """The numbers its compiled ``value`` reads, by position."""
+        """The numbers its compiled ``value`` reads: a NamedTuple read by name."""
         raise NotImplementedError
 
     def block_arrays(self) -> tuple[np.ndarray, ...]:
@@ -144,8 +163,8 @@ class SquareWave(_Reference):
         __name__, {"value": "square_value", "next_jump": "square_next_jump"}
     )
 
-    def block_params(self) -> tuple[float, ...]:
-        return (self.amplitude, self.frequency, self.offset)
+    def block_params(self) -> PeriodicParams:
+        return PeriodicParams(self.amplitude, self.frequency, self.offset)
 
     def samples(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         return _EMPTY, _EMPTY
@@ -187,8 +206,8 @@ class Step(_Reference):
         __name__, {"value": "step_value", "next_jump": "step_next_jump"}
     )
 
-    def block_params(self) -> tuple[float, ...]:
-        return (self.amplitude, self.offset, self.time)
+    def block_params(self) -> StepParams:
+        return StepParams(self.amplitude, self.offset, self.time)
 
     def samples(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         return _EMPTY, _EMPTY
@@ -224,11 +243,11 @@ class Sine(_Reference):
     offset: float = Field(default=0.0, description="mean value, rad")
 
     kernel: ClassVar[BlockKernel] = BlockKernel(
-        __name__, {"value": "sine_value", "next_jump": "no_jump"}
+        __name__, {"value": "sine_value"}
     )
 
-    def block_params(self) -> tuple[float, ...]:
-        return (self.amplitude, self.frequency, self.offset, self.phase)
+    def block_params(self) -> SineParams:
+        return SineParams(self.amplitude, self.frequency, self.offset, self.phase)
 
     def samples(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         return _EMPTY, _EMPTY

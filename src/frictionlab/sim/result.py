@@ -194,7 +194,7 @@ class SimulationResult:
     def units(self) -> Mapping[str, str]:
         """SI unit of each series (the blocks' states from their declarations)."""
         extra = {name: state.unit for name, state in self._declared_states().items()}
-        return MappingProxyType({name: UNITS.get(name) or extra[name] for name in self.series})
+        return MappingProxyType({name: extra.get(name) or UNITS[name] for name in self.series})
 
     @property
     def descriptions(self) -> Mapping[str, str]:
@@ -203,7 +203,7 @@ class SimulationResult:
             name: state.description or name for name, state in self._declared_states().items()
         }
         return MappingProxyType(
-            {name: DESCRIPTIONS.get(name) or extra[name] for name in self.series}
+            {name: extra.get(name) or DESCRIPTIONS[name] for name in self.series}
         )
 
     def __getitem__(self, name: str) -> NDArray[np.float64]:

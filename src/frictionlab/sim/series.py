@@ -45,9 +45,8 @@ UNITS = {
     "friction_hat": "N m",
     "u": "N m",
     "e": "rad",
-    "z": "rad",
 }
-"""SI unit of each series."""
+"""SI unit of each fixed series (a block's states carry the units their blocks declare)."""
 
 DESCRIPTIONS = {
     "t": "time",
@@ -61,7 +60,6 @@ DESCRIPTIONS = {
     "friction_hat": "compensation torque F_hat",
     "u": "control torque u = u_p + F_hat",
     "e": "tracking error e = r_f - theta",
-    "z": "LuGre bristle deflection",
 }
 """One line on each series, with the paper's equation where it has one."""
 
