@@ -17,6 +17,7 @@ import pytest
 
 import frictionlab as fl
 from frictionlab._block import block_function
+from frictionlab.control import OpenLoop
 from frictionlab.errors import BlockCompositionError
 from frictionlab.sim._blocksource import Bundle, RoleSpec
 from frictionlab.sim._codegen import bundle_source, loop_source, source_module
@@ -302,13 +303,15 @@ EXAMPLES = {
     ("compensator", "lugre-observer"): {"friction": {"model": "lugre", **_LUGRE}, "k": 1e-3},
     ("compensator", "multi-parameter"): {"K": 72.0, "gamma": (1296.0, 5184.0, 1296.0)},
 }
-CONTROLLERS = {"pid-prefiltered": fl.PID(Kp=3.27, Ki=68.6, Kd=0.0417),
+CONTROLLERS = {
+    "open-loop": OpenLoop(offset=0.05),"pid-prefiltered": fl.PID(Kp=3.27, Ki=68.6, Kd=0.0417),
                "pid-direct": fl.PID(Kp=3.27, Ki=68.6, Kd=0.0417, prefilter=False)}  # fmt: skip
 REFERENCES = {
     "square": fl.SquareWave(amplitude=0.01, frequency=0.05),
     "step": fl.Step(amplitude=0.01, time=1e-3),
     "sine": fl.Sine(amplitude=0.01, frequency=3.0, phase=0.2),
-    "sampled": fl.Sampled(t=(0.0, 1e-3, 2e-3), r=(0.0, 0.01, -0.02)),
+    "sampled": fl.Sampled(t=(0.0, 1e-4, 1e-3, 1e-2, 1e-1), r=(0.0, 0.01, -0.02, 0.0, 0.03)),
+    "sampled-near-uniform": fl.Sampled(t=(0.0, 1e-3, 2e-3), r=(0.0, 0.01, -0.02)),
 }
 TINY, HUGE = 5e-324, 1e300
 
@@ -333,6 +336,11 @@ def _blocks():
         yield f"controller:{name}", block, block.block_params(plant), block.block_states()
     for name, block in REFERENCES.items():
         yield f"reference:{name}", block, block.block_params(), ()
+    # Both compiled functions of a sampled reference, by its samples (a log's: uniform).
+    assert REFERENCES["sampled"].kernel.functions["value"] == "sampled_value"
+    assert REFERENCES["sampled-near-uniform"].kernel.functions["value"] == (
+        "sampled_value_near_uniform"
+    )
 
 
 def test_every_registered_block_has_an_example():

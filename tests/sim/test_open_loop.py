@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from frictionlab.control import OpenLoop
-from frictionlab.control.open_loop import open_loop_control, open_loop_error
+from frictionlab.control.open_loop import OpenLoopParams, open_loop_control, open_loop_error
 from frictionlab.friction import Coulomb
 from frictionlab.plant import Plant
 from frictionlab.sim import Sampled, Scenario, SimulationSettings
@@ -19,8 +19,9 @@ from frictionlab.sim.reference import (
 
 def test_open_loop_passes_the_reference_as_torque_less_the_offset():
     # Plain-Python twin of the compiled block: u_p = r - offset, e = 0, no states.
-    assert open_loop_control((0.25,), (), 1.5, 9.0, 3.0, -2.0) == (1.25, 0.0, 1.5, ())
-    assert open_loop_error((0.25,), (), 1.5, 3.0) == 0.0
+    p = OpenLoopParams(offset=0.25)  # the block's named parameters (issue 16)
+    assert open_loop_control(p, (), 1.5, 9.0, 3.0, -2.0) == (1.25, 0.0, 1.5, ())
+    assert open_loop_error(p, (), 1.5, 3.0) == 0.0
     assert OpenLoop(offset=0.25).block_params(None) == (0.25,)
 
 

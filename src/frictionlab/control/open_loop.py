@@ -10,7 +10,7 @@ hands it to the plant as ``u_p = r − offset``. Output-error identification
 
 from __future__ import annotations
 
-from typing import ClassVar, Literal
+from typing import ClassVar, Literal, NamedTuple
 
 from pydantic import Field
 
@@ -20,10 +20,16 @@ from frictionlab._params import Params
 __all__ = ["OpenLoop"]
 
 
+class OpenLoopParams(NamedTuple):
+    """The number of :func:`open_loop_control`."""
+
+    offset: float  # N·m
+
+
 @block_function
 def open_loop_control(p, s, r, r_dot, theta, w):
-    """``u_p = r − offset``, ``p = (offset,)``; no states, no tracking error."""
-    return r - p[0], 0.0, r, ()
+    """``u_p = r − offset``; no states, no tracking error."""
+    return r - p.offset, 0.0, r, ()
 
 
 @block_function
@@ -50,7 +56,7 @@ class OpenLoop(Params):
     --------
     >>> from frictionlab.control import OpenLoop
     >>> OpenLoop(offset=0.1).block_params(None)
-    (0.1,)
+    OpenLoopParams(offset=0.1)
 
     References
     ----------
@@ -64,7 +70,6 @@ class OpenLoop(Params):
     kernel: ClassVar[BlockKernel] = BlockKernel(
         __name__, {"control": "open_loop_control", "error": "open_loop_error"}
     )
-    block_param_names: ClassVar[tuple[str, ...]] = ("offset",)
 
     def resolve(self, J: float) -> OpenLoop:
         """This block (nothing depends on the plant)."""
@@ -77,5 +82,5 @@ class OpenLoop(Params):
     def block_initial(self, plant) -> tuple[float, ...]:
         return ()
 
-    def block_params(self, plant) -> tuple[float, ...]:
-        return (self.offset,)
+    def block_params(self, plant) -> OpenLoopParams:
+        return OpenLoopParams(self.offset)
