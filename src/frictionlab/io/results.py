@@ -43,7 +43,8 @@ CSV_MAX_VALUES = 4_000_000
 
 About 50 MB of text at ``%.10g`` (some 13 bytes a value): 20 s of the 14 series of a LuGre
 plant with the adaptive observer at 14 kHz. Above it netCDF is the default; it writes the
-same numbers about six times faster (binary float64, no formatting; issue 10 measured 1.2 s against 7.1 s for 2·10⁶ samples).
+same numbers about six times faster (binary float64, no formatting; issue 10 measured
+1.2 s against 7.1 s for 2·10⁶ samples).
 """
 
 
