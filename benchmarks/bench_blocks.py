@@ -127,15 +127,14 @@ def extract_tag(tag: str, into: Path) -> Path | None:
 def child_env(
     src: Path | None, numba_cache: Path | None, extra: dict[str, str] | None = None
 ) -> dict:
-    """This process's environment with ``PYTHONPATH`` on ``src`` (None: this checkout)
-    and ``NUMBA_CACHE_DIR`` at ``numba_cache`` (None: as it is here)."""
+    """This process's environment with ``PYTHONPATH`` on ``src`` (None: this checkout's
+    ``src``, so that a frictionlab installed elsewhere in the environment, another
+    checkout's editable install, is not what is measured) and ``NUMBA_CACHE_DIR`` at
+    ``numba_cache`` (None: as it is here)."""
     env = dict(os.environ)
     if numba_cache is not None:
         env["NUMBA_CACHE_DIR"] = str(numba_cache)
-    if src is not None:
-        env["PYTHONPATH"] = str(src)
-    else:
-        env.pop("PYTHONPATH", None)
+    env["PYTHONPATH"] = str(src if src is not None else ROOT / "src")
     env.update(extra or {})
     return env
 
