@@ -108,3 +108,20 @@ def test_the_lugre_observer_declares_the_friction_state_it_estimates():
     assert capabilities(observer).friction_state == "z"
     assert capabilities(COMPENSATORS.get("adaptive")).lyapunov
     assert not capabilities(COMPENSATORS.get("adaptive-smooth")).lyapunov
+
+
+def test_the_catalogue_lists_roles_and_capabilities_from_the_declarations():
+    # `frictionlab models --json`: what each block defines is read from its kernel and
+    # its Capabilities, so the DOB shows no estimate and the paper observer adapts one.
+    from frictionlab.sim.catalogue import block_catalogue
+
+    blocks = {b["name"]: b for b in block_catalogue(("compensator",))}
+    assert blocks["dob"]["roles"] == ["derivative", "output"]
+    assert blocks["none"]["roles"] == ["output"]
+    assert blocks["adaptive"]["capabilities"] == {
+        "adapts_coulomb": True, "friction_state": None, "lyapunov": True,
+    }  # fmt: skip
+    assert blocks["lugre-observer"]["capabilities"]["friction_state"] == "z"
+    text = CliRunner().invoke(app, ["models"], terminal_width=200).output
+    assert "estimates: nothing (a_c_hat and w_hat are n/a)" in text  # none, dob
+    assert "estimates: the friction state z" in text  # lugre-observer
