@@ -116,7 +116,11 @@ def test_lugre_settles_on_its_stribeck_map():
 
 
 def test_every_registered_model_has_a_map_or_a_twin():
-    assert set(FRICTION_MODELS) == set(STATIC_MAPS) | set(STEADY_STATE_OF)
+    # the package's own models: a test may register a toy block (tests/sim/test_toy_block.py)
+    own = {
+        n for n in FRICTION_MODELS if FRICTION_MODELS.get(n).__module__.startswith("frictionlab.")
+    }
+    assert own == set(STATIC_MAPS) | set(STEADY_STATE_OF)
 
 
 def test_the_friction_table_loads_as_a_scenarios_friction():
