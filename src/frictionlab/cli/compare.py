@@ -93,6 +93,22 @@ def register(app: typer.Typer) -> None:
         t_end: Annotated[
             float | None, typer.Option("--t-end", help="Simulated time, s (default: the base's).")
         ] = None,
+        integrator: Annotated[
+            str | None,
+            typer.Option(
+                metavar="rk4|dopri5",
+                help="rk4: fixed step dt (the paper's); dopri5: adaptive Dormand-Prince 5(4) "
+                "with every switch located (default: the base's, else rk4).",
+            ),
+        ] = None,
+        rtol: Annotated[
+            float | None,
+            typer.Option(help="dopri5 relative tolerance, 1e-13..1e-2 (default 1e-8)."),
+        ] = None,
+        atol: Annotated[
+            float | None,
+            typer.Option(help="dopri5 absolute tolerance, 1e-18..1 (default 1e-11)."),
+        ] = None,
         jobs: Annotated[
             int | None, typer.Option(min=1, help="Worker processes (default: one per core).")
         ] = None,
@@ -103,10 +119,14 @@ def register(app: typer.Typer) -> None:
         """Simulate one base scenario with each compensator; write one table and one figure.
 
         Each compensator keeps the base scenario's parameters when the base uses that
-        kind, else the paper's (adaptive K = 72, L = 1296; Friedland-Park k = 36, mu = 1;
-        fixed: the paper's 5 % misidentified map on its plants, the plant's own static
-        map on other Coulomb, Stribeck and LuGre plants, Coulomb at the plant's level on
-        others), else its defaults; --set changes any of them. OUT gets
+        kind, else defaults from the paper's design or the plant (adaptive K = 72,
+        L = 1296; Friedland-Park k = 36, mu = 1; fixed: the paper's 5 % misidentified
+        map on its plants, else the plant's own static map; adaptive-smooth: K, L and
+        epsilon = 0.01 rad/s; multi-parameter: the plant's terms, Gamma = L / max phi²;
+        lugre-observer: the plant's LuGre parameters, k = 1e-3; dob: bandwidth
+        min(5000, 0.1/dt) rad/s; docs/command-line.md), else its class's defaults;
+        --set changes any of them, nested tables by their path
+        (lugre-observer.friction.sigma0=4e4). OUT gets
         metrics.csv and metrics.md (one row per compensator), metrics.json and
         figure.png/.svg (position, error and control torque of every run overlaid).
         """
@@ -123,14 +143,21 @@ def register(app: typer.Typer) -> None:
 
         kinds = [k.strip() for k in compensators.split(",")]
         values = _parse_sets(set_values or [])
-        overrides = {k: v for k, v in {"dt": dt, "t_end": t_end}.items() if v is not None}
+        given = {
+            "dt": dt,
+            "t_end": t_end,
+            "integrator": integrator.lower() if integrator is not None else None,
+            "rtol": rtol,
+            "atol": atol,
+        }
+        overrides = {k: v for k, v in given.items() if v is not None}
         try:
             chosen = comparison_scenarios(_base_scenario(base, overrides), kinds, values)
         except (KeyError, ParameterError) as exc:
             raise _fail(_message(exc)) from None
         from frictionlab.cli.simulate import _refuse_unused_step_options
 
-        _refuse_unused_step_options(chosen[0].settings.integrator, dt=dt)
+        _refuse_unused_step_options(chosen[0].settings.integrator, dt=dt, rtol=rtol, atol=atol)
         _check_out(out)
         settings = chosen[0].settings
         import math
@@ -140,7 +167,8 @@ def register(app: typer.Typer) -> None:
 
         workers = min(jobs or os.cpu_count() or 1, len(chosen))
         longest = max(s.settings.n_steps for s in chosen)
-        announce_long_run(longest, settings.dt, runs=math.ceil(len(chosen) / workers))
+        if settings.integrator == "rk4":  # dopri5's cost follows the loop, not dt
+            announce_long_run(longest, settings.dt, runs=math.ceil(len(chosen) / workers))
         try:
             results = run_batch(chosen, jobs=jobs)
         except (BatchError, ValueError) as exc:
@@ -148,7 +176,12 @@ def register(app: typer.Typer) -> None:
         metrics = {s.name: r.metrics.as_dict() for s, r in zip(chosen, results, strict=True)}
         stem = comparison_name(chosen[0])
         csv_text, md_text = metrics_table(kinds, list(metrics.values()), METRIC_UNITS)
-        fig = plot_comparison(results, title=f"{stem}: dt = {settings.dt:g} s", show_control=True)
+        step = (
+            f"dopri5 rtol = {settings.rtol:g}, atol = {settings.atol:g}"
+            if settings.integrator == "dopri5"
+            else f"dt = {settings.dt:g} s"
+        )
+        fig = plot_comparison(results, title=f"{stem}: {step}", show_control=True)
         with _staged_out(out) as staging:
             text = json.dumps(metrics, indent=2, allow_nan=False) + "\n"
             write_text_atomic(staging / "metrics.json", text)

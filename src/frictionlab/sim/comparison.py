@@ -5,14 +5,12 @@ base scenario with that compensator (:func:`comparison_scenarios`), runs them an
 one table of their metrics (:func:`metrics_table`) and one figure.
 
 Where each compensator's parameters come from, first match wins, then overridden by the
-values given for that kind (``--set adaptive.K=50``):
+values given for that kind (``--set adaptive.K=50``, ``--set
+lugre-observer.friction.sigma0=4e4``: a dotted path into a nested table):
 
 1. the base scenario's own compensator, when it is of that kind;
-2. the paper's choice for the kind (:func:`paper_compensator`): the adaptive observer's
-   K = 72, L = 1296; Friedland–Park's k = 36, mu = 1; the fixed compensation's 5 %
-   misidentified map on the paper's plants, the plant's own static map (an exact
-   identification) on any other Coulomb, Stribeck or LuGre plant, and Coulomb
-   compensation at the plant's Coulomb level (with its ``Fv``, if any) on other models;
+2. the defaults derived from the paper's design or the plant
+   (:func:`frictionlab.sim.defaults.default_compensator`, every kind of the catalogue);
 3. the class's own defaults. A kind with a required parameter that none of these gives
    is refused with the parameter named and how to give it.
 """
@@ -24,16 +22,8 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from frictionlab.errors import ParameterError, bounded_repr
-from frictionlab.friction.models import Coulomb, LuGre, StribeckViscous
 from frictionlab.observers.compensators import COMPENSATORS
-from frictionlab.sim.paper import (
-    PAPER_ADAPTIVE,
-    PAPER_COULOMB,
-    PAPER_FIXED_COULOMB,
-    PAPER_FIXED_LUGRE,
-    PAPER_FRIEDLAND_PARK,
-    PAPER_LUGRE,
-)
+from frictionlab.sim import defaults
 from frictionlab.sim.scenario import Scenario
 
 __all__ = [
@@ -41,56 +31,10 @@ __all__ = [
     "comparison_name",
     "comparison_scenarios",
     "metrics_table",
-    "paper_compensator",
 ]
 
 SCENARIO_KEYS = ("plant", "friction", "controller", "reference", "settings")
 """Top-level tables of a scenario a comparison's values may change in the base."""
-
-
-def paper_compensator(kind: str, friction: object) -> dict[str, Any] | None:
-    """The paper's parameters of compensator ``kind`` for a plant with ``friction``.
-
-    Parameters
-    ----------
-    kind : str
-        A registered compensator kind.
-    friction : FrictionModel
-        The plant's friction model (the fixed compensation depends on it).
-
-    Returns
-    -------
-    dict or None
-        The compensator's TOML table (with ``kind``), or None when the paper has no
-        choice for this kind (or, for ``fixed``, for this friction model).
-
-    References
-    ----------
-    Paper section 4 and Table 2 (K = 72, L = 1296; the 5 % misidentified fixed maps);
-    ``frictionlab.sim.paper`` (Friedland–Park's k = 36, mu = 1).
-    """
-    if kind == "adaptive":
-        return PAPER_ADAPTIVE.model_dump()
-    if kind == "friedland-park":
-        return PAPER_FRIEDLAND_PARK.model_dump()
-    if kind != "fixed":
-        return None
-    if friction == PAPER_COULOMB:
-        return PAPER_FIXED_COULOMB.model_dump()
-    if friction == PAPER_LUGRE:
-        return PAPER_FIXED_LUGRE.model_dump()
-    if isinstance(friction, Coulomb | StribeckViscous):
-        static = friction
-    elif isinstance(friction, LuGre):
-        static = StribeckViscous(Fc=friction.Fc, Fs=friction.Fs, ws=friction.ws, Fv=friction.Fv)
-    else:
-        # Any other model: Coulomb compensation at its Coulomb level, with its viscous
-        # coefficient where it has one named Fv.
-        try:
-            static = Coulomb(Fc=friction.coulomb_level, Fv=getattr(friction, "Fv", 0.0))
-        except (AttributeError, NotImplementedError, ParameterError, TypeError):
-            return None
-    return {"kind": "fixed", "friction": static.model_dump()}
 
 
 def comparison_name(base: Scenario) -> str:
@@ -173,7 +117,7 @@ def _with_compensator(base: Scenario, kind: str, values: dict[str, Any], name: s
     if base.compensator.kind == kind:
         table = base.compensator.model_dump()
     else:
-        table = paper_compensator(kind, base.friction) or {"kind": kind}
+        table = defaults.default_compensator(kind, base, values)
     data = base.model_dump()
     data["compensator"] = table
     data["name"] = name
@@ -189,10 +133,14 @@ def _with_compensator(base: Scenario, kind: str, values: dict[str, Any], name: s
 
 
 def _set(table: dict, parts: list[str], value: Any, kind: str) -> None:
+    """Set ``value`` at the dotted path ``parts`` of a compensator's (nested) table."""
     for depth, part in enumerate(parts[:-1]):
         if not isinstance(table.get(part), dict):
             where = ".".join([kind, *parts[: depth + 1]])
-            raise ParameterError(f"set: {where} is not a table of compensator {kind!r}")
+            raise ParameterError(
+                f"set: {where} is not a table of compensator {kind!r}; give the whole "
+                f'table first (--set {where}="{{...}}"), then its values'
+            )
         table = table[part]
     table[parts[-1]] = value
 

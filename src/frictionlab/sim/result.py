@@ -308,6 +308,8 @@ def _metrics(
     comp = scenario.compensator
     a_c_hat = series["a_c_hat"]
     final = None if isinstance(comp, NoCompensation) else float(a_c_hat[-1])
+    if final is not None and not math.isfinite(final):
+        final = None  # a compensator without a Coulomb estimate (dob, lugre-observer): NaN
     ts = po = None
     if math.isfinite(fine[kernel.M_AC_TARGET]):  # an estimating compensator (engine)
         # On the step grid, as settling_time / percent_overshoot define them on a trace.
