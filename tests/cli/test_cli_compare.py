@@ -9,7 +9,8 @@ from typer.testing import CliRunner
 
 import frictionlab as fl
 from frictionlab.cli import app
-from frictionlab.sim.comparison import comparison_scenarios, metrics_table, paper_compensator
+from frictionlab.sim.comparison import comparison_scenarios, metrics_table
+from frictionlab.sim.defaults import default_compensator
 
 ROOT = Path(__file__).resolve().parents[2]
 runner = CliRunner()
@@ -66,7 +67,7 @@ def test_fixed_compensation_defaults():
     other = lugre.with_values({"friction.Fc": 0.2, "friction.Fs": 0.25})
     (fixed,) = comparison_scenarios(other, ["fixed"], {"fixed.friction.Fv": 0.0})
     assert fixed.compensator.friction == fl.StribeckViscous(Fc=0.2, Fs=0.25, ws=0.01, Fv=0.0)
-    assert paper_compensator("none", other.friction) is None
+    assert default_compensator("none", other) == {"kind": "none"}
     # Another model (exact-stick Coulomb): Coulomb compensation at its level in motion.
     stick = lugre.with_values({"friction": {"model": "coulomb-stick", "Fc": 0.285, "Fv": 0.01}})
     (fixed,) = comparison_scenarios(stick, ["fixed"])
@@ -74,9 +75,9 @@ def test_fixed_compensation_defaults():
 
 
 def test_a_required_parameter_no_source_gives_says_how_to_give_it(monkeypatch):
-    import frictionlab.sim.comparison as comparison
+    import frictionlab.sim.defaults as defaults
 
-    monkeypatch.setattr(comparison, "paper_compensator", lambda kind, friction: None)
+    monkeypatch.setattr(defaults, "default_compensator", lambda kind, base, given: {"kind": kind})
     base = fl.get_scenario("paper-lugre-62.8-none")
     with pytest.raises(fl.ParameterError, match=r"compensator\.adaptive\.K.*--set adaptive\."):
         comparison_scenarios(base, ["adaptive"])
@@ -137,3 +138,49 @@ def test_metrics_table_formats():
         "b,2.0,1e-09",
     ]
     assert md.splitlines()[2:] == ["| a | 0.33333 | n/a |", "| b | 2 | 1e-09 |"]
+
+
+LUGRE_TABLE = '{Fc = 0.285, Fs = 0.335, ws = 0.01, Fv = 0.018, sigma0 = 3.5e4, sigma1 = 0.1}'
+
+
+@pytest.mark.parametrize("case", ["coulomb-62.8", "lugre-62.8"])
+def test_every_compensator_of_the_catalogue_runs_on_the_paper_plants(tmp_path, case):
+    kinds = list(fl.observers.compensators.COMPENSATORS)
+    # The LuGre observer copies the LuGre plant's parameters; on the Coulomb plant it
+    # has none to copy and is given Table 2's LuGre model.
+    given = ["--set", f"lugre-observer.friction={LUGRE_TABLE}"] if case.startswith("c") else []
+    out = tmp_path / "all"
+    result = runner.invoke(
+        app,
+        ["compare", case, "--compensators", ",".join(kinds), *given, *SHORT, "--out", str(out)],
+    )
+    assert result.exit_code == 0, result.output
+    rows = {r["compensator"]: r for r in csv.DictReader((out / "metrics.csv").open())}
+    assert list(rows) == kinds
+    for kind, row in rows.items():
+        assert float(row["itae [rad s^2]"]) > 0.0, kind
+    # No Coulomb estimate: an empty cell, not an error after the runs.
+    for kind in ("none", "dob", "lugre-observer"):
+        assert rows[kind]["final_a_c_hat [rad/s^2]"] == ""
+    # The multi-parameter observer with the Coulomb term alone (what these plants get,
+    # Gamma = L) is the paper's observer: the same loop, the same ITAE to rounding.
+    multi, paper = (float(rows[k]["itae [rad s^2]"]) for k in ("multi-parameter", "adaptive"))
+    assert multi == pytest.approx(paper, rel=1e-9)
+
+
+def test_compare_with_dopri5_and_its_tolerances(tmp_path):
+    out = tmp_path / "d5"
+    args = ["compare", "coulomb-62.8", "--compensators", "none", "--integrator", "dopri5",
+            "--rtol", "1e-6", "--t-end", "0.02", "--jobs", "1", "--out", str(out), "--json"]  # fmt: skip
+    result = runner.invoke(app, args)
+    assert result.exit_code == 0, result.output
+    settings = json.loads(result.output)["settings"]
+    assert (settings["integrator"], settings["rtol"]) == ("dopri5", 1e-6)
+    # The same run through the API.
+    api = fl.simulate(fl.paper_scenario("coulomb-62.8", "none"), t_end=0.02,
+                      integrator="dopri5", rtol=1e-6)  # fmt: skip
+    assert json.loads(result.output)["runs"]["paper-coulomb-62.8-none"]["itae"] == api.metrics.itae
+    # --dt with dopri5 and --rtol with rk4 would be ignored: refused.
+    for bad in (["--integrator", "dopri5", "--dt", "1e-5"], ["--atol", "1e-9"]):
+        refused = runner.invoke(app, ["compare", "coulomb-62.8", *bad, "--out", str(tmp_path / "x")])
+        assert refused.exit_code == 2 and "would" in refused.output, refused.output
