@@ -140,7 +140,7 @@ def test_metrics_table_formats():
     assert md.splitlines()[2:] == ["| a | 0.33333 | n/a |", "| b | 2 | 1e-09 |"]
 
 
-LUGRE_TABLE = '{Fc = 0.285, Fs = 0.335, ws = 0.01, Fv = 0.018, sigma0 = 3.5e4, sigma1 = 0.1}'
+LUGRE_TABLE = "{Fc = 0.285, Fs = 0.335, ws = 0.01, Fv = 0.018, sigma0 = 3.5e4, sigma1 = 0.1}"
 
 
 @pytest.mark.parametrize("case", ["coulomb-62.8", "lugre-62.8"])
@@ -171,7 +171,8 @@ def test_every_compensator_of_the_catalogue_runs_on_the_paper_plants(tmp_path, c
 def test_compare_with_dopri5_and_its_tolerances(tmp_path):
     out = tmp_path / "d5"
     args = ["compare", "coulomb-62.8", "--compensators", "none", "--integrator", "dopri5",
-            "--rtol", "1e-6", "--t-end", "0.02", "--jobs", "1", "--out", str(out), "--json"]  # fmt: skip
+            "--rtol", "1e-6", "--t-end", "0.02", "--jobs", "1", "--out", str(out),
+            "--json"]  # fmt: skip
     result = runner.invoke(app, args)
     assert result.exit_code == 0, result.output
     settings = json.loads(result.output)["settings"]
@@ -182,5 +183,6 @@ def test_compare_with_dopri5_and_its_tolerances(tmp_path):
     assert json.loads(result.output)["runs"]["paper-coulomb-62.8-none"]["itae"] == api.metrics.itae
     # --dt with dopri5 and --rtol with rk4 would be ignored: refused.
     for bad in (["--integrator", "dopri5", "--dt", "1e-5"], ["--atol", "1e-9"]):
-        refused = runner.invoke(app, ["compare", "coulomb-62.8", *bad, "--out", str(tmp_path / "x")])
+        args = ["compare", "coulomb-62.8", *bad, "--out", str(tmp_path / "x")]
+        refused = runner.invoke(app, args)
         assert refused.exit_code == 2 and "would" in refused.output, refused.output

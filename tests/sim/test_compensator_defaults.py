@@ -46,8 +46,11 @@ def test_adaptive_smooth_takes_the_base_adaptive_observers_gains():
 
 
 def test_lugre_observer_on_a_plant_without_lugre_parameters_says_how_to_give_them():
-    with pytest.raises(fl.ParameterError, match=r"lugre-observer: the plant's friction model "
-                       r"'coulomb' has no LuGre parameters.*--set lugre-observer\.friction="):
+    with pytest.raises(
+        fl.ParameterError,
+        match=r"lugre-observer: the plant's friction model "
+        r"'coulomb' has no LuGre parameters.*--set lugre-observer\.friction=",
+    ):
         comparison_scenarios(COULOMB, ["lugre-observer"])
     # Given whole, then one value of the nested table changed by its dotted path.
     table = {"Fc": 0.285, "Fs": 0.335, "ws": 0.01, "sigma0": 3.5e4, "sigma1": 0.1}
@@ -107,8 +110,11 @@ def test_multi_parameter_gains_follow_the_guidance_over_the_design_motion():
     assert "gamma" not in default_compensator("multi-parameter", plant, {"gamma": [1.0]})
     # A reference that never moves the axis excites no term: a clear error.
     still = base.with_values({"reference.amplitude": 0.0})
-    with pytest.raises(fl.ParameterError, match=r"never excites the term\(s\) coulomb.*--set "
-                       r"multi-parameter\.gamma"):
+    with pytest.raises(
+        fl.ParameterError,
+        match=r"never excites the term\(s\) coulomb.*--set "
+        r"multi-parameter\.gamma",
+    ):
         default_compensator("multi-parameter", still)
 
 
