@@ -215,3 +215,48 @@ def test_each_block_shows_its_own_parameters():
     # multi-parameter has K but no L: K itself, no design from ζ, ωn.
     shown = shown_controls(_form(compensator="multi-parameter", gains_by="ζ, ωn"))
     assert shown["K"] and not shown["gains_by"] and not shown["zeta"]
+
+
+def test_the_integrator_and_its_tolerances_reach_the_scenario():
+    from frictionlab.app.form import shown_controls
+
+    check = check_form(_form(integrator="dopri5", rtol=1e-6, atol=1e-10, t_end=1.0))
+    settings = check.scenario.settings
+    assert (settings.integrator, settings.rtol, settings.atol) == ("dopri5", 1e-6, 1e-10)
+    shown = shown_controls(_form(integrator="dopri5"))
+    assert shown["rtol"] and shown["atol"] and not shown["dt"]
+    shown = shown_controls(DEFAULTS)
+    assert shown["dt"] and not shown["rtol"] and not shown["atol"]
+    # A tolerance out of range lands at its control, with the settings' message.
+    check = check_form(_form(integrator="dopri5", rtol=1.0))
+    assert check.scenario is None and "rtol" in check.errors, check.errors
+
+
+def test_the_compensators_start_from_the_shared_defaults():
+    from frictionlab.app.form import COMPENSATOR_FIELDS
+    from frictionlab.sim.defaults import default_compensator
+
+    start = fl.get_scenario("paper-lugre-62.8-none").with_settings(dt=INTERACTIVE_DT)
+    for kind in ("adaptive-smooth", "dob", "multi-parameter"):
+        compensator = check_form(_form(compensator=kind)).scenario.compensator
+        table = default_compensator(kind, start)
+        for name in COMPENSATOR_FIELDS[kind]:
+            if name in table:
+                value = getattr(compensator, name)
+                value = list(value) if isinstance(value, tuple) else value
+                assert value == table[name], (kind, name)
+
+
+def test_the_lugre_observer_copies_the_plants_lugre_parameters_or_shows_its_own():
+    from frictionlab.app.form import shown_controls
+
+    # An elasto-plastic plant declares every LuGre parameter: the observer copies them.
+    check = check_form(_form(friction_model="elasto-plastic", compensator="lugre-observer",
+                             Fc=0.2, sigma0=2e4))  # fmt: skip
+    observer = check.scenario.compensator.friction
+    assert (observer.Fc, observer.sigma0) == (0.2, 2e4)
+    # A Coulomb plant has none: the observer's model is the LuGre controls, shown.
+    values = _form(friction_model="coulomb", compensator="lugre-observer")
+    shown = shown_controls(values)
+    assert all(shown[c] for c in ("Fs", "ws", "sigma0", "sigma1"))
+    assert check_form(values).scenario.compensator.friction.sigma0 == 3.5e4

@@ -20,9 +20,10 @@ from pathlib import Path
 
 from frictionlab._params import ParameterError
 from frictionlab.analysis import DesignSpecificationError, design_from_damping
+from frictionlab.sim import defaults
 from frictionlab.sim.catalogue import ROLES, block_catalogue
 from frictionlab.sim.result import SimulationResult
-from frictionlab.sim.scenario import Scenario
+from frictionlab.sim.scenario import Scenario, SimulationSettings
 
 __all__ = [
     "BLOCK_CONTROLS",
@@ -86,6 +87,9 @@ DEFAULTS: dict[str, object] = {
     "frequency": 0.1,
     "t_end": 20.0,
     "dt": INTERACTIVE_DT,
+    "integrator": "rk4",
+    "rtol": SimulationSettings.model_fields["rtol"].default,
+    "atol": SimulationSettings.model_fields["atol"].default,
 }
 
 GAINS_BY = ("K, L", "ζ, ωn")
@@ -120,10 +124,10 @@ class BlockControl:
 # model that has them (a parameter of one name means one thing across the catalogue);
 # the paper observer's K and L, and Friedland–Park's k and mu, keep their names.
 _SHARED_COMPENSATOR = {"K": "K", "L": "L", "friedland-park.k": "fp_k", "friedland-park.mu": "fp_mu"}
-# Starting values of parameters the classes require without a default: the closed-loop
-# set-ups of tests/friction/test_closed_loop.py (Table 2 levels) and of
-# tests/observers/test_compensators_in_the_loop.py. The multi-parameter observer starts
-# as the paper's observer (one term, gamma = L; docs/multi-parameter-observer.md).
+# Starting values of friction parameters the classes require without a default: the
+# closed-loop set-ups of tests/friction/test_closed_loop.py (Table 2 levels). The
+# compensators' start from frictionlab.sim.defaults on the page's starting set-up (the
+# paper's LuGre case at the page's step), the rules compare and the API use.
 _STARTING = {
     "Fc_pos": 0.3,
     "Fc_neg": 0.25,
@@ -134,16 +138,8 @@ _STARTING = {
     "C": 20.0,
     "Fbrk": 0.335,
     "w_brk": 0.01,
-    "adaptive_smooth_epsilon": 0.01,
-    # The DOB's lagged copy of the friction jump keeps a limit cycle with the PID whose
-    # size goes as 1/wq: on the page's set-up (5 s, dt = 1e-5 s) max |e| in the first
-    # hold's second half is 34, 12, 5.9, 2.9, 1.2 mrad at wq = 200, 500, 1000, 2000, 5000
-    # rad/s on the Coulomb plant (3.1 uncompensated), and the LuGre loop diverges at 200.
-    "dob_bandwidth": 5000.0,
-    "lugre_observer_k": 1e-3,
-    "multi_parameter_terms": ("coulomb",),
-    "multi_parameter_gamma": (1296.0,),
 }
+_START_SCENARIO = "paper-lugre-62.8-none"
 # A compensator's table parameter filled from other controls: the fixed compensation's
 # static model (fixed_Fc, fixed_Fs, below) and the LuGre observer's model of the plant
 # (the friction controls' LuGre parameters).
@@ -174,13 +170,17 @@ def _block_controls() -> tuple[dict, dict, dict, dict]:
     (labels, units, defaults) and the classes' field types; a parameter whose default is
     None (the observer's own ``J``: the plant's) or that is a table keeps its default.
     """
+    from frictionlab.sim.paper import get_scenario
+
     controls: dict[str, BlockControl] = {}
     starting: dict[str, object] = {}
+    start = get_scenario(_START_SCENARIO).with_settings(dt=INTERACTIVE_DT)
     fields: dict[str, dict[str, dict[str, str]]] = {"friction": {}, "compensator": {}}
     for block in block_catalogue():
         role, name = block["role"], block["name"]
         cls = ROLES[role][1].get(name)
         mapping: dict[str, str] = {}
+        derived = defaults.default_compensator(name, start) if role == "compensator" else {}
         for parameter in block["parameters"]:
             field_name = parameter["name"]
             if (name, field_name) in _TABLE_FIELDS:
@@ -204,6 +204,8 @@ def _block_controls() -> tuple[dict, dict, dict, dict]:
                     what, unit = cls.model_fields[field_name].description or field_name, ""
                 controls[control] = BlockControl(control, f"{field_name}, {what}", unit, *kind)
                 value = parameter["default"] if not parameter["required"] else None
+                value = derived.get(field_name, value)
+                value = tuple(value) if isinstance(value, list) else value
                 starting[control] = _STARTING.get(control, value)
         fields[role][name] = mapping
     return controls, starting, fields["friction"], fields["compensator"]
@@ -252,7 +254,23 @@ def shown_controls(values: Mapping[str, object]) -> dict[str, bool]:
         fixed_Fc=kind == "fixed",
         fixed_Fs=kind == "fixed" and values["friction_model"] != "coulomb",
     )
+    if kind == "lugre-observer" and not _plant_lugre(values):
+        # The observer's own LuGre model: the LuGre controls, shown (see scenario_table).
+        shown.update({name: True for name in FRICTION_FIELDS["lugre"].values()})
+    dopri5 = values.get("integrator") == "dopri5"
+    shown.update(dt=not dopri5, rtol=dopri5, atol=dopri5)
     return shown
+
+
+def _plant_lugre(values: Mapping[str, object]) -> dict | None:
+    """The LuGre parameters the chosen friction model declares, from the controls.
+
+    ``lugre`` and ``elasto-plastic`` have them; None for another model
+    (:func:`frictionlab.sim.defaults.lugre_parameters`).
+    """
+    model = values["friction_model"]
+    table = {name: values.get(control) for name, control in FRICTION_FIELDS[model].items()}
+    return defaults.lugre_parameters(table)
 
 
 def _number(value: object) -> object:
@@ -333,8 +351,13 @@ def scenario_table(values: Mapping[str, object]) -> dict:
                 "Fv": v["Fv"],
             }
     elif kind == "lugre-observer":
-        # The observer's own LuGre model of the plant: the friction controls' values.
-        compensator["friction"] = {"model": "lugre", **_block_values(v, FRICTION_FIELDS["lugre"])}
+        # The plant's own LuGre parameters where its model declares them (the rule of
+        # frictionlab.sim.defaults); on any other plant the LuGre controls, which the page
+        # then shows as the observer's model.
+        plant = defaults.lugre_parameters(friction)
+        lugre = {"model": "lugre", **_block_values(v, FRICTION_FIELDS["lugre"])}
+        lugre.pop("z0", None)
+        compensator["friction"] = plant or lugre
     t_end = v["t_end"]
     rate = 1000.0
     if isinstance(t_end, float) and math.isfinite(t_end) and t_end > 0:
@@ -347,7 +370,14 @@ def scenario_table(values: Mapping[str, object]) -> dict:
         "controller": {"kind": "itae", "wn": v["pid_wn"], "prefilter": v["prefilter"]},
         "compensator": compensator,
         "reference": {"kind": "square", "amplitude": v["amplitude"], "frequency": v["frequency"]},
-        "settings": {"t_end": t_end, "dt": v["dt"], "output_rate": rate},
+        "settings": {
+            "t_end": t_end,
+            "dt": v["dt"],
+            "output_rate": rate,
+            "integrator": v.get("integrator", "rk4"),
+            "rtol": v.get("rtol", DEFAULTS["rtol"]),
+            "atol": v.get("atol", DEFAULTS["atol"]),
+        },
     }
 
 
@@ -366,6 +396,9 @@ _PATHS = {
     "reference.square.frequency": "frequency",
     "settings.t_end": "t_end",
     "settings.dt": "dt",
+    "settings.integrator": "integrator",
+    "settings.rtol": "rtol",
+    "settings.atol": "atol",
     "settings": "t_end",
 }
 for _model, _fields in FRICTION_FIELDS.items():
@@ -454,7 +487,7 @@ def check_form(values: Mapping[str, object]) -> FormCheck:
             errors[control] = f"{errors[control]}; {problem}" if control in errors else problem
         return FormCheck(None, None, errors)
     steps = scenario.settings.n_steps
-    if steps > MAX_PAGE_STEPS:
+    if scenario.settings.integrator == "rk4" and steps > MAX_PAGE_STEPS:
         message = (
             f"settings: t_end / dt = {steps:.3g} RK4 steps; the page runs at most "
             f"{MAX_PAGE_STEPS:.0e} (export the scenario and run it with frictionlab simulate)"

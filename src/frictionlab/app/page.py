@@ -41,7 +41,7 @@ from frictionlab.app.form import (
 from frictionlab.plotting._style import angle_unit, axis_label
 from frictionlab.sim.engine import SimulationError, simulate
 from frictionlab.sim.result import SimulationResult
-from frictionlab.sim.scenario import Scenario
+from frictionlab.sim.scenario import INTEGRATORS, Scenario
 
 __all__ = ["TuningPage", "serve", "warm_kernel"]
 
@@ -63,6 +63,8 @@ _NUMBERS = {
     "amplitude": ("square-wave amplitude", "rad"),
     "frequency": ("square-wave frequency", "Hz"),
     "t_end": ("simulated time", "s"),
+    "rtol": ("dopri5 relative tolerance", "1"),
+    "atol": ("dopri5 absolute tolerance", "state units"),
 }
 _SLIDERS = {
     "pid_wn": ("PID ωn, ITAE (72)", "rad/s", 5.0, 400.0, 0.1),
@@ -168,6 +170,9 @@ class TuningPage:
         )
         w["gains_by"] = pn.widgets.RadioButtonGroup(
             name="observer gains from", options=list(GAINS_BY), value=DEFAULTS["gains_by"]
+        )
+        w["integrator"] = pn.widgets.Select(
+            name="integrator", options=list(INTEGRATORS), value=DEFAULTS["integrator"]
         )
         w["dt"] = pn.widgets.Select(
             name="RK4 step dt (s)",
@@ -287,9 +292,14 @@ class TuningPage:
         self.csv_button.disabled = False
         m = result.metrics
         final = "n/a" if m.final_a_c_hat is None else f"{m.final_a_c_hat:.6g} rad/s²"
-        dt = scenario.settings.dt
+        settings = scenario.settings
+        step = (
+            f"dopri5, rtol = {settings.rtol:g}, atol = {settings.atol:g}"
+            if settings.integrator == "dopri5"
+            else f"RK4 step dt = {settings.dt:g} s (the paper's: {PAPER_DT:g} s)"
+        )
         self._set_status(
-            f"run {self.runs}: RK4 step dt = {dt:g} s (the paper's: {PAPER_DT:g} s), "
+            f"run {self.runs}: {step}, "
             f"{scenario.settings.t_end:g} s simulated {took}. "
             f"ITAE = <span class='fl-itae'>{m.itae:.9e}</span> rad·s², "
             f"max |e| = {1e3 * m.max_abs_error:.4g} mrad, final â_c = {final} "
@@ -346,7 +356,10 @@ class TuningPage:
                     *[n for n in COMPENSATOR_CONTROLS if n not in ("K", "L")],
                 ],
             ),  # fmt: skip
-            ("Reference and run", ["amplitude", "frequency", "t_end", "dt"]),
+            (
+                "Reference and run",
+                ["amplitude", "frequency", "t_end", "integrator", "dt", "rtol", "atol"],
+            ),
         ]
         controls = pn.Column(
             *[pn.Card(*[r[n] for n in names], title=title, collapsible=False, width=330)
