@@ -16,13 +16,12 @@ INTERRUPT_BOUND = 0.5
 
 
 def _frictionlab(*args: str, **kwargs) -> subprocess.Popen:
-    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+    kwargs.setdefault("env", {**os.environ, "PYTHONUNBUFFERED": "1"})
     return subprocess.Popen(
         [sys.executable, "-m", "frictionlab", *args],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
-        env=env,
         **kwargs,
     )
 
@@ -133,3 +132,39 @@ def test_the_convergence_check_reports_progress_over_both_runs():
     assert {n for _, n in calls} == {6000}
     done = [d for d, _ in calls]
     assert done == sorted(done) and (2000, 6000) in calls
+
+
+def test_ctrl_c_while_a_new_combination_compiles_stops_in_time(tmp_path):
+    # Fresh caches: the loop of this combination is not compiled anywhere, and its
+    # compile takes seconds (3.8 s for a new one, benchmarks/bench_blocks.py). It runs
+    # in a child process that the Ctrl-C kills (frictionlab.sim._precompile).
+    env = {
+        "NUMBA_CACHE_DIR": str(tmp_path / "numba"),
+        "FRICTIONLAB_KERNEL_DIR": str(tmp_path / "loops"),
+    }
+    out = tmp_path / "out"
+    run = _frictionlab(
+        "simulate", "-s", "paper-lugre-62.8-friedland-park", "--t-end", "1e4", "--out", str(out),
+        env={**os.environ, "PYTHONUNBUFFERED": "1", **env}, start_new_session=True,
+    )  # fmt: skip
+    line = run.stderr.readline()
+    while line and not line.startswith("note:"):  # said just before the run starts
+        line = run.stderr.readline()
+    assert line.startswith("note:"), run.stderr.read()
+    time.sleep(1.0)  # inside the compile
+    assert not list((tmp_path / "numba").rglob("*run_rk4*.nbi")), "compiled already"
+    sent = time.perf_counter()
+    run.send_signal(signal.SIGINT)
+    try:
+        rc = run.wait(timeout=30)
+    except subprocess.TimeoutExpired:
+        run.kill()
+        pytest.fail("the compile ignored Ctrl-C for 30 s")
+    took = time.perf_counter() - sent
+    stderr = run.stderr.read()
+    assert rc == 130, stderr
+    assert took <= INTERRUPT_BOUND, f"stopped {took:.2f} s after the SIGINT"
+    assert "Traceback" not in stderr and not out.exists()
+    # The compiling child went with it: nothing of the session is left.
+    with pytest.raises(ProcessLookupError):
+        os.killpg(run.pid, 0)

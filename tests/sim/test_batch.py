@@ -164,3 +164,37 @@ def test_a_ctrl_c_while_the_kernel_loads_is_raised_when_it_has_loaded(monkeypatc
     with pytest.raises(KeyboardInterrupt):
         fl.simulate(_short("coulomb-62.8", "none", 1e-3))
     assert steps == ["loaded"]
+
+
+_COLD_BATCH = """
+import frictionlab as fl
+from frictionlab.sim import kernel
+from frictionlab.sim._precompile import is_compiled
+from frictionlab.sim.batch import run_batch
+from frictionlab.sim.engine import loop_inputs
+
+runs = [fl.paper_scenario("coulomb-62.8", mode).with_settings(dt=1e-5, t_end=t_end)
+        for mode, t_end in (("friedland-park", 0.05), ("friedland-park", 0.02), ("none", 0.03))]
+assert not any(is_compiled(s) for s in runs)  # fresh caches
+results = run_batch(runs, jobs=2, progress=False)
+# Compiled by the workers, into the shared cache; this process compiled nothing.
+assert all(is_compiled(s) for s in runs)
+for s in runs:
+    assert not kernel.compiled_loop(loop_inputs(s).layout).run_rk4.signatures
+for s, r in zip(runs, results):
+    assert r.metrics == fl.simulate(s).metrics, s.name  # loaded from that cache here
+print("ok")
+"""
+
+
+def test_a_cold_batch_compiles_each_new_combination_in_the_workers(tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba"),
+           "FRICTIONLAB_KERNEL_DIR": str(tmp_path / "loops")}  # fmt: skip
+    done = subprocess.run(
+        [sys.executable, "-c", _COLD_BATCH], env=env, capture_output=True, text=True, timeout=600
+    )
+    assert done.returncode == 0 and done.stdout.strip() == "ok", done.stderr[-2000:]

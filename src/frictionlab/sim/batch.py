@@ -1,9 +1,11 @@
 """Run many scenarios in parallel over the local cores, results in input order.
 
-The compiled loop of every combination of blocks in the batch is warmed in the parent
-process (one two-step simulation each, which also writes numba's on-disk cache) before
-the worker processes start, so the workers load the compiled loops instead of each
-compiling them.
+Each combination of blocks in the batch whose compiled loop is not in numba's disk cache
+yet is compiled once, by a worker (a two-step run that writes the cache,
+:func:`frictionlab.sim._precompile.warm_run`), the compiles side by side on the pool's
+cores; a combination's runs are queued when its compile is done, and load the cache. (It
+was compiled in the parent, one combination after the other, before the pool started:
+the first ``reproduce`` took twice the warm one.)
 
 Workers return :class:`~frictionlab.sim.result.SimulationResult` objects, which pickle
 through their ``__reduce__`` (read-only arrays and mapping rebuilt on arrival).
@@ -19,6 +21,7 @@ from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wai
 
 from frictionlab.errors import BatchError, ParameterError, SimulationError
 from frictionlab.sim._interrupts import interrupts_held as _interrupts_held
+from frictionlab.sim._precompile import is_compiled, layout_key, warm_run
 from frictionlab.sim.engine import simulate
 from frictionlab.sim.result import SimulationResult
 from frictionlab.sim.scenario import Scenario
@@ -146,11 +149,10 @@ def run_batch(
     if not scenarios:
         return []
     jobs = min(jobs, len(scenarios))
-    warm_kernel(scenarios)
     results: list[SimulationResult | None] = [None] * len(scenarios)
     with _progress_bar(progress) as bar:
         task = bar.add_task("", total=len(scenarios))
-        if jobs == 1:
+        if jobs == 1:  # simulate compiles each new combination (in a child Ctrl-C kills)
             for i, scenario in enumerate(scenarios):
                 bar.update(task, description=scenario.name)
                 try:
@@ -159,23 +161,41 @@ def run_batch(
                     raise BatchError(scenario.name, str(exc)) from exc
                 bar.advance(task)
             return results  # type: ignore[return-value]
+        # The runs of each combination, in input order; those not compiled yet wait for
+        # their combination's compile (the first run of each compiles it, in a worker).
+        groups: dict[tuple, list[int]] = {}
+        for i, scenario in enumerate(scenarios):
+            groups.setdefault(layout_key(scenario), []).append(i)
+        cold = {key: runs for key, runs in groups.items() if not is_compiled(scenarios[runs[0]])}
         pool: ProcessPoolExecutor | None = None
         try:
             # A Ctrl-C held back here arrives as the block ends (while SIGINT is
             # unblocked), so it must be inside the try that stops the pool.
             with _interrupts_held():
                 pool = ProcessPoolExecutor(max_workers=jobs, initializer=_ignore_interrupts)
-                futures: dict[Future, int] = {
-                    pool.submit(simulate, scenario): i for i, scenario in enumerate(scenarios)
+                compiles: dict[Future, list[int]] = {
+                    pool.submit(warm_run, scenarios[runs[0]]): runs for runs in cold.values()
                 }
-            pending = set(futures)
+                futures: dict[Future, int] = {
+                    pool.submit(simulate, scenarios[i]): i
+                    for key, runs in groups.items()
+                    if key not in cold
+                    for i in runs
+                }
+            pending = set(futures) | set(compiles)
             while pending:
                 done, pending = wait(pending, return_when=FIRST_COMPLETED)
                 for future in done:
-                    i = futures[future]
+                    runs = compiles.pop(future, None)
+                    i = runs[0] if runs is not None else futures[future]
                     exc = future.exception()
                     if exc is not None:
                         raise BatchError(scenarios[i].name, str(exc)) from exc
+                    if runs is not None:  # compiled: its runs now load the cache
+                        started = {pool.submit(simulate, scenarios[j]): j for j in runs}
+                        futures.update(started)
+                        pending |= set(started)
+                        continue
                     results[i] = future.result()
                     bar.update(task, advance=1, description=scenarios[i].name)
         except BaseException:

@@ -18,6 +18,7 @@ from frictionlab.observers.compensators import AdaptiveObserver, FriedlandPark
 from frictionlab.sim import kernel
 from frictionlab.sim._codegen import LoopLayout
 from frictionlab.sim._interrupts import interrupts_held
+from frictionlab.sim._precompile import compile_apart
 from frictionlab.sim.result import DwellHistogram, SimulationResult
 from frictionlab.sim.scenario import Scenario
 
@@ -350,6 +351,7 @@ def simulate(
     inputs = _inputs_of_checked(scenario)
     _warn_unresolved_trace(scenario)
     kernel.note_uncached()
+    compile_apart(scenario)  # a new combination compiles in a child that Ctrl-C kills
     with interrupts_held():  # generating and importing the module is not cut in half
         module = kernel.compiled_loop(inputs.layout)
     if settings.integrator == "dopri5":
