@@ -54,13 +54,23 @@ def is_compiled(scenario) -> bool:
 
     if not kernel.cache_available():
         return True
+    layout = loop_inputs(scenario).layout
+    key = (layout, scenario.settings.integrator)
+    if key in _COMPILED:
+        return True
     with interrupts_held():  # generating and importing the module is not cut in half
-        module = kernel.compiled_loop(loop_inputs(scenario).layout)
+        module = kernel.compiled_loop(layout)
     entry = getattr(module, ENTRY[scenario.settings.integrator])
-    index = getattr(
-        getattr(getattr(entry, "_cache", None), "_cache_file", None), "_index_path", None
-    )
-    return index is None or os.path.exists(index)
+    cache_file = getattr(getattr(entry, "_cache", None), "_cache_file", None)
+    index = getattr(cache_file, "_index_path", None)
+    found = bool(entry.signatures) or index is None or os.path.exists(index)
+    if found:
+        _COMPILED.add(key)
+    return found
+
+
+_COMPILED: set[tuple] = set()
+"""Combinations found compiled in this process (a cache does not go away)."""
 
 
 def warm_run(scenario) -> None:
