@@ -139,7 +139,6 @@ _STARTING = {
     "Fbrk": 0.335,
     "w_brk": 0.01,
 }
-_START_SCENARIO = "paper-lugre-62.8-none"
 # A compensator's table parameter filled from other controls: the fixed compensation's
 # static model (fixed_Fc, fixed_Fs, below) and the LuGre observer's model of the plant
 # (the friction controls' LuGre parameters).
@@ -174,7 +173,7 @@ def _block_controls() -> tuple[dict, dict, dict, dict]:
 
     controls: dict[str, BlockControl] = {}
     starting: dict[str, object] = {}
-    start = get_scenario(_START_SCENARIO).with_settings(dt=INTERACTIVE_DT)
+    start = get_scenario("paper-lugre-62.8-none").with_settings(dt=INTERACTIVE_DT)
     fields: dict[str, dict[str, dict[str, str]]] = {"friction": {}, "compensator": {}}
     for block in block_catalogue():
         role, name = block["role"], block["name"]
@@ -263,11 +262,8 @@ def shown_controls(values: Mapping[str, object]) -> dict[str, bool]:
 
 
 def _plant_lugre(values: Mapping[str, object]) -> dict | None:
-    """The LuGre parameters the chosen friction model declares, from the controls.
-
-    ``lugre`` and ``elasto-plastic`` have them; None for another model
-    (:func:`frictionlab.sim.defaults.lugre_parameters`).
-    """
+    """The chosen model's LuGre parameters from the controls (``lugre``, ``elasto-plastic``),
+    else None (:func:`frictionlab.sim.defaults.lugre_parameters`)."""
     model = values["friction_model"]
     table = {name: values.get(control) for name, control in FRICTION_FIELDS[model].items()}
     return defaults.lugre_parameters(table)
@@ -351,13 +347,10 @@ def scenario_table(values: Mapping[str, object]) -> dict:
                 "Fv": v["Fv"],
             }
     elif kind == "lugre-observer":
-        # The plant's own LuGre parameters where its model declares them (the rule of
-        # frictionlab.sim.defaults); on any other plant the LuGre controls, which the page
-        # then shows as the observer's model.
-        plant = defaults.lugre_parameters(friction)
+        # The plant's own LuGre parameters where its model declares them (sim.defaults),
+        # else the LuGre controls, which the page then shows as the observer's model.
         lugre = {"model": "lugre", **_block_values(v, FRICTION_FIELDS["lugre"])}
-        lugre.pop("z0", None)
-        compensator["friction"] = plant or lugre
+        compensator["friction"] = defaults.lugre_parameters(friction) or lugre
     t_end = v["t_end"]
     rate = 1000.0
     if isinstance(t_end, float) and math.isfinite(t_end) and t_end > 0:
@@ -370,14 +363,8 @@ def scenario_table(values: Mapping[str, object]) -> dict:
         "controller": {"kind": "itae", "wn": v["pid_wn"], "prefilter": v["prefilter"]},
         "compensator": compensator,
         "reference": {"kind": "square", "amplitude": v["amplitude"], "frequency": v["frequency"]},
-        "settings": {
-            "t_end": t_end,
-            "dt": v["dt"],
-            "output_rate": rate,
-            "integrator": v.get("integrator", "rk4"),
-            "rtol": v.get("rtol", DEFAULTS["rtol"]),
-            "atol": v.get("atol", DEFAULTS["atol"]),
-        },
+        "settings": {"t_end": t_end, "dt": v["dt"], "output_rate": rate}
+        | {key: v.get(key, DEFAULTS[key]) for key in ("integrator", "rtol", "atol")},
     }
 
 
@@ -396,9 +383,7 @@ _PATHS = {
     "reference.square.frequency": "frequency",
     "settings.t_end": "t_end",
     "settings.dt": "dt",
-    "settings.integrator": "integrator",
-    "settings.rtol": "rtol",
-    "settings.atol": "atol",
+    **{f"settings.{key}": key for key in ("integrator", "rtol", "atol")},
     "settings": "t_end",
 }
 for _model, _fields in FRICTION_FIELDS.items():

@@ -9,6 +9,7 @@ _EXPORTS = {
     "run_batch": "frictionlab.sim.batch",
     "ConvergenceReport": "frictionlab.sim.convergence",
     "check_convergence": "frictionlab.sim.convergence",
+    "default_compensator": "frictionlab.sim.defaults",
     "SimulationError": "frictionlab.sim.engine",
     "simulate": "frictionlab.sim.engine",
     "hold_peak_to_peak": "frictionlab.sim.metrics",

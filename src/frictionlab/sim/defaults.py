@@ -247,7 +247,11 @@ def _observer_gains(scenario) -> tuple[float, float]:
 def default_compensator(
     kind: str, scenario, given: Mapping[str, Any] | None = None
 ) -> dict[str, Any]:
-    """The table of compensator ``kind`` for ``scenario``'s plant, from the rules above.
+    """Compensator ``kind``'s parameters for ``scenario``'s plant without hand-given gains.
+
+    From the paper's design or the plant, by the rules of :mod:`frictionlab.sim.defaults`
+    (``docs/command-line.md`` has them as a table); ``frictionlab compare``, the tuning
+    page and this function are one rule.
 
     Parameters
     ----------
