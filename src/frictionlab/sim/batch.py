@@ -3,9 +3,10 @@
 Each combination of blocks in the batch whose compiled loop is not in numba's disk cache
 yet is compiled once, by a worker (a two-step run that writes the cache,
 :func:`frictionlab.sim._precompile.warm_run`), the compiles side by side on the pool's
-cores; a combination's runs are queued when its compile is done, and load the cache. (It
-was compiled in the parent, one combination after the other, before the pool started:
-the first ``reproduce`` took twice the warm one.)
+cores and beside the runs of combinations already compiled; a combination's runs start
+when its compile is done, and load the cache. The work keeps the input order otherwise
+(a free worker takes the first item that is ready). It was compiled in the parent, one
+combination after the other, before the pool started.
 
 Workers return :class:`~frictionlab.sim.result.SimulationResult` objects, which pickle
 through their ``__reduce__`` (read-only arrays and mapping rebuilt on arrival).
@@ -161,43 +162,51 @@ def run_batch(
                     raise BatchError(scenario.name, str(exc)) from exc
                 bar.advance(task)
             return results  # type: ignore[return-value]
-        # The runs of each combination, in input order; those not compiled yet wait for
-        # their combination's compile (the first run of each compiles it, in a worker).
-        groups: dict[tuple, list[int]] = {}
-        for i, scenario in enumerate(scenarios):
-            groups.setdefault(layout_key(scenario), []).append(i)
-        cold = {key: runs for key, runs in groups.items() if not is_compiled(scenarios[runs[0]])}
+        # The work in input order (the caller's: reproduce puts the longest runs first),
+        # each combination not compiled yet preceded by its compile (a two-step run in a
+        # worker, which writes numba's cache). The pool gets at most one item per worker;
+        # a free worker takes the first item that is ready: a compile, or a run whose
+        # combination is compiled. So the compiles run side by side, and beside runs.
+        keys = [layout_key(scenario) for scenario in scenarios]
+        first = {key: keys.index(key) for key in dict.fromkeys(keys)}
+        cold = {key for key, i in first.items() if not is_compiled(scenarios[i])}
+        todo: list[tuple[str, int]] = []
+        for i, key in enumerate(keys):
+            if key in cold and first[key] == i:
+                todo.append(("compile", i))
+            todo.append(("run", i))
+        running: dict[Future, tuple[str, int]] = {}
         pool: ProcessPoolExecutor | None = None
+
+        def submit_ready() -> None:
+            while len(running) < jobs:
+                item = next((t for t in todo if t[0] == "compile" or keys[t[1]] not in cold), None)
+                if item is None:
+                    return
+                todo.remove(item)
+                what, i = item
+                function = warm_run if what == "compile" else simulate
+                running[pool.submit(function, scenarios[i])] = item
+
         try:
             # A Ctrl-C held back here arrives as the block ends (while SIGINT is
             # unblocked), so it must be inside the try that stops the pool.
             with _interrupts_held():
                 pool = ProcessPoolExecutor(max_workers=jobs, initializer=_ignore_interrupts)
-                compiles: dict[Future, list[int]] = {
-                    pool.submit(warm_run, scenarios[runs[0]]): runs for runs in cold.values()
-                }
-                futures: dict[Future, int] = {
-                    pool.submit(simulate, scenarios[i]): i
-                    for key, runs in groups.items()
-                    if key not in cold
-                    for i in runs
-                }
-            pending = set(futures) | set(compiles)
-            while pending:
-                done, pending = wait(pending, return_when=FIRST_COMPLETED)
+                submit_ready()
+            while running:
+                done, _ = wait(running, return_when=FIRST_COMPLETED)
                 for future in done:
-                    runs = compiles.pop(future, None)
-                    i = runs[0] if runs is not None else futures[future]
+                    what, i = running.pop(future)
                     exc = future.exception()
                     if exc is not None:
                         raise BatchError(scenarios[i].name, str(exc)) from exc
-                    if runs is not None:  # compiled: its runs now load the cache
-                        started = {pool.submit(simulate, scenarios[j]): j for j in runs}
-                        futures.update(started)
-                        pending |= set(started)
-                        continue
-                    results[i] = future.result()
-                    bar.update(task, advance=1, description=scenarios[i].name)
+                    if what == "compile":  # its runs now load the cache
+                        cold.discard(keys[i])
+                    else:
+                        results[i] = future.result()
+                        bar.update(task, advance=1, description=scenarios[i].name)
+                submit_ready()
         except BaseException:
             # A failed run or Ctrl-C: stop now, not after the queued runs.
             if pool is not None:
