@@ -5,8 +5,10 @@ yet is compiled once, by a worker (a two-step run that writes the cache,
 :func:`frictionlab.sim._precompile.warm_run`), the compiles side by side on the pool's
 cores and beside the runs of combinations already compiled; a combination's runs start
 when its compile is done, and load the cache. The work keeps the input order otherwise
-(a free worker takes the first item that is ready). It was compiled in the parent, one
-combination after the other, before the pool started.
+(a free worker takes the first item that is ready). The combinations already compiled
+are loaded in the parent (a two-step run each, which also fails a run that would fail at
+once) before the workers fork, so they inherit them. (Every combination was compiled in
+the parent, one after the other, before the pool started.)
 
 Workers return :class:`~frictionlab.sim.result.SimulationResult` objects, which pickle
 through their ``__reduce__`` (read-only arrays and mapping rebuilt on arrival).
@@ -153,7 +155,8 @@ def run_batch(
     results: list[SimulationResult | None] = [None] * len(scenarios)
     with _progress_bar(progress) as bar:
         task = bar.add_task("", total=len(scenarios))
-        if jobs == 1:  # simulate compiles each new combination (in a child Ctrl-C kills)
+        if jobs == 1:
+            warm_kernel(scenarios)  # a new combination compiles in a child Ctrl-C kills
             for i, scenario in enumerate(scenarios):
                 bar.update(task, description=scenario.name)
                 try:
@@ -170,6 +173,11 @@ def run_batch(
         keys = [layout_key(scenario) for scenario in scenarios]
         first = {key: keys.index(key) for key in dict.fromkeys(keys)}
         cold = {key for key, i in first.items() if not is_compiled(scenarios[i])}
+        # The compiled ones load here, a two-step run each, before the workers fork (they
+        # inherit them); a run that would fail at once fails here, naming its scenario.
+        warm = [scenarios[i] for key, i in first.items() if key not in cold]
+        if warm:
+            warm_kernel(warm)
         todo: list[tuple[str, int]] = []
         for i, key in enumerate(keys):
             if key in cold and first[key] == i:
