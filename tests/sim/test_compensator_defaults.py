@@ -93,28 +93,29 @@ def test_the_friction_is_asked_through_its_declared_parameters():
 
 
 def test_multi_parameter_gains_follow_the_guidance_over_the_design_motion():
-    # The design motion is the frictionless loop: the engine's own run of the Coulomb
-    # plant with Fc = 0 and no compensation is the same linear system (RK4, dt = 1e-5 s).
+    from scipy import signal
+
+    # The design motion is the loop without friction: a linear system, so scipy's lsim of
+    # J s² theta = PID (behind the pre-filter (73)): theta/r = Ki / (J s³ + Kd s² + Kp s + Ki)
+    # is an independent reference for the engine's run.
     base = COULOMB.with_settings(t_end=2.0, dt=1e-5)
     t, w = design_velocity(base)
-    free = fl.simulate(base.with_values({"friction.Fc": 0.0}), output_rate=1e4)
-    assert np.interp(t, free.t, free["w"]) == pytest.approx(w, abs=1e-3 * np.abs(w).max())
+    pid = base.controller.resolve(base.plant.J)
+    system = signal.lti([pid.Ki, 0.0], [base.plant.J, pid.Kd, pid.Kp, pid.Ki])
+    _, w_lsim, _ = signal.lsim(system, base.reference(t), t)
+    assert w == pytest.approx(w_lsim, abs=1e-3 * np.abs(w_lsim).max())
     # Gamma_i = L / max(phi_i²): L for the levels, L / max(w²) for viscous.
     plant = base.with_values({"friction.Fv": 0.05})
     table = default_compensator("multi-parameter", plant)
     assert table["terms"] == ["coulomb", "viscous"]
-    assert table["gamma"] == pytest.approx([1296.0, 1296.0 / np.max(free["w"] ** 2)], rel=1e-3)
+    assert table["gamma"] == pytest.approx([1296.0, 1296.0 / np.max(w_lsim**2)], rel=1e-3)
     # Terms given: the gains follow them; gains given: not derived.
     given = default_compensator("multi-parameter", plant, {"terms": ["coulomb", "offset"]})
     assert given["gamma"] == [1296.0, 1296.0]
     assert "gamma" not in default_compensator("multi-parameter", plant, {"gamma": [1.0]})
-    # A reference that never moves the axis excites no term: a clear error.
-    still = base.with_values({"reference.amplitude": 0.0})
-    with pytest.raises(
-        fl.ParameterError,
-        match=r"never excites the term\(s\) coulomb.*--set "
-        r"multi-parameter\.gamma",
-    ):
+    # A reference that never moves the axis gives the viscous gain no value: a clear error.
+    still = plant.with_values({"reference.amplitude": 0.0})
+    with pytest.raises(fl.ParameterError, match=r"never moves the axis.*--set multi-parameter"):
         default_compensator("multi-parameter", still)
 
 

@@ -17,12 +17,12 @@ The rules, per kind (``docs/command-line.md`` has them as a table):
   and ``Gamma_i = L / max(phi_i(w)²)``, the guidance of
   ``docs/multi-parameter-observer.md`` section 4 (``Gamma_i = wn² / phi_i,typ²``,
   ``wn² = L``) with the regressor's largest value over the design motion
-  (:func:`design_velocity`: the plant without friction under the scenario's controller
-  and reference) as its typical size: the frozen-speed mode ``s² + K s + Gamma_i phi_i²``
-  is then nowhere faster than the adaptive observer's design. The section's RMS suits a
-  log that moves all the time; a square wave's motion comes in bursts whose peak speed is
-  several times its RMS, and with the RMS the loop diverges (viscous term, paper LuGre
-  plant, 0.09 s).
+  (:func:`design_velocity`: the scenario's loop with its friction taken away) as its
+  typical size: ``L`` for the levels and the offset (``|phi| = 1``), ``L / max(w²)``
+  for viscous. The frozen-speed mode ``s² + K s + Gamma_i phi_i²`` is then nowhere
+  faster than the adaptive observer's design. The section's RMS suits a log that moves
+  all the time; a square wave's motion comes in bursts whose peak speed is several times
+  its RMS, and with the RMS the loop diverged (viscous term, paper LuGre plant, 0.09 s).
 * ``lugre-observer``: the plant's own LuGre parameters (:func:`lugre_parameters`), else
   a :class:`~frictionlab.errors.ParameterError` that says how to give them; gain
   :data:`LUGRE_OBSERVER_K` = 1e-3 1/s.
@@ -55,7 +55,7 @@ from frictionlab.sim.paper import (
 )
 
 __all__ = [
-    "DESIGN_SAMPLES",
+    "DESIGN_RATE",
     "DOB_BANDWIDTH",
     "DOB_STEPS_PER_TIME_CONSTANT",
     "LUGRE_OBSERVER_K",
@@ -77,8 +77,8 @@ DOB_STEPS_PER_TIME_CONSTANT = 10
 LUGRE_OBSERVER_K = 1e-3
 """``lugre-observer``'s position-error gain, 1/s: its ``F_hat`` differs from the 1995
 paper's by ``sigma1 k e``, 3e-5 of the ITAE PID's ``Kp`` at 62.8 rad/s (its docstring)."""
-DESIGN_SAMPLES = 20_001
-"""Samples of the design motion over ``[0, t_end]`` (:func:`design_velocity`)."""
+DESIGN_RATE = 1e4
+"""Trace rate of the design motion, Hz (:func:`design_velocity`)."""
 
 # The LuGre parameters an observer copies from a plant: LuGre's fields but its kind and
 # its initial state (the observer starts from its own z_hat0).
@@ -194,14 +194,12 @@ def plant_terms(friction: object) -> tuple[str, ...]:
 
 
 def design_velocity(scenario) -> tuple[np.ndarray, np.ndarray]:
-    """The design motion ``(t, w)``: the plant without friction under the loop's controller.
+    """The design motion ``(t, w)``: the scenario's loop with its friction taken away.
 
-    ``J theta'' = u`` with the scenario's PID (and its pre-filter (73) where it is on)
-    driven by the scenario's reference over ``[0, t_end]`` (:data:`DESIGN_SAMPLES`
-    samples, linear simulation, ``scipy.signal.lsim``): with the pre-filter
-    ``theta/r = Ki / (J s³ + Kd s² + Kp s + Ki)``, without it the numerator is
-    ``Kd s² + Kp s + Ki``. It is the motion the ITAE design aims at, the friction exactly
-    compensated.
+    The scenario with friction ``Coulomb(Fc=0)`` and no compensation, simulated by the
+    engine at its own step and integrator, the trace at :data:`DESIGN_RATE` (at most one
+    sample a step, 1e6 samples a run): the motion the controller's design aims at, the
+    friction exactly compensated.
 
     Parameters
     ----------
@@ -212,29 +210,15 @@ def design_velocity(scenario) -> tuple[np.ndarray, np.ndarray]:
     t, w : ndarray
         Times, s, and the velocity, rad/s.
     """
-    from scipy import signal
+    from frictionlab.sim.engine import simulate
 
-    J = scenario.plant.J
-    pid = scenario.controller.resolve(J)
-    t = np.linspace(0.0, scenario.settings.t_end, DESIGN_SAMPLES)
-    r = np.asarray(scenario.reference(t), dtype=float) - scenario.plant.theta0
-    den = [J, pid.Kd, pid.Kp, pid.Ki]
-    num = [pid.Ki, 0.0] if pid.prefilter else [pid.Kd, pid.Kp, pid.Ki, 0.0]
-    _, w, _ = signal.lsim(signal.lti(num, den), r, t)
-    return t, np.asarray(w, dtype=float)
-
-
-def _regressor_peak_squares(scenario, terms: tuple[str, ...]) -> dict[str, float]:
-    """``max(phi_i(w)²)`` of each term over the design motion."""
-    _, w = design_velocity(scenario)
-    columns = {
-        "coulomb": np.sign(w),
-        "coulomb_positive": 1.0 * (w > 0),
-        "coulomb_negative": -1.0 * (w < 0),
-        "viscous": w,
-        "offset": np.ones_like(w),
-    }
-    return {term: float(np.max(columns[term] ** 2)) for term in terms}
+    free = scenario.with_values(
+        {"friction": {"model": "coulomb", "Fc": 0.0}, "compensator": {"kind": "none"}}
+    )
+    settings = free.settings
+    rate = min(DESIGN_RATE, 1.0 / settings.dt, 1e6 / settings.t_end)
+    result = simulate(free, output_rate=rate)
+    return np.asarray(result.t), np.asarray(result["w"])
 
 
 def _observer_gains(scenario) -> tuple[float, float]:
@@ -276,8 +260,8 @@ def default_compensator(
     ------
     ParameterError
         ``lugre-observer`` on a plant without LuGre parameters and none given;
-        ``multi-parameter`` with a term the design motion never excites
-        (``phi = 0`` throughout) and no ``gamma`` given.
+        ``multi-parameter`` with a viscous term, a design motion that never moves and
+        no ``gamma`` given.
 
     Examples
     --------
@@ -311,16 +295,16 @@ def default_compensator(
         table: dict[str, Any] = {"kind": kind, "terms": list(terms), "K": K}
         if "gamma" in given or any(t not in REGRESSOR_TERMS for t in terms):
             return table  # given, or terms the class's validation will name
-        squares = _regressor_peak_squares(scenario, terms)
-        silent = [term for term, value in squares.items() if not value > 0.0]
-        if silent:
-            raise ParameterError(
-                f"compensator multi-parameter: the design motion never excites the term(s) "
-                f"{', '.join(silent)} (phi = 0 throughout), so Gamma = L / max(phi²) has no "
-                f"value; "
-                f"give the gains, --set multi-parameter.gamma=[...], one per term"
-            )
-        table["gamma"] = [L / squares[term] for term in terms]
+        peak = 1.0  # |phi| of the levels and the offset: 1 wherever they act
+        if "viscous" in terms:
+            peak = float(np.max(design_velocity(scenario)[1] ** 2))
+            if not peak > 0.0:
+                raise ParameterError(
+                    "compensator multi-parameter: the design motion never moves the axis "
+                    "(w = 0 throughout), so the viscous gain L / max(w²) has no value; give "
+                    "the gains, --set multi-parameter.gamma=[...], one per term"
+                )
+        table["gamma"] = [L / peak if term == "viscous" else L for term in terms]
         return table
     if kind == "lugre-observer":
         table = {"kind": kind, "k": LUGRE_OBSERVER_K}
