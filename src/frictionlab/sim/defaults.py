@@ -291,7 +291,8 @@ def default_compensator(
         return {"kind": kind, "K": K, "L": L, "epsilon": SMOOTH_EPSILON}
     if kind == "multi-parameter":
         K, L = _observer_gains(scenario)
-        terms = tuple(given.get("terms", plant_terms(friction)))
+        terms = given.get("terms", plant_terms(friction))
+        terms = (terms,) if isinstance(terms, str) else tuple(terms)
         table: dict[str, Any] = {"kind": kind, "terms": list(terms), "K": K}
         if "gamma" in given or any(t not in REGRESSOR_TERMS for t in terms):
             return table  # given, or terms the class's validation will name
