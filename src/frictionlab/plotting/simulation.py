@@ -33,9 +33,10 @@ if TYPE_CHECKING:
 __all__ = ["plot_comparison", "plot_result"]
 
 # Margins of the fixed layout, inches: the title and panel A's title above, the time
-# axis's label and the two-row legend below.
+# axis's label and the two-row legend below; each further row of the legend adds _ROW.
 _TOP = 0.65
 _BOTTOM = 1.05
+_ROW = 0.18
 
 
 def plot_comparison(
@@ -96,7 +97,10 @@ def plot_comparison(
     # A fixed layout, in inches: constrained layout would measure every text first and
     # cost a tenth of a second more per figure (issue 10: the figure was the largest
     # share of `simulate`'s time outside the kernel).
-    height = _TOP + _BOTTOM + 2.3 * n_panels
+    # Legend entries: the runs, r, r_f (at most) and the true Fc/J; three a row.
+    rows = -(-(len(results) + 2 + ("estimate" in panels)) // 3)
+    bottom = _BOTTOM + _ROW * max(0, rows - 2)
+    height = _TOP + bottom + 2.3 * n_panels
     fig = new_figure(7.5, height, layout=None)
     axes = fig.subplots(
         n_panels,
@@ -106,7 +110,7 @@ def plot_comparison(
             "left": 0.85 / 7.5,
             "right": 1 - 0.2 / 7.5,
             "top": 1 - _TOP / height,
-            "bottom": _BOTTOM / height,
+            "bottom": bottom / height,
             # A 0.5 in gap for each panel's title; hspace is a fraction of an axes' height.
             "hspace": 0.5 / ((2.3 * n_panels - 0.5 * (n_panels - 1)) / n_panels),
         },
@@ -176,7 +180,7 @@ def plot_comparison(
         ax.grid(True, lw=0.4, alpha=0.5)
     if title:
         fig.suptitle(title, fontsize=10)
-    outside_legend(fig, entries, names, ncol=min(len(entries), 3), bottom=_BOTTOM)
+    outside_legend(fig, entries, names, ncol=min(len(entries), 3), bottom=bottom)
     if path is not None:
         save_figure(fig, path)
     return fig
