@@ -1,9 +1,14 @@
 """Run many scenarios in parallel over the local cores, results in input order.
 
-The compiled loop of every combination of blocks in the batch is warmed in the parent
-process (one two-step simulation each, which also writes numba's on-disk cache) before
-the worker processes start, so the workers load the compiled loops instead of each
-compiling them.
+Each combination of blocks in the batch whose compiled loop is not in numba's disk cache
+yet is compiled once, by a worker (a two-step run that writes the cache,
+:func:`frictionlab.sim._precompile.warm_run`), the compiles side by side on the pool's
+cores and beside the runs of combinations already compiled; a combination's runs start
+when its compile is done, and load the cache. The work keeps the input order otherwise
+(a free worker takes the first item that is ready). The combinations already compiled
+are loaded in the parent (a two-step run each, which also fails a run that would fail at
+once) before the workers fork, so they inherit them. (Every combination was compiled in
+the parent, one after the other, before the pool started.)
 
 Workers return :class:`~frictionlab.sim.result.SimulationResult` objects, which pickle
 through their ``__reduce__`` (read-only arrays and mapping rebuilt on arrival).
@@ -19,6 +24,7 @@ from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wai
 
 from frictionlab.errors import BatchError, ParameterError, SimulationError
 from frictionlab.sim._interrupts import interrupts_held as _interrupts_held
+from frictionlab.sim._precompile import is_compiled, layout_key, warm_run
 from frictionlab.sim.engine import simulate
 from frictionlab.sim.result import SimulationResult
 from frictionlab.sim.scenario import Scenario
@@ -165,11 +171,11 @@ def run_batch(
     if not scenarios:
         return []
     jobs = min(jobs, len(scenarios))
-    warm_kernel(scenarios)
     results: list[SimulationResult | None] = [None] * len(scenarios)
     with _progress_bar(progress) as bar:
         task = bar.add_task("", total=len(scenarios))
         if jobs == 1:
+            warm_kernel(scenarios)  # a new combination compiles in a child Ctrl-C kills
             for i, scenario in enumerate(scenarios):
                 bar.update(task, description=scenario.name)
                 try:
@@ -178,25 +184,56 @@ def run_batch(
                     raise BatchError(scenario.name, str(exc)) from exc
                 bar.advance(task)
             return results  # type: ignore[return-value]
+        # The work in input order (the caller's: reproduce puts the longest runs first),
+        # each combination not compiled yet preceded by its compile (a two-step run in a
+        # worker, which writes numba's cache). The pool gets at most one item per worker;
+        # a free worker takes the first item that is ready: a compile, or a run whose
+        # combination is compiled. So the compiles run side by side, and beside runs.
+        keys = [layout_key(scenario) for scenario in scenarios]
+        first = {key: keys.index(key) for key in dict.fromkeys(keys)}
+        cold = {key for key, i in first.items() if not is_compiled(scenarios[i])}
+        # The compiled ones load here, a two-step run each, before the workers fork (they
+        # inherit them); a run that would fail at once fails here, naming its scenario.
+        warm = [scenarios[i] for key, i in first.items() if key not in cold]
+        if warm:
+            warm_kernel(warm)
+        todo: list[tuple[str, int]] = []
+        for i, key in enumerate(keys):
+            if key in cold and first[key] == i:
+                todo.append(("compile", i))
+            todo.append(("run", i))
+        running: dict[Future, tuple[str, int]] = {}
         pool: ProcessPoolExecutor | None = None
+
+        def submit_ready() -> None:
+            while len(running) < jobs:
+                item = next((t for t in todo if t[0] == "compile" or keys[t[1]] not in cold), None)
+                if item is None:
+                    return
+                todo.remove(item)
+                what, i = item
+                function = warm_run if what == "compile" else simulate
+                running[pool.submit(function, scenarios[i])] = item
+
         try:
             # A Ctrl-C held back here arrives as the block ends (while SIGINT is
             # unblocked), so it must be inside the try that stops the pool.
             with _interrupts_held():
                 pool = ProcessPoolExecutor(max_workers=jobs, initializer=_ignore_interrupts)
-                futures: dict[Future, int] = {
-                    pool.submit(simulate, scenario): i for i, scenario in enumerate(scenarios)
-                }
-            pending = set(futures)
-            while pending:
-                done, pending = wait(pending, return_when=FIRST_COMPLETED)
+                submit_ready()
+            while running:
+                done, _ = wait(running, return_when=FIRST_COMPLETED)
                 for future in done:
-                    i = futures[future]
+                    what, i = running.pop(future)
                     exc = future.exception()
                     if exc is not None:
                         raise BatchError(scenarios[i].name, str(exc)) from exc
-                    results[i] = future.result()
-                    bar.update(task, advance=1, description=scenarios[i].name)
+                    if what == "compile":  # its runs now load the cache
+                        cold.discard(keys[i])
+                    else:
+                        results[i] = future.result()
+                        bar.update(task, advance=1, description=scenarios[i].name)
+                submit_ready()
         except BaseException:
             # A failed run or Ctrl-C: stop now, not after the queued runs.
             if pool is not None:
