@@ -1,6 +1,8 @@
 """ITAE prototypes (Graham–Lathrop), PID design (72), the reference pre-filter (73), and
-the open loop that drives a simulated axis by a measured input."""
+the open loop that drives a simulated axis by a measured input, and a drive's cascade
+position loop."""
 
+from frictionlab.control.cascade import Cascade
 from frictionlab.control.itae import GRAHAM_LATHROP_STEP, itae_pid_gains, itae_polynomial
 from frictionlab.control.open_loop import OpenLoop
 from frictionlab.control.pid import ITAEPID, PID, AnyController
@@ -10,6 +12,7 @@ __all__ = [
     "ITAEPID",
     "PID",
     "AnyController",
+    "Cascade",
     "OpenLoop",
     "itae_pid_gains",
     "itae_polynomial",

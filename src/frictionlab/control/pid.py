@@ -8,6 +8,7 @@ from pydantic import Field, model_validator
 
 from frictionlab._block import BlockKernel, State, block_function
 from frictionlab._params import Params
+from frictionlab.control.cascade import Cascade
 from frictionlab.control.itae import itae_pid_gains
 from frictionlab.control.open_loop import OpenLoop
 
@@ -159,5 +160,5 @@ class ITAEPID(Params):
         return PID.itae(J, self.wn, prefilter=self.prefilter)
 
 
-AnyController = Annotated[PID | ITAEPID | OpenLoop, Field(discriminator="kind")]
-"""The controllers a scenario holds, by ``kind``: ``pid``, ``itae``, ``open-loop``."""
+AnyController = Annotated[PID | ITAEPID | OpenLoop | Cascade, Field(discriminator="kind")]
+"""The controllers a scenario holds, by ``kind``: ``pid``, ``itae``, ``open-loop``, ``cascade``."""

@@ -29,7 +29,7 @@ from frictionlab.estimation.offline import (
     default_gains,
     run_observer,
 )
-from frictionlab.estimation.output_error import OutputErrorFit, fit_output_error
+from frictionlab.estimation.output_error import ClosedLoop, OutputErrorFit, fit_output_error
 from frictionlab.estimation.pipeline import Estimate, FrictionEstimate, estimate_friction
 from frictionlab.estimation.plateaus import Plateau, PlateauSearch, find_plateaus
 from frictionlab.estimation.static_map import STATIC_MAPS, STEADY_STATE_OF, fit_static_map
@@ -52,6 +52,7 @@ __all__ = [
     "MapSelection",
     "ObserverGains",
     "ObserverRun",
+    "ClosedLoop",
     "OutputErrorFit",
     "Plateau",
     "PlateauSearch",

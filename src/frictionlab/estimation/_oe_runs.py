@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from frictionlab._params import ParameterError
+from frictionlab.control.cascade import Cascade
 from frictionlab.control.open_loop import OpenLoop
 from frictionlab.errors import BatchError, SimulationError
 from frictionlab.estimation.derivatives import Derivatives, differentiate
@@ -54,14 +55,23 @@ def split_windows(begin: int, end: int, count: int, min_length: int) -> list[Win
 class OutputErrorRuns:
     """The residuals of one model's fit, one batch of simulations per evaluation."""
 
-    def __init__(self, log, d, space, J, dt, windows, jobs, name):
+    def __init__(self, log, d, space, J, dt, windows, jobs, name, loop=None):
         self.log, self.d, self.space, self.J, self.dt = log, d, space, J, dt
         self.windows, self.jobs, self.name = windows, jobs, name
+        self.loop = loop  # None: open loop (velocity error); a ClosedLoop: force error
         self.simulations = 0
         self._cache: dict[bytes, np.ndarray] = {}
-        self._inputs = {
+        self._inputs = self.inputs(windows)
+        # The measured signal the simulated one is compared with, per sample.
+        self.measured = d.velocity if loop is None else log.input
+
+    def inputs(self, windows) -> dict:
+        """Each window's reference: the log's input (open loop) or its reference."""
+        log = self.log
+        signal = log.input if self.loop is None else self.loop.reference
+        return {
             (w.first, w.last): Sampled.from_arrays(
-                log.t[w.first : w.last + 1] - log.t[w.first], log.input[w.first : w.last + 1]
+                log.t[w.first : w.last + 1] - log.t[w.first], signal[w.first : w.last + 1]
             )
             for w in windows
         }
@@ -81,7 +91,7 @@ class OutputErrorRuns:
             name=f"{self.name} {window.first}-{window.last}",
             plant=Plant(J=J, theta0=theta0, w0=w0),
             friction=friction,
-            controller=OpenLoop(offset=values.get("offset", 0.0)),
+            controller=self._controller(values.get("offset", 0.0)),
             reference=reference,
             settings=SimulationSettings(
                 t_end=(window.last - window.first) * self.log.sample_time,
@@ -89,6 +99,13 @@ class OutputErrorRuns:
                 output_rate=1.0 / self.log.sample_time,
             ),
         )
+
+    def _controller(self, offset: float):
+        if self.loop is None:
+            return OpenLoop(offset=offset)
+        gain = self.log.input_gain  # the loop's gains are in the recorded input's units
+        loop = self.loop
+        return Cascade(kp=loop.kp, kv=gain * loop.kv, ki=gain * loop.ki, offset=offset)
 
     def _deflection(self, values: dict, J: float, w0: float, window: Window) -> float:
         """A bristle model's state at a window's start, from the measured force balance.
@@ -105,7 +122,8 @@ class OutputErrorRuns:
         return float(np.clip(force, -level, level) / values["sigma0"])
 
     def simulate(self, points: Sequence[np.ndarray], windows=None, inputs=None) -> list:
-        """Simulated velocity of each point on each window, as the differentiator sees it."""
+        """Each point's simulated signal on each window: the velocity as the differentiator
+        sees it (open loop), or the drive's force ``u + offset`` (closed loop)."""
         windows = windows or self.windows
         scenarios = [self.scenario(x, w, inputs) for x in points for w in windows]
         try:
@@ -123,10 +141,14 @@ class OutputErrorRuns:
         out = []
         for i in range(len(points)):
             per = []
+            offset = self.space.values(points[i]).get("offset", 0.0)
             for j, w in enumerate(windows):
                 result = results[i * len(windows) + j]
-                signal = result["theta"] if self.log.position is not None else result["w"]
                 n = w.last - w.first + 1
+                if self.loop is not None:
+                    per.append(np.asarray(result["u"][:n]) + offset)
+                    continue
+                signal = result["theta"] if self.log.position is not None else result["w"]
                 per.append(like(np.asarray(signal[:n]), self.log.sample_time, self.d))
             out.append(per)
         return out
@@ -135,7 +157,7 @@ class OutputErrorRuns:
         windows = windows or self.windows
         b = self.d.border
         parts = [
-            (v[b:-b] - self.d.velocity[w.first + b : w.last + 1 - b])
+            (v[b:-b] - self.measured[w.first + b : w.last + 1 - b])
             for v, w in zip(velocities, windows, strict=True)
         ]
         return np.concatenate(parts)

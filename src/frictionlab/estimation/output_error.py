@@ -62,10 +62,10 @@ from frictionlab.estimation.oe_parameters import (
 )
 from frictionlab.estimation.pipeline import Estimate
 from frictionlab.io.logs import MeasuredLog
-from frictionlab.sim.reference import Sampled
 
 __all__ = [
     "DEFAULT_VALIDATION_FRACTION",
+    "ClosedLoop",
     "OutputErrorFit",
     "fit_output_error",
     "integration_step",
@@ -96,6 +96,45 @@ _JUMP_AT_ZERO = ("coulomb", "stribeck", "asymmetric", "tanh", "karnopp")
 
 
 @dataclass(frozen=True, eq=False)
+class ClosedLoop:
+    """The position loop a log was taken inside, for a closed-loop (DIDIM) fit.
+
+    The simulated axis runs inside :class:`~frictionlab.control.Cascade`,
+    ``u = kv (kp (r − θ) − θ') + ki ∫ (kp (r − θ) − θ') dt``, following the log's
+    ``reference``; the fit compares the simulated force ``u`` with the measured input.
+
+    Parameters
+    ----------
+    kp : float
+        Position gain, 1/s, ``> 0``.
+    kv : float
+        Velocity gain in the **recorded input's units** per velocity (EMPS: V·s/m, the
+        drive's ``kv``); the fit multiplies it by the log's ``input_gain``, as the input.
+    reference : ndarray, shape (n,)
+        The loop's position reference at the log's samples, SI (rad or m).
+    ki : float
+        Integral gain of the velocity controller, recorded input's units per position,
+        ``>= 0``; 0 (default) is the P–P cascade.
+    """
+
+    kp: float
+    kv: float
+    reference: NDArray[np.float64] = field(repr=False)
+    ki: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name, value, low in (("kp", self.kp, "> 0"), ("kv", self.kv, "> 0"),
+                                 ("ki", self.ki, ">= 0")):  # fmt: skip
+            ok = isinstance(value, int | float) and math.isfinite(value)
+            if not ok or not (value > 0 if low == "> 0" else value >= 0):
+                raise ParameterError(f"--oe-{name} must be a finite number {low}; got {value!r}")
+        ref = np.asarray(self.reference, dtype=float)
+        if ref.ndim != 1 or not np.all(np.isfinite(ref)):
+            raise ParameterError("--columns: reference= must be a finite 1-D column")
+        object.__setattr__(self, "reference", ref)
+
+
+@dataclass(frozen=True, eq=False)
 class OutputErrorFit:
     """One model fitted by output error (:func:`fit_output_error`).
 
@@ -109,13 +148,15 @@ class OutputErrorFit:
     friction : FrictionModel
         The fitted model.
     fit_rms, validation_rms : float
-        RMS velocity error on the fitting windows and on the held-out part, rad/s or m/s.
+        RMS error on the fitting windows and on the held-out part: of the velocity,
+        rad/s or m/s (open loop), or of the force, N·m or N (closed loop).
     fit_percent, validation_percent : float
-        The same as a percentage of the RMS of the measured velocity there.
+        The same as a percentage of the RMS of the measured signal there.
     simulations : int
         Simulations the fit took (residuals, Jacobians, the validation).
     velocity, simulated : ndarray, shape (n,)
-        The measured velocity and the simulated one (NaN outside the windows).
+        The measured signal compared and the simulated one (NaN outside the windows):
+        the velocity, or in closed loop the force (input).
     settings : dict
         Step, windows, validation fraction, optimiser's outcome.
     """
@@ -206,6 +247,7 @@ def fit_output_error(
     validation_fraction: float = DEFAULT_VALIDATION_FRACTION,
     dt: float | None = None,
     jobs: int | None = None,
+    loop: ClosedLoop | None = None,
 ) -> OutputErrorFit:
     """Fit the catalogue friction model ``model`` to ``log`` by output error.
 
@@ -233,6 +275,9 @@ def fit_output_error(
         RK4 step, s; default :func:`integration_step` (a divisor of the sample time).
     jobs : int, optional
         Worker processes of each batch; default the number of cores.
+    loop : ClosedLoop, optional
+        The log's position loop: simulate the axis inside it (DIDIM) and fit the
+        force; default ``None``, open loop (the input drives the axis, velocity error).
 
     Returns
     -------
@@ -262,6 +307,14 @@ def fit_output_error(
         raise ParameterError(f"--oe-windows must be an integer >= 1; got {windows!r}")
     if not (math.isfinite(validation_fraction) and 0.1 <= validation_fraction <= 0.5):
         raise ParameterError(f"--oe-validation must be in [0.1, 0.5]; got {validation_fraction!r}")
+    if loop is not None:
+        if log.position is None:
+            raise ParameterError("--oe-loop cascade needs a position column (the loop's)")
+        if loop.reference.size != log.n_samples:
+            raise ParameterError(
+                f"--columns: reference= has {loop.reference.size} samples, the log "
+                f"{log.n_samples}"
+            )
     Ts = log.sample_time
     if dt is not None and not (math.isfinite(dt) and 0 < dt <= Ts):
         raise ParameterError(f"--oe-dt must be in (0, Ts = {Ts:g} s]; got {dt!r}")
@@ -301,7 +354,8 @@ def fit_output_error(
     while True:
         rounds += 1
         step = dt if dt is not None else integration_step(space, Ts, max_speed, J)
-        problem = OutputErrorRuns(log, d, space, J, step, fit_windows, jobs, f"oe-{model}")
+        problem = OutputErrorRuns(log, d, space, J, step, fit_windows, jobs, f"oe-{model}",
+                                  loop)  # fmt: skip
         result = solve(
             problem.residuals, space.x0, jac=problem.jacobian, bounds=space.bounds,
             method="trf", x_scale=1.0, max_nfev=MAX_EVALUATIONS, ftol=1e-5, xtol=1e-6,
@@ -331,12 +385,7 @@ def fit_output_error(
     if "inertia" not in parameters:
         parameters["inertia"] = Estimate(J, 0.0, axis.inertia)
     # The held-out part, and the whole picture for the figure.
-    val_inputs = {
-        (w.first, w.last): Sampled.from_arrays(
-            log.t[w.first : w.last + 1] - log.t[w.first], log.input[w.first : w.last + 1]
-        )
-        for w in val_windows
-    }
+    val_inputs = problem.inputs(val_windows)
     simulated_fit = problem.simulate([result.x])[0]
     simulated_val = problem.simulate([result.x], windows=val_windows, inputs=val_inputs)[0]
     simulations = earlier + problem.simulations
@@ -347,18 +396,25 @@ def fit_output_error(
     for v, w in [*zip(simulated_fit, fit_windows, strict=True),
                  *zip(simulated_val, val_windows, strict=True)]:  # fmt: skip
         simulated[w.first + b : w.last + 1 - b] = v[b:-b]
+    measured = problem.measured
     for w in fit_windows:
-        fit_ref.append(d.velocity[w.first + b : w.last + 1 - b])
+        fit_ref.append(measured[w.first + b : w.last + 1 - b])
     for w in val_windows:
-        val_ref.append(d.velocity[w.first + b : w.last + 1 - b])
+        val_ref.append(measured[w.first + b : w.last + 1 - b])
     fit_scale = rms(np.concatenate(fit_ref))
     val_scale = rms(np.concatenate(val_ref))
     settings = {
-        "error": "velocity (the simulated position through the log's differentiator)",
+        "error": "velocity (the simulated position through the log's differentiator)"
+        if loop is None
+        else "force (the simulated control force u + offset against the log's input)",
         "integrator": "rk4",
         "dt": step,
         "steps_per_sample": round(Ts / step),
-        "input": "linear interpolation of the log's input (Sampled reference, OpenLoop)",
+        "input": "linear interpolation of the log's input (Sampled reference, OpenLoop)"
+        if loop is None
+        else "linear interpolation of the log's reference (Sampled reference, Cascade)",
+        "loop": None if loop is None else {"controller": "cascade", "kp": loop.kp,
+                                           "kv": loop.kv, "ki": loop.ki},  # fmt: skip
         "fit_windows": [[float(log.t[w.first]), float(log.t[w.last])] for w in fit_windows],
         "validation_windows": [
             [float(log.t[w.first]), float(log.t[w.last])] for w in val_windows
@@ -383,5 +439,5 @@ def fit_output_error(
         model=model, parameters=parameters, friction=space.friction(values),
         fit_rms=rms(fit_res), fit_percent=100.0 * rms(fit_res) / fit_scale,
         validation_rms=rms(val_res), validation_percent=100.0 * rms(val_res) / val_scale,
-        simulations=simulations, velocity=d.velocity, simulated=simulated, settings=settings,
+        simulations=simulations, velocity=measured, simulated=simulated, settings=settings,
     )  # fmt: skip
