@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import warnings
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
@@ -205,6 +206,35 @@ def register(app: typer.Typer) -> None:
             float | None,
             typer.Option("--oe-dt", help="Output error: RK4 step, s (default from the model)."),
         ] = None,
+        oe_loop: Annotated[
+            str,
+            typer.Option(
+                "--oe-loop",
+                help="Output error: open (the input drives the axis, velocity fitted) or "
+                "cascade (the axis inside the log's position loop, DIDIM: needs "
+                "--oe-kp, --oe-kv and a reference= column; the force is fitted).",
+            ),
+        ] = "open",
+        oe_kp: Annotated[
+            float | None,
+            typer.Option("--oe-kp", help="--oe-loop cascade: position gain, 1/s (> 0)."),
+        ] = None,
+        oe_kv: Annotated[
+            float | None,
+            typer.Option(
+                "--oe-kv",
+                help="--oe-loop cascade: velocity gain, input column's units per velocity "
+                "(> 0; --input-gain scales it as the input).",
+            ),
+        ] = None,
+        oe_ki: Annotated[
+            float,
+            typer.Option(
+                "--oe-ki",
+                help="--oe-loop cascade: velocity integral gain, input column's units per "
+                "position (>= 0; 0, the default, is a P velocity controller).",
+            ),
+        ] = 0.0,
         jobs: Annotated[
             int | None,
             typer.Option("--jobs", help="Output error: worker processes (default: the cores)."),
@@ -266,6 +296,7 @@ def register(app: typer.Typer) -> None:
             raise _fail(str(exc)) from None
         if jobs is not None and jobs < 1:
             raise _fail(f"--jobs must be >= 1; got {jobs}")
+        _check_loop_options(oe_loop, oe_kp, oe_kv, oe_ki, fit_model)
         _check_out(out)
         try:
             log = read_log(
@@ -274,6 +305,16 @@ def register(app: typer.Typer) -> None:
                 time_unit=time_unit, velocity_unit=velocity_unit, position_unit=position_unit,
                 counts_per_unit=counts_per_unit,
             )  # fmt: skip
+            loop = None
+            if oe_loop == "cascade":
+                from frictionlab.estimation import ClosedLoop
+
+                if log.reference is None:
+                    raise ParameterError(
+                        "--oe-loop cascade needs the loop's reference: --columns ...,"
+                        "reference=NAME"
+                    )
+                loop = ClosedLoop(kp=oe_kp, kv=oe_kv, ki=oe_ki, reference=log.reference)
             with warnings.catch_warnings(record=True) as caught:
                 warnings.simplefilter("always", ExcitationWarning)
                 result = estimate_friction(
@@ -283,6 +324,7 @@ def register(app: typer.Typer) -> None:
                     deadband=deadband, settling_time=settling_time, K=K, L=L, gamma=gains,
                     fp_k=fp_k, fp_mu=fp_mu, fit_models=models, oe_windows=oe_windows,
                     oe_validation=oe_validation, oe_dt=oe_dt, jobs=jobs,
+                    oe_loop=loop,
                 )  # fmt: skip
         except (LogError, ParameterError) as exc:
             raise _fail(str(exc)) from None
@@ -302,3 +344,23 @@ def register(app: typer.Typer) -> None:
         _print_summary(result)
         _print_output_error(result)
         typer.echo(f"wrote {', '.join(str(out / p.name) for p in files)}")
+
+
+def _check_loop_options(oe_loop, kp, kv, ki, fit_model) -> None:
+    """``--oe-loop`` and its gains, before the log is read."""
+    if oe_loop not in ("open", "cascade"):
+        raise _fail(f"--oe-loop must be open or cascade; got {bounded_repr(oe_loop)}")
+    gains = {"--oe-kp": kp, "--oe-kv": kv, "--oe-ki": ki or None}
+    if oe_loop == "open":
+        given = [name for name, value in gains.items() if value is not None]
+        if given:
+            raise _fail(f"{', '.join(given)} need(s) --oe-loop cascade")
+        return
+    if fit_model is None:
+        raise _fail("--oe-loop cascade needs --fit-model (it is an output-error setting)")
+    checks = (("--oe-kp", kp, "> 0"), ("--oe-kv", kv, "> 0"), ("--oe-ki", ki, ">= 0"))
+    for name, value, low in checks:
+        if value is None:
+            raise _fail(f"--oe-loop cascade needs {name} (the drive's gain)")
+        if not (math.isfinite(value) and (value > 0 if low == "> 0" else value >= 0)):
+            raise _fail(f"{name} must be a finite number {low}; got {value!r}")

@@ -141,7 +141,10 @@ class FrictionEstimate:
                 unit = axis.force if term == "F_hat" else axis.unit(term)
                 out[f"{key}_{term}"] = (values, unit)
         for model, fit in self.output_error.items():
-            out[f"output_error_{model}_velocity"] = (fit.simulated[::s], axis.velocity)
+            if fit.settings.get("loop") is None:
+                out[f"output_error_{model}_velocity"] = (fit.simulated[::s], axis.velocity)
+            else:  # closed loop: the simulated drive force
+                out[f"output_error_{model}_input"] = (fit.simulated[::s], axis.force)
         return out
 
     def to_dict(self) -> dict[str, Any]:
@@ -277,6 +280,7 @@ def estimate_friction(
     oe_validation: float = 0.25,
     oe_dt: float | None = None,
     jobs: int | None = None,
+    oe_loop: Any = None,
 ) -> FrictionEstimate:
     """Identify the friction of a measured log by least squares and by the observers.
 
@@ -308,6 +312,9 @@ def estimate_friction(
     oe_windows, oe_validation, oe_dt, jobs
         The output-error fit's windows, held-out fraction, RK4 step and worker
         processes (:func:`~frictionlab.estimation.output_error.fit_output_error`).
+    oe_loop : ClosedLoop, optional
+        The position loop the log was taken inside: output error in closed loop
+        (DIDIM, the force fitted); default open loop.
 
     Returns
     -------
@@ -410,7 +417,7 @@ def estimate_friction(
         for model in fit_models:
             fits[model] = fit_output_error(
                 log, model, derivatives=d, inertia=inertia, windows=oe_windows,
-                validation_fraction=oe_validation, dt=oe_dt, jobs=jobs,
+                validation_fraction=oe_validation, dt=oe_dt, jobs=jobs, loop=oe_loop,
             )  # fmt: skip
         fits = dict(sorted(fits.items(), key=lambda item: item[1].validation_percent))
     settings = {

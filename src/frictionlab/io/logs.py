@@ -4,12 +4,12 @@ One reader, :func:`read_log`, serves every command that takes a recorded signal
 (``frictionlab estimate``, ``frictionlab stability --velocity-log``). It reads a CSV
 (any of ``,`` ``;`` tab ``|`` or whitespace as delimiter, a header row) or a MATLAB
 ``.mat`` file (v5 with scipy, v7.3/HDF5 with h5py), maps the file's columns onto the
-roles ``time``, ``position`` or ``velocity``, and ``input``, scales the input by a gain
-(``u = gain · column``, e.g. EMPS's ``gtau`` in N/V) and checks what the estimators
-assume: finite values, strictly increasing and uniform time, enough samples. What fails
-is a :class:`LogError` naming the line (CSV), the row (``.mat``, counted from 1 as
-MATLAB does) or the column; duplicated rows can be dropped on request
-(``drop_duplicates``), nothing else is repaired silently.
+roles ``time``, ``position`` or ``velocity``, ``input`` and ``reference`` (a position
+loop's, optional), scales the input by a gain (``u = gain · column``, e.g. EMPS's
+``gtau`` in N/V) and checks what the estimators assume: finite values, strictly
+increasing and uniform time, enough samples. What fails is a :class:`LogError` naming
+the line (CSV), the row (``.mat``, from 1 as in MATLAB) or the column; duplicated rows
+can be dropped on request (``drop_duplicates``), nothing else is repaired silently.
 """
 
 from __future__ import annotations
@@ -36,7 +36,7 @@ __all__ = [
     "read_log",
 ]
 
-ROLES = ("time", "position", "velocity", "input")
+ROLES = ("time", "position", "velocity", "input", "reference")
 """Roles a log column can take in a column mapping."""
 
 GAP_FACTOR = 1.5
@@ -115,6 +115,8 @@ class MeasuredLog:
         ``*_unit`` options), for the roles that name one; the arrays are in SI.
     metadata : dict of str to str
         The ``Key:;value`` lines above a CSV's header.
+    reference : ndarray, shape (n,) or None
+        The position loop's reference (role ``reference``), converted as the position.
     """
 
     path: Path
@@ -129,6 +131,7 @@ class MeasuredLog:
     repairs: tuple[str, ...] = ()
     units: dict[str, str] = field(default_factory=dict)
     metadata: dict[str, str] = field(default_factory=dict)
+    reference: NDArray[np.float64] | None = None
 
     @property
     def n_samples(self) -> int:
@@ -375,6 +378,7 @@ def read_log(
         repairs=tuple(repairs),
         units=units,
         metadata=metadata,
+        reference=arrays.get("reference"),
     )
 
 
@@ -397,7 +401,8 @@ def _units(path, mapping, written, options, axis, counts_per_unit, where):
     units: dict[str, str] = {}
     factors: dict[str, float] = {}
     for role in mapping:
-        given, found = options.get(role), written.get(role)
+        kind = "position" if role == "reference" else role  # a reference is a position
+        given, found = options.get(kind), written.get(role)
         if role == "input":
             if found:
                 units[role] = found  # reported; --input-gain scales the column
@@ -406,26 +411,26 @@ def _units(path, mapping, written, options, axis, counts_per_unit, where):
         if unit is None:
             continue
         try:
-            factor = si_factor(role, unit, axis=axis, counts_per_unit=counts_per_unit)
+            factor = si_factor(kind, unit, axis=axis, counts_per_unit=counts_per_unit)
         except FrictionLabError as exc:
             if given is None:  # the file's units row
                 raise LogError(
                     f"{where.units_row()}: column {mapping[role]!r} ({role}): {exc}; or pass "
-                    f"--{role}-unit"
+                    f"--{kind}-unit"
                 ) from None
-            raise LogError(f"--{role}-unit: {exc}") from None
+            raise LogError(f"--{kind}-unit: {exc}") from None
         if given is not None and found:
             try:
                 same = (
                     canonical_unit(found) == canonical_unit(given)
-                    or si_factor(role, found, axis=axis, counts_per_unit=counts_per_unit) == factor
+                    or si_factor(kind, found, axis=axis, counts_per_unit=counts_per_unit) == factor
                 )
             except FrictionLabError:
                 same = True  # the row's unit is unknown: the option says what it is
             if not same:
                 raise LogError(
                     f"{where.units_row()}: column {mapping[role]!r} is in {found!r} by the file "
-                    f"(units row or name), --{role}-unit says {given!r}; which is right cannot "
+                    f"(units row or name), --{kind}-unit says {given!r}; which is right cannot "
                     "be decided"
                 )
         units[role], factors[role] = unit, factor
