@@ -10,7 +10,7 @@ from typer.testing import CliRunner
 from frictionlab._params import ParameterError
 from frictionlab.cli import app
 from frictionlab.control import OpenLoop
-from frictionlab.estimation import FITTABLE_MODELS, fit_output_error
+from frictionlab.estimation import FITTABLE_MODELS, ClosedLoop, fit_output_error
 from frictionlab.estimation.oe_parameters import parameter_space, with_start
 from frictionlab.estimation.output_error import integration_step, parse_models
 from frictionlab.io.logs import read_log
@@ -190,26 +190,66 @@ def test_the_cli_refuses_an_unknown_model_before_reading_the_log(tmp_path):
     assert "--fit-model: unknown model(s) foo" in result.output
 
 
-def test_emps_coulomb_viscous_within_5_percent_of_idim_ls(emps_path):
+@pytest.fixture(scope="module")
+def emps(emps_path):
+    """The EMPS record (gtau = 35.15065188 N/V, its documentation) and its IDIM-LS."""
+    from frictionlab.estimation import estimate_friction
+
+    log = read_log(emps_path, "time=t,position=qm,input=vir,reference=qg",
+                   input_gain=35.15065188, axis="linear")  # fmt: skip
+    return log, estimate_friction(log, observers=())
+
+
+# The drive's gains, kp = 160.18 1/s and kv = 243.45 V·s/m, as DATA_EMPS.mat holds them
+# (variables kp, kv; vir = kv (kp (qg - qm) - qm') in the EMPS documentation).
+EMPS_KP, EMPS_KV = 160.18, 243.45
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "open loop misses issue 17's 5 % on EMPS (measured Fc +5.5 %, Fv -5.0 % of IDIM-LS): "
+    "its velocity error is the force misfit low-passed at Fv/(2 pi M) = 0.34 Hz, so it "
+    "fits the constant-velocity plateaus; the closed-loop (DIDIM) test below meets it"
+))  # fmt: skip
+def test_emps_open_loop_coulomb_viscous_within_5_percent_of_idim_ls(emps):
     # EMPS is logged inside a position loop: its measured force drives the simulated
     # axis open loop (one window: the viscous axis forgets its velocity errors within
     # J/Fv = 0.47 s; the log is at rest for 1 % of its samples only). J is
     # least squares' (as the observers take it); with J fitted too, OE finds J 1.3 %
     # lower and Fc 5.7 % above least squares (measured; docs/measured-data.md).
-    from frictionlab.estimation import estimate_friction
-
-    log = read_log(emps_path, "time=t,position=qm,input=vir", input_gain=35.15065188,
-                   axis="linear")  # fmt: skip
-    ls = estimate_friction(log, observers=())
+    log, ls = emps
     J = ls.least_squares.values["inertia"]
     fit = fit_output_error(log, "coulomb", derivatives=ls.derivatives, inertia=J)
+    assert fit.fit_percent < 6.0 and fit.validation_percent < 6.0  # measured 4.55, 4.75
     for term, name in (("coulomb", "Fc"), ("viscous", "Fv")):
         # The issue's criterion: 5 % of IDIM-LS. Measured: Fc +5.5 %, Fv -5.0 % (it
         # fails): OE fits the constant-velocity plateaus, as least squares restricted to
         # them does (Fc +6.1 %, Fv -5.6 %); see docs/measured-data.md.
         assert fit.parameters[name].value == pytest.approx(ls.least_squares.values[term],
                                                             rel=0.05)  # fmt: skip
-    assert fit.fit_percent < 6.0 and fit.validation_percent < 6.0  # measured 4.55, 4.75
+
+
+@pytest.mark.parametrize("start", [(1.0, 1.0), (1.1, 0.9), (0.9, 1.1)])
+def test_emps_closed_loop_coulomb_viscous_within_5_percent_of_idim_ls(emps, start):
+    # Issue 17's criterion, by DIDIM: the axis simulated inside the drive's own cascade
+    # loop (EMPS_KP, EMPS_KV) following the log's reference qg, the simulated force
+    # fitted to the measured one. J is least squares'. Measured (from least squares and
+    # from Fc, Fv 10 % off it either way, the same point): Fc +0.48 %, Fv -0.77 % of
+    # IDIM-LS, force error 5.36 % (fit), 5.34 % (held out). From a start 10 % off, the
+    # fit must move there itself: the start alone would miss the 5 %.
+    import dataclasses
+
+    log, ls = emps
+    values = ls.least_squares.values
+    moved = {**values, "coulomb": start[0] * values["coulomb"],
+             "viscous": start[1] * values["viscous"]}  # fmt: skip
+    fit = fit_output_error(
+        log, "coulomb", derivatives=ls.derivatives, inertia=values["inertia"],
+        least_squares=dataclasses.replace(ls.least_squares, values=moved),
+        loop=ClosedLoop(kp=EMPS_KP, kv=EMPS_KV, reference=log.reference),
+    )  # fmt: skip
+    for term, name in (("coulomb", "Fc"), ("viscous", "Fv")):
+        assert fit.parameters[name].value == pytest.approx(values[term], rel=0.05)
+    assert fit.fit_percent < 6.0 and fit.validation_percent < 6.0  # measured 5.36, 5.34
 
 
 @pytest.mark.parametrize(("signal", "windows"), [("position", 1), ("velocity", 4)])
