@@ -87,8 +87,11 @@ def _print_output_error(result: FrictionEstimate) -> None:
     axis = result.log.axis
     first = next(iter(result.output_error.values()))
     fraction = first.settings["validation_fraction"]
+    closed = first.settings.get("loop") is not None
+    signal, unit = ("force", axis.force) if closed else ("velocity", axis.velocity)
+    how = "inside the log's cascade loop (DIDIM)" if closed else "open loop"
     typer.echo(
-        f"output error (velocity, RK4 through the engine; fit on the first "
+        f"output error ({signal}, {how}, RK4 through the engine; fit on the first "
         f"{100 * (1 - fraction):.0f} %, validated on the last {100 * fraction:.0f} %), "
         "best first:"
     )
@@ -104,7 +107,7 @@ def _print_output_error(result: FrictionEstimate) -> None:
             f"{fit.simulations:>6d}  {params}"
         )
     typer.echo(
-        f"(errors: RMS velocity error as % of the RMS velocity, {axis.velocity}; ± 1 std "
+        f"(errors: RMS {signal} error as % of the RMS {signal}, {unit}; ± 1 std "
         "from the Jacobian)"
     )
 

@@ -214,7 +214,8 @@ def plot_output_error(result: FrictionEstimate) -> Figure:
     Top: the measured velocity (as the differentiator sees it) and each model's
     simulated velocity, ranked (best first) with its fit and validation errors in the
     legend; bottom: each model's simulation error. The held-out part is shaded; the
-    gaps are the filter borders of the windows.
+    gaps are the filter borders of the windows. A closed-loop (DIDIM) fit compares the
+    force: the measured input against the simulated drive force.
     """
     axis = result.log.axis
     fits = result.output_error
@@ -223,6 +224,8 @@ def plot_output_error(result: FrictionEstimate) -> Figure:
     top, bottom = fig.subplots(2, 1, sharex=True, height_ratios=(3, 2))
     first = next(iter(fits.values()))
     start = first.settings["validation_windows"][0][0]
+    closed = first.settings.get("loop") is not None  # DIDIM: the force is compared
+    signal, unit = ("force (input)", axis.force) if closed else ("velocity", axis.velocity)
     for ax in (top, bottom):
         ax.axvspan(start, t[-1], color=PALETTE[4], alpha=0.12, lw=0)
     (line,) = top.plot(*envelope(t, first.velocity), color="0.35", lw=1.6, label="measured")
@@ -240,16 +243,17 @@ def plot_output_error(result: FrictionEstimate) -> Figure:
                               lw=0.8, ls=style)  # fmt: skip
         line.set_gid(f"error-{model}")
     top.plot([], [], "s", color=PALETTE[4], alpha=0.3, label="held out (validation)")
-    top.set_ylabel(f"velocity [{axis.velocity}]")
-    bottom.set_ylabel(f"simulated − measured [{axis.velocity}]")
+    top.set_ylabel(f"{signal} [{unit}]")
+    bottom.set_ylabel(f"simulated − measured [{unit}]")
     bottom.set_xlabel("time [s]")
     for ax in (top, bottom):
         ax.grid(alpha=0.3)
     handles, labels = top.get_legend_handles_labels()
     outside_legend(fig, handles, labels, ncol=2)
     fig.suptitle(
-        f"Output error: {result.log.path.name}, the axis simulated with the log's input "
-        f"(best first)",
+        f"Output error: {result.log.path.name}, the axis simulated "
+        + ("inside the log's position loop" if closed else "with the log's input")
+        + " (best first)",
         fontsize=10,
     )
     return fig
