@@ -34,6 +34,24 @@ def test_the_cascade_block_is_the_drives_law():
     assert cascade_error((20.0, 3.0, 4.0, 0.05), (0.2,), 1.1, 1.0) == pytest.approx(0.1)
 
 
+@pytest.mark.parametrize("ki", [0.0, 30.0])
+def test_the_cascade_follows_a_ramp_with_its_known_lag(ki):
+    # r = V t through the engine: at steady speed V the drive's force balances
+    # Fc + Fv V, so kv (kp e - V) = Fc + Fv V (P velocity controller: e = (V + (Fc +
+    # Fv V)/kv)/kp = 0.035 rad) and, with an integral, the velocity error vanishes
+    # (e = V/kp = 0.025 rad). 3 s: 30 time constants of the slower pole.
+    V = 0.5
+    scenario = fl.Scenario(
+        plant=fl.Plant(J=TRUTH["J"]), friction=fl.Coulomb(Fc=TRUTH["Fc"], Fv=TRUTH["Fv"]),
+        controller=Cascade(kp=KP, kv=KV, ki=ki), reference=fl.Sampled.from_arrays(
+            np.array([0.0, 10.0]), np.array([0.0, 10.0 * V])),
+        settings=fl.SimulationSettings(t_end=3.0, dt=1e-4),
+    )  # fmt: skip
+    e = fl.simulate(scenario).series["e"][-1]
+    lag = V / KP if ki else (V + (TRUTH["Fc"] + TRUTH["Fv"] * V) / KV) / KP
+    assert e == pytest.approx(lag, rel=1e-3)
+
+
 @pytest.mark.parametrize(("kwargs", "message"), [
     ({"kp": 0.0, "kv": 1.0}, "kp"), ({"kp": 1.0, "kv": -1.0}, "kv"),
     ({"kp": 1.0, "kv": 1.0, "ki": -0.1}, "ki"), ({"kp": math.nan, "kv": 1.0}, "kp"),

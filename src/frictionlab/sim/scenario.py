@@ -11,7 +11,7 @@ tables mirror the fields below (see ``scenarios/*.toml``)::
     Fc = 0.285
     ...
     [controller]
-    kind = "itae"              # itae (wn) | pid (Kp, Ki, Kd) | open-loop (offset)
+    kind = "itae"              # itae (wn) | pid (Kp, Ki, Kd) | open-loop (offset) | cascade
     wn = 62.8
     [compensator]
     kind = "adaptive"          # none | fixed | adaptive | friedland-park
@@ -217,7 +217,7 @@ class Scenario(Params):
         Free text.
     plant : Plant
     friction : Coulomb, StribeckViscous or LuGre
-    controller : PID, ITAEPID or OpenLoop
+    controller : PID, ITAEPID, OpenLoop or Cascade
     compensator : NoCompensation, FixedCompensation, AdaptiveObserver or FriedlandPark
     reference : SquareWave, Step, Sine or Sampled
     settings : SimulationSettings
