@@ -131,3 +131,16 @@ def test_the_cli_names_a_bad_loop(closed_loop_log, tmp_path, args, message):
     ])  # fmt: skip
     assert result.exit_code == 2
     assert message in result.output
+
+
+def test_the_reference_column_is_converted_as_the_position(tmp_path):
+    # reference= is a position: --position-unit (here mm) applies to it as to position=.
+    from frictionlab.io.logs import read_log
+
+    path = tmp_path / "mm.csv"
+    path.write_text("t,q,u,qr\n0,1,0,2\n0.001,3,0,4\n0.002,5,0,6\n", encoding="utf-8")
+    log = read_log(path, "time=t,position=q,input=u,reference=qr", position_unit="mm",
+                   axis="linear", min_samples=3)  # fmt: skip
+    assert log.reference == pytest.approx([0.002, 0.004, 0.006])
+    assert log.position == pytest.approx([0.001, 0.003, 0.005])
+    assert read_log(path, "time=t,position=q,input=u", min_samples=3).reference is None
