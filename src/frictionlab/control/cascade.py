@@ -16,7 +16,7 @@ the log's own reference as a :class:`~frictionlab.sim.reference.Sampled` referen
 
 from __future__ import annotations
 
-from typing import ClassVar, Literal
+from typing import ClassVar, Literal, NamedTuple
 
 from pydantic import Field
 
@@ -26,12 +26,22 @@ from frictionlab._params import Params
 __all__ = ["Cascade"]
 
 
+class CascadeParams(NamedTuple):
+    """The numbers of :func:`cascade_control`."""
+
+    kp: float  # 1/s
+    kv: float  # N·m·s/rad
+    ki: float  # N·m/rad
+    offset: float  # N·m
+
+
 @block_function
 def cascade_control(p, s, r, r_dot, theta, w):
-    """``p = (kp, kv, ki, offset)``, ``s = (∫ (v_d − w) dt,)``; ``u_p = u − offset``."""
+    """``s = (∫ (v_d − w) dt,)``; ``u_p = u − offset``."""
+    (cascade_integral,) = s
     e = r - theta
-    ev = p[0] * e - w
-    return p[1] * ev + p[2] * s[0] - p[3], e, r, (ev,)
+    ev = p.kp * e - w
+    return p.kv * ev + p.ki * cascade_integral - p.offset, e, r, (ev,)
 
 
 @block_function
@@ -62,8 +72,8 @@ class Cascade(Params):
     Examples
     --------
     >>> from frictionlab.control import Cascade
-    >>> Cascade(kp=160.18, kv=35.15 * 243.45).block_params(None)[:3]
-    (160.18, 8557.2675, 0.0)
+    >>> Cascade(kp=160.18, kv=35.15 * 243.45).block_params(None)
+    CascadeParams(kp=160.18, kv=8557.2675, ki=0.0, offset=0.0)
 
     References
     ----------
@@ -82,7 +92,6 @@ class Cascade(Params):
     kernel: ClassVar[BlockKernel] = BlockKernel(
         __name__, {"control": "cascade_control", "error": "cascade_error"}
     )
-    block_param_names: ClassVar[tuple[str, ...]] = ("kp", "kv", "ki", "offset")
 
     def resolve(self, J: float) -> Cascade:
         """This block (the gains do not depend on the plant)."""
@@ -95,5 +104,5 @@ class Cascade(Params):
     def block_initial(self, plant) -> tuple[float, ...]:
         return (0.0,)
 
-    def block_params(self, plant) -> tuple[float, ...]:
-        return (self.kp, self.kv, self.ki, self.offset)
+    def block_params(self, plant) -> CascadeParams:
+        return CascadeParams(self.kp, self.kv, self.ki, self.offset)
