@@ -28,10 +28,11 @@ GAIN = 2.0  # the recorded input column is the force / GAIN (as EMPS's vir is / 
 def test_the_cascade_block_is_the_drives_law():
     # u = kv (kp (r - theta) - w) + ki * integral - offset, by hand: 3 (20 * 0.1 - 0.5)
     # + 4 * 0.2 - 0.05 = 5.25; the state's derivative is the velocity error 1.5.
-    u_p, e, r_f, ds = cascade_control(CascadeParams(20.0, 3.0, 4.0, 0.05), (0.2,), 1.1, 0.0, 1.0, 0.5)
+    p = CascadeParams(20.0, 3.0, 4.0, 0.05)
+    u_p, e, r_f, ds = cascade_control(p, (0.2,), 1.1, 0.0, 1.0, 0.5)
     assert u_p == pytest.approx(5.25) and e == pytest.approx(0.1) and r_f == 1.1
     assert ds == pytest.approx((1.5,))
-    assert cascade_error(CascadeParams(20.0, 3.0, 4.0, 0.05), (0.2,), 1.1, 1.0) == pytest.approx(0.1)
+    assert cascade_error(p, (0.2,), 1.1, 1.0) == pytest.approx(0.1)
 
 
 @pytest.mark.parametrize("ki", [0.0, 30.0])
