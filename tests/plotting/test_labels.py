@@ -113,3 +113,14 @@ def test_a_prefiltered_run_lists_the_prefiltered_reference():
     names = [t.get_text() for t in fig.legends[0].get_texts()]
     assert "pre-filtered $r_f$" in names
     assert fig.axes[1].get_title("left") == "B: tracking error $e = r_f - θ$"
+
+
+def test_no_figure_module_writes_a_bracketed_unit():
+    # The figures added with issue 17 (static map, experiments, output error) once wrote
+    # "torque [N·m]"; every axis label goes through axis_label, "quantity (unit)".
+    package = Path(fl.__file__).parent / "plotting"
+    bracketed = re.compile(r"""set_[xy]label\(\s*f?["'][^"']*\[""")
+    found = [f"{path.name}:{n}" for path in sorted(package.glob("*.py"))
+             for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1)
+             if bracketed.search(line)]  # fmt: skip
+    assert found == []

@@ -243,9 +243,9 @@ def plot_output_error(result: FrictionEstimate) -> Figure:
                               lw=0.8, ls=style)  # fmt: skip
         line.set_gid(f"error-{model}")
     top.plot([], [], "s", color=PALETTE[4], alpha=0.3, label="held out (validation)")
-    top.set_ylabel(f"{signal} [{unit}]")
-    bottom.set_ylabel(f"simulated − measured [{unit}]")
-    bottom.set_xlabel("time [s]")
+    top.set_ylabel(axis_label(signal, unit))
+    bottom.set_ylabel(axis_label("simulated − measured", unit))
+    bottom.set_xlabel(axis_label("time", "s"))
     for ax in (top, bottom):
         ax.grid(alpha=0.3)
     handles, labels = top.get_legend_handles_labels()

@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from frictionlab.plotting._style import PALETTE, envelope, new_figure, outside_legend
+from frictionlab.plotting._style import PALETTE, axis_label, envelope, new_figure, outside_legend
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -51,7 +51,7 @@ def plot_experiment(design: ExperimentDesign, data: SimulatedExperiment | None =
             target = ax
             if ref is not None and _much_smaller(measured, ref):  # pre-sliding: µrad, not mrad
                 target = ax.twinx()
-                target.set_ylabel(f"measured [{unit}]", color=PALETTE[0])
+                target.set_ylabel(axis_label("measured", unit), color=PALETTE[0])
             (h_meas,) = target.plot(*envelope(data.t, measured), color=PALETTE[0], lw=0.8)
             if name == "position":
                 if h_ref is not None:
@@ -62,7 +62,7 @@ def plot_experiment(design: ExperimentDesign, data: SimulatedExperiment | None =
         elif name == "position" and h_ref is not None:
             handles.append(h_ref)
             labels.append("reference")
-        ax.set_ylabel(f"{name} [{unit}]")
+        ax.set_ylabel(axis_label(name, unit))
     ax = axes[-1]
     if design.torque is not None:
         (h_t,) = ax.plot(*envelope(design.t, design.torque), color="0.55", lw=1.0)
@@ -77,7 +77,7 @@ def plot_experiment(design: ExperimentDesign, data: SimulatedExperiment | None =
         handles.append(h_u)
         labels.append("logged torque" if rotary else "logged force")
     if rows == 3:
-        ax.set_ylabel(f"{'torque [N·m]' if rotary else 'force [N]'}")
+        ax.set_ylabel(axis_label("torque", "N·m") if rotary else axis_label("force", "N"))
     for ax in axes:
         for seg in design.segments:
             if seg.settled > seg.start:
@@ -93,7 +93,7 @@ def plot_experiment(design: ExperimentDesign, data: SimulatedExperiment | None =
 
         handles.append(Line2D([], [], color="0.3", lw=0.6, ls="--"))
         labels.append("± Coulomb level of the simulated model")
-    axes[-1].set_xlabel("time [s]")
+    axes[-1].set_xlabel(axis_label("time", "s"))
     axes[-1].set_xlim(0.0, float(np.max(design.t)))
     fig.suptitle(
         f"{design.kind} experiment ({design.drive} drive): {len(design.segments)} segment(s), "

@@ -15,7 +15,13 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from frictionlab.plotting._style import PALETTE, new_figure, outside_legend, save_formats
+from frictionlab.plotting._style import (
+    PALETTE,
+    axis_label,
+    new_figure,
+    outside_legend,
+    save_formats,
+)
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -99,9 +105,11 @@ def plot_static_map(fit: StaticMapFit) -> Figure:
         ax.axvline(0.0, color="0.8", lw=0.6)
         ax.grid(True, which="major", alpha=0.3)
     bottom.axhline(0.0, color="0.4", lw=0.8)
-    top.set_ylabel(f"{axis.force_name} [{axis.force}]")
-    bottom.set_ylabel(f"residual [{axis.force}]")
-    bottom.set_xlabel(f"velocity [{axis.velocity}] (symmetric log, linear below {linthresh:.3g})")
+    top.set_ylabel(axis_label(axis.force_name, axis.force))
+    bottom.set_ylabel(axis_label("residual", axis.force))
+    bottom.set_xlabel(
+        axis_label(f"velocity, symmetric log, linear below {linthresh:.3g}", axis.velocity)
+    )
     sel = fit.selection
     evidence = sel.evidence if sel.runner_up is None else (
         f"{sel.evidence}, ΔBIC {sel.delta_bic:.3g} to {sel.runner_up}"
