@@ -14,7 +14,9 @@ from frictionlab.cli import app
 
 matplotlib.use("Agg")
 
-COLUMNS = ["t", "r", "r_f", "theta", "w", "w_hat", "a_c_hat", "friction", "friction_hat", "u", "e"]
+COLUMNS = ["t", "r", "r_f", "theta", "w", "w_hat", "a_c_hat", "friction", "friction_hat", "u", "e",
+           # then the compensator's states by name (README; issue 16 item 6)
+           "compensator_w_hat", "compensator_a_c_hat"]  # fmt: skip
 METRICS = [
     "itae",
     "iae",
@@ -62,6 +64,9 @@ def test_trace_csv_has_the_documented_columns_and_consistent_values(simulated):
     assert col["a_c_hat"][0] == 0.0
     assert np.all(np.abs(col["a_c_hat"]) <= 2 * target)
     assert col["a_c_hat"][-1] > 0.5 * target  # and is well on its way by 0.2 s
+    # the adaptive observer's states are what its estimate and velocity roles return
+    np.testing.assert_array_equal(col["compensator_a_c_hat"], col["a_c_hat"])
+    np.testing.assert_array_equal(col["compensator_w_hat"], col["w_hat"])
 
 
 def test_metrics_json_has_the_documented_keys_and_finite_values(simulated):

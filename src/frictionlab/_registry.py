@@ -43,8 +43,16 @@ class Registry(Generic[T]):
         for watcher in self._watchers:
             watcher()
 
+    def remove(self, name: str) -> None:
+        """Unregister ``name`` (a test's block, once its tests are done); unknown is an error."""
+        self.get(name)  # the error of an unknown name
+        del self._items[name]
+        for watcher in self._watchers:
+            watcher()
+
     def watch(self, callback: Callable[[], None]) -> None:
-        """Call ``callback()`` after every later :meth:`add` (a scenario's field types)."""
+        """Call ``callback()`` after every later :meth:`add` or :meth:`remove` (a scenario's
+        field types)."""
         self._watchers.append(callback)
 
     def get(self, name: str) -> T:

@@ -36,7 +36,6 @@ def toy_lagged_viscous_force(p, a, s, w, u):
     return F_lag, ((p.c * w - F_lag) * p.inv_tau,)
 
 
-@FRICTION_MODELS.register("toy-lagged-viscous")
 class ToyLaggedViscous(FrictionModel):
     """Test-only model: viscous friction ``c w`` seen through a lag of time constant ``tau``."""
 
@@ -76,7 +75,6 @@ def toy_damping_derivative(p, a, s, w, u, e):
     return (p.wc * (w - w_f),)
 
 
-@COMPENSATORS.register("toy-damping")
 class ToyDamping(Compensator):
     """Test-only compensator: declares no capability, and no estimate or velocity role."""
 
@@ -96,6 +94,17 @@ class ToyDamping(Compensator):
 
     def block_params(self, plant):
         return ToyDampingParams(b=self.b, wc=self.wc)
+
+
+@pytest.fixture(autouse=True, scope="module")
+def _registered():
+    """The toy blocks are in the registries for this module's tests only: registered at
+    import, they were part of "the whole catalogue" that other modules' tests check."""
+    FRICTION_MODELS.add("toy-lagged-viscous", ToyLaggedViscous)
+    COMPENSATORS.add("toy-damping", ToyDamping)
+    yield
+    FRICTION_MODELS.remove("toy-lagged-viscous")
+    COMPENSATORS.remove("toy-damping")
 
 
 J = 3.8623e-4  # Table 2's inertia, kg·m²

@@ -63,7 +63,9 @@ def is_compiled(scenario) -> bool:
     entry = getattr(module, ENTRY[scenario.settings.integrator])
     cache_file = getattr(getattr(entry, "_cache", None), "_cache_file", None)
     index = getattr(cache_file, "_index_path", None)
-    found = bool(entry.signatures) or index is None or os.path.exists(index)
+    # a plain function (NUMBA_DISABLE_JIT) has no signatures and nothing to compile
+    signatures = getattr(entry, "signatures", True)
+    found = bool(signatures) or index is None or os.path.exists(index)
     if found:
         _COMPILED.add(key)
     return found
