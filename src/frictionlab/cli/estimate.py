@@ -96,6 +96,8 @@ def _print_output_error(result: FrictionEstimate) -> None:
         "best first:"
     )
     typer.echo(f"{'rank':>4s}  {'model':15s}{'fit':>9s}{'validation':>12s}{'sims':>6s}  parameters")
+    for model, fit in result.output_error.items():
+        typer.echo(f"start of {model}: {fit.settings['start_from']}")
     for rank, (model, fit) in enumerate(result.output_error.items(), start=1):
         params = ", ".join(
             f"{name} = {e.value:.5g}" + ("" if not e.std else f" ± {e.std:.2g}")
@@ -238,6 +240,15 @@ def register(app: typer.Typer) -> None:
                 "position (>= 0; 0, the default, is a P velocity controller).",
             ),
         ] = 0.0,
+        oe_start: Annotated[
+            Path | None,
+            typer.Option(
+                "--oe-start",
+                help="Output error: start each model from this map.json (estimate-map): "
+                "its entry, or its steady-state twin's (lugre: stribeck); least squares "
+                "for what the map lacks.",
+            ),
+        ] = None,
         jobs: Annotated[
             int | None,
             typer.Option("--jobs", help="Output error: worker processes (default: the cores)."),
@@ -300,6 +311,8 @@ def register(app: typer.Typer) -> None:
         if jobs is not None and jobs < 1:
             raise _fail(f"--jobs must be >= 1; got {jobs}")
         _check_loop_options(oe_loop, oe_kp, oe_kv, oe_ki, fit_model)
+        if oe_start is not None and fit_model is None:
+            raise _fail("--oe-start needs --fit-model (it is an output-error setting)")
         _check_out(out)
         try:
             log = read_log(
@@ -308,6 +321,11 @@ def register(app: typer.Typer) -> None:
                 time_unit=time_unit, velocity_unit=velocity_unit, position_unit=position_unit,
                 counts_per_unit=counts_per_unit,
             )  # fmt: skip
+            start = None
+            if oe_start is not None:
+                from frictionlab.estimation.oe_start import read_map_start
+
+                start = read_map_start(oe_start)
             loop = None
             if oe_loop == "cascade":
                 from frictionlab.estimation import ClosedLoop
@@ -327,7 +345,7 @@ def register(app: typer.Typer) -> None:
                     deadband=deadband, settling_time=settling_time, K=K, L=L, gamma=gains,
                     fp_k=fp_k, fp_mu=fp_mu, fit_models=models, oe_windows=oe_windows,
                     oe_validation=oe_validation, oe_dt=oe_dt, jobs=jobs,
-                    oe_loop=loop,
+                    oe_loop=loop, oe_start=start,
                 )  # fmt: skip
         except (LogError, ParameterError) as exc:
             raise _fail(str(exc)) from None

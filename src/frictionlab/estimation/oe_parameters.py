@@ -6,16 +6,19 @@ parameter (a step of 0.01 is 1 % of it), the stiction excess ``Fs − Fc`` by it
 logarithm (so ``Fs >= Fc`` always holds), the elasto-plastic breakaway deflection as a
 logistic fraction of ``Fc/σ0``, and an offset linearly in units of the start's ``Fc``.
 
-Start values (:func:`start_values`) come from the least-squares estimates (``J``,
+Start values (:func:`parameter_space`) come from the least-squares estimates (``J``,
 ``Fc``, ``Fv``, offset) and from typical contact values: a pre-sliding deflection
 ``Fc/σ0`` of :data:`PRESLIDING_DEFLECTION`, a bristle damping ratio of
 :data:`BRISTLE_DAMPING_RATIO`, a stiction excess of :data:`STICTION_EXCESS` ``Fc``, a
-Stribeck velocity of :data:`STRIBECK_FRACTION` of the log's largest speed.
+Stribeck velocity of :data:`STRIBECK_FRACTION` of the log's largest speed. A given
+start (a static map's parameters, :func:`start_at`) replaces some of these, clipped into
+the same bounds.
 """
 
 from __future__ import annotations
 
 import math
+import numbers
 from collections.abc import Mapping
 from dataclasses import dataclass
 
@@ -250,8 +253,8 @@ def parameter_space(
     return ParameterSpace(model, tuple(coordinates), fixed)
 
 
-def with_start(space: ParameterSpace, values: Mapping[str, float]) -> ParameterSpace:
-    """``space`` re-centred on ``values`` (a fit that ended on a bound runs again)."""
+def _internal(space: ParameterSpace, values: Mapping[str, float]) -> list[float]:
+    """The internal point of ``values`` (every fitted quantity of ``space``)."""
     x = []
     for c in space.coordinates:
         v = values[c.name]
@@ -262,12 +265,59 @@ def with_start(space: ParameterSpace, values: Mapping[str, float]) -> ParameterS
         elif c.kind == "excess":
             x.append(math.log(max(v - values[c.of], 1e-300)))
         else:
-            frac = v * values["sigma0"] / values["Fc"]
+            frac = min(max(v * values["sigma0"] / values["Fc"], 1e-12), 1.0 - 1e-12)
             x.append(math.log(frac / (1.0 - frac)))
+    return x
+
+
+def with_start(space: ParameterSpace, values: Mapping[str, float]) -> ParameterSpace:
+    """``space`` re-centred on ``values`` (a fit that ended on a bound runs again)."""
+    x = _internal(space, values)
     coordinates = tuple(
         Coordinate(
             c.name, c.kind, xi, xi + (c.lower - c.start), xi + (c.upper - c.start), c.of, c.scale
         )  # fmt: skip
+        for c, xi in zip(space.coordinates, x, strict=True)
+    )
+    return ParameterSpace(space.model, coordinates, space.fixed)
+
+
+def start_at(space: ParameterSpace, start: Mapping[str, float]) -> ParameterSpace:
+    """``space`` with its start moved to ``start``, clipped into the bounds (kept).
+
+    Parameters
+    ----------
+    space : ParameterSpace
+        The fit's coordinates (their bounds from the least-squares start).
+    start : mapping of str to float
+        Some of ``space.names`` -> a start value, SI units; the others keep theirs.
+        ``Fs`` below the start's ``Fc`` (an excess ``<= 0``) starts on its lower bound.
+
+    Raises
+    ------
+    ParameterError
+        A name the model does not fit (the message lists those it does), or a value
+        that is not a finite number (positive where the coordinate is a logarithm).
+    """
+    names = space.names
+    kinds = {c.name: c.kind for c in space.coordinates}
+    for name, value in start.items():
+        if name not in kinds:
+            raise ParameterError(
+                f"--oe-start: {name!r} is not fitted by {space.model!r}; it fits "
+                f"{', '.join(names)}"
+            )
+        ok = isinstance(value, numbers.Real) and not isinstance(value, bool)
+        if not ok or not math.isfinite(value) or (kinds[name] == "log" and value <= 0):
+            need = " > 0" if kinds[name] == "log" else ""
+            raise ParameterError(
+                f"--oe-start: {name} must be a finite number{need}; got {value!r}"
+            )
+    values = {**space.values(space.x0), **{k: float(v) for k, v in start.items()}}
+    x = _internal(space, values)
+    coordinates = tuple(
+        Coordinate(c.name, c.kind, min(max(xi, c.lower), c.upper), c.lower, c.upper, c.of,
+                   c.scale)  # fmt: skip
         for c, xi in zip(space.coordinates, x, strict=True)
     )
     return ParameterSpace(space.model, coordinates, space.fixed)

@@ -32,9 +32,10 @@ reversals or a stick) and short enough for the drift to stay small.
 
 The fit is ``scipy.optimize.least_squares`` (trust-region reflective, bounds) in the
 internal coordinates of :mod:`frictionlab.estimation.oe_parameters`, from the
-least-squares estimates; its Jacobian is forward differences computed as **one batch**
-of perturbed simulations per evaluation (:func:`frictionlab.sim.batch.run_batch`,
-parallel over the cores). It uses the first ``1 − validation_fraction`` of the log;
+least-squares estimates or from a given start (``start=``: a static map's parameters,
+:mod:`frictionlab.estimation.oe_start`); its Jacobian is forward differences computed
+as **one batch** of perturbed simulations per evaluation
+(:func:`frictionlab.sim.batch.run_batch`, parallel over the cores). It uses the first ``1 − validation_fraction`` of the log;
 the rest (25 % by default) is the held-out validation, simulated with the fitted
 parameters.
 """
@@ -57,9 +58,11 @@ from frictionlab.estimation.oe_parameters import (
     FITTABLE_MODELS,
     ParameterSpace,
     parameter_space,
+    start_at,
     unit_of,
     with_start,
 )
+from frictionlab.estimation.oe_start import resolve_start
 from frictionlab.estimation.pipeline import Estimate
 from frictionlab.io.logs import MeasuredLog
 
@@ -248,6 +251,7 @@ def fit_output_error(
     dt: float | None = None,
     jobs: int | None = None,
     loop: ClosedLoop | None = None,
+    start: Any = None,
 ) -> OutputErrorFit:
     """Fit the catalogue friction model ``model`` to ``log`` by output error.
 
@@ -278,6 +282,15 @@ def fit_output_error(
     loop : ClosedLoop, optional
         The log's position loop: simulate the axis inside it (DIDIM) and fit the
         force; default ``None``, open loop (the input drives the axis, velocity error).
+    start : mapping, MapFit, StaticMapFit or MapStart, optional
+        The initial point, where given, in place of the least-squares one: a mapping
+        parameter name -> value (SI units; a name the model does not fit, or a value
+        that is not finite, is refused), or a static map (``estimate-map``; see
+        :mod:`frictionlab.estimation.oe_start`) whose entry of ``model``, or of its
+        steady-state twin, gives the parameters of the same name: LuGre's steady
+        sliding is the Stribeck map, so its ``Fc, Fs, ws, Fv`` (and offset) start
+        there; ``sigma0, sigma1`` and what the map lacks start from least squares. The
+        values are clipped into the bounds; ``settings["start_from"]`` says which start.
 
     Returns
     -------
@@ -287,7 +300,7 @@ def fit_output_error(
     ------
     ParameterError
         An unknown model, a setting out of range (named with its range), a log too
-        short for the windows.
+        short for the windows, a ``start`` value unknown to the model or not finite.
     SimulationError
         A simulation failed at parameters the optimiser tried (the message gives them).
 
@@ -348,6 +361,9 @@ def fit_output_error(
         model, inertia=J, coulomb=coulomb, viscous=ls.get("viscous", 0.0),
         offset=ls.get("offset"), max_speed=max_speed, fit_inertia=inertia is None,
     )  # fmt: skip
+    start_values, start_from = resolve_start(start, model, space.names)
+    if start_values:
+        space = start_at(space, start_values)
     jobs = jobs or os.cpu_count() or 1
     earlier = 0  # simulations of the rounds before the last
     rounds = 0
@@ -424,6 +440,7 @@ def fit_output_error(
         "validation_samples": int(val_res.size),
         "fixed": dict(space.fixed),
         "start": space.values(space.x0),
+        "start_from": start_from,
         "inertia_fixed": inertia is not None,
         "optimizer": {
             "method": "scipy.optimize.least_squares, trf",

@@ -281,6 +281,7 @@ def estimate_friction(
     oe_dt: float | None = None,
     jobs: int | None = None,
     oe_loop: Any = None,
+    oe_start: Any = None,
 ) -> FrictionEstimate:
     """Identify the friction of a measured log by least squares and by the observers.
 
@@ -315,6 +316,10 @@ def estimate_friction(
     oe_loop : ClosedLoop, optional
         The position loop the log was taken inside: output error in closed loop
         (DIDIM, the force fitted); default open loop.
+    oe_start : MapStart, StaticMapFit or mapping, optional
+        Where each output-error fit starts (``start=`` of ``fit_output_error``: a
+        static map gives each model its entry or its steady-state twin's); default
+        least squares.
 
     Returns
     -------
@@ -418,6 +423,7 @@ def estimate_friction(
             fits[model] = fit_output_error(
                 log, model, derivatives=d, inertia=inertia, windows=oe_windows,
                 validation_fraction=oe_validation, dt=oe_dt, jobs=jobs, loop=oe_loop,
+                start=oe_start,
             )  # fmt: skip
         fits = dict(sorted(fits.items(), key=lambda item: item[1].validation_percent))
     settings = {
