@@ -96,8 +96,6 @@ def _print_output_error(result: FrictionEstimate) -> None:
         "best first:"
     )
     typer.echo(f"{'rank':>4s}  {'model':15s}{'fit':>9s}{'validation':>12s}{'sims':>6s}  parameters")
-    for model, fit in result.output_error.items():
-        typer.echo(f"start of {model}: {fit.settings['start_from']}")
     for rank, (model, fit) in enumerate(result.output_error.items(), start=1):
         params = ", ".join(
             f"{name} = {e.value:.5g}" + ("" if not e.std else f" ± {e.std:.2g}")
@@ -112,6 +110,8 @@ def _print_output_error(result: FrictionEstimate) -> None:
         f"(errors: RMS {signal} error as % of the RMS {signal}, {unit}; ± 1 std "
         "from the Jacobian)"
     )
+    for model, fit in result.output_error.items():
+        typer.echo(f"start of {model}: {fit.settings['start_from']}")
 
 
 def register(app: typer.Typer) -> None:

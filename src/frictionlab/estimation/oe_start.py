@@ -131,6 +131,9 @@ def resolve_start(
     used = {k: v for k, v in values.items() if k in fitted}
     if not used:
         return {}, f"{base} ({source}: the {name!r} map has none of its parameters)"
+    label = f"{name!r} map"
+    if name == model and model in STEADY_STATE_OF:
+        label += f" (its steady sliding, the {STEADY_STATE_OF[model]!r} fit)"
     rest = [k for k in fitted if k not in used]
     tail = f"; {', '.join(rest)} from {base}" if rest else ""
-    return used, f"the {name!r} map of {source} ({', '.join(used)}){tail}"
+    return used, f"the {label} of {source} ({', '.join(used)}){tail}"

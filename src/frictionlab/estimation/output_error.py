@@ -35,9 +35,9 @@ internal coordinates of :mod:`frictionlab.estimation.oe_parameters`, from the
 least-squares estimates or from a given start (``start=``: a static map's parameters,
 :mod:`frictionlab.estimation.oe_start`); its Jacobian is forward differences computed
 as **one batch** of perturbed simulations per evaluation
-(:func:`frictionlab.sim.batch.run_batch`, parallel over the cores). It uses the first ``1 − validation_fraction`` of the log;
-the rest (25 % by default) is the held-out validation, simulated with the fitted
-parameters.
+(:func:`frictionlab.sim.batch.run_batch`, parallel over the cores). It uses the first
+``1 − validation_fraction`` of the log; the rest (25 % by default) is the held-out
+validation, simulated with the fitted parameters.
 """
 
 from __future__ import annotations
