@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 import sys
 from pathlib import Path
-from typing import Literal
+from typing import Literal, NamedTuple
 
 import numpy as np
 import pytest
@@ -110,18 +110,24 @@ def test_a_declared_switch_crossed_twice_inside_one_step_is_found():
 # --- a toy block with a declared switch, simulated from a dict --------------------------
 
 
+class ToyBandParams(NamedTuple):
+    c_in: float  # N·m·s/rad
+    c_out: float  # N·m·s/rad
+    wb: float  # rad/s
+
+
 @block_function
 def toy_band_force(p, a, s, w, u):
     """Viscous friction whose coefficient jumps at the band edges ``|w| = wb``."""
-    if abs(w) < p[2]:
-        return p[0] * w, ()
-    return p[1] * w, ()
+    if abs(w) < p.wb:
+        return p.c_in * w, ()
+    return p.c_out * w, ()
 
 
 @block_function
 def toy_band_switch(p, a, s, w):
     """``(w - wb, w + wb)``."""
-    return w - p[2], w + p[2]
+    return w - p.wb, w + p.wb
 
 
 @block_function
@@ -130,7 +136,6 @@ def toy_bad_switch(p, a, s, w):
     return w
 
 
-@FRICTION_MODELS.register("toy-band-viscous")
 class ToyBandViscous(FrictionModel):
     """Test-only model: viscous ``c_in w`` inside ``|w| < wb``, ``c_out w`` outside."""
 
@@ -153,12 +158,23 @@ class ToyBandViscous(FrictionModel):
         return ()
 
     def block_params(self, plant):
-        return (self.c_in, self.c_out, self.wb)
+        return ToyBandParams(c_in=self.c_in, c_out=self.c_out, wb=self.wb)
+
+
+@pytest.fixture(autouse=True, scope="module")
+def _registered():
+    """The toy block is in the registry for this module's tests only."""
+    FRICTION_MODELS.add("toy-band-viscous", ToyBandViscous)
+    yield
+    FRICTION_MODELS.remove("toy-band-viscous")
 
 
 J = 3.8623e-4  # Table 2's inertia, kg·m²
 PID = fl.PID(Kp=0.5, Ki=5.0, Kd=0.01, prefilter=False)
-TOY = {"model": "toy-band-viscous", "c_in": 0.002, "c_out": 0.02, "wb": 0.02}
+# The coefficient drops outside the band (c_out < c_in), so neither edge can be a sliding
+# surface (that needs c_in wb < |u| < c_out wb): every crossing is transversal.
+TOY = {"model": "toy-band-viscous", "c_in": 0.02, "c_out": 0.002, "wb": 0.02}
+T_END = 0.3  # s: the step response crosses an edge 6 times (solve_ivp below)
 
 
 def _toy_scenario(**friction) -> fl.Scenario:
@@ -169,55 +185,68 @@ def _toy_scenario(**friction) -> fl.Scenario:
             "friction": {**TOY, **friction},
             "controller": PID.model_dump(),
             "reference": {"kind": "step", "amplitude": 0.01},
-            "settings": {"t_end": 0.5, "dt": 1e-5, "output_rate": 1000.0,
+            "settings": {"t_end": T_END, "dt": 1e-5, "output_rate": 1000.0,
                          "integrator": "dopri5", "rtol": 1e-10, "atol": 1e-13},
         }  # fmt: skip
     )
 
 
-@pytest.mark.skip(reason="open (issue 16 item 3): did not finish within 7 min on the shared "
-                  "machine; the band edge may be a sliding surface (c_in wb < u < c_out wb), "
-                  "which dopri5 leaves to its error control")
+def _edge(edge: float, direction: int):
+    def g(t, y):
+        return y[1] - edge
+
+    g.terminal, g.direction = True, direction
+    return g
+
+
 def test_a_toy_block_with_a_declared_switch_matches_solve_ivp_with_events():
     result = fl.simulate(_toy_scenario())
 
     # The same loop written out by hand (theta, w, integral of e), integrated by scipy's
-    # DOP853 one band region at a time: each edge crossing is a terminal event, and the
-    # run restarts there with the other coefficient.
+    # DOP853 one band region at a time: each edge crossing is a terminal event (only in
+    # the direction that leaves the region, so a restart on the edge is not re-detected)
+    # and the run restarts there with the other coefficient.
     c_in, c_out, wb = TOY["c_in"], TOY["c_out"], TOY["wb"]
-    inside = [True]
+    leaving = {"in": ((wb, 1, "above"), (-wb, -1, "below")),
+               "above": ((wb, -1, "in"),), "below": ((-wb, 1, "in"),)}  # fmt: skip
+    region = "in"
 
     def rhs(t, y):
         theta, w, xi = y
         e = 0.01 - theta
         u = PID.Kp * e + PID.Ki * xi + PID.Kd * (0.0 - w)
-        F = (c_in if inside[0] else c_out) * w
+        F = (c_in if region == "in" else c_out) * w
         return [w, (u - F) / J, e]
 
-    def upper(t, y):
-        return y[1] - wb
-
-    def lower(t, y):
-        return y[1] + wb
-
-    upper.terminal = lower.terminal = True
     t0, y, crossings, pieces = 0.0, [0.0, 0.0, 0.0], [], []
-    while t0 < 0.5:
-        sol = solve_ivp(rhs, (t0, 0.5), y, method="DOP853", rtol=1e-12, atol=1e-15,
-                        events=(upper, lower), dense_output=True)  # fmt: skip
+    while t0 < T_END:
+        exits = leaving[region]
+        sol = solve_ivp(rhs, (t0, T_END), y, method="DOP853", rtol=1e-12, atol=1e-15,
+                        events=[_edge(v, d) for v, d, _ in exits], dense_output=True)  # fmt: skip
         pieces.append(sol)
         t0, y = sol.t[-1], sol.y[:, -1]
         if sol.status == 1:
             crossings.append(t0)
-            inside[0] = not inside[0]
-    assert len(crossings) >= 4  # the step response leaves and re-enters the band
+            region = next(to for (_, _, to), te in zip(exits, sol.t_events, strict=True)
+                          if len(te))  # fmt: skip
+    assert len(crossings) == 6  # the step response leaves and re-enters the band
     ends = np.array([p.t[-1] for p in pieces])
     which = np.minimum(np.searchsorted(ends, result.t), len(pieces) - 1)
     theta = np.array([pieces[i].sol(t)[0] for i, t in zip(which, result.t, strict=True)])
     # dopri5 at rtol 1e-10 against DOP853 at 1e-12, both restarted at each crossing:
-    # theta ~ 0.01 rad, both errors ~1e-12 rad (measured 2e-13 rad).
+    # theta ~ 0.01 rad, both errors ~1e-12 rad (measured 1.6e-12 rad).
     assert np.max(np.abs(result["theta"] - theta)) < 1e-10
-    assert result.dwell.switch_crossings == len(crossings)
+    # dopri5 locates each crossing or leaves it to its error control (switch_free;
+    # measured here: 4 located, 2 left, theta still within the 1e-10 rad above); the
+    # result's switch_crossings counts those it located.
+    from frictionlab.sim import _dopri5, engine, kernel
+
+    s = _toy_scenario()
+    inputs = engine.loop_inputs(s)
+    run = _dopri5.integrate(kernel.compiled_loop(inputs.layout), inputs.x0, inputs.P,
+                            s.settings, n_columns=inputs.trace_columns)  # fmt: skip
+    assert run.stats["switch"] + run.stats["switch_free"] == len(crossings)
+    assert result.dwell.switch_crossings == run.stats["switch"]
 
     # RK4 at 1e-5 s steps across each edge and counts it on the step grid.
     rk4 = fl.simulate(_toy_scenario(), integrator="rk4")
@@ -258,8 +287,8 @@ def test_default_tolerances_converge_across_the_declared_switches(name):
         s = base.with_settings(integrator="dopri5", rtol=rtol, atol=atol)
         inputs = engine.loop_inputs(s)
         module = kernel.compiled_loop(inputs.layout)
-        columns = kernel.N_OUT + len(inputs.friction_states)
-        runs[rtol] = _dopri5.integrate(module, inputs.x0, inputs.P, s.settings, n_columns=columns)
+        runs[rtol] = _dopri5.integrate(module, inputs.x0, inputs.P, s.settings,
+                                       n_columns=inputs.trace_columns)  # fmt: skip
     default, tight = runs[1e-8], runs[1e-11]
     assert default.stats["switch"] > 0
     # Measured: Karnopp 2.1e-9 rad, adaptive-smooth 9.3e-12 rad.

@@ -24,6 +24,7 @@ from frictionlab.cli import (
     compare,
     estimate,
     estimate_map,
+    experiment,
     models,
     reproduce,
     simulate,
@@ -73,6 +74,7 @@ analysis.register(app)
 reproduce.register(app)
 estimate.register(app)
 estimate_map.register(app)
+experiment.register(app)
 app_command.register(app)
 clean.register(app)
 codegen.register(app)

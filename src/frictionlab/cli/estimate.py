@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import warnings
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
@@ -86,8 +87,11 @@ def _print_output_error(result: FrictionEstimate) -> None:
     axis = result.log.axis
     first = next(iter(result.output_error.values()))
     fraction = first.settings["validation_fraction"]
+    closed = first.settings.get("loop") is not None
+    signal, unit = ("force", axis.force) if closed else ("velocity", axis.velocity)
+    how = "inside the log's cascade loop (DIDIM)" if closed else "open loop"
     typer.echo(
-        f"output error (velocity, RK4 through the engine; fit on the first "
+        f"output error ({signal}, {how}, RK4 through the engine; fit on the first "
         f"{100 * (1 - fraction):.0f} %, validated on the last {100 * fraction:.0f} %), "
         "best first:"
     )
@@ -103,9 +107,11 @@ def _print_output_error(result: FrictionEstimate) -> None:
             f"{fit.simulations:>6d}  {params}"
         )
     typer.echo(
-        f"(errors: RMS velocity error as % of the RMS velocity, {axis.velocity}; ± 1 std "
+        f"(errors: RMS {signal} error as % of the RMS {signal}, {unit}; ± 1 std "
         "from the Jacobian)"
     )
+    for model, fit in result.output_error.items():
+        typer.echo(f"start of {model}: {fit.settings['start_from']}")
 
 
 def register(app: typer.Typer) -> None:
@@ -205,6 +211,44 @@ def register(app: typer.Typer) -> None:
             float | None,
             typer.Option("--oe-dt", help="Output error: RK4 step, s (default from the model)."),
         ] = None,
+        oe_loop: Annotated[
+            str,
+            typer.Option(
+                "--oe-loop",
+                help="Output error: open (the input drives the axis, velocity fitted) or "
+                "cascade (the axis inside the log's position loop, DIDIM: needs "
+                "--oe-kp, --oe-kv and a reference= column; the force is fitted).",
+            ),
+        ] = "open",
+        oe_kp: Annotated[
+            float | None,
+            typer.Option("--oe-kp", help="--oe-loop cascade: position gain, 1/s (> 0)."),
+        ] = None,
+        oe_kv: Annotated[
+            float | None,
+            typer.Option(
+                "--oe-kv",
+                help="--oe-loop cascade: velocity gain, input column's units per velocity "
+                "(> 0; --input-gain scales it as the input).",
+            ),
+        ] = None,
+        oe_ki: Annotated[
+            float,
+            typer.Option(
+                "--oe-ki",
+                help="--oe-loop cascade: velocity integral gain, input column's units per "
+                "position (>= 0; 0, the default, is a P velocity controller).",
+            ),
+        ] = 0.0,
+        oe_start: Annotated[
+            Path | None,
+            typer.Option(
+                "--oe-start",
+                help="Output error: start each model from this map.json (estimate-map): "
+                "its entry, or its steady-state twin's (lugre: stribeck); least squares "
+                "for what the map lacks.",
+            ),
+        ] = None,
         jobs: Annotated[
             int | None,
             typer.Option("--jobs", help="Output error: worker processes (default: the cores)."),
@@ -266,6 +310,9 @@ def register(app: typer.Typer) -> None:
             raise _fail(str(exc)) from None
         if jobs is not None and jobs < 1:
             raise _fail(f"--jobs must be >= 1; got {jobs}")
+        _check_loop_options(oe_loop, oe_kp, oe_kv, oe_ki, fit_model)
+        if oe_start is not None and fit_model is None:
+            raise _fail("--oe-start needs --fit-model (it is an output-error setting)")
         _check_out(out)
         try:
             log = read_log(
@@ -274,6 +321,21 @@ def register(app: typer.Typer) -> None:
                 time_unit=time_unit, velocity_unit=velocity_unit, position_unit=position_unit,
                 counts_per_unit=counts_per_unit,
             )  # fmt: skip
+            start = None
+            if oe_start is not None:
+                from frictionlab.estimation.oe_start import read_map_start
+
+                start = read_map_start(oe_start)
+            loop = None
+            if oe_loop == "cascade":
+                from frictionlab.estimation import ClosedLoop
+
+                if log.reference is None:
+                    raise ParameterError(
+                        "--oe-loop cascade needs the loop's reference: --columns ...,"
+                        "reference=NAME"
+                    )
+                loop = ClosedLoop(kp=oe_kp, kv=oe_kv, ki=oe_ki, reference=log.reference)
             with warnings.catch_warnings(record=True) as caught:
                 warnings.simplefilter("always", ExcitationWarning)
                 result = estimate_friction(
@@ -283,6 +345,7 @@ def register(app: typer.Typer) -> None:
                     deadband=deadband, settling_time=settling_time, K=K, L=L, gamma=gains,
                     fp_k=fp_k, fp_mu=fp_mu, fit_models=models, oe_windows=oe_windows,
                     oe_validation=oe_validation, oe_dt=oe_dt, jobs=jobs,
+                    oe_loop=loop, oe_start=start,
                 )  # fmt: skip
         except (LogError, ParameterError) as exc:
             raise _fail(str(exc)) from None
@@ -302,3 +365,23 @@ def register(app: typer.Typer) -> None:
         _print_summary(result)
         _print_output_error(result)
         typer.echo(f"wrote {', '.join(str(out / p.name) for p in files)}")
+
+
+def _check_loop_options(oe_loop, kp, kv, ki, fit_model) -> None:
+    """``--oe-loop`` and its gains, before the log is read."""
+    if oe_loop not in ("open", "cascade"):
+        raise _fail(f"--oe-loop must be open or cascade; got {bounded_repr(oe_loop)}")
+    gains = {"--oe-kp": kp, "--oe-kv": kv, "--oe-ki": ki or None}
+    if oe_loop == "open":
+        given = [name for name, value in gains.items() if value is not None]
+        if given:
+            raise _fail(f"{', '.join(given)} need(s) --oe-loop cascade")
+        return
+    if fit_model is None:
+        raise _fail("--oe-loop cascade needs --fit-model (it is an output-error setting)")
+    checks = (("--oe-kp", kp, "> 0"), ("--oe-kv", kv, "> 0"), ("--oe-ki", ki, ">= 0"))
+    for name, value, low in checks:
+        if value is None:
+            raise _fail(f"--oe-loop cascade needs {name} (the drive's gain)")
+        if not (math.isfinite(value) and (value > 0 if low == "> 0" else value >= 0)):
+            raise _fail(f"{name} must be a finite number {low}; got {value!r}")
