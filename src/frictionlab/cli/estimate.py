@@ -13,6 +13,13 @@ from frictionlab.cli._errors import check_out as _check_out
 from frictionlab.cli._errors import exit_code as _exit_code
 from frictionlab.cli._errors import fail as _fail
 from frictionlab.cli._errors import staged_out as _staged_out
+from frictionlab.cli._options import (
+    CountsPerUnit,
+    DropDuplicates,
+    PositionUnit,
+    TimeUnit,
+    VelocityUnit,
+)
 from frictionlab.errors import bounded_repr
 
 if TYPE_CHECKING:
@@ -253,24 +260,11 @@ def register(app: typer.Typer) -> None:
             int | None,
             typer.Option("--jobs", help="Output error: worker processes (default: the cores)."),
         ] = None,
-        drop_duplicates: Annotated[
-            bool, typer.Option("--drop-duplicates", help="Drop rows that repeat the previous one.")
-        ] = False,
-        time_unit: Annotated[
-            str | None, typer.Option("--time-unit", help="s, ms or us (default: units row, s).")
-        ] = None,
-        velocity_unit: Annotated[
-            str | None,
-            typer.Option("--velocity-unit", help="rad/s, rpm, deg/s, m/s or mm/s (to SI)."),
-        ] = None,
-        position_unit: Annotated[
-            str | None,
-            typer.Option("--position-unit", help="rad, deg, m, mm or counts (to SI)."),
-        ] = None,
-        counts_per_unit: Annotated[
-            float | None,
-            typer.Option("--counts-per-unit", help="Encoder counts per rad (or per m)."),
-        ] = None,
+        drop_duplicates: DropDuplicates = False,
+        time_unit: TimeUnit = None,
+        velocity_unit: VelocityUnit = None,
+        position_unit: PositionUnit = None,
+        counts_per_unit: CountsPerUnit = None,
         time_tolerance: Annotated[
             float,
             typer.Option("--time-tolerance", help="Allowed time-step deviation, fraction of Ts."),

@@ -15,6 +15,7 @@ from frictionlab.cli._errors import exit_code
 from frictionlab.cli._errors import fail as _fail
 from frictionlab.cli._errors import message as _message
 from frictionlab.cli._errors import staged_out as _staged_out
+from frictionlab.cli._options import Atol, Rtol
 
 __all__ = ["register"]
 
@@ -139,14 +140,8 @@ def register(app: typer.Typer) -> None:
                 "with every switch located (default: scenario's, else rk4).",
             ),
         ] = None,
-        rtol: Annotated[
-            float | None,
-            typer.Option(help="dopri5 relative tolerance, 1e-13..1e-2 (default 1e-8)."),
-        ] = None,
-        atol: Annotated[
-            float | None,
-            typer.Option(help="dopri5 absolute tolerance, 1e-18..1 (default 1e-11)."),
-        ] = None,
+        rtol: Rtol = None,
+        atol: Atol = None,
         check_convergence: Annotated[
             bool,
             typer.Option(
