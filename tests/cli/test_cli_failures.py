@@ -175,3 +175,21 @@ def test_app_on_a_port_in_use_says_so_before_loading_the_kernel():
         result = runner.invoke(app, ["app", "--port", str(port), "--no-browser"])
     _refused(result, 2, f"--port {port}: cannot listen on 127.0.0.1:{port}")
     assert "loading the simulation kernel" not in result.output
+
+
+def test_reproduce_prints_a_verdicts_caveat_beside_it(monkeypatch, tmp_path):
+    # issue 20 item 2: a fragile verdict says so wherever it is shown, the command's
+    # summary included (a stand-in reproduction: the real one is tests/report's)
+    from types import SimpleNamespace
+
+    import frictionlab.report.reproduction as reproduction
+
+    claims = [SimpleNamespace(verdict="supported", key="chatter-free", caveat="fragile: x7.6"),
+              SimpleNamespace(verdict="supported", key="fig2-adaptive", caveat="")]  # fmt: skip
+    summary = SimpleNamespace(settings=SimpleNamespace(dt=1e-6), wall_seconds=1.0,
+                              simulation_seconds=0.5, claims=claims, out=tmp_path)  # fmt: skip
+    monkeypatch.setattr(reproduction, "reproduce", lambda *a, **k: summary)
+    result = CliRunner().invoke(app, ["reproduce", "--out", str(tmp_path / "r")])
+    assert result.exit_code == 0, result.output
+    assert "chatter-free  (fragile: x7.6)" in result.output
+    assert "fig2-adaptive\n" in result.output

@@ -58,6 +58,7 @@ def register(app: typer.Typer) -> None:
             f"{summary.wall_seconds:.1f} s ({summary.simulation_seconds:.1f} s simulating)"
         )
         for claim in summary.claims:
-            typer.echo(f"  {claim.verdict:17s} {claim.key}")
+            caveat = f"  ({claim.caveat})" if claim.caveat else ""  # shown with the verdict
+            typer.echo(f"  {claim.verdict:17s} {claim.key}{caveat}")
         typer.echo(f"wrote {summary.out / 'report.html'} and {summary.out / 'report.md'}")
         sys.stdout.flush()
