@@ -76,7 +76,12 @@ except ImportError:  # before issue 10: always CSV
     fmt = "csv"
 save_result(result, out / f"trace.{fmt}")
 t_files = clock()
-result.plot(path=out / "figure.png")
+try:  # a function over the result since issue 16 (the result is data)
+    from frictionlab.plotting.simulation import plot_result
+except ImportError:  # before: the method
+    def plot_result(result, path):
+        return result.plot(path=path)
+plot_result(result, path=out / "figure.png")
 t_fig = clock()
 print(json.dumps({
     "format": fmt,

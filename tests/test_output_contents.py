@@ -11,6 +11,7 @@ from typer.testing import CliRunner
 
 import frictionlab as fl
 from frictionlab.cli import app
+from frictionlab.plotting import plot_result
 
 matplotlib.use("Agg")
 
@@ -80,7 +81,7 @@ def test_metrics_json_has_the_documented_keys_and_finite_values(simulated):
 
 def test_result_figure_has_labelled_axes_and_a_line_over_the_whole_run():
     result = fl.simulate(fl.get_scenario("paper-coulomb-62.8-adaptive"), t_end=0.2, dt=1e-5)
-    fig = result.plot()
+    fig = plot_result(result)
     axes = [ax for ax in fig.axes if ax.get_lines()]
     assert len(axes) >= 2
     for ax in axes:

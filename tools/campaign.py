@@ -334,7 +334,7 @@ def check_reference(path: Path, args: list[str], out: Path) -> str | None:
     """
     import numpy as np
 
-    from frictionlab.sim.scenario import load_scenario
+    from frictionlab.io.scenarios import load_scenario
 
     overrides = {}
     for flag, key in (("--dt", "dt"), ("--t-end", "t_end")):

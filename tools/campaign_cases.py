@@ -361,8 +361,8 @@ def _log_and_observer_cases(base) -> list[tuple[str, object, str]]:
             "family",
         ),
         (
-            "Sampled.from_file(truncated .mat v7.3)",
-            lambda: in_folder(truncated_mat, lambda p: fl.Sampled.from_file(p, column="pos")),
+            "io.read_sampled(truncated .mat v7.3)",
+            lambda: in_folder(truncated_mat, lambda p: fl.io.read_sampled(p, column="pos")),
             "family",
         ),
     ]

@@ -77,7 +77,7 @@ _EXPORTS = {
     "get_scenario": "frictionlab.sim",
     "itae_pid_gains": "frictionlab.control",
     "itae_polynomial": "frictionlab.control",
-    "load_scenario": "frictionlab.sim",
+    "load_scenario": "frictionlab.io",
     "paper_scenario": "frictionlab.sim",
     "periodic_decay_rate": "frictionlab.analysis",
     "random_dwell_decay_rate": "frictionlab.analysis",

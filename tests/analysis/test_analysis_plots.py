@@ -8,12 +8,16 @@ import numpy as np
 import pytest
 
 from frictionlab.analysis import decay_rate_curve, exponential_bound_tradeoff
-from frictionlab.plotting.analysis import decay_rate_figure, plot_exponential_bound_tradeoff
+from frictionlab.plotting.analysis import (
+    decay_rate_figure,
+    plot_decay_rate_curve,
+    plot_exponential_bound_tradeoff,
+)
 
 
 def test_decay_figure_files(tmp_path):
     curve = decay_rate_curve(72.0, 1296.0, np.geomspace(1e-3, 1.0, 12), n_random=3, n_intervals=500)
-    written = curve.plot(tmp_path)
+    written = plot_decay_rate_curve(curve, tmp_path)
     assert sorted(p.name for p in written) == ["decay_rate.png", "decay_rate.svg"]
     assert (tmp_path / "decay_rate.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert b"<svg" in (tmp_path / "decay_rate.svg").read_bytes()[:2000]

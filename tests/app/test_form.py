@@ -115,7 +115,7 @@ def test_the_exported_toml_is_the_simulated_scenario(tmp_path):
 def test_the_csv_export_is_simulates_trace_csv(tmp_path):
     scenario = check_form(_form(t_end=0.5)).scenario
     result = fl.simulate(scenario)
-    written = result.save(tmp_path / "trace.csv").read_bytes()
+    written = fl.io.save_result(result, tmp_path / "trace.csv").read_bytes()
     assert trace_csv(result) == written
     header, first = written.decode().splitlines()[:2]
     assert header.split(",") == list(result.series)

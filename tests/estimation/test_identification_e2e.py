@@ -77,7 +77,7 @@ def test_estimate_map_selects_stribeck_and_finds_its_parameters(static_map):
 
 def test_the_friction_table_simulates_the_identified_axis(static_map, folders):
     """The selected map's [friction] table is a scenario's friction, as written."""
-    from frictionlab.sim.scenario import load_scenario
+    from frictionlab.io.scenarios import load_scenario
 
     table = (folders / "map" / "friction.toml").read_text(encoding="utf-8")
     scenario = folders / "axis.toml"

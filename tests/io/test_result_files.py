@@ -8,7 +8,14 @@ import scipy.io
 import xarray as xr
 
 import frictionlab as fl
-from frictionlab.io import atomic_directory, atomic_path, save_result, write_metrics_json
+from frictionlab.io import (
+    atomic_directory,
+    atomic_path,
+    save_result,
+    to_pandas,
+    to_xarray,
+    write_metrics_json,
+)
 from frictionlab.io.results import read_trace
 from frictionlab.sim.series import SERIES, UNITS
 
@@ -23,7 +30,7 @@ def lugre_result():
 
 def test_series_and_containers(lugre_result):
     assert list(lugre_result.series) == [*SERIES, *STATES]
-    frame = lugre_result.to_pandas()
+    frame = to_pandas(lugre_result)
     # Indexed by time (issue 10, item 7): t is the index, the other series the columns.
     assert list(frame.columns) == [*SERIES[1:], *STATES]
     assert frame.index.name == "t"
@@ -35,7 +42,7 @@ def test_series_and_containers(lugre_result):
     assert frame.attrs["units"]["t"] == "s"
     assert frame.attrs["units"]["theta"] == "rad" and frame.attrs["units"]["u"] == "N m"
     assert frame.attrs["metrics"]["itae"] == lugre_result.metrics.itae
-    ds = lugre_result.to_xarray()
+    ds = to_xarray(lugre_result)
     assert ds["theta"].attrs["units"] == "rad"
     assert ds.attrs["metric_itae"] == pytest.approx(lugre_result.metrics.itae)
     with pytest.raises(ValueError):
@@ -63,7 +70,7 @@ def test_file_round_trips(lugre_result, tmp_path):
 
 @pytest.mark.parametrize("fmt", ["csv", "nc", "mat", "parquet"])
 def test_each_format_reads_back_with_units(lugre_result, tmp_path, fmt):
-    path = lugre_result.save(tmp_path / f"trace.{fmt}")
+    path = save_result(lugre_result, tmp_path / f"trace.{fmt}")
     stored = read_trace(path)
     names = [*SERIES, *STATES]
     assert list(stored.series) == names
@@ -172,3 +179,22 @@ def test_written_files_get_the_usual_modes(tmp_path):
     # mkstemp/mkdtemp would leave 0600/0700; a plain open()/mkdir() gives 0644/0755.
     assert stat.S_IMODE((tmp_path / "f.txt").stat().st_mode) == 0o644
     assert stat.S_IMODE((tmp_path / "d").stat().st_mode) == 0o755
+
+
+@pytest.mark.parametrize(
+    ("method", "function"),
+    [
+        ("save", "frictionlab.io.save_result"),
+        ("to_xarray", "frictionlab.io.to_xarray"),
+        ("to_pandas", "frictionlab.io.to_pandas"),
+        ("plot", "frictionlab.plotting.plot_result"),
+    ],
+)
+def test_a_moved_conversion_says_where_it_went(lugre_result, method, function):
+    # Issue 16, item 7: the result is data; its conversions are functions of io and
+    # plotting, and the old method names point there.
+    with pytest.raises(AttributeError, match=f"{method}.*{function}"):
+        getattr(lugre_result, method)
+    with pytest.raises(AttributeError, match="no attribute 'nonsense'"):
+        lugre_result.nonsense  # noqa: B018
+    assert not hasattr(lugre_result, "save")

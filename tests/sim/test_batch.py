@@ -39,7 +39,7 @@ def test_results_come_back_in_input_order_equal_to_simulate(scenarios, jobs):
 def test_rebuilt_result_keeps_the_result_api(scenarios):
     (result,) = run_batch(scenarios[:1], jobs=1, progress=False)
     assert result.coulomb_target == pytest.approx(0.285 / 3.8623e-4)  # Table 2: Fc / J
-    assert result.to_pandas().shape[0] == result.t.size
+    assert fl.io.to_pandas(result).shape[0] == result.t.size
 
 
 @pytest.mark.parametrize("jobs", [1, 2])

@@ -9,9 +9,10 @@ import pytest
 
 import frictionlab as fl
 from frictionlab._params import MAX_ECHO, MAX_PROBLEMS, ParameterError
+from frictionlab.io.scenarios import load_scenario
 from frictionlab.sim import kernel
 from frictionlab.sim.engine import ReferenceResolutionWarning, checked_scenario, loop_inputs
-from frictionlab.sim.scenario import MAX_NAME_LENGTH, MIN_STEPS_PER_PERIOD, load_scenario
+from frictionlab.sim.scenario import MAX_NAME_LENGTH, MIN_STEPS_PER_PERIOD
 
 TOML = """name = "robust"
 [plant]

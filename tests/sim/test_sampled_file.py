@@ -129,11 +129,24 @@ def test_malformed_files_are_refused_clearly(scenario_dir, setup, reference, mes
 
 
 def test_truncated_mat73_file_is_a_parameter_error(tmp_path):
-    # Issue 20: h5py's OSError came through Sampled.from_file.
+    # Issue 20: h5py's OSError came through Sampled.from_file (now io.read_sampled).
     path = tmp_path / "ref.mat"
     with h5py.File(path, "w") as fh:
         fh["t"] = np.linspace(0.0, 1.0, 2000)[None, :]
         fh["pos"] = np.zeros((1, 2000))
     path.write_bytes(path.read_bytes()[:3000])
     with pytest.raises(ParameterError, match=r"ref.mat: cannot read as a MATLAB v7.3"):
-        fl.Sampled.from_file(path, column="pos")
+        fl.io.read_sampled(path, column="pos")
+
+
+def test_from_dict_takes_samples_and_points_a_file_to_io(scenario_dir):
+    # Issue 16, item 7: sim reads no file (io.load_scenario and io.read_sampled do), so a
+    # file reference handed to Scenario.from_dict is refused with where to read it.
+    data = fl.get_scenario("paper-coulomb-62.8-none").model_dump()
+    data["reference"] = {"kind": "sampled", "file": str(scenario_dir / "ref.csv"), "column": "pos"}
+    with pytest.raises(ParameterError, match=r"reference.file: .*frictionlab.io.load_scenario"):
+        fl.Scenario.from_dict(data)
+    sampled = fl.io.read_sampled(scenario_dir / "ref.csv", "pos")
+    assert sampled == fl.Sampled(t=tuple(T), r=tuple(R))
+    data["reference"] = sampled.model_dump()
+    assert fl.Scenario.from_dict(data).reference == sampled

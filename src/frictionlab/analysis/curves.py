@@ -8,7 +8,6 @@ Paper, Remark 2.3, eqs. (30)–(32), (55); section 2.3 for the time-invariant ra
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -76,12 +75,6 @@ class DecayRateCurve:
     random_tau: NDArray[np.float64]
     random_rate: NDArray[np.float64]
     random_stderr: NDArray[np.float64]
-
-    def plot(self, out_dir: str | Path, *, stem: str = "decay_rate") -> list[Path]:
-        """Write the figure as ``<stem>.png`` and ``<stem>.svg`` into ``out_dir``."""
-        from frictionlab.plotting.analysis import plot_decay_rate_curve
-
-        return plot_decay_rate_curve(self, out_dir, stem=stem)
 
 
 def default_dwell_grid(K: float, L: float, n: int = 40) -> NDArray[np.float64]:

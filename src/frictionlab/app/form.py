@@ -20,6 +20,7 @@ from pathlib import Path
 
 from frictionlab._params import ParameterError
 from frictionlab.analysis import DesignSpecificationError, design_from_damping
+from frictionlab.io.results import save_result
 from frictionlab.sim import defaults
 from frictionlab.sim.catalogue import ROLES, block_catalogue
 from frictionlab.sim.result import SimulationResult
@@ -496,5 +497,5 @@ def scenario_toml(table: Mapping) -> str:
 def trace_csv(result: SimulationResult) -> bytes:
     """The trace as ``trace.csv`` of ``frictionlab simulate`` (same writer, same columns)."""
     with tempfile.TemporaryDirectory(prefix="frictionlab-app-") as folder:
-        path = result.save(Path(folder) / "trace.csv")
+        path = save_result(result, Path(folder) / "trace.csv")
         return path.read_bytes()

@@ -256,12 +256,13 @@ def register(app: typer.Typer) -> None:
             names: list[str] = []
             if staging is not None:
                 from frictionlab.plotting.analysis import (
+                    plot_decay_rate_curve,
                     plot_dwell_time_histogram,
                     plot_exponential_bound_tradeoff,
                 )
 
                 curve = an.decay_rate_curve(K, L, tau, seed=seed)
-                names += [p.name for p in curve.plot(staging)]
+                names += [p.name for p in plot_decay_rate_curve(curve, staging)]
                 deltas, M = an.exponential_bound_tradeoff(K, L)
                 names += [
                     p.name

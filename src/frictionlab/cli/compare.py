@@ -44,8 +44,8 @@ def _parse_sets(items: list[str]) -> dict[str, Any]:
 
 def _base_scenario(base: str, overrides: dict[str, float]):
     """The scenario ``base`` names: a TOML file, a built-in scenario or a paper case."""
+    from frictionlab.io.scenarios import load_scenario
     from frictionlab.sim.paper import PAPER_CASES, SCENARIOS, get_scenario, paper_scenario
-    from frictionlab.sim.scenario import load_scenario
 
     path = Path(base)
     if path.is_file():

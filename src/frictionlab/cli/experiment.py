@@ -340,7 +340,7 @@ def register(app: typer.Typer) -> None:
             )  # fmt: skip
             base = None
             if scenario_file is not None:
-                from frictionlab.sim.scenario import load_scenario
+                from frictionlab.io.scenarios import load_scenario
 
                 base = load_scenario(scenario_file)
                 J = base.plant.J if J is None else J

@@ -174,11 +174,12 @@ def register(app: typer.Typer) -> None:
         from frictionlab._params import ParameterError
         from frictionlab.io.atomic import write_text_atomic
         from frictionlab.io.results import FORMATS, save_result, write_metrics_json
+        from frictionlab.io.scenarios import load_scenario
+        from frictionlab.plotting.simulation import plot_result
         from frictionlab.sim.convergence import check_convergence as run_check
         from frictionlab.sim.engine import SimulationError
         from frictionlab.sim.engine import simulate as run
         from frictionlab.sim.paper import get_scenario
-        from frictionlab.sim.scenario import load_scenario
 
         if (scenario is None) == (scenario_file is None):
             raise _fail("give exactly one of SCENARIO_FILE or --scenario NAME")
@@ -239,7 +240,7 @@ def register(app: typer.Typer) -> None:
         with _staged_out(out) as staging:
             write_metrics_json(metrics, staging / "metrics.json")
             save_result(result, staging / trace, format=fmt)
-            result.plot(path=staging / "figure.png")
+            plot_result(result, path=staging / "figure.png")
             if check_convergence:
                 write_text_atomic(staging / "convergence.txt", report.summary() + "\n")
         settings = chosen.settings

@@ -1,4 +1,5 @@
-"""Files in and out: measured logs, atomic writes, simulation results, column files."""
+"""Files in and out: measured logs, atomic writes, simulation results and their
+conversions, column files, scenario files."""
 
 from frictionlab._lazy import lazy_exports
 
@@ -16,9 +17,14 @@ _EXPORTS = {
     "default_format": "frictionlab.io.results",
     "read_trace": "frictionlab.io.results",
     "save_result": "frictionlab.io.results",
+    "to_pandas": "frictionlab.io.results",
+    "to_xarray": "frictionlab.io.results",
     "write_metrics_json": "frictionlab.io.results",
     "ColumnFileError": "frictionlab.io.columns",
     "read_columns": "frictionlab.io.columns",
+    "MAX_FILE_BYTES": "frictionlab.io.scenarios",
+    "load_scenario": "frictionlab.io.scenarios",
+    "read_sampled": "frictionlab.io.scenarios",
     "AXES": "frictionlab.io.logs",
     "Axis": "frictionlab.io.logs",
     "LogError": "frictionlab.io.logs",

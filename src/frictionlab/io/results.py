@@ -1,10 +1,13 @@
 """Results out (and back in): the trace as CSV, netCDF, MATLAB .mat or Parquet; metrics as
 JSON. Every write is atomic (:mod:`frictionlab.io.atomic`).
 
-The writers are functions over a result (anything with ``series``, ``metrics`` and
-``scenario`` as :class:`~frictionlab.sim.result.SimulationResult` has them); the names and
-units of the series come from :mod:`frictionlab.sim.series`, so this module does not
-import the result's module, nor the result this one (``result.save`` delegates here).
+A :class:`~frictionlab.sim.result.SimulationResult` is data (series, metrics, the
+scenario); every conversion of it lives here, as a function over it: to a file
+(:func:`save_result`), to an :class:`xarray.Dataset` (:func:`to_xarray`) and to a
+:class:`pandas.DataFrame` (:func:`to_pandas`), and back from a file (:func:`read_trace`).
+The names and units of the series are :mod:`frictionlab.sim.series`'s. ``sim`` never
+imports this module (``pyproject.toml``'s import contracts), so the layering is one way:
+``io`` reads ``sim``, not the reverse.
 """
 
 from __future__ import annotations
@@ -23,6 +26,9 @@ from frictionlab.io.atomic import atomic_path, write_text_atomic
 from frictionlab.sim.series import UNITS
 
 if TYPE_CHECKING:
+    import pandas
+    import xarray
+
     from frictionlab.sim.result import SimulationResult
 
 __all__ = [
@@ -32,6 +38,8 @@ __all__ = [
     "default_format",
     "read_trace",
     "save_result",
+    "to_pandas",
+    "to_xarray",
     "write_metrics_json",
 ]
 
@@ -53,6 +61,70 @@ def default_format(n_samples: int, n_series: int) -> str:
     return "csv" if n_samples * n_series <= CSV_MAX_VALUES else "nc"
 
 
+def to_xarray(result: SimulationResult) -> xarray.Dataset:
+    """The trace as an :class:`xarray.Dataset` on coordinate ``t``, metrics as attributes.
+
+    Parameters
+    ----------
+    result : SimulationResult
+
+    Returns
+    -------
+    xarray.Dataset
+        One variable per series but ``t`` (attributes ``units``, SI, and ``long_name``),
+        the coordinate ``t`` (s), and global attributes ``scenario`` (JSON), ``dt`` (s)
+        and ``metric_<name>`` for each metric (NaN where one does not apply).
+    """
+    import xarray as xr
+
+    units, descriptions = result.units, result.descriptions
+    data_vars = {
+        name: ("t", np.asarray(values), {"units": units[name], "long_name": descriptions[name]})
+        for name, values in result.series.items()
+        if name != "t"
+    }
+    attrs: dict[str, Any] = {
+        "scenario": result.scenario.model_dump_json(),
+        "dt": result.scenario.settings.dt,
+    }
+    for key, value in result.metrics.as_dict().items():
+        attrs[f"metric_{key}"] = math.nan if value is None else value
+    return xr.Dataset(
+        data_vars,
+        coords={"t": ("t", np.asarray(result.t), {"units": "s", "long_name": "time"})},
+        attrs=attrs,
+    )
+
+
+def to_pandas(result: SimulationResult) -> pandas.DataFrame:
+    """The trace as a :class:`pandas.DataFrame` indexed by time.
+
+    Parameters
+    ----------
+    result : SimulationResult
+
+    Returns
+    -------
+    pandas.DataFrame
+        A float index named ``t`` (s; a float index rather than a ``TimedeltaIndex``, so
+        that ``frame.loc[0.5:1.0]`` selects by seconds, as the plots and the metrics count
+        time); one column per other series, in the order of
+        :data:`~frictionlab.sim.series.SERIES`. ``frame.attrs`` holds ``units`` and
+        ``descriptions`` (per column and for ``t``) and ``metrics``.
+    """
+    import pandas as pd
+
+    index = pd.Index(np.asarray(result.t), name="t")
+    frame = pd.DataFrame(
+        {name: np.asarray(v) for name, v in result.series.items() if name != "t"},
+        index=index,
+    )
+    frame.attrs["units"] = dict(result.units)
+    frame.attrs["descriptions"] = dict(result.descriptions)
+    frame.attrs["metrics"] = result.metrics.as_dict()
+    return frame
+
+
 def _csv(result: SimulationResult, path: Path) -> None:
     names = list(result.series)
     table = np.column_stack([result.series[n] for n in names])
@@ -61,7 +133,7 @@ def _csv(result: SimulationResult, path: Path) -> None:
 
 def _netcdf(result: SimulationResult, path: Path) -> None:
     # The scipy engine writes netCDF3 without the netCDF4/HDF5 libraries.
-    result.to_xarray().to_netcdf(path, engine="scipy", format="NETCDF3_64BIT")
+    to_xarray(result).to_netcdf(path, engine="scipy", format="NETCDF3_64BIT")
 
 
 def _mat(result: SimulationResult, path: Path) -> None:
@@ -138,7 +210,7 @@ def save_result(result: SimulationResult, path: str | Path, *, format: str | Non
 
     Raises
     ------
-    ValueError
+    ParameterError
         An unknown format or suffix, or parquet without pyarrow.
     """
     path = Path(path)

@@ -1,4 +1,4 @@
-"""Figures of simulation results (``frictionlab simulate``, ``compare``, ``result.plot``).
+"""Figures of simulation results (``frictionlab simulate``, ``compare``, ``plot_result``).
 
 Functions over :class:`~frictionlab.sim.result.SimulationResult`; the shared conventions
 (unit, envelope, modes' style and order, legend outside the axes) are

@@ -30,7 +30,6 @@ _EXPORTS = {
     "PAPER_REFERENCE": "frictionlab.sim.scenario",
     "Scenario": "frictionlab.sim.scenario",
     "SimulationSettings": "frictionlab.sim.scenario",
-    "load_scenario": "frictionlab.sim.scenario",
 }
 
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

@@ -9,7 +9,6 @@ nearest its true time, and the result does not depend on floating-point rounding
 from __future__ import annotations
 
 import math
-from pathlib import Path
 from typing import Annotated, ClassVar, Literal, NamedTuple
 
 import numpy as np
@@ -312,7 +311,8 @@ class Sampled(_Reference):
     In a scenario file either the samples themselves (``t = [...]``, ``r = [...]``) or a
     file and its columns: ``file = "ref.csv"``, ``column = "r"`` and optionally
     ``time_column`` (default ``"t"``); a relative ``file`` is found beside the scenario
-    file (:meth:`from_file` reads it).
+    file (:func:`frictionlab.io.read_sampled` reads it, as
+    :func:`frictionlab.io.load_scenario` does for a scenario file).
 
     Parameters
     ----------
@@ -351,33 +351,6 @@ class Sampled(_Reference):
         t_arr = np.asarray(t, dtype=float).ravel()
         r_arr = np.asarray(r, dtype=float).ravel()
         return cls(t=tuple(t_arr.tolist()), r=tuple(r_arr.tolist()))
-
-    @classmethod
-    def from_file(cls, path: str | Path, column: str, *, time_column: str = "t") -> Sampled:
-        """Read the reference from a column of a CSV or MATLAB ``.mat`` file.
-
-        Parameters
-        ----------
-        path : str or Path
-            ``*.csv`` with a header row of names, or ``*.mat`` (v4–v7.3) with vector
-            variables (:func:`frictionlab.io.columns.read_columns`).
-        column : str
-            The positions, rad.
-        time_column : str
-            The sample times, s, strictly increasing (default ``t``, as in the
-            ``trace.csv`` of ``frictionlab simulate``).
-
-        Raises
-        ------
-        ParameterError
-            A missing or malformed file or column
-            (:class:`~frictionlab.io.columns.ColumnFileError`), or samples a sampled
-            reference refuses (fewer than two, times not increasing).
-        """
-        from frictionlab.io.columns import read_columns
-
-        columns = read_columns(path, [time_column, column])
-        return cls.from_arrays(columns[time_column], columns[column])
 
     @property
     def kernel(self) -> BlockKernel:

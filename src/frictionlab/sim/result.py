@@ -1,9 +1,10 @@
-"""The immutable result of one simulation: trace, metrics, and conversions.
+"""The immutable result of one simulation: trace, metrics, dwell times, as data.
 
-The names and units of the series are :mod:`frictionlab.sim.series`'s; files are written
-by :mod:`frictionlab.io.results` and figures drawn by :mod:`frictionlab.plotting`, as
-functions over the result (``result.save`` and ``result.plot`` only delegate), so neither
-layer imports this module at run time, nor this module them.
+The names and units of the series are :mod:`frictionlab.sim.series`'s. Everything that
+turns a result into something else is a function over it in a layer above ``sim``:
+files, xarray and pandas in :mod:`frictionlab.io.results` (``save_result``,
+``to_xarray``, ``to_pandas``, ``read_trace``), figures in :mod:`frictionlab.plotting`
+(``plot_result``). This module imports neither (``pyproject.toml``'s import contracts).
 """
 
 from __future__ import annotations
@@ -11,7 +12,6 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass
-from pathlib import Path
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any
 
@@ -23,10 +23,6 @@ from frictionlab.errors import ParameterError
 from frictionlab.sim.series import DESCRIPTIONS, UNITS, compensator_column
 
 if TYPE_CHECKING:
-    import pandas
-    import xarray
-    from matplotlib.figure import Figure
-
     from frictionlab.sim.scenario import Scenario
 
 __all__ = ["DwellHistogram", "Metrics", "SimulationResult"]
@@ -150,6 +146,13 @@ class SimulationResult:
         shape (n,), SI units (:data:`frictionlab.sim.series.UNITS` and the blocks'
         declared states).
     metrics : Metrics
+    dwell : DwellHistogram or None
+
+    See Also
+    --------
+    frictionlab.io.save_result, frictionlab.io.to_xarray, frictionlab.io.to_pandas :
+        the result as a file, an ``xarray.Dataset``, a ``pandas.DataFrame``.
+    frictionlab.plotting.plot_result : its figure.
 
     References
     ----------
@@ -247,64 +250,24 @@ class SimulationResult:
         e_a = self.coulomb_target - self["a_c_hat"]
         return 0.5 * e_w**2 + 0.5 * e_a**2 / comp.L
 
-    def plot(self, path: str | Path | None = None, **kwargs: Any) -> Figure:
-        """Figure of position, error, friction estimate; saved to ``path`` if given.
-
-        Delegates to :func:`frictionlab.plotting.plot_result`; see it for the keywords.
-        """
-        from frictionlab.plotting.simulation import plot_result
-
-        return plot_result(self, path=path, **kwargs)
-
-    def to_xarray(self) -> xarray.Dataset:
-        """The trace as an :class:`xarray.Dataset` on coordinate ``t``, metrics as attrs."""
-        import xarray as xr
-
-        units, descriptions = self.units, self.descriptions
-        data_vars = {
-            name: ("t", np.asarray(values), {"units": units[name], "long_name": descriptions[name]})
-            for name, values in self.series.items()
-            if name != "t"
-        }
-        attrs = {
-            "scenario": self.scenario.model_dump_json(),
-            "dt": self.scenario.settings.dt,
-        }
-        for key, value in self.metrics.as_dict().items():
-            attrs[f"metric_{key}"] = math.nan if value is None else value
-        return xr.Dataset(
-            data_vars,
-            coords={"t": ("t", np.asarray(self.t), {"units": "s", "long_name": "time"})},
-            attrs=attrs,
+    def __getattr__(self, name: str) -> Any:
+        # The conversions moved out of the data object (sim imports neither io nor
+        # plotting); say where, rather than a bare AttributeError.
+        moved = _MOVED.get(name)
+        if moved is None:
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+        raise AttributeError(
+            f"SimulationResult.{name}() is now a function over the result: {moved}"
         )
 
-    def to_pandas(self) -> pandas.DataFrame:
-        """The trace as a :class:`pandas.DataFrame` indexed by time.
 
-        The index is a float index named ``t`` (s; a float index rather than a
-        ``TimedeltaIndex``, so that ``frame.loc[0.5:1.0]`` selects by seconds, as the
-        plots and the metrics count time); one column per other series, in the order of
-        :data:`~frictionlab.sim.series.SERIES`. ``frame.attrs`` holds ``units`` and
-        ``descriptions`` (per column and for ``t``) and ``metrics``.
-        """
-        import pandas as pd
-
-        index = pd.Index(np.asarray(self.t), name="t")
-        frame = pd.DataFrame(
-            {name: np.asarray(v) for name, v in self.series.items() if name != "t"},
-            index=index,
-        )
-        frame.attrs["units"] = dict(self.units)
-        frame.attrs["descriptions"] = dict(self.descriptions)
-        frame.attrs["metrics"] = self.metrics.as_dict()
-        return frame
-
-    def save(self, path: str | Path, *, format: str | None = None) -> Path:
-        """Save the trace; the format follows the suffix (``.csv``, ``.nc``, ``.mat``,
-        ``.parquet``) or ``format``. Delegates to :func:`frictionlab.io.save_result`."""
-        from frictionlab.io.results import save_result
-
-        return save_result(self, path, format=format)
+#: Conversions that were methods, and the function that does each now.
+_MOVED = {
+    "save": "frictionlab.io.save_result(result, path, format=None)",
+    "to_xarray": "frictionlab.io.to_xarray(result)",
+    "to_pandas": "frictionlab.io.to_pandas(result)",
+    "plot": "frictionlab.plotting.plot_result(result, path=None)",
+}
 
 
 def _rebuild(

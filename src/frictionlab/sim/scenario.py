@@ -29,14 +29,15 @@ tables mirror the fields below (see ``scenarios/*.toml``)::
     # integrator = "dopri5"    # rk4 (default, fixed step dt) | dopri5 (adaptive)
     # rtol = 1e-8              # dopri5's tolerances
     # atol = 1e-11
+
+:func:`frictionlab.io.load_scenario` reads such a file (and a sampled reference's file);
+:meth:`Scenario.from_dict` validates the parsed tables.
 """
 
 from __future__ import annotations
 
 import math
-import tomllib
 from collections.abc import Mapping
-from pathlib import Path
 from typing import Annotated, Any, Literal, Union
 
 import numpy as np
@@ -58,7 +59,6 @@ __all__ = [
     "RTOL_RANGE",
     "Scenario",
     "SimulationSettings",
-    "load_scenario",
 ]
 
 MAX_STEPS = 1e10
@@ -85,8 +85,6 @@ than the one asked. Such a scenario is refused.
 """
 MAX_NAME_LENGTH = 120
 """Most characters of a scenario's ``name`` (it titles figures and names files)."""
-MAX_FILE_BYTES = 64 * 2**20
-"""Largest scenario file read, bytes (a sampled reference of about a million points)."""
 
 PAPER_REFERENCE = SquareWave(amplitude=0.02, frequency=0.1)
 """The paper's reference: zero-mean square wave, 0.02 rad, 0.1 Hz (section 4)."""
@@ -323,21 +321,21 @@ class Scenario(Params):
         return Scenario.from_dict(data, source=self.name)
 
     @classmethod
-    def from_toml(cls, path: str | Path) -> Scenario:
-        """Read and validate a TOML scenario file (see the module docstring)."""
-        return load_scenario(path)
-
-    @classmethod
-    def from_dict(
-        cls, data: dict, *, source: str = "scenario", base: str | Path | None = None
-    ) -> Scenario:
+    def from_dict(cls, data: dict, *, source: str = "scenario") -> Scenario:
         """Validate a nested dict (as parsed from TOML); errors name the offending key.
 
-        A ``sampled`` reference given as ``file`` and ``column`` is read here, the file
-        found relative to ``base`` (the scenario file's folder; default: the current
-        folder).
+        A ``sampled`` reference holds its samples (``t``, ``r``); one given as ``file``
+        and ``column`` is read by :func:`frictionlab.io.load_scenario` (files are the
+        ``io`` layer's), and refused here with a message that says so.
         """
-        data = _resolve_reference_file(data, Path(base) if base is not None else None, source)
+        ref = data.get("reference") if isinstance(data, dict) else None
+        if isinstance(ref, dict) and ref.get("kind") == "sampled" and "file" in ref:
+            raise ParameterError(
+                f"{source}: reference.file: a sampled reference's file is read with the "
+                "scenario file (frictionlab.io.load_scenario) or by "
+                "frictionlab.io.read_sampled(path, column); Scenario.from_dict takes the "
+                "samples t and r"
+            )
         try:
             return cls.model_validate(data)
         except ValidationError as exc:
@@ -388,97 +386,3 @@ def _set_path(data: dict, path: str, value: Any) -> None:
         raise ParameterError(f"with_values: {'.'.join(tables)} is a value, not a table")
     # An unknown last key is kept: validation names it with the keys allowed there.
     node[key] = value
-
-
-#: Keys of a sampled reference read from a file.
-_FILE_KEYS = ("kind", "file", "column", "time_column")
-
-
-def _resolve_reference_file(data: Any, base: Path | None, source: str) -> Any:
-    """``data`` with a ``[reference]`` ``file``/``column`` replaced by the samples read."""
-    ref = data.get("reference") if isinstance(data, dict) else None
-    if not (isinstance(ref, dict) and ref.get("kind") == "sampled" and "file" in ref):
-        return data
-    from frictionlab.sim.reference import Sampled
-
-    extra = [k for k in ref if k not in _FILE_KEYS]
-    if extra:
-        given = " and ".join(extra) if set(extra) <= {"t", "r"} else ", ".join(extra)
-        raise ParameterError(
-            f"{source}: reference.sampled.{extra[0]}: unknown parameter beside file "
-            f"(got {given}); allowed with a file: {', '.join(_FILE_KEYS)}"
-        )
-    for key in ("file", "column", "time_column"):
-        if key in ref and not isinstance(ref[key], str):
-            raise ParameterError(f"{source}: reference.{key}: must be a string (got {ref[key]!r})")
-    if "column" not in ref:
-        raise ParameterError(
-            f"{source}: reference.column: missing; the column of positions (rad) in {ref['file']}"
-        )
-    path = Path(ref["file"]).expanduser()
-    if not path.is_absolute() and base is not None:
-        path = base / path
-    from frictionlab.io.columns import ColumnFileError
-
-    try:
-        sampled = Sampled.from_file(path, ref["column"], time_column=ref.get("time_column", "t"))
-    except ColumnFileError as exc:  # names the file already
-        raise ParameterError(f"{source}: reference.file: {exc}") from None
-    except ParameterError as exc:  # the samples themselves, e.g. times not increasing
-        raise ParameterError(f"{source}: reference.file: {path}: {exc}") from None
-    return {**data, "reference": sampled}
-
-
-def load_scenario(path: str | Path, *, settings: dict[str, float | str] | None = None) -> Scenario:
-    """Read a TOML scenario file.
-
-    Parameters
-    ----------
-    path : str or Path
-        A UTF-8 TOML file of at most :data:`MAX_FILE_BYTES` bytes.
-    settings : dict, optional
-        Values that replace the file's ``[settings]`` (``dt``, ``t_end``, ``output_rate``)
-        before it is validated, so that a ``dt`` the override replaces is not checked.
-
-    Raises
-    ------
-    FileNotFoundError
-        The file does not exist.
-    ParameterError
-        Not UTF-8 text, too large, invalid or too deeply nested TOML, an unknown key, a
-        wrong type or a value out of range; the message names the file and the key.
-
-    References
-    ----------
-    ``scenarios/`` (a commented example file); ``docs/architecture.md``.
-    """
-    path = Path(path)
-    if path.is_file() and path.stat().st_size > MAX_FILE_BYTES:
-        raise ParameterError(
-            f"{path}: {path.stat().st_size} bytes; a scenario file has at most "
-            f"{MAX_FILE_BYTES} bytes"
-        )
-    raw = path.read_bytes()
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        utf16 = " (it looks like UTF-16)" if raw[:2] in (b"\xff\xfe", b"\xfe\xff") else ""
-        raise ParameterError(
-            f"{path}: not UTF-8 text{utf16}: byte {exc.start} is {raw[exc.start]:#04x}; "
-            "save the scenario file as UTF-8"
-        ) from None
-    try:
-        data = tomllib.loads(text.removeprefix("\ufeff"))
-    except tomllib.TOMLDecodeError as exc:
-        raise ParameterError(f"{path}: invalid TOML: {exc}") from None
-    except RecursionError:
-        raise ParameterError(f"{path}: invalid TOML: arrays or tables nested too deeply") from None
-    if settings:
-        table = data.setdefault("settings", {})
-        if isinstance(table, dict):
-            table.update(settings)
-    data.setdefault("name", path.stem)
-    try:
-        return Scenario.from_dict(data, source=str(path), base=path.parent)
-    except RecursionError:
-        raise ParameterError(f"{path}: values nested too deeply") from None
