@@ -1,13 +1,17 @@
 """The curated public API: what ``import frictionlab`` offers, sorted and documented."""
 
+import ast
 import doctest
 import importlib
 import inspect
 import re
+from pathlib import Path
 
 import pytest
 
 import frictionlab as fl
+
+SRC = Path(fl.__file__).resolve().parent
 
 NAMESPACES = [
     "analysis", "control", "errors", "estimation", "friction", "io", "observers", "sim"
@@ -103,3 +107,52 @@ def test_examples_of_the_error_family_and_the_dwell_protocol_run(module):
     result = doctest.testmod(importlib.import_module(module), optionflags=doctest.ELLIPSIS)
     assert result.attempted > 0
     assert result.failed == 0
+
+
+def test_the_namespaces_the_package_comment_names_exist():
+    # Issue 16, item 7: the package's comment promised fl.sim.loop_inputs, which no
+    # namespace offered; every fl.<namespace>.<name> it names now resolves.
+    source = inspect.getsource(fl)
+    named = re.findall(r"\bfl\.(\w+)\.(\w+)", source)
+    assert len(named) >= 4
+    for namespace, name in named:
+        assert name in getattr(fl, namespace).__all__, f"fl.{namespace}.{name}"
+
+
+PACKAGES = sorted(
+    str(p.relative_to(SRC.parent)).removesuffix("/__init__.py").replace("/", ".")
+    for p in SRC.rglob("__init__.py")
+)
+
+
+@pytest.mark.parametrize("package", PACKAGES)
+def test_all_is_derived_from_one_declaration(package):
+    # Issue 16, item 7: no package keeps a hand-written __all__ list beside its imports
+    # or its lazy table; __all__ is exactly the names the imports bind plus the table.
+    path = SRC.parent / package.replace(".", "/") / "__init__.py"
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    assigned = [
+        node.value
+        for node in tree.body
+        if isinstance(node, ast.Assign)
+        and any(isinstance(t, ast.Name) and t.id == "__all__" for t in node.targets)
+    ]
+    if package == "frictionlab.cli" or package.startswith("frictionlab.sim.loops"):
+        return  # defines its own objects (app, main) / exports nothing
+    assert len(assigned) == 1 and isinstance(assigned[0], ast.Call), (
+        f"{package}: __all__ must be derived (frictionlab._lazy), not a literal list"
+    )
+    declared = set()
+    for node in tree.body:
+        if isinstance(node, ast.ImportFrom) and node.module != "frictionlab._lazy":
+            declared |= {a.asname or a.name for a in node.names if not a.name.startswith("_")}
+        if isinstance(node, ast.Assign) and any(
+            isinstance(t, ast.Name) and t.id == "_EXPORTS" for t in node.targets
+        ):
+            table = importlib.import_module(package)._EXPORTS
+            declared |= set(table)
+    declared -= {"annotations"}
+    module = importlib.import_module(package)
+    extra = {"__version__"} if package == "frictionlab" else set()
+    assert set(module.__all__) == declared | extra
+    assert len(module.__all__) == len(set(module.__all__))

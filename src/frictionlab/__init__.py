@@ -16,12 +16,12 @@ Every error the package raises derives from :class:`FrictionLabError`
 (:mod:`frictionlab.errors`).
 """
 
-# The subpackages are namespaces (fl.analysis.periodic_decay_rate, fl.sim.loop_inputs,
-# fl.estimation.estimate_friction); the names below are what a user needs most, and
-# everything else is one namespace down. Every name is imported on first use
+# The subpackages are namespaces (fl.analysis.periodic_decay_rate, fl.sim.hold_peak_to_peak,
+# fl.estimation.estimate_friction, fl.io.save_result); the names below are what a user
+# needs most, and everything else is one namespace down. Every name is imported on first use
 # (frictionlab._lazy): ``import frictionlab`` loads none of numpy, pydantic, scipy, numba
 # or matplotlib. frictionlab.report and frictionlab.plotting are not listed here.
-from frictionlab._lazy import lazy_exports
+from frictionlab._lazy import exported_names, lazy_exports
 
 __version__ = "0.1.0"
 
@@ -95,72 +95,6 @@ _EXPORTS = {
 
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
-# Sorted (constants, classes, functions), then the namespaces.
-__all__ = [
-    "COMPENSATORS",
-    "FRICTION_MODELS",
-    "GRAHAM_LATHROP_STEP",
-    "ITAEPID",
-    "PAPER_REFERENCE",
-    "PID",
-    "REGRESSOR_TERMS",
-    "SCENARIOS",
-    "AdaptiveObserver",
-    "BatchError",
-    "ConvergenceReport",
-    "Coulomb",
-    "DesignSpecificationError",
-    "FixedCompensation",
-    "FrictionLabError",
-    "FrictionLabWarning",
-    "FriedlandPark",
-    "LuGre",
-    "Metrics",
-    "NoCompensation",
-    "ObserverDesign",
-    "ObserverState",
-    "ObserverTrace",
-    "ParameterError",
-    "Plant",
-    "Sampled",
-    "Scenario",
-    "SimulationError",
-    "SimulationResult",
-    "SimulationSettings",
-    "Sine",
-    "SquareWave",
-    "StabilityAnalysis",
-    "Step",
-    "StreamingAdaptiveObserver",
-    "StreamingFriedlandPark",
-    "StreamingMultiParameterObserver",
-    "StribeckViscous",
-    "UnknownNameError",
-    "VelocityLogError",
-    "__version__",
-    "analyse_stability",
-    "check_convergence",
-    "default_compensator",
-    "design_from_damping",
-    "design_from_gains",
-    "design_from_specs",
-    "dwell_time_statistics",
-    "get_scenario",
-    "itae_pid_gains",
-    "itae_polynomial",
-    "load_scenario",
-    "paper_scenario",
-    "periodic_decay_rate",
-    "random_dwell_decay_rate",
-    "run_batch",
-    "simulate",
-    # namespaces
-    "analysis",
-    "control",
-    "errors",
-    "estimation",
-    "friction",
-    "io",
-    "observers",
-    "sim",
-]
+# Derived from the table (constants, classes, functions, then the namespaces): a name is
+# exported by its one line above.
+__all__ = exported_names(__name__, _EXPORTS, also=["__version__"])

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from frictionlab import ParameterError
-from frictionlab.friction import Dahl, GeneralizedMaxwellSlip, Karnopp, SmoothStribeck
+from frictionlab.friction import Coulomb, Dahl, GeneralizedMaxwellSlip, Karnopp, SmoothStribeck
 from frictionlab.plotting import force_velocity_figure, plot_friction_models, presliding_figure
 
 DAHL = Dahl(Fc=0.285, sigma0=3.5e4)
@@ -52,3 +52,29 @@ def test_both_figures_are_saved_for_a_catalogue(tmp_path):
         "friction_presliding.svg",
     ]
     assert all(p.stat().st_size > 0 for p in paths)
+
+
+class _BandedCoulomb(Coulomb):
+    """Not Karnopp: a Coulomb model that declares a stick band and a pre-sliding range."""
+
+    def stick_band(self):
+        return (2e-3, 0.335)
+
+    def presliding_range(self):
+        return 1e-5
+
+
+def test_the_figures_read_the_models_declarations_not_their_types():
+    # Issue 16, item 6: the shaded band and the pre-sliding refusal follow what a model
+    # declares (stick_band, presliding_range), so a declared band is shaded whatever the
+    # class, and Karnopp's own declaration gives its band.
+    for model in (KARNOPP, _BandedCoulomb(Fc=0.285)):
+        fig = force_velocity_figure({"m": model}, samples=101)
+        (ax,) = [a for a in fig.axes if a.get_visible()]
+        (band,) = ax.collections  # the fill_between of the band
+        ys = band.get_paths()[0].vertices[:, 1]
+        assert ys.max() == pytest.approx(0.335) and ys.min() == pytest.approx(-0.335)
+    (ax,) = [a for a in force_velocity_figure({"m": DAHL}, samples=101).axes if a.get_visible()]
+    assert not ax.collections  # Dahl declares no band
+    assert KARNOPP.presliding_range() is None and GMS.presliding_range() == 0.285 / 3e4
+    assert dict(GMS.response_options)["method"] == "RK45"  # GMS's own integrator options

@@ -1,6 +1,6 @@
 """Observer gain design and switching-system stability analysis (paper section 2)."""
 
-from frictionlab._lazy import lazy_exports
+from frictionlab._lazy import exported_names, lazy_exports
 
 # Public name -> defining module, imported on first use (frictionlab._lazy): the
 # design formulas do not load the decay-rate machinery and scipy.optimize with them.
@@ -52,4 +52,4 @@ _EXPORTS = {
 
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
-__all__ = sorted(_EXPORTS)
+__all__ = exported_names(__name__, _EXPORTS)

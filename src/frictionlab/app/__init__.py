@@ -5,6 +5,7 @@ its TOML file), without Panel; :mod:`frictionlab.app.page` is the page and its s
 Importing this package needs the ``app`` extra (``pip install "frictionlab[app]"``).
 """
 
+from frictionlab._lazy import imported_names
 from frictionlab.app.form import (
     DEFAULTS,
     INTERACTIVE_DT,
@@ -18,17 +19,5 @@ from frictionlab.app.form import (
 )
 from frictionlab.app.page import TuningPage, serve, warm_kernel
 
-__all__ = [
-    "DEFAULTS",
-    "INTERACTIVE_DT",
-    "PAPER_DT",
-    "STEP_CHOICES",
-    "FormCheck",
-    "TuningPage",
-    "check_form",
-    "scenario_table",
-    "scenario_toml",
-    "serve",
-    "trace_csv",
-    "warm_kernel",
-]
+# Every name the imports above bind (frictionlab._lazy.imported_names): listed once.
+__all__ = imported_names(globals())

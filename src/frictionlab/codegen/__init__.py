@@ -5,6 +5,7 @@ The C is translated from the streaming observers' own kernel source
 apart; ``docs/codegen.md`` describes the files, the design and the equivalence bounds.
 """
 
+from frictionlab._lazy import imported_names
 from frictionlab.codegen.observer_c import (
     OBSERVERS,
     PRECISIONS,
@@ -14,11 +15,5 @@ from frictionlab.codegen.observer_c import (
     write_observer_c,
 )
 
-__all__ = [
-    "OBSERVERS",
-    "PRECISIONS",
-    "GeneratedObserver",
-    "generate_observer_c",
-    "observer_from_gains",
-    "write_observer_c",
-]
+# Every name the imports above bind (frictionlab._lazy.imported_names): listed once.
+__all__ = imported_names(globals())

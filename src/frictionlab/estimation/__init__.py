@@ -4,6 +4,7 @@ the streaming observers run offline, output-error fits of the catalogue models
 steady-state map from constant-velocity plateaus (:func:`estimate_map`); the
 experiments to run on a new axis and the log a simulated axis gives on them."""
 
+from frictionlab._lazy import imported_names
 from frictionlab.estimation.derivatives import (
     DIFFERENTIATION_METHODS,
     Derivatives,
@@ -49,50 +50,5 @@ from frictionlab.estimation.pipeline import Estimate, FrictionEstimate, estimate
 from frictionlab.estimation.plateaus import Plateau, PlateauSearch, find_plateaus
 from frictionlab.estimation.static_map import STATIC_MAPS, STEADY_STATE_OF, fit_static_map
 
-__all__ = [
-    "DIFFERENTIATION_METHODS",
-    "EXPERIMENTS",
-    "FITTABLE_MODELS",
-    "FRICTION_TERMS",
-    "OBSERVERS",
-    "OBSERVER_KEYS",
-    "POSITION_CUTOFF",
-    "STATIC_MAPS",
-    "STEADY_STATE_OF",
-    "ClosedLoop",
-    "Derivatives",
-    "Estimate",
-    "ExcitationWarning",
-    "ExperimentDesign",
-    "FrictionEstimate",
-    "LeastSquaresResult",
-    "MapFit",
-    "MapSelection",
-    "MeasurementNoise",
-    "ObserverGains",
-    "ObserverRun",
-    "OutputErrorFit",
-    "Plateau",
-    "PlateauSearch",
-    "Segment",
-    "SimulatedExperiment",
-    "StaticMapFit",
-    "axis_scenario",
-    "breakaway_experiment",
-    "butterworth_cutoff",
-    "constant_velocity_experiment",
-    "default_gains",
-    "differentiate",
-    "estimate_friction",
-    "estimate_map",
-    "find_plateaus",
-    "fit_output_error",
-    "fit_static_map",
-    "friction_regressor",
-    "identify_least_squares",
-    "presliding_experiment",
-    "run_observer",
-    "savgol_cutoff",
-    "savgol_window_for",
-    "simulate_experiment",
-]
+# Every name the imports above bind (frictionlab._lazy.imported_names): listed once.
+__all__ = imported_names(globals())

@@ -6,6 +6,7 @@ each one file.
 Importing a model's module registers it in :data:`FRICTION_MODELS`.
 """
 
+from frictionlab._lazy import imported_names
 from frictionlab.friction.asymmetric import AsymmetricCoulomb
 from frictionlab.friction.coulomb_stick import CoulombStick
 from frictionlab.friction.dahl import Dahl
@@ -14,7 +15,6 @@ from frictionlab.friction.gms import GMS_MAX_ELEMENTS, GeneralizedMaxwellSlip
 from frictionlab.friction.karnopp import Karnopp
 from frictionlab.friction.models import (
     FRICTION_MODELS,
-    AnyFriction,
     Coulomb,
     FrictionModel,
     LuGre,
@@ -24,22 +24,5 @@ from frictionlab.friction.models import (
 from frictionlab.friction.response import FrictionResponse, friction_response
 from frictionlab.friction.tanh import SmoothStribeck
 
-__all__ = [
-    "FRICTION_MODELS",
-    "GMS_MAX_ELEMENTS",
-    "AnyFriction",
-    "AsymmetricCoulomb",
-    "Coulomb",
-    "CoulombStick",
-    "Dahl",
-    "ElastoPlastic",
-    "FrictionModel",
-    "FrictionResponse",
-    "GeneralizedMaxwellSlip",
-    "Karnopp",
-    "LuGre",
-    "SmoothStribeck",
-    "StaticFriction",
-    "StribeckViscous",
-    "friction_response",
-]
+# Every name the imports above bind (frictionlab._lazy.imported_names): listed once.
+__all__ = imported_names(globals())

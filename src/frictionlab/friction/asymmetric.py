@@ -95,7 +95,6 @@ class AsymmetricCoulomb(FrictionModel):
     Fv: float = Field(default=0.0, ge=0, description="viscous coefficient, N·m·s/rad (>= 0)")
     F0: float = Field(default=0.0, description="constant offset, N·m (any sign)")
 
-    state_size: ClassVar[int] = 0
     kernel: ClassVar[BlockKernel] = BlockKernel(__name__, {"force": "_asymmetric_force"})
 
     @property

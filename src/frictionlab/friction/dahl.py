@@ -107,8 +107,11 @@ class Dahl(FrictionModel):
     Fv: float = Field(default=0.0, ge=0, description="viscous coefficient, N·m·s/rad (>= 0)")
     z0: float = Field(default=0.0, description="initial deflection, rad")
 
-    state_size: ClassVar[int] = 1
     kernel: ClassVar[BlockKernel] = BlockKernel(__name__, {"force": "_dahl_force"})
+
+    def presliding_range(self) -> float:
+        """``Fc/sigma0``, rad: the deflection at the Coulomb level."""
+        return self.Fc / self.sigma0
 
     @property
     def coulomb_level(self) -> float:

@@ -119,8 +119,11 @@ class ElastoPlastic(_StribeckParams):
     z_ba: float = Field(gt=0, description="breakaway deflection, rad (> 0, < Fc/sigma0)")
     z0: float = Field(default=0.0, description="initial deflection, rad")
 
-    state_size: ClassVar[int] = 1
     kernel: ClassVar[BlockKernel] = BlockKernel(__name__, {"force": "_elasto_plastic_force"})
+
+    def presliding_range(self) -> float:
+        """``Fc/sigma0``, rad: the contact deflection at the Coulomb level."""
+        return self.Fc / self.sigma0
 
     @model_validator(mode="after")
     def _breakaway_below_the_elastic_limit(self) -> ElastoPlastic:

@@ -15,6 +15,8 @@ them as they are.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
+from types import MappingProxyType
 from typing import Annotated, ClassVar, Literal, NamedTuple
 
 import numpy as np
@@ -206,6 +208,15 @@ class GeneralizedMaxwellSlip(FrictionWithStiction):
     kernel: ClassVar[BlockKernel] = BlockKernel(
         __name__, {"force": "_gms_force", "switch": "_gms_switch"}
     )
+    # Outside the loop the stick/slip switch chatters under a stiff tolerance-driven
+    # method: an explicit one, looser tolerances (Notes).
+    response_options: ClassVar[Mapping[str, object]] = MappingProxyType(
+        {"method": "RK45", "rtol": 1e-5, "atol": 1e-10}
+    )
+
+    def presliding_range(self) -> float:
+        """``Fc/sum(k)``, rad: where every element has slipped."""
+        return self.Fc / math.fsum(self.k)
 
     @property
     def coulomb_level(self) -> float:

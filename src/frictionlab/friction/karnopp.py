@@ -98,7 +98,6 @@ class Karnopp(FrictionWithStiction):
     Fv: float = Field(default=0.0, ge=0, description="viscous coefficient, N·m·s/rad (>= 0)")
     dv: float = Field(gt=0, description="half-width of the stick band, rad/s (> 0)")
 
-    state_size: ClassVar[int] = 0
     kernel: ClassVar[BlockKernel] = BlockKernel(
         __name__, {"force": "_karnopp_force", "switch": "_karnopp_switch"}
     )
@@ -107,6 +106,10 @@ class Karnopp(FrictionWithStiction):
     def coulomb_level(self) -> float:
         """Coulomb torque ``Fc``, N·m."""
         return self.Fc
+
+    def stick_band(self) -> tuple[float, float]:
+        """``(dv, Fs)``: within ``|w| < dv`` the model balances ``u`` up to ``Fs``."""
+        return (self.dv, self.Fs)
 
     def force(self, w: ArrayLike, u: ArrayLike = 0.0) -> NDArray[np.float64]:
         """Friction torque at velocity ``w`` (rad/s) and applied torque ``u`` (N·m), N·m."""

@@ -17,7 +17,9 @@ own torque at rest through its dynamics (LuGre) and not through ``sgn``.
 from __future__ import annotations
 
 import math
-from typing import ClassVar, Literal, NamedTuple
+from collections.abc import Mapping
+from types import MappingProxyType
+from typing import Any, ClassVar, Literal, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -116,8 +118,26 @@ def lugre_force(p, a, s, w, u):
 class FrictionModel(Params):
     """Base of all friction models; see the module docstring for the contract."""
 
-    state_size: ClassVar[int] = 0
     kernel: ClassVar[BlockKernel]
+    response_options: ClassVar[Mapping[str, Any]] = MappingProxyType({})
+    """scipy ``solve_ivp`` options for driving the model outside the loop
+    (:func:`~frictionlab.friction.friction_response`, the figures): none, LSODA, by
+    default; a model whose switches chatter under a stiff method declares its own."""
+
+    def presliding_range(self) -> float | None:
+        """The displacement over which the model goes from rest to sliding, rad.
+
+        ``None`` (the default) for a model that declares no pre-sliding regime; a
+        bristle or contact model returns ``Fc/sigma0``, generalised Maxwell-slip
+        ``Fc/sum(k)``. The pre-sliding figure reads it.
+        """
+        return None
+
+    def stick_band(self) -> tuple[float, float] | None:
+        """``(dv, Fs)`` of a model that balances the applied torque while ``|w| < dv``
+        (rad/s) up to ``Fs`` (N·m), Karnopp's band; ``None`` (the default) otherwise.
+        The force-velocity figure shades it."""
+        return None
 
     def block_states(self) -> tuple[State, ...]:
         """The model's states (``docs/blocks.md``); none for a static model."""
@@ -155,14 +175,6 @@ class FrictionModel(Params):
 
     def force(self, w: ArrayLike) -> NDArray[np.float64]:
         """Steady-state friction torque at angular velocity ``w`` (rad/s), N·m."""
-        raise NotImplementedError
-
-    def kernel_code(self) -> int:
-        """Integer code of the model in the compiled kernel."""
-        raise NotImplementedError
-
-    def kernel_params(self) -> tuple[float, float, float, float, float, float]:
-        """``(Fc, Fs, ws, Fv, sigma0, sigma1)`` in the kernel's layout."""
         raise NotImplementedError
 
 
@@ -312,9 +324,11 @@ class LuGre(_StribeckParams):
     sigma1: float = Field(ge=0, description="bristle damping, N·m·s/rad (>= 0)")
     z0: float = Field(default=0.0, description="initial bristle deflection, rad")
 
-    state_size: ClassVar[int] = 1
-
     kernel: ClassVar[BlockKernel] = BlockKernel(__name__, {"force": "lugre_force"})
+
+    def presliding_range(self) -> float:
+        """``Fc/sigma0``, rad: the bristle deflection at the Coulomb level."""
+        return self.Fc / self.sigma0
 
     def block_states(self) -> tuple[State, ...]:
         return (State("z", "rad", "LuGre bristle deflection"),)
@@ -364,8 +378,3 @@ class LuGre(_StribeckParams):
 
 StaticFriction = Coulomb | StribeckViscous
 """The friction models without internal state (usable as a fixed compensation)."""
-
-AnyFriction = FrictionModel
-"""Any registered friction model; a scenario validates it by its ``model`` name through
-:data:`FRICTION_MODELS` (``frictionlab.sim.scenario``), so a model registered later (a new
-file, a test's toy model) is accepted with no edit elsewhere."""

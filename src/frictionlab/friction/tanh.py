@@ -84,7 +84,6 @@ class SmoothStribeck(FrictionModel):
     w_brk: float = Field(gt=0, description="breakaway velocity, rad/s (> 0)")
     Fv: float = Field(default=0.0, ge=0, description="viscous coefficient, N·m·s/rad (>= 0)")
 
-    state_size: ClassVar[int] = 0
     kernel: ClassVar[BlockKernel] = BlockKernel(__name__, {"force": "_tanh_force"})
 
     @model_validator(mode="after")

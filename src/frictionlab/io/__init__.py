@@ -1,7 +1,7 @@
 """Files in and out: measured logs, atomic writes, simulation results and their
 conversions, column files, scenario files."""
 
-from frictionlab._lazy import lazy_exports
+from frictionlab._lazy import exported_names, lazy_exports
 
 # Public name -> defining module, imported on first use (frictionlab._lazy): a module
 # that only writes atomically does not load numpy, scipy or pydantic with it.
@@ -35,4 +35,4 @@ _EXPORTS = {
 
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
-__all__ = list(_EXPORTS)
+__all__ = exported_names(__name__, _EXPORTS)

@@ -6,12 +6,11 @@ The streaming observers are numba kernels; they are imported on first use
 (:mod:`frictionlab._lazy`), so a scenario that names a compensator loads no compiler.
 """
 
-from frictionlab._lazy import lazy_exports
+from frictionlab._lazy import imported_names, lazy_exports
 from frictionlab.observers.adaptive_smooth import SmoothAdaptiveObserver
 from frictionlab.observers.compensators import (
     COMPENSATORS,
     AdaptiveObserver,
-    AnyCompensator,
     FixedCompensation,
     FriedlandPark,
     NoCompensation,
@@ -35,21 +34,5 @@ _EXPORTS = {
 
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
-__all__ = [
-    "COMPENSATORS",
-    "REGRESSOR_TERMS",
-    "AdaptiveObserver",
-    "AnyCompensator",
-    "DisturbanceObserver",
-    "FixedCompensation",
-    "FriedlandPark",
-    "LuGreObserver",
-    "MultiParameterObserver",
-    "NoCompensation",
-    "ObserverState",
-    "ObserverTrace",
-    "SmoothAdaptiveObserver",
-    "StreamingAdaptiveObserver",
-    "StreamingFriedlandPark",
-    "StreamingMultiParameterObserver",
-]
+# The names the imports above bind and the lazy table (frictionlab._lazy): listed once.
+__all__ = imported_names(globals(), lazy=_EXPORTS)

@@ -24,7 +24,6 @@ from frictionlab.friction.models import Coulomb, StribeckViscous, stribeck_torqu
 __all__ = [
     "COMPENSATORS",
     "AdaptiveObserver",
-    "AnyCompensator",
     "Compensator",
     "FixedCompensation",
     "FriedlandPark",
@@ -336,7 +335,3 @@ class FriedlandPark(Compensator):
         J = self.observer_inertia(plant)
         return FriedlandParkParams(k=self.k, mu=self.mu, J=J, inv_J=1.0 / J)
 
-
-AnyCompensator = Compensator
-"""Any registered compensator; a scenario validates it by its ``kind`` name through
-:data:`COMPENSATORS` (``frictionlab.sim.scenario``)."""

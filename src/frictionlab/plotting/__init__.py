@@ -5,6 +5,7 @@ The shared conventions (angle unit, min/max envelope, the modes' style and legen
 saving as a set) live in :mod:`frictionlab.plotting._style`.
 """
 
+from frictionlab._lazy import imported_names
 from frictionlab.plotting._style import (
     MODE_ORDER,
     MODE_STYLE,
@@ -33,29 +34,5 @@ from frictionlab.plotting.report import plot_case, plot_designs, plot_friedland_
 from frictionlab.plotting.simulation import plot_comparison, plot_result
 from frictionlab.plotting.static_map import plot_static_map, save_static_map_figure
 
-__all__ = [
-    "MODE_ORDER",
-    "MODE_STYLE",
-    "angle_unit",
-    "decay_rate_figure",
-    "envelope",
-    "force_velocity_figure",
-    "plot_case",
-    "plot_comparison",
-    "plot_decay_rate_curve",
-    "plot_designs",
-    "plot_estimates_over_time",
-    "plot_friction_map",
-    "plot_friction_models",
-    "plot_dwell_time_histogram",
-    "plot_exponential_bound_tradeoff",
-    "plot_friedland_park",
-    "plot_result",
-    "plot_static_map",
-    "presliding_figure",
-    "save_estimate_figures",
-    "save_both",
-    "save_figure",
-    "save_formats",
-    "save_static_map_figure",
-]
+# Every name the imports above bind (frictionlab._lazy.imported_names): listed once.
+__all__ = imported_names(globals())

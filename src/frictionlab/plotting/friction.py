@@ -9,10 +9,14 @@ figures show the model, not a closed loop. Drawn on
 * :func:`force_velocity_figure`: one panel per model, the steady-state map
   (``model.force``) and, for a model with states, a slow velocity sweep
   ``-w_max -> w_max -> -w_max``, whose loop around the map is the frictional lag and
-  the stiction peak the states produce; Karnopp's stick band is shaded.
-* :func:`presliding_figure`: for each model with states, the torque against the
-  displacement over small sinusoidal displacements of a few sizes of its pre-sliding
-  range (``Fc/sigma0``, or ``Fc/sum(k)`` for GMS): the hysteresis loops.
+  the stiction peak the states produce; a declared stick band (Karnopp's) is shaded.
+* :func:`presliding_figure`: for each model that declares a pre-sliding range
+  (``presliding_range()``: ``Fc/sigma0``, or ``Fc/sum(k)`` for GMS), the torque against
+  the displacement over small sinusoidal displacements of a few sizes of it: the
+  hysteresis loops.
+
+Which panel gets what is the model's declaration (its states, ``stick_band()``,
+``presliding_range()``, ``response_options``), never its type.
 """
 
 from __future__ import annotations
@@ -25,7 +29,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from frictionlab.errors import ParameterError
-from frictionlab.friction import FrictionModel, GeneralizedMaxwellSlip, Karnopp, friction_response
+from frictionlab.friction import FrictionModel, friction_response
 from frictionlab.plotting._style import PALETTE, axis_label, new_figure, save_formats
 
 if TYPE_CHECKING:
@@ -40,11 +44,8 @@ __all__ = [
 
 
 def _options(model: FrictionModel) -> dict:
-    """Integrator options: GMS's stick/slip switch on the state chatters under a stiff
-    tolerance-driven method, so an explicit one with looser tolerances (model Notes)."""
-    if isinstance(model, GeneralizedMaxwellSlip):
-        return {"method": "RK45", "rtol": 1e-5, "atol": 1e-10}
-    return {}
+    """The integrator options the model declares (``response_options``)."""
+    return dict(model.response_options)
 
 
 def _has_states(model: FrictionModel) -> bool:
@@ -54,13 +55,14 @@ def _has_states(model: FrictionModel) -> bool:
 def presliding_range(model: FrictionModel) -> float:
     """The displacement (rad) over which ``model`` goes from rest to sliding.
 
-    ``Fc/sigma0`` for a bristle or contact model (Dahl, LuGre, elasto-plastic),
-    ``Fc/sum(k)`` for generalised Maxwell-slip.
+    What the model declares (``model.presliding_range()``): ``Fc/sigma0`` for a bristle
+    or contact model (Dahl, LuGre, elasto-plastic), ``Fc/sum(k)`` for generalised
+    Maxwell-slip.
 
     Parameters
     ----------
     model : FrictionModel
-        A model with states.
+        A model that declares a pre-sliding range.
 
     Returns
     -------
@@ -71,12 +73,10 @@ def presliding_range(model: FrictionModel) -> float:
     ----------
     ``docs/friction-models.md``.
     """
-    if isinstance(model, GeneralizedMaxwellSlip):
-        return model.coulomb_level / math.fsum(model.k)
-    sigma0 = getattr(model, "sigma0", None)
-    if sigma0 is None:
-        raise ParameterError(f"{type(model).__name__} has no pre-sliding range")
-    return model.coulomb_level / sigma0
+    scale = model.presliding_range()
+    if scale is None:
+        raise ParameterError(f"{type(model).__name__} declares no pre-sliding range")
+    return scale
 
 
 def _panels(count: int, width: float, height: float):
@@ -130,9 +130,11 @@ def force_velocity_figure(
         return w_max * (-1.0 + 2.0 * (t / half if t <= half else 2.0 - t / half))
 
     for ax, (title, model) in zip(axes, models.items(), strict=False):
-        if isinstance(model, Karnopp):
-            band = np.abs(w) < model.dv
-            ax.fill_between(w, -model.Fs, model.Fs, where=band, color=PALETTE[4], alpha=0.35,
+        stick_band = model.stick_band()
+        if stick_band is not None:
+            dv, Fs = stick_band
+            band = np.abs(w) < dv
+            ax.fill_between(w, -Fs, Fs, where=band, color=PALETTE[4], alpha=0.35,
                             lw=0, label="stick band: balances u")  # fmt: skip
             w_map = w[~band]
             ax.plot(w_map[w_map < 0], model.force(w_map[w_map < 0]), color=PALETTE[0], lw=1.4)
@@ -193,9 +195,12 @@ def presliding_figure(
     """
     if not models:
         raise ParameterError("models must name at least one model")
-    static = [name for name, m in models.items() if not _has_states(m)]
+    static = [name for name, m in models.items() if m.presliding_range() is None]
     if static:
-        raise ParameterError(f"models without states have no pre-sliding: {', '.join(static)}")
+        raise ParameterError(
+            f"models that declare no pre-sliding range (presliding_range) have no "
+            f"pre-sliding: {', '.join(static)}"
+        )
     if not (frequency > 0 and sizes and min(sizes) > 0 and samples >= 10):
         raise ParameterError("frequency and every size must be > 0, samples >= 10")
     fig, axes = _panels(len(models), 3.3, 2.6)
@@ -220,7 +225,8 @@ def presliding_figure(
 def plot_friction_models(
     models: Mapping[str, FrictionModel], out_dir: str | Path, *, stem: str = "friction"
 ) -> list[Path]:
-    """Save the force–velocity figure and, for the models with states, the pre-sliding one.
+    """Save the force–velocity figure and, for the models with a pre-sliding range, the
+    pre-sliding one.
 
     Parameters
     ----------
@@ -242,7 +248,7 @@ def plot_friction_models(
     """
     out = Path(out_dir)
     paths = save_formats(force_velocity_figure(models), out / f"{stem}_force_velocity")
-    dynamic = {name: m for name, m in models.items() if _has_states(m)}
+    dynamic = {name: m for name, m in models.items() if m.presliding_range() is not None}
     if dynamic:
         paths += save_formats(presliding_figure(dynamic), out / f"{stem}_presliding")
     return paths

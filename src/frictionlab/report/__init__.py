@@ -1,5 +1,6 @@
 """Reproduction of the paper's section 4: runs, claims checked from the traces, report."""
 
+from frictionlab._lazy import imported_names
 from frictionlab.report.beyond import evaluate_beyond_claims
 from frictionlab.report.claims import evaluate_claims
 from frictionlab.report.context import ClaimContext, measure_traces
@@ -17,28 +18,5 @@ from frictionlab.report.runs import (
 )
 from frictionlab.report.traces import hold_stats, slip_events, velocity_reversals
 
-__all__ = [
-    "CASES",
-    "FIG3_DESIGNS",
-    "MODES",
-    "QUICK_DT",
-    "Claim",
-    "ClaimContext",
-    "ClaimSpec",
-    "Reproduction",
-    "ReproductionSettings",
-    "ReproductionSummary",
-    "Row",
-    "dwell_decay_rate",
-    "evaluate_beyond_claims",
-    "evaluate_claims",
-    "histogram_decay_rate",
-    "hold_drift",
-    "hold_stats",
-    "measure_traces",
-    "reproduce",
-    "run_reproduction",
-    "slip_events",
-    "velocity_reversals",
-    "write_outputs",
-]
+# Every name the imports above bind (frictionlab._lazy.imported_names): listed once.
+__all__ = imported_names(globals())

@@ -1,6 +1,6 @@
 """Closed-loop simulation: scenarios, the compiled RK4 engine, results, metrics."""
 
-from frictionlab._lazy import lazy_exports
+from frictionlab._lazy import exported_names, lazy_exports
 
 # Public name -> defining module, imported on first use (frictionlab._lazy): importing
 # frictionlab.sim.series or .scenario does not load numba and the kernel.
@@ -34,4 +34,4 @@ _EXPORTS = {
 
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
-__all__ = list(_EXPORTS)
+__all__ = exported_names(__name__, _EXPORTS)

@@ -14,6 +14,7 @@ References
 Paper eqs. (13)–(14), (27)–(32), (35), (46), (51)–(55) and Remark 2.3.
 """
 
+from frictionlab._lazy import imported_names
 from frictionlab.analysis.decay.dwell_models import (
     DwellDistribution,
     ShiftedExponentialDwell,
@@ -34,18 +35,5 @@ from frictionlab.analysis.decay.monte_carlo import (
 )
 from frictionlab.analysis.decay.periodic import periodic_decay_rate
 
-__all__ = [
-    "DwellDistribution",
-    "RandomDwellDecay",
-    "ShiftedExponentialDwell",
-    "UniformDwell",
-    "dwell_time_decay_lower_bound",
-    "injected_bound_constant",
-    "injected_decay_bound",
-    "injected_periodic_decay_rate",
-    "injection_gains",
-    "periodic_decay_rate",
-    "random_dwell_decay_rate",
-    "required_burn_in",
-    "smallest_mean_dwell",
-]
+# Every name the imports above bind (frictionlab._lazy.imported_names): listed once.
+__all__ = imported_names(globals())
