@@ -5,6 +5,7 @@ import builtins
 import importlib
 import inspect
 import pkgutil
+import re
 from pathlib import Path
 
 import pytest
@@ -21,11 +22,13 @@ BUILTIN_ERRORS = {
     for name, obj in vars(builtins).items()
     if inspect.isclass(obj) and issubclass(obj, Exception)
 }
-# (module, line content) of builtin errors that stay, each with its reason.
+# (module, line content) of builtin errors that stay, each with its reason. Beside them,
+# two protocols allow a builtin anywhere: AttributeError inside a __getattr__ (PEP 562
+# and the data model: hasattr() and ``from package import submodule`` rely on it; the
+# result's moved methods say where they went) and NotImplementedError (a base class's
+# method its subclasses override: a programming error, not input).
+PROTOCOLS = {"__getattr__": "AttributeError"}
 ALLOWED = {
-    # PEP 562: a module's __getattr__ must raise AttributeError for a name it lacks, so
-    # that ``from package import submodule`` and hasattr() work.
-    ("_lazy.py", "AttributeError"): "the module __getattr__ protocol",
     # A sample the compiled kernel refused that the Python check accepts: an internal
     # invariant of the streaming observers, unreachable from any input.
     ("observers/_streaming_base.py", "AssertionError"): "internal invariant",
@@ -34,10 +37,8 @@ ALLOWED = {
     ("report/render.py", "TypeError"): "internal invariant",
     ("cli/analysis.py", "AssertionError"): "unreachable line after a raising call",
 }
-# A refused output folder is an OSError like the os module's own (NotADirectoryError,
-# FileExistsError, PermissionError), so `except OSError` handles every file problem in
-# one place; the CLI maps OSError to exit code 2 too (frictionlab.errors says so).
-OS_ERRORS = {name for name in BUILTIN_ERRORS if issubclass(getattr(builtins, name), OSError)}
+# A refused output folder is in the family too (issue 16, item 7): OutputFolderError and
+# its kinds, each also the OSError the os module would give (NotADirectoryError, ...).
 VALIDATORS = {"model_validator", "field_validator"}
 
 
@@ -75,20 +76,26 @@ def _builtin_errors_raised(path: Path):
     tree = ast.parse(path.read_text(encoding="utf-8"))
     found = []
 
-    def visit(node, in_validator):
+    def visit(node, in_validator, function):
         if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
             in_validator = in_validator or bool(VALIDATORS & set(_decorator_names(node)))
+            function = node.name
+        # ``raise X(...)`` and a bare ``raise X`` alike.
+        built = node.func if isinstance(node, ast.Call) else None
+        if isinstance(node, ast.Raise) and isinstance(node.exc, ast.Name):
+            built = node.exc
         if (
             not in_validator
-            and isinstance(node, ast.Call)
-            and isinstance(node.func, ast.Name)
-            and node.func.id in BUILTIN_ERRORS
+            and isinstance(built, ast.Name)
+            and built.id in BUILTIN_ERRORS
+            and built.id != "NotImplementedError"
+            and PROTOCOLS.get(function) != built.id
         ):
-            found.append((node.func.id, node.lineno))
+            found.append((built.id, node.lineno))
         for child in ast.iter_child_nodes(node):
-            visit(child, in_validator)
+            visit(child, in_validator, function)
 
-    visit(tree, False)
+    visit(tree, False, None)
     return found
 
 
@@ -97,7 +104,7 @@ def test_no_bare_builtin_error_outside_validators():
     for path in sorted(PACKAGE.rglob("*.py")):
         rel = path.relative_to(PACKAGE).as_posix()
         for name, line in _builtin_errors_raised(path):
-            if (rel, name) not in ALLOWED and name not in OS_ERRORS:
+            if (rel, name) not in ALLOWED:
                 bare.append(f"{rel}:{line} {name}")
     assert bare == []
 
@@ -165,3 +172,81 @@ def test_an_overlong_tag_is_echoed_bounded(table):
     text = str(info.value)
     assert f"{table}: Input tag 'xxx" in text and "(100000 characters)" in text
     assert len(text) < 1000  # the expected tags are listed, the input is cut
+
+
+def _family() -> set[type]:
+    """Every exception and warning class of the family the package's modules hold."""
+    found = set()
+    for module in _modules():
+        for obj in vars(module).values():
+            if inspect.isclass(obj) and issubclass(obj, FrictionLabError | FrictionLabWarning):
+                found.add(obj)
+    return found
+
+
+def test_every_error_is_defined_in_errors_and_exported_at_the_top_level():
+    # Issue 16, item 7: one errors module; the other modules import from it, and each
+    # error is fl.NAME like the others (BlockCompositionError was missing).
+    errors = [cls for cls in _family() if issubclass(cls, FrictionLabError)]
+    assert len(errors) >= 16
+    elsewhere = sorted(
+        f"{c.__module__}.{c.__name__}" for c in errors if c.__module__ != "frictionlab.errors"
+    )
+    assert elsewhere == []
+    for cls in errors:
+        assert cls.__name__ in fl.errors.__all__ and cls.__name__ in fl.__all__, cls
+        assert getattr(fl, cls.__name__) is cls
+
+
+def _tree() -> dict[str, tuple[str, tuple[str, ...]]]:
+    """Class name -> (its parent in the docstring's tree, the "also a X" bases)."""
+    doc = fl.errors.__doc__
+    parents: dict[str, tuple[str, tuple[str, ...]]] = {}
+    stack: list[str] = []
+    for line in doc.splitlines():
+        continued = re.match(r"^    [│ ]*\(also an? (\w+)\)", line)
+        if continued and stack:  # a second base on the line below the name
+            parent, also = parents[stack[-1]]
+            parents[stack[-1]] = (parent, (*also, continued.group(1)))
+            continue
+        match = re.match(r"^    ((?:[│ ]   )*)(?:[├└]── )?([A-Z]\w+(?:Error|Warning))\b(.*)", line)
+        if not match:
+            continue
+        depth = len(match.group(1)) // 4 + (1 if "── " in line else 0)
+        name = match.group(2)
+        also = tuple(re.findall(r"also an? (\w+)", match.group(3)))
+        if depth == 0:
+            stack = [name]
+            parents[name] = ("", also)
+            continue
+        stack = stack[:depth] + [name]
+        parents[name] = (stack[depth - 1], also)
+    return parents
+
+
+def test_the_errors_tree_in_the_docstring_is_the_class_tree():
+    # The one tree (errors.py's docstring, shown on the API page) names every class of the
+    # family under its real parent, with its builtin second base, so it cannot go stale.
+    tree = _tree()
+    family = {cls.__name__: cls for cls in _family()}
+    family.update(FrictionLabError=FrictionLabError, FrictionLabWarning=FrictionLabWarning)
+    assert set(tree) == set(family)
+    for name, (parent, also) in tree.items():
+        cls = family[name]
+        if parent:
+            assert cls.__bases__[0] is family[parent], (name, parent)
+        for base in also:
+            assert issubclass(cls, getattr(builtins, base)), (name, base)
+    # a "(also a ...)" continuation line counts: OutputNotOursError's FileExistsError
+    assert tree["OutputNotOursError"] == ("OutputFolderError", ("FileExistsError",))
+
+
+def test_a_refused_output_folder_is_in_the_family_and_still_an_os_error(tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "mine.txt").write_text("x")
+    with pytest.raises(fl.OutputNotOursError) as info:
+        with fl.io.atomic_directory(out):
+            pass
+    assert isinstance(info.value, FileExistsError | FrictionLabError)
+    assert exit_code(info.value) == EXIT_BAD_INPUT

@@ -1,32 +1,58 @@
 """The exceptions frictionlab raises: one family, so a caller catches one class.
 
-Every error the package raises on purpose derives from :class:`FrictionLabError`::
+Every error the package raises on purpose derives from :class:`FrictionLabError`, and
+every one is defined here (the modules that raise them import them from here; each is
+exported at the top level, ``fl.LogError``)::
 
     FrictionLabError
-    ├── ParameterError (also a ValueError)       a value out of range, of the wrong type,
-    │   │                                        or an unknown keyword or name
-    │   ├── DesignSpecificationError             an observer design that cannot be met
-    │   └── UnknownNameError (also a KeyError)   a name no registry knows (a scenario,
-    │                                            a friction model, a paper case)
-    ├── LogError (also a ValueError)             a measured log that cannot be used as it
-    │   │                                        is (frictionlab.io.logs)
-    │   └── VelocityLogError                     a velocity log that cannot be read
-    │                                            (frictionlab.analysis.velocity_log)
-    ├── SimulationError (also a RuntimeError)    the integration went non-finite, or a
-    │                                            run outran a block's declared RK4 limit
-    ├── BlockCompositionError                    a block's compiled functions break the
-    │                                            contract (docs/blocks.md); names the
-    │                                            block, the function and the name
-    └── BatchError (also a RuntimeError)         one scenario of a batch failed
+    ├── ParameterError (also a ValueError)        a value out of range, of the wrong
+    │   │                                         type, or an unknown keyword or name
+    │   ├── DesignSpecificationError              an observer design that cannot be met
+    │   ├── UnknownNameError (also a KeyError)    a name no registry knows (a scenario,
+    │   │                                         a friction model, a paper case)
+    │   └── ColumnFileError                       a column file (a sampled reference's)
+    │                                             missing, unreadable or short of a column
+    ├── LogError (also a ValueError)              a measured log that cannot be used as
+    │   │                                         it is (frictionlab.io.logs)
+    │   └── VelocityLogError                      a velocity log that cannot be read
+    │                                             (frictionlab.analysis.velocity_log)
+    ├── SimulationError (also a RuntimeError)     the integration went non-finite, or a
+    │                                             run outran a block's declared RK4 limit
+    ├── BlockCompositionError                     a block's compiled functions break the
+    │                                             contract (docs/blocks.md); names the
+    │                                             block, the function and the name
+    ├── BatchError (also a RuntimeError)          one scenario of a batch failed
+    ├── OutputFolderError (also an OSError)       an output folder that may not be
+    │   │                                         written or replaced (frictionlab.io.atomic)
+    │   ├── OutputNotAFolderError                 it, or the folder to hold it, is a file
+    │   │   (also a NotADirectoryError)
+    │   ├── OutputNotOursError                    not empty, and not written by frictionlab
+    │   │   (also a FileExistsError)
+    │   ├── OutputPermissionError                 the folder to hold it is not writable
+    │   │   (also a PermissionError)
+    │   └── OutputLockedError                     another run holds the folder's lock
+    └── TranslationError (also a TypeError)       a kernel construct the C translator
+                                                  does not know (frictionlab.codegen)
 
-The second base keeps ``except ValueError`` and ``except RuntimeError`` of older code
-working. An output folder that may not be replaced is refused with the ``OSError`` the
-file system would give (``NotADirectoryError``, ``FileExistsError``, ``PermissionError``),
-so that ``except OSError`` handles every file problem in one place.
+    FrictionLabWarning (a UserWarning)
+    ├── ExcitationWarning                         a term the log does not excite
+    │                                             (frictionlab.estimation.least_squares)
+    ├── ReferenceResolutionWarning                a trace too slow to show the reference
+    │                                             (frictionlab.sim.engine)
+    ├── SlidingModeWarning                        dopri5 slides on a switching surface
+    │                                             (frictionlab.sim._dopri5)
+    └── NumbaCacheWarning                         no writable numba cache
+                                                  (frictionlab.sim.kernel)
+
+The second bases keep ``except ValueError``, ``except RuntimeError`` and ``except
+OSError`` (``NotADirectoryError``, ...) of older code working: a refused output folder is
+the ``OSError`` the file system would give as well, so that ``except OSError`` handles
+every file problem in one place. The warnings are defined beside what warns
+(``tests/test_errors.py`` checks this tree against the classes).
 
 The command line maps the family to exit codes in one place (``frictionlab.cli._errors``):
 1 for a failed simulation (``SimulationError``, ``BatchError``), 2 for every other
-``FrictionLabError`` (bad input) and for a refused output folder.
+``FrictionLabError`` (bad input, a refused output folder).
 
 Examples
 --------
@@ -44,12 +70,21 @@ __all__ = [
     "MAX_ECHO",
     "BatchError",
     "BlockCompositionError",
+    "ColumnFileError",
     "DesignSpecificationError",
     "FrictionLabError",
     "FrictionLabWarning",
+    "LogError",
+    "OutputFolderError",
+    "OutputLockedError",
+    "OutputNotAFolderError",
+    "OutputNotOursError",
+    "OutputPermissionError",
     "ParameterError",
     "SimulationError",
+    "TranslationError",
     "UnknownNameError",
+    "VelocityLogError",
     "bounded_repr",
 ]
 
@@ -193,13 +228,97 @@ class BatchError(FrictionLabError, RuntimeError):
         self.scenario_name = scenario_name
 
 
+class ColumnFileError(ParameterError):
+    """A column file that is missing, unreadable, or lacks or garbles a named column.
+
+    References
+    ----------
+    :func:`frictionlab.io.columns.read_columns` (a sampled reference's file,
+    :func:`frictionlab.io.read_sampled`).
+    """
+
+
+class LogError(FrictionLabError, ValueError):
+    """A measured log that cannot be used as it is: the message names the file and the
+    line, row or column at fault, and the opt-in repair where there is one.
+
+    References
+    ----------
+    :func:`frictionlab.io.logs.read_log`; ``docs/measured-data.md``.
+    """
+
+
+class VelocityLogError(LogError):
+    """A velocity log that is missing, unreadable or lacks the columns ``t`` and ``w``.
+
+    References
+    ----------
+    ``docs/analysis.md`` (``stability --velocity-log``); ``frictionlab.io.read_log``.
+    """
+
+
+class OutputFolderError(FrictionLabError, OSError):
+    """An output folder that may not be written or replaced; nothing was written.
+
+    Each kind is also the ``OSError`` the file system would give, so ``except OSError``
+    handles it with every other file problem.
+
+    References
+    ----------
+    :func:`frictionlab.io.atomic.atomic_directory`; ``docs/architecture.md``, "Files".
+    """
+
+
+class OutputNotAFolderError(OutputFolderError, NotADirectoryError):
+    """The output, or the folder that would hold it, is a file.
+
+    References
+    ----------
+    :func:`frictionlab.io.atomic.atomic_directory`.
+    """
+
+
+class OutputNotOursError(OutputFolderError, FileExistsError):
+    """A non-empty folder that frictionlab did not write (no marker file): not replaced.
+
+    References
+    ----------
+    :func:`frictionlab.io.atomic.atomic_directory`; ``docs/architecture.md``, "Files".
+    """
+
+
+class OutputPermissionError(OutputFolderError, PermissionError):
+    """The folder that would hold the output is not writable by this process.
+
+    References
+    ----------
+    :func:`frictionlab.io.atomic.atomic_directory`.
+    """
+
+
+class OutputLockedError(OutputFolderError):
+    """Another process is writing the same output folder (it holds its lock).
+
+    References
+    ----------
+    :func:`frictionlab.io.atomic.output_lock`; ``docs/reliability.md``.
+    """
+
+
+class TranslationError(FrictionLabError, TypeError):
+    """A kernel uses a construct the C translator does not know (a bug to fix there).
+
+    References
+    ----------
+    :mod:`frictionlab.codegen._translate`; ``docs/codegen.md``.
+    """
+
+
 class FrictionLabWarning(UserWarning):
     """Base of every warning frictionlab issues, so one filter silences or raises them all.
 
-    Its subclasses: ``ExcitationWarning`` (a term the log does not excite,
-    :mod:`frictionlab.estimation.least_squares`), ``ReferenceResolutionWarning`` (a trace
-    too slow to show the reference, :mod:`frictionlab.sim.engine`), ``NumbaCacheWarning``
-    (no writable numba cache, :mod:`frictionlab.sim.kernel`).
+    Its subclasses are listed in the module's tree (:mod:`frictionlab.errors`), each
+    defined beside what warns.
 
     Examples
     --------

@@ -15,18 +15,10 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
+from frictionlab.errors import VelocityLogError
 from frictionlab.io.logs import LogError, read_log
 
 __all__ = ["VelocityLogError", "read_velocity_log"]
-
-
-class VelocityLogError(LogError):
-    """A velocity log that is missing, unreadable or lacks the columns ``t`` and ``w``.
-
-    References
-    ----------
-    ``docs/analysis.md`` (``stability --velocity-log``); ``frictionlab.io.read_log``.
-    """
 
 
 def read_velocity_log(path: str | Path) -> tuple[NDArray[np.float64], NDArray[np.float64]]:

@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from frictionlab.errors import FrictionLabError
+from frictionlab.errors import TranslationError
 
 __all__ = [
     "C_RESERVED", "FIXED", "FLAG", "REAL", "Const", "Input", "Precision", "StateStruct",
@@ -32,10 +32,6 @@ C_RESERVED = frozenset(
     switch typedef union unsigned void volatile while _Bool _Complex _Imaginary fabs fabsf
     pow powf state""".split()
 )
-
-
-class TranslationError(FrictionLabError, TypeError):
-    """A kernel uses a construct the C translator does not know (a bug to fix here)."""
 
 
 @dataclass(frozen=True)

@@ -18,17 +18,12 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
-from frictionlab.errors import FrictionLabError
+from frictionlab.errors import LogError
 
 if TYPE_CHECKING:
     from frictionlab.io._exports import CsvLayout
 
 __all__ = ["CsvColumns", "LogError", "read_csv_columns", "read_csv_export", "read_mat_columns"]
-
-
-class LogError(FrictionLabError, ValueError):
-    """A measured log that cannot be used as it is: the message names the file and the
-    line, row or column at fault, and the opt-in repair where there is one."""
 
 
 @dataclass(frozen=True)

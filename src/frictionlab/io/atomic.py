@@ -25,7 +25,13 @@ try:
     import fcntl
 except ImportError:  # pragma: no cover - Windows: no flock; runs are not serialised
     fcntl = None
-from frictionlab.errors import FrictionLabError, ParameterError
+from frictionlab.errors import (
+    OutputLockedError,
+    OutputNotAFolderError,
+    OutputNotOursError,
+    OutputPermissionError,
+    ParameterError,
+)
 
 __all__ = [
     "LOCK_WAIT",
@@ -116,15 +122,15 @@ def _check_creatable(folder: Path) -> None:
     while not existing.exists():
         existing = existing.parent
     if not existing.is_dir():
-        raise NotADirectoryError(f"cannot create {folder}: {existing} is not a folder")
+        raise OutputNotAFolderError(f"cannot create {folder}: {existing} is not a folder")
     if not os.access(existing, os.W_OK | os.X_OK):
-        raise PermissionError(f"cannot write in {existing}")
+        raise OutputPermissionError(f"cannot write in {existing}")
 
 
 def _check_replaceable(path: Path, marker: str) -> None:
     """Refuse to replace a folder that is not an earlier output, or that holds the caller."""
     if path.exists() and not path.is_dir():
-        raise NotADirectoryError(f"{path} exists and is not a folder")
+        raise OutputNotAFolderError(f"{path} exists and is not a folder")
     cwd = Path.cwd().resolve()
     if path == cwd or path in cwd.parents:
         raise ParameterError(
@@ -132,7 +138,7 @@ def _check_replaceable(path: Path, marker: str) -> None:
             "choose an output folder of its own"
         )
     if path.is_dir() and any(path.iterdir()) and not (path / marker).is_file():
-        raise FileExistsError(
+        raise OutputNotOursError(
             f"refusing to replace {path}: it is not empty and was not written by frictionlab "
             f"(no {marker} in it); choose another output folder or empty it"
         )
@@ -161,10 +167,6 @@ use. The fault-injection tests set it to end the process at a chosen step."""
 def _step(name: str) -> None:
     if _step_hook is not None:
         _step_hook(name)
-
-
-class OutputLockedError(FrictionLabError, OSError):
-    """Another process is writing the same output folder (it holds its lock)."""
 
 
 def _lock_path(path: Path) -> Path:

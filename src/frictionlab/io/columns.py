@@ -18,15 +18,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from frictionlab._params import ParameterError
+from frictionlab.errors import ColumnFileError
 from frictionlab.io._logformats import LogError, read_csv_columns, read_mat_columns
 from frictionlab.io.atomic import atomic_path
 
 __all__ = ["ColumnFileError", "read_columns", "write_columns"]
-
-
-class ColumnFileError(ParameterError):
-    """A column file that is missing, unreadable, or lacks or garbles a named column."""
 
 
 def read_columns(path: str | Path, names: Sequence[str]) -> dict[str, NDArray[np.float64]]:
