@@ -27,8 +27,8 @@ def test_builtin_base_with_chosen_compensators_and_a_set_value(tmp_path):
     assert result.exit_code == 0, result.output
     rows = list(csv.DictReader((out / "metrics.csv").open()))
     assert [r["compensator"] for r in rows] == ["adaptive", "friedland-park", "none"]
-    assert "itae [rad s^2]" in rows[0]  # the unit in the header (series.METRIC_UNITS)
-    assert rows[2]["final_a_c_hat [rad/s^2]"] == ""  # no estimate without a compensator
+    assert "itae [rad·s²]" in rows[0]  # the unit in the header (series.METRIC_UNITS)
+    assert rows[2]["final_a_c_hat [rad/s²]"] == ""  # no estimate without a compensator
     md = (out / "metrics.md").read_text().splitlines()
     assert len(md) == 2 + 3 and md[4].startswith("| none |") and "n/a" in md[4]
     assert (out / "figure.png").stat().st_size > 10_000
@@ -37,9 +37,9 @@ def test_builtin_base_with_chosen_compensators_and_a_set_value(tmp_path):
     # the base's own adaptive observer with K changed; the paper's Friedland-Park.
     base = fl.get_scenario("paper-coulomb-62.8-adaptive").with_settings(t_end=0.05, dt=1e-5)
     adaptive = fl.simulate(base.with_values({"compensator.K": 50.0}))
-    assert float(rows[0]["itae [rad s^2]"]) == adaptive.metrics.itae
+    assert float(rows[0]["itae [rad·s²]"]) == adaptive.metrics.itae
     fp = fl.simulate(fl.paper_scenario("coulomb-62.8", "friedland-park"), t_end=0.05, dt=1e-5)
-    assert float(rows[1]["itae [rad s^2]"]) == fp.metrics.itae
+    assert float(rows[1]["itae [rad·s²]"]) == fp.metrics.itae
     names = list(json.loads((out / "metrics.json").read_text()))
     assert names == [f"paper-coulomb-62.8-{k}" for k in ("adaptive", "friedland-park", "none")]
 
@@ -54,7 +54,7 @@ def test_file_base_and_json(tmp_path):
     assert result.exit_code == 0, result.output
     payload = json.loads(result.output)
     assert payload["compensators"] == ["none", "adaptive"]
-    assert len(payload["runs"]) == 2 and payload["metric_units"]["itae"] == "rad s^2"
+    assert len(payload["runs"]) == 2 and payload["metric_units"]["itae"] == "rad·s²"
     assert str(tmp_path / "o" / "metrics.csv") in payload["files"]
 
 
@@ -130,10 +130,10 @@ def test_metrics_table_formats():
     # Hand-written metrics: full precision in CSV, 5 digits and n/a in Markdown.
     csv_text, md = metrics_table(
         ["a", "b"], [{"itae": 1 / 3, "iae": None}, {"itae": 2.0, "iae": 1e-9}],
-        {"itae": "rad s^2", "iae": "rad s"},
+        {"itae": "rad·s²", "iae": "rad·s"},
     )  # fmt: skip
     assert csv_text.splitlines() == [
-        "compensator,itae [rad s^2],iae [rad s]",
+        "compensator,itae [rad·s²],iae [rad·s]",
         "a,0.3333333333333333,",
         "b,2.0,1e-09",
     ]
@@ -158,13 +158,13 @@ def test_every_compensator_of_the_catalogue_runs_on_the_paper_plants(tmp_path, c
     rows = {r["compensator"]: r for r in csv.DictReader((out / "metrics.csv").open())}
     assert list(rows) == kinds
     for kind, row in rows.items():
-        assert float(row["itae [rad s^2]"]) > 0.0, kind
+        assert float(row["itae [rad·s²]"]) > 0.0, kind
     # No Coulomb estimate: an empty cell, not an error after the runs.
     for kind in ("none", "dob", "lugre-observer"):
-        assert rows[kind]["final_a_c_hat [rad/s^2]"] == ""
+        assert rows[kind]["final_a_c_hat [rad/s²]"] == ""
     # The multi-parameter observer with the Coulomb term alone (what these plants get,
     # Gamma = L) is the paper's observer: the same loop, the same ITAE to rounding.
-    multi, paper = (float(rows[k]["itae [rad s^2]"]) for k in ("multi-parameter", "adaptive"))
+    multi, paper = (float(rows[k]["itae [rad·s²]"]) for k in ("multi-parameter", "adaptive"))
     assert multi == pytest.approx(paper, rel=1e-9)
 
 

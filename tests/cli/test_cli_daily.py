@@ -29,7 +29,7 @@ def test_format_writes_the_trace_in_that_format(tmp_path, fmt):
     stored = read_trace(out / f"trace.{fmt}")
     # The fixed series, then the adaptive observer's states with their declared units
     # (issue 16, item 6), in every format; CSV's from the blocks' declarations.
-    observer = {"compensator_w_hat": "rad/s", "compensator_a_c_hat": "rad/s^2"}
+    observer = {"compensator_w_hat": "rad/s", "compensator_a_c_hat": "rad/s²"}
     assert list(stored.series) == [*SERIES, *observer]
     assert stored.units == {**{n: UNITS[n] for n in SERIES}, **observer}
     np.testing.assert_array_equal(stored.series["compensator_a_c_hat"], stored.series["a_c_hat"])
@@ -90,7 +90,7 @@ def test_simulate_json_is_one_object_with_the_metrics(tmp_path):
     assert result.exit_code == 0, result.output
     payload = json.loads(result.output)  # the whole output is one JSON object
     assert payload["metrics"] == json.loads((out / "metrics.json").read_text())
-    assert payload["metric_units"]["itae"] == "rad s^2"
+    assert payload["metric_units"]["itae"] == "rad·s²"
     assert payload["scenario"] == "paper-coulomb-62.8-adaptive"
     assert payload["settings"]["dt"] == 1e-5 and payload["trace_format"] == "csv"
     assert payload["files"] == [str(out / n) for n in ("metrics.json", "trace.csv", "figure.png")]
@@ -108,7 +108,7 @@ def test_compare_json_is_one_object_with_every_run(tmp_path):
         f"paper-coulomb-62.8-{m}" for m in ("none", "fixed", "adaptive")
     ]
     assert payload["runs"]["paper-coulomb-62.8-none"]["final_a_c_hat"] is None
-    assert payload["metric_units"]["iae"] == "rad s"
+    assert payload["metric_units"]["iae"] == "rad·s"
     text = runner.invoke(app, [*args, "--out", str(tmp_path / "p")])
     assert "rad·s²" in text.output and "rad·s " in text.output
 

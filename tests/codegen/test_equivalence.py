@@ -103,7 +103,7 @@ def test_any_gains_inside_the_limits_give_the_python_numbers(
 
 @pytest.mark.parametrize("precision", ["double", "float"])
 def test_initial_estimates_are_baked_in_and_covered_by_the_bound(cc, tools, tmp_path, precision):
-    # a_c_hat0 = 56.4 rad/s^2 (the paper's Fc/J = 0.0218/3.8623e-4) and w_hat0 = 0.1 rad/s:
+    # a_c_hat0 = 56.4 rad/s² (the paper's Fc/J = 0.0218/3.8623e-4) and w_hat0 = 0.1 rad/s:
     # neither is a float exactly, so the float bound starts from their rounding.
     from frictionlab.codegen import generate_observer_c
     from frictionlab.observers import StreamingAdaptiveObserver

@@ -20,7 +20,7 @@ from frictionlab.io.results import read_trace
 from frictionlab.sim.series import SERIES, UNITS
 
 # The LuGre bristle state, then the adaptive observer's (issue 16, item 6), with units.
-STATES = {"z": "rad", "compensator_w_hat": "rad/s", "compensator_a_c_hat": "rad/s^2"}
+STATES = {"z": "rad", "compensator_w_hat": "rad/s", "compensator_a_c_hat": "rad/s²"}
 
 
 @pytest.fixture(scope="module")
@@ -40,7 +40,7 @@ def test_series_and_containers(lugre_result):
     # (half a sample either side, clear of the rounding of k * 1e-3).
     assert len(frame.loc[0.0995:0.1505]) == 51
     assert frame.attrs["units"]["t"] == "s"
-    assert frame.attrs["units"]["theta"] == "rad" and frame.attrs["units"]["u"] == "N m"
+    assert frame.attrs["units"]["theta"] == "rad" and frame.attrs["units"]["u"] == "N·m"
     assert frame.attrs["metrics"]["itae"] == lugre_result.metrics.itae
     ds = to_xarray(lugre_result)
     assert ds["theta"].attrs["units"] == "rad"

@@ -1,6 +1,7 @@
 """What a figure's words say (issue 20, item 6): one unit notation, mathtext instead of raw
 TeX, legend entries from what the scenario is. Read from the built Figure objects."""
 
+import ast
 import re
 from pathlib import Path
 
@@ -12,7 +13,16 @@ from frictionlab.plotting import analysis as stability_figures
 from frictionlab.plotting import force_velocity_figure, plot_comparison, presliding_figure
 from frictionlab.plotting._style import axis_label, compensation_label
 
-SCENARIO_FILE = Path(__file__).parents[2] / "scenarios" / "my-axis-stribeck-fixed.toml"
+ROOT = Path(__file__).parents[2]
+SCENARIO_FILE = ROOT / "scenarios" / "my-axis-stribeck-fixed.toml"
+# The one unit notation is the one the user-facing text used most (issue 16, item 7):
+# rad/s², N·m, rad·s², kg·m². Its ASCII rival, a caret power after a unit (rad/s^2,
+# rad s^2, kg m^2, m/s^2), appears nowhere a user reads: figures, src's strings (CLI
+# help, messages, docstrings, declared units), docs, the example scenarios and scripts.
+# Exempt: $...$ math (mathtext, MyST), and a line that names UDUNITS (netCDF's ASCII
+# spelling, io.units.udunits).
+_UNIT = r"(?:rad|m|s|kg|N|Hz|mm|mrad|µrad|µm)"
+ASCII_POWER = re.compile(rf"(?<![\w.]){_UNIT}(?:[/ ·*]{_UNIT})*\^-?\d")
 # "quantity (unit)": the unit in parentheses at the end, never "[unit]".
 UNIT_LABEL = re.compile(r"^.+ \([^()]+\)$")
 
@@ -79,7 +89,47 @@ def test_every_axis_label_with_a_unit_says_it_in_parentheses(tmp_path):
                 if label:
                     assert UNIT_LABEL.match(label), label
                     assert "[" not in label, label
+        for text in _texts(fig):
+            assert not ASCII_POWER.search(_outside_math(text)), text
 
+
+def _ascii_powers(text: str, where: str) -> list[str]:
+    return [
+        f"{where}:{n}: {line.strip()}"
+        for n, line in enumerate(text.splitlines(), 1)
+        if "UDUNITS" not in line and ASCII_POWER.search(_outside_math(line))
+    ]
+
+
+def test_the_ascii_notation_is_caught_where_it_would_be_written():
+    assert ASCII_POWER.search("rad/s^2") and ASCII_POWER.search("itae [rad s^2]")
+    assert ASCII_POWER.search("J, kg m^2") and ASCII_POWER.search("m/s^2 between")
+    for fine in ("rad/s²", "rad·s²", "kg·m²", "(w/ws)^2", "x**2", "$s^2 + Ks + L$"):
+        assert not ASCII_POWER.search(_outside_math(fine)), fine
+
+
+def test_one_unit_notation_in_the_source_and_the_docs():
+    found = []
+    for path in sorted((ROOT / "src" / "frictionlab").rglob("*.py")):
+        if path.relative_to(ROOT).as_posix() == "src/frictionlab/io/units.py":
+            continue  # udunits / from_udunits: the one converter spells UDUNITS by definition
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Constant) and isinstance(node.value, str):
+                found += _ascii_powers(node.value, f"{path.name}@{node.lineno}")
+    docs = ROOT / "docs"
+    pages = [ROOT / "README.md", *docs.rglob("*.md"), *docs.rglob("*.rst")]
+    pages += [*(ROOT / "scenarios").glob("*.toml"), *(ROOT / "examples").rglob("*.py")]
+    for path in sorted(pages):
+        found += _ascii_powers(path.read_text(encoding="utf-8"), path.name)
+    assert found == []
+    # The declared units are in it too: every series, metric and block state.
+    from frictionlab.sim.catalogue import declared_state_units
+    from frictionlab.sim.series import METRIC_UNITS, UNITS
+
+    units = {**UNITS, **METRIC_UNITS, **declared_state_units()}
+    assert units["a_c_hat"] == "rad/s²" and units["itae"] == "rad·s²" and units["u"] == "N·m"
+    assert [u for u in units.values() if ASCII_POWER.search(u) or " " in u] == []
 
 def test_a_fixed_compensation_is_misidentified_only_when_its_map_differs():
     paper = fl.paper_scenario("lugre-62.8", "fixed")  # Fc 0.299 against the plant's 0.285

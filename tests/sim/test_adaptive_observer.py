@@ -10,7 +10,7 @@ import frictionlab as fl
 
 def test_estimate_reaches_fc_over_j_by_5_s(paper_coulomb_adaptive_5s):
     result = paper_coulomb_adaptive_5s
-    target = 0.285 / 3.8623e-4  # Fc / J of Table 2 = 737.90 rad/s^2
+    target = 0.285 / 3.8623e-4  # Fc / J of Table 2 = 737.90 rad/s²
     assert result.coulomb_target == pytest.approx(target, rel=1e-12)
     assert target == pytest.approx(737.9, abs=0.05)
     assert result.metrics.final_a_c_hat == pytest.approx(target, rel=1e-3)  # issue: 0.1 %
@@ -118,7 +118,7 @@ def test_observer_states_obey_2_and_12_with_the_papers_gains():
     assert t[stop - 1] - t[start] > 0.03  # a long enough stretch (0.106-0.166 s here)
     s = slice(start, stop)
     change_a = a_c_hat[s][-1] - a_c_hat[s][0]
-    assert abs(change_a) > 100.0  # the estimate moves a lot here (380 rad/s^2)
+    assert abs(change_a) > 100.0  # the estimate moves a lot here (380 rad/s²)
     assert change_a == pytest.approx(-L * np.trapezoid(w[s] - w_hat[s], t[s]), rel=1e-6)
     change_w = w_hat[s][-1] - w_hat[s][0]
     rhs = u[s] / J - a_c_hat[s] + K * (w[s] - w_hat[s])

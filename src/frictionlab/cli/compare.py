@@ -134,7 +134,7 @@ def register(app: typer.Typer) -> None:
             comparison_scenarios,
             metrics_table,
         )
-        from frictionlab.sim.series import METRIC_UNITS, pretty_unit
+        from frictionlab.sim.series import METRIC_UNITS
 
         kinds = [k.strip() for k in compensators.split(",")]
         values = _parse_sets(set_values or [])
@@ -202,8 +202,8 @@ def register(app: typer.Typer) -> None:
         for scenario, result in zip(chosen, results, strict=True):
             m = result.metrics
             typer.echo(
-                f"{scenario.name:36s} ITAE {m.itae:.4e} {pretty_unit(METRIC_UNITS['itae'])}  "
-                f"IAE {m.iae:.4e} {pretty_unit(METRIC_UNITS['iae'])}  "
+                f"{scenario.name:36s} ITAE {m.itae:.4e} {METRIC_UNITS['itae']}  "
+                f"IAE {m.iae:.4e} {METRIC_UNITS['iae']}  "
                 f"max|e| {m.max_abs_error:.3e} {METRIC_UNITS['max_abs_error']}"
             )
         typer.echo(f"wrote {', '.join(map(str, written))}")

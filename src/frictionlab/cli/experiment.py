@@ -192,7 +192,7 @@ def register(app: typer.Typer) -> None:
             float | None,
             typer.Option(
                 "--acceleration",
-                help="constant-velocity: rad/s^2 (m/s^2) between plateaus (default Fc/J).",
+                help="constant-velocity: rad/s² (m/s²) between plateaus (default Fc/J).",
             ),
         ] = None,
         travel: Annotated[

@@ -22,11 +22,11 @@ __all__ = ["register"]
 
 def _metric_lines(metrics: dict[str, float | None]) -> list[str]:
     """``name  value unit`` per metric, ``n/a`` where one does not apply."""
-    from frictionlab.sim.series import METRIC_UNITS, pretty_unit
+    from frictionlab.sim.series import METRIC_UNITS
 
     lines = []
     for key, value in metrics.items():
-        shown = "n/a" if value is None else f"{value:.8g} {pretty_unit(METRIC_UNITS[key])}"
+        shown = "n/a" if value is None else f"{value:.8g} {METRIC_UNITS[key]}"
         lines.append(f"  {key:28s} {shown}")
     return lines
 

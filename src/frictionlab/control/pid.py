@@ -75,7 +75,7 @@ class PID(Params):
         Derivative gain, N·m·s/rad, ``Kd >= 0``.
     prefilter : bool
         Pass the reference through the pre-filter (73),
-        ``H(s) = Ki / (Kd s^2 + Kp s + Ki)``; needs ``Kd > 0`` and ``Ki > 0``.
+        ``H(s) = Ki / (Kd s² + Kp s + Ki)``; needs ``Kd > 0`` and ``Ki > 0``.
 
     References
     ----------
@@ -126,7 +126,7 @@ class PID(Params):
         return (
             State("r_f", "rad", "pre-filtered reference (73)"),
             State("r_f_dot", "rad/s", "its rate"),
-            State("pid_integral", "rad s", "integral of e"),
+            State("pid_integral", "rad·s", "integral of e"),
         )
 
     def block_initial(self, plant) -> tuple[float, ...]:

@@ -3,7 +3,7 @@
 Every file is written atomically (:mod:`frictionlab.io.atomic`). Units are in every
 file: ``estimates.json`` has ``unit`` beside each value and a ``units`` table; the CSV
 header names each column with its unit in brackets (``velocity [m/s]``); the netCDF
-variables carry a ``units`` attribute (ASCII, UDUNITS style: ``N s/m``, ``kg m^2``) and
+variables carry a ``units`` attribute (UDUNITS, :func:`frictionlab.io.units.udunits`) and
 the file the axis kind and the source log as global attributes.
 """
 
@@ -17,16 +17,12 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from frictionlab.io.atomic import atomic_path, write_text_atomic
+from frictionlab.io.units import udunits
 
 if TYPE_CHECKING:
     from frictionlab.estimation.pipeline import FrictionEstimate
 
-__all__ = ["ascii_unit", "json_safe", "write_estimate_files"]
-
-
-def ascii_unit(unit: str) -> str:
-    """``N·s/m`` -> ``N s/m``, ``kg·m²`` -> ``kg m^2`` (netCDF attributes are ASCII)."""
-    return unit.replace("·", " ").replace("²", "^2").replace("−", "-")
+__all__ = ["json_safe", "write_estimate_files"]
 
 
 def json_safe(value: Any) -> Any:
@@ -69,7 +65,7 @@ def write_estimate_files(result: FrictionEstimate, folder: str | Path) -> list[P
 
     t, _ = series["t"]
     data_vars = {
-        n: ("t", values, {"units": ascii_unit(unit)})
+        n: ("t", values, {"units": udunits(unit)})
         for n, (values, unit) in series.items()
         if n != "t"
     }

@@ -23,6 +23,7 @@ from numpy.typing import NDArray
 
 from frictionlab.errors import ParameterError
 from frictionlab.io.atomic import atomic_path, write_text_atomic
+from frictionlab.io.units import from_udunits, udunits
 from frictionlab.sim.series import UNITS
 
 if TYPE_CHECKING:
@@ -132,8 +133,12 @@ def _csv(result: SimulationResult, path: Path) -> None:
 
 
 def _netcdf(result: SimulationResult, path: Path) -> None:
-    # The scipy engine writes netCDF3 without the netCDF4/HDF5 libraries.
-    to_xarray(result).to_netcdf(path, engine="scipy", format="NETCDF3_64BIT")
+    # The scipy engine writes netCDF3 without the netCDF4/HDF5 libraries; the units in
+    # their UDUNITS spelling (CF), read back by read_trace.
+    ds = to_xarray(result)
+    for variable in (*ds.data_vars.values(), *ds.coords.values()):
+        variable.attrs["units"] = udunits(variable.attrs["units"])
+    ds.to_netcdf(path, engine="scipy", format="NETCDF3_64BIT")
 
 
 def _mat(result: SimulationResult, path: Path) -> None:
@@ -194,8 +199,9 @@ def save_result(result: SimulationResult, path: str | Path, *, format: str | Non
     path : str or Path
         Where to write. Without ``format`` the suffix picks it: ``*.csv`` (one column per
         series, a header row of names, SI units of :data:`frictionlab.sim.series.UNITS`,
-        no units row), ``*.nc`` (netCDF3, units and descriptions as variable attributes,
-        metrics and the scenario as global attributes), ``*.mat`` (MATLAB v5, one column
+        no units row), ``*.nc`` (netCDF3, units in their UDUNITS spelling and descriptions
+        as variable attributes, metrics and the scenario as global attributes), ``*.mat``
+        (MATLAB v5, one column
         vector per series, structs ``metrics``, ``units``, ``descriptions``, the scenario
         as JSON) or ``*.parquet`` (one float64 column per series with ``units`` and
         ``description`` field metadata, metrics and scenario as file metadata; needs
@@ -273,7 +279,7 @@ def read_trace(path: str | Path) -> StoredTrace:
 
         with netcdf_file(path, "r", mmap=False) as nc:
             series = {n: np.array(v.data, dtype=float) for n, v in nc.variables.items()}
-            units = {n: _text(v.units) for n, v in nc.variables.items()}
+            units = {n: from_udunits(_text(v.units)) for n, v in nc.variables.items()}
             metrics = {
                 k.removeprefix("metric_"): _none_if_nan(float(v))
                 for k, v in nc._attributes.items()

@@ -15,7 +15,46 @@ import re
 
 from frictionlab.errors import FrictionLabError
 
-__all__ = ["POSITION_UNITS", "TIME_UNITS", "VELOCITY_UNITS", "canonical_unit", "si_factor"]
+__all__ = [
+    "POSITION_UNITS",
+    "TIME_UNITS",
+    "VELOCITY_UNITS",
+    "canonical_unit",
+    "from_udunits",
+    "si_factor",
+    "udunits",
+]
+
+#: The package's notation -> UDUNITS' ASCII (netCDF ``units`` attributes, CF).
+_UDUNITS = {"·": " ", "²": "^2", "³": "^3", "−": "-"}
+
+
+def udunits(unit: str) -> str:
+    """A unit in the package's one notation, spelt as UDUNITS (CF) reads it in netCDF.
+
+    The package writes units one way everywhere (``rad/s²``, ``N·m``, ``rad·s²``); a netCDF
+    ``units`` attribute is ASCII by the CF conventions (UDUNITS: ``rad/s^2``, ``N m``).
+    This is the one conversion, and :func:`from_udunits` the one way back.
+
+    Examples
+    --------
+    >>> udunits("kg·m²"), udunits("N·s/m")
+    ('kg m^2', 'N s/m')
+    """
+    for ours, ascii_form in _UDUNITS.items():
+        unit = unit.replace(ours, ascii_form)
+    return unit
+
+
+def from_udunits(unit: str) -> str:
+    """The package's notation of a UDUNITS unit :func:`udunits` wrote (``N m`` -> ``N·m``).
+
+    Examples
+    --------
+    >>> from_udunits("rad/s^2"), from_udunits("N m")
+    ('rad/s²', 'N·m')
+    """
+    return unit.replace("^2", "²").replace("^3", "³").replace(" ", "·")
 
 TIME_UNITS = {"s": 1.0, "ms": 1e-3, "us": 1e-6}
 """Time units -> factor to s."""

@@ -200,7 +200,7 @@ class SmoothAdaptiveObserver(Compensator):
         """``w_hat`` and ``a_c_hat``."""
         return (
             State("w_hat", "rad/s", "velocity estimate"),
-            State("a_c_hat", "rad/s^2", "Coulomb-coefficient estimate"),
+            State("a_c_hat", "rad/s²", "Coulomb-coefficient estimate"),
         )
 
     def block_initial(self, plant: Plant) -> tuple[float, ...]:

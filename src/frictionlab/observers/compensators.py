@@ -270,7 +270,7 @@ class AdaptiveObserver(Compensator):
     def block_states(self) -> tuple[State, ...]:
         return (
             State("w_hat", "rad/s", "observer velocity estimate (2)"),
-            State("a_c_hat", "rad/s^2", "Coulomb coefficient estimate (12)"),
+            State("a_c_hat", "rad/s²", "Coulomb coefficient estimate (12)"),
         )
 
     def block_initial(self, plant) -> tuple[float, ...]:
@@ -325,7 +325,7 @@ class FriedlandPark(Compensator):
     capabilities: ClassVar[Capabilities] = Capabilities(adapts_coulomb=True)
 
     def block_states(self) -> tuple[State, ...]:
-        return (State("z_fp", "rad/s^2", "Friedland-Park state z = a_c_hat + g(w)"),)
+        return (State("z_fp", "rad/s²", "Friedland-Park state z = a_c_hat + g(w)"),)
 
     def block_initial(self, plant) -> tuple[float, ...]:
         # z(0) = a_c_hat(0) + g(w(0)), so that a_c_hat(0) is the requested value.

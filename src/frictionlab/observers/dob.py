@@ -127,8 +127,8 @@ class DisturbanceObserver(Compensator):
     def block_states(self) -> tuple[State, ...]:
         """The two filter states (N·m and N·m/s)."""
         return (
-            State("q1", "N m", "Q-filter state (order 2: d_hat itself)"),
-            State("q2", "N m/s", "Q-filter state (order 1: always 0)"),
+            State("q1", "N·m", "Q-filter state (order 2: d_hat itself)"),
+            State("q2", "N·m/s", "Q-filter state (order 1: always 0)"),
         )
 
     def block_initial(self, plant: Plant) -> tuple[float, ...]:

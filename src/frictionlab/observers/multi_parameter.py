@@ -200,7 +200,7 @@ class MultiParameterObserver(Compensator):
 
     def block_states(self) -> tuple[State, ...]:
         """``w_hat`` and the five parameter slots (parameters divided by ``J``)."""
-        units = ("rad/s^2", "rad/s^2", "rad/s^2", "1/s", "rad/s^2")
+        units = ("rad/s²", "rad/s²", "rad/s²", "1/s", "rad/s²")
         return (State("w_hat", "rad/s", "velocity estimate"),) + tuple(
             State(f"theta_{term}", unit, f"{term} estimate divided by J")
             for term, unit in zip(REGRESSOR_TERMS, units, strict=True)

@@ -169,9 +169,9 @@ def metrics_table(
     Examples
     --------
     >>> csv, md = metrics_table(["none"], [{"itae": 0.5, "final_a_c_hat": None}],
-    ...                         {"itae": "rad s^2", "final_a_c_hat": "rad/s^2"})
+    ...                         {"itae": "rad·s²", "final_a_c_hat": "rad/s²"})
     >>> csv.splitlines()
-    ['compensator,itae [rad s^2],final_a_c_hat [rad/s^2]', 'none,0.5,']
+    ['compensator,itae [rad·s²],final_a_c_hat [rad/s²]', 'none,0.5,']
     """
     if len(names) != len(metrics):
         raise ParameterError(f"{len(names)} names for {len(metrics)} sets of metrics")

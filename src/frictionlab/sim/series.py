@@ -14,7 +14,6 @@ __all__ = [
     "SERIES",
     "UNITS",
     "compensator_column",
-    "pretty_unit",
 ]
 
 SERIES = ("t", "r", "r_f", "theta", "w", "w_hat", "a_c_hat", "friction", "friction_hat", "u", "e")
@@ -40,13 +39,15 @@ UNITS = {
     "theta": "rad",
     "w": "rad/s",
     "w_hat": "rad/s",
-    "a_c_hat": "rad/s^2",
-    "friction": "N m",
-    "friction_hat": "N m",
-    "u": "N m",
+    "a_c_hat": "rad/s²",
+    "friction": "N·m",
+    "friction_hat": "N·m",
+    "u": "N·m",
     "e": "rad",
 }
-"""SI unit of each fixed series (a block's states carry the units their blocks declare)."""
+"""SI unit of each fixed series (a block's states carry the units their blocks declare),
+in the package's one notation: ``rad/s²``, ``N·m`` (a netCDF file holds their UDUNITS
+spelling, :func:`frictionlab.io.units.udunits`)."""
 
 DESCRIPTIONS = {
     "t": "time",
@@ -64,18 +65,13 @@ DESCRIPTIONS = {
 """One line on each series, with the paper's equation where it has one."""
 
 METRIC_UNITS = {
-    "itae": "rad s^2",
-    "iae": "rad s",
+    "itae": "rad·s²",
+    "iae": "rad·s",
     "rms_error": "rad",
     "max_abs_error": "rad",
-    "final_a_c_hat": "rad/s^2",
+    "final_a_c_hat": "rad/s²",
     "a_c_hat_settling_time": "s",
     "a_c_hat_overshoot_percent": "%",
 }
-"""SI unit of each metric of :class:`frictionlab.sim.result.Metrics`, as :data:`UNITS`
-writes units (ASCII: ``rad s^2`` is rad·s²)."""
-
-
-def pretty_unit(unit: str) -> str:
-    """A unit of :data:`UNITS` or :data:`METRIC_UNITS` for print: ``rad s^2`` -> ``rad·s²``."""
-    return unit.replace("^2", "²").replace(" ", "·")
+"""SI unit of each metric of :class:`frictionlab.sim.result.Metrics`, in the notation of
+:data:`UNITS`."""
