@@ -497,5 +497,4 @@ def scenario_toml(table: Mapping) -> str:
 def trace_csv(result: SimulationResult) -> bytes:
     """The trace as ``trace.csv`` of ``frictionlab simulate`` (same writer, same columns)."""
     with tempfile.TemporaryDirectory(prefix="frictionlab-app-") as folder:
-        path = save_result(result, Path(folder) / "trace.csv")
-        return path.read_bytes()
+        return save_result(result, Path(folder) / "trace.csv").read_bytes()
