@@ -134,6 +134,8 @@ def test_one_except_clause_catches_bad_input_of_every_kind():
         lambda: fl.design_from_damping(-1.0, 10.0),  # a design
         lambda: fl.get_scenario("no-such-scenario"),  # a name
         lambda: fl.analysis.read_velocity_log(Path("/nonexistent/log.csv")),  # a log
+        lambda: fl.load_scenario(Path("/nonexistent/s.toml")),  # once a FileNotFoundError
+        lambda: fl.load_scenario(Path(__file__).parent),  # a folder: IsADirectoryError
         lambda: fl.sim.settling_time([0.0], [1.0], 1.0),  # a trace too short
     ):
         with pytest.raises(FrictionLabError):

@@ -99,10 +99,8 @@ def load_scenario(path: str | Path, *, settings: dict[str, float | str] | None =
 
     Raises
     ------
-    FileNotFoundError
-        The file does not exist.
     ParameterError
-        Not UTF-8 text, too large, invalid or too deeply nested TOML, an unknown key, a
+        No such file (or a folder), a file that cannot be read, not UTF-8 text, too large, invalid or too deeply nested TOML, an unknown key, a
         wrong type or a value out of range; the message names the file and the key.
 
     References
@@ -110,12 +108,18 @@ def load_scenario(path: str | Path, *, settings: dict[str, float | str] | None =
     ``scenarios/`` (a commented example file); ``docs/architecture.md``.
     """
     path = Path(path)
-    if path.is_file() and path.stat().st_size > MAX_FILE_BYTES:
+    if not path.is_file():
+        what = "is a folder" if path.is_dir() else "does not exist"
+        raise ParameterError(f"{path} {what}: no scenario file there")
+    if path.stat().st_size > MAX_FILE_BYTES:
         raise ParameterError(
             f"{path}: {path.stat().st_size} bytes; a scenario file has at most "
             f"{MAX_FILE_BYTES} bytes"
         )
-    raw = path.read_bytes()
+    try:
+        raw = path.read_bytes()
+    except OSError as exc:  # no permission, a device error
+        raise ParameterError(f"{path}: cannot read the scenario file ({exc.strerror})") from None
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
