@@ -100,8 +100,9 @@ def load_scenario(path: str | Path, *, settings: dict[str, float | str] | None =
     Raises
     ------
     ParameterError
-        No such file (or a folder), a file that cannot be read, not UTF-8 text, too large, invalid or too deeply nested TOML, an unknown key, a
-        wrong type or a value out of range; the message names the file and the key.
+        No such file (or a folder), a file that cannot be read, not UTF-8 text, too
+        large, invalid or too deeply nested TOML, an unknown key, a wrong type or a value
+        out of range; the message names the file and the key.
 
     References
     ----------
