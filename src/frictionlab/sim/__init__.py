@@ -7,6 +7,8 @@ from frictionlab._lazy import lazy_exports
 _EXPORTS = {
     "BatchError": "frictionlab.sim.batch",
     "run_batch": "frictionlab.sim.batch",
+    "BatchRuns": "frictionlab.sim.many",
+    "simulate_many": "frictionlab.sim.many",
     "ConvergenceReport": "frictionlab.sim.convergence",
     "check_convergence": "frictionlab.sim.convergence",
     "default_compensator": "frictionlab.sim.defaults",
