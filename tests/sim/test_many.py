@@ -74,3 +74,141 @@ def test_options_are_refused_with_their_name():
         fl.simulate_many([good], jobs=0)
     with pytest.raises(fl.ParameterError, match="scenario 1 is a str"):
         fl.simulate_many([good, "paper-lugre-62.8-adaptive"])
+
+
+# ------------------------------------------------------------------ the batch kernel
+
+_LUGRE = {"model": "lugre", "Fc": 0.285, "Fs": 0.335, "ws": 0.01, "Fv": 0.018,
+          "sigma0": 3.5e4, "sigma1": 0.1}  # fmt: skip  # Table 2
+# Loops beyond the paper's: a friction model or compensator of the catalogue put into
+# the paper's Coulomb or LuGre adaptive scenario (numbers from tests/sim/
+# test_block_codegen.py's EXAMPLES). coulomb-stick has the exact stick phase.
+OTHERS = {
+    "coulomb-stick": ("paper-coulomb-62.8-adaptive",
+                      {"friction": {"model": "coulomb-stick", "Fc": 0.285, "Fs": 0.335}}),
+    "karnopp+adaptive-smooth": ("paper-coulomb-62.8-none", {
+        "friction": {"model": "karnopp", "Fc": 0.285, "Fs": 0.335, "dv": 1e-3, "Fv": 0.01},
+        "compensator": {"kind": "adaptive-smooth", "K": 72.0, "L": 1296.0, "epsilon": 0.01}}),
+    "gms+multi-parameter": ("paper-coulomb-62.8-none", {
+        "friction": {"model": "gms", "k": (2e4, 1e4, 5e3), "alpha": (0.5, 0.3, 0.2),
+                     "sigma": (0.1, 0.0, 0.2), "Fc": 0.285, "Fs": 0.335, "ws": 0.01,
+                     "C": 20.0},
+        "compensator": {"kind": "multi-parameter", "K": 72.0,
+                        "gamma": (1296.0, 5184.0, 1296.0)}}),
+    "lugre+lugre-observer": ("paper-lugre-62.8-none", {
+        "compensator": {"kind": "lugre-observer", "friction": _LUGRE, "k": 1e-3}}),
+}  # fmt: skip
+PAPER = [f"paper-{case}-{mode}" for case in ("coulomb-62.8", "lugre-62.8")
+         for mode in ("none", "fixed", "adaptive", "friedland-park")]  # fmt: skip
+
+
+def _base(name: str) -> fl.Scenario:
+    if name in OTHERS:
+        paper, change = OTHERS[name]
+        data = fl.get_scenario(paper).model_dump(mode="json")
+        data.update(change)
+        scenario = fl.Scenario.from_dict(data)
+    else:
+        scenario = fl.get_scenario(name)
+    return scenario.with_settings(dt=1e-5, t_end=0.1, output_rate=1000.0)
+
+
+def _variants(base: fl.Scenario) -> list[fl.Scenario]:
+    """Three runs of one loop with different numbers: the inertia, and on the LuGre plant
+    its Coulomb level (each run its own 1/h(w) table: the kernel's stacked arrays)."""
+    J = base.plant.J
+    out = [base, base.with_values({"plant.J": 1.1 * J}), base.with_values({"plant.J": 0.9 * J})]
+    if isinstance(base.friction, fl.LuGre):
+        out[1] = out[1].with_values({"friction.Fc": 0.27})
+    return out
+
+
+def _assert_batch_equals_single(batch, single):
+    """Metric by metric, the batch kernel's run is the single run's.
+
+    Not bit for bit: numba compiles both with fastmath "contract", which lets LLVM fuse
+    a*b + c into one rounding where it chooses, and it chooses per compiled context (the
+    single loop's rk4_step is a function of its own, the batch kernel's is inlined into
+    the loop over runs and vectorised). The state then differs from step to step in the
+    last bit (measured on the LuGre adaptive loop: w first differs by 7e-21 rad/s at
+    step 215), and the metrics by a few 1e-16 relative (at most 2.3e-15 measured over
+    0.5 s runs of the paper's loops); 1e-12 leaves room for longer runs.
+    """
+    assert batch.ok.tolist() == single.ok.tolist()
+    # A diverging run's message names the state at the start of the step that failed,
+    # which the divergence has grown from the last-bit differences (see the test of it).
+    head = [why.split("state at the start")[0] for why in batch.reason]
+    assert head == [why.split("state at the start")[0] for why in single.reason]
+    for name in METRIC_NAMES:
+        a, b = batch.metrics[name], single.metrics[name]
+        np.testing.assert_array_equal(np.isnan(a), np.isnan(b), err_msg=name)
+        np.testing.assert_allclose(a, b, rtol=1e-12, atol=0.0, err_msg=name)
+
+
+@pytest.mark.parametrize("name", PAPER + sorted(OTHERS))
+def test_batch_equals_single_for_every_paper_loop_and_others(name):
+    scenarios = _variants(_base(name))
+    batch = fl.simulate_many(scenarios, engine="batch", jobs=1)
+    single = fl.simulate_many(scenarios, engine="single")
+    assert batch.ok.all()
+    _assert_batch_equals_single(batch, single)
+
+
+def test_batch_traces_equal_single_traces_and_threads_change_nothing():
+    scenarios = _variants(_base("paper-lugre-62.8-adaptive"))
+    one = fl.simulate_many(scenarios, keep="traces", jobs=1)
+    two = fl.simulate_many(scenarios, keep="traces", jobs=2)
+    single = fl.simulate_many(scenarios, keep="traces", engine="single")
+    assert one.columns == single.columns
+    np.testing.assert_array_equal(one.time, single.time)
+    # The traces carry the same last-bit differences as the metrics (see above).
+    np.testing.assert_allclose(one.traces, single.traces, rtol=1e-9, atol=1e-15)
+    # Each run is computed by one thread, the same code whatever the chunking: bit for bit.
+    for name in METRIC_NAMES:
+        np.testing.assert_array_equal(one.metrics[name], two.metrics[name])
+    np.testing.assert_array_equal(one.traces, two.traces)
+
+
+def test_a_diverging_run_is_failed_with_its_reason_and_the_others_are_not_touched():
+    # RK4 on the paper's LuGre plant diverges at dt = 1e-4 s with sigma0 = 3.5e4 N·m/rad
+    # (at t = 0.1772 s); sigma0 = 1e4 and 3e3 run (tried with engine="single").
+    base = fl.paper_scenario("lugre-62.8", "none").with_settings(dt=1e-4, t_end=0.5)
+    scenarios = [base.with_values({"friction.sigma0": s}) for s in (1e4, 3.5e4, 3e3)]
+    batch = fl.simulate_many(scenarios, jobs=1)
+    single = fl.simulate_many(scenarios, engine="single")
+    assert batch.ok.tolist() == [True, False, True]
+    assert "became non-finite in the RK4 step from t = 0.1772 s" in batch.reason[1]
+    _assert_batch_equals_single(batch, single)  # the same step, the others' metrics
+
+    # The state at that step: the divergence (to |w| ~ 5e263 rad/s in 1772 steps) has
+    # grown the last-bit differences of the two compilations to about 1e-3 relative
+    # (measured: w = 5.32181e+263 against 5.316e+263).
+    def state(why):
+        text = why.split("state at the start of that step: ")[1].split(". ")[0]
+        return [float(item.split("=")[1]) for item in text.split(", ")]
+
+    np.testing.assert_allclose(state(batch.reason[1]), state(single.reason[1]), rtol=1e-2)
+
+
+def test_dopri5_runs_are_run_one_by_one_beside_the_batch():
+    rk4 = _base("paper-coulomb-62.8-fixed")
+    dopri5 = rk4.with_settings(integrator="dopri5")
+    runs = fl.simulate_many([rk4, dopri5, rk4])
+    single = fl.simulate_many([rk4, dopri5, rk4], engine="single")
+    _assert_batch_equals_single(runs, single)
+    assert runs.metrics["itae"][1] == single.metrics["itae"][1]  # the same run, bit for bit
+
+
+def test_batch_refuses_traces_of_different_grids_naming_the_field():
+    base = _base("paper-coulomb-62.8-none").with_settings(t_end=0.01)
+    with pytest.raises(fl.ParameterError, match=r"scenario 1 .* settings\.dt = 2e-05"):
+        fl.simulate_many([base, base.with_settings(dt=2e-5)], keep="traces")
+    with pytest.raises(fl.ParameterError, match=r"settings\.output_rate"):
+        fl.simulate_many([base, base.with_settings(output_rate=500.0)], keep="traces")
+    other = _base("paper-coulomb-62.8-adaptive").with_settings(t_end=0.01)
+    with pytest.raises(fl.ParameterError, match="scenario 1 .* one loop structure"):
+        fl.simulate_many([base, other], keep="traces")
+    # Metrics alone: grouped, each group its kernel.
+    runs = fl.simulate_many([base, other, base.with_settings(dt=2e-5)])
+    assert runs.ok.all()
+    assert runs.metrics["itae"][0] == fl.simulate_many([base]).metrics["itae"][0]

@@ -115,8 +115,9 @@ def _unpack(first: int, count: int) -> str:
     return "(" + ", ".join(f"x[{first + i}]" for i in range(count)) + ",)"
 
 
-def _glue(layout: LoopLayout, f: dict, k: dict, c: dict, r: dict) -> str:
-    """The unrolled loop functions of ``docs/blocks.md`` for ``layout``."""
+def _glue(layout: LoopLayout, f: dict, k: dict, c: dict, r: dict, step: str) -> str:
+    """The unrolled loop functions of ``docs/blocks.md`` for ``layout``; ``step`` is the
+    name of the options ``rk4_step`` is compiled with (``_INLINE`` for the batch kernel)."""
     nf, nk, nc, nx = layout.n_friction, layout.n_controller, layout.n_compensator, layout.n_states
     i_f, i_k = 2, 2 + nf
     i_c = i_k + nk
@@ -221,7 +222,7 @@ def with_velocity(x, w):
     return ({", ".join(["x[0]", "w", *[f"x[{i}]" for i in range(2, nx)]])},)
 
 
-@njit(**_OPTIONS)
+@njit(**{step})
 def rk4_step(x, t, dt, P, stuck):
     tm = t + 0.5 * dt
     k1 = rhs(x, t, tm, P, stuck)[0]
@@ -321,8 +322,13 @@ def _switches_body(layout: LoopLayout, f: dict, c: dict) -> str:
     return "\n".join(lines) + "\n" if lines else "    return None\n"
 
 
-def loop_source(layout: LoopLayout, *, cache: bool = True) -> str:
-    """The whole text of the generated module for ``layout`` (``cache``: numba's disk cache)."""
+def loop_source(layout: LoopLayout, *, cache: bool = True, step: str = "_OPTIONS") -> str:
+    """The whole text of the generated module for ``layout`` (``cache``: numba's disk cache).
+
+    ``step``: the options of ``rk4_step``, ``"_OPTIONS"`` (a function of its own, the
+    single loop) or ``"_INLINE"`` (inlined where it is called: the batch kernel's loop
+    over runs vectorises only with nothing called in it, :mod:`frictionlab.sim._batch`).
+    """
     bundle = Bundle()
     names = {}
     for block in ("friction", "controller", "compensator", "reference"):
@@ -355,6 +361,7 @@ def loop_source(layout: LoopLayout, *, cache: bool = True) -> str:
             names["controller"],
             names["compensator"],
             names["reference"],
+            step,
         )
     )
     for template in sorted(_LOOPS.glob("*.py")):

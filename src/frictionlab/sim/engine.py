@@ -17,6 +17,7 @@ from frictionlab._params import ParameterError, bounded_repr
 from frictionlab.errors import FrictionLabWarning, SimulationError
 from frictionlab.sim import kernel
 from frictionlab.sim._codegen import LoopLayout
+from frictionlab.sim._failures import nonfinite_error
 from frictionlab.sim._interrupts import interrupts_held
 from frictionlab.sim._precompile import compile_apart
 from frictionlab.sim._switches import switch_counts
@@ -385,13 +386,7 @@ def simulate(
     x = inputs.x0.copy()
     status, n_done = _run_chunks(module, inputs, settings, out, acc, dwell, x, progress)
     if status != kernel.STATUS_OK:
-        state = ", ".join(f"{n}={v:.6g}" for n, v in zip(inputs.state_names, x, strict=True))
-        raise SimulationError(
-            f"scenario {scenario.name!r}: the state became non-finite in the RK4 step from "
-            f"t = {n_done * settings.dt:.9g} s (step {n_done} of {n_steps}, "
-            f"dt = {settings.dt:g} s); state at the start of that step: {state}."
-            + _step_hint(scenario)
-        )
+        raise nonfinite_error(scenario, inputs.state_names, x, n_done)
     _check_integrals(scenario, acc[:3], out[:, 3])
     _check_rk4_limit(scenario, float(acc[kernel.M_MAXW]))
     dwell_times = DwellHistogram(counts=dwell.copy(), dt=settings.dt,
@@ -474,14 +469,6 @@ def _estimate_target(scenario: Scenario) -> float:
     return math.nan
 
 
-def _step_hint(scenario: Scenario) -> str:
-    """What to try after a blow-up: the friction block's own word on RK4, if it has one."""
-    hint = getattr(scenario.friction, "rk4_hint", None)
-    if callable(hint):
-        return f" {hint()} Otherwise the loop itself may be unstable."
-    return " The loop may be unstable, or dt too large for its fastest mode."
-
-
 def _check_rk4_limit(scenario: Scenario, max_speed: float) -> None:
     """Refuse a run beyond the friction block's declared ``rk4_step_limit(max_speed)``:
     ``(dt_max, what)``, the largest stable RK4 step at the peak ``|w|`` and what limits it."""
@@ -497,4 +484,3 @@ def _check_rk4_limit(scenario: Scenario, max_speed: float) -> None:
             f"beyond RK4's stability limit ({RK4_STABILITY_MARGIN}); the result would be "
             f"wrong. Use dt <= {dt_max:.3g} s."
         )
-

@@ -175,9 +175,13 @@ def simulate_many(
     jobs : int, optional
         Most cores to use; default ``os.cpu_count()``.
     engine : {"batch", "single"}
-        ``"single"``: one :func:`~frictionlab.sim.engine.simulate` per scenario, the
-        reference. ``"batch"``: the compiled batch kernel (until it lands, the same
-        runs as ``"single"``).
+        ``"single"``: one :func:`~frictionlab.sim.engine.simulate` per scenario, one
+        after the other in this process (``jobs`` unused), the reference. ``"batch"``:
+        the compiled batch kernel (:mod:`frictionlab.sim._batch`): the runs grouped by
+        loop layout and step grid, each group one kernel over arrays of parameters,
+        vectorised across runs, chunks of runs on ``jobs`` threads. Its metrics equal
+        the single runs' to within 1e-12 relative (``docs/performance.md``). dopri5
+        runs (adaptive steps do not batch) are run as with ``"single"``.
 
     Returns
     -------
@@ -188,7 +192,9 @@ def simulate_many(
     ------
     ParameterError
         A scenario is not valid (the message names it and the value), or an option is
-        out of range.
+        out of range; with ``keep="traces"``, scenarios of different ``settings.dt``,
+        ``t_end`` or ``output_rate`` (named) or of different loop structures (trace
+        columns).
 
     Examples
     --------
@@ -202,7 +208,7 @@ def simulate_many(
     ----------
     Issue 18 (sweeps and Monte-Carlo); ``docs/architecture.md``.
     """
-    _check_options(keep, jobs, engine)
+    jobs = _check_options(keep, jobs, engine)
     scenarios = list(scenarios)
     for i, scenario in enumerate(scenarios):
         if not isinstance(scenario, Scenario):
@@ -210,4 +216,8 @@ def simulate_many(
                 f"simulate_many: scenario {i} is a {type(scenario).__name__} "
                 f"({bounded_repr(scenario)}), not a frictionlab Scenario"
             )
-    return simulate_single(scenarios, keep)
+    if engine == "single":
+        return simulate_single(scenarios, keep)
+    from frictionlab.sim._batchrun import simulate_batch
+
+    return simulate_batch(scenarios, keep, jobs)

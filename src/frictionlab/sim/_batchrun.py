@@ -1,0 +1,202 @@
+"""``simulate_many(engine="batch")``: group the runs, pack them, run the batch kernel on
+threads, turn its accumulators into the single run's metrics and messages.
+
+Each scenario is validated and turned into the loop's numbers as :func:`~frictionlab.
+sim.engine.simulate` does (:func:`~frictionlab.sim.engine.checked_scenario`,
+``_inputs_of_checked``). Runs of one loop layout, one set of parameter counts and array
+shapes (:func:`~frictionlab.sim._batch.batch_key`) and one step grid (``dt``,
+``n_steps``, the trace's decimation) are one group, one kernel; dopri5 runs are simulated
+one by one. Within a group, chunks of :data:`CHUNK_RUNS` runs go to ``jobs`` threads (the
+kernel releases the GIL). After the run, each run's accumulators pass the single run's
+checks (:func:`~frictionlab.sim._failures.nonfinite_error`, ``_check_integrals``,
+``_check_rk4_limit``) and become its :class:`~frictionlab.sim.result.Metrics` through the
+single run's own function, so the two engines cannot disagree on what a metric is.
+"""
+
+from __future__ import annotations
+
+import threading
+from concurrent.futures import FIRST_EXCEPTION, ThreadPoolExecutor, wait
+
+import numpy as np
+
+from frictionlab.errors import ParameterError, SimulationError
+from frictionlab.sim import _batch, kernel
+from frictionlab.sim._failures import nonfinite_error
+from frictionlab.sim.engine import (
+    _check_integrals,
+    _check_rk4_limit,
+    _estimate_target,
+    _inputs_of_checked,
+    _warn_unresolved_trace,
+    checked_scenario,
+)
+from frictionlab.sim.many import METRIC_NAMES, BatchRuns, simulate_single
+from frictionlab.sim.result import _metrics
+from frictionlab.sim.series import compensator_column
+
+__all__ = ["CHUNK_RUNS", "simulate_batch"]
+
+CHUNK_RUNS = 64
+"""Runs per chunk: one thread integrates a chunk over the whole run. 64 runs keep a
+chunk's state, accumulators and numbers (about 25 kB for the LuGre adaptive loop) in a
+core's L1 data cache, and are 16 iterations of the vectorised loop over runs."""
+
+_SAME_GRID = ("dt", "t_end", "output_rate")
+
+
+def _check_one_grid(checked: list, keep: str) -> None:
+    """With traces, refuse scenarios whose settings give different time grids."""
+    if keep != "traces":
+        return
+    first = checked[0].settings
+    for i, scenario in enumerate(checked[1:], start=1):
+        for field in _SAME_GRID:
+            a, b = getattr(first, field), getattr(scenario.settings, field)
+            if a != b:
+                raise ParameterError(
+                    f"simulate_many: scenario {i} ({scenario.name!r}) has settings.{field} "
+                    f"= {b!r}, scenario 0 {a!r}; keep='traces' needs one dt, t_end and "
+                    "output_rate for every run"
+                )
+
+
+def _trace_columns(inputs) -> tuple[str, ...]:
+    return (
+        *kernel.OUT_COLUMNS[1:],
+        *(state.name for state in inputs.friction_states),
+        *(compensator_column(state.name) for state in inputs.compensator_states),
+    )
+
+
+def _run_packed(module, packed: _batch.Packed, jobs: int) -> None:
+    """All runs of ``packed`` in chunks of :data:`CHUNK_RUNS`, on up to ``jobs`` threads."""
+    n = packed.X.shape[1]
+    chunks = [(j0, min(j0 + CHUNK_RUNS, n)) for j0 in range(0, n, CHUNK_RUNS)]
+    stop = threading.Event()
+    if jobs == 1 or len(chunks) == 1:
+        for j0, j1 in chunks:
+            _batch.run_chunk(module, packed, j0, j1, stop)
+        return
+    with ThreadPoolExecutor(max_workers=min(jobs, len(chunks))) as pool:
+        futures = [pool.submit(_batch.run_chunk, module, packed, j0, j1, stop)
+                   for j0, j1 in chunks]  # fmt: skip
+        try:
+            done, _ = wait(futures, return_when=FIRST_EXCEPTION)
+            for future in done:
+                future.result()
+        except BaseException:
+            # Ctrl-C (or a failed chunk): the running chunks stop after their time chunk.
+            stop.set()
+            for future in futures:
+                future.cancel()
+            raise
+
+
+def _compile(module, packed: _batch.Packed) -> None:
+    """Load (or compile) the kernel's entry functions here, before any thread calls them:
+    a call over no runs and no steps."""
+    p = packed
+    module.batch_begin(p.X, p.Q, p.dt, p.ACC, p.out, p.keep, 0, 0)
+    module.batch_steps(p.X, p.Q, p.dt, 0, 0, p.n_steps, p.decimation, p.ACC, p.out, p.keep,
+                       0, 0, 0, p.decimation)  # fmt: skip
+    module.batch_end(p.X, p.Q, p.dt, p.n_steps, p.decimation, p.ACC, p.out, p.keep, 0, 0, 0)
+
+
+def _outcome(scenario, inputs, packed: _batch.Packed, j: int) -> tuple[list[float], str]:
+    """Run ``j``'s metrics (NaN: null) and its failure's message ("" if none)."""
+    acc = packed.ACC[:, j]
+    fail_step = acc[_batch.B_FAIL_STEP]
+    try:
+        if fail_step >= 0:
+            raise nonfinite_error(scenario, inputs.state_names, packed.X[:, j], int(fail_step))
+        _check_integrals(scenario, acc[:3], np.array([acc[_batch.B_MAX_THETA]]))
+        _check_rk4_limit(scenario, float(acc[kernel.M_MAXW]))
+    except SimulationError as exc:
+        return [np.nan] * len(METRIC_NAMES), str(exc)
+    settings = scenario.settings
+    # The single run reads final_a_c_hat from its trace's last row: the estimate at the
+    # final state, which the kernel computed there (B_FINAL_AC).
+    last = {"a_c_hat": np.array([acc[_batch.B_FINAL_AC]])}
+    metrics = _metrics(scenario, last, acc[: kernel.N_METRICS], settings.n_steps * settings.dt)
+    return [np.nan if v is None else float(v) for v in metrics.as_dict().values()], ""
+
+
+def simulate_batch(scenarios: list, keep: str, jobs: int) -> BatchRuns:
+    """:func:`~frictionlab.sim.many.simulate_many` with ``engine="batch"``."""
+    n = len(scenarios)
+    checked = [checked_scenario(s) for s in scenarios]
+    if n:
+        _check_one_grid(checked, keep)
+    kernel.note_uncached()
+    values = np.full((len(METRIC_NAMES), n), np.nan)
+    ok = np.zeros(n, dtype=bool)
+    reason = [""] * n
+    groups: dict[tuple, list[int]] = {}
+    inputs: dict[int, object] = {}
+    for i, scenario in enumerate(checked):
+        settings = scenario.settings
+        if settings.integrator != "rk4":
+            groups.setdefault(("one by one",), []).append(i)
+            continue
+        inputs[i] = _inputs_of_checked(scenario)
+        key = (_batch.batch_key(inputs[i]), settings.dt, settings.n_steps, settings.decimation)
+        groups.setdefault(key, []).append(i)
+    traces = time = None
+    columns: tuple[str, ...] = ()
+    for key, members in groups.items():
+        if key == ("one by one",):
+            single = simulate_single([checked[i] for i in members], keep)
+            for k, name in enumerate(METRIC_NAMES):
+                values[k, members] = single.metrics[name]
+            ok[members] = single.ok
+            for i, why in zip(members, single.reason, strict=True):
+                reason[i] = why
+            if keep == "traces" and single.traces is not None:
+                traces, columns, time = _merge(traces, columns, time, n, members,
+                                               single.traces, single.columns, single.time,
+                                               checked)  # fmt: skip
+            continue
+        first = checked[members[0]]
+        _warn_unresolved_trace(first)
+        group_inputs = [inputs[i] for i in members]
+        packed = _batch.pack(group_inputs, [_estimate_target(checked[i]) for i in members],
+                             first.settings, keep == "traces")  # fmt: skip
+        module = _batch.batch_module(packed.batch)
+        _compile(module, packed)
+        _run_packed(module, packed, jobs)
+        for j, i in enumerate(members):
+            row, reason[i] = _outcome(checked[i], inputs[i], packed, j)
+            values[:, i] = row
+            ok[i] = not reason[i]
+        if keep == "traces":
+            traces, columns, time = _merge(traces, columns, time, n, members,
+                                           packed.out[:, :, 1:], _trace_columns(group_inputs[0]),
+                                           packed.out[0, :, 0], checked)  # fmt: skip
+    if traces is not None:
+        traces[~ok] = np.nan
+    return BatchRuns(
+        metrics={name: values[k] for k, name in enumerate(METRIC_NAMES)},
+        ok=ok,
+        reason=tuple(reason),
+        traces=traces,
+        columns=columns,
+        time=None if time is None else np.array(time),
+    )
+
+
+def _merge(traces, columns, time, n, members, group_traces, group_columns, group_time,
+           checked):  # fmt: skip
+    """Put a group's traces into the batch's ``(n, rows, columns)`` array."""
+    if traces is None:
+        traces = np.full((n, group_traces.shape[1], len(group_columns)), np.nan)
+        columns, time = tuple(group_columns), group_time
+    elif tuple(group_columns) != columns:
+        i = members[0]
+        raise ParameterError(
+            f"simulate_many: scenario {i} ({checked[i].name!r}) gives a trace with columns "
+            f"{', '.join(group_columns)}, others {', '.join(columns)}; keep='traces' needs "
+            "one loop structure"
+        )
+    traces[members] = group_traces
+    return traces, columns, time
