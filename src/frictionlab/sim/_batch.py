@@ -127,9 +127,9 @@ def _template() -> str:
             names[node.targets[0].id] = ast.literal_eval(node.value)
     out = [
         "\n# --- _batch_rk4.py ---",
-        "from frictionlab.sim._noalias import ArgumentsDoNotAlias",
+        "from frictionlab.sim._batchcompiler import BatchCompiler",
         "",
-        "_ENTRY = dict(_OPTIONS, nogil=True, _nrt=False, pipeline_class=ArgumentsDoNotAlias)",
+        "_ENTRY = dict(_OPTIONS, nogil=True, _nrt=False, pipeline_class=BatchCompiler)",
     ]
     for node in tree.body:
         if isinstance(node, ast.FunctionDef):
