@@ -40,14 +40,16 @@ SCENARIO = "paper-lugre-62.8-adaptive"
 
 
 def _sweep(runs: int, t_end: float) -> list:
-    """``runs`` scenarios: K x L around the paper's design (K = 72, L = 1296)."""
+    """``runs`` scenarios: K x L around the paper's design (K = 72, L = 1296), damping
+    zeta = K / (2 sqrt(L)) from 0.53 to 2.8 (below about 0.45 the LuGre loop diverges at
+    dt = 1e-5 s: a failed run would stop the single engine early)."""
     import numpy as np
 
     import frictionlab as fl
 
     base = fl.get_scenario(SCENARIO).with_settings(t_end=t_end, dt=1e-5)
     side = math.ceil(math.sqrt(runs))
-    Ks = np.geomspace(36.0, 144.0, side)
+    Ks = np.geomspace(54.0, 144.0, side)
     Ls = np.geomspace(648.0, 2592.0, side)
     grid = [(K, L) for K in Ks for L in Ls][:runs]
     return [base.with_values({"compensator.K": K, "compensator.L": L}) for K, L in grid]

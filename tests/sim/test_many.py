@@ -212,3 +212,27 @@ def test_batch_refuses_traces_of_different_grids_naming_the_field():
     runs = fl.simulate_many([base, other, base.with_settings(dt=2e-5)])
     assert runs.ok.all()
     assert runs.metrics["itae"][0] == fl.simulate_many([base]).metrics["itae"][0]
+
+
+def test_the_loop_over_runs_is_vectorised_across_runs():
+    # inspect_asm needs a module compiled in this process, not loaded from numba's cache.
+    import re
+
+    import llvmlite.binding as llvm
+
+    from frictionlab.sim import _batch, _codegen
+    from frictionlab.sim.engine import _estimate_target, loop_inputs
+
+    base = _base("paper-coulomb-62.8-adaptive").with_settings(t_end=1e-4)
+    inputs = [loop_inputs(base)] * 2
+    packed = _batch.pack(inputs, [_estimate_target(base)] * 2, base.settings, False)
+    module = _codegen.source_module(_batch.batch_source(packed.batch, cache=False))
+    p = packed
+    module.batch_steps(p.X, p.Q, p.dt, 0, 0, p.n_steps, p.decimation, p.ACC, p.out, p.keep,
+                       0, 0, 0, p.decimation)  # fmt: skip
+    asm = module.batch_steps.inspect_asm(module.batch_steps.signatures[0])
+    wide = "zmm" if "+avx512f" in llvm.get_host_cpu_features().flatten() else "ymm"
+    # Packed FMAs on full-width registers: 8 runs per instruction with AVX-512 (the
+    # step's arithmetic; a scalar loop would have vfmadd...sd on xmm only).
+    packed_fma = re.findall(rf"vfn?m(?:add|sub)\d+pd\s+[^\n]*%{wide}", asm)
+    assert len(packed_fma) > 20, f"{len(packed_fma)} packed FMAs on {wide}"

@@ -62,7 +62,6 @@ class BatchCompiler(CompilerBase):
         self.state.flags.noalias = True
         pm = DefaultPassBuilder.define_nopython_pipeline(self.state)
         pm.passes[:] = [
-            (_WideNativeLowering if cls is NativeLowering else cls, what)
-            for cls, what in pm.passes
+            (_WideNativeLowering if cls is NativeLowering else cls, what) for cls, what in pm.passes
         ]
         return [pm]
