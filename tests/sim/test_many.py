@@ -154,9 +154,12 @@ def test_batch_equals_single_for_every_paper_loop_and_others(name):
     _assert_batch_equals_single(batch, single)
 
 
-def test_batch_traces_equal_single_traces_and_threads_change_nothing():
+def test_batch_traces_equal_single_traces_and_threads_change_nothing(monkeypatch):
+    from frictionlab.sim import _batchrun
+
     scenarios = _variants(_base("paper-lugre-62.8-adaptive"))
     one = fl.simulate_many(scenarios, keep="traces", jobs=1)
+    monkeypatch.setattr(_batchrun, "CHUNK_RUNS", 1)  # three chunks on two threads
     two = fl.simulate_many(scenarios, keep="traces", jobs=2)
     single = fl.simulate_many(scenarios, keep="traces", engine="single")
     assert one.columns == single.columns
@@ -236,3 +239,32 @@ def test_the_loop_over_runs_is_vectorised_across_runs():
     # step's arithmetic; a scalar loop would have vfmadd...sd on xmm only).
     packed_fma = re.findall(rf"vfn?m(?:add|sub)\d+pd\s+[^\n]*%{wide}", asm)
     assert len(packed_fma) > 20, f"{len(packed_fma)} packed FMAs on {wide}"
+
+
+def test_no_scenarios_give_empty_arrays():
+    for engine in ("batch", "single"):
+        runs = fl.simulate_many([], engine=engine)
+        assert len(runs) == 0 and runs.metrics["itae"].shape == (0,) and runs.reason == ()
+
+
+def test_the_single_engine_refuses_traces_of_different_grids_too():
+    base = _base("paper-coulomb-62.8-none").with_settings(t_end=0.01)
+    with pytest.raises(fl.ParameterError, match=r"settings\.t_end = 0\.02"):
+        fl.simulate_many([base, base.with_settings(t_end=0.02)], keep="traces", engine="single")
+
+
+def test_a_stop_request_ends_a_chunk_between_two_calls_of_the_kernel():
+    import threading
+
+    from frictionlab.sim import _batch
+    from frictionlab.sim.engine import _estimate_target, loop_inputs
+
+    base = _base("paper-coulomb-62.8-adaptive")
+    packed = _batch.pack([loop_inputs(base)], [_estimate_target(base)], base.settings, False)
+    module = _batch.batch_module(packed.batch)
+    stop = threading.Event()
+    stop.set()
+    assert _batch.run_chunk(module, packed, 0, 1, stop) is False
+    assert (packed.ACC[0] == 0.0).all()  # no step was taken: ITAE untouched
+    assert _batch.run_chunk(module, packed, 0, 1, threading.Event()) is True
+    assert packed.ACC[0, 0] == fl.simulate_many([base]).metrics["itae"][0]

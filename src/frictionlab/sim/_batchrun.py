@@ -31,7 +31,7 @@ from frictionlab.sim.engine import (
     _warn_unresolved_trace,
     checked_scenario,
 )
-from frictionlab.sim.many import METRIC_NAMES, BatchRuns, simulate_single
+from frictionlab.sim.many import METRIC_NAMES, BatchRuns, check_one_grid, simulate_single
 from frictionlab.sim.result import _metrics
 from frictionlab.sim.series import compensator_column
 
@@ -41,24 +41,6 @@ CHUNK_RUNS = 64
 """Runs per chunk: one thread integrates a chunk over the whole run. 64 runs keep a
 chunk's state, accumulators and numbers (about 25 kB for the LuGre adaptive loop) in a
 core's L1 data cache, and are 16 iterations of the vectorised loop over runs."""
-
-_SAME_GRID = ("dt", "t_end", "output_rate")
-
-
-def _check_one_grid(checked: list, keep: str) -> None:
-    """With traces, refuse scenarios whose settings give different time grids."""
-    if keep != "traces":
-        return
-    first = checked[0].settings
-    for i, scenario in enumerate(checked[1:], start=1):
-        for field in _SAME_GRID:
-            a, b = getattr(first, field), getattr(scenario.settings, field)
-            if a != b:
-                raise ParameterError(
-                    f"simulate_many: scenario {i} ({scenario.name!r}) has settings.{field} "
-                    f"= {b!r}, scenario 0 {a!r}; keep='traces' needs one dt, t_end and "
-                    "output_rate for every run"
-                )
 
 
 def _trace_columns(inputs) -> tuple[str, ...]:
@@ -127,7 +109,7 @@ def simulate_batch(scenarios: list, keep: str, jobs: int) -> BatchRuns:
     n = len(scenarios)
     checked = [checked_scenario(s) for s in scenarios]
     if n:
-        _check_one_grid(checked, keep)
+        check_one_grid(checked, keep)
     kernel.note_uncached()
     values = np.full((len(METRIC_NAMES), n), np.nan)
     ok = np.zeros(n, dtype=bool)

@@ -24,7 +24,7 @@ from frictionlab.errors import ParameterError, SimulationError, bounded_repr
 from frictionlab.sim.result import Metrics, SimulationResult
 from frictionlab.sim.scenario import Scenario
 
-__all__ = ["METRIC_NAMES", "BatchRuns", "simulate_many"]
+__all__ = ["METRIC_NAMES", "BatchRuns", "check_one_grid", "simulate_many", "simulate_single"]
 
 METRIC_NAMES: tuple[str, ...] = tuple(Metrics.__dataclass_fields__)
 """The metrics of a run, named as in ``metrics.json`` (:meth:`Metrics.as_dict`)."""
@@ -103,6 +103,26 @@ def _trace_shape(result: SimulationResult) -> tuple[tuple[str, ...], int]:
     return columns, int(result.t.size)
 
 
+_SAME_GRID = ("dt", "t_end", "output_rate")
+
+
+def check_one_grid(checked: list, keep: str) -> None:
+    """With traces, refuse scenarios whose settings give different time grids (naming
+    the first scenario and field that differ)."""
+    if keep != "traces":
+        return
+    first = checked[0].settings
+    for i, scenario in enumerate(checked[1:], start=1):
+        for field in _SAME_GRID:
+            a, b = getattr(first, field), getattr(scenario.settings, field)
+            if a != b:
+                raise ParameterError(
+                    f"simulate_many: scenario {i} ({scenario.name!r}) has settings.{field} "
+                    f"= {b!r}, scenario 0 {a!r}; keep='traces' needs one dt, t_end and "
+                    "output_rate for every run"
+                )
+
+
 def simulate_single(scenarios: Sequence[Scenario], keep: str) -> BatchRuns:
     """The reference engine: one :func:`~frictionlab.sim.engine.simulate` per scenario,
     in this process, a :class:`SimulationError` caught into ``ok``/``reason``.
@@ -111,8 +131,10 @@ def simulate_single(scenarios: Sequence[Scenario], keep: str) -> BatchRuns:
     rows (one loop structure and one ``t_end``/``output_rate``); a
     :class:`ParameterError` names the first scenario that differs.
     """
-    from frictionlab.sim.engine import simulate
+    from frictionlab.sim.engine import checked_scenario, simulate
 
+    if keep == "traces" and scenarios:
+        check_one_grid([checked_scenario(s) for s in scenarios], keep)
     n = len(scenarios)
     values = np.full((len(METRIC_NAMES), n), np.nan)
     ok = np.zeros(n, dtype=bool)
