@@ -268,3 +268,19 @@ def test_a_stop_request_ends_a_chunk_between_two_calls_of_the_kernel():
     assert (packed.ACC[0] == 0.0).all()  # no step was taken: ITAE untouched
     assert _batch.run_chunk(module, packed, 0, 1, threading.Event()) is True
     assert packed.ACC[0, 0] == fl.simulate_many([base]).metrics["itae"][0]
+
+
+def test_a_run_beyond_rk4s_limit_is_failed_with_the_single_runs_message():
+    # The LuGre adaptive loop at dt = 1e-5 s over 2 s with an underdamped observer
+    # (damping K / (2 sqrt(L)) = 0.42 and 0.35) outruns LuGre's RK4 limit (checked after
+    # the run, state finite) and diverges, respectively (benchmarks/bench_sweep.py's grid
+    # stays above 0.5 for that reason); the paper's design (K = 72, L = 1296) runs.
+    base = fl.get_scenario("paper-lugre-62.8-adaptive").with_settings(dt=1e-5, t_end=2.0)
+    gains = [(36.0, 1833.0), (36.0, 2592.0), (72.0, 1296.0)]
+    scenarios = [base.with_values({"compensator.K": K, "compensator.L": L}) for K, L in gains]
+    batch = fl.simulate_many(scenarios, jobs=1)
+    single = fl.simulate_many(scenarios, engine="single")
+    assert batch.ok.tolist() == [False, False, True]
+    assert "beyond RK4's stability limit" in batch.reason[0]
+    assert "became non-finite" in batch.reason[1]
+    _assert_batch_equals_single(batch, single)
