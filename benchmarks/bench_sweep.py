@@ -11,6 +11,8 @@ run has its own numbers; ``--t-end`` s, default 2, at dt = 1e-5 s):
   ``--rounds`` rounds, best of each; the per-core ratio (issue 18's target: >= 6);
 * the second core: the batch with ``jobs=2`` against ``jobs=1`` in wall-clock seconds
   (target >= 1.8; only meaningful on a quiet machine: the load average is printed);
+* the kernel alone, without ``simulate_many``'s validation, packing, checks and metrics
+  (the same runs, one chunk after the other, CPU seconds);
 * the metrics of the batch runs against their single runs (largest relative difference);
 * with ``--cold``: the first call of a new batch layout in a child process with a fresh
   numba cache and generated-module folder (compile), then the same again (cache load).
@@ -101,6 +103,25 @@ def main(argv: list[str] | None = None) -> dict:
     fl.simulate_many(scenarios[:2], jobs=1)
     fl.simulate(singles[0].with_settings(t_end=1e-3))
 
+    # The kernel alone (no validation, packing, checks or metrics): the same runs.
+    import threading
+
+    from frictionlab.sim import _batch, _batchrun
+    from frictionlab.sim.engine import _estimate_target, loop_inputs
+
+    inputs = [loop_inputs(s) for s in scenarios]
+    targets = [_estimate_target(s) for s in scenarios]
+    settings = scenarios[0].settings
+
+    def kernel_alone() -> float:
+        packed = _batch.pack(inputs, targets, settings, False)
+        module = _batch.batch_module(packed.batch)
+        n, chunk = len(inputs), _batchrun.CHUNK_RUNS
+        cpu = time.process_time()
+        for j0 in range(0, n, chunk):
+            _batch.run_chunk(module, packed, j0, min(j0 + chunk, n), threading.Event())
+        return time.process_time() - cpu
+
     best = {"batch": math.inf, "single": math.inf, "batch_jobs1_wall": math.inf,
             "batch_jobs2_wall": math.inf}  # fmt: skip
     batch = single = None
@@ -112,6 +133,7 @@ def main(argv: list[str] | None = None) -> dict:
         cpu = time.process_time()
         single = [fl.simulate(s).metrics for s in singles]
         best["single"] = min(best["single"], time.process_time() - cpu)
+        best["kernel"] = min(best.get("kernel", math.inf), kernel_alone())
         wall = time.perf_counter()
         two = fl.simulate_many(scenarios, jobs=2)
         best["batch_jobs2_wall"] = min(best["batch_jobs2_wall"], time.perf_counter() - wall)
@@ -132,6 +154,7 @@ def main(argv: list[str] | None = None) -> dict:
         "failed": int((~batch.ok).sum()),
         "batch_ns_per_run_step_cpu": 1e9 / batch_rate,
         "single_ns_per_step_cpu": 1e9 / single_rate,
+        "kernel_alone_ns_per_run_step_cpu": best["kernel"] / (len(scenarios) * n_steps) * 1e9,
         "batch_run_steps_per_s_cpu": batch_rate,
         "single_steps_per_s_cpu": single_rate,
         "per_core_ratio": batch_rate / single_rate,
@@ -151,6 +174,10 @@ def main(argv: list[str] | None = None) -> dict:
         f"{single_rate:.3g} steps/s ({len(singles)} runs)"
     )
     print(f"per-core ratio  {figures['per_core_ratio']:.2f} (target >= 6)")
+    print(
+        f"kernel alone    {figures['kernel_alone_ns_per_run_step_cpu']:7.2f} ns per run-step "
+        "(CPU; without validating, packing, checks and metrics)"
+    )
     print(
         f"jobs=2 / jobs=1 {figures['jobs2_over_jobs1_wall']:.2f} wall-clock "
         f"({best['batch_jobs1_wall']:.2f} s / {best['batch_jobs2_wall']:.2f} s; "
