@@ -23,6 +23,7 @@ import numpy as np
 from frictionlab.errors import ParameterError, SimulationError
 from frictionlab.sim import _batch, kernel
 from frictionlab.sim._failures import nonfinite_error
+from frictionlab.sim._interrupts import interrupts_held
 from frictionlab.sim.engine import (
     _check_integrals,
     _check_rk4_limit,
@@ -144,8 +145,9 @@ def simulate_batch(scenarios: list, keep: str, jobs: int) -> BatchRuns:
         group_inputs = [inputs[i] for i in members]
         packed = _batch.pack(group_inputs, [_estimate_target(checked[i]) for i in members],
                              first.settings, keep == "traces")  # fmt: skip
-        module = _batch.batch_module(packed.batch)
-        _compile(module, packed)
+        with interrupts_held():  # numba's loading or compiling is not cut in half
+            module = _batch.batch_module(packed.batch)
+            _compile(module, packed)
         _run_packed(module, packed, jobs)
         for j, i in enumerate(members):
             row, reason[i] = _outcome(checked[i], inputs[i], packed, j)
