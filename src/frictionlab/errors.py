@@ -6,6 +6,8 @@ Every error the package raises on purpose derives from :class:`FrictionLabError`
     ├── ParameterError (also a ValueError)       a value out of range, of the wrong type,
     │   │                                        or an unknown keyword or name
     │   ├── DesignSpecificationError             an observer design that cannot be met
+    │   ├── SweepError                           a sweep file that cannot run, or a
+    │   │                                        --resume of another sweep's results
     │   └── UnknownNameError (also a KeyError)   a name no registry knows (a scenario,
     │                                            a friction model, a paper case)
     ├── LogError (also a ValueError)             a measured log that cannot be used as it
@@ -49,6 +51,7 @@ __all__ = [
     "FrictionLabWarning",
     "ParameterError",
     "SimulationError",
+    "SweepError",
     "UnknownNameError",
     "bounded_repr",
 ]
@@ -149,6 +152,17 @@ class UnknownNameError(ParameterError, KeyError):
     def __str__(self) -> str:
         # KeyError's own str() quotes its message; this one is a sentence.
         return str(self.args[0]) if len(self.args) == 1 else super().__str__()
+
+
+class SweepError(ParameterError):
+    """A sweep file that cannot run: an unknown path, an empty axis, a draw without a
+    seed, zipped axes of unequal length, a value the scenario refuses, or results on disk
+    (``--resume``) of another sweep. The message names the axis (its path) and the range.
+
+    References
+    ----------
+    ``docs/sweeps.md``; :mod:`frictionlab.sweep.spec`.
+    """
 
 
 class SimulationError(FrictionLabError, RuntimeError):
