@@ -60,6 +60,8 @@ _EXPORTS = {
     "SimulationSettings": "frictionlab.sim",
     "Sine": "frictionlab.sim",
     "SquareWave": "frictionlab.sim",
+    "Sweep": "frictionlab.sweep",
+    "SweepError": "frictionlab.errors",
     "StabilityAnalysis": "frictionlab.analysis",
     "Step": "frictionlab.sim",
     "StreamingAdaptiveObserver": "frictionlab.observers",
@@ -85,6 +87,8 @@ _EXPORTS = {
     "run_batch": "frictionlab.sim",
     "simulate": "frictionlab.sim",
     "simulate_many": "frictionlab.sim",
+    "load_sweep": "frictionlab.sweep",
+    "run_sweep": "frictionlab.sweep",
     "analysis": "frictionlab.analysis",
     "control": "frictionlab.control",
     "errors": "frictionlab.errors",
@@ -93,6 +97,7 @@ _EXPORTS = {
     "io": "frictionlab.io",
     "observers": "frictionlab.observers",
     "sim": "frictionlab.sim",
+    "sweep": "frictionlab.sweep",
 }
 
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
@@ -138,6 +143,8 @@ __all__ = [
     "StreamingFriedlandPark",
     "StreamingMultiParameterObserver",
     "StribeckViscous",
+    "Sweep",
+    "SweepError",
     "UnknownNameError",
     "VelocityLogError",
     "__version__",
@@ -152,10 +159,12 @@ __all__ = [
     "itae_pid_gains",
     "itae_polynomial",
     "load_scenario",
+    "load_sweep",
     "paper_scenario",
     "periodic_decay_rate",
     "random_dwell_decay_rate",
     "run_batch",
+    "run_sweep",
     "simulate",
     "simulate_many",
     # namespaces
@@ -167,4 +176,5 @@ __all__ = [
     "io",
     "observers",
     "sim",
+    "sweep",
 ]
