@@ -28,6 +28,7 @@ from frictionlab.cli import (
     models,
     reproduce,
     simulate,
+    sweep,
 )
 from frictionlab.cli import app as app_command
 from frictionlab.cli._errors import EXIT_INTERRUPTED, StrictGroup, show_warnings
@@ -69,6 +70,7 @@ def _main(
 
 simulate.register(app)
 compare.register(app)
+sweep.register(app)
 models.register(app)
 analysis.register(app)
 reproduce.register(app)

@@ -15,7 +15,14 @@ import time
 
 import typer
 
-__all__ = ["NS_PER_STEP", "SHOW_AFTER", "WARN_ABOVE", "RunProgress", "announce_long_run"]
+__all__ = [
+    "NS_PER_STEP",
+    "SHOW_AFTER",
+    "WARN_ABOVE",
+    "RunProgress",
+    "SweepProgress",
+    "announce_long_run",
+]
 
 SHOW_AFTER = 2.0
 """Seconds of a run before its progress bar appears."""
@@ -166,6 +173,74 @@ class RunProgress:
 
     def close(self) -> None:
         """Remove the bar (it is transient: the finished run's summary follows it)."""
+        if self._bar is not None:
+            self._bar.stop()
+            self._bar = None
+
+
+class SweepProgress:
+    """A sweep's progress callback, ``progress(runs_done, n_runs)``: a rich bar on stderr
+    (runs done, runs per second, ETA) when stderr is a terminal.
+
+    The rate is counted from the first call on, so the runs a resumed sweep found on
+    disk do not inflate it.
+
+    Examples
+    --------
+    >>> with SweepProgress(enabled=False) as progress:
+    ...     progress(10, 40)
+    >>> progress.done, progress.total
+    (10, 40)
+    """
+
+    def __init__(self, *, enabled: bool | None = None) -> None:
+        self.enabled = sys.stderr.isatty() if enabled is None else enabled
+        self.done = 0
+        self.total = 0
+        self._first: tuple[float, int] | None = None
+        self._bar = None
+        self._task = None
+
+    def __enter__(self) -> SweepProgress:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def __call__(self, runs_done: int, n_runs: int) -> None:
+        """Note ``runs_done`` of ``n_runs`` runs finished."""
+        self.done, self.total = runs_done, n_runs
+        now = time.perf_counter()
+        if self._first is None:
+            self._first = (now, runs_done)
+        if not self.enabled:
+            return
+        if self._bar is None:
+            self._open(n_runs)
+        since, then = self._first
+        rate = f"{(runs_done - then) / (now - since):.3g} runs/s" if now > since else ""
+        self._bar.update(self._task, completed=runs_done, rate=rate)
+
+    def _open(self, total: int) -> None:
+        from rich.console import Console
+        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
+        from rich.progress import TimeRemainingColumn
+
+        self._bar = Progress(
+            TextColumn("[bold]sweeping"),
+            BarColumn(bar_width=24),
+            MofNCompleteColumn(),
+            TextColumn("runs {task.fields[rate]}"),
+            TextColumn("ETA"),
+            TimeRemainingColumn(),
+            console=Console(file=sys.stderr),
+            transient=True,
+        )
+        self._bar.start()
+        self._task = self._bar.add_task("sweep", total=total, rate="")
+
+    def close(self) -> None:
+        """Remove the bar (the summary follows it)."""
         if self._bar is not None:
             self._bar.stop()
             self._bar = None

@@ -12,7 +12,8 @@ Layout (``docs/sweeps.md``):
 * with ``keep = "traces"``: every trace column (``theta``, ``e``, ``u``, ...) over the
   run's dimensions and ``t``;
 * attributes: the sweep (its file's text), its SHA-256 digest, the base scenario's name,
-  the package version, the runs and failures counted.
+  the mode, the swept and the drawn paths (comma-separated), the package version, the
+  runs and failures counted.
 """
 
 from __future__ import annotations
@@ -70,6 +71,8 @@ def to_dataset(plan: SweepPlan, runs: BatchRuns, *, source: str | None = None) -
         "sweep_sha256": plan.digest,
         "base_scenario": plan.base.name,
         "mode": plan.sweep.sweep.mode,
+        "axes": ",".join(a.path for a in plan.sweep.axis),
+        "draws": ",".join(d.path for d in plan.sweep.draw),
         "keep": plan.sweep.sweep.keep,
         "runs": int(runs.ok.size),
         "failed": int(np.count_nonzero(~runs.ok)),

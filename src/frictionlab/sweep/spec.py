@@ -410,18 +410,30 @@ class SweepPlan:
         return len(self.scenarios)
 
 
-def _check_alone(base: Scenario, what: str, path: str, values: list, index_name: str) -> None:
-    """Each value of one axis or draw on the base alone; the first refused is an error."""
-    for i, value in enumerate(values):
+def _check_path(base: Scenario, what: str, path: str, value: Any) -> None:
+    """Refuse a path that is not a parameter of the base scenario."""
+    try:
+        base.with_values({path: value})
+    except ParameterError as exc:
+        text = _strip(exc)
+        if "unknown parameter" in text or "is a value, not a table" in text or "dotted" in text:
+            raise SweepError(f"{what} {path}: unknown path: {text}") from None
+
+
+def _refused(base: Scenario, sweep: Sweep, i: int, values: dict, exc: ParameterError) -> SweepError:
+    """The error of run ``i``: the one axis or draw whose value alone is refused, else the
+    combination (a cross-check such as LuGre's ``Fs >= Fc`` between two of them)."""
+    drawn = {d.path for d in sweep.draw}
+    for path, value in values.items():
         try:
             base.with_values({path: value})
-        except ParameterError as exc:
-            text = _strip(exc)
-            if "unknown parameter" in text or "is a value, not a table" in text:
-                raise SweepError(f"{what} {path}: unknown path: {text}") from None
-            raise SweepError(
-                f"{what} {path}: value {bounded_repr(value)} ({index_name} {i}) is refused: {text}"
-            ) from None
+        except ParameterError as alone:
+            what = "draw" if path in drawn else "axis"
+            return SweepError(
+                f"{what} {path}: value {bounded_repr(value)} (run {i}) is refused: {_strip(alone)}"
+            )
+    shown = ", ".join(f"{p} = {bounded_repr(v)}" for p, v in values.items())
+    return SweepError(f"run {i} ({shown}) is refused: {_strip(exc)}")
 
 
 def expand(sweep: Sweep) -> SweepPlan:
@@ -431,14 +443,12 @@ def expand(sweep: Sweep) -> SweepPlan:
     ------
     SweepError
         An unknown path, or a value the scenario refuses: the message names the axis or
-        draw (its path), the value, its index and the allowed range; a combination of
-        values refused together names them all.
+        draw (its path), the value, its run and the allowed range; a combination of
+        values refused together (a cross-check) names them all.
     """
     base = sweep.base_scenario()
     options = sweep.sweep
     axes = [(a.path, a.points()) for a in sweep.axis]
-    for path, values in axes:
-        _check_alone(base, "axis", path, _distinct(values), "index")
     if options.mode == "cross":
         grid = list(itertools.product(*(values for _, values in axes)))
     else:
@@ -449,8 +459,10 @@ def expand(sweep: Sweep) -> SweepPlan:
         d.path: d.sample(np.random.default_rng([options.seed, k]), n)
         for k, d in enumerate(sweep.draw)
     }
+    for path, values in axes:
+        _check_path(base, "axis", path, values[0])
     for path, values in drawn.items():
-        _check_alone(base, "draw", path, values.tolist(), "run")
+        _check_path(base, "draw", path, float(values[0]))
     scenarios = []
     for i in range(n):
         values = dict(zip((p for p, _ in axes), grid[i // draws], strict=True))
@@ -458,8 +470,7 @@ def expand(sweep: Sweep) -> SweepPlan:
         try:
             scenarios.append(base.with_values(values))
         except ParameterError as exc:
-            shown = ", ".join(f"{p} = {bounded_repr(v)}" for p, v in values.items())
-            raise SweepError(f"run {i} ({shown}) is refused: {_strip(exc)}") from None
+            raise _refused(base, sweep, i, values, exc) from None
     if options.mode == "cross" and not sweep.draw:
         dims = tuple(p for p, _ in axes)
         shape = tuple(len(v) for _, v in axes)
@@ -472,11 +483,3 @@ def expand(sweep: Sweep) -> SweepPlan:
         }
         coords.update({p: (("run",), v) for p, v in drawn.items()})
     return SweepPlan(sweep, base, dims, shape, coords, tuple(scenarios), sweep.digest(base))
-
-
-def _distinct(values: list) -> list:
-    seen: list = []
-    for v in values:
-        if not any(v == s and type(v) is type(s) for s in seen):
-            seen.append(v)
-    return seen
