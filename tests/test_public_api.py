@@ -10,7 +10,7 @@ import pytest
 import frictionlab as fl
 
 NAMESPACES = [
-    "analysis", "control", "errors", "estimation", "friction", "io", "observers", "sim"
+    "analysis", "control", "errors", "estimation", "friction", "io", "observers", "sim", "sweep"
 ]
 SUBPACKAGES = [f"frictionlab.{name}" for name in NAMESPACES] + [
     "frictionlab.report",

@@ -101,7 +101,9 @@ def test_the_files_read_back_as_the_same_dataset(tmp_path, fmt):
     back = open_dataset(tmp_path / "out" / name)
     assert back.identical(ds)
     assert sorted(p.name for p in (tmp_path / "out" / "chunks").iterdir()) == [
-        "chunk-000000.npz", "chunk-000001.npz", "chunk-000002.npz"
+        "chunk-000000.npz",
+        "chunk-000001.npz",
+        "chunk-000002.npz",
     ]  # fmt: skip  9 runs, 4 a chunk
 
 

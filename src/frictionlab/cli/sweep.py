@@ -38,9 +38,9 @@ def register(app: typer.Typer) -> None:
         sweep_file: Annotated[
             Path, typer.Argument(metavar="SWEEP.toml", help="The sweep file (docs/sweeps.md).")
         ],
-        out: Annotated[
-            Path, typer.Option(help="Output folder (chunks/, results, figure).")
-        ] = Path("frictionlab-sweep"),
+        out: Annotated[Path, typer.Option(help="Output folder (chunks/, results, figure).")] = Path(
+            "frictionlab-sweep"
+        ),
         scheduler: Annotated[
             str | None,
             typer.Option(
@@ -57,8 +57,11 @@ def register(app: typer.Typer) -> None:
         ] = None,
         jobs: Annotated[
             int | None,
-            typer.Option(min=1, help="Cores of the local run, or the LocalCluster's workers "
-                         "(default: one per core)."),  # fmt: skip
+            typer.Option(
+                min=1,
+                help="Cores of the local run, or the LocalCluster's workers "
+                "(default: one per core).",
+            ),  # fmt: skip
         ] = None,
         resume: Annotated[
             bool,

@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from frictionlab.errors import ParameterError
 from frictionlab.io.atomic import atomic_directory, atomic_path
 from frictionlab.sim.many import METRIC_NAMES, BatchRuns
 from frictionlab.sim.series import DESCRIPTIONS, METRIC_UNITS, UNITS
@@ -90,11 +91,11 @@ def save_dataset(dataset: xr.Dataset, folder: str | Path, fmt: str = "netcdf") -
 
     Raises
     ------
-    ValueError
+    ParameterError
         ``fmt`` is not one of :data:`FORMATS`.
     """
     if fmt not in FORMATS:
-        raise ValueError(f"format must be one of {', '.join(FORMATS)}, not {fmt!r}")
+        raise ParameterError(f"format must be one of {', '.join(FORMATS)}, not {fmt!r}")
     path = Path(folder) / FORMATS[fmt]
     if fmt == "netcdf":
         with atomic_path(path) as tmp:

@@ -355,6 +355,10 @@ def load_sweep(path: str | Path) -> Sweep:
     SweepError
         Not UTF-8, invalid TOML, an unknown key, a value of the wrong type or out of
         range; the message names the file and the key.
+
+    References
+    ----------
+    ``docs/sweeps.md`` (the file); ``examples/observer-gain-sweep.toml``.
     """
     path = Path(path)
     if path.is_file() and path.stat().st_size > MAX_FILE_BYTES:
