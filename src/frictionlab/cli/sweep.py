@@ -95,6 +95,11 @@ def register(app: typer.Typer) -> None:
         name = fmt.lower()
         if name not in _FORMATS:
             raise _fail(f"--format must be one of {', '.join(_FORMATS)}; got {fmt!r}")
+        if name == "zarr":
+            import importlib.util
+
+            if importlib.util.find_spec("zarr") is None:
+                raise _fail("--format zarr needs zarr (pip install 'frictionlab[zarr]')")
         if scheduler is not None and cluster is not None:
             raise _fail("give --scheduler ADDRESS or --cluster local, not both")
         if cluster is not None and cluster != "local":
