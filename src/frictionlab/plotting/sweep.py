@@ -47,6 +47,17 @@ def _paths(ds: xr.Dataset, key: str) -> list[str]:
     return [p for p in text.split(",") if p]
 
 
+def _short(path: str) -> str:
+    """The last part of a path (``K`` of ``compensator.K``), for a legend entry."""
+    return path.rsplit(".", 1)[-1]
+
+
+def _path_label(ds: xr.Dataset, path: str) -> str:
+    """``"compensator.K (1/s)"``: the path and its unit (the coordinate's ``units``)."""
+    unit = ds[path].attrs.get("units")
+    return axis_label(path, unit) if unit else path
+
+
 def _logarithmic(values: np.ndarray) -> bool:
     """Spread over more than a decade, all positive: a log axis."""
     values = np.asarray(values, dtype=float)
@@ -88,7 +99,8 @@ def _one_axis(ds: xr.Dataset, metric: str, path: str) -> Figure:
     ok = ds["status"].values == "ok"
     fig = new_figure(6.4, 5.0)
     panels = fig.subplots(2, 1, sharex=True)
-    for ax, name, colour in zip(panels, (metric, "max_abs_error"), PALETTE, strict=False):
+    colours = (PALETTE[0], PALETTE[2])  # not PALETTE[1], the failed runs' colour
+    for ax, name, colour in zip(panels, (metric, "max_abs_error"), colours, strict=True):
         y = np.asarray(ds[name].values, dtype=float)
         order = np.argsort(x, kind="stable")
         ax.plot(x[order][ok[order]], y[order][ok[order]], "o-", color=colour, ms=4, lw=1.2)
@@ -103,7 +115,14 @@ def _one_axis(ds: xr.Dataset, metric: str, path: str) -> Figure:
         ax.grid(True, alpha=0.3)
     if _logarithmic(x):
         panels[1].set_xscale("log")
-    panels[1].set_xlabel(path)
+    base = ds[path].attrs.get("base_value")
+    if isinstance(base, int | float | np.floating):
+        for ax in panels:
+            ax.axvline(float(base), color="black", ls=":", lw=1)
+        panels[0].annotate(f"base {base:g}", (float(base), 1.0), xycoords=("data", "axes fraction"),
+                           ha="left", va="top", fontsize=8, xytext=(3, -3),
+                           textcoords="offset points")  # fmt: skip
+    panels[1].set_xlabel(_path_label(ds, path))
     fig.suptitle(_title(ds), fontsize=10)
     return fig
 
@@ -150,9 +169,14 @@ def _heat_map(ds: xr.Dataset, metric: str, dims: list[str]) -> Figure:
         ax.plot(gx[~ok], gy[~ok], "x", color=_FAILED, ms=6, mew=1.3, label="failed run (grey)")
     if finite.size:
         best = np.unravel_index(np.nanargmin(np.where(ok, z, np.nan)), z.shape)
+        name = metric.upper() if metric == "itae" else metric
+        where = f"{_short(x_dim)} = {x[best[1]]:.4g}, {_short(y_dim)} = {y[best[0]]:.4g}"
         ax.plot(x[best[1]], y[best[0]], "*", color="white", mec="black", ms=13,
-                label=f"least {_LABELS.get(metric, metric)}: {x_dim} = {x[best[1]]:.4g}, "
-                f"{y_dim} = {y[best[0]]:.4g}")  # fmt: skip
+                label=f"least {name}: {where}")  # fmt: skip
+    bx, by = ds[x_dim].attrs.get("base_value"), ds[y_dim].attrs.get("base_value")
+    if all(isinstance(b, int | float | np.floating) for b in (bx, by)):
+        ax.plot(float(bx), float(by), "P", color="white", mec="black", ms=10,
+                label=f"base: {_short(x_dim)} = {bx:.4g}, {_short(y_dim)} = {by:.4g}")  # fmt: skip
     if (x_dim, y_dim) == ("compensator.L", "compensator.K"):
         from frictionlab.analysis.design import design_from_damping
 
@@ -168,8 +192,8 @@ def _heat_map(ds: xr.Dataset, metric: str, dims: list[str]) -> Figure:
         ax.set_xscale("log")
     if ylog:
         ax.set_yscale("log")
-    ax.set_xlabel(x_dim)
-    ax.set_ylabel(y_dim)
+    ax.set_xlabel(_path_label(ds, x_dim))
+    ax.set_ylabel(_path_label(ds, y_dim))
     ax.set_title(_title(ds), fontsize=10)
     handles, labels = ax.get_legend_handles_labels()
     outside_legend(fig, handles, labels, ncol=2)
@@ -199,7 +223,7 @@ def _monte_carlo(ds: xr.Dataset, metric: str, drawn: str) -> Figure:
         floor = np.nanmin(good) if good.size else 0.0
         scatter.plot(x[~ok], np.full(failed, floor), "x", color=_FAILED, ms=6,
                      label="failed run")  # fmt: skip
-    scatter.set_xlabel(f"{drawn} (drawn)")
+    scatter.set_xlabel(_path_label(ds, drawn) + ", drawn")
     scatter.set_ylabel(_metric_label(metric))
     scatter.legend(fontsize=8, frameon=False)
     for ax in (hist, scatter):

@@ -4,7 +4,8 @@ Layout (``docs/sweeps.md``):
 
 * dimensions: one per crossed axis, named by its path (``compensator.K``), with the
   axis's values as its coordinate; or one ``run`` dimension (zipped axes, draws), with
-  every swept and drawn path a coordinate along it;
+  every swept and drawn path a coordinate along it; a coordinate's attributes give its
+  ``units``, ``long_name`` and the base scenario's value (``base_value``);
 * a variable per metric, named as in ``metrics.json`` (``itae``, ``iae``, ...; NaN where
   the metric does not apply or the run failed), with its SI unit;
 * ``status`` (``"ok"`` or ``"failed"``) and ``reason`` (``""`` or the failed run's
@@ -59,7 +60,7 @@ def to_dataset(plan: SweepPlan, runs: BatchRuns, *, source: str | None = None) -
     variables["status"] = (dims, status, {"description": "ok | failed"})
     reason = np.asarray(runs.reason, dtype=str).reshape(shape)
     variables["reason"] = (dims, reason, {"description": "the failed run's error message"})
-    coords: dict[str, tuple] = {p: (d, v) for p, (d, v) in plan.coords.items()}
+    coords: dict[str, tuple] = dict(plan.coords)
     if runs.traces is not None:
         coords["t"] = (("t",), np.asarray(runs.time), {"units": "s", "description": "time"})
         for k, column in enumerate(runs.columns):

@@ -50,6 +50,7 @@ __all__ = [
     "Sweep",
     "SweepOptions",
     "SweepPlan",
+    "describe_path",
     "expand",
     "load_sweep",
 ]
@@ -392,8 +393,9 @@ class SweepPlan:
         The result's dimensions: the axes' paths (``cross`` without draws) or ``("run",)``.
     shape : tuple of int
         Their lengths; ``prod(shape) == len(scenarios)`` (C order).
-    coords : dict of str to (tuple of str, ndarray)
-        Each swept or drawn path -> (its dimensions, its values).
+    coords : dict of str to (tuple of str, ndarray, dict)
+        Each swept or drawn path -> (its dimensions, its values, its attributes:
+        :func:`describe_path`).
     scenarios : tuple of Scenario
         The runs, in C order of ``shape``.
     digest : str
@@ -404,7 +406,7 @@ class SweepPlan:
     base: Scenario
     dims: tuple[str, ...]
     shape: tuple[int, ...]
-    coords: dict[str, tuple[tuple[str, ...], np.ndarray]]
+    coords: dict[str, tuple[tuple[str, ...], np.ndarray, dict]]
     scenarios: tuple[Scenario, ...]
     digest: str
 
@@ -438,6 +440,27 @@ def _refused(base: Scenario, sweep: Sweep, i: int, values: dict, exc: ParameterE
             )
     shown = ", ".join(f"{p} = {bounded_repr(v)}" for p, v in values.items())
     return SweepError(f"run {i} ({shown}) is refused: {_strip(exc)}")
+
+
+def describe_path(base: Scenario, path: str) -> dict[str, Any]:
+    """What a path is, from its field's description (``"what, unit (range)"``) and the
+    base scenario: ``{"long_name": ..., "units": ..., "base_value": ...}`` (the parts
+    found; nothing for a path inside a table the field does not describe)."""
+    from frictionlab.sim.catalogue import _split_description
+
+    *tables, key = path.split(".")
+    node: Any = base
+    for part in tables:
+        node = getattr(node, part, None)
+    fields = getattr(type(node), "model_fields", {})
+    if key not in fields:
+        return {}
+    what, unit, _ = _split_description(fields[key].description or "")
+    info: dict[str, Any] = {"long_name": what, "units": unit}
+    value = getattr(node, key, None)
+    if isinstance(value, int | float | str) and not isinstance(value, bool):
+        info["base_value"] = value
+    return {k: v for k, v in info.items() if v != ""}
 
 
 def expand(sweep: Sweep) -> SweepPlan:
@@ -475,15 +498,16 @@ def expand(sweep: Sweep) -> SweepPlan:
             scenarios.append(base.with_values(values))
         except ParameterError as exc:
             raise _refused(base, sweep, i, values, exc) from None
+    about = {p: describe_path(base, p) for p in [p for p, _ in axes] + list(drawn)}
     if options.mode == "cross" and not sweep.draw:
         dims = tuple(p for p, _ in axes)
         shape = tuple(len(v) for _, v in axes)
-        coords = {p: ((p,), np.asarray(v)) for p, v in axes}
+        coords = {p: ((p,), np.asarray(v), about[p]) for p, v in axes}
     else:
         dims, shape = ("run",), (n,)
         coords = {
-            p: (("run",), np.asarray([point[k] for point in grid for _ in range(draws)]))
+            p: (("run",), np.asarray([pt[k] for pt in grid for _ in range(draws)]), about[p])
             for k, (p, _) in enumerate(axes)
         }
-        coords.update({p: (("run",), v) for p, v in drawn.items()})
+        coords.update({p: (("run",), v, about[p]) for p, v in drawn.items()})
     return SweepPlan(sweep, base, dims, shape, coords, tuple(scenarios), sweep.digest(base))
