@@ -80,6 +80,27 @@ def test_killed_after_the_first_chunk_then_resumed_gives_the_same_dataset(tmp_pa
     assert open_dataset(out / "results.nc").identical(whole)
 
 
+def test_ctrl_c_exits_130_leaves_the_chunks_and_says_how_to_resume(tmp_path):
+    sweep = tmp_path / "slow.toml"
+    sweep.write_text(SLOW, encoding="utf-8")
+    out = tmp_path / "out"
+    process = _cli(sweep, "--out", out, "--jobs", "1", cwd=tmp_path)
+    deadline = time.monotonic() + 240
+    while time.monotonic() < deadline and process.poll() is None:
+        if (out / "chunks").is_dir() and any(
+            p.suffix == ".npz" for p in (out / "chunks").iterdir()
+        ):
+            break
+        time.sleep(0.002)
+    process.send_signal(signal.SIGINT)
+    _, err = process.communicate(timeout=60)
+    assert process.returncode == 130, err
+    assert f"--out {out} --resume computes the rest" in err
+    landed = [p for p in (out / "chunks").iterdir() if p.suffix == ".npz"]
+    assert 1 <= len(landed) < 12
+    assert not (out / "results.nc").exists()
+
+
 def test_summary_files_and_figure(tmp_path):
     sweep = tmp_path / "quick.toml"
     sweep.write_text(QUICK, encoding="utf-8")
@@ -107,6 +128,8 @@ def test_summary_files_and_figure(tmp_path):
         (QUICK, ("--scheduler", "tcp://127.0.0.1:1", "--cluster", "local"),
          "error: give --scheduler ADDRESS or --cluster local, not both"),
         (QUICK, ("--format", "hdf"), "error: --format must be one of netcdf, zarr"),
+        (QUICK, ("--scheduler", "tcp://127.0.0.1:1", "--jobs", "2"),
+         "error: --jobs is the cores of a local sweep"),
         (QUICK, ("--cluster", "slurm"), "error: --cluster: only 'local' is built in"),
         (QUICK, ("--resume",), "error: --resume: {out} holds no sweep"),
     ],

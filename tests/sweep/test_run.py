@@ -124,11 +124,14 @@ def test_interrupted_then_resumed_gives_the_same_dataset_and_computes_only_the_r
     chunks = sorted((out / "chunks").iterdir())
     assert len(chunks) == 2 and not (out / "results.nc").exists()
     stamps = [p.stat().st_mtime_ns for p in chunks]
+    partial = out / "chunks" / ".chunk-000002.npz.k1ll3d.tmp"  # what a kill mid-write leaves
+    partial.write_bytes(b"PK\x03")
     seen = []
     resumed = fl.run_sweep(_gains(chunk=2), out, resume=True, progress=lambda d, n: seen.append(d))
     assert seen == [4, 6, 8, 9]  # started from the 4 runs on disk: 3 chunks computed
     assert [p.stat().st_mtime_ns for p in chunks] == stamps  # the stored ones untouched
     assert resumed.identical(whole)
+    assert not partial.exists()
     assert open_dataset(out / "results.nc").identical(whole)
 
 

@@ -90,7 +90,8 @@ def register(app: typer.Typer) -> None:
         and the failure rate for draws).
         """
         from frictionlab.errors import FrictionLabError
-        from frictionlab.sweep.spec import expand, load_sweep
+        from frictionlab.sweep.plan import expand
+        from frictionlab.sweep.spec import load_sweep
 
         name = fmt.lower()
         if name not in _FORMATS:
@@ -102,6 +103,11 @@ def register(app: typer.Typer) -> None:
                 raise _fail("--format zarr needs zarr (pip install 'frictionlab[zarr]')")
         if scheduler is not None and cluster is not None:
             raise _fail("give --scheduler ADDRESS or --cluster local, not both")
+        if scheduler is not None and jobs is not None:
+            raise _fail(
+                "--jobs is the cores of a local sweep or the workers of --cluster local; the "
+                "cluster at --scheduler has its own workers, so it would be ignored: drop --jobs"
+            )
         if cluster is not None and cluster != "local":
             raise _fail(
                 f"--cluster: only 'local' is built in, not {cluster!r}; for SLURM or "

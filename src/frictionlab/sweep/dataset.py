@@ -28,7 +28,7 @@ from frictionlab.errors import ParameterError
 from frictionlab.io.atomic import atomic_directory, atomic_path
 from frictionlab.sim.many import METRIC_NAMES, BatchRuns
 from frictionlab.sim.series import DESCRIPTIONS, METRIC_UNITS, UNITS
-from frictionlab.sweep.spec import SweepPlan
+from frictionlab.sweep.plan import SweepPlan
 
 __all__ = ["FORMATS", "open_dataset", "save_dataset", "to_dataset"]
 

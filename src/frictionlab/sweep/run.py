@@ -28,7 +28,8 @@ from frictionlab.io.atomic import output_lock
 from frictionlab.sim.many import BatchRuns, simulate_many
 from frictionlab.sim.scenario import Scenario
 from frictionlab.sweep.dataset import save_dataset, to_dataset
-from frictionlab.sweep.spec import Sweep, SweepPlan, expand, load_sweep
+from frictionlab.sweep.plan import SweepPlan, expand
+from frictionlab.sweep.spec import Sweep, load_sweep
 from frictionlab.sweep.store import SweepStore, join_runs
 
 __all__ = [

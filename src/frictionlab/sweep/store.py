@@ -105,6 +105,8 @@ class SweepStore:
                     f"{digest[:12]}…, {n_runs} runs); run it without --resume into another "
                     "folder, or with the sweep file that made it"
                 )
+            for partial in (folder / "chunks").glob(".chunk-*.tmp"):
+                partial.unlink(missing_ok=True)  # a chunk's file being written when killed
             return cls(folder, digest, n_runs, chunk)
         if folder.exists():
             shutil.rmtree(folder)  # ours (the check above), or empty
