@@ -113,7 +113,16 @@ def test_compare_json_is_one_object_with_every_run(tmp_path):
     assert "rad·s²" in text.output and "rad·s " in text.output
 
 
-COMMANDS = ["scenarios", "compare", "models", "simulate", "design", "stability", "reproduce"]
+COMMANDS = [
+    "scenarios",
+    "compare",
+    "models",
+    "simulate",
+    "design",
+    "stability",
+    "reproduce",
+    "sweep",
+]
 
 
 @pytest.mark.parametrize("command", [[], *([c] for c in COMMANDS)])
