@@ -160,10 +160,13 @@ def _heat_map(ds: xr.Dataset, metric: str, dims: list[str]) -> Figure:
     norm = Normalize()
     if finite.size and finite.min() > 0 and finite.max() / finite.min() > 20:
         norm = LogNorm(finite.min(), finite.max())
+    from matplotlib import colormaps
+
+    cmap = colormaps["viridis"].with_extremes(bad="#BBBBBB")  # a failed run's cell: grey
     mesh = ax.pcolormesh(_edges(x, xlog), _edges(y, ylog), np.where(ok, z, np.nan),
-                         norm=norm, cmap="viridis", shading="flat")  # fmt: skip
-    mesh.cmap.set_bad("#BBBBBB")
-    fig.colorbar(mesh, ax=ax, label=_metric_label(metric))
+                         norm=norm, cmap=cmap, shading="flat")  # fmt: skip
+    if finite.size:  # every run failed: no scale to show
+        fig.colorbar(mesh, ax=ax, label=_metric_label(metric))
     if (~ok).any():
         gx, gy = np.meshgrid(x, y)
         ax.plot(gx[~ok], gy[~ok], "x", color=_FAILED, ms=6, mew=1.3, label="failed run (grey)")
