@@ -235,7 +235,7 @@ class SweepProgress:
             TextColumn("[bold]sweeping"),
             BarColumn(bar_width=24),
             MofNCompleteColumn(),
-            TextColumn("runs {task.fields[rate]}"),
+            TextColumn("{task.fields[rate]}"),
             TextColumn("ETA"),
             TimeRemainingColumn(),
             console=Console(file=sys.stderr),
