@@ -101,21 +101,30 @@ def test_ctrl_c_exits_130_leaves_the_chunks_and_says_how_to_resume(tmp_path):
     assert not (out / "results.nc").exists()
 
 
-def test_summary_files_and_figure(tmp_path):
+def test_summary_files_and_figure(tmp_path, monkeypatch):
+    from typer.testing import CliRunner
+
+    from frictionlab.cli import app
+
+    monkeypatch.chdir(tmp_path)
     sweep = tmp_path / "quick.toml"
     sweep.write_text(QUICK, encoding="utf-8")
-    code, text, err = _run(sweep, "--out", "res", "--json", "--format", "zarr", cwd=tmp_path)
-    assert code == 0, err
-    summary = json.loads(text)
+    runner = CliRunner()
+    result = runner.invoke(app, ["sweep", str(sweep), "--out", "res", "--json", "--format", "zarr"])
+    assert result.exit_code == 0, result.output
+    summary = json.loads(result.stdout)
     assert summary["dims"] == {"compensator.K": 2, "compensator.L": 3}
     assert summary["files"] == ["res/results.zarr", "res/figure.png", "res/figure.svg"]
     assert all((tmp_path / f).exists() for f in summary["files"])
     best = summary["best"]
     ds = open_dataset(tmp_path / "res" / "results.zarr")
     assert best["itae"] == float(ds["itae"].where(ds["status"] == "ok").min())
-    code, text, err = _run(sweep, "--out", "res", cwd=tmp_path)  # the folder is replaced
-    assert code == 0, err
-    assert "6 runs (compensator.K 2 x compensator.L 3)" in text
+    result = runner.invoke(app, ["sweep", str(sweep), "--out", "res"])  # the folder replaced
+    assert result.exit_code == 0, result.output
+    assert "6 runs (compensator.K 2 x compensator.L 3), 0 failed" in result.stdout
+    assert sorted(p.name for p in (tmp_path / "res").iterdir()) == [
+        ".frictionlab-output", "chunks", "figure.png", "figure.svg", "results.nc", "sweep.json",
+    ]  # fmt: skip  (no results.zarr of the run before)
 
 
 @pytest.mark.parametrize(

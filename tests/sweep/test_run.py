@@ -33,8 +33,11 @@ def test_a_sweep_of_n_runs_equals_n_single_runs_metric_by_metric():
         single = fl.simulate(scenario).metrics.as_dict()
         for name in METRIC_NAMES:
             want = math.nan if single[name] is None else single[name]
-            # The same compiled loop on the same numbers: bit for bit (NaN for null).
-            np.testing.assert_array_equal(flat[name][i], want, err_msg=f"{name} run {i}")
+            # simulate_many's reference engine is simulate itself (bit for bit); its batch
+            # kernel runs the same block functions over arrays of runs, equal to rounding:
+            # 1e-12 relative (the bound), NaN where a metric is null.
+            np.testing.assert_allclose(flat[name][i], want, rtol=1e-12, atol=0.0,
+                                       err_msg=f"{name} run {i}")  # fmt: skip
     assert (ds["status"].values == "ok").all()
     assert len(np.unique(flat["itae"])) == 9  # every run is its own
 
