@@ -55,17 +55,20 @@ def to_dataset(plan: SweepPlan, runs: BatchRuns, *, source: str | None = None) -
     variables: dict[str, tuple] = {}
     for name in METRIC_NAMES:
         values = np.asarray(runs.metrics[name], dtype=np.float64).reshape(shape)
-        variables[name] = (dims, values, {"units": METRIC_UNITS.get(name, "1")})
+        variables[name] = (dims, values, {"units": METRIC_UNITS.get(name, "1"), "long_name": name})
     status = np.where(runs.ok, "ok", "failed").reshape(shape)
-    variables["status"] = (dims, status, {"description": "ok | failed"})
+    variables["status"] = (dims, status, {"long_name": "ok | failed"})
     reason = np.asarray(runs.reason, dtype=str).reshape(shape)
-    variables["reason"] = (dims, reason, {"description": "the failed run's error message"})
+    variables["reason"] = (dims, reason, {"long_name": "the failed run's error message"})
     coords: dict[str, tuple] = dict(plan.coords)
     if runs.traces is not None:
-        coords["t"] = (("t",), np.asarray(runs.time), {"units": "s", "description": "time"})
+        from frictionlab.sim.catalogue import declared_state_units
+
+        units = {**declared_state_units(), **UNITS}  # a block's states as it declares them
+        coords["t"] = (("t",), np.asarray(runs.time), {"units": "s", "long_name": "time"})
         for k, column in enumerate(runs.columns):
             values = runs.traces[:, :, k].reshape(*shape, -1)
-            attrs = {"units": UNITS.get(column, ""), "description": DESCRIPTIONS.get(column, "")}
+            attrs = {"units": units.get(column, ""), "long_name": DESCRIPTIONS.get(column, "")}
             variables[column] = ((*dims, "t"), values, attrs)
     text = source if source is not None else plan.sweep.model_dump_json(indent=2)
     attrs = {
