@@ -15,12 +15,13 @@ from frictionlab.sweep import open_dataset
 
 SRC = Path(__file__).resolve().parents[2] / "src"
 
-# 24 runs of 2e5 steps (about 20 ms each at ~100 ns a step, docs/performance.md), 2 a chunk:
-# 12 chunks, so the test's kill lands after the first and before the last.
+# 24 runs of 5e5 steps (about 6 ms each at the batch kernel's ~12 ns a run-step, 50 ms at
+# the single run's ~100 ns, docs/performance.md), 2 a chunk: 12 chunks, so the test's kill
+# lands after the first and before the last.
 SLOW = """\
 base = "paper-coulomb-62.8-adaptive"
 [settings]
-t_end = 0.2
+t_end = 0.5
 dt = 1e-6
 [[axis]]
 path = "compensator.K"

@@ -93,7 +93,10 @@ def test_keep_traces_adds_each_series_over_time():
         "base": "paper-coulomb-62.8-adaptive", "settings": {**SHORT, "output_rate": 100.0},
         "axis": [{"path": "compensator.K", "values": [72.0]}],
     })).scenarios[0])  # fmt: skip
-    np.testing.assert_array_equal(ds["theta"].sel({"compensator.K": 72.0}).values, single["theta"])
+    # The batch kernel equals the single run to rounding (1e-12 relative, as the metrics;
+    # 1e-15 rad absolute near theta's zero crossings, rounding of the 0.02 rad amplitude).
+    np.testing.assert_allclose(ds["theta"].sel({"compensator.K": 72.0}).values, single["theta"],
+                               rtol=1e-12, atol=1e-15)  # fmt: skip
     np.testing.assert_array_equal(ds["t"].values, single.t)
 
 
