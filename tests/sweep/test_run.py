@@ -162,14 +162,32 @@ def test_resume_refuses_another_sweep_and_a_folder_without_one(tmp_path):
     assert (foreign / "notes.txt").read_text(encoding="utf-8") == "mine"
 
 
-def test_chunk_size_is_about_a_second_of_work_and_at_least_16_chunks():
-    from frictionlab.sweep.run import chunk_size
+def test_chunk_size_keeps_the_batch_kernels_block_within_a_second_of_work():
+    from frictionlab.sweep.run import BATCH_RUNS, LANE_RUNS, chunk_size
 
-    plan = expand(_gains())  # 9 runs of 1000 steps: ceil(9 / 16) = 1 run a chunk
-    assert chunk_size(plan) == 1
-    big = expand(fl.Sweep.from_dict({
-        "base": "paper-coulomb-62.8-adaptive", "settings": {"t_end": 2.0, "dt": 1e-5},
-        "axis": [{"path": "compensator.K", "linspace": [10.0, 200.0, 1000]}],
-    }))  # fmt: skip
-    # 2e5 steps x 100 ns = 20 ms a run: 50 runs are one second (CHUNK_SECONDS).
-    assert chunk_size(big) == 50
+    assert (BATCH_RUNS, LANE_RUNS) == (64, 8)  # sim/_batchrun.CHUNK_RUNS; AVX-512 doubles
+
+    def plan(n, t_end, dt, chunk=None):
+        return expand(fl.Sweep.from_dict({
+            "base": "paper-coulomb-62.8-adaptive", "settings": {"t_end": t_end, "dt": dt},
+            "axis": [{"path": "compensator.K", "linspace": [10.0, 200.0, n]}],
+            "sweep": {"chunk": chunk} if chunk else {},
+        }))  # fmt: skip
+
+    # 9 short runs: one chunk (fewer runs than a batch block).
+    assert chunk_size(plan(9, 0.1, 1e-4)) == 9
+    # 1000 runs of 2e5 steps, 8 ms each at 40 ns a run-step: 125 would be a second;
+    # ceil(1000 / 16) = 63 is below the batch block, so 64.
+    assert chunk_size(plan(1000, 2.0, 1e-5)) == 64
+    # 10,000 such runs: ceil(10000 / 16) = 625 chunks' worth is over a second: 125.
+    assert chunk_size(plan(10_000, 2.0, 1e-5)) == 125
+    # runs of 2e6 steps (0.08 s each): 12 is a second, a lane of 8 is the floor anyway.
+    assert chunk_size(plan(100, 2.0, 1e-6)) == 12
+    # 20 s at 1 us (0.8 s a run): one run would be a second; a lane of 8 runs still.
+    assert chunk_size(plan(100, 20.0, 1e-6)) == 8
+    assert chunk_size(plan(100, 2.0, 1e-6, chunk=5)) == 5
+
+
+def test_chunks_on_several_threads_give_the_dataset_of_one():
+    sweep = _gains(chunk=2)  # 5 chunks: the first alone, then 4 on 2 threads
+    assert fl.run_sweep(sweep, jobs=2).identical(fl.run_sweep(sweep, jobs=1))

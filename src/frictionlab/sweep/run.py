@@ -2,8 +2,9 @@
 
 A sweep's runs are cut into chunks of :func:`chunk_size` runs (about a second of work
 each, so the ~1 ms a Dask task costs is noise); each chunk is one
-:func:`frictionlab.simulate_many` call. Locally the chunks run one after the other, each
-over ``jobs`` cores (``simulate_many``'s own ``jobs``). With a Dask client (an existing
+:func:`frictionlab.simulate_many` call on one core (:func:`run_chunk`). Locally the
+chunks run on ``jobs`` threads side by side (the batch kernel releases the GIL). With a
+Dask client (an existing
 cluster, ``scheduler=ADDRESS``, or a :class:`distributed.LocalCluster` of worker
 processes, ``cluster="local"``) each chunk is one task on a worker; the results are
 gathered as they finish. With an output folder every finished chunk is written to
@@ -25,6 +26,7 @@ import xarray as xr
 
 from frictionlab.errors import BatchError, FrictionLabError, SweepError, bounded_repr
 from frictionlab.io.atomic import output_lock
+from frictionlab.sim._batchrun import CHUNK_RUNS
 from frictionlab.sim.many import BatchRuns, simulate_many
 from frictionlab.sim.scenario import Scenario
 from frictionlab.sweep.dataset import save_dataset, to_dataset
@@ -33,7 +35,9 @@ from frictionlab.sweep.spec import Sweep, load_sweep
 from frictionlab.sweep.store import SweepStore, join_runs
 
 __all__ = [
+    "BATCH_RUNS",
     "CHUNK_SECONDS",
+    "LANE_RUNS",
     "MIN_CHUNKS",
     "NS_PER_RUN_STEP",
     "chunk_size",
@@ -44,14 +48,25 @@ __all__ = [
 CHUNK_SECONDS = 1.0
 """Estimated work of one chunk, s: a thousand times a Dask task's ~1 ms overhead."""
 
-NS_PER_RUN_STEP = 100.0
-"""Wall time of one RK4 step of one run used to size chunks, ns: the single-run engine's
-75-80 ns on the LuGre adaptive loop (``docs/performance.md``), rounded up. The batch
-kernel is faster, which only makes a chunk shorter than a second."""
+NS_PER_RUN_STEP = 40.0
+"""Wall time of one RK4 step of one run used to size chunks, ns: the batch kernel's
+37 CPU ns per run-step measured on the 99 runs of ``examples/observer-gain-sweep.toml``
+on the loaded development machine (its target is about 12 ns, ``docs/performance.md``),
+rounded up. dopri5's runs, one by one, cost more: their chunks are longer."""
 
 MIN_CHUNKS = 16
-"""A sweep of at least this many runs is cut into at least this many chunks, so that a
-cluster's workers share it and an interruption loses little."""
+"""A sweep is cut into at least this many chunks where that leaves at least
+:data:`BATCH_RUNS` runs a chunk, so that a cluster's workers share it and an
+interruption loses little."""
+
+BATCH_RUNS = CHUNK_RUNS
+"""Runs the batch kernel integrates together on one thread (64): a chunk of fewer runs
+wastes its vectorised loop (7 runs a call cost 2.4 times the CPU time per run of 99 in
+one call), so a chunk has this many runs unless that is more than a second of work."""
+
+LANE_RUNS = 8
+"""Fewest runs of a chunk (unless the sweep has fewer): one AVX-512 vector of doubles,
+the batch kernel's vector over runs, however long each run is."""
 
 Progress = Callable[[int, int], None]
 """``progress(runs_done, n_runs)``, called once at the start and after each chunk."""
@@ -63,17 +78,22 @@ def _run_cost(scenario: Scenario) -> float:
 
 
 def chunk_size(plan: SweepPlan) -> int:
-    """Runs per chunk: ``[sweep] chunk``, else about :data:`CHUNK_SECONDS` of work, at
-    most ``ceil(n_runs / MIN_CHUNKS)``.
+    """Runs per chunk: ``[sweep] chunk``, else about :data:`CHUNK_SECONDS` of work, as
+    many as ``ceil(n_runs / MIN_CHUNKS)`` and at least :data:`BATCH_RUNS` within that
+    second, and at least :data:`LANE_RUNS` (never more than the sweep's runs).
 
-    It depends on the sweep alone (not on the workers), so a resumed or clustered sweep
-    cuts the runs as the first one did.
+    It depends on the sweep alone (not on the workers or ``jobs``), so a resumed or
+    clustered sweep cuts the runs as the first one did, and each chunk is computed the
+    same way (the batch kernel's arithmetic may depend on a run's place in its chunk, to
+    rounding: the same cuts give the same bits).
     """
+    n = plan.n_runs
     if plan.sweep.sweep.chunk is not None:
-        return min(plan.sweep.sweep.chunk, plan.n_runs)
+        return min(plan.sweep.sweep.chunk, n)
     longest = max(_run_cost(s) for s in plan.scenarios)
     by_time = max(1, math.floor(CHUNK_SECONDS / longest))
-    return max(1, min(by_time, math.ceil(plan.n_runs / MIN_CHUNKS)))
+    chunk = min(by_time, max(math.ceil(n / MIN_CHUNKS), BATCH_RUNS))
+    return min(max(chunk, LANE_RUNS), n)
 
 
 def run_chunk(scenarios: list[Scenario], keep: str) -> BatchRuns:
@@ -125,13 +145,41 @@ def _client(scheduler: str | None, cluster: str | None, jobs: int | None) -> Ite
         client.close()
 
 
+def _compute_here(plan: SweepPlan, bounds, todo: list[int], jobs: int | None, on_chunk) -> None:
+    """The local path: the chunks on ``jobs`` threads, each one ``run_chunk`` (one core:
+    the batch kernel releases the GIL), as a Dask worker computes them. The first runs
+    alone (it loads or compiles the kernel); ``on_chunk`` is called here, in order of
+    completion."""
+    keep = plan.sweep.sweep.keep
+
+    def compute(index: int) -> BatchRuns:
+        start, stop = bounds(index)
+        return run_chunk(list(plan.scenarios[start:stop]), keep)
+
+    threads = min(jobs or os.cpu_count() or 1, len(todo))
+    first, rest = todo[:1], todo[1:]
+    for index in first if threads > 1 else todo:
+        on_chunk(index, compute(index))
+    if threads == 1 or not rest:
+        return
+    from concurrent.futures import ThreadPoolExecutor, as_completed
+
+    pool = ThreadPoolExecutor(max_workers=threads, thread_name_prefix="frictionlab-sweep")
+    futures = {pool.submit(compute, index): index for index in rest}
+    try:
+        for future in as_completed(futures):
+            on_chunk(futures[future], future.result())
+    finally:
+        # A Ctrl-C or a failure: the queued chunks are dropped, the running ones end with
+        # their chunk (compiled code, no signal reaches it).
+        pool.shutdown(wait=False, cancel_futures=True)
+
+
 def _compute(plan: SweepPlan, store_bounds, todo: list[int], client, jobs, on_chunk) -> None:
     """Compute the chunks ``todo``; ``on_chunk(index, runs)`` as each finishes."""
     keep = plan.sweep.sweep.keep
     if client is None:
-        for index in todo:
-            start, stop = store_bounds(index)
-            on_chunk(index, simulate_many(list(plan.scenarios[start:stop]), keep=keep, jobs=jobs))
+        _compute_here(plan, store_bounds, todo, jobs, on_chunk)
         return
     from distributed import as_completed
 
@@ -186,7 +234,7 @@ def run_sweep(
         Its folder: every finished chunk under ``out/chunks/`` as it lands, then
         ``results.nc`` (or ``results.zarr``). None: nothing is written.
     jobs : int, optional
-        Cores of the local path (``simulate_many``'s ``jobs``), or the workers of
+        Cores of the local path (threads, each computing one chunk), or the workers of
         ``cluster="local"``; default: every core.
     scheduler : str, optional
         The address of a running Dask scheduler (``tcp://host:8786``).
