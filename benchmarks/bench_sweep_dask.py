@@ -8,8 +8,7 @@ One sweep of the paper's LuGre adaptive loop (K over ``--runs`` values, ``t_end`
   count), its loop loaded by a warm-up task first;
 
 at two chunk sizes: one run a chunk (a task per run: the overhead at its worst) and the
-default chunking (:func:`frictionlab.sweep.chunk_size`, about a second of work a chunk,
-at least 16 chunks). Printed: wall time (best of ``--repeats``), CPU seconds of this
+default chunking (:func:`frictionlab.sweep.chunk_size`: 64 runs a chunk here). Printed: wall time (best of ``--repeats``), CPU seconds of this
 process and of the worker, and the overhead per task ``(dask - local) / tasks``; also
 the round trip of an empty task (``client.submit(int)``), Dask's own cost. Both paths'
 Datasets are checked identical.
