@@ -8,10 +8,11 @@ One sweep of the paper's LuGre adaptive loop (K over ``--runs`` values, ``t_end`
   count), its loop loaded by a warm-up task first;
 
 at two chunk sizes: one run a chunk (a task per run: the overhead at its worst) and the
-default chunking (:func:`frictionlab.sweep.chunk_size`: 64 runs a chunk here). Printed: wall time (best of ``--repeats``), CPU seconds of this
-process and of the worker, and the overhead per task ``(dask - local) / tasks``; also
-the round trip of an empty task (``client.submit(int)``), Dask's own cost. Both paths'
-Datasets are checked identical.
+default chunking (:func:`frictionlab.sweep.chunk_size`: 64 runs a chunk here). Printed:
+wall time (best of ``--repeats``), CPU seconds of this process and of the worker, the
+overhead per task ``(dask - local) / tasks``, and a fit of the extra over the two
+chunkings (per task, and fixed per sweep); also the round trip of an empty task
+(``client.submit(int)``), Dask's own cost. Both paths' Datasets are checked identical.
 
 Run: ``python benchmarks/bench_sweep_dask.py [--runs 256] [--repeats 3] [--json F]``.
 On a loaded machine the wall times are inflated; the CPU seconds and the same-process
