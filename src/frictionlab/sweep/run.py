@@ -50,9 +50,10 @@ CHUNK_SECONDS = 1.0
 
 NS_PER_RUN_STEP = 40.0
 """Wall time of one RK4 step of one run used to size chunks, ns: the batch kernel's
-37 CPU ns per run-step measured on the 99 runs of ``examples/observer-gain-sweep.toml``
-on the loaded development machine (its target is about 12 ns, ``docs/performance.md``),
-rounded up. dopri5's runs, one by one, cost more: their chunks are longer."""
+CPU time per run-step on the 99 runs of ``examples/observer-gain-sweep.toml`` (in chunks
+of 64) on the loaded development machine, 38 ns 4 doubles wide and 28 ns 8 wide (its
+target is about 12 ns, ``docs/performance.md``), rounded up: on a quiet machine a chunk
+is shorter than a second. dopri5's runs, one by one, cost more: their chunks longer."""
 
 MIN_CHUNKS = 16
 """A sweep is cut into at least this many chunks where that leaves at least
