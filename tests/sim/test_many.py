@@ -154,9 +154,12 @@ def test_batch_equals_single_for_every_paper_loop_and_others(name):
     _assert_batch_equals_single(batch, single)
 
 
-def test_batch_traces_equal_single_traces_and_threads_change_nothing():
+def test_batch_traces_equal_single_traces_and_threads_change_nothing(monkeypatch):
+    from frictionlab.sim import _batchrun
+
     scenarios = _variants(_base("paper-lugre-62.8-adaptive"))
     one = fl.simulate_many(scenarios, keep="traces", jobs=1)
+    monkeypatch.setattr(_batchrun, "CHUNK_RUNS", 1)  # three chunks on two threads
     two = fl.simulate_many(scenarios, keep="traces", jobs=2)
     single = fl.simulate_many(scenarios, keep="traces", engine="single")
     assert one.columns == single.columns
@@ -212,3 +215,72 @@ def test_batch_refuses_traces_of_different_grids_naming_the_field():
     runs = fl.simulate_many([base, other, base.with_settings(dt=2e-5)])
     assert runs.ok.all()
     assert runs.metrics["itae"][0] == fl.simulate_many([base]).metrics["itae"][0]
+
+
+def test_the_loop_over_runs_is_vectorised_across_runs():
+    # inspect_asm needs a module compiled in this process, not loaded from numba's cache.
+    import re
+
+    import llvmlite.binding as llvm
+
+    from frictionlab.sim import _batch, _codegen
+    from frictionlab.sim.engine import _estimate_target, loop_inputs
+
+    base = _base("paper-coulomb-62.8-adaptive").with_settings(t_end=1e-4)
+    inputs = [loop_inputs(base)] * 2
+    packed = _batch.pack(inputs, [_estimate_target(base)] * 2, base.settings, False)
+    module = _codegen.source_module(_batch.batch_source(packed.batch, cache=False))
+    p = packed
+    module.batch_steps(p.X, p.Q, p.dt, 0, 0, p.n_steps, p.decimation, p.ACC, p.out, p.keep,
+                       0, 0, 0, p.decimation)  # fmt: skip
+    asm = module.batch_steps.inspect_asm(module.batch_steps.signatures[0])
+    wide = "zmm" if "+avx512f" in llvm.get_host_cpu_features().flatten() else "ymm"
+    # Packed FMAs on full-width registers: 8 runs per instruction with AVX-512 (the
+    # step's arithmetic; a scalar loop would have vfmadd...sd on xmm only).
+    packed_fma = re.findall(rf"vfn?m(?:add|sub)\d+pd\s+[^\n]*%{wide}", asm)
+    assert len(packed_fma) > 20, f"{len(packed_fma)} packed FMAs on {wide}"
+
+
+def test_no_scenarios_give_empty_arrays():
+    for engine in ("batch", "single"):
+        runs = fl.simulate_many([], engine=engine)
+        assert len(runs) == 0 and runs.metrics["itae"].shape == (0,) and runs.reason == ()
+
+
+def test_the_single_engine_refuses_traces_of_different_grids_too():
+    base = _base("paper-coulomb-62.8-none").with_settings(t_end=0.01)
+    with pytest.raises(fl.ParameterError, match=r"settings\.t_end = 0\.02"):
+        fl.simulate_many([base, base.with_settings(t_end=0.02)], keep="traces", engine="single")
+
+
+def test_a_stop_request_ends_a_chunk_between_two_calls_of_the_kernel():
+    import threading
+
+    from frictionlab.sim import _batch
+    from frictionlab.sim.engine import _estimate_target, loop_inputs
+
+    base = _base("paper-coulomb-62.8-adaptive")
+    packed = _batch.pack([loop_inputs(base)], [_estimate_target(base)], base.settings, False)
+    module = _batch.batch_module(packed.batch)
+    stop = threading.Event()
+    stop.set()
+    assert _batch.run_chunk(module, packed, 0, 1, stop) is False
+    assert (packed.ACC[0] == 0.0).all()  # no step was taken: ITAE untouched
+    assert _batch.run_chunk(module, packed, 0, 1, threading.Event()) is True
+    assert packed.ACC[0, 0] == fl.simulate_many([base]).metrics["itae"][0]
+
+
+def test_a_run_beyond_rk4s_limit_is_failed_with_the_single_runs_message():
+    # The LuGre adaptive loop at dt = 1e-5 s over 2 s with an underdamped observer
+    # (damping K / (2 sqrt(L)) = 0.42 and 0.35) outruns LuGre's RK4 limit (checked after
+    # the run, state finite) and diverges, respectively (benchmarks/bench_sweep.py's grid
+    # stays above 0.5 for that reason); the paper's design (K = 72, L = 1296) runs.
+    base = fl.get_scenario("paper-lugre-62.8-adaptive").with_settings(dt=1e-5, t_end=2.0)
+    gains = [(36.0, 1833.0), (36.0, 2592.0), (72.0, 1296.0)]
+    scenarios = [base.with_values({"compensator.K": K, "compensator.L": L}) for K, L in gains]
+    batch = fl.simulate_many(scenarios, jobs=1)
+    single = fl.simulate_many(scenarios, engine="single")
+    assert batch.ok.tolist() == [False, False, True]
+    assert "beyond RK4's stability limit" in batch.reason[0]
+    assert "became non-finite" in batch.reason[1]
+    _assert_batch_equals_single(batch, single)
