@@ -134,7 +134,9 @@ def test_interrupted_then_resumed_gives_the_same_dataset_and_computes_only_the_r
     partial.write_bytes(b"PK\x03")
     seen = []
     resumed = fl.run_sweep(_gains(chunk=2), out, resume=True, progress=lambda d, n: seen.append(d))
-    assert seen == [4, 6, 8, 9]  # started from the 4 runs on disk: 3 chunks computed
+    # From the 4 runs on disk, 3 chunks computed (2, 2 and 1 runs, in the order they land).
+    assert seen[0] == 4 and seen[-1] == 9 and len(seen) == 4
+    assert sorted(np.diff(seen).tolist()) == [1, 2, 2]
     assert [p.stat().st_mtime_ns for p in chunks] == stamps  # the stored ones untouched
     assert resumed.identical(whole)
     assert not partial.exists()
