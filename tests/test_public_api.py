@@ -14,7 +14,7 @@ import frictionlab as fl
 SRC = Path(fl.__file__).resolve().parent
 
 NAMESPACES = [
-    "analysis", "control", "errors", "estimation", "friction", "io", "observers", "sim"
+    "analysis", "control", "errors", "estimation", "friction", "io", "observers", "sim", "sweep"
 ]
 SUBPACKAGES = [f"frictionlab.{name}" for name in NAMESPACES] + [
     "frictionlab.report",

@@ -69,6 +69,8 @@ _EXPORTS = {
     "SimulationSettings": "frictionlab.sim",
     "Sine": "frictionlab.sim",
     "SquareWave": "frictionlab.sim",
+    "Sweep": "frictionlab.sweep",
+    "SweepError": "frictionlab.errors",
     "StabilityAnalysis": "frictionlab.analysis",
     "Step": "frictionlab.sim",
     "StreamingAdaptiveObserver": "frictionlab.observers",
@@ -94,6 +96,8 @@ _EXPORTS = {
     "run_batch": "frictionlab.sim",
     "simulate": "frictionlab.sim",
     "simulate_many": "frictionlab.sim",
+    "load_sweep": "frictionlab.sweep",
+    "run_sweep": "frictionlab.sweep",
     "analysis": "frictionlab.analysis",
     "control": "frictionlab.control",
     "errors": "frictionlab.errors",
@@ -102,6 +106,7 @@ _EXPORTS = {
     "io": "frictionlab.io",
     "observers": "frictionlab.observers",
     "sim": "frictionlab.sim",
+    "sweep": "frictionlab.sweep",
 }
 
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

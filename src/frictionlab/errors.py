@@ -8,6 +8,8 @@ exported at the top level, ``fl.LogError``)::
     ├── ParameterError (also a ValueError)        a value out of range, of the wrong
     │   │                                         type, or an unknown keyword or name
     │   ├── DesignSpecificationError              an observer design that cannot be met
+    │   ├── SweepError                            a sweep file that cannot run, or a
+    │   │                                         --resume of another sweep's results
     │   ├── UnknownNameError (also a KeyError)    a name no registry knows (a scenario,
     │   │                                         a friction model, a paper case)
     │   └── ColumnFileError                       a column file (a sampled reference's)
@@ -82,6 +84,7 @@ __all__ = [
     "OutputPermissionError",
     "ParameterError",
     "SimulationError",
+    "SweepError",
     "TranslationError",
     "UnknownNameError",
     "VelocityLogError",
@@ -184,6 +187,17 @@ class UnknownNameError(ParameterError, KeyError):
     def __str__(self) -> str:
         # KeyError's own str() quotes its message; this one is a sentence.
         return str(self.args[0]) if len(self.args) == 1 else super().__str__()
+
+
+class SweepError(ParameterError):
+    """A sweep file that cannot run: an unknown path, an empty axis, a draw without a
+    seed, zipped axes of unequal length, a value the scenario refuses, or results on disk
+    (``--resume``) of another sweep. The message names the axis (its path) and the range.
+
+    References
+    ----------
+    ``docs/sweeps.md``; :mod:`frictionlab.sweep.spec`.
+    """
 
 
 class SimulationError(FrictionLabError, RuntimeError):
