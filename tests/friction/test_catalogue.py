@@ -23,6 +23,7 @@ from frictionlab.friction import (
     friction_response,
 )
 from frictionlab.observers._streaming_kernels import _regressors
+from frictionlab.plant import Plant
 
 # Table 2 of the paper (Fc, Fs, ws, Fv, sigma0, sigma1), reused for every model.
 FC, FS, WS, FV, SIGMA0, SIGMA1 = 0.285, 0.335, 0.01, 0.018, 3.5e4, 0.1
@@ -140,37 +141,74 @@ GMS = {"k": (2e4, 1e4), "alpha": (0.6, 0.4), "sigma": (0.01, 0.02), "Fc": FC, "F
 
 def test_gms_one_element_sticks_the_other_slips():
     m = GeneralizedMaxwellSlip(**GMS)
-    # w = ws: |s| = H_AT_WS = 0.3034. Element 0: k|z| = 0.02 < 0.6 |s| = 0.182: sticks,
-    # z' = w. Element 1: k|z| = 0.13 >= 0.4 |s| = 0.1214 and z w > 0: slips,
-    # z' = sgn(w) (C/k)(alpha - k z/s) = 0.002 (0.4 - 0.13/|s|).
-    F, (d0, d1) = m.block_force(0.01, (1e-6, 1.3e-5))
+    # w = ws: |s| = H_AT_WS = 0.3034. Element 0 in stick mode: z' = w. Element 1 in slip
+    # mode +1 (the published model's discrete mode, issue 16): z' = (C/k)(alpha - k z/|s|)
+    # = 0.002 (0.4 - 0.13/|s|). The modes' derivatives are 0 (they change only at jumps).
+    F, (d0, d1, dm0, dm1) = m.block_force(0.01, (1e-6, 1.3e-5), (0.0, 1.0))
     slip = 0.002 * (0.4 - 0.13 / H_AT_WS)
     assert (d0, d1) == (0.01, pytest.approx(slip, rel=1e-12))
+    assert (dm0, dm1) == (0.0, 0.0)
     expected = (0.02 + 0.01 * 0.01) + (0.13 + 0.02 * slip) + 0.018 * 0.01
     assert F == pytest.approx(expected, rel=1e-13)
 
 
-def test_gms_element_unloading_or_below_its_share_sticks():
+def test_gms_the_mode_not_the_load_decides_stick_or_slip():
     m = GeneralizedMaxwellSlip(**GMS)
-    # Element 1 past its limit but moving back (z w < 0): sticks, z' = w.
-    _, (d0, d1) = m.block_force(-0.01, (1e-6, 1.3e-5))
+    # Element 1 past its limit (k|z| = 0.13 >= 0.4 |s| = 0.1214) but in stick mode: z' = w,
+    # whichever way it moves (the state-only rule before issue 16 made it slip at w > 0).
+    _, (d0, d1, _, _) = m.block_force(0.01, (1e-6, 1.3e-5))
+    assert (d0, d1) == (0.01, 0.01)
+    _, (d0, d1, _, _) = m.block_force(-0.01, (1e-6, 1.3e-5))
     assert (d0, d1) == (-0.01, -0.01)
+    # In slip mode -1 while w > 0 (the instant before the reversal is located): the
+    # slip law with sgn(w) = mode, z' = (C/k)(-alpha - k z/|s|).
+    _, (_, d1, _, _) = m.block_force(0.01, (1e-6, 1.3e-5), (0.0, -1.0))
+    assert d1 == pytest.approx(0.002 * (-0.4 - 0.13 / H_AT_WS), rel=1e-12)
+
+
+def test_gms_switch_and_jump_are_the_published_mode_changes():
+    from frictionlab.friction.gms import _gms_jump, _gms_switch
+
+    m = GeneralizedMaxwellSlip(**GMS)
+    p, a = m.block_params(None), m.block_arrays()
+    s = (1e-6, 1.3e-5, 0.0, 1.0)
+    # Element 0 sticks: alpha |s| - k|z| = 0.6 H_AT_WS - 0.02; element 1 slips forward: w.
+    g0, g1 = _gms_switch(p, a, s, 0.01)
+    assert g0 == pytest.approx(0.6 * H_AT_WS - 0.02, rel=1e-13) and g1 == 0.01
+    # Element 0's switch: stick -> slip the way w goes; element 1's: slip -> stick.
+    assert _gms_jump(p, a, s, -0.01, 0) == (1e-6, 1.3e-5, -1.0, 1.0)
+    assert _gms_jump(p, a, s, -1e-9, 1) == (1e-6, 1.3e-5, 0.0, 0.0)
+    # At w = 0 exactly an element slips the way it is loaded.
+    assert _gms_jump(p, a, (-1e-6, 1.3e-5, 0.0, 0.0), 0.0, 0) == (-1e-6, 1.3e-5, -1.0, 0.0)
+
+
+def test_gms_initial_modes_and_deflections():
+    # z0 within each element's share of stiction; at w0 = 0.01 element 1 (k|z0| = 0.13
+    # >= 0.4 |s(w0)| = 0.1214) starts slipping forward, element 0 (0.02 < 0.182) sticks.
+    m = GeneralizedMaxwellSlip(**GMS, z0=(1e-6, 1.3e-5))
+    assert m.block_initial(Plant(J=1.0, w0=0.01)) == (1e-6, 1.3e-5, 0.0, 1.0)
+    assert m.block_initial(Plant(J=1.0, w0=0.0)) == (1e-6, 1.3e-5, 0.0, 0.0)
+    # k|z0| = 2e4 x 1.7e-5 = 0.34 > alpha Fs = 0.201: no element holds more than its share.
+    with pytest.raises(ParameterError, match=r"z0\[0\].*alpha Fs"):
+        GeneralizedMaxwellSlip(**GMS, z0=(1.7e-5, 0.0))
 
 
 def test_gms_slip_with_another_stribeck_exponent():
     m = GeneralizedMaxwellSlip(**{**GMS, "delta": 1.0})
     h = 0.285 + 0.05 * math.exp(-2.0)  # |w/ws|^1 = 2 at w = -0.02
-    _, (_, d1) = m.block_force(-0.02, (0.0, -1.3e-5))  # k|z| = 0.13 >= 0.4 h = 0.1142
+    _, (_, d1, _, _) = m.block_force(-0.02, (0.0, -1.3e-5), (0.0, -1.0))  # slips backward
     assert d1 == pytest.approx(-0.002 * (0.4 - 0.13 / h), rel=1e-12)
 
 
 def test_gms_states_follow_the_instance():
     m = GeneralizedMaxwellSlip(**{**GMS, "k": (1.0,) * 5, "alpha": (0.2,) * 5, "sigma": None})
-    assert [s.name for s in m.block_states()] == ["z_0", "z_1", "z_2", "z_3", "z_4"]
-    assert m.block_initial(None) == (0.0,) * 5
+    names = [f"z_{i}" for i in range(5)] + [f"mode_{i}" for i in range(5)]
+    assert [s.name for s in m.block_states()] == names
+    assert [s.unit for s in m.block_states()] == ["rad"] * 5 + ["1"] * 5
+    assert m.block_initial(None) == (0.0,) * 10
     # One force function for every N: the generator unrolls it for the instance's count.
     assert m.kernel.functions["force"] == "_gms_force"
-    assert len(m.block_force(1e-3, (0.0,) * 5)[1]) == 5
+    assert len(m.block_force(1e-3, (0.0,) * 5)[1]) == 10
 
 
 # ---- Simscape's smooth Stribeck ------------------------------------------------------

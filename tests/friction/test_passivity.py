@@ -43,15 +43,12 @@ MODELS = {
 def _cycle_energy(model, amplitude, frequency):
     """``∫ F w dt`` over one period of ``w = A sin(2 pi f t)`` from the relaxed state."""
     period = 1.0 / frequency
-    gms = isinstance(model, GeneralizedMaxwellSlip)
-    # GMS switches stick/slip on its state: a tolerance-driven stiff method chatters at
-    # the switch, so an explicit one with looser tolerances (see the model's Notes).
-    options = {"method": "RK45", "rtol": 1e-6, "atol": 1e-11} if gms else {}
+    # GMS's element modes jump at located events (friction_response restarts there), so
+    # every model takes the default stiff method and tolerances.
     r = friction_response(
         model,
         np.linspace(0.0, period, 401),
         lambda t: amplitude * math.sin(2.0 * math.pi * frequency * t),
-        **options,
     )
     path = 2.0 * amplitude / (math.pi * frequency)  # ∫|w| dt over the period
     return r, path
@@ -75,11 +72,11 @@ def test_friction_takes_energy_over_a_closed_cycle(name, amplitude, frequency):
     _check_cycle(name, amplitude, frequency)
 
 
-# GMS costs ~5 s an example (its stick/slip switch): fewer examples, the same property.
-@settings(max_examples=5, deadline=None)
+# GMS (its element modes jumping at located events) as the others, up to 0.1 rad.
+@settings(max_examples=15, deadline=None)
 @given(
     amplitude=st.floats(min_value=1e-4, max_value=0.1),
-    frequency=st.floats(min_value=5.0, max_value=20.0),
+    frequency=st.floats(min_value=2.0, max_value=20.0),
 )
 def test_gms_takes_energy_over_a_closed_cycle(amplitude, frequency):
     _check_cycle("gms", amplitude, frequency)

@@ -5,8 +5,9 @@ function and constant of ``src/frictionlab/sim/loops/*.py`` into the module it w
 a combination of blocks and decorates each function with ``njit``. The tests build such a
 module for small problems from the dopri5 template, with the codegen's own
 transformation (``_template_functions``), and their own ``NX``, ``rhs``, ``as_tuple``,
-``next_jump``, ``stick_level``, ``coulomb_estimate`` and ``record`` (``N_SWITCH`` and
-``switches_into``: none, unless a problem declares switching functions); :func:`solve` runs
+``next_jump``, ``stick_level``, ``coulomb_estimate`` and ``record`` (``N_SWITCH``,
+``switches_into``, ``switch_jumps`` and ``jump_into``: none, unless a problem declares
+switching functions or jumps); :func:`solve` runs
 ``run_dopri5`` of such a module, or of a module the engine generated.
 """
 
@@ -44,8 +45,21 @@ AC_START_TOLERANCE = 1e-12
 N_SWITCH = 0
 
 
+HAS_JUMP = False
+
+
 @njit(**_INLINE)
 def switches_into(x, P, g):
+    return None
+
+
+@njit(**_INLINE)
+def switch_jumps(k):
+    return False
+
+
+@njit(**_INLINE)
+def jump_into(x, P, k):
     return None
 """
 

@@ -3,13 +3,16 @@
 ``N`` elementary stick/slip elements in parallel (each a spring that sticks, or slides
 along the Stribeck curve) plus viscous friction: pre-sliding hysteresis with
 non-local memory, a Stribeck curve, and frictional lag. One state per element, so the
-number of states is the instance's ``N`` (1 to :data:`GMS_MAX_ELEMENTS`).
+model has two states per element, its deflection and its mode (stick, or slip one way),
+``2 N`` states for the instance's ``N`` (1 to :data:`GMS_MAX_ELEMENTS`).
 
-One force function (and one switch function) for every ``N``: its per-element tuple and sum,
-``tuple(... for i in range(len(s)))`` and ``sum(...)``, are unrolled by the code
-generator for the instance's state count (numba cannot build a tuple whose length comes
-only from an argument's type once the function is inlined); the plain-Python twin runs
-them as they are.
+The mode is the published model's discrete state: it changes only at the located sign
+change of the element's switching function (roles ``switch`` and ``jump``,
+``docs/blocks.md``). One force, switch and jump function for every ``N``: their
+per-element tuples and sums, ``tuple(... for i in range(len(s) // 2))`` and
+``sum(...)``, are unrolled by the code generator for the instance's state count (numba
+cannot build a tuple whose length comes only from an argument's type once the function
+is inlined); the plain-Python twin runs them as they are.
 """
 
 from __future__ import annotations
@@ -51,16 +54,15 @@ def _stribeck(Fc, dF, inv_ws, delta, w):
 
 
 @block_function
-def _element_rate(a, i, z, w, h):
-    """``z_i'`` of element ``i``; ``a = (k, alpha, sigma, C/k)``.
+def _element_rate(a, i, z, m, w, h):
+    """``z_i'`` of element ``i`` in mode ``m``; ``a = (k, alpha, sigma, C/k)``.
 
-    Slipping while loaded in the direction of motion at (or past) its limit
-    ``k_i |z_i| >= alpha_i h``; sticking (``z_i' = w``) otherwise.
+    Sticking (``m = 0``): ``z_i' = w``. Slipping the way ``m = ±1`` (``sgn(w)`` all the
+    while it slips): ``dF_i/dt = sgn(w) C (alpha_i - F_i/s(w))`` with ``F_i = k_i z_i``
+    and ``s(w) = sgn(w) h``, i.e. ``z_i' = (C/k_i) (m alpha_i - k_i z_i / h)``.
     """
-    k = a[0][i]
-    if z * w > 0.0 and k * abs(z) >= a[1][i] * h:
-        # dF_i/dt = sgn(w) C (alpha_i - F_i/s(w)) with F_i = k_i z_i, s(w) = sgn(w) h.
-        return sgn(w) * a[3][i] * (a[1][i] - k * abs(z) / h)
+    if m != 0.0:
+        return a[3][i] * (m * a[1][i] - a[0][i] * z / h)
     return w
 
 
@@ -72,28 +74,55 @@ def _element_force(a, i, z, dz):
 
 @block_function
 def _gms_force(p, a, s, w, u):
-    """GMS with ``len(s)`` elements: ``(F, (z_0', ...))``, unrolled per element count."""
+    """GMS with ``len(s) // 2`` elements: ``(F, (z_0', ..., 0, ...))``; ``s`` is the
+    deflections then the modes (whose derivatives are 0: they change only at jumps)."""
     h = _stribeck(p.Fc, p.dF, p.inv_ws, p.delta, w)
-    dz = tuple(_element_rate(a, i, s[i], w, h) for i in range(len(s)))
-    F = sum(_element_force(a, i, s[i], dz[i]) for i in range(len(s)))
-    return F + p.Fv * w, dz
+    dz = tuple(
+        _element_rate(a, i, s[i], s[i + len(s) // 2], w, h) for i in range(len(s) // 2)
+    )
+    F = sum(_element_force(a, i, s[i], dz[i]) for i in range(len(s) // 2))
+    return F + p.Fv * w, dz + tuple(0.0 for i in range(len(s) // 2))
 
 
 @block_function
-def _element_limit(a, i, z, w, h):
-    """``k_i z_i sgn(w) - alpha_i h``: element ``i`` slips where it is ``>= 0``.
+def _element_switch(a, i, z, m, w, h):
+    """Element ``i``'s switching function in mode ``m``: positive while the mode holds.
 
-    Its sign change is the element's stick/slip switch (:func:`_element_rate`): loaded in the
-    direction of motion (``z_i w > 0``) at or past its limit ``k_i |z_i| >= alpha_i h``.
+    Sticking: ``alpha_i h - k_i |z_i|`` (it slips when its force reaches its share of the
+    Stribeck curve); slipping the way ``m``: ``m w`` (it sticks when the velocity reverses).
     """
-    return a[0][i] * z * sgn(w) - a[1][i] * h
+    if m != 0.0:
+        return m * w
+    return a[1][i] * h - a[0][i] * abs(z)
 
 
 @block_function
 def _gms_switch(p, a, s, w):
-    """The stick/slip switch of each of the ``len(s)`` elements (role ``switch``)."""
+    """The stick/slip switch of each element (role ``switch``), ``len(s) // 2`` of them."""
     h = _stribeck(p.Fc, p.dF, p.inv_ws, p.delta, w)
-    return tuple(_element_limit(a, i, s[i], w, h) for i in range(len(s)))
+    return tuple(
+        _element_switch(a, i, s[i], s[i + len(s) // 2], w, h) for i in range(len(s) // 2)
+    )
+
+
+@block_function
+def _element_jumped(s, j, n, k, w):
+    """State ``j`` after element ``k``'s switch (``n`` elements): a deflection is kept;
+    element ``k``'s mode goes from slip to stick, or from stick to slip the way ``w`` goes
+    (``sgn(z_k)``, the way it is loaded, at ``w = 0``)."""
+    if j < n or j - n != k:
+        return s[j]
+    if s[j] != 0.0:
+        return 0.0
+    if w != 0.0:
+        return sgn(w)
+    return sgn(s[k])
+
+
+@block_function
+def _gms_jump(p, a, s, w, k):
+    """The state after element ``k``'s switch changed sign (role ``jump``)."""
+    return tuple(_element_jumped(s, j, len(s) // 2, k, w) for j in range(len(s)))
 
 
 @FRICTION_MODELS.register("gms")
@@ -109,7 +138,11 @@ class GeneralizedMaxwellSlip(FrictionWithStiction):
 
     with the Stribeck curve ``s(w) = sgn(w) (Fc + (Fs - Fc) exp(-|w/ws|^delta))`` and
     ``sum_i alpha_i = 1``. An element sticks until its force reaches its share of the
-    Stribeck curve, ``k_i |z_i| = alpha_i |s(w)|``, and then slips.
+    Stribeck curve, ``k_i |z_i| = alpha_i |s(w)|``, and then slips until the velocity
+    reverses (Al-Bender et al. 2005): a discrete mode per element, the state ``mode_i``
+    (0 sticks, +1 / -1 slips forward / backward), changed only where the element's
+    switching function changes sign (``alpha_i |s(w)| - k_i |z_i|`` in stick, ``mode_i w``
+    in slip), which dopri5 locates and RK4 finds at the step where it happens.
 
     Parameters
     ----------
@@ -133,19 +166,19 @@ class GeneralizedMaxwellSlip(FrictionWithStiction):
     Fv : float
         Viscous coefficient (the paper's ``sigma2``), N·m·s/rad, ``Fv >= 0``.
     z0 : tuple of float, shape (N,), optional
-        Initial element deflections, rad; zeros by default.
+        Initial element deflections, rad, each below its element's share of the stiction
+        torque, ``k_i |z0_i| < alpha_i Fs``; zeros by default. An element starts slipping
+        (the way ``w0`` goes) where ``w0 != 0`` and ``k_i |z0_i| >= alpha_i |s(w0)|``,
+        sticking otherwise.
 
     Notes
     -----
-    The published model switches an element from slip back to stick only when the
-    velocity reverses: a discrete mode per element. A block has continuous states only,
-    so here the mode follows from the state: an element slips while it is loaded in the
-    direction of motion at or past its limit (``z_i w > 0``, ``k_i |z_i| >= alpha_i
-    |s(w)|``). The two agree in steady sliding (``F_i = alpha_i s(w)``) and in
-    pre-sliding; they differ only while ``|s(w)|`` rises during a slip (decelerating
-    towards the stiction peak), where here the element re-sticks and follows the curve
-    at the rate ``k_i |w|`` instead of ``C``. In steady sliding every element sits on the
-    curve and :meth:`force` is ``s(w) + Fv w``.
+    The mode is the published model's (a slipping element keeps slipping while
+    ``|s(w)|`` rises, decelerating towards the stiction peak, and sticks only when the
+    velocity reverses), so no element's switch is a sliding surface: in stick the
+    switching function falls at ``k_i |w|`` through zero, in slip ``w`` crosses zero. In
+    steady sliding every element sits on the curve and :meth:`force` is
+    ``s(w) + Fv w``.
 
     References
     ----------
@@ -161,11 +194,11 @@ class GeneralizedMaxwellSlip(FrictionWithStiction):
     >>> m = GeneralizedMaxwellSlip(
     ...     k=(2e4, 1e4), alpha=(0.6, 0.4), Fc=0.285, Fs=0.335, ws=0.01, C=20.0
     ... )
-    >>> len(m.block_states()), m.kernel.functions["force"]
-    (2, '_gms_force')
-    >>> F, dz = m.block_force(w=1e-3, z=(1e-6, 1e-6))  # both stick: z' = w
-    >>> round(float(F), 12), dz
-    (0.03, (0.001, 0.001))
+    >>> [state.name for state in m.block_states()], m.kernel.functions["force"]
+    (['z_0', 'z_1', 'mode_0', 'mode_1'], '_gms_force')
+    >>> F, ds = m.block_force(w=1e-3, z=(1e-6, 1e-6))  # both stick: z' = w
+    >>> round(float(F), 12), ds
+    (0.03, (0.001, 0.001, 0.0, 0.0))
     """
 
     model: Literal["gms"] = "gms"
@@ -196,6 +229,13 @@ class GeneralizedMaxwellSlip(FrictionWithStiction):
         total = math.fsum(self.alpha)
         if abs(total - 1.0) > 1e-9:
             raise ValueError(f"alpha (element shares) must sum to 1, got {total!r}")
+        for i, z in enumerate(self.z0 or ()):
+            if not self.k[i] * abs(z) < self.alpha[i] * self.Fs:
+                raise ValueError(
+                    f"z0[{i}] = {z!r} rad loads element {i} to k|z0| = {self.k[i] * abs(z)!r} "
+                    f"N·m; it must stay below its share of the stiction torque, alpha Fs = "
+                    f"{self.alpha[i] * self.Fs!r} N·m (|z0[{i}]| < alpha Fs / k)"
+                )
         return self
 
     @property
@@ -204,7 +244,7 @@ class GeneralizedMaxwellSlip(FrictionWithStiction):
         return len(self.k)
 
     kernel: ClassVar[BlockKernel] = BlockKernel(
-        __name__, {"force": "_gms_force", "switch": "_gms_switch"}
+        __name__, {"force": "_gms_force", "switch": "_gms_switch", "jump": "_gms_jump"}
     )
 
     @property
@@ -223,20 +263,39 @@ class GeneralizedMaxwellSlip(FrictionWithStiction):
         w = np.asarray(w, dtype=float)
         return self.stribeck_curve(w) * np.sign(w) + self.Fv * w
 
-    def block_force(self, w: float, z: tuple[float, ...]) -> tuple[float, tuple[float, ...]]:
-        """``(F, (z_0', ...))`` at velocity ``w`` (rad/s) and deflections ``z`` (rad)."""
-        return _gms_force(self.block_params(None), self.block_arrays(), tuple(z), w, 0.0)
+    def block_force(
+        self, w: float, z: tuple[float, ...], mode: tuple[float, ...] | None = None
+    ) -> tuple[float, tuple[float, ...]]:
+        """``(F, (z_0', ..., 0, ...))`` at velocity ``w`` (rad/s), deflections ``z`` (rad)
+        and modes ``mode`` (0 sticks, ±1 slips that way; all sticking if omitted)."""
+        modes = (0.0,) * self.n_elements if mode is None else tuple(map(float, mode))
+        s = (*z, *modes)
+        return _gms_force(self.block_params(None), self.block_arrays(), s, w, 0.0)
 
     def block_states(self) -> tuple[State, ...]:
-        """One deflection ``z_i`` per element."""
-        return tuple(
+        """One deflection ``z_i`` per element, then one mode ``mode_i`` per element."""
+        deflections = tuple(
             State(f"z_{i}", "rad", f"deflection of Maxwell-slip element {i}")
             for i in range(self.n_elements)
         )
+        modes = tuple(
+            State(f"mode_{i}", "1", f"mode of element {i}: 0 sticks, +1 / -1 slips forward / back")
+            for i in range(self.n_elements)
+        )
+        return deflections + modes
 
     def block_initial(self, plant: Plant | None) -> tuple[float, ...]:
-        """``z0``, zeros if omitted."""
-        return tuple(self.z0) if self.z0 is not None else (0.0,) * self.n_elements
+        """``z0`` (zeros if omitted), then each element's mode at ``plant.w0``: slipping
+        the way ``w0`` goes where ``k_i |z0_i| >= alpha_i |s(w0)|``, else sticking."""
+        z = tuple(self.z0) if self.z0 is not None else (0.0,) * self.n_elements
+        w0 = 0.0 if plant is None else float(plant.w0)
+        h = float(self.stribeck_curve(w0))
+        modes = tuple(
+            float(np.sign(w0)) if w0 != 0.0 and self.k[i] * abs(z[i]) >= self.alpha[i] * h
+            else 0.0
+            for i in range(self.n_elements)
+        )  # fmt: skip
+        return z + modes
 
     def block_params(self, plant: Plant | None) -> GMSParams:
         """``(Fc, Fs - Fc, 1/ws, delta, Fv)``."""

@@ -4,8 +4,10 @@ The model's own block function (``docs/blocks.md``, the plain-Python twin of wha
 engine compiles) gives the torque and the state derivatives; :func:`scipy.integrate.
 solve_ivp` with a stiff-capable method (LSODA by default: bristle stiffnesses make
 these models stiff) integrates the states together with the displacement ``x' = w``
-and the dissipated energy ``E' = F w``. Used for the force–velocity and pre-sliding
-figures and for the passivity tests.
+and the dissipated energy ``E' = F w``. A model with discrete modes (roles ``switch``
+and ``jump``: GMS) is integrated from one located sign change of a switching function
+to the next (terminal events), its state jumping at each. Used for the force–velocity
+and pre-sliding figures and for the passivity tests.
 """
 
 from __future__ import annotations
@@ -159,27 +161,75 @@ def friction_response(
         F, ds = force(p, a, tuple(y[:m]), wt, float(u_of(time)))
         return [*ds, wt, F * wt]
 
-    from scipy.integrate import solve_ivp  # here: importing the models needs no scipy
-
     step = float(np.min(np.diff(t))) if max_step is None else max_step
-    sol = solve_ivp(
-        rhs,
-        (t[0], t[-1]),
-        np.concatenate([s0, [0.0, 0.0]]),
-        method=method,
-        t_eval=t,
-        rtol=rtol,
-        atol=atol,
-        max_step=step,
-    )
-    if not sol.success:
-        raise SimulationError(f"friction_response: {method} failed: {sol.message}")
-    states = sol.y[:m]
+    options = {"method": method, "rtol": rtol, "atol": atol, "max_step": step}
+    y0 = np.concatenate([s0, [0.0, 0.0]])
+    kernel = model.kernel
+    if kernel.has("switch") and kernel.has("jump"):
+        y = _with_jumps(rhs, kernel, p, a, m, w, t, y0, options)
+    else:
+        y = _solve(rhs, (t[0], t[-1]), y0, options, t_eval=t).y
+    states = y[:m]
     w_t = np.array([float(w(ti)) for ti in t])
     u_t = np.array([float(u_of(ti)) for ti in t])
     F = np.array(
         [force(p, a, tuple(states[:, i]), w_t[i], u_t[i])[0] for i in range(t.size)], dtype=float
     )
     return FrictionResponse(
-        t=t, w=w_t, u=u_t, x=sol.y[m], F=F, states=states, state_names=names, energy=sol.y[m + 1]
+        t=t, w=w_t, u=u_t, x=y[m], F=F, states=states, state_names=names, energy=y[m + 1]
+    )
+
+
+def _solve(rhs: Callable, span: tuple, y0: NDArray[np.float64], options: dict, **more):
+    from scipy.integrate import solve_ivp  # here: importing the models needs no scipy
+
+    sol = solve_ivp(rhs, span, y0, **options, **more)
+    if not sol.success:
+        raise SimulationError(f"friction_response: {options['method']} failed: {sol.message}")
+    return sol
+
+
+MAX_JUMPS = 100_000
+"""Jumps of a model's modes in one :func:`friction_response` at most."""
+
+
+def _with_jumps(
+    rhs: Callable, kernel, p, a, m: int, w: Callable, t: NDArray[np.float64],
+    y0: NDArray[np.float64], options: dict,
+) -> NDArray[np.float64]:
+    """The states at ``t``, integrated from one sign change of the model's switching
+    functions to the next; at each, its ``jump`` maps the state to its new value."""
+    switch = kernel.function("switch")
+    jump = kernel.function("jump")
+    n_switch = len(switch(p, a, tuple(y0[:m]), float(w(t[0]))))
+
+    def event(k: int) -> Callable:
+        def g(time: float, y: NDArray[np.float64]) -> float:
+            return float(switch(p, a, tuple(y[:m]), float(w(time)))[k])
+
+        g.terminal = True
+        return g
+
+    events = [event(k) for k in range(n_switch)]
+    out = np.empty((y0.size, t.size))
+    t0, y, done = float(t[0]), y0, 0
+    for _ in range(MAX_JUMPS):
+        sol = _solve(rhs, (t0, t[-1]), y, options, events=events, dense_output=True)
+        t1 = float(sol.t[-1])
+        last = sol.status == 0
+        upto = t.size if last else int(np.searchsorted(t, t1, side="left"))
+        if upto > done:
+            out[:, done:upto] = sol.sol(t[done:upto])
+            done = upto
+        if last:
+            return out
+        y = sol.y[:, -1].copy()
+        for k in range(n_switch):  # the switches that changed sign at t1 (usually one)
+            if sol.t_events[k].size:
+                s = jump(p, a, tuple(y[:m]), float(w(t1)), k)
+                y[:m] = s
+        t0 = t1
+    raise SimulationError(
+        f"friction_response: more than {MAX_JUMPS} mode jumps; the switching functions "
+        "change sign at every restart"
     )

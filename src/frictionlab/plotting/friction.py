@@ -39,14 +39,6 @@ __all__ = [
 ]
 
 
-def _options(model: FrictionModel) -> dict:
-    """Integrator options: GMS's stick/slip switch on the state chatters under a stiff
-    tolerance-driven method, so an explicit one with looser tolerances (model Notes)."""
-    if isinstance(model, GeneralizedMaxwellSlip):
-        return {"method": "RK45", "rtol": 1e-5, "atol": 1e-10}
-    return {}
-
-
 def _has_states(model: FrictionModel) -> bool:
     return len(model.block_states()) > 0
 
@@ -143,11 +135,9 @@ def force_velocity_figure(
         if _has_states(model):
             # Start from the steady state at -w_max (a short slide there), not from rest.
             settle = friction_response(model, np.linspace(0.0, 0.1 * sweep_time, 3),
-                                       lambda _t: -w_max, **_options(model))  # fmt: skip
+                                       lambda _t: -w_max)  # fmt: skip
             t = np.linspace(0.0, sweep_time, samples)
-            r = friction_response(
-                model, t, triangle, initial=settle.states[:, -1], **_options(model)
-            )
+            r = friction_response(model, t, triangle, initial=settle.states[:, -1])
             ax.plot(r.w, r.F, color=PALETTE[1], lw=0.9, label=f"sweep in {sweep_time:g} s")
         ax.set_title(title, fontsize=9)
         ax.set_xlabel(axis_label("velocity w", "rad/s"), fontsize=8)
@@ -205,8 +195,7 @@ def presliding_figure(
         scale = presliding_range(model)
         for i, size in enumerate(sizes):
             X = size * scale
-            r = friction_response(model, t, lambda s, X=X: X * omega * math.cos(omega * s),
-                                  **_options(model))  # fmt: skip
+            r = friction_response(model, t, lambda s, X=X: X * omega * math.cos(omega * s))
             ax.plot(r.x * 1e6, r.F, color=PALETTE[i % len(PALETTE)], lw=0.9,
                     label=f"X = {size:g} Fc/stiffness")  # fmt: skip
         ax.set_title(title, fontsize=9)

@@ -21,7 +21,8 @@
 * **named states** — ``w_hat, a_c_hat = s`` must name the block's declared states in
   order;
 * **unrolling** — ``tuple(E for i in range(N))`` and ``sum(E for i in range(N))``,
-  ``N`` an integer or ``len(s)`` (the instance's state count, known per layout), become
+  ``N`` an integer, ``len(s)`` (the instance's state count, known per layout) or
+  ``len(s) // n`` (a block with ``n`` states per element), become
   ``(E_0, E_1, ...)`` and ``0.0 + E_0 + E_1 + ...``: numba cannot build a tuple whose
   length comes from an argument's type once inlined, so a block whose state count
   depends on the instance (the GMS model's ``N`` elements) is one function.
@@ -312,9 +313,13 @@ class _Function:
                     and isinstance(expr.args[0], ast.Name) and expr.args[0].id == "s"
                     and n_states is not None):  # fmt: skip
                 return n_states
+            if (isinstance(expr, ast.BinOp) and isinstance(expr.op, ast.FloorDiv)
+                    and isinstance(expr.right, ast.Constant) and type(expr.right.value) is int
+                    and expr.right.value > 0):  # fmt: skip
+                return count(expr.left) // expr.right.value  # len(s) // 2: GMS's elements
             raise function.refuse(
-                f"unrolls over range({ast.unparse(expr)}); the count must be an integer or "
-                "len(s) of a role function"
+                f"unrolls over range({ast.unparse(expr)}); the count must be an integer, "
+                "len(s) of a role function or len(s) // an integer"
             )
 
         class Unroll(ast.NodeTransformer):

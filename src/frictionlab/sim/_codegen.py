@@ -138,6 +138,7 @@ def _glue(layout: LoopLayout, f: dict, k: dict, c: dict, r: dict) -> str:
     tup = lambda expr: ", ".join(expr.format(i=i) for i in range(nx))  # noqa: E731
     stick_level = f"{f['stick']}(P[1])" if layout.stick else "math.inf"
     switches = _switches_body(layout, f, c)
+    jumps, jumping = _jumps_body(layout, f, c)
     sc_ = _unpack(i_c, nc)
     # A role the block lacks is absent: the glue stands in (NaN: no such estimate).
     estimate = f"{c['estimate']}(P[4], P[5], {sc_}, x[1])" if "estimate" in c else "math.nan"
@@ -151,6 +152,7 @@ I_CONTROLLER = {i_k}
 I_COMPENSATOR = {i_c}
 HAS_STICK = {layout.stick}
 N_SWITCH = {layout.n_switches}
+HAS_JUMP = {"jump" in f or "jump" in c}
 
 
 @njit(**_INLINE)
@@ -195,6 +197,17 @@ def stick_level(P):
 def switches_into(x, P, g):
     """The declared switching functions at state ``x`` into ``g[:N_SWITCH]``."""
 {switches}
+
+@njit(**_INLINE)
+def switch_jumps(k):
+    """Whether declared switch ``k`` has a jump (its block's role ``jump``)."""
+    return {jumping}
+
+
+@njit(**_INLINE)
+def jump_into(x, P, k):
+    """The jump of declared switch ``k`` applied to the state array ``x`` (in place)."""
+{jumps}
 
 @njit(**_INLINE)
 def next_jump(P, t):
@@ -319,6 +332,27 @@ def _switches_body(layout: LoopLayout, f: dict, c: dict) -> str:
         lines += [f"    g[{first + i}] = {name}[{i}]" for i in range(count)]
         first += count
     return "\n".join(lines) + "\n" if lines else "    return None\n"
+
+
+def _jumps_body(layout: LoopLayout, f: dict, c: dict) -> tuple[str, str]:
+    """Body of ``jump_into`` (each block's ``jump`` state written back into ``x``) and the
+    condition of ``switch_jumps`` on ``k``."""
+    lines, conditions = [], []
+    first = 0
+    i_c = 2 + layout.n_friction + layout.n_controller
+    for role_names, count, i_state, n_state, p, a in (
+        (f, layout.n_switch_friction, 2, layout.n_friction, "P[1]", "P[2]"),
+        (c, layout.n_switch_compensator, i_c, layout.n_compensator, "P[4]", "P[5]"),
+    ):
+        if count and "jump" in role_names:
+            state = _unpack(i_state, n_state)
+            lines.append(f"    if {first} <= k < {first + count}:")
+            lines.append(f"        s = {role_names['jump']}({p}, {a}, {state}, x[1], k - {first})")
+            lines += [f"        x[{i_state + i}] = s[{i}]" for i in range(n_state)]
+            conditions.append(f"{first} <= k < {first + count}")
+        first += count
+    lines.append("    return None")
+    return "\n".join(lines) + "\n", " or ".join(conditions) or "False"
 
 
 def loop_source(layout: LoopLayout, *, cache: bool = True) -> str:

@@ -452,14 +452,14 @@ def d5_scan(kind, y, K, h, bw, yd, t, t_mid, P, lev, mode, gside, gs, vals, V, G
     return -1.0, -1
 
 
-def d5_switched(y, t, h_last, P, stuck, mode, k, gside, gs, ys, K, S, stats, events):
+def d5_switched(y, t, h_ref, P, stuck, mode, k, gside, gs, ys, K, S, stats, events):
     """Declared switch ``k`` changes sign at ``t``: cross it, count it; the new time.
 
     Returns -1 where the state cannot be stepped across it within rounding (the flow
     only touches the surface, or the sign change was on a rejected step's dense solution
     alone); nothing is changed then.
     """
-    t_new = d5_cross(y, t, h_last, P, stuck, mode, k, -gside[k], gs, ys, K, S)
+    t_new = d5_cross(y, t, h_ref, P, stuck, mode, k, -gside[k], gs, ys, K, S)
     if t_new < 0.0:
         return -1.0
     gside[k] = -gside[k]
@@ -468,14 +468,17 @@ def d5_switched(y, t, h_last, P, stuck, mode, k, gside, gs, ys, K, S, stats, eve
     return t_new
 
 
-def d5_cross(y, t, h_last, P, stuck, mode, k, side, gs, ys, K, S):
+def d5_cross(y, t, h_ref, P, stuck, mode, k, side, gs, ys, K, S):
     """Step ``y`` across declared switch ``k`` (located at ``t``) onto the side ``side``.
 
     The step that ends on the root ends within its tolerance of it, on either side; the
     next step's first stage must see the new side. The shortest Euler step along the old
-    side's flow (``16 eps t``, doubled up to ``1e-6`` of the last step) that puts ``y``
-    there is taken (its error is second order in a step of rounding size); returns the
-    new time, or -1 (``y`` unchanged) if none does.
+    side's flow (``16 eps t``, doubled up to ``1e-6`` of ``h_ref``, the step the
+    controller proposes) that puts ``y`` there is taken (its error is second order in a
+    step of rounding size); returns the new time, or -1 (``y`` unchanged) if none does.
+    (Bounded by the last step instead, a step redone to a root just past its start,
+    1e-13 s, allowed no Euler step long enough to cross the tolerance-sized gap: a
+    transversal crossing was left to the error control as if it were a sliding one.)
     """
     switches_into(as_tuple(y), P, gs)
     if side * gs[k] > 0.0:
@@ -484,7 +487,7 @@ def d5_cross(y, t, h_last, P, stuck, mode, k, side, gs, ys, K, S):
         ys[j] = y[j]
     d5_stage(ys, t, t, P, stuck, mode, K, 0, S)
     tau = 16.0 * 2.220446049250313e-16 * max(abs(t), 1.0)
-    tau_max = max(1e-6 * h_last, 64.0 * tau)
+    tau_max = max(1e-6 * h_ref, 64.0 * tau)
     while tau <= tau_max:
         for j in range(NX):
             ys[j] = y[j] + tau * K[0, j]
@@ -516,6 +519,40 @@ def d5_switch_ends(y, ynew, mode, P, gside, gs, yd, V, G):
     for k in range(N_SWITCH):
         G[D5_SAMPLES, k] = gs[k]
         V[D5_SAMPLES, 1 + k] = gside[k] * gs[k] if gside[k] != 0.0 else 1.0
+
+
+def d5_jump(y, t, mode, P, k, gside, gs, ys, stats, events):
+    """Declared switch ``k``, one with a jump, changed sign at ``t``: its block's state
+    jumps there (``jump_into``, ``w`` on the branch's side as every stage sees it), the
+    crossing is counted and the switch's side is its new function's."""
+    d5_branch_state(y, mode, ys)
+    jump_into(ys, P, k)
+    for j in range(NX):
+        if j != 1:
+            y[j] = ys[j]
+    stats[D5_S_SWITCH] += 1
+    d5_log(events, stats, t, D5_EV_SWITCH, float(k))
+    switches_into(as_tuple(ys), P, gs)
+    gside[k] = 1.0 if gs[k] > 0.0 else -1.0 if gs[k] < 0.0 else 0.0
+
+
+def d5_settle(y, t, mode, P, gside, gs, ys, stats, events):
+    """The switches' sides after an event at ``t``: a switch with a jump found on its
+    other side changed sign at the event and jumps (a slipping GMS element sticks where
+    ``w`` reverses); the other armed switches' sides are turned (:func:`d5_sides`)."""
+    if HAS_JUMP:
+        for _ in range(N_SWITCH):
+            d5_branch_state(y, mode, ys)
+            switches_into(as_tuple(ys), P, gs)
+            k_jump = -1
+            for k in range(N_SWITCH):
+                if gside[k] * gs[k] < 0.0 and switch_jumps(k):
+                    k_jump = k
+                    break
+            if k_jump < 0:
+                break
+            d5_jump(y, t, mode, P, k_jump, gside, gs, ys, stats, events)
+    d5_sides(y, mode, P, gside, gs, ys, False)
 
 
 def d5_log(events, stats, t, kind, mode):
@@ -990,8 +1027,14 @@ def run_dopri5(
                         # here. If it was just crossed here, or cannot be, both sides push
                         # onto it (a sliding surface): left to the error control.
                         t_switch = -1.0
-                        if not (t == t_crossed and redo_k == k_crossed):
-                            t_switch = d5_switched(y, t, hh, P, stuck, mode, redo_k, gside, gs,
+                        if t == t_crossed and redo_k == k_crossed:
+                            pass
+                        elif HAS_JUMP and switch_jumps(redo_k):
+                            d5_jump(y, t, mode, P, redo_k, gside, gs, ys, stats, events)
+                            d5_settle(y, t, mode, P, gside, gs, ys, stats, events)
+                            t_switch = t
+                        else:
+                            t_switch = d5_switched(y, t, h, P, stuck, mode, redo_k, gside, gs,
                                                    ys, K, S, stats, events)  # fmt: skip
                         if t_switch >= 0.0:
                             t = t_switch
@@ -1002,7 +1045,7 @@ def run_dopri5(
                             stats[D5_S_SWITCH_FREE] += 1
                             d5_log(events, stats, t, D5_EV_SWITCH_FREE, float(redo_k))
                     if redo != 4:
-                        d5_sides(y, mode, P, gside, gs, ys, False)
+                        d5_settle(y, t, mode, P, gside, gs, ys, stats, events)
                     redo = 0
                     fsal = False
                 continue
@@ -1059,8 +1102,15 @@ def run_dopri5(
             stats[D5_S_UNSLIDE] += 1
             d5_log(events, stats, t, D5_EV_UNSLIDE, float(mode))
             fsal = False
+        elif redo == 4 and HAS_JUMP and switch_jumps(redo_k):
+            # The step ended on the root: the block's state jumps there.
+            d5_jump(y, t, mode, P, redo_k, gside, gs, ys, stats, events)
+            d5_settle(y, t, mode, P, gside, gs, ys, stats, events)
+            t_crossed = t
+            k_crossed = redo_k
+            fsal = False
         elif redo == 4:
-            t_switch = d5_switched(y, t, hh, P, stuck, mode, redo_k, gside, gs, ys, K, S,
+            t_switch = d5_switched(y, t, h, P, stuck, mode, redo_k, gside, gs, ys, K, S,
                                    stats, events)  # fmt: skip
             if t_switch >= 0.0:
                 t = t_switch
@@ -1078,7 +1128,7 @@ def run_dopri5(
             elif w_start < 0.0 and w_mid < 0.0 and y[1] < 0.0:
                 mode = -1
         if redo == 1 or redo == 2 or redo == 3:
-            d5_sides(y, mode, P, gside, gs, ys, False)
+            d5_settle(y, t, mode, P, gside, gs, ys, stats, events)
         elif redo == 0:
             # A free switch is armed again after a step over which it kept one sign.
             for k in range(N_SWITCH):

@@ -11,7 +11,8 @@ any step in which ``w`` leaves its sign at a stage or at the end (an RK4 step ac
 switch of ``sgn(w)`` can end on the same side, averaging the two frictions, and never
 reach zero). The blocks' declared switching functions (role ``switch``) are stepped
 across, first order there, and their sign changes on the step grid counted
-(``acc[C_SWITCHES]``, :attr:`DwellHistogram.switch_crossings`).
+(``acc[C_SWITCHES]``, :attr:`DwellHistogram.switch_crossings`); a switch with a jump
+(role ``jump``: GMS's element modes) jumps at the end of the step where it changed sign.
 """
 
 import math
@@ -126,6 +127,7 @@ def run_rk4(x0, P, dt, n_begin, n_end, n_steps, decimation, out, acc, dwell, las
     switches = int(acc[C_SWITCHES])
     g_last = np.zeros(max(N_SWITCH, 1))
     g_new = np.zeros(max(N_SWITCH, 1))
+    xa = np.empty(NX)  # the state as an array, for a jump
     if N_SWITCH > 0:
         switches_into(x, P, g_last)
     status = STATUS_OK
@@ -169,12 +171,25 @@ def run_rk4(x0, P, dt, n_begin, n_end, n_steps, decimation, out, acc, dwell, las
             last_sign = s_new
             last_switch = n + 1
         if N_SWITCH > 0:
-            # Sign changes of the declared switching functions, which RK4 steps across.
+            # Sign changes of the declared switching functions, which RK4 steps across;
+            # a switch with a jump jumps here, at the end of the step.
             switches_into(x, P, g_new)
+            jumped = False
             for k in range(N_SWITCH):
                 if g_new[k] != 0.0:
                     if g_last[k] != 0.0 and (g_new[k] > 0.0) != (g_last[k] > 0.0):
                         switches += 1
+                        if HAS_JUMP and switch_jumps(k):
+                            if not jumped:
+                                for i in range(NX):
+                                    xa[i] = x[i]
+                            jump_into(xa, P, k)
+                            jumped = True
+                    g_last[k] = g_new[k]
+            if jumped:
+                x = as_tuple(xa)
+                switches_into(x, P, g_new)
+                for k in range(N_SWITCH):
                     g_last[k] = g_new[k]
         # The next step starts with the reference it will hold; after the last step
         # there is none, and the samples at t_end keep the last step's reference.
