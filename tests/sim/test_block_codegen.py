@@ -374,8 +374,9 @@ def _bits(value) -> tuple:
     return tuple(flat)
 
 
-def _arguments(role: str, params, arrays, states, rng, edges):
-    """A list of argument tuples for ``role``, random and on the edges."""
+def _arguments(role: str, params, arrays, states, rng, edges, n_switch=0):
+    """A list of argument tuples for ``role``, random and on the edges (``n_switch``: the
+    block's switching functions, whose index a ``jump`` takes)."""
     n = len(states)
     def pick():
         if rng.random() < 0.5:
@@ -399,6 +400,7 @@ def _arguments(role: str, params, arrays, states, rng, edges):
             "control": (params, s, w, u, e, pick()),
             "error": (params, s, w, e),
             "switch": (params, arrays, s, w),
+            "jump": (params, arrays, s, w, int(rng.integers(max(n_switch, 1)))),
         }[role]
         draws.append(signature)
     return draws
@@ -422,11 +424,14 @@ def test_every_role_compiled_is_its_python_twin_to_the_bit(case):
     plain = tuple(float(v) for v in params) or (0.0,)
     rng = np.random.default_rng(16)
     edges = _edges(plain)
+    n_switch = 0
+    if block.kernel.has("switch"):
+        n_switch = len(block.kernel.function("switch")(params, arrays, (0.0,) * len(states), 0.0))
     for role, name in names.items():
         compiled = getattr(module, name)
         python = block.kernel.function(role)
         compared = 0
-        for args in _arguments(role, params, arrays, states, rng, edges):
+        for args in _arguments(role, params, arrays, states, rng, edges, n_switch):
             try:
                 with np.errstate(all="ignore"):
                     expected = python(*args)

@@ -236,16 +236,20 @@ def test_a_toy_block_with_a_declared_switch_matches_solve_ivp_with_events():
     # dopri5 at rtol 1e-10 against DOP853 at 1e-12, both restarted at each crossing:
     # theta ~ 0.01 rad, both errors ~1e-12 rad (measured 1.6e-12 rad).
     assert np.max(np.abs(result["theta"] - theta)) < 1e-10
-    # dopri5 locates each crossing or leaves it to its error control (switch_free;
-    # measured here: 4 located, 2 left, theta still within the 1e-10 rad above); the
-    # result's switch_crossings counts those it located.
+    # dopri5 locates every crossing, each within 1e-9 s of scipy's (DOP853's event
+    # located to rounding; dopri5's root on a solution 1e-12 rad off, at w' ~ 10 rad/s²:
+    # ~1e-13 s). Before issue 16's closing fix, 2 of these 6 were "freed" (left to the
+    # error control): the Euler step across a root was bounded by 1e-6 of the step redone
+    # to it (1e-12 s), too short to cross the gap of a few tolerance units (d5_cross).
     from frictionlab.sim import _dopri5, engine, kernel
 
     s = _toy_scenario()
     inputs = engine.loop_inputs(s)
     run = _dopri5.integrate(kernel.compiled_loop(inputs.layout), inputs.x0, inputs.P,
                             s.settings, n_columns=inputs.trace_columns)  # fmt: skip
-    assert run.stats["switch"] + run.stats["switch_free"] == len(crossings)
+    assert run.stats["switch"] == len(crossings) and run.stats["switch_free"] == 0
+    located = run.events[run.events[:, 1] == 8.0, 0]
+    np.testing.assert_allclose(located, crossings, rtol=0, atol=1e-9)
     assert result.dwell.switch_crossings == run.stats["switch"]
 
     # RK4 at 1e-5 s steps across each edge and counts it on the step grid.

@@ -146,6 +146,11 @@ times the largest change of ``f`` over it and its neighbours is bisected (the fu
 could reach zero and turn back inside it)."""
 D5_MAX_DEPTH = 8
 """Bisections of a part at most (``1 / (D5_SAMPLES 2^D5_MAX_DEPTH)`` of the step)."""
+D5_CROSS_NORM = 100.0
+"""Longest Euler step across a located declared switch, in units of the error norm of
+the state change (:func:`d5_cross`); measured gaps were up to 4 units (the toy band loop
+of ``tests/sim/test_switch_surfaces.py``). The step's own error is second order in its
+length, which is of rounding size (1e-13 s there)."""
 D5_TINY = 1e-300
 """|w| of a stage state held on its branch's side of zero (sgn sees the branch)."""
 D5_SLIDE_MIN = 1e-280
@@ -452,14 +457,14 @@ def d5_scan(kind, y, K, h, bw, yd, t, t_mid, P, lev, mode, gside, gs, vals, V, G
     return -1.0, -1
 
 
-def d5_switched(y, t, h_ref, P, stuck, mode, k, gside, gs, ys, K, S, stats, events):
+def d5_switched(y, t, tol, P, stuck, mode, k, gside, gs, ys, K, S, stats, events):
     """Declared switch ``k`` changes sign at ``t``: cross it, count it; the new time.
 
     Returns -1 where the state cannot be stepped across it within rounding (the flow
     only touches the surface, or the sign change was on a rejected step's dense solution
     alone); nothing is changed then.
     """
-    t_new = d5_cross(y, t, h_ref, P, stuck, mode, k, -gside[k], gs, ys, K, S)
+    t_new = d5_cross(y, t, tol, P, stuck, mode, k, -gside[k], gs, ys, K, S)
     if t_new < 0.0:
         return -1.0
     gside[k] = -gside[k]
@@ -468,17 +473,21 @@ def d5_switched(y, t, h_ref, P, stuck, mode, k, gside, gs, ys, K, S, stats, even
     return t_new
 
 
-def d5_cross(y, t, h_ref, P, stuck, mode, k, side, gs, ys, K, S):
+def d5_cross(y, t, tol, P, stuck, mode, k, side, gs, ys, K, S):
     """Step ``y`` across declared switch ``k`` (located at ``t``) onto the side ``side``.
 
     The step that ends on the root ends within its tolerance of it, on either side; the
     next step's first stage must see the new side. The shortest Euler step along the old
-    side's flow (``16 eps t``, doubled up to ``1e-6`` of ``h_ref``, the step the
-    controller proposes) that puts ``y`` there is taken (its error is second order in a
-    step of rounding size); returns the new time, or -1 (``y`` unchanged) if none does.
-    (Bounded by the last step instead, a step redone to a root just past its start,
-    1e-13 s, allowed no Euler step long enough to cross the tolerance-sized gap: a
-    transversal crossing was left to the error control as if it were a sliding one.)
+    side's flow that puts ``y`` there is taken, ``16 eps t`` doubled while it moves the
+    state by at most :data:`D5_CROSS_NORM` units of the error norm (``tol = (rtol,
+    atol)``: the gap it crosses is the error of the dense solution the root was located
+    on, a few such units); returns the new time, or -1 (``y`` unchanged) if none does:
+    the flow does not reach the other side.
+
+    (Bounded by ``1e-6`` of the last step instead, a step redone to a root just past its
+    start, 1e-12 s long, allowed no Euler step across the gap of 2e-12 rad/s a step at
+    rtol 1e-10 leaves: 2 of the 6 transversal crossings of the toy band loop of
+    ``tests/sim/test_switch_surfaces.py`` were left to the error control.)
     """
     switches_into(as_tuple(y), P, gs)
     if side * gs[k] > 0.0:
@@ -486,8 +495,14 @@ def d5_cross(y, t, h_ref, P, stuck, mode, k, side, gs, ys, K, S):
     for j in range(NX):
         ys[j] = y[j]
     d5_stage(ys, t, t, P, stuck, mode, K, 0, S)
+    rate = 0.0  # the error norm of the Euler step per unit of its length
+    for j in range(NX):
+        rate += (K[0, j] / (tol[1] + tol[0] * abs(y[j]))) ** 2
+    rate = math.sqrt(rate / NX)
     tau = 16.0 * 2.220446049250313e-16 * max(abs(t), 1.0)
-    tau_max = max(1e-6 * h_ref, 64.0 * tau)
+    tau_max = 64.0 * tau
+    if rate * tau_max < D5_CROSS_NORM:
+        tau_max = D5_CROSS_NORM / rate
     while tau <= tau_max:
         for j in range(NX):
             ys[j] = y[j] + tau * K[0, j]
@@ -831,6 +846,7 @@ def run_dopri5(
     t_retried = -math.inf  # the step start whose retry ended at a switch's estimate
     level = stick_level(P)
     lev = level if level < math.inf else -1.0
+    tol = (rtol, atol)
     n_rows = t_grid.shape[0]
     status = D5_STATUS_OK
     fsal = False
@@ -1034,8 +1050,8 @@ def run_dopri5(
                             d5_settle(y, t, mode, P, gside, gs, ys, stats, events)
                             t_switch = t
                         else:
-                            t_switch = d5_switched(y, t, h, P, stuck, mode, redo_k, gside, gs,
-                                                   ys, K, S, stats, events)  # fmt: skip
+                            t_switch = d5_switched(y, t, tol, P, stuck, mode, redo_k, gside,
+                                                   gs, ys, K, S, stats, events)  # fmt: skip
                         if t_switch >= 0.0:
                             t = t_switch
                             t_crossed = t
@@ -1110,8 +1126,8 @@ def run_dopri5(
             k_crossed = redo_k
             fsal = False
         elif redo == 4:
-            t_switch = d5_switched(y, t, h, P, stuck, mode, redo_k, gside, gs, ys, K, S,
-                                   stats, events)  # fmt: skip
+            t_switch = d5_switched(y, t, tol, P, stuck, mode, redo_k, gside, gs, ys, K,
+                                   S, stats, events)  # fmt: skip
             if t_switch >= 0.0:
                 t = t_switch
                 t_crossed = t
