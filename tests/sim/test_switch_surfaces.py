@@ -264,15 +264,23 @@ def test_a_switch_that_returns_no_tuple_is_refused_by_block_and_name():
 
 # --- the catalogue's loops over 2 s --------------------------------------------------------
 
+# The GMS axis of tests/friction/test_closed_loop.py (Table 2's levels, two elements).
+GMS = {"model": "gms", "k": [2e4, 1e4], "alpha": [0.6, 0.4], "sigma": [1e-3, 1e-3],
+       "Fc": 0.285, "Fs": 0.335, "ws": 0.01, "C": 20.0, "Fv": 0.018}  # fmt: skip
+
 LOOPS = {
     # Rejected steps at the default tolerances (rtol 1e-8, atol 1e-11) over 2 s of the
-    # paper's LuGre adaptive scenario with this friction or compensator, measured on
-    # main before the declared switches (b02852a) and with them: Karnopp 1036 -> 619,
-    # adaptive-smooth 3672 -> 3647 (most of its rejections are the LuGre plant's).
+    # paper's LuGre adaptive scenario with this friction or compensator, measured before
+    # the declared switches (main at b02852a; GMS at 2684d57, /tmp/i16gms/measure.py)
+    # and with them (accepted/rejected): Karnopp 2042/1036 -> 1989/660; adaptive-smooth
+    # 16974/3672 -> 16962/3647 (most of its rejections are the LuGre plant's); GMS
+    # 1885891/2084700 (its state-only stick/slip rule chattered on a sliding surface) ->
+    # 24859/4697 (the published discrete modes, jumping at located switches).
     "karnopp": ({"friction": {"model": "karnopp", "Fc": 0.285, "Fs": 0.335, "Fv": 0.018,
                               "dv": 1e-3}}, 1036),
     "adaptive-smooth": ({"compensator": {"kind": "adaptive-smooth", "K": 72.0, "L": 1296.0,
                                          "epsilon": 0.01}}, 3672),
+    "gms": ({"friction": GMS}, 2084700),
 }  # fmt: skip
 
 
@@ -295,6 +303,52 @@ def test_default_tolerances_converge_across_the_declared_switches(name):
                                        n_columns=inputs.trace_columns)  # fmt: skip
     default, tight = runs[1e-8], runs[1e-11]
     assert default.stats["switch"] > 0
-    # Measured: Karnopp 2.1e-9 rad, adaptive-smooth 9.3e-12 rad.
+    # Measured: Karnopp 5.4e-9 rad, adaptive-smooth 9.3e-12 rad, GMS 9.4e-9 rad.
     assert np.max(np.abs(default.out[:, 3] - tight.out[:, 3])) < 1e-6
     assert default.stats["rejected"] < rejected_before
+
+
+# --- GMS: the published discrete mode per element, jumping at located switches ---------
+
+
+def _gms_scenario(t_end: float = 0.2) -> fl.Scenario:
+    data = fl.get_scenario("paper-lugre-62.8-adaptive").model_dump(mode="json")
+    data["friction"] = GMS
+    data["settings"]["t_end"] = t_end
+    return fl.Scenario.from_dict(data)
+
+
+def test_gms_modes_jump_at_located_switches_and_are_in_the_trace():
+    from frictionlab.sim import _dopri5, engine, kernel
+
+    s = _gms_scenario().with_settings(integrator="dopri5")
+    inputs = engine.loop_inputs(s)
+    run = _dopri5.integrate(kernel.compiled_loop(inputs.layout), inputs.x0, inputs.P,
+                            s.settings, n_columns=inputs.trace_columns)  # fmt: skip
+    # Measured over these 0.2 s: each element slips (0.0957 s, 0.1026 s), both stick at
+    # the reversal of w (0.1655 s), both slip back (0.1657 s): 6 jumps, none freed.
+    assert run.stats["switch"] == 6 and run.stats["switch_free"] == 0
+    jumps = run.events[run.events[:, 1] == 8.0]
+    reversal = run.events[run.events[:, 1] == 1.0, 0]
+    assert reversal.size == 1
+    # Both elements stick exactly at the located reversal (the slip switch is m w).
+    assert np.sum(jumps[:, 0] == reversal[0]) == 2
+
+    result = fl.simulate(s)
+    assert result.units["mode_0"] == "1" and result.units["mode_1"] == "1"
+    modes = np.concatenate([result["mode_0"], result["mode_1"]])
+    assert set(np.unique(modes)) == {-1.0, 0.0, 1.0}
+    # While an element slips forward its force tends to alpha_i s(w) (never above the
+    # stiction share), so the deflection stays below alpha_i Fs / k_i.
+    for i in range(2):
+        bound = GMS["alpha"][i] * GMS["Fs"] / GMS["k"][i]
+        assert np.max(np.abs(result[f"z_{i}"])) < bound
+
+    # RK4 (the scenario's dt = 1e-6 s) jumps at the end of the step where a switch
+    # changed sign: the same 6 mode changes, first order there (an element that slips a
+    # step late is past its curve by w dt and relaxes at C/h ~ 67 1/s). Measured against
+    # dopri5 at rtol 1e-11: 2.0e-4 rad at dt 1e-6, 8.4e-5 at 5e-7, 1.0e-4 at 2.5e-7 s,
+    # of a 0.05 rad swing (the stick-slip reversal at 0.166 s amplifies the difference).
+    rk4 = fl.simulate(s, integrator="rk4")
+    assert rk4.dwell.switch_crossings == 6
+    assert np.max(np.abs(rk4["theta"] - result["theta"])) < 1e-3
