@@ -262,6 +262,19 @@ def test_a_switch_that_returns_no_tuple_is_refused_by_block_and_name():
         fl.simulate(_toy_scenario(bad=True))
 
 
+@block_function
+def toy_jump(p, a, s, w, k):
+    """A jump with nothing to say where: refused without a switch."""
+    return s
+
+
+def test_a_jump_without_a_switch_is_refused_by_block_and_name(monkeypatch):
+    kernel = BlockKernel(__name__, {"force": "toy_band_force", "jump": "toy_jump"})
+    monkeypatch.setattr(ToyBandViscous, "kernel", property(lambda self: kernel))
+    with pytest.raises(BlockCompositionError, match=r"ToyBandViscous.*toy_jump.*switch"):
+        fl.simulate(_toy_scenario())
+
+
 # --- the catalogue's loops over 2 s --------------------------------------------------------
 
 # The GMS axis of tests/friction/test_closed_loop.py (Table 2's levels, two elements).

@@ -2,6 +2,7 @@
 
 A block's optional ``switch`` role (``docs/blocks.md``) returns a tuple of floats whose
 sign changes are where its other functions jump; dopri5 locates them, RK4 counts them.
+Its optional ``jump`` role maps the state there (discrete modes); it needs a ``switch``.
 The generated loop needs their number (``N_SWITCH``), which these functions find by one
 plain-Python call at the initial state.
 """
@@ -20,13 +21,21 @@ def switch_count(
     w: float,
 ) -> int:
     """How many switching functions the block's ``switch`` returns, called once at the
-    initial state: a non-empty tuple of finite floats (``docs/blocks.md``); 0 without one.
+    initial state: a non-empty tuple of finite floats (``docs/blocks.md``); 0 without one
+    (a ``jump`` without a ``switch`` is refused).
 
     ``raw`` is what ``block_params`` returned, ``p`` its checked floats: the plain-Python
     function reads them by name (``p.dv``) where ``raw`` is a NamedTuple.
     """
-    switch = dict(functions).get("switch")
+    roles = dict(functions)
+    switch = roles.get("switch")
     if switch is None:
+        if "jump" in roles:
+            raise BlockCompositionError(
+                f"{block} {type(owner).__name__}: its jump function "
+                f"{roles['jump'].__name__} needs a switch function (role 'switch'), whose "
+                "sign changes are where it jumps"
+            )
         return 0
     if hasattr(raw, "_make"):
         p = raw._make(p)
