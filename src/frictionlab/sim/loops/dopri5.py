@@ -146,6 +146,8 @@ times the largest change of ``f`` over it and its neighbours is bisected (the fu
 could reach zero and turn back inside it)."""
 D5_MAX_DEPTH = 8
 """Bisections of a part at most (``1 / (D5_SAMPLES 2^D5_MAX_DEPTH)`` of the step)."""
+D5_ROUNDING = 16.0 * 2.220446049250313e-16
+"""Steps shorter than this times ``max(|t|, 1)`` are rounding (16 machine epsilons)."""
 D5_CROSS_NORM = 100.0
 """Longest Euler step across a located declared switch, in units of the error norm of
 the state change (:func:`d5_cross`); measured gaps were up to 4 units (the toy band loop
@@ -499,7 +501,7 @@ def d5_cross(y, t, tol, P, stuck, mode, k, side, gs, ys, K, S):
     for j in range(NX):
         rate += (K[0, j] / (tol[1] + tol[0] * abs(y[j]))) ** 2
     rate = math.sqrt(rate / NX)
-    tau = 16.0 * 2.220446049250313e-16 * max(abs(t), 1.0)
+    tau = D5_ROUNDING * max(abs(t), 1.0)
     tau_max = 64.0 * tau
     if rate * tau_max < D5_CROSS_NORM:
         tau_max = D5_CROSS_NORM / rate
@@ -862,7 +864,7 @@ def run_dopri5(
         if (mode == 1 or mode == -1) and mode != sign_seen:
             d5_motion(work, dwell, dwell_dt, t, float(mode))
             sign_seen = float(mode)
-        h_min = 16.0 * 2.220446049250313e-16 * max(abs(t), 1.0)
+        h_min = D5_ROUNDING * max(abs(t), 1.0)
         t_jump = next_jump(P, t)
         if t_jump <= t:  # t on a jump up to rounding: the one after it
             t_jump = next_jump(P, t + h_min)
