@@ -193,6 +193,23 @@ def test_gms_initial_modes_and_deflections():
         GeneralizedMaxwellSlip(**GMS, z0=(1.7e-5, 0.0))
 
 
+def test_gms_hysteresis_loop_repeats_after_the_first_reversal():
+    # x = X sin(2 pi t), X = 4 Fc/sum(k): every element slips before each turning point
+    # and all stick at it (each an m_i w switch sharing the root of w). From the first
+    # turning point on the loop is periodic (Maxwell-slip's Masing rules): F over the
+    # second period equals F over the first after t = 0.25 s. Measured 1.4e-8 N·m (the
+    # solver's tolerance); a friction_response that jumped only the located element at a
+    # shared root left two elements slipping backwards through the next half-period:
+    # 0.335 N·m.
+    m = GeneralizedMaxwellSlip(k=(2e4, 1e4, 4e3), alpha=(0.5, 0.3, 0.2), sigma=(1e-3, 1e-3, 0.0),
+                               Fc=FC, Fs=FS, ws=WS, C=20.0, Fv=FV)  # fmt: skip
+    X = 4.0 * FC / 3.4e4
+    t = np.linspace(0.0, 2.0, 801)
+    r = friction_response(m, t, lambda s: X * 2.0 * math.pi * math.cos(2.0 * math.pi * s))
+    assert np.max(np.abs(r.F[100:401] - r.F[500:801])) < 1e-6
+    assert np.max(np.abs(r.F)) == pytest.approx(FS, rel=1e-5)  # |w| << ws: the peak is Fs
+
+
 def test_gms_slip_with_another_stribeck_exponent():
     m = GeneralizedMaxwellSlip(**{**GMS, "delta": 1.0})
     h = 0.285 + 0.05 * math.exp(-2.0)  # |w/ws|^1 = 2 at w = -0.02

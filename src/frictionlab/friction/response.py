@@ -213,6 +213,7 @@ def _with_jumps(
     events = [event(k) for k in range(n_switch)]
     out = np.empty((y0.size, t.size))
     t0, y, done = float(t[0]), y0, 0
+    before = np.sign(switch(p, a, tuple(y0[:m]), float(w(t0))))
     for _ in range(MAX_JUMPS):
         sol = _solve(rhs, (t0, t[-1]), y, options, events=events, dense_output=True)
         t1 = float(sol.t[-1])
@@ -224,11 +225,15 @@ def _with_jumps(
         if last:
             return out
         y = sol.y[:, -1].copy()
-        for k in range(n_switch):  # the switches that changed sign at t1 (usually one)
-            if sol.t_events[k].size:
-                s = jump(p, a, tuple(y[:m]), float(w(t1)), k)
-                y[:m] = s
+        # Every switch that changed sign over the piece jumps at t1: the one located and
+        # any that shares its root to rounding (GMS's slipping elements, all m_i w, at a
+        # reversal), found on its other side there.
+        now = np.sign(switch(p, a, tuple(y[:m]), float(w(t1))))
+        for k in range(n_switch):
+            if sol.t_events[k].size or now[k] * before[k] < 0.0:
+                y[:m] = jump(p, a, tuple(y[:m]), float(w(t1)), k)
         t0 = t1
+        before = np.sign(switch(p, a, tuple(y[:m]), float(w(t0))))
     raise SimulationError(
         f"friction_response: more than {MAX_JUMPS} mode jumps; the switching functions "
         "change sign at every restart"
