@@ -7,8 +7,9 @@ generator copies whole into each loop module; split, its parts would not read al
 A loop template (``docs/generated.md``): never imported; the engine's code generator
 copies its top-level functions and constants into each generated loop module, where the
 names ``NX``, ``rhs``, ``as_tuple``, ``next_jump``, ``stick_level``, ``coulomb_estimate``,
-``record``, ``N_SWITCH`` and ``switches_into`` (the blocks' declared switching functions)
-are defined, and decorates every function with ``njit``.
+``record``, ``N_SWITCH`` and ``switches_into`` (the blocks' declared switching functions),
+``HAS_JUMP``, ``switch_jumps`` and ``jump_into`` (their jumps) are defined, and decorates
+every function with ``njit``.
 
 The method (Dormand & Prince 1980; Hairer, Nørsett & Wanner, *Solving ODEs I*, 2nd ed.,
 II.4–II.6): the 7-stage FSAL pair, the error of the 4th-order embedded solution in the
@@ -28,10 +29,14 @@ finder :func:`d5_root`:
 * **declared switches** (``switches_into``: Karnopp's band edges, GMS element stick/slip,
   the chatter-free observer's layer). Each has a side (``gside``); after its crossing
   the run steps over it by the shortest Euler step of rounding size
-  (:func:`d5_cross`), so the next step's stages see the new side. One that changes sign
-  again at once (both sides push onto it: a sliding mode) is *free*, left to the error
-  control, until it keeps one sign over a whole step. A step rejected by the error
-  control with a declared switch inside is retried up to the switch.
+  (:func:`d5_cross`), so the next step's stages see the new side. A switch with a jump
+  (``switch_jumps``: GMS's element modes) has its block's state jump at the located
+  root instead (:func:`d5_jump`), and one found on its other side after another event
+  (a slipping GMS element at the reversal of ``w``) jumps at that event
+  (:func:`d5_settle`). One that changes sign again at once (both sides push onto it: a
+  sliding mode) is *free*, left to the error control, until it keeps one sign over a
+  whole step. A step rejected by the error control with a declared switch inside is
+  retried up to the switch.
 
 * **sign of w.** Each step carries a *branch* ``mode`` = +1 / -1: every stage state's
   ``w`` is held on that side of zero (``±D5_TINY`` where a stage overshoots), so every
