@@ -74,7 +74,8 @@ class Dopri5Run:
         of w crossed), ``stick``, ``slip``, ``jumps``, ``slide`` and ``unslide`` (a
         Filippov sliding phase on ``w = 0`` entered and left), ``free`` (switches left
         to the error control), ``forced`` (steps accepted at the rounding floor there),
-        ``switch`` (sign changes of the blocks' declared switching functions located) and
+        ``switch`` (sign changes of the blocks' declared switching functions located,
+        a jump of a block's discrete modes among them: GMS's elements) and
         ``switch_free`` (times one was left to the error control: both its sides push
         onto it).
     events : ndarray, shape (m, 3)
