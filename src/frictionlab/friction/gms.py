@@ -2,9 +2,9 @@
 
 ``N`` elementary stick/slip elements in parallel (each a spring that sticks, or slides
 along the Stribeck curve) plus viscous friction: pre-sliding hysteresis with
-non-local memory, a Stribeck curve, and frictional lag. One state per element, so the
-model has two states per element, its deflection and its mode (stick, or slip one way),
-``2 N`` states for the instance's ``N`` (1 to :data:`GMS_MAX_ELEMENTS`).
+non-local memory, a Stribeck curve, and frictional lag. Two states per element, its
+deflection and its mode (stick, or slip one way): ``2 N`` states for the instance's ``N``
+(1 to :data:`GMS_MAX_ELEMENTS`).
 
 The mode is the published model's discrete state: it changes only at the located sign
 change of the element's switching function (roles ``switch`` and ``jump``,
