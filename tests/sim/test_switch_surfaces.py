@@ -284,7 +284,7 @@ GMS = {"model": "gms", "k": [2e4, 1e4], "alpha": [0.6, 0.4], "sigma": [1e-3, 1e-
 LOOPS = {
     # Rejected steps at the default tolerances (rtol 1e-8, atol 1e-11) over 2 s of the
     # paper's LuGre adaptive scenario with this friction or compensator, measured before
-    # the declared switches (main at b02852a; GMS at 2684d57, /tmp/i16gms/measure.py)
+    # the declared switches (main at b02852a; GMS at 2684d57; benchmarks/bench_switches.py)
     # and with them (accepted/rejected): Karnopp 2042/1036 -> 1989/660; adaptive-smooth
     # 16974/3672 -> 16962/3647 (most of its rejections are the LuGre plant's); GMS
     # 1885891/2084700 (its state-only stick/slip rule chattered on a sliding surface) ->
