@@ -77,4 +77,3 @@ def test_the_figures_read_the_models_declarations_not_their_types():
     (ax,) = [a for a in force_velocity_figure({"m": DAHL}, samples=101).axes if a.get_visible()]
     assert not ax.collections  # Dahl declares no band
     assert KARNOPP.presliding_range() is None and GMS.presliding_range() == 0.285 / 3e4
-    assert dict(GMS.response_options)["method"] == "RK45"  # GMS's own integrator options

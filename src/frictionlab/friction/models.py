@@ -17,9 +17,7 @@ own torque at rest through its dynamics (LuGre) and not through ``sgn``.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
-from types import MappingProxyType
-from typing import Any, ClassVar, Literal, NamedTuple
+from typing import ClassVar, Literal, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -119,10 +117,6 @@ class FrictionModel(Params):
     """Base of all friction models; see the module docstring for the contract."""
 
     kernel: ClassVar[BlockKernel]
-    response_options: ClassVar[Mapping[str, Any]] = MappingProxyType({})
-    """scipy ``solve_ivp`` options for driving the model outside the loop
-    (:func:`~frictionlab.friction.friction_response`, the figures): none, LSODA, by
-    default; a model whose switches chatter under a stiff method declares its own."""
 
     def presliding_range(self) -> float | None:
         """The displacement over which the model goes from rest to sliding, rad.

@@ -16,7 +16,7 @@ figures show the model, not a closed loop. Drawn on
   hysteresis loops.
 
 Which panel gets what is the model's declaration (its states, ``stick_band()``,
-``presliding_range()``, ``response_options``), never its type.
+``presliding_range()``), never its type.
 """
 
 from __future__ import annotations
@@ -41,11 +41,6 @@ __all__ = [
     "presliding_figure",
     "presliding_range",
 ]
-
-
-def _options(model: FrictionModel) -> dict:
-    """The integrator options the model declares (``response_options``)."""
-    return dict(model.response_options)
 
 
 def _has_states(model: FrictionModel) -> bool:
@@ -145,11 +140,9 @@ def force_velocity_figure(
         if _has_states(model):
             # Start from the steady state at -w_max (a short slide there), not from rest.
             settle = friction_response(model, np.linspace(0.0, 0.1 * sweep_time, 3),
-                                       lambda _t: -w_max, **_options(model))  # fmt: skip
+                                       lambda _t: -w_max)  # fmt: skip
             t = np.linspace(0.0, sweep_time, samples)
-            r = friction_response(
-                model, t, triangle, initial=settle.states[:, -1], **_options(model)
-            )
+            r = friction_response(model, t, triangle, initial=settle.states[:, -1])
             ax.plot(r.w, r.F, color=PALETTE[1], lw=0.9, label=f"sweep in {sweep_time:g} s")
         ax.set_title(title, fontsize=9)
         ax.set_xlabel(axis_label("velocity w", "rad/s"), fontsize=8)
@@ -210,8 +203,7 @@ def presliding_figure(
         scale = presliding_range(model)
         for i, size in enumerate(sizes):
             X = size * scale
-            r = friction_response(model, t, lambda s, X=X: X * omega * math.cos(omega * s),
-                                  **_options(model))  # fmt: skip
+            r = friction_response(model, t, lambda s, X=X: X * omega * math.cos(omega * s))
             ax.plot(r.x * 1e6, r.F, color=PALETTE[i % len(PALETTE)], lw=0.9,
                     label=f"X = {size:g} Fc/stiffness")  # fmt: skip
         ax.set_title(title, fontsize=9)

@@ -5,9 +5,10 @@ Each scenario is validated and turned into the loop's numbers as :func:`~frictio
 sim.engine.simulate` does (:func:`~frictionlab.sim.engine.checked_scenario`,
 ``_inputs_of_checked``). Runs of one loop layout, one set of parameter counts and array
 shapes (:func:`~frictionlab.sim._batch.batch_key`) and one step grid (``dt``,
-``n_steps``, the trace's decimation) are one group, one kernel; dopri5 runs are simulated
-one by one. Within a group, chunks of :data:`CHUNK_RUNS` runs go to ``jobs`` threads (the
-kernel releases the GIL). After the run, each run's accumulators pass the single run's
+``n_steps``, the trace's decimation) are one group, one kernel; dopri5 runs, and runs of
+a block that declares a ``jump`` (GMS's element modes), are simulated one by one.
+Within a group, chunks of :data:`CHUNK_RUNS` runs go to ``jobs`` threads (the kernel
+releases the GIL). After the run, each run's accumulators pass the single run's
 checks (:func:`~frictionlab.sim._failures.nonfinite_error`, ``_check_integrals``,
 ``_check_rk4_limit``) and become its :class:`~frictionlab.sim.result.Metrics` through the
 single run's own function, so the two engines cannot disagree on what a metric is.
@@ -17,6 +18,7 @@ from __future__ import annotations
 
 import threading
 from concurrent.futures import FIRST_EXCEPTION, ThreadPoolExecutor, wait
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -35,6 +37,9 @@ from frictionlab.sim.engine import (
 from frictionlab.sim.many import METRIC_NAMES, BatchRuns, check_one_grid, simulate_single
 from frictionlab.sim.result import _metrics
 from frictionlab.sim.series import compensator_column
+
+if TYPE_CHECKING:
+    from frictionlab.sim.scenario import Scenario
 
 __all__ = ["CHUNK_RUNS", "simulate_batch"]
 
@@ -119,7 +124,7 @@ def simulate_batch(scenarios: list, keep: str, jobs: int) -> BatchRuns:
     inputs: dict[int, object] = {}
     for i, scenario in enumerate(checked):
         settings = scenario.settings
-        if settings.integrator != "rk4":
+        if settings.integrator != "rk4" or _jumps(scenario):
             groups.setdefault(("one by one",), []).append(i)
             continue
         inputs[i] = _inputs_of_checked(scenario)
@@ -184,3 +189,14 @@ def _merge(traces, columns, time, n, members, group_traces, group_columns, group
         )
     traces[members] = group_traces
     return traces, columns, time
+
+
+def _jumps(scenario: Scenario) -> bool:
+    """Whether a block of ``scenario`` declares a ``jump`` (GMS's element modes).
+
+    The batch loop has no jumps (a mode change would be a branch per run and switch):
+    such runs are simulated one by one, as dopri5's are.
+    """
+    return any(
+        "jump" in block.kernel.functions for block in (scenario.friction, scenario.compensator)
+    )

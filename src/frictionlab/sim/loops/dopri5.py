@@ -7,8 +7,9 @@ generator copies whole into each loop module; split, its parts would not read al
 A loop template (``docs/generated.md``): never imported; the engine's code generator
 copies its top-level functions and constants into each generated loop module, where the
 names ``NX``, ``rhs``, ``as_tuple``, ``next_jump``, ``stick_level``, ``coulomb_estimate``,
-``record``, ``N_SWITCH`` and ``switches_into`` (the blocks' declared switching functions)
-are defined, and decorates every function with ``njit``.
+``record``, ``N_SWITCH`` and ``switches_into`` (the blocks' declared switching functions),
+``HAS_JUMP``, ``switch_jumps`` and ``jump_into`` (their jumps) are defined, and decorates
+every function with ``njit``.
 
 The method (Dormand & Prince 1980; Hairer, Nørsett & Wanner, *Solving ODEs I*, 2nd ed.,
 II.4–II.6): the 7-stage FSAL pair, the error of the 4th-order embedded solution in the
@@ -28,10 +29,14 @@ finder :func:`d5_root`:
 * **declared switches** (``switches_into``: Karnopp's band edges, GMS element stick/slip,
   the chatter-free observer's layer). Each has a side (``gside``); after its crossing
   the run steps over it by the shortest Euler step of rounding size
-  (:func:`d5_cross`), so the next step's stages see the new side. One that changes sign
-  again at once (both sides push onto it: a sliding mode) is *free*, left to the error
-  control, until it keeps one sign over a whole step. A step rejected by the error
-  control with a declared switch inside is retried up to the switch.
+  (:func:`d5_cross`), so the next step's stages see the new side. A switch with a jump
+  (``switch_jumps``: GMS's element modes) has its block's state jump at the located
+  root instead (:func:`d5_jump`), and one found on its other side after another event
+  (a slipping GMS element at the reversal of ``w``) jumps at that event
+  (:func:`d5_settle`). One that changes sign again at once (both sides push onto it: a
+  sliding mode) is *free*, left to the error control, until it keeps one sign over a
+  whole step. A step rejected by the error control with a declared switch inside is
+  retried up to the switch.
 
 * **sign of w.** Each step carries a *branch* ``mode`` = +1 / -1: every stage state's
   ``w`` is held on that side of zero (``±D5_TINY`` where a stage overshoots), so every
@@ -146,6 +151,13 @@ times the largest change of ``f`` over it and its neighbours is bisected (the fu
 could reach zero and turn back inside it)."""
 D5_MAX_DEPTH = 8
 """Bisections of a part at most (``1 / (D5_SAMPLES 2^D5_MAX_DEPTH)`` of the step)."""
+D5_ROUNDING = 16.0 * 2.220446049250313e-16
+"""Steps shorter than this times ``max(|t|, 1)`` are rounding (16 machine epsilons)."""
+D5_CROSS_NORM = 100.0
+"""Longest Euler step across a located declared switch, in units of the error norm of
+the state change (:func:`d5_cross`); measured gaps were up to 4 units (the toy band loop
+of ``tests/sim/test_switch_surfaces.py``). The step's own error is second order in its
+length, which is of rounding size (1e-13 s there)."""
 D5_TINY = 1e-300
 """|w| of a stage state held on its branch's side of zero (sgn sees the branch)."""
 D5_SLIDE_MIN = 1e-280
@@ -452,14 +464,14 @@ def d5_scan(kind, y, K, h, bw, yd, t, t_mid, P, lev, mode, gside, gs, vals, V, G
     return -1.0, -1
 
 
-def d5_switched(y, t, h_last, P, stuck, mode, k, gside, gs, ys, K, S, stats, events):
+def d5_switched(y, t, tol, P, stuck, mode, k, gside, gs, ys, K, S, stats, events):
     """Declared switch ``k`` changes sign at ``t``: cross it, count it; the new time.
 
     Returns -1 where the state cannot be stepped across it within rounding (the flow
     only touches the surface, or the sign change was on a rejected step's dense solution
     alone); nothing is changed then.
     """
-    t_new = d5_cross(y, t, h_last, P, stuck, mode, k, -gside[k], gs, ys, K, S)
+    t_new = d5_cross(y, t, tol, P, stuck, mode, k, -gside[k], gs, ys, K, S)
     if t_new < 0.0:
         return -1.0
     gside[k] = -gside[k]
@@ -468,14 +480,21 @@ def d5_switched(y, t, h_last, P, stuck, mode, k, gside, gs, ys, K, S, stats, eve
     return t_new
 
 
-def d5_cross(y, t, h_last, P, stuck, mode, k, side, gs, ys, K, S):
+def d5_cross(y, t, tol, P, stuck, mode, k, side, gs, ys, K, S):
     """Step ``y`` across declared switch ``k`` (located at ``t``) onto the side ``side``.
 
     The step that ends on the root ends within its tolerance of it, on either side; the
     next step's first stage must see the new side. The shortest Euler step along the old
-    side's flow (``16 eps t``, doubled up to ``1e-6`` of the last step) that puts ``y``
-    there is taken (its error is second order in a step of rounding size); returns the
-    new time, or -1 (``y`` unchanged) if none does.
+    side's flow that puts ``y`` there is taken, ``16 eps t`` doubled while it moves the
+    state by at most :data:`D5_CROSS_NORM` units of the error norm (``tol = (rtol,
+    atol)``: the gap it crosses is the error of the dense solution the root was located
+    on, a few such units); returns the new time, or -1 (``y`` unchanged) if none does:
+    the flow does not reach the other side.
+
+    (Bounded by ``1e-6`` of the last step instead, a step redone to a root just past its
+    start, 1e-12 s long, allowed no Euler step across the gap of 2e-12 rad/s a step at
+    rtol 1e-10 leaves: 2 of the 6 transversal crossings of the toy band loop of
+    ``tests/sim/test_switch_surfaces.py`` were left to the error control.)
     """
     switches_into(as_tuple(y), P, gs)
     if side * gs[k] > 0.0:
@@ -483,8 +502,14 @@ def d5_cross(y, t, h_last, P, stuck, mode, k, side, gs, ys, K, S):
     for j in range(NX):
         ys[j] = y[j]
     d5_stage(ys, t, t, P, stuck, mode, K, 0, S)
-    tau = 16.0 * 2.220446049250313e-16 * max(abs(t), 1.0)
-    tau_max = max(1e-6 * h_last, 64.0 * tau)
+    rate = 0.0  # the error norm of the Euler step per unit of its length
+    for j in range(NX):
+        rate += (K[0, j] / (tol[1] + tol[0] * abs(y[j]))) ** 2
+    rate = math.sqrt(rate / NX)
+    tau = D5_ROUNDING * max(abs(t), 1.0)
+    tau_max = 64.0 * tau
+    if rate * tau_max < D5_CROSS_NORM:
+        tau_max = D5_CROSS_NORM / rate
     while tau <= tau_max:
         for j in range(NX):
             ys[j] = y[j] + tau * K[0, j]
@@ -516,6 +541,40 @@ def d5_switch_ends(y, ynew, mode, P, gside, gs, yd, V, G):
     for k in range(N_SWITCH):
         G[D5_SAMPLES, k] = gs[k]
         V[D5_SAMPLES, 1 + k] = gside[k] * gs[k] if gside[k] != 0.0 else 1.0
+
+
+def d5_jump(y, t, mode, P, k, gside, gs, ys, stats, events):
+    """Declared switch ``k``, one with a jump, changed sign at ``t``: its block's state
+    jumps there (``jump_into``, ``w`` on the branch's side as every stage sees it), the
+    crossing is counted and the switch's side is its new function's."""
+    d5_branch_state(y, mode, ys)
+    jump_into(ys, P, k)
+    for j in range(NX):
+        if j != 1:
+            y[j] = ys[j]
+    stats[D5_S_SWITCH] += 1
+    d5_log(events, stats, t, D5_EV_SWITCH, float(k))
+    switches_into(as_tuple(ys), P, gs)
+    gside[k] = 1.0 if gs[k] > 0.0 else -1.0 if gs[k] < 0.0 else 0.0
+
+
+def d5_settle(y, t, mode, P, gside, gs, ys, stats, events):
+    """The switches' sides after an event at ``t``: a switch with a jump found on its
+    other side changed sign at the event and jumps (a slipping GMS element sticks where
+    ``w`` reverses); the other armed switches' sides are turned (:func:`d5_sides`)."""
+    if HAS_JUMP:
+        for _ in range(N_SWITCH):
+            d5_branch_state(y, mode, ys)
+            switches_into(as_tuple(ys), P, gs)
+            k_jump = -1
+            for k in range(N_SWITCH):
+                if gside[k] * gs[k] < 0.0 and switch_jumps(k):
+                    k_jump = k
+                    break
+            if k_jump < 0:
+                break
+            d5_jump(y, t, mode, P, k_jump, gside, gs, ys, stats, events)
+    d5_sides(y, mode, P, gside, gs, ys, False)
 
 
 def d5_log(events, stats, t, kind, mode):
@@ -794,6 +853,7 @@ def run_dopri5(
     t_retried = -math.inf  # the step start whose retry ended at a switch's estimate
     level = stick_level(P)
     lev = level if level < math.inf else -1.0
+    tol = (rtol, atol)
     n_rows = t_grid.shape[0]
     status = D5_STATUS_OK
     fsal = False
@@ -809,7 +869,7 @@ def run_dopri5(
         if (mode == 1 or mode == -1) and mode != sign_seen:
             d5_motion(work, dwell, dwell_dt, t, float(mode))
             sign_seen = float(mode)
-        h_min = 16.0 * 2.220446049250313e-16 * max(abs(t), 1.0)
+        h_min = D5_ROUNDING * max(abs(t), 1.0)
         t_jump = next_jump(P, t)
         if t_jump <= t:  # t on a jump up to rounding: the one after it
             t_jump = next_jump(P, t + h_min)
@@ -990,9 +1050,15 @@ def run_dopri5(
                         # here. If it was just crossed here, or cannot be, both sides push
                         # onto it (a sliding surface): left to the error control.
                         t_switch = -1.0
-                        if not (t == t_crossed and redo_k == k_crossed):
-                            t_switch = d5_switched(y, t, hh, P, stuck, mode, redo_k, gside, gs,
-                                                   ys, K, S, stats, events)  # fmt: skip
+                        if t == t_crossed and redo_k == k_crossed:
+                            pass
+                        elif HAS_JUMP and switch_jumps(redo_k):
+                            d5_jump(y, t, mode, P, redo_k, gside, gs, ys, stats, events)
+                            d5_settle(y, t, mode, P, gside, gs, ys, stats, events)
+                            t_switch = t
+                        else:
+                            t_switch = d5_switched(y, t, tol, P, stuck, mode, redo_k, gside,
+                                                   gs, ys, K, S, stats, events)  # fmt: skip
                         if t_switch >= 0.0:
                             t = t_switch
                             t_crossed = t
@@ -1002,7 +1068,7 @@ def run_dopri5(
                             stats[D5_S_SWITCH_FREE] += 1
                             d5_log(events, stats, t, D5_EV_SWITCH_FREE, float(redo_k))
                     if redo != 4:
-                        d5_sides(y, mode, P, gside, gs, ys, False)
+                        d5_settle(y, t, mode, P, gside, gs, ys, stats, events)
                     redo = 0
                     fsal = False
                 continue
@@ -1059,9 +1125,16 @@ def run_dopri5(
             stats[D5_S_UNSLIDE] += 1
             d5_log(events, stats, t, D5_EV_UNSLIDE, float(mode))
             fsal = False
+        elif redo == 4 and HAS_JUMP and switch_jumps(redo_k):
+            # The step ended on the root: the block's state jumps there.
+            d5_jump(y, t, mode, P, redo_k, gside, gs, ys, stats, events)
+            d5_settle(y, t, mode, P, gside, gs, ys, stats, events)
+            t_crossed = t
+            k_crossed = redo_k
+            fsal = False
         elif redo == 4:
-            t_switch = d5_switched(y, t, hh, P, stuck, mode, redo_k, gside, gs, ys, K, S,
-                                   stats, events)  # fmt: skip
+            t_switch = d5_switched(y, t, tol, P, stuck, mode, redo_k, gside, gs, ys, K,
+                                   S, stats, events)  # fmt: skip
             if t_switch >= 0.0:
                 t = t_switch
                 t_crossed = t
@@ -1078,7 +1151,7 @@ def run_dopri5(
             elif w_start < 0.0 and w_mid < 0.0 and y[1] < 0.0:
                 mode = -1
         if redo == 1 or redo == 2 or redo == 3:
-            d5_sides(y, mode, P, gside, gs, ys, False)
+            d5_settle(y, t, mode, P, gside, gs, ys, stats, events)
         elif redo == 0:
             # A free switch is armed again after a step over which it kept one sign.
             for k in range(N_SWITCH):
