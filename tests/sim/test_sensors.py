@@ -266,3 +266,20 @@ def test_measure_refuses_non_finite_and_mismatched_samples():
         measure(p, [0.0, math.nan], [0.0, 0.0])
     with pytest.raises(ParameterError, match=r"w: shape \(3,\)"):
         measure(p, [0.0, 1.0], [0.0, 0.0, 0.0])
+
+
+def test_the_packed_memory_the_loop_carries_is_the_same_sensor():
+    """:func:`memory` + :func:`sensor_sample` (one array: the loop's form) give the
+    numbers of :func:`measure`, bit for bit."""
+    theta, w, u = _frictionless_axis(80, 1e-3, 0.0)
+    p = Sensor(
+        counts_per_rev=800, velocity="difference", velocity_noise=0.05, delay=3 * TS,
+        predictor=True,
+    ).resolve(TS, 1.0, 1e-3)  # fmt: skip
+    whole = measure(p, theta, w, u)
+    mem = kern.memory(tuple(p), theta[0])
+    assert mem.shape == (kern.N_PARAMS + kern.state_size(3),)
+    got = np.array(
+        [kern.sensor_sample(mem, theta[k], w[k], u[k - 1] if k else 0.0, 0.0) for k in range(80)]
+    )
+    assert np.array_equal(got[:, 0], whole[0]) and np.array_equal(got[:, 1], whole[1])

@@ -43,10 +43,13 @@ __all__ = [
     "S_THETA_E",
     "S_W_E",
     "encoder_position",
+    "N_PARAMS",
     "fmix32",
     "gaussian",
+    "memory",
     "sensor_reset",
     "sensor_run",
+    "sensor_sample",
     "sensor_step",
     "state_size",
     "tracking_update",
@@ -59,6 +62,7 @@ S_RING = 4
 """Index of the first delay-line slot (3 floats a slot)."""
 P_Q, P_MODE, P_TS, P_INV_TS, P_K1, P_K2, P_SIGMA, P_SEED, P_DELAY, P_PREDICT, P_INV_J = range(11)
 """Indices of :class:`~frictionlab.sim.sensors.SensorParams` in ``p``."""
+N_PARAMS = 11
 MODE_DIFFERENCE, MODE_TRACKING = 1.0, 2.0
 
 M32 = 0xFFFFFFFF
@@ -76,6 +80,18 @@ _INLINE = {**_OPTIONS, "inline": "always"}
 def state_size(delay_samples: int) -> int:
     """Length of the state array for a delay of ``delay_samples`` samples."""
     return S_RING + 3 * (int(delay_samples) + 1)
+
+
+def memory(p: tuple, theta0: float) -> np.ndarray:
+    """One float64 array holding ``p`` and, after it, the state reset at ``theta0``.
+
+    What a compiled loop carries for :func:`sensor_sample` (the numbers and the memory in
+    one argument of a fixed type, whatever the delay).
+    """
+    mem = np.zeros(N_PARAMS + state_size(int(p[P_DELAY])))
+    mem[:N_PARAMS] = p
+    sensor_reset(mem[N_PARAMS:], tuple(float(v) for v in p), float(theta0))
+    return mem
 
 
 @njit(**_INLINE)
@@ -225,6 +241,13 @@ def sensor_step(state, p, theta, w, u_prev, f_hat_prev):
             w_m += Ts * a
     state[S_COUNT] = k + 1.0
     return theta_m, w_m
+
+
+@njit(**_INLINE)
+def sensor_sample(mem, theta, w, u_prev, f_hat_prev):
+    """:func:`sensor_step` on a :func:`memory` array (``p`` then the state); the loop's
+    hook at each sample instant: ``(theta_m, w_m)``."""
+    return sensor_step(mem[N_PARAMS:], mem[:N_PARAMS], theta, w, u_prev, f_hat_prev)
 
 
 @njit(**_OPTIONS)
