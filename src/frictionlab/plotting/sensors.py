@@ -1,0 +1,83 @@
+"""The sensor-effects figure: the estimate and the tracking error as each effect grows.
+
+One column per effect (encoder counts, velocity noise, delay, delay with the predictor),
+the Coulomb estimate ``a_c_hat`` above and the tracking error ``e`` below, one line per
+level of the effect, from the weakest (light) to the strongest (dark), beside the plant's
+``Fc/J``. ``docs/sensor-effects.md``; ``examples/sensor_effects.py`` runs the sweep.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from frictionlab.errors import ParameterError
+from frictionlab.plotting._style import angle_unit, axis_label, envelope, new_figure, save_formats
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+__all__ = ["plot_sensor_effects"]
+
+
+def plot_sensor_effects(
+    groups: Sequence[tuple[str, Sequence[tuple[str, Any]]]],
+    path: str | Path | None = None,
+    *,
+    title: str = "",
+) -> Figure:
+    """Draw each effect's runs: ``a_c_hat(t)`` (top) and ``e(t)`` (bottom) per column.
+
+    Parameters
+    ----------
+    groups : sequence of (str, sequence of (str, SimulationResult))
+        One column per effect: its title and its runs, each with its legend label,
+        weakest first (the first is usually the ideal sensor).
+    path : str or Path, optional
+        Save as ``path`` with the suffix replaced by ``.png`` and ``.svg``.
+    title : str
+        The figure's title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    ParameterError
+        No group, or a group without runs.
+    """
+    if not groups or any(not runs for _, runs in groups):
+        raise ParameterError("plot_sensor_effects: every group needs at least one run")
+    from matplotlib import colormaps
+
+    cmap = colormaps["viridis"]
+    errors = [np.asarray(r["e"]) for _, runs in groups for _, r in runs]
+    scale, unit = angle_unit(*errors)
+    ncol = len(groups)
+    fig = new_figure(3.3 * ncol, 5.6)
+    axes = fig.subplots(2, ncol, sharex=True, squeeze=False)
+    for col, (name, runs) in enumerate(groups):
+        top, bottom = axes[0, col], axes[1, col]
+        target = runs[0][1].coulomb_target
+        top.axhline(target, color="0.3", lw=0.8, ls="--", label="plant Fc/J")
+        for i, (label, result) in enumerate(runs):
+            colour = cmap(0.85 * (1.0 - i / max(1, len(runs) - 1)))
+            t = np.asarray(result.t)
+            top.plot(*envelope(t, result["a_c_hat"]), color=colour, lw=0.9, label=label)
+            tt, ee = envelope(t, np.asarray(result["e"]) * scale)
+            bottom.plot(tt, ee, color=colour, lw=0.7)
+        top.set_title(name, fontsize=9)
+        top.legend(fontsize=6.5, frameon=False, loc="lower right")
+        bottom.set_xlabel(axis_label("time t", "s"))
+        if col == 0:
+            top.set_ylabel(axis_label("estimate â_c", "rad/s²"))
+            bottom.set_ylabel(axis_label("tracking error e", unit))
+    if title:
+        fig.suptitle(title, fontsize=10)
+    if path is not None:
+        save_formats(fig, Path(path).with_suffix(""))
+    return fig
