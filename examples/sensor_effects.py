@@ -15,8 +15,9 @@ time, one column per effect), ``sensor-effects.csv`` and ``sensor-effects.md`` (
 final estimate, its error against Fc/J, RMS error) into ``--out`` (one atomic folder),
 and prints the table. ``docs/sensor-effects.md`` shows and discusses them.
 
-Run: ``python examples/sensor_effects.py --out sensor-effects [--t-end 20] [--dt 1e-6]
-[--jobs 1]``. ``--quick`` runs 10 s at dt = 2 µs (a few seconds a run).
+Run: ``python examples/sensor_effects.py --out sensor-effects [--t-end 20] [--dt 1e-6]``
+(one run after the other; a run whose loop the effect destabilises is reported as
+diverged, with the time). ``--quick`` runs 10 s at dt = 2 µs.
 """
 
 from __future__ import annotations
@@ -25,12 +26,14 @@ import argparse
 import csv
 import io
 import math
+import re
 import time
 from pathlib import Path
 
+from frictionlab.errors import SimulationError
 from frictionlab.io.atomic import atomic_directory
 from frictionlab.plotting.sensors import plot_sensor_effects
-from frictionlab.sim import get_scenario, run_batch
+from frictionlab.sim import get_scenario, simulate
 
 BASE = "paper-lugre-62.8-adaptive"
 TS = 1e-3
@@ -43,9 +46,11 @@ EFFECTS = (
         "encoder, velocity by difference",
         [("ideal sensor", None)]
         + [
-            (f"{n} counts/rev (q/Ts = {2 * math.pi / n / TS:.3g} rad/s)", {
-                "counts_per_rev": n, "velocity": "difference"})
-            for n in (2**22, 2**20, 2**18, 2**16)
+            (
+                f"2^{b} counts/rev (q/Ts = {2 * math.pi / 2**b / TS:.3g} rad/s)",
+                {"counts_per_rev": 2**b, "velocity": "difference"},
+            )
+            for b in (22, 20, 18, 16)
         ],  # fmt: skip
     ),
     (
@@ -58,8 +63,7 @@ EFFECTS = (
     ),
     (
         "measurement delay",
-        [("ideal sensor", None)]
-        + [(f"{d:g} ms", {"delay": d * 1e-3}) for d in (1, 2, 5, 10)],
+        [("ideal sensor", None)] + [(f"{d:g} ms", {"delay": d * 1e-3}) for d in (1, 2, 5, 10)],
     ),
     (
         "delay, with the predictor",
@@ -84,22 +88,38 @@ def scenarios(t_end: float, dt: float):
     return runs
 
 
-def table(runs, results) -> list[dict]:
+def run_all(runs) -> tuple[list, list[str]]:
+    """Each run's result, or None and the time it diverged at (a delay can destabilise
+    the loop: the state becomes non-finite and the engine stops it)."""
+    results, notes = [], []
+    for _, _, scenario in runs:
+        try:
+            results.append(simulate(scenario))
+            notes.append("")
+        except SimulationError as exc:
+            at = re.search(r"from t = ([0-9.e+-]+) s", str(exc))
+            results.append(None)
+            notes.append(f"diverged at t = {float(at.group(1)):.3g} s" if at else "diverged")
+    return results, notes
+
+
+def table(runs, results, notes) -> list[dict]:
     """One row per run: ITAE, final estimate and its error against Fc/J, RMS error."""
     rows = []
-    for (effect, label, scenario), result in zip(runs, results, strict=True):
+    for (effect, label, scenario), result, note in zip(runs, results, notes, strict=True):
+        row = {"effect": effect, "level": label, "note": note}
+        if result is None:
+            rows.append(row)
+            continue
         m = result.metrics
         target = scenario.coulomb_target
-        rows.append(
-            {
-                "effect": effect,
-                "level": label,
-                "itae_rad_s2": m.itae,
-                "final_a_c_hat_rad_s2": m.final_a_c_hat,
-                "a_c_hat_error_percent": 100.0 * (m.final_a_c_hat - target) / target,
-                "rms_error_rad": m.rms_error,
-            }
+        row.update(
+            itae_rad_s2=m.itae,
+            final_a_c_hat_rad_s2=m.final_a_c_hat,
+            a_c_hat_error_percent=100.0 * (m.final_a_c_hat - target) / target,
+            rms_error_rad=m.rms_error,
         )
+        rows.append(row)
     return rows
 
 
@@ -109,6 +129,9 @@ def markdown(rows: list[dict]) -> str:
         "|---|---|---|---|---|---|",
     ]
     for r in rows:
+        if r["note"]:
+            lines.append(f"| {r['effect']} | {r['level']} | {r['note']} | – | – | – |")
+            continue
         lines.append(
             f"| {r['effect']} | {r['level']} | {r['itae_rad_s2']:.4g} | "
             f"{r['final_a_c_hat_rad_s2']:.1f} | {r['a_c_hat_error_percent']:+.2f} | "
@@ -122,18 +145,21 @@ def main() -> None:
     parser.add_argument("--out", type=Path, required=True, help="output folder (replaced)")
     parser.add_argument("--t-end", type=float, default=20.0, help="simulated time, s")
     parser.add_argument("--dt", type=float, default=1e-6, help="RK4 step, s")
-    parser.add_argument("--jobs", type=int, default=1, help="worker processes")
     parser.add_argument("--quick", action="store_true", help="10 s at dt = 2 µs")
     args = parser.parse_args()
     t_end, dt = (10.0, 2e-6) if args.quick else (args.t_end, args.dt)
     runs = scenarios(t_end, dt)
     start = time.process_time()
-    results = run_batch([s for _, _, s in runs], jobs=args.jobs)
+    results, notes = run_all(runs)
     cpu = time.process_time() - start
-    rows = table(runs, results)
+    rows = table(runs, results, notes)
     groups, i = [], 0
     for effect, levels in EFFECTS:
-        groups.append((effect, [(label, results[i + j]) for j, (label, _) in enumerate(levels)]))
+        column = []
+        for j, (label, _) in enumerate(levels):
+            note = notes[i + j]
+            column.append((f"{label}: {note}" if note else label, results[i + j]))
+        groups.append((effect, column))
         i += len(levels)
     text = markdown(rows)
     with atomic_directory(args.out) as stage:
@@ -144,13 +170,15 @@ def main() -> None:
             f"{1 / TS:g} Hz (t_end = {t_end:g} s, RK4 dt = {dt:g} s)",
         )
         buffer = io.StringIO()
-        writer = csv.DictWriter(buffer, fieldnames=list(rows[0]))
+        fields = ["effect", "level", "note", "itae_rad_s2", "final_a_c_hat_rad_s2",
+                  "a_c_hat_error_percent", "rms_error_rad"]  # fmt: skip
+        writer = csv.DictWriter(buffer, fieldnames=fields)
         writer.writeheader()
         writer.writerows(rows)
         (stage / "sensor-effects.csv").write_text(buffer.getvalue(), encoding="utf-8")
         (stage / "sensor-effects.md").write_text(text, encoding="utf-8")
     print(text, end="")
-    print(f"{len(runs)} runs, {cpu:.1f} CPU s in this process (jobs = {args.jobs})")
+    print(f"{len(runs)} runs, {cpu:.1f} CPU s")
 
 
 if __name__ == "__main__":

@@ -33,9 +33,10 @@ def plot_sensor_effects(
 
     Parameters
     ----------
-    groups : sequence of (str, sequence of (str, SimulationResult))
+    groups : sequence of (str, sequence of (str, SimulationResult or None))
         One column per effect: its title and its runs, each with its legend label,
-        weakest first (the first is usually the ideal sensor).
+        weakest first (the first is usually the ideal sensor); None for a run that
+        diverged (a legend entry without a line, its label saying so).
     path : str or Path, optional
         Save as ``path`` with the suffix replaced by ``.png`` and ``.svg``.
     title : str
@@ -55,23 +56,32 @@ def plot_sensor_effects(
     from matplotlib import colormaps
 
     cmap = colormaps["viridis"]
-    errors = [np.asarray(r["e"]) for _, runs in groups for _, r in runs]
+    errors = [np.asarray(r["e"]) for _, runs in groups for _, r in runs if r is not None]
     scale, unit = angle_unit(*errors)
     ncol = len(groups)
-    fig = new_figure(3.3 * ncol, 5.6)
+    fig = new_figure(3.3 * ncol, 7.0)
     axes = fig.subplots(2, ncol, sharex=True, squeeze=False)
     for col, (name, runs) in enumerate(groups):
         top, bottom = axes[0, col], axes[1, col]
-        target = runs[0][1].coulomb_target
-        top.axhline(target, color="0.3", lw=0.8, ls="--", label="plant Fc/J")
+        targets = [r.coulomb_target for _, r in runs if r is not None]
+        if targets:
+            top.axhline(targets[0], color="0.3", lw=0.8, ls="--", label="plant Fc/J")
         for i, (label, result) in enumerate(runs):
             colour = cmap(0.85 * (1.0 - i / max(1, len(runs) - 1)))
+            if result is None:
+                top.plot([], [], color=colour, lw=0.9, ls=":", label=label)
+                continue
             t = np.asarray(result.t)
             top.plot(*envelope(t, result["a_c_hat"]), color=colour, lw=0.9, label=label)
             tt, ee = envelope(t, np.asarray(result["e"]) * scale)
             bottom.plot(tt, ee, color=colour, lw=0.7)
         top.set_title(name, fontsize=9)
-        top.legend(fontsize=6.5, frameon=False, loc="lower right")
+        # Below the column, outside the axes: it covers no data (plotting/_style.py).
+        handles, labels = top.get_legend_handles_labels()
+        bottom.legend(
+            handles, labels, fontsize=6.5, frameon=False, loc="upper center",
+            bbox_to_anchor=(0.5, -0.22), ncol=1,
+        )  # fmt: skip
         bottom.set_xlabel(axis_label("time t", "s"))
         if col == 0:
             top.set_ylabel(axis_label("estimate â_c", "rad/s²"))
