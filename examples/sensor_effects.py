@@ -97,9 +97,16 @@ def run_all(runs) -> tuple[list, list[str]]:
             results.append(simulate(scenario))
             notes.append("")
         except SimulationError as exc:
-            at = re.search(r"from t = ([0-9.e+-]+) s", str(exc))
+            # Non-finite, or so fast that the LuGre bristle mode outran RK4's limit.
+            at = re.search(r"step from t = ([0-9.e+-]+) s", str(exc))
+            peak = re.search(r"peak speed \|w\| = ([0-9.e+-]+) rad/s", str(exc))
             results.append(None)
-            notes.append(f"diverged at t = {float(at.group(1)):.3g} s" if at else "diverged")
+            if at:
+                notes.append(f"diverged at t = {float(at.group(1)):.3g} s")
+            elif peak:
+                notes.append(f"diverged (|w| reached {float(peak.group(1)):.3g} rad/s)")
+            else:
+                notes.append(f"failed: {exc}")
     return results, notes
 
 
