@@ -31,6 +31,7 @@ _EXPORTS = {
     "Scenario": "frictionlab.sim.scenario",
     "SimulationSettings": "frictionlab.sim.scenario",
     "load_scenario": "frictionlab.sim.scenario",
+    "Sensor": "frictionlab.sim.sensors",
 }
 
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
