@@ -22,6 +22,7 @@ from pydantic import Field
 
 from frictionlab._block import BlockKernel, State, block_function
 from frictionlab._params import Params
+from frictionlab.control._sampling import sample_time_field
 
 __all__ = ["Cascade"]
 
@@ -68,6 +69,8 @@ class Cascade(Params):
         default) is a P velocity controller.
     offset : float
         Constant load torque, N·m (N), any sign.
+    sample_time : float or None
+        Sample time, s, ``> 0``, of a sampled controller; None: continuous.
 
     Examples
     --------
@@ -88,6 +91,7 @@ class Cascade(Params):
                       description="velocity integral gain, N·m/rad (>= 0)")  # fmt: skip
     offset: float = Field(default=0.0, allow_inf_nan=False,
                           description="constant load torque, N·m (any sign)")  # fmt: skip
+    sample_time: float | None = sample_time_field()
 
     kernel: ClassVar[BlockKernel] = BlockKernel(
         __name__, {"control": "cascade_control", "error": "cascade_error"}

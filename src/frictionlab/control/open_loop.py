@@ -16,6 +16,7 @@ from pydantic import Field
 
 from frictionlab._block import BlockKernel, State, block_function
 from frictionlab._params import Params
+from frictionlab.control._sampling import sample_time_field
 
 __all__ = ["OpenLoop"]
 
@@ -66,6 +67,7 @@ class OpenLoop(Params):
 
     kind: Literal["open-loop"] = "open-loop"
     offset: float = Field(default=0.0, description="constant load torque, N·m (any sign)")
+    sample_time: float | None = sample_time_field()
 
     kernel: ClassVar[BlockKernel] = BlockKernel(
         __name__, {"control": "open_loop_control", "error": "open_loop_error"}

@@ -8,6 +8,7 @@ from pydantic import Field, model_validator
 
 from frictionlab._block import BlockKernel, State, block_function
 from frictionlab._params import Params
+from frictionlab.control._sampling import sample_time_field
 from frictionlab.control.cascade import Cascade
 from frictionlab.control.itae import itae_pid_gains
 from frictionlab.control.open_loop import OpenLoop
@@ -76,6 +77,9 @@ class PID(Params):
     prefilter : bool
         Pass the reference through the pre-filter (73),
         ``H(s) = Ki / (Kd s^2 + Kp s + Ki)``; needs ``Kd > 0`` and ``Ki > 0``.
+    sample_time : float or None
+        Sample time, s, ``> 0``, of a sampled controller (zero-order hold on ``u``,
+        ``docs/sampled-control.md``); None (the default): continuous.
 
     References
     ----------
@@ -87,6 +91,7 @@ class PID(Params):
     Ki: float = Field(ge=0, description="integral gain, N·m/(rad·s) (>= 0)")
     Kd: float = Field(ge=0, description="derivative gain, N·m·s/rad (>= 0)")
     prefilter: bool = True
+    sample_time: float | None = sample_time_field()
 
     @model_validator(mode="after")
     def _prefilter_needs_gains(self) -> PID:
@@ -95,7 +100,9 @@ class PID(Params):
         return self
 
     @classmethod
-    def itae(cls, J: float, wn: float, *, prefilter: bool = True) -> PID:
+    def itae(
+        cls, J: float, wn: float, *, prefilter: bool = True, sample_time: float | None = None
+    ) -> PID:
         """PID tuned by the third-order ITAE prototype, eq. (72).
 
         Parameters
@@ -106,9 +113,11 @@ class PID(Params):
             Closed-loop natural frequency, rad/s, ``wn > 0``.
         prefilter : bool
             Use the pre-filter (73).
+        sample_time : float or None
+            Sample time, s, of a sampled controller (``docs/sampled-control.md``).
         """
         Kp, Ki, Kd = itae_pid_gains(J, wn)
-        return cls(Kp=Kp, Ki=Ki, Kd=Kd, prefilter=prefilter)
+        return cls(Kp=Kp, Ki=Ki, Kd=Kd, prefilter=prefilter, sample_time=sample_time)
 
     def resolve(self, J: float) -> PID:
         """This controller (gains do not depend on the plant)."""
@@ -153,6 +162,8 @@ class ITAEPID(Params):
         Closed-loop natural frequency, rad/s, ``wn > 0``.
     prefilter : bool
         Use the pre-filter (73).
+    sample_time : float or None
+        Sample time, s, ``> 0``, of a sampled controller; None: continuous.
 
     References
     ----------
@@ -162,10 +173,11 @@ class ITAEPID(Params):
     kind: Literal["itae"] = "itae"
     wn: float = Field(gt=0, description="closed-loop natural frequency, rad/s (> 0)")
     prefilter: bool = True
+    sample_time: float | None = sample_time_field()
 
     def resolve(self, J: float) -> PID:
         """The :class:`PID` with the gains of (72) for inertia ``J`` (kg·m²)."""
-        return PID.itae(J, self.wn, prefilter=self.prefilter)
+        return PID.itae(J, self.wn, prefilter=self.prefilter, sample_time=self.sample_time)
 
 
 AnyController = Annotated[PID | ITAEPID | OpenLoop | Cascade, Field(discriminator="kind")]

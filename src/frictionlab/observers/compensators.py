@@ -46,6 +46,23 @@ class Compensator(Params):
 
     kernel: ClassVar[BlockKernel]
     capabilities: ClassVar[Capabilities] = Capabilities()
+    sample_time: float | None = Field(
+        default=None,
+        gt=0,
+        allow_inf_nan=False,
+        description="sample time, s (> 0; default: the controller's)",
+    )
+
+    def discrete_observer(self, plant, Ts: float):
+        """The compensator's discrete form at sample time ``Ts`` (s), for a sampled loop.
+
+        A streaming observer (:mod:`frictionlab.observers.streaming`) with this
+        compensator's gains and initial state, built, so its gains have passed the
+        discretisation's stability limits (a :class:`ParameterError` naming the limit
+        if not); ``None`` for a compensator without one. A compensator without states
+        needs none: the sampled loop evaluates its ``output`` at the sampled velocity.
+        """
+        return None
 
     def block_states(self) -> tuple[State, ...]:
         """The compensator's states; none by default."""
@@ -277,6 +294,13 @@ class AdaptiveObserver(Compensator):
     def block_initial(self, plant) -> tuple[float, ...]:
         return (self.w_hat0, self.a_c_hat0)
 
+    def discrete_observer(self, plant, Ts: float):
+        """:class:`~frictionlab.observers.StreamingAdaptiveObserver` with these gains."""
+        from frictionlab.observers.streaming import StreamingAdaptiveObserver
+
+        J = self.observer_inertia(plant)
+        return StreamingAdaptiveObserver(J, self.K, self.L, Ts, self.a_c_hat0, self.w_hat0)
+
     def block_params(self, plant) -> AdaptiveParams:
         J = self.observer_inertia(plant)
         return AdaptiveParams(K=self.K, L=self.L, J=J, inv_J=1.0 / J)
@@ -331,6 +355,13 @@ class FriedlandPark(Compensator):
     def block_initial(self, plant) -> tuple[float, ...]:
         # z(0) = a_c_hat(0) + g(w(0)), so that a_c_hat(0) is the requested value.
         return (self.a_c_hat0 + self.k * abs(plant.w0) ** self.mu,)
+
+    def discrete_observer(self, plant, Ts: float):
+        """:class:`~frictionlab.observers.StreamingFriedlandPark` with these gains."""
+        from frictionlab.observers.streaming import StreamingFriedlandPark
+
+        return StreamingFriedlandPark(self.observer_inertia(plant), self.k, self.mu, Ts,
+                                      self.a_c_hat0)  # fmt: skip
 
     def block_params(self, plant) -> FriedlandParkParams:
         J = self.observer_inertia(plant)

@@ -220,3 +220,12 @@ class MultiParameterObserver(Compensator):
     def block_arrays(self) -> tuple:
         """None."""
         return ()
+
+    def discrete_observer(self, plant: Plant, Ts: float):
+        """:class:`~frictionlab.observers.StreamingMultiParameterObserver` with these gains."""
+        from frictionlab.observers.streaming import StreamingMultiParameterObserver
+
+        return StreamingMultiParameterObserver(
+            self.observer_inertia(plant), self.K, self.gamma, Ts, self.terms, self.theta0,
+            self.w_hat0,
+        )  # fmt: skip

@@ -46,6 +46,11 @@ __all__ = [
 ]
 
 _LOOPS = Path(__file__).with_name("loops")
+_SAMPLED_TEMPLATES = ("sampled.py",)
+"""Templates copied into a sampled layout's module only (a continuous loop's module text,
+and so its cache, stay as they were)."""
+
+
 
 
 @dataclass(frozen=True)
@@ -60,6 +65,13 @@ class LoopLayout:
         The blocks' state counts.
     n_switch_friction, n_switch_compensator : int
         Switching functions of the friction's and compensator's ``switch`` (0: none).
+    sampled : tuple
+        ``()`` for a continuous loop; for a sampled one (``docs/sampled-control.md``)
+        ``(step, n_args, states)``: the name of the discrete observer's step in
+        :mod:`frictionlab.observers._streaming_kernels` (``""``: a compensator without
+        states, its ``output`` evaluated at the sample), the number of its arguments
+        between the state array and ``(w, u)``, and an expression per compensator state
+        of the observer's state array ``z`` and arguments ``D``.
     constants : tuple of (str, int)
         Index constants of the run loop, copied into the module.
     names : tuple
@@ -82,6 +94,7 @@ class LoopLayout:
     names: tuple = ()
     n_switch_friction: int = 0
     n_switch_compensator: int = 0
+    sampled: tuple = ()
 
     def spec(self, block: str) -> RoleSpec:
         """The parameter and state names the role functions of ``block`` read."""
@@ -134,6 +147,9 @@ def _glue(layout: LoopLayout, f: dict, k: dict, c: dict, r: dict) -> str:
         if layout.stick
         else "    dw = (u - F) * pp[1]\n    dth = w\n"
     )
+    if layout.sampled:  # held between samples: the controller's and observer's states too
+        d_k = ["0.0"] * nk
+        d_c = ["0.0"] * nc
     dx = ", ".join(["dth", "dw", *d_f, *d_k, *d_c])
     tup = lambda expr: ", ".join(expr.format(i=i) for i in range(nx))  # noqa: E731
     stick_level = f"{f['stick']}(P[1])" if layout.stick else "math.inf"
@@ -143,6 +159,16 @@ def _glue(layout: LoopLayout, f: dict, k: dict, c: dict, r: dict) -> str:
     estimate = f"{c['estimate']}(P[4], P[5], {sc_}, x[1])" if "estimate" in c else "math.nan"
     velocity = f"{c['velocity']}(P[4], P[5], {sc_})" if "velocity" in c else "math.nan"
     next_jump = f"{r['next_jump']}(P[6], P[7], t)" if "next_jump" in r else "math.inf"
+    if layout.sampled:
+        unpack = "pp, pf, af, pk, pc, ac, pr, ar, hold, D, z, sensor = P"
+        torque = "    F_hat = hold[1]\n    u = hold[0]\n"
+        compensator_derivative = ""
+    else:
+        unpack = "pp, pf, af, pk, pc, ac, pr, ar = P"
+        torque = f"    F_hat = {c['output']}(pc, ac, sc, w)\n    u = u_p + F_hat\n"
+        compensator_derivative = (
+            f"    dc = {c['derivative'] + '(pc, ac, sc, w, u, e)' if 'derivative' in c else '()'}\n"
+        )
     return f'''
 NX = {nx}
 I_FRICTION = {i_f}
@@ -155,7 +181,7 @@ N_SWITCH = {layout.n_switches}
 
 @njit(**_INLINE)
 def rhs(x, t, t_mid, P, stuck):
-    pp, pf, af, pk, pc, ac, pr, ar = P
+    {unpack}
     theta = x[0]
     w = x[1]
     sf = {_unpack(i_f, nf)}
@@ -163,10 +189,9 @@ def rhs(x, t, t_mid, P, stuck):
     sc = {_unpack(i_c, nc)}
     r, r_dot = {r["value"]}(pr, ar, t, t_mid)
     u_p, e, r_f, dk = {k["control"]}(pk, sk, r, r_dot, theta, w)
-    F_hat = {c["output"]}(pc, ac, sc, w)
-    u = u_p + F_hat
+{torque}\
     F, df = {f["force"]}(pf, af, sf, w, u)
-    dc = {c["derivative"] + "(pc, ac, sc, w, u, e)" if "derivative" in c else "()"}
+{compensator_derivative}\
 {stuck_branch}    return ({dx},), r, r_f, F, F_hat, u, e
 
 
@@ -357,8 +382,15 @@ def loop_source(layout: LoopLayout, *, cache: bool = True) -> str:
             names["reference"],
         )
     )
+    if layout.sampled:
+        from frictionlab.sim._sampled_source import sampled_glue
+
+        parts.append(sampled_glue(layout, names["controller"], names["compensator"],
+                                  names["reference"]))  # fmt: skip
     for template in sorted(_LOOPS.glob("*.py")):
         if template.name.startswith("_"):
+            continue
+        if template.name in _SAMPLED_TEMPLATES and not layout.sampled:
             continue
         parts.append(_template_functions(template))
     return "\n".join(parts) + "\n"

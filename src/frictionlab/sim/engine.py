@@ -7,19 +7,16 @@ import math
 import time
 import warnings
 from collections.abc import Callable
-from dataclasses import dataclass
-from typing import NamedTuple
 
 import numpy as np
 
-from frictionlab._block import RK4_STABILITY_MARGIN, capabilities, loop_parameter_name
-from frictionlab._params import ParameterError, bounded_repr
+from frictionlab._block import RK4_STABILITY_MARGIN, capabilities
 from frictionlab.errors import FrictionLabWarning, SimulationError
 from frictionlab.sim import kernel
-from frictionlab.sim._codegen import LoopLayout
+from frictionlab.sim._inputs import LoopInputs, _inputs_of_checked, checked_scenario, loop_inputs
 from frictionlab.sim._interrupts import interrupts_held
 from frictionlab.sim._precompile import compile_apart
-from frictionlab.sim._switches import switch_counts
+from frictionlab.sim._sampled import STATUS_SAMPLE_LIMIT, observer_limit_error
 from frictionlab.sim.result import DwellHistogram, SimulationResult
 from frictionlab.sim.scenario import Scenario
 
@@ -37,230 +34,6 @@ class ReferenceResolutionWarning(FrictionLabWarning):
     """The trace is recorded too slowly to show the reference (the metrics are unaffected)."""
 
 
-def checked_scenario(scenario: object, **settings: float | None) -> Scenario:
-    """Validate ``scenario`` again, whole, at the door into the loop; return the checked copy.
-
-    Every parameter object validates itself where it is built, but pydantic's
-    ``model_copy(update=...)`` (or assigning through ``object.__setattr__``) bypasses that.
-    This re-validates the dumped tree (0.6 ms for a paper scenario, 70 ms with a
-    100,000-point sampled reference, on the 2-core development machine), so no
-    unvalidated number reaches the compiled loop, whoever built the scenario.
-    ``settings`` (``dt=…``; ``None`` values ignored) replace the scenario's before that
-    one validation, as :meth:`Scenario.with_settings` would, and their errors read as its.
-
-    Raises
-    ------
-    ParameterError
-        ``scenario`` is not a :class:`Scenario`, or a value is out of its range; the
-        message names the path (``plant.J``) and the allowed range.
-    """
-    if not isinstance(scenario, Scenario):
-        raise ParameterError(
-            f"simulate needs a frictionlab Scenario, not {type(scenario).__name__} "
-            f"({bounded_repr(scenario)}); build one with Scenario(...) or Scenario.from_dict"
-        )
-    name = scenario.__dict__.get("name", "?")
-    changes = {k: v for k, v in settings.items() if v is not None}
-    source = name if changes else f"scenario {bounded_repr(name)}"
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")  # pydantic warns while dumping a wrong type
-            data = scenario.model_dump(warnings=False)
-        if changes:
-            data["settings"].update(changes)
-        return Scenario.from_dict(data, source=source)
-    except ParameterError:
-        raise
-    except (TypeError, ValueError, AttributeError) as exc:  # a field holds a foreign object
-        raise ParameterError(
-            f"scenario {bounded_repr(name)}: cannot be validated: {bounded_repr(str(exc), 300)}"
-        ) from None
-
-
-@dataclass(frozen=True)
-class LoopInputs:
-    """What the compiled loop of one scenario needs (:func:`loop_inputs`).
-
-    Attributes
-    ----------
-    layout : LoopLayout
-        The combination of block functions and state counts (one compiled module each).
-    P : tuple
-        ``(plant, friction, friction arrays, controller, compensator, compensator arrays,
-        reference, reference arrays)``, tuples of floats or of float64 arrays.
-    x0 : ndarray
-        The initial state: ``theta, w``, then the friction, controller and compensator
-        states.
-    state_names : tuple of str
-        A name per state (``theta``, ``w``, ``friction.z``, ``controller.r_f``, ...).
-    friction_states : tuple of State
-        The friction model's states, recorded in the trace after the fixed columns.
-    compensator_states : tuple of State
-        The compensator's states, recorded after the friction model's
-        (:func:`frictionlab.sim.series.compensator_column` names their columns).
-
-    References
-    ----------
-    ``docs/blocks.md``.
-    """
-
-    layout: LoopLayout
-    P: tuple
-    x0: np.ndarray
-    state_names: tuple
-    friction_states: tuple
-    compensator_states: tuple = ()
-
-    @property
-    def trace_columns(self) -> int:
-        """Columns of the trace array the loop fills."""
-        return kernel.N_OUT + len(self.friction_states) + len(self.compensator_states)
-
-
-def _functions(block: str, kernel_ref, owner: object) -> tuple:
-    """``((role, function), ...)`` of a block, sorted by role."""
-    try:
-        return tuple(sorted((role, kernel_ref.function(role)) for role in kernel_ref.functions))
-    except (ImportError, AttributeError) as exc:
-        raise ParameterError(
-            f"{block} {type(owner).__name__}: its kernel {kernel_ref} cannot be found ({exc})"
-        ) from None
-
-
-def _floats(scenario: Scenario, block: str, owner: object, values: tuple) -> tuple:
-    """``values`` as a plain tuple of floats, each finite; a named tuple's fields name
-    the one that is not (``1/friction.ws`` for the field ``inv_ws``)."""
-    names = getattr(values, "_fields", ())
-    numbers = tuple(float(v) for v in values)
-    for i, value in enumerate(numbers):
-        if not math.isfinite(value):
-            if i < len(names):
-                name = loop_parameter_name(names[i])
-                what = f"1/{block}.{name[2:]}" if name.startswith("1/") else f"{block}.{name}"
-            else:
-                what = f"number {i} of {block} ({type(owner).__name__})"
-            raise ParameterError(
-                f"scenario {scenario.name!r}: the loop parameter {what} is {value} (a value "
-                "too large or, for a reciprocal, too small to compute with in float64)"
-            )
-    return numbers
-
-
-_NO_ARRAY = np.zeros(1)
-
-
-def _arrays(scenario: Scenario, block: str, owner: object, arrays: tuple) -> tuple:
-    # Fresh, writeable, C-contiguous float64 copies: numba types a read-only array
-    # differently, and one more array type would mean one more compilation.
-    out = tuple(np.array(a, dtype=np.float64, order="C") for a in arrays)
-    if not all(np.isfinite(a).all() for a in out):
-        raise ParameterError(
-            f"scenario {scenario.name!r}: {block} ({type(owner).__name__}) has a table that "
-            "is not finite (values too large or too small to compute with in float64)"
-        )
-    return out if out else (_NO_ARRAY,)
-
-
-def loop_inputs(scenario: Scenario) -> LoopInputs:
-    """The compiled loop's inputs for ``scenario``: layout, parameters, initial state.
-
-    ``scenario`` is validated again first (:func:`checked_scenario`), and every number
-    handed to the loop is checked to be finite (a reciprocal of a subnormal value
-    overflows).
-
-    Raises
-    ------
-    ParameterError
-        A value out of range, or one whose derived loop parameter is not finite.
-
-    References
-    ----------
-    ``docs/blocks.md``.
-    """
-    return _inputs_of_checked(checked_scenario(scenario))
-
-
-def _inputs_of_checked(scenario: Scenario) -> LoopInputs:
-    """:func:`loop_inputs` of a scenario :func:`checked_scenario` returned."""
-    with np.errstate(all="ignore"), warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)  # overflow: refused in _floats
-        return _loop_inputs(scenario)
-
-
-_STATEFUL = ("friction", "controller", "compensator")
-
-
-class _PlantParams(NamedTuple):
-    J: float
-    inv_J: float
-
-
-def _loop_inputs(scenario: Scenario) -> LoopInputs:
-    plant = scenario.plant
-    blocks = {
-        "friction": scenario.friction,
-        "controller": scenario.controller.resolve(plant.J),
-        "compensator": scenario.compensator,
-        "reference": scenario.reference,
-    }
-    functions = {name: _functions(name, block.kernel, block) for name, block in blocks.items()}
-    states = {name: tuple(blocks[name].block_states()) for name in _STATEFUL}
-    raw = {
-        name: block.block_params() if name == "reference" else block.block_params(plant)
-        for name, block in blocks.items()
-    }
-    initial = {}
-    for name in _STATEFUL:
-        initial[name] = _floats(scenario, name, blocks[name], blocks[name].block_initial(plant))
-        if len(initial[name]) != len(states[name]):
-            raise ParameterError(
-                f"{name} {type(blocks[name]).__name__}: block_initial gives "
-                f"{len(initial[name])} values for {len(states[name])} states"
-            )
-    params = {
-        name: _floats(scenario, name, block, raw[name])
-        or (0.0,)  # numba needs a typed tuple; an unused 0 stands for "no numbers"
-        for name, block in blocks.items()
-    }
-    arrays = {
-        name: _arrays(scenario, name, blocks[name], blocks[name].block_arrays())
-        for name in ("friction", "compensator", "reference")
-    }
-    layout = LoopLayout(
-        friction=functions["friction"],
-        controller=functions["controller"],
-        compensator=functions["compensator"],
-        reference=functions["reference"],
-        n_friction=len(states["friction"]),
-        n_controller=len(states["controller"]),
-        n_compensator=len(states["compensator"]),
-        constants=kernel.LOOP_CONSTANTS,
-        names=tuple(
-            (name, getattr(raw[name], "_fields", None),
-             tuple(s.name for s in states.get(name, ())))
-            for name in blocks
-        ),
-        **switch_counts(blocks, functions, raw, params, arrays, initial, plant.w0),
-    )  # fmt: skip
-    P = (
-        _floats(scenario, "plant", plant, _PlantParams(plant.J, 1.0 / plant.J)),
-        params["friction"],
-        arrays["friction"],
-        params["controller"],
-        params["compensator"],
-        arrays["compensator"],
-        params["reference"],
-        arrays["reference"],
-    )
-    x0 = np.array(
-        [plant.theta0, plant.w0, *(v for name in _STATEFUL for v in initial[name])], dtype=float
-    )
-    names = ("theta", "w") + tuple(
-        f"{block}.{state.name}" for block in _STATEFUL for state in states[block]
-    )
-    return LoopInputs(layout, P, x0, names, states["friction"], states["compensator"])
-
-
 CHUNK_SECONDS = 0.1
 """Wall time a chunk of the compiled loop aims at: a Ctrl-C is answered after at most
 about this long, and progress is reported this often."""
@@ -276,22 +49,28 @@ def _run_chunks(module, inputs: LoopInputs, settings, out, acc, dwell, x, progre
     """Run the loop in chunks of about :data:`CHUNK_SECONDS`; ``(status, step)``.
 
     ``x`` holds the state between chunks (the loop reads it at a chunk's start and
-    writes it at its end); ``acc`` carries everything else, so the chunks give the numbers
-    of one call to the bit (``tests/sim/test_chunks.py``).
+    writes it at its end); ``acc`` carries everything else (a sampled loop's held values
+    and observer state are in ``inputs.P``), so the chunks give the numbers of one call
+    to the bit (``tests/sim/test_chunks.py``).
     """
     n_steps = settings.n_steps
     n = 0
     chunk = FIRST_CHUNK_STEPS
+    if inputs.sampled is None:
+        run, extra = module.run_rk4, ()
+    else:
+        times = inputs.sampled.times
+        run, extra = module.run_sampled, (times.steps(settings.dt), times.per_observer)
     while n < n_steps:
         n_end = min(n + chunk, n_steps)
-        args = (x, inputs.P, settings.dt, n, n_end, n_steps, settings.decimation, out, acc,
-                dwell, x)  # fmt: skip
+        args = (x, inputs.P, settings.dt, n, n_end, n_steps, *extra, settings.decimation, out,
+                acc, dwell, x)  # fmt: skip
         start = time.perf_counter()
         if n == 0:
             with interrupts_held():  # numba's loading or compiling is not cut in half
-                status, n_done = module.run_rk4(*args)
+                status, n_done = run(*args)
         else:
-            status, n_done = module.run_rk4(*args)
+            status, n_done = run(*args)
         elapsed = time.perf_counter() - start
         if status != kernel.STATUS_OK:
             return status, n_done
@@ -384,6 +163,8 @@ def simulate(
     dwell = np.zeros(kernel.DWELL_BINS)
     x = inputs.x0.copy()
     status, n_done = _run_chunks(module, inputs, settings, out, acc, dwell, x, progress)
+    if inputs.sampled is not None and status == STATUS_SAMPLE_LIMIT:
+        raise observer_limit_error(scenario, inputs.sampled, n_done, x[1], settings.dt)
     if status != kernel.STATUS_OK:
         state = ", ".join(f"{n}={v:.6g}" for n, v in zip(inputs.state_names, x, strict=True))
         raise SimulationError(
@@ -497,4 +278,3 @@ def _check_rk4_limit(scenario: Scenario, max_speed: float) -> None:
             f"beyond RK4's stability limit ({RK4_STABILITY_MARGIN}); the result would be "
             f"wrong. Use dt <= {dt_max:.3g} s."
         )
-

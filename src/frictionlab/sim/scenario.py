@@ -261,6 +261,21 @@ class Scenario(Params):
             )
         return self
 
+    @model_validator(mode="after")
+    def _sample_times_fit(self) -> Scenario:
+        from frictionlab.sim._sampling import sample_times
+
+        sample_times(self)  # raises ValueError naming the sample times and their limits
+        return self
+
+    @property
+    def sampling(self):
+        """The loop's sample times (:class:`~frictionlab.sim._sampling.SampleTimes`), or
+        ``None`` for a continuous loop (no ``controller.sample_time``)."""
+        from frictionlab.sim._sampling import sample_times
+
+        return sample_times(self)
+
     @property
     def coulomb_target(self) -> float:
         """The plant's Coulomb coefficient ``Fc / J``, rad/s² (what ``a_c_hat`` aims at)."""

@@ -1,0 +1,98 @@
+"""The sampled loop's inputs and errors: held values, the discrete observer, its limits.
+
+A sampled scenario (``controller.sample_time``; :mod:`frictionlab.sim._sampling`
+checks the sample times) compiles to a layout whose ``sampled`` entry names the
+discrete observer's step (:mod:`frictionlab.observers._streaming_kernels`: the same
+compiled function the streaming observers and the generated C use) and maps its state
+array onto the compensator block's states; the parameter tuple ``P`` gains four
+entries: the held values (``u``, ``F_hat``, the observer's largest speed), the
+observer's step arguments, its state array and the sensors' memory (empty today). The
+template ``sim/loops/sampled.py`` runs it. ``docs/sampled-control.md``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from frictionlab.errors import SimulationError
+from frictionlab.sim._sampling import SampleTimes, discrete_observer
+
+__all__ = ["SAMPLED_CONSTANTS", "SampledParts", "observer_limit_error", "sampled_parts"]
+
+STATUS_SAMPLE_LIMIT = 2
+"""``run_sampled``'s status where the discrete observer refuses a measured sample."""
+SAMPLED_CONSTANTS = (("STATUS_SAMPLE_LIMIT", STATUS_SAMPLE_LIMIT),)
+"""Constants a sampled layout's module has besides ``kernel.LOOP_CONSTANTS``."""
+H_U, H_F_HAT, H_LIMIT = 0, 1, 2
+"""Indices of the held values ``P[8]``: the torque held over the interval, the
+compensation in it, the largest speed the discrete observer takes."""
+
+# The compensator block's states from the streaming observer's state array z
+# (_streaming_kernels: [w_prev, u_prev, started, w_hat, theta_0..4] or
+# [w_prev, u_prev, started, a_c_hat]) and its step arguments D.
+_STEPS = {
+    "adaptive": ("multi_parameter_step", ("z[3]", "z[4]")),
+    "multi-parameter": ("multi_parameter_step", tuple(f"z[{3 + i}]" for i in range(6))),
+    # Friedland-Park's block state is z = a_c_hat + k|w|^mu at the sample's w (z[0]).
+    "friedland-park": ("friedland_park_step", ("z[3] + D[0] * abs(z[0]) ** D[1]",)),
+}
+
+
+@dataclass(frozen=True)
+class SampledParts:
+    """What a sampled loop adds to the layout and to ``P``.
+
+    Attributes
+    ----------
+    times : SampleTimes
+        The controller's and the compensator's sample times.
+    layout : tuple
+        :attr:`LoopLayout.sampled`: ``(step, n_args, states)``.
+    P : tuple
+        ``(hold, D, z, sensor)``, appended to the loop's ``P``.
+    observer : object or None
+        The discrete observer (a streaming observer, for its limit's message), or None
+        for a compensator without states.
+    """
+
+    times: SampleTimes
+    layout: tuple
+    P: tuple
+    observer: Any
+
+
+def sampled_parts(scenario: Any, times: SampleTimes) -> SampledParts:
+    """The sampled layout entry and the extra ``P`` entries of ``scenario``."""
+    observer = discrete_observer(scenario, times.compensator)
+    hold = np.zeros(3)
+    if observer is None:
+        hold[H_LIMIT] = np.inf
+        return SampledParts(times, ("", 0, ()), (hold, (0.0,), np.zeros(1), np.zeros(1)), None)
+    step, states = _STEPS[observer.observer]
+    arguments = observer.kernel_arguments()
+    z = np.array(arguments.pop("state"), dtype=np.float64)
+    D = tuple(
+        np.array(v, dtype=np.float64) if isinstance(v, tuple | list | np.ndarray) else float(v)
+        for v in arguments.values()
+    )
+    hold[H_LIMIT] = observer.speed_limit
+    return SampledParts(times, (step, len(D), states), (hold, D, z, np.zeros(1)), observer)
+
+
+def observer_limit_error(scenario: Any, parts: SampledParts, step: int, w: float,
+                         dt: float) -> SimulationError:  # fmt: skip
+    """The error of a run stopped where the discrete observer refused a measured sample."""
+    observer = parts.observer
+    try:
+        observer._check_sample(w, float(parts.P[0][H_U]), "")
+        why = "the sample is not finite"
+    except Exception as exc:  # noqa: BLE001 - its ParameterError's message is the reason
+        why = str(exc)
+    return SimulationError(
+        f"scenario {scenario.name!r}: at the sample instant t = {step * dt:.9g} s the discrete "
+        f"{observer.observer} observer (compensator.sample_time = {parts.times.compensator:g} s) "
+        f"refuses the measured velocity: {why}"
+    )

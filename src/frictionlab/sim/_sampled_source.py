@@ -1,0 +1,93 @@
+"""The functions a sampled layout's generated module adds (``docs/sampled-control.md``).
+
+:func:`sampled_glue` writes them for :func:`frictionlab.sim._codegen.loop_source`; the
+discrete observer's step is imported from :mod:`frictionlab.observers._streaming_kernels`
+(the function the streaming observers and the generated C share), not copied, and the
+module names a hash of that source so an edit to it never meets a stale numba cache.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from pathlib import Path
+
+from frictionlab.errors import BlockCompositionError
+from frictionlab.sim._codegen import LoopLayout, _unpack
+
+__all__ = ["OBSERVER_SOURCE_HASH", "sampled_glue"]
+
+
+def _source_hash(*modules: str) -> str:
+    """A hash of the source files of ``modules`` (in the package): a generated module that
+    calls their compiled functions names it, so an edit to them is a new module and never
+    meets a stale numba cache (numba checks only the caller's file)."""
+    digest = hashlib.sha256()
+    for module in modules:
+        digest.update((Path(__file__).parents[1] / module).read_bytes())
+    return digest.hexdigest()[:20]
+
+
+OBSERVER_SOURCE_HASH = _source_hash("observers/_streaming_kernels.py", "observers/regressor.py")
+
+
+def sampled_glue(layout: LoopLayout, k: dict, c: dict, r: dict) -> str:
+    """The sample-instant functions of a sampled layout (``docs/sampled-control.md``).
+
+    ``controller_sample``: the controller's law at the measured ``(theta, w)``, its states
+    advanced to the next sample by the explicit Euler step of their derivatives;
+    ``observer_sample_ok`` / ``observer_step``: the discrete observer's own limit check and
+    step (:mod:`frictionlab.observers._streaming_kernels`, imported, not copied), or a
+    compensator without states evaluated at the sample; ``with_observer_states``: the
+    compensator's states from the observer's state array, for the roles and the trace.
+    """
+    step, n_args, states = layout.sampled
+    nf, nk, nc, nx = layout.n_friction, layout.n_controller, layout.n_compensator, layout.n_states
+    i_k = 2 + nf
+    i_c = i_k + nk
+    if len(states) != nc:
+        raise BlockCompositionError(
+            f"compensator block: its discrete form gives {len(states)} states for {nc}"
+        )
+    kept = [f"x[{i}]" for i in range(i_k)]
+    advanced = [f"x[{i_k + j}] + Ts * dk[{j}]" for j in range(nk)]
+    rest = [f"x[{i}]" for i in range(i_c, nx)]
+    if step:
+        args = ", ".join(f"D[{i}]" for i in range(n_args))
+        ok = "_c_sample_ok(w, u, limit)"
+        observe = f"_c_step(z, {args}, w, u)"
+        head = f"from frictionlab.observers._streaming_kernels import {step} as _c_step\n"
+        head += "from frictionlab.observers._streaming_kernels import _sample_ok as _c_sample_ok\n"
+    else:
+        ok = "True"
+        observe = f"{c['output']}(P[4], P[5], (), w)"
+        head = ""
+    with_states = ", ".join([*(f"x[{i}]" for i in range(i_c)), *states])
+    return f'''
+# the discrete observers' source: {OBSERVER_SOURCE_HASH}
+{head}
+
+@njit(**_INLINE)
+def controller_sample(x, t, t_mid, P, Ts, theta, w):
+    r, r_dot = {r["value"]}(P[6], P[7], t, t_mid)
+    u_p, e, r_f, dk = {k["control"]}(P[3], {_unpack(i_k, nk)}, r, r_dot, theta, w)
+    return u_p, ({", ".join([*kept, *advanced, *rest])},)
+
+
+@njit(**_INLINE)
+def observer_sample_ok(w, u, limit):
+    return {ok}
+
+
+@njit(**_INLINE)
+def observer_step(P, w, u):
+    D = P[9]
+    z = P[10]
+    return {observe}
+
+
+@njit(**_INLINE)
+def with_observer_states(x, P):
+    D = P[9]
+    z = P[10]
+    return ({with_states},)
+'''

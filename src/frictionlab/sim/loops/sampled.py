@@ -1,0 +1,111 @@
+# ruff: noqa: F821
+"""The sampled-data run loop around the RK4 loop (a template: see ``__init__.py``).
+
+Copied only into the module of a sampled layout (``controller.sample_time``), whose
+``rhs`` reads the torque ``u`` and the compensation ``F_hat`` from the held values
+``P[8]`` (zero-order hold) and keeps the controller's and the compensator's states
+constant between samples. ``run_sampled`` integrates steps ``n_begin .. n_end - 1`` as
+``run_rk4`` does, in segments between sample instants, and at each instant (every
+``per_sample`` steps; ``docs/sampled-control.md``):
+
+1. ``measure``: the measured position and velocity from the true state (the sensor hook);
+2. every ``per_observer``-th instant, the discrete observer: its own limit check and step
+   (``observer_sample_ok``, ``observer_step``) fed the measured velocity and the torque
+   held over the last controller interval, its states copied into the compensator's;
+3. the controller's law at the measurement, its states advanced by one explicit Euler
+   step of the sample time;
+4. ``u = u_p + F_hat`` held until the next instant.
+
+Everything else (the metrics on the step grid, the trace, the exact-stick events, the
+dwell times) is ``run_rk4``'s, so a sampled run cut into chunks is one call to the bit. A
+trace row at a sample instant is recorded again after the sample: it shows the values
+from that instant on (the torque then held, the observer's new estimate).
+"""
+
+
+def measure(x, t, sensor):
+    """The measured ``(theta, w)`` at a sample instant ``t`` from the true state ``x``.
+
+    The one place where the sensors act (quantisation, noise, delay): the identity
+    today. ``sensor`` is a float64 array carried across chunks (``P[11]``) for their
+    memory.
+    """
+    return x[0], x[1]
+
+
+def take_sample(x, t, t_mid, P, Ts, observe):
+    """The sample instant ``t``: ``(x, ok)`` with the held values ``P[8]`` updated.
+
+    ``ok`` is False where the measured sample is beyond the discrete observer's limit
+    (``P[8][2]``, its largest speed; NaN or infinite too); nothing is changed then.
+    """
+    hold = P[8]
+    theta_m, w_m = measure(x, t, P[11])
+    F_hat = hold[1]
+    if observe:
+        if not observer_sample_ok(w_m, hold[0], hold[2]):
+            return x, False
+        F_hat = observer_step(P, w_m, hold[0])
+        x = with_observer_states(x, P)
+    u_p, x = controller_sample(x, t, t_mid, P, Ts, theta_m, w_m)
+    hold[0] = u_p + F_hat
+    hold[1] = F_hat
+    return x, True
+
+
+def run_sampled(
+    x0,
+    P,
+    dt,
+    n_begin,
+    n_end,
+    n_steps,
+    per_sample,
+    per_observer,
+    decimation,
+    out,
+    acc,
+    dwell,
+    last_state,
+):
+    """Steps ``n_begin .. n_end - 1`` of a sampled run; ``(status, step)`` as ``run_rk4``.
+
+    ``x0`` and ``last_state`` may be one array (the engine passes one). The status
+    ``STATUS_SAMPLE_LIMIT`` stops the run at the sample instant ``step`` whose measured
+    velocity the discrete observer refuses.
+    """
+    half = 0.5 * dt
+    Ts = per_sample * dt
+    n = n_begin
+    while n < n_end:
+        if n % per_sample == 0:
+            x = as_tuple(x0)
+            t = n * dt
+            x, ok = take_sample(x, t, t + half, P, Ts, (n // per_sample) % per_observer == 0)
+            if not ok:
+                for i in range(NX):
+                    last_state[i] = x[i]
+                return STATUS_SAMPLE_LIMIT, n
+            for i in range(NX):
+                x0[i] = x[i]
+            if n > 0:
+                # The step from t starts with the new controller state (the pre-filter's
+                # r_f has moved): the error the trapezoid takes at its start.
+                e_start = tracking_error(x, t, t + half, P)
+                acc[C_E_START] = e_start
+                if abs(e_start) > acc[M_MAXABS]:
+                    acc[M_MAXABS] = abs(e_start)
+                if acc[C_COUNTDOWN] == decimation:
+                    # A trace row at this instant: it shows the sample's values (the
+                    # torque held from t on, the observer's new estimate), as row 0 does.
+                    record(out, int(acc[C_ROW]), x, t, t + half, P, int(acc[C_STUCK]))
+        n_stop = min(n_end, (n // per_sample + 1) * per_sample)
+        status, n_done = run_rk4(
+            x0, P, dt, n, n_stop, n_steps, decimation, out, acc, dwell, last_state
+        )
+        if status != STATUS_OK:
+            return status, n_done
+        for i in range(NX):
+            x0[i] = last_state[i]
+        n = n_stop
+    return STATUS_OK, n_end
