@@ -6,7 +6,8 @@ discrete observer's step (:mod:`frictionlab.observers._streaming_kernels`: the s
 compiled function the streaming observers and the generated C use) and maps its state
 array onto the compensator block's states; the parameter tuple ``P`` gains four
 entries: the held values (``u``, ``F_hat``, the observer's largest speed), the
-observer's step arguments, its state array and the sensors' memory (empty today). The
+observer's step arguments, its state array and the sensors' numbers and memory
+(:func:`sensor_memory`). The
 template ``sim/loops/sampled.py`` runs it. ``docs/sampled-control.md``.
 """
 
@@ -20,7 +21,13 @@ import numpy as np
 from frictionlab.errors import SimulationError
 from frictionlab.sim._sampling import SampleTimes, discrete_observer
 
-__all__ = ["SAMPLED_CONSTANTS", "SampledParts", "observer_limit_error", "sampled_parts"]
+__all__ = [
+    "SAMPLED_CONSTANTS",
+    "SampledParts",
+    "observer_limit_error",
+    "sampled_parts",
+    "sensor_memory",
+]
 
 STATUS_SAMPLE_LIMIT = 2
 """``run_sampled``'s status where the discrete observer refuses a measured sample."""
@@ -68,9 +75,10 @@ def sampled_parts(scenario: Any, times: SampleTimes) -> SampledParts:
     """The sampled layout entry and the extra ``P`` entries of ``scenario``."""
     observer = discrete_observer(scenario, times.compensator)
     hold = np.zeros(3)
+    sensor = sensor_memory(scenario, times)
     if observer is None:
         hold[H_LIMIT] = np.inf
-        return SampledParts(times, ("", 0, ()), (hold, (0.0,), np.zeros(1), np.zeros(1)), None)
+        return SampledParts(times, ("", 0, ()), (hold, (0.0,), np.zeros(1), sensor), None)
     step, states = _STEPS[observer.observer]
     arguments = observer.kernel_arguments()
     z = np.array(arguments.pop("state"), dtype=np.float64)
@@ -79,7 +87,26 @@ def sampled_parts(scenario: Any, times: SampleTimes) -> SampledParts:
         for v in arguments.values()
     )
     hold[H_LIMIT] = observer.speed_limit
-    return SampledParts(times, (step, len(D), states), (hold, D, z, np.zeros(1)), observer)
+    return SampledParts(times, (step, len(D), states), (hold, D, z, sensor), observer)
+
+
+def sensor_memory(scenario: Any, times: SampleTimes) -> np.ndarray:
+    """The sensors' numbers and memory for the loop's ``measure`` hook (``P[11]``).
+
+    :func:`frictionlab.sim._sensor_kernels.memory` of the scenario's ``[sensor]``, checked
+    against the controller's sample time (``docs/sensor-effects.md``); a single 0.0
+    without one, which the hook reads as the identity.
+    """
+    sensor = scenario.sensor
+    if sensor is None:
+        return np.zeros(1)
+    from frictionlab.sim import _sensor_kernels
+
+    params = sensor.resolve(
+        times.controller, scenario.settings.t_end, scenario.plant.J,
+        ts_name="controller.sample_time", t_end_name="settings.t_end",
+    )  # fmt: skip
+    return _sensor_kernels.memory(tuple(params), scenario.plant.theta0)
 
 
 def observer_limit_error(scenario: Any, parts: SampledParts, step: int, w: float,

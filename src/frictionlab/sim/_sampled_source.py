@@ -27,7 +27,9 @@ def _source_hash(*modules: str) -> str:
     return digest.hexdigest()[:20]
 
 
-OBSERVER_SOURCE_HASH = _source_hash("observers/_streaming_kernels.py", "observers/regressor.py")
+OBSERVER_SOURCE_HASH = _source_hash(
+    "observers/_streaming_kernels.py", "observers/regressor.py", "sim/_sensor_kernels.py"
+)
 
 
 def sampled_glue(layout: LoopLayout, k: dict, c: dict, r: dict) -> str:
@@ -61,9 +63,11 @@ def sampled_glue(layout: LoopLayout, k: dict, c: dict, r: dict) -> str:
         ok = "True"
         observe = f"{c['output']}(P[4], P[5], (), w)"
         head = ""
+    # The sensors' step (docs/sensor-effects.md), imported as the observer's is.
+    head += "from frictionlab.sim._sensor_kernels import sensor_sample as _s_sample\n"
     with_states = ", ".join([*(f"x[{i}]" for i in range(i_c)), *states])
     return f'''
-# the discrete observers' source: {OBSERVER_SOURCE_HASH}
+# the discrete observers' and the sensors' source: {OBSERVER_SOURCE_HASH}
 {head}
 
 @njit(**_INLINE)

@@ -29,6 +29,9 @@ tables mirror the fields below (see ``scenarios/*.toml``)::
     # integrator = "dopri5"    # rk4 (default, fixed step dt) | dopri5 (adaptive)
     # rtol = 1e-8              # dopri5's tolerances
     # atol = 1e-11
+    # [sensor]                 # with [controller] sample_time only (docs/sensor-effects.md)
+    # counts_per_rev = 65536   # or counts_per_m; velocity = "difference" | "tracking"
+    # velocity_noise = 1e-3    # rad/s, seeded (seed = 0); delay = 2e-3 s; predictor = true
 """
 
 from __future__ import annotations
@@ -49,6 +52,7 @@ from frictionlab.friction.models import FRICTION_MODELS, FrictionModel
 from frictionlab.observers.compensators import COMPENSATORS, NoCompensation
 from frictionlab.plant import Plant
 from frictionlab.sim.reference import AnyReference, SquareWave
+from frictionlab.sim.sensors import Sensor
 
 __all__ = [
     "ATOL_RANGE",
@@ -221,6 +225,10 @@ class Scenario(Params):
     compensator : NoCompensation, FixedCompensation, AdaptiveObserver or FriedlandPark
     reference : SquareWave, Step, Sine or Sampled
     settings : SimulationSettings
+    sensor : Sensor or None
+        What the sampled loop measures (encoder, velocity, noise, delay, predictor;
+        ``docs/sensor-effects.md``); needs ``controller.sample_time``. None: the plant's
+        own position and velocity.
 
     References
     ----------
@@ -235,6 +243,7 @@ class Scenario(Params):
     compensator: Params = NoCompensation()  # the registered compensators, by ``kind``
     reference: AnyReference = PAPER_REFERENCE
     settings: SimulationSettings = SimulationSettings()
+    sensor: Sensor | None = None
 
     @model_validator(mode="after")
     def _controller_gains_finite(self) -> Scenario:
@@ -266,6 +275,25 @@ class Scenario(Params):
         from frictionlab.sim._sampling import sample_times
 
         sample_times(self)  # raises ValueError naming the sample times and their limits
+        return self
+
+    @model_validator(mode="after")
+    def _sensor_fits(self) -> Scenario:
+        if self.sensor is None:
+            return self
+        times = self.sampling
+        if times is None:
+            raise ValueError(
+                "sensor: the sensors act in the sampled loop only; set controller.sample_time "
+                "(s), or remove the [sensor] table"
+            )
+        try:
+            self.sensor.resolve(
+                times.controller, self.settings.t_end, self.plant.J,
+                ts_name="controller.sample_time", t_end_name="settings.t_end",
+            )  # fmt: skip
+        except ParameterError as exc:  # its message names sensor.<key> and the limits
+            raise ValueError(str(exc)) from None
         return self
 
     @property

@@ -8,7 +8,8 @@ constant between samples. ``run_sampled`` integrates steps ``n_begin .. n_end - 
 ``run_rk4`` does, in segments between sample instants, and at each instant (every
 ``per_sample`` steps; ``docs/sampled-control.md``):
 
-1. ``measure``: the measured position and velocity from the true state (the sensor hook);
+1. ``measure``: the measured position and velocity from the true state (the sensors,
+   ``docs/sensor-effects.md``);
 2. every ``per_observer``-th instant, the discrete observer: its own limit check and step
    (``observer_sample_ok``, ``observer_step``) fed the measured velocity and the torque
    held over the last controller interval, its states copied into the compensator's;
@@ -23,14 +24,18 @@ from that instant on (the torque then held, the observer's new estimate).
 """
 
 
-def measure(x, t, sensor):
+def measure(x, t, sensor, hold):
     """The measured ``(theta, w)`` at a sample instant ``t`` from the true state ``x``.
 
-    The one place where the sensors act (quantisation, noise, delay): the identity
-    today. ``sensor`` is a float64 array carried across chunks (``P[11]``) for their
-    memory.
+    The one place where the sensors act (``docs/sensor-effects.md``): ``sensor`` is the
+    sensors' numbers and memory (``sim._sensor_kernels.memory``, ``P[11]``, carried
+    across chunks), a single 0.0 without a ``[sensor]`` table (the identity); ``hold``
+    holds the torque applied over the last interval and the compensation in it, which
+    the predictor reads.
     """
-    return x[0], x[1]
+    if sensor.shape[0] == 1:
+        return x[0], x[1]
+    return _s_sample(sensor, x[0], x[1], hold[0], hold[1])
 
 
 def take_sample(x, t, t_mid, P, Ts, observe):
@@ -40,7 +45,7 @@ def take_sample(x, t, t_mid, P, Ts, observe):
     (``P[8][2]``, its largest speed; NaN or infinite too); nothing is changed then.
     """
     hold = P[8]
-    theta_m, w_m = measure(x, t, P[11])
+    theta_m, w_m = measure(x, t, P[11], hold)
     F_hat = hold[1]
     if observe:
         if not observer_sample_ok(w_m, hold[0], hold[2]):
