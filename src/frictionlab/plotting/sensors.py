@@ -1,9 +1,10 @@
 """The sensor-effects figure: the estimate and the tracking error as each effect grows.
 
 One column per effect (encoder counts, velocity noise, delay, delay with the predictor),
-the Coulomb estimate ``a_c_hat`` above and the tracking error ``e`` below, one line per
-level of the effect, from the weakest (light) to the strongest (dark), beside the plant's
-``Fc/J``. ``docs/sensor-effects.md``; ``examples/sensor_effects.py`` runs the sweep.
+the Coulomb estimate ``a_c_hat`` above and the tracking error ``e`` below (on a symmetric
+log scale, linear within 0.5 mrad), one line per level of the effect, from the weakest
+(light) to the strongest (dark), beside the plant's ``Fc/J``. ``docs/sensor-effects.md``;
+``examples/sensor_effects.py`` runs the sweep.
 """
 
 from __future__ import annotations
@@ -54,6 +55,7 @@ def plot_sensor_effects(
     if not groups or any(not runs for _, runs in groups):
         raise ParameterError("plot_sensor_effects: every group needs at least one run")
     from matplotlib import colormaps
+    from matplotlib.ticker import FuncFormatter, NullFormatter
 
     cmap = colormaps["viridis"]
     errors = [np.asarray(r["e"]) for _, runs in groups for _, r in runs if r is not None]
@@ -72,9 +74,19 @@ def plot_sensor_effects(
                 top.plot([], [], color=colour, lw=0.9, ls=":", label=label)
                 continue
             t = np.asarray(result.t)
-            top.plot(*envelope(t, result["a_c_hat"]), color=colour, lw=0.9, label=label)
+            z = len(runs) - i  # the weaker effects drawn over the stronger ones
+            top.plot(*envelope(t, result["a_c_hat"]), color=colour, lw=0.9, label=label, zorder=z)
             tt, ee = envelope(t, np.asarray(result["e"]) * scale)
-            bottom.plot(tt, ee, color=colour, lw=0.7)
+            bottom.plot(tt, ee, color=colour, lw=0.7, zorder=z)
+        # Symmetric log: the hold's fraction of a mrad and a coarse encoder's limit cycle
+        # of tens of mrad in one panel (linear within 0.5 mrad).
+        bottom.set_yscale("symlog", linthresh=0.5e-3 * scale, linscale=0.5)
+        low, high = bottom.get_ylim()
+        decades = [10.0**k * 1e-3 * scale for k in range(4)]  # 1, 10, 100, 1000 mrad
+        ticks = [-d for d in decades[::-1]] + [0.0] + decades
+        bottom.set_yticks([v for v in ticks if low <= v <= high])
+        bottom.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+        bottom.yaxis.set_minor_formatter(NullFormatter())
         top.set_title(name, fontsize=9)
         # Below the column, outside the axes: it covers no data (plotting/_style.py).
         handles, labels = top.get_legend_handles_labels()
@@ -85,7 +97,7 @@ def plot_sensor_effects(
         bottom.set_xlabel(axis_label("time t", "s"))
         if col == 0:
             top.set_ylabel(axis_label("estimate â_c", "rad/s²"))
-            bottom.set_ylabel(axis_label("tracking error e", unit))
+            bottom.set_ylabel(axis_label("tracking error e", f"{unit}, symmetric log"))
     if title:
         fig.suptitle(title, fontsize=10)
     if path is not None:
