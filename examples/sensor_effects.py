@@ -104,7 +104,7 @@ def run_all(runs) -> tuple[list, list[str]]:
             if at:
                 notes.append(f"diverged at t = {float(at.group(1)):.3g} s")
             elif peak:
-                notes.append(f"diverged (|w| reached {float(peak.group(1)):.3g} rad/s)")
+                notes.append(f"diverged (speed reached {float(peak.group(1)):.3g} rad/s)")
             else:
                 notes.append(f"failed: {exc}")
     return results, notes
