@@ -13,6 +13,7 @@ import pytest
 
 import frictionlab as fl
 from frictionlab.observers import (
+    ObserverState,
     StreamingAdaptiveObserver,
     StreamingFriedlandPark,
     StreamingMultiParameterObserver,
@@ -64,15 +65,28 @@ def test_sampled_loop_converges_at_first_order_in_ts():
 # ------------------------------------------------------------------ the discrete observer
 def _fed(result, per_observer=1):
     """The samples the observer of a run took: the measured w at each of its instants and
-    the torque held over the controller interval before it (0 before the first)."""
+    the mean torque held over the controller intervals since its last one (0 at the
+    first), summed and divided as the loop does. A trace row at a sample instant shows
+    the torque held from it on (with output_rate = 1/Ts every row is one)."""
     w, u = result["w"][:-1], result["u"][:-1]  # the last row is t_end, no sample
-    u_before = np.concatenate([[0.0], u[:-1]])
-    return w[::per_observer], u_before[::per_observer]
+    fed = [0.0]
+    for k in range(per_observer, len(u), per_observer):
+        total = 0.0
+        for j in range(k - per_observer, k):
+            total += u[j]
+        fed.append(total / per_observer)
+    return w[::per_observer], np.array(fed)
 
 
 def _streamed(observer, w, u):
+    """The streaming observer over the samples; before each, its stored previous input set
+    to the torque it is fed (under the hold, the input at both ends of the interval)."""
     F, states = [], []
     for wk, uk in zip(w, u, strict=True):
+        snapshot = observer.state
+        values = snapshot.values.copy()
+        values[snapshot.names.index("u_prev")] = uk
+        observer.state = ObserverState(snapshot.observer, snapshot.names, values)
         F.append(observer.step(float(wk), float(uk)))
         states.append(observer.state.values.copy())
     return np.array(F), np.array(states)

@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from frictionlab.errors import SimulationError
+from frictionlab.errors import ParameterError, SimulationError
 from frictionlab.sim._sampling import SampleTimes, discrete_observer
 
 __all__ = ["SAMPLED_CONSTANTS", "SampledParts", "observer_limit_error", "sampled_parts"]
@@ -26,9 +26,10 @@ STATUS_SAMPLE_LIMIT = 2
 """``run_sampled``'s status where the discrete observer refuses a measured sample."""
 SAMPLED_CONSTANTS = (("STATUS_SAMPLE_LIMIT", STATUS_SAMPLE_LIMIT),)
 """Constants a sampled layout's module has besides ``kernel.LOOP_CONSTANTS``."""
-H_U, H_F_HAT, H_LIMIT = 0, 1, 2
+H_U, H_F_HAT, H_LIMIT, H_U_SUM = 0, 1, 2, 3
 """Indices of the held values ``P[8]``: the torque held over the interval, the
-compensation in it, the largest speed the discrete observer takes."""
+compensation in it, the largest speed the discrete observer takes, the sum of the
+torques held since the observer's last instant."""
 
 # The compensator block's states from the streaming observer's state array z
 # (_streaming_kernels: [w_prev, u_prev, started, w_hat, theta_0..4] or
@@ -67,7 +68,7 @@ class SampledParts:
 def sampled_parts(scenario: Any, times: SampleTimes) -> SampledParts:
     """The sampled layout entry and the extra ``P`` entries of ``scenario``."""
     observer = discrete_observer(scenario, times.compensator)
-    hold = np.zeros(3)
+    hold = np.zeros(4)
     if observer is None:
         hold[H_LIMIT] = np.inf
         return SampledParts(times, ("", 0, ()), (hold, (0.0,), np.zeros(1), np.zeros(1)), None)
@@ -87,9 +88,9 @@ def observer_limit_error(scenario: Any, parts: SampledParts, step: int, w: float
     """The error of a run stopped where the discrete observer refused a measured sample."""
     observer = parts.observer
     try:
-        observer._check_sample(w, float(parts.P[0][H_U]), "")
+        observer._check_sample(w, 0.0, "")
         why = "the sample is not finite"
-    except Exception as exc:  # noqa: BLE001 - its ParameterError's message is the reason
+    except ParameterError as exc:  # its message is the reason
         why = str(exc)
     return SimulationError(
         f"scenario {scenario.name!r}: at the sample instant t = {step * dt:.9g} s the discrete "

@@ -12,6 +12,7 @@ import hashlib
 from pathlib import Path
 
 from frictionlab.errors import BlockCompositionError
+from frictionlab.observers._streaming_kernels import S_U_PREV
 from frictionlab.sim._codegen import LoopLayout, _unpack
 
 __all__ = ["OBSERVER_SOURCE_HASH", "sampled_glue"]
@@ -36,8 +37,10 @@ def sampled_glue(layout: LoopLayout, k: dict, c: dict, r: dict) -> str:
     ``controller_sample``: the controller's law at the measured ``(theta, w)``, its states
     advanced to the next sample by the explicit Euler step of their derivatives;
     ``observer_sample_ok`` / ``observer_step``: the discrete observer's own limit check and
-    step (:mod:`frictionlab.observers._streaming_kernels`, imported, not copied), or a
-    compensator without states evaluated at the sample; ``with_observer_states``: the
+    step (:mod:`frictionlab.observers._streaming_kernels`, imported, not copied), its
+    stored previous input set to the held torque it is fed (the input of the whole
+    interval under the zero-order hold), or a compensator without states evaluated at
+    the sample; ``with_observer_states``: the
     compensator's states from the observer's state array, for the roles and the trace.
     """
     step, n_args, states = layout.sampled
@@ -57,8 +60,11 @@ def sampled_glue(layout: LoopLayout, k: dict, c: dict, r: dict) -> str:
         observe = f"_c_step(z, {args}, w, u)"
         head = f"from frictionlab.observers._streaming_kernels import {step} as _c_step\n"
         head += "from frictionlab.observers._streaming_kernels import _sample_ok as _c_sample_ok\n"
+        # The held torque is the input at both ends of the interval: the previous one too.
+        prime = f"    z[{S_U_PREV}] = u\n"
     else:
         ok = "True"
+        prime = ""
         observe = f"{c['output']}(P[4], P[5], (), w)"
         head = ""
     with_states = ", ".join([*(f"x[{i}]" for i in range(i_c)), *states])
@@ -82,7 +88,7 @@ def observer_sample_ok(w, u, limit):
 def observer_step(P, w, u):
     D = P[9]
     z = P[10]
-    return {observe}
+{prime}    return {observe}
 
 
 @njit(**_INLINE)

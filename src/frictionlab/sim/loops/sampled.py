@@ -10,8 +10,10 @@ constant between samples. ``run_sampled`` integrates steps ``n_begin .. n_end - 
 
 1. ``measure``: the measured position and velocity from the true state (the sensor hook);
 2. every ``per_observer``-th instant, the discrete observer: its own limit check and step
-   (``observer_sample_ok``, ``observer_step``) fed the measured velocity and the torque
-   held over the last controller interval, its states copied into the compensator's;
+   (``observer_sample_ok``, ``observer_step``) fed the measured velocity and the mean
+   torque held since its last instant, as the input at both ends of the interval's
+   trapezoid (so the scheme's midpoint input is the held torque itself); its states
+   copied into the compensator's;
 3. the controller's law at the measurement, its states advanced by one explicit Euler
    step of the sample time;
 4. ``u = u_p + F_hat`` held until the next instant.
@@ -33,20 +35,27 @@ def measure(x, t, sensor):
     return x[0], x[1]
 
 
-def take_sample(x, t, t_mid, P, Ts, observe):
+def take_sample(x, t, t_mid, P, Ts, observe, per_observer, first):
     """The sample instant ``t``: ``(x, ok)`` with the held values ``P[8]`` updated.
 
+    The observer (at ``observe`` instants) is fed the measured velocity and the mean of
+    the torques held over the controller intervals since its last instant (``P[8][3]``
+    sums them): under the zero-order hold that mean is the interval's input, exact.
     ``ok`` is False where the measured sample is beyond the discrete observer's limit
     (``P[8][2]``, its largest speed; NaN or infinite too); nothing is changed then.
     """
     hold = P[8]
     theta_m, w_m = measure(x, t, P[11])
+    if not first:
+        hold[3] += hold[0]  # the torque held over the controller interval that ended at t
     F_hat = hold[1]
     if observe:
-        if not observer_sample_ok(w_m, hold[0], hold[2]):
+        u_bar = hold[3] / per_observer
+        if not observer_sample_ok(w_m, u_bar, hold[2]):
             return x, False
-        F_hat = observer_step(P, w_m, hold[0])
+        F_hat = observer_step(P, w_m, u_bar)
         x = with_observer_states(x, P)
+        hold[3] = 0.0
     u_p, x = controller_sample(x, t, t_mid, P, Ts, theta_m, w_m)
     hold[0] = u_p + F_hat
     hold[1] = F_hat
@@ -81,7 +90,8 @@ def run_sampled(
         if n % per_sample == 0:
             x = as_tuple(x0)
             t = n * dt
-            x, ok = take_sample(x, t, t + half, P, Ts, (n // per_sample) % per_observer == 0)
+            observe = (n // per_sample) % per_observer == 0
+            x, ok = take_sample(x, t, t + half, P, Ts, observe, per_observer, n == 0)
             if not ok:
                 for i in range(NX):
                     last_state[i] = x[i]
