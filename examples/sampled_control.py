@@ -8,8 +8,9 @@ on the torque; ``docs/sampled-control.md``). Writes into ``--out``:
 
 * ``sampled.png`` / ``.svg``: position, tracking error and the estimate ``a_c_hat`` of
   the three runs;
-* ``sampled.md`` / ``.csv``: ITAE, the final estimate (and its distance to Fc/J) and
-  the settling time of the estimate (2 % band), one row a run.
+* ``sampled.md`` / ``.csv``: ITAE, the final estimate (and its distance to Fc/J), the
+  settling time of the estimate (2 % band; n/a where it leaves the band again) and the
+  first time it is within the band, one row a run.
 
 Run: ``python examples/sampled_control.py [--out DIR] [--t-end 20] [--dt 1e-6]`` (the
 paper's 20 s at its 1 µs step by default; ``--dt 1e-5`` is ten times quicker, the
@@ -31,14 +32,27 @@ from frictionlab.sim.comparison import metrics_table
 CASE = "paper-lugre-62.8-adaptive"
 SAMPLE_TIMES = (None, 1e-4, 1e-3)
 """Continuous, 10 kHz, 1 kHz (s)."""
-METRICS = ("itae", "final_a_c_hat", "final_error_percent", "a_c_hat_settling_time")
 UNITS = {"itae": "rad s^2", "final_a_c_hat": "rad/s^2", "final_error_percent": "%",
-         "a_c_hat_settling_time": "s"}  # fmt: skip
+         "a_c_hat_settling_time": "s", "first_in_band": "s"}  # fmt: skip
+BAND = 0.02
+"""The settling band of the estimate, relative to Fc/J (the engine's, kernel.AC_SETTLING_BAND)."""
 
 
 def label(sample_time: float | None) -> str:
     """``continuous`` or the sample rate (``10 kHz``)."""
     return "continuous" if sample_time is None else f"{1e-3 / sample_time:g} kHz sampled"
+
+
+def first_in_band(result) -> float | None:
+    """The first trace time at which ``a_c_hat`` is within 2 % of Fc/J (s; None if never).
+
+    The estimate drifts away again in the holds (``docs/reproduction.md``), so the
+    settling time proper (the last time outside the band) does not exist on this case;
+    this says how soon it first gets there, at the trace's resolution.
+    """
+    target = result.coulomb_target
+    inside = abs(result["a_c_hat"] - target) <= BAND * target
+    return float(result.t[inside.argmax()]) if inside.any() else None
 
 
 def run(t_end: float = 20.0, dt: float = 1e-6) -> tuple[list, list[str], list[dict]]:
@@ -55,6 +69,7 @@ def run(t_end: float = 20.0, dt: float = 1e-6) -> tuple[list, list[str], list[di
             "final_a_c_hat": m.final_a_c_hat,
             "final_error_percent": 100.0 * (m.final_a_c_hat / target - 1.0),
             "a_c_hat_settling_time": m.a_c_hat_settling_time,
+            "first_in_band": first_in_band(result),
         })  # fmt: skip
         results.append(result)
         labels.append(label(ts))
@@ -68,7 +83,7 @@ def main() -> None:
     parser.add_argument("--dt", type=float, default=1e-6, help="RK4 step, s")
     args = parser.parse_args()
     results, labels, rows = run(args.t_end, args.dt)
-    csv, md = metrics_table(labels, rows, UNITS)
+    csv, md = metrics_table(labels, rows, UNITS, row_header="loop")
     print(md, end="")
     title = f"{CASE}: continuous and sampled (controller and observer, ZOH)"
     with atomic_directory(args.out) as staging:

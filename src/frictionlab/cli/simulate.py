@@ -43,6 +43,15 @@ def _settings_dict(settings) -> dict[str, float | str]:
     }
 
 
+def _sampling_dict(scenario) -> dict[str, float] | None:
+    """The sample times of a sampled loop (s), or None for a continuous one."""
+    times = scenario.sampling
+    if times is None:
+        return None
+    return {"controller_sample_time": times.controller,
+            "compensator_sample_time": times.compensator}  # fmt: skip
+
+
 def _print_json(payload: dict) -> None:
     """One JSON object on stdout; NaN and infinities become null (as ``design`` prints)."""
     from frictionlab.cli.analysis import _finite
@@ -159,6 +168,15 @@ def register(app: typer.Typer) -> None:
                 "than 4e6 values).",
             ),
         ] = None,
+        set_values: Annotated[
+            list[str] | None,
+            typer.Option(
+                "--set",
+                metavar="PATH=VALUE",
+                help="A parameter by its scenario path, repeatable (plant.J=4e-4, "
+                "compensator.K=50, controller.sample_time=1e-3).",
+            ),
+        ] = None,
         as_json: Annotated[
             bool, typer.Option("--json", help="Print one JSON object (metrics with units).")
         ] = False,
@@ -204,6 +222,13 @@ def register(app: typer.Typer) -> None:
                 # The overrides replace the file's settings before it is validated, so a
                 # file dt that --dt replaces is not checked.
                 chosen = load_scenario(scenario_file, settings=overrides)
+            if set_values:
+                from frictionlab.cli.compare import _parse_sets
+
+                try:
+                    chosen = chosen.with_values(_parse_sets(set_values))
+                except ParameterError as exc:
+                    raise ParameterError(str(exc).replace("with_values:", "--set:", 1)) from None
         except (KeyError, ParameterError) as exc:
             raise _fail(_message(exc)) from None
         _refuse_unused_step_options(chosen.settings.integrator, dt=dt, rtol=rtol, atol=atol)
@@ -252,6 +277,7 @@ def register(app: typer.Typer) -> None:
             payload = {
                 "scenario": chosen.name,
                 "settings": _settings_dict(settings),
+                "sampling": _sampling_dict(chosen),
                 "metrics": metrics,
                 "metric_units": METRIC_UNITS,
                 "trace_format": fmt,

@@ -146,7 +146,11 @@ def _set(table: dict, parts: list[str], value: Any, kind: str) -> None:
 
 
 def metrics_table(
-    names: Sequence[str], metrics: Sequence[Mapping[str, float | None]], units: Mapping[str, str]
+    names: Sequence[str],
+    metrics: Sequence[Mapping[str, float | None]],
+    units: Mapping[str, str],
+    *,
+    row_header: str = "compensator",
 ) -> tuple[str, str]:
     """The metrics of a comparison as ``(csv_text, markdown_text)``, one row per run.
 
@@ -159,6 +163,8 @@ def metrics_table(
     units : mapping of str to str
         Unit of each metric (:data:`frictionlab.sim.series.METRIC_UNITS`), put in the
         column headers.
+    row_header : str
+        The header of the column of row labels.
 
     Returns
     -------
@@ -178,7 +184,7 @@ def metrics_table(
     if not metrics:
         raise ParameterError("metrics_table: no runs")
     keys = list(metrics[0])
-    headers = ["compensator", *(f"{k} [{units[k]}]" if units.get(k) else k for k in keys)]
+    headers = [row_header, *(f"{k} [{units[k]}]" if units.get(k) else k for k in keys)]
     csv_rows = [",".join(headers)]
     md_rows = ["| " + " | ".join(headers) + " |", "|" + "---|" * len(headers)]
     for name, row in zip(names, metrics, strict=True):
