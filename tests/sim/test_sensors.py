@@ -283,3 +283,19 @@ def test_the_packed_memory_the_loop_carries_is_the_same_sensor():
         [kern.sensor_sample(mem, theta[k], w[k], u[k - 1] if k else 0.0, 0.0) for k in range(80)]
     )
     assert np.array_equal(got[:, 0], whole[0]) and np.array_equal(got[:, 1], whole[1])
+
+
+def test_ideal_only_with_every_effect_off():
+    """The ideal sensor (the scenario's default) measures the truth; the predictor over
+    no delay predicts nothing."""
+    assert Sensor().is_ideal and Sensor(predictor=True).is_ideal
+    assert Sensor(predictor=True).resolve(TS, 1.0, 1.0).predictor == 0.0
+    for effect in (
+        {"counts_per_rev": 4096},
+        {"counts_per_m": 1e5},
+        {"velocity": "difference"},
+        {"velocity": "tracking", "velocity_bandwidth": 100.0},
+        {"velocity_noise": 1e-6},
+        {"delay": 1e-3},
+    ):
+        assert not Sensor(**effect).is_ideal

@@ -30,7 +30,7 @@ def _frictionless(sensor: dict | None = None) -> Scenario:
         controller=ITAEPID(wn=62.8, sample_time=TS),
         compensator=NoCompensation(),
         settings=SimulationSettings(t_end=0.3, dt=1e-5),
-        sensor=None if sensor is None else Sensor(**sensor),
+        sensor=Sensor(**(sensor or {})),
     )
 
 
@@ -50,12 +50,14 @@ def test_predictor_gives_back_the_undelayed_loop_for_a_frictionless_plant():
     assert abs(predicted.metrics.itae / ideal.metrics.itae - 1) < 1e-8
 
 
-def test_an_ideal_sensor_table_is_the_loop_without_one():
-    """``[sensor]`` with every effect off measures the truth: the same run to the bit."""
-    plain = simulate(_frictionless())
-    ideal = simulate(_frictionless({}))
-    assert np.array_equal(plain["theta"], ideal["theta"])
-    assert plain.metrics == ideal.metrics
+def test_dotted_sensor_paths_set_one_effect_as_a_table_does():
+    """``with_values({"sensor.delay": ...})`` (and so ``--set sensor.delay=...``) on a
+    scenario without a ``[sensor]`` table: the default sensor is a table of its own."""
+    base = _frictionless()
+    assert base.sensor.is_ideal
+    dotted = base.with_values({"sensor.delay": 5 * TS, "sensor.predictor": True})
+    assert dotted.sensor == Sensor(delay=5 * TS, predictor=True)
+    assert dotted == base.with_values({"sensor": {"delay": 5 * TS, "predictor": True}})
 
 
 def test_noise_is_the_same_in_worker_processes_and_in_this_one():

@@ -96,10 +96,10 @@ def sensor_memory(scenario: Any, times: SampleTimes) -> np.ndarray:
 
     :func:`frictionlab.sim._sensor_kernels.memory` of the scenario's ``[sensor]``, checked
     against the controller's sample time (``docs/sensor-effects.md``); a single 0.0
-    without one, which the hook reads as the identity.
+    for an ideal sensor (every effect off), which the hook reads as the identity.
     """
     sensor = scenario.sensor
-    if sensor is None:
+    if sensor.is_ideal:
         return np.zeros(1)
     from frictionlab.sim import _sensor_kernels
 

@@ -225,10 +225,10 @@ class Scenario(Params):
     compensator : NoCompensation, FixedCompensation, AdaptiveObserver or FriedlandPark
     reference : SquareWave, Step, Sine or Sampled
     settings : SimulationSettings
-    sensor : Sensor or None
+    sensor : Sensor
         What the sampled loop measures (encoder, velocity, noise, delay, predictor;
-        ``docs/sensor-effects.md``); needs ``controller.sample_time``. None: the plant's
-        own position and velocity.
+        ``docs/sensor-effects.md``); any effect needs ``controller.sample_time``. The
+        default, every effect off, measures the plant's own position and velocity.
 
     References
     ----------
@@ -243,7 +243,7 @@ class Scenario(Params):
     compensator: Params = NoCompensation()  # the registered compensators, by ``kind``
     reference: AnyReference = PAPER_REFERENCE
     settings: SimulationSettings = SimulationSettings()
-    sensor: Sensor | None = None
+    sensor: Sensor = Sensor()
 
     @model_validator(mode="after")
     def _controller_gains_finite(self) -> Scenario:
@@ -279,13 +279,13 @@ class Scenario(Params):
 
     @model_validator(mode="after")
     def _sensor_fits(self) -> Scenario:
-        if self.sensor is None:
+        if self.sensor.is_ideal:
             return self
         times = self.sampling
         if times is None:
             raise ValueError(
                 "sensor: the sensors act in the sampled loop only; set controller.sample_time "
-                "(s), or remove the [sensor] table"
+                "(s), or remove the [sensor] table's effects"
             )
         try:
             self.sensor.resolve(

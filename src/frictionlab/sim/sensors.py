@@ -176,6 +176,17 @@ class Sensor(Params):
         return self
 
     @property
+    def is_ideal(self) -> bool:
+        """True where it measures the plant's own ``theta`` and ``w`` (every effect off:
+        no encoder, the plant's velocity, no noise, no delay)."""
+        return (
+            self.step == 0.0
+            and self.velocity == "plant"
+            and self.velocity_noise == 0.0
+            and self.delay == 0.0
+        )
+
+    @property
     def step(self) -> float:
         """The encoder step ``q``, rad (rotary) or m (linear); 0.0 without an encoder."""
         if self.counts_per_rev is not None:
