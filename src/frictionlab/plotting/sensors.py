@@ -97,7 +97,7 @@ def plot_sensor_effects(
         bottom.set_xlabel(axis_label("time t", "s"))
         if col == 0:
             top.set_ylabel(axis_label("estimate â_c", "rad/s²"))
-            bottom.set_ylabel(axis_label("tracking error e", f"{unit}, symmetric log"))
+            bottom.set_ylabel(axis_label("tracking error e, symmetric log", unit))
     if title:
         fig.suptitle(title, fontsize=10)
     if path is not None:
