@@ -1,5 +1,9 @@
 """A scenario: everything one closed-loop run needs, validated, in SI units.
 
+Over 500 lines: the scenario file's whole tree (settings, the scenario's fields and their
+cross-checks, the file reader) is one place to read; the sensors' and the sample times'
+own checks live in ``sim/sensors.py`` and ``sim/_sampling.py``.
+
 A scenario is built in Python from the parameter objects or read from a TOML file whose
 tables mirror the fields below (see ``scenarios/*.toml``)::
 
@@ -29,9 +33,7 @@ tables mirror the fields below (see ``scenarios/*.toml``)::
     # integrator = "dopri5"    # rk4 (default, fixed step dt) | dopri5 (adaptive)
     # rtol = 1e-8              # dopri5's tolerances
     # atol = 1e-11
-    # [sensor]                 # with [controller] sample_time only (docs/sensor-effects.md)
-    # counts_per_rev = 65536   # or counts_per_m; velocity = "difference" | "tracking"
-    # velocity_noise = 1e-3    # rad/s, seeded (seed = 0); delay = 2e-3 s; predictor = true
+    # [sensor]: encoder, velocity, noise, delay of a sampled loop (docs/sensor-effects.md)
 """
 
 from __future__ import annotations
@@ -52,7 +54,7 @@ from frictionlab.friction.models import FRICTION_MODELS, FrictionModel
 from frictionlab.observers.compensators import COMPENSATORS, NoCompensation
 from frictionlab.plant import Plant
 from frictionlab.sim.reference import AnyReference, SquareWave
-from frictionlab.sim.sensors import Sensor
+from frictionlab.sim.sensors import Sensor, check_sensor
 
 __all__ = [
     "ATOL_RANGE",
@@ -225,10 +227,7 @@ class Scenario(Params):
     compensator : NoCompensation, FixedCompensation, AdaptiveObserver or FriedlandPark
     reference : SquareWave, Step, Sine or Sampled
     settings : SimulationSettings
-    sensor : Sensor
-        What the sampled loop measures (encoder, velocity, noise, delay, predictor;
-        ``docs/sensor-effects.md``); any effect needs ``controller.sample_time``. The
-        default, every effect off, measures the plant's own position and velocity.
+    sensor : Sensor (what a sampled loop measures: ``docs/sensor-effects.md``)
 
     References
     ----------
@@ -274,26 +273,7 @@ class Scenario(Params):
     def _sample_times_fit(self) -> Scenario:
         from frictionlab.sim._sampling import sample_times
 
-        sample_times(self)  # raises ValueError naming the sample times and their limits
-        return self
-
-    @model_validator(mode="after")
-    def _sensor_fits(self) -> Scenario:
-        if self.sensor.is_ideal:
-            return self
-        times = self.sampling
-        if times is None:
-            raise ValueError(
-                "sensor: the sensors act in the sampled loop only; set controller.sample_time "
-                "(s), or remove the [sensor] table's effects"
-            )
-        try:
-            self.sensor.resolve(
-                times.controller, self.settings.t_end, self.plant.J,
-                ts_name="controller.sample_time", t_end_name="settings.t_end",
-            )  # fmt: skip
-        except ParameterError as exc:  # its message names sensor.<key> and the limits
-            raise ValueError(str(exc)) from None
+        check_sensor(self, sample_times(self))  # ValueError naming the keys and the limits
         return self
 
     @property

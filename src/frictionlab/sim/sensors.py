@@ -40,7 +40,7 @@ See ``docs/sensor-effects.md``.
 from __future__ import annotations
 
 import math
-from typing import Literal, NamedTuple
+from typing import Any, Literal, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -55,6 +55,7 @@ __all__ = [
     "VELOCITY_SOURCES",
     "Sensor",
     "SensorParams",
+    "check_sensor",
     "measure",
 ]
 
@@ -282,6 +283,40 @@ class Sensor(Params):
             predictor=1.0 if self.predictor and d > 0 else 0.0,
             inv_J=1.0 / J,
         )
+
+
+def check_sensor(scenario: Any, times: Any) -> None:
+    """Check a scenario's sensor against its sampled loop (its validation calls this).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Its ``sensor``, ``settings.t_end`` and ``plant.J`` are read.
+    times : SampleTimes or None
+        The loop's sample times (:attr:`Scenario.sampling`); None for a continuous loop.
+
+    Raises
+    ------
+    ValueError
+        A sensor with any effect in a continuous loop, or one that does not fit the
+        controller's sample time or the run (:meth:`Sensor.resolve`'s messages, naming
+        ``sensor.<key>``, ``controller.sample_time`` and ``settings.t_end``).
+    """
+    sensor = scenario.sensor
+    if sensor.is_ideal:
+        return
+    if times is None:
+        raise ValueError(
+            "sensor: the sensors act in the sampled loop only; set controller.sample_time "
+            "(s), or remove the [sensor] table's effects"
+        )
+    try:
+        sensor.resolve(
+            times.controller, scenario.settings.t_end, scenario.plant.J,
+            ts_name="controller.sample_time", t_end_name="settings.t_end",
+        )  # fmt: skip
+    except ParameterError as exc:  # pydantic's validators take ValueError
+        raise ValueError(str(exc)) from None
 
 
 def measure(
