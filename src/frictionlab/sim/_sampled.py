@@ -20,16 +20,30 @@ import numpy as np
 from frictionlab.errors import ParameterError, SimulationError
 from frictionlab.sim._sampling import SampleTimes, discrete_observer
 
-__all__ = ["SAMPLED_CONSTANTS", "SampledParts", "observer_limit_error", "sampled_parts"]
+__all__ = [
+    "SAMPLED_CONSTANTS",
+    "SampledParts",
+    "attach_observer",
+    "observe_outside",
+    "observer_limit_error",
+    "sampled_parts",
+]
 
 STATUS_SAMPLE_LIMIT = 2
 """``run_sampled``'s status where the discrete observer refuses a measured sample."""
-SAMPLED_CONSTANTS = (("STATUS_SAMPLE_LIMIT", STATUS_SAMPLE_LIMIT),)
+STATUS_OBSERVE = 3
+"""``run_sampled``'s status where it hands an observer instant to an outside observer."""
+SAMPLED_CONSTANTS = (("STATUS_SAMPLE_LIMIT", STATUS_SAMPLE_LIMIT),
+                     ("STATUS_OBSERVE", STATUS_OBSERVE))  # fmt: skip
 """Constants a sampled layout's module has besides ``kernel.LOOP_CONSTANTS``."""
 H_U, H_F_HAT, H_LIMIT, H_U_SUM = 0, 1, 2, 3
 """Indices of the held values ``P[8]``: the torque held over the interval, the
 compensation in it, the largest speed the discrete observer takes, the sum of the
 torques held since the observer's last instant."""
+H_EXTERNAL, H_PENDING, H_W, H_THETA, H_U_BAR = 4, 5, 6, 7, 8
+"""An observer outside the loop: 1 if there is one, 1 while it owes an instant its step,
+and that instant's measured velocity and position and the torque it is fed."""
+N_HOLD = 9
 
 # The compensator block's states from the streaming observer's state array z
 # (_streaming_kernels: [w_prev, u_prev, started, w_hat, theta_0..4] or
@@ -68,7 +82,7 @@ class SampledParts:
 def sampled_parts(scenario: Any, times: SampleTimes) -> SampledParts:
     """The sampled layout entry and the extra ``P`` entries of ``scenario``."""
     observer = discrete_observer(scenario, times.compensator)
-    hold = np.zeros(4)
+    hold = np.zeros(N_HOLD)
     if observer is None:
         hold[H_LIMIT] = np.inf
         return SampledParts(times, ("", 0, ()), (hold, (0.0,), np.zeros(1), np.zeros(1)), None)
@@ -97,3 +111,33 @@ def observer_limit_error(scenario: Any, parts: SampledParts, step: int, w: float
         f"{observer.observer} observer (compensator.sample_time = {parts.times.compensator:g} s) "
         f"refuses the measured velocity: {why}"
     )
+
+
+def attach_observer(scenario: Any, parts: SampledParts | None, observer: Any) -> None:
+    """Let ``observer(z, w, u) -> F_hat`` take the discrete observer's instants.
+
+    Raises
+    ------
+    ParameterError
+        ``observer`` is not callable, or the scenario is not a sampled loop with a
+        discrete observer (one it could stand in for).
+    """
+    if not callable(observer):
+        raise ParameterError(
+            "observer: must be a callable observer(z, w, u) -> F_hat "
+            f"(got {type(observer).__name__})"
+        )
+    if parts is None or parts.observer is None:
+        raise ParameterError(
+            f"observer: scenario {scenario.name!r} has no discrete observer to stand in for; "
+            "it needs controller.sample_time and a compensator with a discrete form "
+            "(adaptive, friedland-park, multi-parameter)"
+        )
+    parts.P[0][H_EXTERNAL] = 1.0
+
+
+def observe_outside(parts: SampledParts, observer: Any) -> None:
+    """One observer instant outside the loop: ``F_hat`` into the held values."""
+    hold, z = parts.P[0], parts.P[2]
+    F_hat = float(observer(z, float(hold[H_W]), float(hold[H_U_BAR])))
+    hold[H_F_HAT] = F_hat

@@ -92,6 +92,11 @@ def observer_step(P, w, u):
 
 
 @njit(**_INLINE)
+def observer_prime(P, u):
+{prime.replace("z[", "P[10][") if prime else "    return None"}
+
+
+@njit(**_INLINE)
 def with_observer_states(x, P):
     D = P[9]
     z = P[10]

@@ -16,7 +16,13 @@ from frictionlab.sim import kernel
 from frictionlab.sim._inputs import LoopInputs, _inputs_of_checked, checked_scenario, loop_inputs
 from frictionlab.sim._interrupts import interrupts_held
 from frictionlab.sim._precompile import compile_apart
-from frictionlab.sim._sampled import STATUS_SAMPLE_LIMIT, observer_limit_error
+from frictionlab.sim._sampled import (
+    STATUS_OBSERVE,
+    STATUS_SAMPLE_LIMIT,
+    attach_observer,
+    observe_outside,
+    observer_limit_error,
+)
 from frictionlab.sim.result import DwellHistogram, SimulationResult
 from frictionlab.sim.scenario import Scenario
 
@@ -45,7 +51,8 @@ ProgressCallback = Callable[[int, int], None]
 """``progress(steps_done, n_steps)``, called after every chunk of a run."""
 
 
-def _run_chunks(module, inputs: LoopInputs, settings, out, acc, dwell, x, progress):
+def _run_chunks(module, inputs: LoopInputs, settings, out, acc, dwell, x, progress,
+                observer=None):  # fmt: skip
     """Run the loop in chunks of about :data:`CHUNK_SECONDS`; ``(status, step)``.
 
     ``x`` holds the state between chunks (the loop reads it at a chunk's start and
@@ -72,6 +79,10 @@ def _run_chunks(module, inputs: LoopInputs, settings, out, acc, dwell, x, progre
         else:
             status, n_done = run(*args)
         elapsed = time.perf_counter() - start
+        if status == STATUS_OBSERVE:  # the observer outside the loop takes this instant
+            observe_outside(inputs.sampled, observer)
+            n = n_done
+            continue
         if status != kernel.STATUS_OK:
             return status, n_done
         if n == 0:
@@ -95,6 +106,7 @@ def simulate(
     rtol: float | None = None,
     atol: float | None = None,
     progress: ProgressCallback | None = None,
+    observer: Callable | None = None,
 ) -> SimulationResult:
     """Simulate one closed loop with fixed-step RK4 or with dopri5.
 
@@ -118,6 +130,14 @@ def simulate(
     progress : callable, optional
         ``progress(steps_done, n_steps)``, called after each chunk (dopri5: simulated
         microseconds done of the run's).
+    observer : callable, optional
+        A sampled loop's discrete observer taken outside the loop:
+        ``observer(z, w, u) -> F_hat`` steps the streaming observer's state array ``z``
+        (float64, the layout of :mod:`frictionlab.observers._streaming_kernels`, its
+        previous input already set to ``u``) in place at each observer instant, fed the
+        measured velocity ``w`` and the held torque ``u``, and returns the compensation
+        torque (N·m): the generated C observer through ctypes, for one
+        (``docs/sampled-control.md``). Called from Python once per instant.
 
     Returns
     -------
@@ -148,6 +168,8 @@ def simulate(
     )  # fmt: skip
     settings = scenario.settings
     inputs = _inputs_of_checked(scenario)
+    if observer is not None:
+        attach_observer(scenario, inputs.sampled, observer)
     _warn_unresolved_trace(scenario)
     kernel.note_uncached()
     compile_apart(scenario)  # a new combination compiles in a child that Ctrl-C kills
@@ -162,7 +184,8 @@ def simulate(
     acc[kernel.M_AC_TARGET] = _estimate_target(scenario)
     dwell = np.zeros(kernel.DWELL_BINS)
     x = inputs.x0.copy()
-    status, n_done = _run_chunks(module, inputs, settings, out, acc, dwell, x, progress)
+    status, n_done = _run_chunks(module, inputs, settings, out, acc, dwell, x, progress,
+                                 observer)  # fmt: skip
     if inputs.sampled is not None and status == STATUS_SAMPLE_LIMIT:
         raise observer_limit_error(scenario, inputs.sampled, n_done, x[1], settings.dt)
     if status != kernel.STATUS_OK:

@@ -36,30 +36,49 @@ def measure(x, t, sensor):
 
 
 def take_sample(x, t, t_mid, P, Ts, observe, per_observer, first):
-    """The sample instant ``t``: ``(x, ok)`` with the held values ``P[8]`` updated.
+    """The sample instant ``t``: ``(x, status)`` with the held values ``P[8]`` updated.
 
     The observer (at ``observe`` instants) is fed the measured velocity and the mean of
     the torques held over the controller intervals since its last instant (``P[8][3]``
     sums them): under the zero-order hold that mean is the interval's input, exact.
-    ``ok`` is False where the measured sample is beyond the discrete observer's limit
-    (``P[8][2]``, its largest speed; NaN or infinite too); nothing is changed then.
+    ``STATUS_SAMPLE_LIMIT`` where the measured sample is beyond the discrete observer's
+    limit (``P[8][2]``, its largest speed; NaN or infinite too). With an observer
+    outside the loop (``P[8][4]``, the engine's ``observer=``), ``STATUS_OBSERVE``
+    hands the instant to the caller (the sample in ``P[8][6:9]``, the state ``z``
+    primed); called again at the same instant it goes on with the caller's ``F_hat``
+    (``P[8][1]``) and state.
     """
     hold = P[8]
-    theta_m, w_m = measure(x, t, P[11])
-    if not first:
-        hold[3] += hold[0]  # the torque held over the controller interval that ended at t
+    pending = hold[5] != 0.0
+    if pending:
+        theta_m = hold[7]
+        w_m = hold[6]
+    else:
+        theta_m, w_m = measure(x, t, P[11])
+        if not first:
+            hold[3] += hold[0]  # the torque held over the controller interval ended at t
     F_hat = hold[1]
     if observe:
-        u_bar = hold[3] / per_observer
-        if not observer_sample_ok(w_m, u_bar, hold[2]):
-            return x, False
-        F_hat = observer_step(P, w_m, u_bar)
+        if pending:
+            hold[5] = 0.0  # the caller has stepped its observer
+        else:
+            u_bar = hold[3] / per_observer
+            if not observer_sample_ok(w_m, u_bar, hold[2]):
+                return x, STATUS_SAMPLE_LIMIT
+            if hold[4] != 0.0:
+                observer_prime(P, u_bar)
+                hold[5] = 1.0
+                hold[6] = w_m
+                hold[7] = theta_m
+                hold[8] = u_bar
+                return x, STATUS_OBSERVE
+            F_hat = observer_step(P, w_m, u_bar)
         x = with_observer_states(x, P)
         hold[3] = 0.0
     u_p, x = controller_sample(x, t, t_mid, P, Ts, theta_m, w_m)
     hold[0] = u_p + F_hat
     hold[1] = F_hat
-    return x, True
+    return x, STATUS_OK
 
 
 def run_sampled(
@@ -81,7 +100,8 @@ def run_sampled(
 
     ``x0`` and ``last_state`` may be one array (the engine passes one). The status
     ``STATUS_SAMPLE_LIMIT`` stops the run at the sample instant ``step`` whose measured
-    velocity the discrete observer refuses.
+    velocity the discrete observer refuses; ``STATUS_OBSERVE`` returns the instant
+    ``step`` to an observer outside the loop, and a call from ``step`` goes on.
     """
     half = 0.5 * dt
     Ts = per_sample * dt
@@ -91,11 +111,11 @@ def run_sampled(
             x = as_tuple(x0)
             t = n * dt
             observe = (n // per_sample) % per_observer == 0
-            x, ok = take_sample(x, t, t + half, P, Ts, observe, per_observer, n == 0)
-            if not ok:
+            x, status = take_sample(x, t, t + half, P, Ts, observe, per_observer, n == 0)
+            if status != STATUS_OK:
                 for i in range(NX):
                     last_state[i] = x[i]
-                return STATUS_SAMPLE_LIMIT, n
+                return status, n
             for i in range(NX):
                 x0[i] = x[i]
             if n > 0:
