@@ -297,26 +297,24 @@ def check_sensor(scenario: Any, times: Any) -> None:
 
     Raises
     ------
-    ValueError
+    ParameterError
         A sensor with any effect in a continuous loop, or one that does not fit the
         controller's sample time or the run (:meth:`Sensor.resolve`'s messages, naming
-        ``sensor.<key>``, ``controller.sample_time`` and ``settings.t_end``).
+        ``sensor.<key>``, ``controller.sample_time`` and ``settings.t_end``); a
+        ``ValueError``, so the scenario's validator reports it as its own.
     """
     sensor = scenario.sensor
     if sensor.is_ideal:
         return
     if times is None:
-        raise ValueError(
+        raise ParameterError(
             "sensor: the sensors act in the sampled loop only; set controller.sample_time "
             "(s), or remove the [sensor] table's effects"
         )
-    try:
-        sensor.resolve(
-            times.controller, scenario.settings.t_end, scenario.plant.J,
-            ts_name="controller.sample_time", t_end_name="settings.t_end",
-        )  # fmt: skip
-    except ParameterError as exc:  # pydantic's validators take ValueError
-        raise ValueError(str(exc)) from None
+    sensor.resolve(
+        times.controller, scenario.settings.t_end, scenario.plant.J,
+        ts_name="controller.sample_time", t_end_name="settings.t_end",
+    )  # fmt: skip
 
 
 def measure(
