@@ -57,8 +57,9 @@ def main() -> None:
         "ratio_sampled_over_continuous": best["sampled"] / best["continuous"],
         "load_average": os.getloadavg(),
     }
+    load = figures["load_average"][0]
     print(f"{SCENARIO}, {args.t_end:g} s at dt = {continuous.settings.dt:g} s ({steps} steps), "
-          f"best of {args.repeats}, CPU seconds (load {figures['load_average'][0]:.2f})")  # fmt: skip
+          f"best of {args.repeats}, CPU seconds (load {load:.2f})")  # fmt: skip
     for name in ("continuous", "sampled"):
         print(f"  {name:10s} {best[name]:8.3f} s  {figures['ns_per_step'][name]:6.1f} ns/step  "
               f"(all: {', '.join(f'{v:.3f}' for v in times[name])})")  # fmt: skip

@@ -188,8 +188,6 @@ _POSITIVE = "Input should be greater than 0"
         ({"controller.sample_time": 0.05},
          "compensator.sample_time = 0.05 s: the discrete adaptive observer refuses its gains: "
          "StreamingAdaptiveObserver.K: K·Ts = 3.6 exceeds 2, the limit of the discretisation"),
-        ({"controller.sample_time": 1e-3, "settings.integrator": "dopri5"},
-         'the sampled loop runs with integrator = "rk4"'),
     ],
 )
 def test_invalid_sample_times_are_refused_with_their_limits(values, message):
@@ -245,3 +243,22 @@ def test_sample_time_from_a_scenario_file(tmp_path):
     scenario = fl.load_scenario(path)
     assert scenario.sampling.controller == 1e-3
     assert scenario.sampling.compensator == 2e-3 and scenario.sampling.per_observer == 2
+
+
+# ------------------------------------------------------------------ dopri5
+def test_dopri5_takes_the_samples_at_its_hard_stops_and_agrees_with_fine_rk4():
+    # The sample instants are hard stops of dopri5 (with the reference's jumps); between
+    # them u is held, so with a trace row every 0.1 ms each 1 ms interval shows one u.
+    scenario = fl.get_scenario(LUGRE).with_values({
+        "settings.t_end": 0.3, "settings.dt": 1e-6, "settings.output_rate": 1e4,
+        "controller.sample_time": 1e-3,
+    })  # fmt: skip
+    rk4 = fl.simulate(scenario)
+    dopri5 = fl.simulate(scenario, integrator="dopri5")
+    u = dopri5["u"][:-1].reshape(-1, 10)  # rows k/1e4 s: ten per sample interval
+    np.testing.assert_array_equal(u, np.repeat(u[:, :1], 10, axis=1))
+    # RK4 at 1 us against dopri5 at rtol 1e-8 on the same sampled loop: measured 1.2e-9
+    # rad over 1 s and ITAE to 2e-7 relative (RK4's first order across sgn(w) dominates).
+    assert np.max(np.abs(dopri5["theta"] - rk4["theta"])) < 1e-7
+    assert dopri5.metrics.itae == pytest.approx(rk4.metrics.itae, rel=1e-5)
+    assert dopri5.metrics.final_a_c_hat == pytest.approx(rk4.metrics.final_a_c_hat, rel=1e-5)

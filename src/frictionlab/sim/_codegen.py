@@ -159,6 +159,8 @@ def _glue(layout: LoopLayout, f: dict, k: dict, c: dict, r: dict) -> str:
     estimate = f"{c['estimate']}(P[4], P[5], {sc_}, x[1])" if "estimate" in c else "math.nan"
     velocity = f"{c['velocity']}(P[4], P[5], {sc_})" if "velocity" in c else "math.nan"
     next_jump = f"{r['next_jump']}(P[6], P[7], t)" if "next_jump" in r else "math.inf"
+    if layout.sampled:  # the sample instants are hard stops of dopri5 too
+        next_jump = f"min({next_jump}, next_instant(P[8], t))"
     if layout.sampled:
         unpack = "pp, pf, af, pk, pc, ac, pr, ar, hold, D, z, sensor = P"
         torque = "    F_hat = hold[1]\n    u = hold[0]\n"

@@ -118,6 +118,7 @@ def integrate(
     name: str = "?",
     state_names: tuple[str, ...] = (),
     on_chunk: Callable[[float], None] | None = None,
+    run: str = "run_dopri5",
 ) -> Dopri5Run:
     """Integrate the loop of ``loop`` (a generated module) with dopri5 from ``t = 0``.
 
@@ -140,6 +141,8 @@ def integrate(
     on_chunk : callable, optional
         Called with the simulated time reached after each chunk (progress; a
         ``KeyboardInterrupt`` raised there stops the run).
+    run : str
+        The module's function to call (``run_dopri5_sampled`` for a sampled loop).
 
     Raises
     ------
@@ -176,9 +179,9 @@ def integrate(
         start = time.perf_counter()
         if first:
             with interrupts_held():  # numba's loading or compiling is not cut in half
-                status = loop.run_dopri5(*args)
+                status = getattr(loop, run)(*args)
         else:
-            status = loop.run_dopri5(*args)
+            status = getattr(loop, run)(*args)
         elapsed = time.perf_counter() - start
         t = float(work[nx + loop.D5_W_T])
         if status != loop.D5_STATUS_OK:

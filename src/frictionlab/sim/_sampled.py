@@ -43,7 +43,11 @@ torques held since the observer's last instant."""
 H_EXTERNAL, H_PENDING, H_W, H_THETA, H_U_BAR = 4, 5, 6, 7, 8
 """An observer outside the loop: 1 if there is one, 1 while it owes an instant its step,
 and that instant's measured velocity and position and the torque it is fed."""
-N_HOLD = 9
+H_TS, H_PER_OBSERVER, H_NEXT, H_STATUS = 9, 10, 11, 12
+"""For dopri5: the controller's sample time (s), controller instants per observer
+instant, the index of the next instant to take, and the status of a run the sample
+stopped (``STATUS_SAMPLE_LIMIT``)."""
+N_HOLD = 13
 
 # The compensator block's states from the streaming observer's state array z
 # (_streaming_kernels: [w_prev, u_prev, started, w_hat, theta_0..4] or
@@ -83,6 +87,8 @@ def sampled_parts(scenario: Any, times: SampleTimes) -> SampledParts:
     """The sampled layout entry and the extra ``P`` entries of ``scenario``."""
     observer = discrete_observer(scenario, times.compensator)
     hold = np.zeros(N_HOLD)
+    hold[H_TS] = times.controller
+    hold[H_PER_OBSERVER] = times.per_observer
     if observer is None:
         hold[H_LIMIT] = np.inf
         return SampledParts(times, ("", 0, ()), (hold, (0.0,), np.zeros(1), np.zeros(1)), None)
@@ -126,6 +132,11 @@ def attach_observer(scenario: Any, parts: SampledParts | None, observer: Any) ->
         raise ParameterError(
             "observer: must be a callable observer(z, w, u) -> F_hat "
             f"(got {type(observer).__name__})"
+        )
+    if scenario.settings.integrator != "rk4":
+        raise ParameterError(
+            "observer: an observer outside the loop runs with integrator = \"rk4\" "
+            f"(got {scenario.settings.integrator!r})"
         )
     if parts is None or parts.observer is None:
         raise ParameterError(

@@ -68,6 +68,8 @@ def sampled_glue(layout: LoopLayout, k: dict, c: dict, r: dict) -> str:
         observe = f"{c['output']}(P[4], P[5], (), w)"
         head = ""
     with_states = ", ".join([*(f"x[{i}]" for i in range(i_c)), *states])
+    from frictionlab.sim._sampled import H_TS
+
     return f'''
 # the discrete observers' source: {OBSERVER_SOURCE_HASH}
 {head}
@@ -77,6 +79,16 @@ def controller_sample(x, t, t_mid, P, Ts, theta, w):
     r, r_dot = {r["value"]}(P[6], P[7], t, t_mid)
     u_p, e, r_f, dk = {k["control"]}(P[3], {_unpack(i_k, nk)}, r, r_dot, theta, w)
     return u_p, ({", ".join([*kept, *advanced, *rest])},)
+
+
+@njit(**_INLINE)
+def next_instant(hold, t):
+    """The first sample instant after ``t`` (s): ``n Ts``, ``Ts = hold[{H_TS}]``."""
+    Ts = hold[{H_TS}]
+    n = math.floor(t / Ts) + 1.0
+    if n * Ts <= t:
+        n += 1.0
+    return n * Ts
 
 
 @njit(**_INLINE)

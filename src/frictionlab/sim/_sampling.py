@@ -75,13 +75,8 @@ def sample_times(scenario: Any) -> SampleTimes | None:
             )
         return None
     settings = scenario.settings
-    if settings.integrator != "rk4":
-        raise ValueError(
-            'controller.sample_time: the sampled loop runs with integrator = "rk4" '
-            f"(got {settings.integrator!r})"
-        )
     dt = settings.dt
-    if _whole(controller / dt) is None:
+    if settings.integrator == "rk4" and _whole(controller / dt) is None:
         lo = max(1, math.floor(controller / dt)) * dt
         raise ValueError(
             f"controller.sample_time ({controller:g} s) must be a whole number of RK4 steps "

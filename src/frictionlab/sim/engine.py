@@ -17,6 +17,9 @@ from frictionlab.sim._inputs import LoopInputs, _inputs_of_checked, checked_scen
 from frictionlab.sim._interrupts import interrupts_held
 from frictionlab.sim._precompile import compile_apart
 from frictionlab.sim._sampled import (
+    H_NEXT,
+    H_STATUS,
+    H_W,
     STATUS_OBSERVE,
     STATUS_SAMPLE_LIMIT,
     attach_observer,
@@ -218,12 +221,21 @@ def _simulate_dopri5(
     report = None
     if progress is not None:
         report = lambda t: progress(min(total, round(t * 1e6)), total)  # noqa: E731
-    run = _dopri5.integrate(
-        module, inputs.x0, inputs.P, settings,
-        n_columns=inputs.trace_columns,
-        target=_estimate_target(scenario), name=scenario.name,
-        state_names=inputs.state_names, on_chunk=report,
-    )  # fmt: skip
+    sampled = inputs.sampled
+    try:
+        run = _dopri5.integrate(
+            module, inputs.x0, inputs.P, settings,
+            n_columns=inputs.trace_columns,
+            target=_estimate_target(scenario), name=scenario.name,
+            state_names=inputs.state_names, on_chunk=report,
+            run="run_dopri5" if sampled is None else "run_dopri5_sampled",
+        )  # fmt: skip
+    except SimulationError:
+        if sampled is not None and sampled.P[0][H_STATUS] == STATUS_SAMPLE_LIMIT:
+            t = sampled.P[0][H_NEXT] * sampled.times.controller
+            raise observer_limit_error(scenario, sampled, round(t * 1e9), sampled.P[0][H_W],
+                                       1e-9) from None  # fmt: skip
+        raise
     _check_integrals(scenario, (run.itae, run.iae, run.ise), run.out[:, 3])
     fine = np.zeros(kernel.N_METRICS)
     fine[kernel.M_AC_TARGET] = math.nan  # the a_c_hat metrics are dopri5's, set below

@@ -139,3 +139,48 @@ def run_sampled(
             x0[i] = last_state[i]
         n = n_stop
     return STATUS_OK, n_end
+
+
+def run_dopri5_sampled(work, P, t_stop, t_end, rtol, atol, h_max, h_init, t_grid, out,
+                       metrics, stats, events, dwell, dwell_dt):
+    """``run_dopri5`` of a sampled loop: the same arguments and status.
+
+    The sample instants are hard stops of dopri5 (the glue's ``next_jump`` holds them),
+    so each call of ``run_dopri5`` here ends on the next instant, where ``take_sample``
+    acts on the state in ``work``; ``P[8]`` counts the instants taken, so a run cut into
+    chunks takes each once. A sample the discrete observer refuses stops the run with
+    ``P[8][12] = STATUS_SAMPLE_LIMIT`` and dopri5's status of a failed step.
+    """
+    hold = P[8]
+    Ts = hold[9]
+    per_observer = int(hold[10])
+    t = work[NX + D5_W_T]
+    status = D5_STATUS_OK
+    while t < t_end and t < t_stop:
+        k = int(hold[11])
+        t_k = k * Ts
+        if t >= t_k:  # on instant k (dopri5 lands on it exactly)
+            x = as_tuple(work)
+            tm = 0.5 * (t + min(next_jump(P, t), t_end))
+            x, sampled = take_sample(x, t, tm, P, Ts, k % per_observer == 0, per_observer,
+                                     k == 0)
+            if sampled != STATUS_OK:
+                hold[12] = sampled
+                return D5_STATUS_STEP_UNDERFLOW
+            for i in range(NX):
+                work[i] = x[i]
+            hold[11] = k + 1
+            row = int(work[NX + D5_W_ROW])
+            if row > 0 and t - t_grid[row - 1] <= 1e-9 * Ts:
+                # A trace row at this instant (k Ts and the row's k' / rate may differ in
+                # the last bit) shows the sample's values, as with RK4.
+                # (d5_record may write into the state it is given: a copy.)
+                d5_record(out, row - 1, work[:NX].copy(), t, tm, P, int(work[NX + D5_W_STUCK]),
+                          int(work[NX + D5_W_MODE]))
+            t_k = (k + 1) * Ts
+        status = run_dopri5(work, P, min(t_k, t_stop), t_end, rtol, atol, h_max, h_init,
+                            t_grid, out, metrics, stats, events, dwell, dwell_dt)
+        if status != D5_STATUS_OK:
+            return status
+        t = work[NX + D5_W_T]
+    return status
