@@ -46,7 +46,7 @@ exclude_patterns = ["_build", "**.ipynb_checkpoints", "auto_examples/*.ipynb"]
 
 # Pages shown first, in this order, where they exist; the rest of docs/*.md follows
 # under "Design notes" (see the module docstring).
-GUIDE_PAGES = ["getting-started", "identification", "app"]
+GUIDE_PAGES = ["getting-started", "identification", "sampled-control", "app"]
 THEORY_PAGES = ["observer", "stability", "multi-parameter-observer", "analysis"]
 _NOT_NOTES = {"index", *GUIDE_PAGES, *THEORY_PAGES}
 
