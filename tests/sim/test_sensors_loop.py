@@ -122,3 +122,19 @@ def test_a_sensor_table_in_a_scenario_file(tmp_path):
     path.write_text(path.read_text().replace("2e-3", "2.5e-3"), encoding="utf-8")
     with pytest.raises(ParameterError, match=r"axis.toml: sensor.delay: 0.0025 s"):
         load_scenario(path)
+
+
+def test_a_delay_longer_than_two_steps_does_not_stop_the_compile_run():
+    """A new loop is compiled by a run of two steps (sim/_precompile.py, run_batch's
+    workers), which a delay longer than two steps would fail: that run takes the ideal
+    sensor, whose loop is the same module."""
+    from frictionlab.sim import _precompile
+    from frictionlab.sim._inputs import loop_inputs
+
+    scenario = _frictionless({"delay": 5 * TS, "velocity_noise": 0.01})
+    with pytest.raises(ParameterError, match="sensor.delay: 0.005 s is not shorter than the run"):
+        simulate(scenario, t_end=2 * scenario.settings.dt)
+    stand_in = _precompile.two_step_scenario(scenario)
+    assert stand_in.sensor.is_ideal and stand_in.settings == scenario.settings
+    assert loop_inputs(stand_in).layout == loop_inputs(scenario).layout
+    _precompile.warm_run(scenario)  # no error

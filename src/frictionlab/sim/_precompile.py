@@ -29,7 +29,7 @@ import warnings
 
 from frictionlab.sim._interrupts import interrupts_held
 
-__all__ = ["compile_apart", "is_compiled", "layout_key", "warm_run"]
+__all__ = ["compile_apart", "is_compiled", "layout_key", "two_step_scenario", "warm_run"]
 
 ENTRY = {"rk4": "run_rk4", "dopri5": "run_dopri5"}
 """The generated module's entry function of each integrator (the one numba compiles)."""
@@ -75,13 +75,22 @@ _COMPILED: set[tuple] = set()
 """Combinations found compiled in this process (a cache does not go away)."""
 
 
+def two_step_scenario(scenario):
+    """``scenario`` as a two-step compile run takes it: with the ideal sensor.
+
+    A sensor's numbers never change the loop's layout (``docs/sensor-effects.md``), and its
+    delay is checked against the real run's ``t_end``, which two steps would fail.
+    """
+    return scenario if scenario.sensor.is_ideal else scenario.with_values({"sensor": {}})
+
+
 def warm_run(scenario) -> None:
     """Compile (or load) ``scenario``'s loop by a two-step run; numba writes its cache."""
     from frictionlab.sim.engine import simulate
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the real run says what there is to say
-        simulate(scenario, t_end=2 * scenario.settings.dt)
+        simulate(two_step_scenario(scenario), t_end=2 * scenario.settings.dt)
 
 
 def _child(scenario) -> None:
