@@ -299,3 +299,19 @@ def test_ideal_only_with_every_effect_off():
         {"delay": 1e-3},
     ):
         assert not Sensor(**effect).is_ideal
+
+
+def test_the_kernels_indices_and_codes_are_the_parameters():
+    """_sensor_kernels writes its indices and velocity codes out (numba's cache of the
+    file sees only the file); they must be SensorParams' order and sensors' codes."""
+    from frictionlab.sim import sensors
+
+    fields = sensors.SensorParams._fields
+    assert kern.N_PARAMS == len(fields)
+    for name in fields:
+        index = {"Ts": "TS", "inv_Ts": "INV_TS", "inv_J": "INV_J", "predictor": "PREDICT"}
+        assert getattr(kern, f"P_{index.get(name, name.upper())}") == fields.index(name)
+    assert (kern.MODE_DIFFERENCE, kern.MODE_TRACKING) == (
+        sensors.MODE_DIFFERENCE,
+        sensors.MODE_TRACKING,
+    )

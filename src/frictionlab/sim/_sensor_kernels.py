@@ -61,7 +61,8 @@ and velocity, the number of samples taken."""
 S_RING = 4
 """Index of the first delay-line slot (3 floats a slot)."""
 P_Q, P_MODE, P_TS, P_INV_TS, P_K1, P_K2, P_SIGMA, P_SEED, P_DELAY, P_PREDICT, P_INV_J = range(11)
-"""Indices of :class:`~frictionlab.sim.sensors.SensorParams` in ``p``."""
+"""Indices of :class:`~frictionlab.sim.sensors.SensorParams` in ``p``. Written out, not
+imported: numba's cache of this file knows only this file (a test checks they agree)."""
 N_PARAMS = 11
 MODE_DIFFERENCE, MODE_TRACKING = 1.0, 2.0
 
