@@ -262,3 +262,36 @@ def test_dopri5_takes_the_samples_at_its_hard_stops_and_agrees_with_fine_rk4():
     assert np.max(np.abs(dopri5["theta"] - rk4["theta"])) < 1e-7
     assert dopri5.metrics.itae == pytest.approx(rk4.metrics.itae, rel=1e-5)
     assert dopri5.metrics.final_a_c_hat == pytest.approx(rk4.metrics.final_a_c_hat, rel=1e-5)
+
+
+def test_a_sampled_loop_compiled_first_leaves_the_streaming_step_its_own_options(tmp_path):
+    # numba compiles a function first met as a callee with the caller's options and
+    # caches it so: the loop's fastmath contraction would end up in the streaming
+    # observer's step (its step and run then differ in the last bit). A fresh process
+    # with empty caches compiles a sampled loop first, then checks the streaming
+    # observer's step against its run, to the bit.
+    import os
+    import subprocess
+    import sys
+
+    code = """
+import numpy as np
+import frictionlab as fl
+from frictionlab.observers import StreamingMultiParameterObserver
+s = fl.get_scenario("paper-lugre-62.8-adaptive").with_values(
+    {"settings.t_end": 0.002, "settings.dt": 1e-5, "controller.sample_time": 1e-3})
+fl.simulate(s)
+rng = np.random.default_rng(3)
+w = 0.5 * np.sin(np.linspace(0, 20, 3000)) + 0.01 * rng.standard_normal(3000)
+u = 0.02 * np.sign(w) + 1e-3 * rng.standard_normal(3000)
+obs = StreamingMultiParameterObserver(3.8623e-4, 72.0, (1296.0, 5184.0, 100.0), 1e-3)
+stepped = np.array([obs.step(a, b) for a, b in zip(w.tolist(), u.tolist())])
+obs.reset()
+print(np.array_equal(stepped, obs.run(w, u).F_hat))
+"""
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba"),
+           "FRICTIONLAB_KERNEL_DIR": str(tmp_path / "loops")}  # fmt: skip
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env=env, check=False, timeout=600)  # fmt: skip
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.strip().splitlines()[-1] == "True"

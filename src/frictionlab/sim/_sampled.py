@@ -100,7 +100,24 @@ def sampled_parts(scenario: Any, times: SampleTimes) -> SampledParts:
         for v in arguments.values()
     )
     hold[H_LIMIT] = observer.speed_limit
+    _compile_apart_from_the_loop(step, z, D)
     return SampledParts(times, (step, len(D), states), (hold, D, z, np.zeros(1)), observer)
+
+
+def _compile_apart_from_the_loop(step: str, z: np.ndarray, D: tuple) -> None:
+    """Compile (or load) the discrete observer's step with its own options, here.
+
+    A numba function first compiled as the callee of another is compiled with the
+    caller's options, and cached so: the loop's ``fastmath`` contraction would then be in
+    the streaming observer's step for every later caller, Python's too (its ``step`` and
+    ``run`` would no longer agree to the bit, ``tests/observers/test_streaming_api.py``).
+    One call from Python first compiles it with its own options (no ``fastmath``), and
+    the loop links that version.
+    """
+    from frictionlab.observers import _streaming_kernels as kern
+
+    getattr(kern, step)(z.copy(), *D, 0.0, 0.0)
+
 
 
 def observer_limit_error(scenario: Any, parts: SampledParts, step: int, w: float,

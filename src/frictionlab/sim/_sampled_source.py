@@ -71,7 +71,8 @@ def sampled_glue(layout: LoopLayout, k: dict, c: dict, r: dict) -> str:
     from frictionlab.sim._sampled import H_TS
 
     return f'''
-# the discrete observers' source: {OBSERVER_SOURCE_HASH}
+# the discrete observers' source: {OBSERVER_SOURCE_HASH}; their step is compiled with
+# its own options before this module's functions are (sim._sampled), and linked here
 {head}
 
 @njit(**_INLINE)
