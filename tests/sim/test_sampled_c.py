@@ -6,11 +6,10 @@ builds it into a shared library with the issue's flags, and ctypes calls its
 (``simulate(..., observer=...)``), on the loop's own state array (the C state struct is
 that array, field for field). The plant, the controller and the metrics stay the
 compiled loop's, so the run with the C observer must give the Python sampled loop's
-metrics and trace: in double precision to 1e-12 relative. Measured on x86-64 (gcc -O2
--std=c99), 0.3 s: the metrics of the adaptive case to the bit, of Friedland-Park and
-multi-parameter to 1e-15 relative, the traces to 1e-16, 4e-14 and 6e-14 of their peaks
-(the C step and numba's differ in the last bit of a few operations, which the loop
-carries on); the bound leaves a factor of 20. Skipped without a C compiler, failed
+metrics and trace: in double precision to 1e-12 relative, the issue's bound. Measured
+on x86-64 (gcc -O2 -std=c99, which contracts no multiply-add), 0.3 s: metrics and traces
+equal to the bit for the three observers (the C is translated from the numba step, and
+neither fuses operations). Skipped without a C compiler, failed
 under ``CI=true`` (CI installs gcc).
 """
 
