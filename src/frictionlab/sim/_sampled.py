@@ -103,6 +103,7 @@ def sampled_parts(scenario: Any, times: SampleTimes) -> SampledParts:
         for v in arguments.values()
     )
     hold[H_LIMIT] = observer.speed_limit
+    _compile_apart_from_the_loop(step, z, D)
     return SampledParts(times, (step, len(D), states), (hold, D, z, sensor), observer)
 
 
@@ -111,18 +112,37 @@ def sensor_memory(scenario: Any, times: SampleTimes) -> np.ndarray:
 
     :func:`frictionlab.sim._sensor_kernels.memory` of the scenario's ``[sensor]``, checked
     against the controller's sample time (``docs/sensor-effects.md``); a single 0.0
-    for an ideal sensor (every effect off), which the hook reads as the identity.
+    for an ideal sensor (every effect off), which the hook reads as the identity. The
+    sensors' step is compiled here first, with its own options
+    (:func:`~frictionlab.sim._sensor_kernels.compile_apart`).
     """
+    from frictionlab.sim import _sensor_kernels
+
+    _sensor_kernels.compile_apart()  # the loop calls it, ideal sensor or not
     sensor = scenario.sensor
     if sensor.is_ideal:
         return np.zeros(1)
-    from frictionlab.sim import _sensor_kernels
-
     params = sensor.resolve(
         times.controller, scenario.settings.t_end, scenario.plant.J,
         ts_name="controller.sample_time", t_end_name="settings.t_end",
     )  # fmt: skip
     return _sensor_kernels.memory(tuple(params), scenario.plant.theta0)
+
+
+def _compile_apart_from_the_loop(step: str, z: np.ndarray, D: tuple) -> None:
+    """Compile (or load) the discrete observer's step with its own options, here.
+
+    A numba function first compiled as the callee of another is compiled with the
+    caller's options, and cached so: the loop's ``fastmath`` contraction would then be in
+    the streaming observer's step for every later caller, Python's too (its ``step`` and
+    ``run`` would no longer agree to the bit, ``tests/observers/test_streaming_api.py``).
+    One call from Python first compiles it with its own options (no ``fastmath``), and
+    the loop links that version.
+    """
+    from frictionlab.observers import _streaming_kernels as kern
+
+    getattr(kern, step)(z.copy(), *D, 0.0, 0.0)
+
 
 
 def observer_limit_error(scenario: Any, parts: SampledParts, step: int, w: float,

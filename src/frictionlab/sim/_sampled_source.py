@@ -75,7 +75,9 @@ def sampled_glue(layout: LoopLayout, k: dict, c: dict, r: dict) -> str:
     from frictionlab.sim._sampled import H_TS
 
     return f'''
-# the discrete observers' and the sensors' source: {OBSERVER_SOURCE_HASH}
+# the discrete observers' and the sensors' source: {OBSERVER_SOURCE_HASH}; their steps are
+# compiled with their own options before this module's functions are (sim._sampled), and
+# linked here
 {head}
 
 @njit(**_INLINE)

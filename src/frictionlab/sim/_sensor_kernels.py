@@ -44,6 +44,7 @@ __all__ = [
     "S_W_E",
     "encoder_position",
     "N_PARAMS",
+    "compile_apart",
     "fmix32",
     "gaussian",
     "memory",
@@ -249,6 +250,19 @@ def sensor_sample(mem, theta, w, u_prev, f_hat_prev):
     """:func:`sensor_step` on a :func:`memory` array (``p`` then the state); the loop's
     hook at each sample instant: ``(theta_m, w_m)``."""
     return sensor_step(mem[N_PARAMS:], mem[:N_PARAMS], theta, w, u_prev, f_hat_prev)
+
+
+def compile_apart() -> None:
+    """Compile (or load) :func:`sensor_step` with its own options, from Python.
+
+    A numba function first compiled as the callee of another takes the caller's options
+    and is cached so (``sim/_sampled.py``, the observer's step): the loop's ``fastmath``
+    contraction would then be in the sensors' arithmetic for every later caller, and a
+    run's rounding would depend on which caller compiled first. The sampled loop calls
+    this before it compiles, and links the version it leaves.
+    """
+    mem = memory((0.0,) * N_PARAMS, 0.0)
+    sensor_sample(mem, 0.0, 0.0, 0.0, 0.0)
 
 
 @njit(**_OPTIONS)
