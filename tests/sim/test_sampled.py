@@ -295,3 +295,11 @@ print(np.array_equal(stepped, obs.run(w, u).F_hat))
                          env=env, check=False, timeout=600)  # fmt: skip
     assert run.returncode == 0, run.stderr
     assert run.stdout.strip().splitlines()[-1] == "True"
+
+
+def test_with_dopri5_a_speed_beyond_the_observers_limit_stops_the_run_with_the_limit():
+    fp = {"kind": "friedland-park", "k": 500.0, "mu": 2.0}  # |w| <= 2 rad/s at 1 kHz
+    scenario = _lugre(**{"controller.sample_time": 1e-3, "compensator": fp,
+                         "settings.integrator": "dopri5"})  # fmt: skip
+    with pytest.raises(fl.SimulationError, match=r"t = 0\.15\d* s .*speed limit 2 of the"):
+        fl.simulate(scenario)

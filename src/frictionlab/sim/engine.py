@@ -190,7 +190,8 @@ def simulate(
     status, n_done = _run_chunks(module, inputs, settings, out, acc, dwell, x, progress,
                                  observer)  # fmt: skip
     if inputs.sampled is not None and status == STATUS_SAMPLE_LIMIT:
-        raise observer_limit_error(scenario, inputs.sampled, n_done, x[1], settings.dt)
+        w = inputs.sampled.P[0][H_W]  # the measured velocity refused
+        raise observer_limit_error(scenario, inputs.sampled, n_done, w, settings.dt)
     if status != kernel.STATUS_OK:
         state = ", ".join(f"{n}={v:.6g}" for n, v in zip(inputs.state_names, x, strict=True))
         raise SimulationError(

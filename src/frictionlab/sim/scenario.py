@@ -13,6 +13,7 @@ tables mirror the fields below (see ``scenarios/*.toml``)::
     [controller]
     kind = "itae"              # itae (wn) | pid (Kp, Ki, Kd) | open-loop (offset) | cascade
     wn = 62.8
+    # sample_time = 1e-3       # a sampled controller (docs/sampled-control.md)
     [compensator]
     kind = "adaptive"          # none | fixed | adaptive | friedland-park
     K = 72.0

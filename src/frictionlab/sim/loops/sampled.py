@@ -64,6 +64,7 @@ def take_sample(x, t, t_mid, P, Ts, observe, per_observer, first):
         else:
             u_bar = hold[3] / per_observer
             if not observer_sample_ok(w_m, u_bar, hold[2]):
+                hold[6] = w_m  # the sample refused, for the message
                 return x, STATUS_SAMPLE_LIMIT
             if hold[4] != 0.0:
                 observer_prime(P, u_bar)
