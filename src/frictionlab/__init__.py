@@ -64,6 +64,7 @@ _EXPORTS = {
     "Plant": "frictionlab.plant",
     "Sampled": "frictionlab.sim",
     "Scenario": "frictionlab.sim",
+    "Sensor": "frictionlab.sim",
     "SimulationError": "frictionlab.errors",
     "SimulationResult": "frictionlab.sim",
     "SimulationSettings": "frictionlab.sim",

@@ -32,6 +32,7 @@ _EXPORTS = {
     "PAPER_REFERENCE": "frictionlab.sim.scenario",
     "Scenario": "frictionlab.sim.scenario",
     "SimulationSettings": "frictionlab.sim.scenario",
+    "Sensor": "frictionlab.sim.sensors",
 }
 
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

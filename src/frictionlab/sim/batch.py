@@ -24,7 +24,7 @@ from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wai
 
 from frictionlab.errors import BatchError, ParameterError, SimulationError
 from frictionlab.sim._interrupts import interrupts_held as _interrupts_held
-from frictionlab.sim._precompile import is_compiled, layout_key, warm_run
+from frictionlab.sim._precompile import is_compiled, layout_key, two_step_scenario, warm_run
 from frictionlab.sim.engine import simulate
 from frictionlab.sim.result import SimulationResult
 from frictionlab.sim.scenario import Scenario
@@ -61,7 +61,7 @@ def warm_kernel(scenarios: Sequence[Scenario] = ()) -> None:
         if layout not in seen:
             seen.add(layout)
             try:
-                simulate(scenario, t_end=2 * scenario.settings.dt)
+                simulate(two_step_scenario(scenario), t_end=2 * scenario.settings.dt)
             except SimulationError as exc:  # the run of the batch would fail the same way
                 raise BatchError(scenario.name, str(exc)) from exc
 

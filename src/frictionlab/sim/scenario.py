@@ -13,6 +13,7 @@ tables mirror the fields below (see ``scenarios/*.toml``)::
     [controller]
     kind = "itae"              # itae (wn) | pid (Kp, Ki, Kd) | open-loop (offset) | cascade
     wn = 62.8
+    # sample_time = 1e-3       # a sampled controller (docs/sampled-control.md)
     [compensator]
     kind = "adaptive"          # none | fixed | adaptive | friedland-park
     K = 72.0
@@ -29,6 +30,7 @@ tables mirror the fields below (see ``scenarios/*.toml``)::
     # integrator = "dopri5"    # rk4 (default, fixed step dt) | dopri5 (adaptive)
     # rtol = 1e-8              # dopri5's tolerances
     # atol = 1e-11
+    # [sensor]: encoder, velocity, noise, delay of a sampled loop (docs/sensor-effects.md)
 
 :func:`frictionlab.io.load_scenario` reads such a file (and a sampled reference's file);
 :meth:`Scenario.from_dict` validates the parsed tables.
@@ -50,6 +52,7 @@ from frictionlab.friction.models import FRICTION_MODELS, FrictionModel
 from frictionlab.observers.compensators import COMPENSATORS, NoCompensation
 from frictionlab.plant import Plant
 from frictionlab.sim.reference import AnyReference, SquareWave
+from frictionlab.sim.sensors import Sensor, check_sensor
 
 __all__ = [
     "ATOL_RANGE",
@@ -219,6 +222,7 @@ class Scenario(Params):
     compensator : NoCompensation, FixedCompensation, AdaptiveObserver or FriedlandPark
     reference : SquareWave, Step, Sine or Sampled
     settings : SimulationSettings
+    sensor : Sensor (what a sampled loop measures: ``docs/sensor-effects.md``)
 
     References
     ----------
@@ -233,6 +237,7 @@ class Scenario(Params):
     compensator: Params = NoCompensation()  # the registered compensators, by ``kind``
     reference: AnyReference = PAPER_REFERENCE
     settings: SimulationSettings = SimulationSettings()
+    sensor: Sensor = Sensor()
 
     @model_validator(mode="after")
     def _controller_gains_finite(self) -> Scenario:
@@ -258,6 +263,21 @@ class Scenario(Params):
                 f" Hz ({MIN_STEPS_PER_PERIOD} steps per period): lower the frequency or dt"
             )
         return self
+
+    @model_validator(mode="after")
+    def _sample_times_fit(self) -> Scenario:
+        from frictionlab.sim._sampling import sample_times
+
+        check_sensor(self, sample_times(self))  # ValueError naming the keys and the limits
+        return self
+
+    @property
+    def sampling(self):
+        """The loop's sample times (:class:`~frictionlab.sim._sampling.SampleTimes`), or
+        ``None`` for a continuous loop (no ``controller.sample_time``)."""
+        from frictionlab.sim._sampling import sample_times
+
+        return sample_times(self)
 
     @property
     def coulomb_target(self) -> float:
