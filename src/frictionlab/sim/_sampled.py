@@ -33,9 +33,6 @@ STATUS_SAMPLE_LIMIT = 2
 """``run_sampled``'s status where the discrete observer refuses a measured sample."""
 STATUS_OBSERVE = 3
 """``run_sampled``'s status where it hands an observer instant to an outside observer."""
-SAMPLED_CONSTANTS = (("STATUS_SAMPLE_LIMIT", STATUS_SAMPLE_LIMIT),
-                     ("STATUS_OBSERVE", STATUS_OBSERVE))  # fmt: skip
-"""Constants a sampled layout's module has besides ``kernel.LOOP_CONSTANTS``."""
 H_U, H_F_HAT, H_LIMIT, H_U_SUM = 0, 1, 2, 3
 """Indices of the held values ``P[8]``: the torque held over the interval, the
 compensation in it, the largest speed the discrete observer takes, the sum of the
@@ -48,6 +45,13 @@ H_TS, H_PER_OBSERVER, H_NEXT, H_STATUS = 9, 10, 11, 12
 instant, the index of the next instant to take, and the status of a run the sample
 stopped (``STATUS_SAMPLE_LIMIT``)."""
 N_HOLD = 13
+SAMPLED_CONSTANTS = tuple(
+    (name, value)
+    for name, value in sorted(globals().items())
+    if name.startswith(("STATUS_", "H_")) and isinstance(value, int)
+)
+"""Constants a sampled layout's module has besides ``kernel.LOOP_CONSTANTS``: the
+statuses and the indices of the held values, by name in ``sim/loops/sampled.py``."""
 
 # The compensator block's states from the streaming observer's state array z
 # (_streaming_kernels: [w_prev, u_prev, started, w_hat, theta_0..4] or

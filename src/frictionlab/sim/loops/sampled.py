@@ -39,46 +39,48 @@ def take_sample(x, t, t_mid, P, Ts, observe, per_observer, first):
     """The sample instant ``t``: ``(x, status)`` with the held values ``P[8]`` updated.
 
     The observer (at ``observe`` instants) is fed the measured velocity and the mean of
-    the torques held over the controller intervals since its last instant (``P[8][3]``
-    sums them): under the zero-order hold that mean is the interval's input, exact.
+    the torques held over the controller intervals since its last instant
+    (``P[8][H_U_SUM]`` sums them): under the zero-order hold that mean is the interval's
+    input, exact.
     ``STATUS_SAMPLE_LIMIT`` where the measured sample is beyond the discrete observer's
-    limit (``P[8][2]``, its largest speed; NaN or infinite too). With an observer
-    outside the loop (``P[8][4]``, the engine's ``observer=``), ``STATUS_OBSERVE``
-    hands the instant to the caller (the sample in ``P[8][6:9]``, the state ``z``
-    primed); called again at the same instant it goes on with the caller's ``F_hat``
-    (``P[8][1]``) and state.
+    limit (``P[8][H_LIMIT]``, its largest speed; NaN or infinite too). With an observer
+    outside the loop (``P[8][H_EXTERNAL]``, the engine's ``observer=``),
+    ``STATUS_OBSERVE`` hands the instant to the caller (the sample in ``P[8][H_W:]``,
+    the state ``z`` primed); called again at the same instant it goes on with the caller's ``F_hat``
+    (``P[8][H_F_HAT]``) and state.
     """
     hold = P[8]
-    pending = hold[5] != 0.0
+    pending = hold[H_PENDING] != 0.0
     if pending:
-        theta_m = hold[7]
-        w_m = hold[6]
+        theta_m = hold[H_THETA]
+        w_m = hold[H_W]
     else:
         theta_m, w_m = measure(x, t, P[11])
         if not first:
-            hold[3] += hold[0]  # the torque held over the controller interval ended at t
-    F_hat = hold[1]
+            # The torque held over the controller interval that ended at t.
+            hold[H_U_SUM] += hold[H_U]
+    F_hat = hold[H_F_HAT]
     if observe:
         if pending:
-            hold[5] = 0.0  # the caller has stepped its observer
+            hold[H_PENDING] = 0.0  # the caller has stepped its observer
         else:
-            u_bar = hold[3] / per_observer
-            if not observer_sample_ok(w_m, u_bar, hold[2]):
-                hold[6] = w_m  # the sample refused, for the message
+            u_bar = hold[H_U_SUM] / per_observer
+            if not observer_sample_ok(w_m, u_bar, hold[H_LIMIT]):
+                hold[H_W] = w_m  # the sample refused, for the message
                 return x, STATUS_SAMPLE_LIMIT
-            if hold[4] != 0.0:
+            if hold[H_EXTERNAL] != 0.0:
                 observer_prime(P, u_bar)
-                hold[5] = 1.0
-                hold[6] = w_m
-                hold[7] = theta_m
-                hold[8] = u_bar
+                hold[H_PENDING] = 1.0
+                hold[H_W] = w_m
+                hold[H_THETA] = theta_m
+                hold[H_U_BAR] = u_bar
                 return x, STATUS_OBSERVE
             F_hat = observer_step(P, w_m, u_bar)
         x = with_observer_states(x, P)
-        hold[3] = 0.0
+        hold[H_U_SUM] = 0.0
     u_p, x = controller_sample(x, t, t_mid, P, Ts, theta_m, w_m)
-    hold[0] = u_p + F_hat
-    hold[1] = F_hat
+    hold[H_U] = u_p + F_hat
+    hold[H_F_HAT] = F_hat
     return x, STATUS_OK
 
 
@@ -150,15 +152,15 @@ def run_dopri5_sampled(work, P, t_stop, t_end, rtol, atol, h_max, h_init, t_grid
     so each call of ``run_dopri5`` here ends on the next instant, where ``take_sample``
     acts on the state in ``work``; ``P[8]`` counts the instants taken, so a run cut into
     chunks takes each once. A sample the discrete observer refuses stops the run with
-    ``P[8][12] = STATUS_SAMPLE_LIMIT`` and dopri5's status of a failed step.
+    ``P[8][H_STATUS] = STATUS_SAMPLE_LIMIT`` and dopri5's status of a failed step.
     """
     hold = P[8]
-    Ts = hold[9]
-    per_observer = int(hold[10])
+    Ts = hold[H_TS]
+    per_observer = int(hold[H_PER_OBSERVER])
     t = work[NX + D5_W_T]
     status = D5_STATUS_OK
     while t < t_end and t < t_stop:
-        k = int(hold[11])
+        k = int(hold[H_NEXT])
         t_k = k * Ts
         if t >= t_k:  # on instant k (dopri5 lands on it exactly)
             x = as_tuple(work)
@@ -166,11 +168,11 @@ def run_dopri5_sampled(work, P, t_stop, t_end, rtol, atol, h_max, h_init, t_grid
             x, sampled = take_sample(x, t, tm, P, Ts, k % per_observer == 0, per_observer,
                                      k == 0)
             if sampled != STATUS_OK:
-                hold[12] = sampled
+                hold[H_STATUS] = sampled
                 return D5_STATUS_STEP_UNDERFLOW
             for i in range(NX):
                 work[i] = x[i]
-            hold[11] = k + 1
+            hold[H_NEXT] = k + 1
             row = int(work[NX + D5_W_ROW])
             if row > 0 and t - t_grid[row - 1] <= 1e-9 * Ts:
                 # A trace row at this instant (k Ts and the row's k' / rate may differ in
