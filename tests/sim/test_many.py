@@ -202,6 +202,20 @@ def test_dopri5_runs_are_run_one_by_one_beside_the_batch():
     assert runs.metrics["itae"][1] == single.metrics["itae"][1]  # the same run, bit for bit
 
 
+def test_sampled_and_jumping_loops_are_run_one_by_one_beside_the_batch():
+    # The batch loop has neither sample instants nor jumps (sim/_batchrun.py): a sampled
+    # loop and a GMS loop (element modes) must give exactly their single runs' numbers.
+    rk4 = _base("paper-coulomb-62.8-adaptive")
+    sampled = rk4.with_values({"controller.sample_time": 1e-3})
+    gms = _base("gms+multi-parameter")
+    runs = fl.simulate_many([rk4, sampled, gms, rk4])
+    single = fl.simulate_many([rk4, sampled, gms, rk4], engine="single")
+    _assert_batch_equals_single(runs, single)
+    for i in (1, 2):  # the same runs, bit for bit
+        assert runs.metrics["itae"][i] == single.metrics["itae"][i]
+    assert runs.metrics["itae"][1] != runs.metrics["itae"][0]  # the sample time did count
+
+
 def test_batch_refuses_traces_of_different_grids_naming_the_field():
     base = _base("paper-coulomb-62.8-none").with_settings(t_end=0.01)
     with pytest.raises(fl.ParameterError, match=r"scenario 1 .* settings\.dt = 2e-05"):

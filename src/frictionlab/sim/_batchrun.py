@@ -5,8 +5,9 @@ Each scenario is validated and turned into the loop's numbers as :func:`~frictio
 sim.engine.simulate` does (:func:`~frictionlab.sim.engine.checked_scenario`,
 ``_inputs_of_checked``). Runs of one loop layout, one set of parameter counts and array
 shapes (:func:`~frictionlab.sim._batch.batch_key`) and one step grid (``dt``,
-``n_steps``, the trace's decimation) are one group, one kernel; dopri5 runs, and runs of
-a block that declares a ``jump`` (GMS's element modes), are simulated one by one.
+``n_steps``, the trace's decimation) are one group, one kernel; dopri5 runs, sampled
+loops and runs of a block that declares a ``jump`` (GMS's element modes) are simulated
+one by one.
 Within a group, chunks of :data:`CHUNK_RUNS` runs go to ``jobs`` threads (the kernel
 releases the GIL). After the run, each run's accumulators pass the single run's
 checks (:func:`~frictionlab.sim._failures.nonfinite_error`, ``_check_integrals``,
@@ -124,7 +125,7 @@ def simulate_batch(scenarios: list, keep: str, jobs: int) -> BatchRuns:
     inputs: dict[int, object] = {}
     for i, scenario in enumerate(checked):
         settings = scenario.settings
-        if settings.integrator != "rk4" or _jumps(scenario):
+        if settings.integrator != "rk4" or _jumps(scenario) or scenario.sampling is not None:
             groups.setdefault(("one by one",), []).append(i)
             continue
         inputs[i] = _inputs_of_checked(scenario)
@@ -194,8 +195,9 @@ def _merge(traces, columns, time, n, members, group_traces, group_columns, group
 def _jumps(scenario: Scenario) -> bool:
     """Whether a block of ``scenario`` declares a ``jump`` (GMS's element modes).
 
-    The batch loop has no jumps (a mode change would be a branch per run and switch):
-    such runs are simulated one by one, as dopri5's are.
+    The batch loop has no jumps (a mode change would be a branch per run and switch) and
+    no sample instants: such runs, and sampled loops, are simulated one by one, as
+    dopri5's are.
     """
     return any(
         "jump" in block.kernel.functions for block in (scenario.friction, scenario.compensator)
