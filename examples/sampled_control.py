@@ -28,12 +28,13 @@ from frictionlab.io.atomic import write_text_atomic
 from frictionlab.plotting._style import save_formats
 from frictionlab.plotting.simulation import plot_comparison
 from frictionlab.sim.comparison import metrics_table
+from frictionlab.sim.series import METRIC_UNITS
 
 CASE = "paper-lugre-62.8-adaptive"
 SAMPLE_TIMES = (None, 1e-4, 1e-3)
 """Continuous, 10 kHz, 1 kHz (s)."""
-UNITS = {"itae": "rad s^2", "final_a_c_hat": "rad/s^2", "final_error_percent": "%",
-         "a_c_hat_settling_time": "s", "first_in_band": "s"}  # fmt: skip
+UNITS = {**{n: METRIC_UNITS[n] for n in ("itae", "final_a_c_hat", "a_c_hat_settling_time")},
+         "final_error_percent": "%", "first_in_band": "s"}  # fmt: skip
 BAND = 0.02
 """The settling band of the estimate, relative to Fc/J (the engine's, kernel.AC_SETTLING_BAND)."""
 

@@ -31,7 +31,8 @@ NAN = float("nan")
         (lambda: fl.PID(Kp=1.0, Ki=NAN, Kd=1.0), r"PID\.Ki: must be a finite"),
         (
             lambda: fl.AdaptiveObserver(K=72.0, L=1296.0, gain=3.0),
-            r"gain: unknown parameter; allowed: kind, K, L, w_hat0, a_c_hat0, J ",
+            # every field, the base Compensator's sample_time (docs/sampled-control.md) first
+            r"gain: unknown parameter; allowed: sample_time, kind, K, L, w_hat0, a_c_hat0, J ",
         ),
         (lambda: fl.Plant(J="heavy"), r"Plant\.J: must be a number, not a string"),
         # Pydantic would convert these quietly; a parameter file with them is a mistake.

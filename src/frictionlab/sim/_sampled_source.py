@@ -13,7 +13,8 @@ from pathlib import Path
 
 from frictionlab.errors import BlockCompositionError
 from frictionlab.observers._streaming_kernels import S_U_PREV
-from frictionlab.sim._codegen import LoopLayout, _unpack
+from frictionlab.sim._codegen import LoopLayout
+from frictionlab.sim._glue import unpack
 
 __all__ = ["OBSERVER_SOURCE_HASH", "sampled_glue"]
 
@@ -83,7 +84,7 @@ def sampled_glue(layout: LoopLayout, k: dict, c: dict, r: dict) -> str:
 @njit(**_INLINE)
 def controller_sample(x, t, t_mid, P, Ts, theta, w):
     r, r_dot = {r["value"]}(P[6], P[7], t, t_mid)
-    u_p, e, r_f, dk = {k["control"]}(P[3], {_unpack(i_k, nk)}, r, r_dot, theta, w)
+    u_p, e, r_f, dk = {k["control"]}(P[3], {unpack(i_k, nk)}, r, r_dot, theta, w)
     return u_p, ({", ".join([*kept, *advanced, *rest])},)
 
 

@@ -69,7 +69,7 @@ def sample_times(scenario: Any) -> SampleTimes | None:
     ts_c = getattr(compensator, "sample_time", None)
     if controller is None:
         if ts_c is not None:
-            raise ValueError(
+            raise ParameterError(
                 f"compensator.sample_time ({ts_c:g} s) needs a sampled controller: set "
                 "controller.sample_time too (the compensator's is it or a whole multiple of it)"
             )
@@ -78,7 +78,7 @@ def sample_times(scenario: Any) -> SampleTimes | None:
     dt = settings.dt
     if settings.integrator == "rk4" and _whole(controller / dt) is None:
         lo = max(1, math.floor(controller / dt)) * dt
-        raise ValueError(
+        raise ParameterError(
             f"controller.sample_time ({controller:g} s) must be a whole number of RK4 steps "
             f"settings.dt ({dt:g} s), at least one; the nearest are {lo:.10g} s and "
             f"{math.ceil(controller / dt) * dt:.10g} s"
@@ -86,7 +86,7 @@ def sample_times(scenario: Any) -> SampleTimes | None:
     ts_c = controller if ts_c is None else ts_c
     per_observer = _whole(ts_c / controller)
     if per_observer is None:
-        raise ValueError(
+        raise ParameterError(
             f"compensator.sample_time ({ts_c:g} s) must equal controller.sample_time "
             f"({controller:g} s) or be a whole multiple of it; the nearest are "
             f"{max(1, math.floor(ts_c / controller)) * controller:.10g} s and "
@@ -106,12 +106,12 @@ def discrete_observer(scenario: Any, Ts: float) -> Any:
     try:
         observer = form(scenario.plant, Ts) if callable(form) else None
     except ParameterError as exc:
-        raise ValueError(
+        raise ParameterError(
             f"compensator.sample_time = {Ts:g} s: the discrete {kind} observer refuses its "
             f"gains: {exc}"
         ) from None
     if observer is None and compensator.block_states():
-        raise ValueError(
+        raise ParameterError(
             f"compensator.{kind}: has no discrete form, so it cannot run in a sampled loop "
             f"(sample time {Ts:g} s); the sampled compensators are adaptive, friedland-park, "
             "multi-parameter and those without states (none, fixed), or leave "
