@@ -15,10 +15,13 @@ combination of block types this module writes the Python source of one module:
 3. the integrator templates of :mod:`frictionlab.sim.loops` (plain files whose top-level
    functions use the glue's names), copied as they are.
 
-Every function is then decorated with ``njit``: the block functions and the glue with
-``inline="always"``, so the loop is as flat as the monolithic kernel was. The file's name
-is a hash of its text, so an edited block is a new file and never meets a stale cache;
-numba caches the compiled module beside it. ``docs/architecture.md`` tells the story.
+Every function is then decorated with ``njit``: the block functions and the small glue
+with ``inline="always"`` (numba inlines them where they are called, one to three places
+each), the closed loop's right-hand side ``rhs`` compiled once, apart (:data:`RHS_INLINE`),
+and LLVM inlines it into the stages that call it, so the loop is as flat as the
+monolithic kernel was. The file's name is a hash of its text, so an edited block is a
+new file and never meets a stale cache; numba caches the compiled module beside it.
+``docs/architecture.md`` tells the story.
 """
 
 from __future__ import annotations
@@ -46,6 +49,19 @@ __all__ = [
 ]
 
 _LOOPS = Path(__file__).with_name("loops")
+
+RHS_INLINE = False
+"""Whether ``rhs`` is inlined by numba (``inline="always"``) rather than compiled apart.
+
+``rhs`` (every block's function, composed) is called at ten places or more: four RK4
+stages in ``rk4_step``, the trace's ``record``, the stick and crossing steps. numba's
+IR-level inlining copies and retypes it, with every block function in it, at each of
+them; compiled once apart, LLVM inlines the one copy into each caller (numba links the
+callee's module into the caller's). The same flat loop at about 60 % of the compile
+time (docs/performance.md, "The first run"); ``True`` is the former scheme, kept for
+``benchmarks/bench_compile.py --rhs-inline``. Part of the generated text, so a changed
+value is a new module.
+"""
 
 
 @dataclass(frozen=True)
@@ -153,7 +169,7 @@ HAS_STICK = {layout.stick}
 N_SWITCH = {layout.n_switches}
 
 
-@njit(**_INLINE)
+@njit(**{"_INLINE" if RHS_INLINE else "_OPTIONS"})
 def rhs(x, t, t_mid, P, stuck):
     pp, pf, af, pk, pc, ac, pr, ar = P
     theta = x[0]

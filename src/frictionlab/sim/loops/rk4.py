@@ -18,6 +18,13 @@ import math
 
 import numpy as np
 
+# The stick mode as typed integers, not literals: numba compiles a function called with
+# a literal argument (``rk4_step(..., 1)``) once per literal value, and the loop's
+# functions are compiled apart and inlined by LLVM (``sim/_codegen.py``), so one type
+# for the mode, the row and the state means one compile of each (docs/performance.md).
+STUCK = np.int64(1)
+SLIDING = np.int64(0)
+
 
 def leave_rest(x, t, tm, P):
     """``x`` with ``w`` the smallest double the way the net torque pushes.
@@ -27,7 +34,7 @@ def leave_rest(x, t, tm, P):
     and overstate the acceleration by ``Fc/J`` there); the nudge, 5e-324 rad/s, changes
     nothing else.
     """
-    u = rhs(x, t, tm, P, 1)[5]
+    u = rhs(x, t, tm, P, STUCK)[5]
     return with_velocity(x, 5e-324 if u > 0.0 else -5e-324)
 
 
@@ -36,26 +43,26 @@ def stick_step(x, t, dt, P, stuck):
     level = stick_level(P)
     tm = t + 0.5 * dt
     if stuck == 1:
-        x_new = rk4_step(x, t, dt, P, 1)
-        if abs(rhs(x_new, t + dt, tm, P, 1)[5]) <= level:
+        x_new = rk4_step(x, t, dt, P, STUCK)
+        if abs(rhs(x_new, t + dt, tm, P, STUCK)[5]) <= level:
             return x_new, 1
         # Breakaway in this step: the first fraction at which |u| exceeds the level.
         lo = 0.0
         hi = 1.0
         for _ in range(STICK_BISECTIONS):
             mid = 0.5 * (lo + hi)
-            xm = rk4_step(x, t, mid * dt, P, 1)
-            if abs(rhs(xm, t + mid * dt, tm, P, 1)[5]) <= level:
+            xm = rk4_step(x, t, mid * dt, P, STUCK)
+            if abs(rhs(xm, t + mid * dt, tm, P, STUCK)[5]) <= level:
                 lo = mid
             else:
                 hi = mid
         h1 = hi * dt
-        x_b = rk4_step(x, t, h1, P, 1)
-        return rk4_step(leave_rest(x_b, t + h1, tm, P), t + h1, dt - h1, P, 0), 0
+        x_b = rk4_step(x, t, h1, P, STUCK)
+        return rk4_step(leave_rest(x_b, t + h1, tm, P), t + h1, dt - h1, P, SLIDING), 0
     if x[1] == 0.0:  # at rest and not stuck (|u| above the level at the start)
-        return rk4_step(leave_rest(x, t, tm, P), t, dt, P, 0), 0
+        return rk4_step(leave_rest(x, t, tm, P), t, dt, P, SLIDING), 0
     sign0 = 1.0 if x[1] > 0.0 else -1.0
-    x_new, crossed = rk4_step_crossing(x, t, dt, P, 0, sign0)
+    x_new, crossed = rk4_step_crossing(x, t, dt, P, SLIDING, sign0)
     if not crossed:
         return x_new, 0
     # w reaches zero in this step (at its end, or at a stage, where RK4 would average the
@@ -65,15 +72,15 @@ def stick_step(x, t, dt, P, stuck):
     hi = 1.0
     for _ in range(STICK_BISECTIONS):
         mid = 0.5 * (lo + hi)
-        if rk4_step_crossing(x, t, mid * dt, P, 0, sign0)[1]:
+        if rk4_step_crossing(x, t, mid * dt, P, SLIDING, sign0)[1]:
             hi = mid
         else:
             lo = mid
     h1 = lo * dt
-    x_s = with_velocity(rk4_step(x, t, h1, P, 0), 0.0)
-    if abs(rhs(x_s, t + h1, tm, P, 1)[5]) <= level:
-        return rk4_step(x_s, t + h1, dt - h1, P, 1), 1
-    return rk4_step(x_s, t + h1, dt - h1, P, 0), 0
+    x_s = with_velocity(rk4_step(x, t, h1, P, SLIDING), 0.0)
+    if abs(rhs(x_s, t + h1, tm, P, STUCK)[5]) <= level:
+        return rk4_step(x_s, t + h1, dt - h1, P, STUCK), 1
+    return rk4_step(x_s, t + h1, dt - h1, P, SLIDING), 0
 
 
 def run_rk4(x0, P, dt, n_begin, n_end, n_steps, decimation, out, acc, dwell, last_state):
@@ -97,16 +104,16 @@ def run_rk4(x0, P, dt, n_begin, n_end, n_steps, decimation, out, acc, dwell, las
         acc[C_BAND] = band
         acc[C_BEYOND] = 0.0
         acc[M_AC_LAST_OUT] = 0.0 if track and abs(a0 - target) > band else -1.0
-        stuck0 = 0
+        stuck0 = SLIDING
         if HAS_STICK and x[1] == 0.0:
-            if abs(rhs(x, 0.0, half, P, 1)[5]) <= stick_level(P):
-                stuck0 = 1
+            if abs(rhs(x, 0.0, half, P, STUCK)[5]) <= stick_level(P):
+                stuck0 = STUCK
         acc[C_STUCK] = stuck0
         acc[C_LAST_SIGN] = 1.0 if x[1] > 0.0 else -1.0 if x[1] < 0.0 else 0.0
         acc[C_LAST_SWITCH] = 0.0
         acc[C_ROW] = 0.0
         acc[C_COUNTDOWN] = decimation
-        record(out, 0, x, 0.0, half, P, stuck0)
+        record(out, np.int64(0), x, 0.0, half, P, stuck0)  # row 0, typed as the later rows
     itae = acc[M_ITAE]
     iae = acc[M_IAE]
     ise = acc[M_ISE]
@@ -135,7 +142,7 @@ def run_rk4(x0, P, dt, n_begin, n_end, n_steps, decimation, out, acc, dwell, las
         if HAS_STICK:
             x_new, stuck = stick_step(x, t, dt, P, stuck)
         else:
-            x_new = rk4_step(x, t, dt, P, 0)
+            x_new = rk4_step(x, t, dt, P, SLIDING)
         if not math.isfinite(state_sum(x_new)):
             status = STATUS_NONFINITE
             n_done = n
