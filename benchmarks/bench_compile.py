@@ -21,6 +21,9 @@ import os
 import subprocess
 import sys
 import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
 
 # CPU of this process and its waited-for children: ``simulate`` compiles a new
 # combination in a forked child (``sim._precompile.compile_apart``).
@@ -67,7 +70,9 @@ print(json.dumps(cpu() - start))
 
 def child(code: str, *args: str) -> object:
     with tempfile.TemporaryDirectory(prefix="fl-compile-") as tmp:
-        env = dict(os.environ, NUMBA_CACHE_DIR=f"{tmp}/numba", FRICTIONLAB_KERNEL_DIR=f"{tmp}/k")
+        # This checkout's src, whatever frictionlab the environment has installed.
+        env = dict(os.environ, NUMBA_CACHE_DIR=f"{tmp}/numba", FRICTIONLAB_KERNEL_DIR=f"{tmp}/k",
+                   PYTHONPATH=str(ROOT / "src"))  # fmt: skip
         done = subprocess.run(
             [sys.executable, "-c", code, *args], env=env, capture_output=True, text=True
         )
