@@ -24,9 +24,14 @@ def unpack(first: int, count: int) -> str:
     return "(" + ", ".join(f"x[{first + i}]" for i in range(count)) + ",)"
 
 
-def glue_source(layout: LoopLayout, f: dict, k: dict, c: dict, r: dict, step: str) -> str:
+def glue_source(
+    layout: LoopLayout, f: dict, k: dict, c: dict, r: dict, step: str, *, rhs_inline: bool
+) -> str:
     """The unrolled loop functions of ``docs/blocks.md`` for ``layout``; ``step`` is the
-    name of the options ``rk4_step`` is compiled with (``_INLINE`` for the batch kernel)."""
+    name of the options ``rk4_step`` is compiled with (``_INLINE`` for the batch kernel,
+    whose loop over runs vectorises only with nothing called in it: ``rhs`` is inlined
+    there too); ``rhs_inline``: :data:`frictionlab.sim._codegen.RHS_INLINE`."""
+    rhs_options = "_INLINE" if rhs_inline or step == "_INLINE" else "_OPTIONS"
     nf, nk, nc, nx = layout.n_friction, layout.n_controller, layout.n_compensator, layout.n_states
     i_f, i_k = 2, 2 + nf
     i_c = i_k + nk
@@ -80,7 +85,7 @@ N_SWITCH = {layout.n_switches}
 HAS_JUMP = {"jump" in f or "jump" in c}
 
 
-@njit(**_INLINE)
+@njit(**{rhs_options})
 def rhs(x, t, t_mid, P, stuck):
     {unpacking}
     theta = x[0]
