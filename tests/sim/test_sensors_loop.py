@@ -103,7 +103,7 @@ def test_a_scenarios_sensor_is_refused_naming_the_keys(sensor, needle):
 
 
 def test_a_sensor_table_in_a_scenario_file(tmp_path):
-    from frictionlab.sim.scenario import load_scenario
+    from frictionlab.io import load_scenario
 
     path = tmp_path / "axis.toml"
     path.write_text(

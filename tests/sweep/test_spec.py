@@ -79,7 +79,7 @@ def test_lognormal_draws_have_the_mean_and_std_asked():
     [
         # unknown path: the last key, and a table on the way
         ({"axis": [{"path": "compensator.X", "values": [1.0]}]},
-         r"axis compensator\.X: unknown path: .*allowed: kind, K, L"),
+         r"axis compensator\.X: unknown path: .*allowed: sample_time, kind, K, L"),
         ({"axis": [{"path": "compensatr.K", "values": [1.0]}]},
          r"axis compensatr\.K: unknown path: compensatr: unknown parameter"),
         # empty axis, given as values or as a space of n = 0
