@@ -26,6 +26,19 @@ def _frictionlab(*args: str, **kwargs) -> subprocess.Popen:
     )
 
 
+
+def _interrupt(run: subprocess.Popen, what: str) -> tuple[int, float, str]:
+    """Send ``run`` a SIGINT (Ctrl-C): its exit status, the seconds it took to end, and
+    its standard error; the test fails if it has not ended 30 s later."""
+    sent = time.perf_counter()
+    run.send_signal(signal.SIGINT)
+    try:
+        rc = run.wait(timeout=30)
+    except subprocess.TimeoutExpired:
+        run.kill()
+        pytest.fail(f"{what} ignored Ctrl-C for 30 s")
+    return rc, time.perf_counter() - sent, run.stderr.read()
+
 def test_ctrl_c_stops_a_long_simulate_in_time_with_130_and_no_output(tmp_path):
     # Load (or compile) the loop once, so the long run below is in its chunks soon.
     warm = _frictionlab(
@@ -44,15 +57,7 @@ def test_ctrl_c_stops_a_long_simulate_in_time_with_130_and_no_output(tmp_path):
     assert lines[-1].startswith("note: 1e+10 RK4 steps"), lines
     time.sleep(3.0)  # validation, the cached loop's load, then well inside the chunks
     assert run.poll() is None, "the run ended by itself"
-    sent = time.perf_counter()
-    run.send_signal(signal.SIGINT)
-    try:
-        rc = run.wait(timeout=30)
-    except subprocess.TimeoutExpired:
-        run.kill()
-        pytest.fail("the run ignored Ctrl-C for 30 s")
-    took = time.perf_counter() - sent
-    stderr = run.stderr.read()
+    rc, took, stderr = _interrupt(run, "the run")
     assert rc == 130, stderr
     assert took <= INTERRUPT_BOUND, f"stopped {took:.2f} s after the SIGINT"
     assert "Traceback" not in stderr
@@ -153,15 +158,7 @@ def test_ctrl_c_while_a_new_combination_compiles_stops_in_time(tmp_path):
     assert line.startswith("note:"), run.stderr.read()
     time.sleep(1.0)  # inside the compile
     assert not list((tmp_path / "numba").rglob("*run_rk4*.nbi")), "compiled already"
-    sent = time.perf_counter()
-    run.send_signal(signal.SIGINT)
-    try:
-        rc = run.wait(timeout=30)
-    except subprocess.TimeoutExpired:
-        run.kill()
-        pytest.fail("the compile ignored Ctrl-C for 30 s")
-    took = time.perf_counter() - sent
-    stderr = run.stderr.read()
+    rc, took, stderr = _interrupt(run, "the compile")
     assert rc == 130, stderr
     assert took <= INTERRUPT_BOUND, f"stopped {took:.2f} s after the SIGINT"
     assert "Traceback" not in stderr and not out.exists()

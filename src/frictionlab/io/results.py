@@ -23,7 +23,7 @@ from numpy.typing import NDArray
 
 from frictionlab.errors import ParameterError
 from frictionlab.io.atomic import atomic_path, write_text_atomic
-from frictionlab.io.units import from_udunits, udunits
+from frictionlab.io.units import from_udunits, udunits, with_units_spelled
 from frictionlab.sim.series import UNITS
 
 if TYPE_CHECKING:
@@ -135,9 +135,7 @@ def _csv(result: SimulationResult, path: Path) -> None:
 def _netcdf(result: SimulationResult, path: Path) -> None:
     # The scipy engine writes netCDF3 without the netCDF4/HDF5 libraries; the units in
     # their UDUNITS spelling (CF), read back by read_trace.
-    ds = to_xarray(result)
-    for variable in (*ds.data_vars.values(), *ds.coords.values()):
-        variable.attrs["units"] = udunits(variable.attrs["units"])
+    ds = with_units_spelled(to_xarray(result), udunits)
     ds.to_netcdf(path, engine="scipy", format="NETCDF3_64BIT")
 
 

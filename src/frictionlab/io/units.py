@@ -23,6 +23,7 @@ __all__ = [
     "from_udunits",
     "si_factor",
     "udunits",
+    "with_units_spelled",
 ]
 
 #: The package's notation -> UDUNITS' ASCII (netCDF ``units`` attributes, CF).
@@ -55,6 +56,18 @@ def from_udunits(unit: str) -> str:
     ('rad/s²', 'N·m')
     """
     return unit.replace("^2", "²").replace("^3", "³").replace(" ", "·")
+
+def with_units_spelled(dataset, spell):
+    """A shallow copy of an xarray ``dataset`` with every ``units`` attribute passed
+    through ``spell`` (:func:`udunits` before a netCDF / Zarr file is written,
+    :func:`from_udunits` after one is read); variables without units are left alone."""
+    out = dataset.copy()
+    for name in [*out.data_vars, *out.coords]:
+        attrs = out[name].attrs
+        if "units" in attrs:
+            out[name].attrs = {**attrs, "units": spell(str(attrs["units"]))}
+    return out
+
 
 TIME_UNITS = {"s": 1.0, "ms": 1e-3, "us": 1e-6}
 """Time units -> factor to s."""

@@ -26,7 +26,7 @@ import xarray as xr
 
 from frictionlab.errors import ParameterError
 from frictionlab.io.atomic import atomic_directory, atomic_path
-from frictionlab.io.units import from_udunits, udunits
+from frictionlab.io.units import from_udunits, udunits, with_units_spelled
 from frictionlab.sim.many import METRIC_NAMES, BatchRuns
 from frictionlab.sim.series import DESCRIPTIONS, METRIC_UNITS, UNITS
 from frictionlab.sweep.plan import SweepPlan
@@ -102,7 +102,7 @@ def save_dataset(dataset: xr.Dataset, folder: str | Path, fmt: str = "netcdf") -
     if fmt not in FORMATS:
         raise ParameterError(f"format must be one of {', '.join(FORMATS)}, not {fmt!r}")
     path = Path(folder) / FORMATS[fmt]
-    dataset = _with_units(dataset, udunits)  # files spell units as UDUNITS reads them (CF)
+    dataset = with_units_spelled(dataset, udunits)  # files spell units as UDUNITS reads them (CF)
     if fmt == "netcdf":
         with atomic_path(path) as tmp:
             dataset.to_netcdf(tmp, engine="h5netcdf")
@@ -120,15 +120,6 @@ def open_dataset(path: str | Path) -> xr.Dataset:
     path = Path(path)
     if path.suffix == ".zarr":
         with xr.open_zarr(path, consolidated=True) as ds:
-            return _with_units(ds.load(), from_udunits)
+            return with_units_spelled(ds.load(), from_udunits)
     with xr.open_dataset(path, engine="h5netcdf") as ds:
-        return _with_units(ds.load(), from_udunits)
-
-
-def _with_units(dataset: xr.Dataset, spell) -> xr.Dataset:
-    """A shallow copy of ``dataset`` with every ``units`` attribute passed through ``spell``."""
-    out = dataset.copy()
-    for name in [*out.data_vars, *out.coords]:
-        if "units" in out[name].attrs:
-            out[name].attrs = {**out[name].attrs, "units": spell(str(out[name].attrs["units"]))}
-    return out
+        return with_units_spelled(ds.load(), from_udunits)
