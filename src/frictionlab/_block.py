@@ -20,6 +20,7 @@ __all__ = [
     "BlockKernel",
     "Capabilities",
     "State",
+    "batch_form",
     "block_function",
     "capabilities",
     "loop_parameter_name",
@@ -149,7 +150,7 @@ class BlockKernel:
         return getattr(importlib.import_module(self.module), entry)
 
 
-def block_function(function):
+def block_function(function=None, *, batch=None):
     """Mark ``function`` as a compiled block function; it stays plain Python here.
 
     The engine (:mod:`frictionlab.sim._codegen`) copies the source of every marked
@@ -177,9 +178,35 @@ def block_function(function):
     ...     return 2.0 * w
     >>> double((), (), (), 1.5)
     3.0
+
+    ``@block_function(batch=g)`` names ``g`` (itself a block function, of the same
+    arguments and results) as the function's **batch form**: what the batch kernel
+    (:mod:`frictionlab.sim._batch`, 8 runs per AVX-512 instruction) compiles in its place.
+    A block declares one where its function reads a table at an index that differs from
+    run to run: vectorised, each such read is a gather, which costs more than computing
+    the value (LuGre's ``1/h(w)``, ``docs/performance.md``, "The batch kernel"). The two
+    forms must agree to a few units in the last place; a test of the block says how
+    closely, and the batch kernel's metrics are checked against the single loop's.
     """
+    if function is None:
+        return lambda f: block_function(f, batch=batch)
+    if batch is not None:
+        if not getattr(batch, "__block_function__", False):
+            from frictionlab.errors import BlockCompositionError
+
+            raise BlockCompositionError(
+                f"{function.__qualname__}: its batch form must itself be a "
+                f"@block_function, not {batch!r}"
+            )
+        function.__batch_form__ = batch
     function.__block_function__ = True
     return function
+
+
+def batch_form(function):
+    """The function the batch kernel compiles for block function ``function`` (its
+    declared batch form, or itself)."""
+    return getattr(function, "__batch_form__", function)
 
 
 @block_function

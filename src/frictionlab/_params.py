@@ -8,6 +8,7 @@ the parameter's name and the allowed range in the message.
 
 from __future__ import annotations
 
+import functools
 import types
 import typing
 
@@ -63,7 +64,7 @@ class Params(BaseModel):
         problems = []
         for name, value in data.items():
             field = cls.model_fields.get(name) if isinstance(name, str) else None
-            kind = _value_kind(field.annotation) if field is not None else None
+            kind = _value_kind(field.annotation) if field is not None else None  # cached
             if kind == "number":
                 problems += _not_a_number(name, value)
             elif kind == "numbers" and isinstance(value, np.ndarray):
@@ -129,8 +130,13 @@ def format_validation_error(
     return _join_problems(lines)
 
 
+@functools.cache
 def _value_kind(annotation: object) -> str | None:
-    """``"number"``, ``"numbers"`` (a tuple of numbers), ``"bool"`` or None for others."""
+    """``"number"``, ``"numbers"`` (a tuple of numbers), ``"bool"`` or None for others.
+
+    Cached: a field's annotation is fixed when its class is made, and the question was
+    a quarter of a sweep's validation time (1,000 scenarios, ``benchmarks/bench_sweep.py``).
+    """
     args = [a for a in typing.get_args(annotation) if a is not type(None)]
     if isinstance(annotation, types.UnionType) or typing.get_origin(annotation) is typing.Union:
         return _value_kind(args[0]) if len(args) == 1 else None

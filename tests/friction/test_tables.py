@@ -1,4 +1,7 @@
-"""LuGre's tabulated 1/h(w) reproduces the direct formula (76) to a few ulp."""
+"""LuGre's 1/h(w), tabulated (the single loop) and computed (the batch kernel), reproduces
+the direct formula (76) to a few ulp."""
+
+import math
 
 import numpy as np
 import pytest
@@ -6,8 +9,18 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import frictionlab as fl
-from frictionlab.friction.tables import evaluate_table, inverse_stribeck_table, saturation_velocity
+from frictionlab._block import batch_form
+from frictionlab.friction.models import LuGreParams, lugre_force, lugre_force_batch
+from frictionlab.friction.tables import (
+    evaluate_table,
+    exp_neg,
+    inverse_stribeck,
+    inverse_stribeck_table,
+    saturation_velocity,
+)
 from frictionlab.sim import kernel
+from frictionlab.sim._blocksource import Bundle, RoleSpec
+from frictionlab.sim._codegen import bundle_source, source_module
 from frictionlab.sim.engine import loop_inputs
 
 
@@ -52,3 +65,52 @@ def test_kernel_lugre_friction_agrees_with_the_model():
 def test_lugre_requires_positive_coulomb_torque():
     with pytest.raises(fl.ParameterError, match=r"LuGre\.Fc: Input should be greater than 0"):
         fl.LuGre(Fc=0.0, Fs=0.3, ws=0.01, sigma0=1e4, sigma1=0.1)
+
+
+def test_exp_neg_is_numpys_exp_to_two_ulp_and_clamps_beyond_700():
+    y = np.concatenate([np.linspace(0.0, 45.0, 100_001), np.linspace(45.0, 700.0, 20_001)])
+    got = np.array([exp_neg(float(v)) for v in y])
+    ref = np.exp(-y)
+    # Measured: at most 2 ulp of numpy's exp (4.3e-16 relative) over this grid; numpy's
+    # own exp is within 1 ulp of the exact value, hence 3.
+    assert (np.abs(got - ref) <= 3 * np.spacing(ref)).all()
+    assert exp_neg(0.0) == 1.0
+    assert exp_neg(701.0) == exp_neg(1e300) == exp_neg(math.inf) == exp_neg(700.0)
+    with np.errstate(all="ignore"):  # the plain-Python twin casts NaN to an integer
+        assert math.isnan(exp_neg(math.nan))
+
+
+@settings(max_examples=25, deadline=None)
+@given(Fc=st.floats(1e-3, 10.0), ratio=st.floats(1.0, 5.0))
+def test_computed_inverse_matches_the_direct_formula_and_the_table(Fc, ratio):
+    Fs = Fc * ratio
+    table, per_unit, n = inverse_stribeck_table(Fc, Fs)
+    v = np.linspace(0.0, 1.5 * max(saturation_velocity(Fc, Fs), 1.0), 20_001)
+    computed = np.array([inverse_stribeck(float(x), Fc, Fs - Fc) for x in v])
+    # The same 4e-15 as the table's (a few ulp: exp, +, / round); so the two forms agree
+    # to twice that, which is what the batch kernel's metrics rest on (tests/sim/test_many.py).
+    np.testing.assert_allclose(computed, _direct(Fc, Fs, v), rtol=4e-15, atol=0)
+    np.testing.assert_allclose(computed, evaluate_table(table, per_unit, n, Fc, v), rtol=8e-15)
+    # Beyond the table both are 1/Fc exactly.
+    beyond = v >= n / per_unit if n else np.ones_like(v, dtype=bool)
+    assert (computed[beyond] == 1.0 / Fc).all()
+
+
+def test_lugre_force_declares_its_computed_batch_form_and_the_two_agree():
+    assert batch_form(lugre_force) is lugre_force_batch
+    model = fl.LuGre(Fc=0.285, Fs=0.335, ws=0.01, Fv=0.018, sigma0=3.5e4, sigma1=0.1)
+    p = model.block_params(fl.Plant(J=2e-4))
+    arrays = model.block_arrays()
+    bundle = Bundle()
+    name = bundle.add(lugre_force_batch, "friction block", RoleSpec(LuGreParams._fields, ("z",)))
+    # Compiled as the batch kernel compiles it (fastmath "contract").
+    force = getattr(source_module(bundle_source(bundle)), name)
+    rng = np.random.default_rng(5)
+    for w, z in zip(rng.normal(0, 0.03, 200), rng.normal(0, 5e-6, 200), strict=True):
+        F, (dz,) = force(tuple(p), arrays, (z,), w, 0.0)
+        assert dz == pytest.approx(model.bristle_rate(w, z), rel=1e-13, abs=1e-16)
+        assert F == pytest.approx(model.dynamic_force(w, z), rel=1e-13, abs=1e-16)
+        # and the table's form, which the single loop runs, to the same
+        F_table, (dz_table,) = lugre_force(p, arrays, (z,), w, 0.0)
+        assert (F, dz) == (pytest.approx(F_table, rel=1e-13, abs=1e-16),
+                           pytest.approx(dz_table, rel=1e-13, abs=1e-16))  # fmt: skip

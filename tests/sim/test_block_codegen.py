@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import frictionlab as fl
-from frictionlab._block import block_function
+from frictionlab._block import batch_form, block_function
 from frictionlab.control import OpenLoop
 from frictionlab.errors import BlockCompositionError
 from frictionlab.sim._blocksource import Bundle, RoleSpec
@@ -413,11 +413,18 @@ def test_every_role_compiled_is_its_python_twin_to_the_bit(case):
     # the unrolled tuple and sum) change no operation. The loop itself compiles with
     # "contract" too, which may fuse a multiply-add (1 rounding instead of 2); that is
     # covered by the parity test (12 paper scenarios to 1e-9, tests/sim/test_v010_parity.py).
+    # A role's batch form (_block.batch_form: what the batch kernel compiles in its place,
+    # LuGre's force) is compiled and compared the same way, against its own twin.
     label, block, params, states = case
     spec = RoleSpec(getattr(params, "_fields", None), tuple(s.name for s in states))
     bundle = Bundle()
-    names = {role: bundle.add(block.kernel.function(role), label, spec)
-             for role in sorted(block.kernel.roles)}  # fmt: skip
+    functions = {}
+    for role in sorted(block.kernel.roles):
+        function = block.kernel.function(role)
+        functions[role] = function
+        if batch_form(function) is not function:
+            functions[f"{role} (batch form)"] = batch_form(function)
+    names = {key: bundle.add(function, label, spec) for key, function in functions.items()}
     module = source_module(bundle_source(bundle, fastmath=False))
     given = block.block_arrays() if hasattr(block, "block_arrays") else ()
     arrays = tuple(np.array(a, dtype=float) for a in given) or (np.zeros(1),)
@@ -427,9 +434,10 @@ def test_every_role_compiled_is_its_python_twin_to_the_bit(case):
     n_switch = 0
     if block.kernel.has("switch"):
         n_switch = len(block.kernel.function("switch")(params, arrays, (0.0,) * len(states), 0.0))
-    for role, name in names.items():
+    for key, name in names.items():
         compiled = getattr(module, name)
-        python = block.kernel.function(role)
+        python = functions[key]
+        role = key.removesuffix(" (batch form)")
         compared = 0
         for args in _arguments(role, params, arrays, states, rng, edges, n_switch):
             try:
@@ -438,6 +446,14 @@ def test_every_role_compiled_is_its_python_twin_to_the_bit(case):
             except (ArithmeticError, ValueError):
                 continue  # Python raises (0.0 ** -1, exp(1000)); numba returns inf/nan
             got = compiled(plain, *args[1:]) if args else compiled()
-            assert _bits(got) == _bits(expected), (label, role, args)
+            assert _bits(got) == _bits(expected), (label, key, args)
             compared += 1
-        assert compared >= 80, (label, role, compared)  # of 160 draws
+        assert compared >= 80, (label, key, compared)  # of 160 draws
+
+
+def test_a_batch_form_must_itself_be_a_block_function():
+    def plain(p, a, s, w, u):
+        return 0.0, ()
+
+    with pytest.raises(BlockCompositionError, match="its batch form must itself be"):
+        block_function(batch=plain)(plain)

@@ -135,14 +135,32 @@ def _assert_batch_equals_single(batch, single):
     0.5 s runs of the paper's loops); 1e-12 leaves room for longer runs.
     """
     assert batch.ok.tolist() == single.ok.tolist()
-    # A diverging run's message names the state at the start of the step that failed,
-    # which the divergence has grown from the last-bit differences (see the test of it).
-    head = [why.split("state at the start")[0] for why in batch.reason]
-    assert head == [why.split("state at the start")[0] for why in single.reason]
+    # A diverging run's message names the step that failed and the state at its start,
+    # which the divergence has grown from the last-bit differences (see the test of it),
+    # and on LuGre from those of 1/h(w), tabulated in the single loop and computed in the
+    # batch kernel (agreeing to 8e-15, tests/friction/test_tables.py): the observer's
+    # divergence at damping 0.35 reached overflow 3 steps earlier in the batch (measured:
+    # step 13480 against 13483 of a blow-up from |w| ~ 1 to 1e308). So the step is
+    # compared to within 10, the rest of the message exactly.
+    for mine, theirs in zip(batch.reason, single.reason, strict=True):
+        head, step = _failed_step(mine)
+        assert (head, None if step is None else pytest.approx(step, abs=10)) == _failed_step(
+            theirs
+        )
     for name in METRIC_NAMES:
         a, b = batch.metrics[name], single.metrics[name]
         np.testing.assert_array_equal(np.isnan(a), np.isnan(b), err_msg=name)
         np.testing.assert_allclose(a, b, rtol=1e-12, atol=0.0, err_msg=name)
+
+
+def _failed_step(why: str) -> tuple[str, int | None]:
+    """A failure's message without the failing step's time, index and state, and the index."""
+    if "became non-finite in the RK4 step from t = " not in why:
+        return why, None
+    head, rest = why.split("became non-finite in the RK4 step from t = ")
+    step = int(rest.split("(step ")[1].split(" of ")[0])
+    tail = rest.split(" s (step ")[1].split(" of ", 1)[1].split("state at the start")[0]
+    return head + tail, step
 
 
 @pytest.mark.parametrize("name", PAPER + sorted(OTHERS))
@@ -298,3 +316,43 @@ def test_a_run_beyond_rk4s_limit_is_failed_with_the_single_runs_message():
     assert "beyond RK4's stability limit" in batch.reason[0]
     assert "became non-finite" in batch.reason[1]
     _assert_batch_equals_single(batch, single)
+
+
+def test_the_lugre_batch_kernel_computes_1_over_h_and_reads_no_table():
+    # Each run reading its own row of the 1/h(w) table is a gather per coefficient in the
+    # vectorised loop (24 a step): the batch kernel compiles LuGre's batch form instead
+    # (friction/models.py, lugre_force_batch; the two forms agree in tests/friction).
+    from frictionlab.friction.models import lugre_force, lugre_force_batch
+    from frictionlab.sim import _batch
+    from frictionlab.sim._codegen import loop_source
+    from frictionlab.sim.engine import _estimate_target, loop_inputs
+
+    base = _base("paper-lugre-62.8-adaptive")
+    inputs = [loop_inputs(base)] * 2
+    assert dict(inputs[0].layout.friction)["force"] is lugre_force
+    packed = _batch.pack(inputs, [_estimate_target(base)] * 2, base.settings, False)
+    assert dict(packed.batch.layout.friction)["force"] is lugre_force_batch
+    source = _batch.batch_source(packed.batch, cache=False)
+    assert "gtab[" not in source and "_b_friction_tables__exp_neg" in source
+    assert "gtab[" in loop_source(inputs[0].layout, cache=False)  # the single loop reads it
+
+
+def test_a_chunk_runs_in_aligned_arrays_of_its_own_and_lands_in_the_batch():
+    import threading
+
+    from frictionlab.sim import _batch
+    from frictionlab.sim.engine import _estimate_target, loop_inputs
+
+    a = _batch._aligned(np.arange(24.0).reshape(3, 8)[:, 2:7])
+    assert a.ctypes.data % _batch.ALIGN == 0 and a.flags.c_contiguous
+    np.testing.assert_array_equal(a, np.arange(24.0).reshape(3, 8)[:, 2:7])
+    base = _base("paper-coulomb-62.8-adaptive").with_settings(t_end=0.01)
+    scenarios = _variants(base)
+    inputs = [loop_inputs(s) for s in scenarios]
+    packed = _batch.pack(inputs, [_estimate_target(s) for s in scenarios], base.settings, False)
+    module = _batch.batch_module(packed.batch)
+    # Run 1 alone (columns 1:2), then runs 0 and 2: each lands in its own column.
+    for j0, j1 in ((1, 2), (0, 1), (2, 3)):
+        assert _batch.run_chunk(module, packed, j0, j1, threading.Event())
+    single = fl.simulate_many(scenarios, engine="single")
+    np.testing.assert_allclose(packed.ACC[0], single.metrics["itae"], rtol=1e-12, atol=0)

@@ -7,6 +7,8 @@ minimise ``ITAE = ∫ t|e| dt`` for a step input, orders 1 to 5, coefficients of
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -80,6 +82,13 @@ def itae_pid_gains(J: float, wn: float) -> tuple[float, float, float]:
     """
     if not (np.isfinite(J) and J > 0):
         raise ParameterError(f"J must be a finite number > 0 kg·m², got {J!r}")
+    return _gains(float(J), float(wn)) if np.isfinite(wn) else _gains.__wrapped__(J, wn)
+
+
+@functools.lru_cache(maxsize=4096)
+def _gains(J: float, wn: float) -> tuple[float, float, float]:
+    """:func:`itae_pid_gains` past its check of ``J``; cached, as a sweep asks it twice a
+    run for the same numbers (validating the scenario, then building the loop)."""
     with np.errstate(over="ignore", invalid="ignore"):  # an overflow is refused just below
         _, c2, c1, c0 = itae_polynomial(3, wn)
         gains = (float(J * c1), float(J * c0), float(J * c2))

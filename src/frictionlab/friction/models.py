@@ -26,6 +26,7 @@ from pydantic import Field, model_validator
 from frictionlab._block import RK4_STABILITY_MARGIN, BlockKernel, State, block_function, sgn
 from frictionlab._params import Params
 from frictionlab._registry import Registry
+from frictionlab.friction.tables import inverse_stribeck
 
 __all__ = [
     "FRICTION_MODELS",
@@ -74,6 +75,9 @@ class LuGreParams(NamedTuple):
     table_scale: float  # table rows per rad/s
     table_size: float  # rows of the 1/h table
     inv_Fc: float  # 1/(N·m)
+    Fc: float  # N·m (the batch form computes 1/h)
+    dFs: float  # Fs - Fc, N·m
+    inv_ws: float  # s/rad
 
 
 @block_function
@@ -89,11 +93,33 @@ def stribeck_force(p, a, s, w, u):
 
 
 @block_function
+def lugre_rates(sigma0, sigma1, Fv, z, w, aw, inv_h):
+    """(74)-(75) given ``aw = |w|`` and ``inv_h = 1/h(w)``: ``(F, (z',))``."""
+    zdot = w - sigma0 * aw * z * inv_h
+    return sigma0 * z + sigma1 * zdot + Fv * w, (zdot,)
+
+
+@block_function
+def lugre_force_batch(p, a, s, w, u):
+    """:func:`lugre_force` with ``1/h(w)`` computed, not read (its batch form).
+
+    Each run of the batch kernel would read its own row of the table (a gather per
+    coefficient); :func:`~frictionlab.friction.tables.inverse_stribeck` computes the
+    same number to a few units in the last place with arithmetic that vectorises.
+    """
+    (z,) = s
+    aw = abs(w)
+    inv_h = inverse_stribeck(aw * p.inv_ws, p.Fc, p.dFs)
+    return lugre_rates(p.sigma0, p.sigma1, p.Fv, z, w, aw, inv_h)
+
+
+@block_function(batch=lugre_force_batch)
 def lugre_force(p, a, s, w, u):
     """LuGre (74)-(75) with the bristle deflection ``z``.
 
     ``1/h(w)`` is read from the table ``a[0]`` (shape (n, 6),
-    :mod:`frictionlab.friction.tables`); beyond it ``1/h = 1/Fc``.
+    :mod:`frictionlab.friction.tables`); beyond it ``1/h = 1/Fc``. The batch kernel
+    compiles :func:`lugre_force_batch` in its place.
     """
     gtab = a[0]
     (z,) = s
@@ -108,9 +134,7 @@ def lugre_force(p, a, s, w, u):
         )
     else:
         inv_h = p.inv_Fc
-    s0 = p.sigma0
-    zdot = w - s0 * aw * z * inv_h
-    return s0 * z + p.sigma1 * zdot + p.Fv * w, (zdot,)
+    return lugre_rates(p.sigma0, p.sigma1, p.Fv, z, w, aw, inv_h)
 
 
 class FrictionModel(Params):
@@ -337,6 +361,7 @@ class LuGre(_StribeckParams):
         return LuGreParams(
             sigma0=self.sigma0, sigma1=self.sigma1, Fv=self.Fv,
             table_scale=per_unit_v / self.ws, table_size=float(n), inv_Fc=1.0 / self.Fc,
+            Fc=self.Fc, dFs=self.Fs - self.Fc, inv_ws=1.0 / self.ws,
         )  # fmt: skip
 
     def rk4_step_limit(self, max_speed: float) -> tuple[float, str]:

@@ -12,8 +12,15 @@ The kernel instead reads ``g(v) = 1 / h(v·ws)`` from this table:
   and ``g = 1/Fc`` exactly as the direct formula would round it.
 
 The table reproduces the direct formula to a few units in the last place (measured
-maximum relative difference 6.7e-16 for Table 2's values; ``tests/sim/test_tables.py``
+maximum relative difference 6.7e-16 for Table 2's values; ``tests/friction/test_tables.py``
 checks it on a dense grid for a range of parameters), far below RK4's truncation error.
+
+The batch kernel, which runs 8 runs per AVX-512 instruction, reads no table: there each
+run reads its own row, a gather per coefficient (24 per RK4 step), which made the table
+cost more than the rest of the step. It computes ``g`` (:func:`inverse_stribeck`) with
+:func:`exp_neg`, an ``exp`` of plain arithmetic that LLVM vectorises (numba's ``exp``
+is a call per run there). The two agree with the direct formula, and with each other,
+to a few units in the last place (the same test).
 """
 
 from __future__ import annotations
@@ -24,9 +31,27 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import NDArray
 
+from frictionlab._block import block_function
 from frictionlab.errors import ParameterError
 
-__all__ = ["N_INTERVALS", "evaluate_table", "inverse_stribeck_table"]
+__all__ = ["N_INTERVALS", "evaluate_table", "exp_neg", "inverse_stribeck", "inverse_stribeck_table"]
+
+# exp_neg's constants: 1/ln 2, ln 2 in two parts (fdlibm's: LN2_HI has 32 trailing zero
+# bits, so k * LN2_HI is exact for the k that occur), and 1/n! for n = 3 .. 13.
+INV_LN2 = 1.4426950408889634
+LN2_HI = 6.93147180369123816490e-01
+LN2_LO = 1.90821492927058770002e-10
+E3 = 0.16666666666666666
+E4 = 0.041666666666666664
+E5 = 0.008333333333333333
+E6 = 0.001388888888888889
+E7 = 0.0001984126984126984
+E8 = 2.48015873015873e-05
+E9 = 2.7557319223985893e-06
+E10 = 2.755731922398589e-07
+E11 = 2.505210838544172e-08
+E12 = 2.08767569878681e-09
+E13 = 1.6059043836821613e-10
 
 N_INTERVALS = 512
 DEGREE = 5
@@ -93,3 +118,38 @@ def evaluate_table(
         (c[..., 2] + c[..., 3] * s) + s2 * (c[..., 4] + c[..., 5] * s)
     )
     return np.where(x < n, poly, 1.0 / Fc)
+
+
+@block_function
+def exp_neg(y):
+    """``exp(-y)`` for ``y >= 0`` (beyond 700, ``exp(-700)``), within 1 ulp, vectorisable.
+
+    ``y = k ln 2 - r`` with ``k`` the nearest integer to ``y / ln 2`` (Cody and Waite:
+    ``|r| <= ln 2 / 2``, exact); ``exp(r)`` by its Taylor polynomial of degree 13
+    (truncation 4e-18 relative at ``|r| = ln 2 / 2``), evaluated by Estrin's scheme (a
+    shorter chain of dependent operations than Horner's); ``2^-k`` from the bits of its
+    exponent. No branch (the clamp is a select) and no call, so the batch kernel's loop
+    over runs vectorises through it. Measured against ``numpy.exp`` on ``[0, 45]``: at
+    most 4.3e-16 relative (``tests/friction/test_tables.py``).
+    """
+    if y > 700.0:
+        y = 700.0
+    k = np.floor(y * INV_LN2 + 0.5)
+    r = (k * LN2_HI - y) + k * LN2_LO
+    r2 = r * r
+    r4 = r2 * r2
+    r8 = r4 * r4
+    low = ((1.0 + r) + r2 * (0.5 + r * E3)) + r4 * ((E4 + r * E5) + r2 * (E6 + r * E7))
+    high = ((E8 + r * E9) + r2 * (E10 + r * E11)) + r4 * (E12 + r * E13)
+    two_to_minus_k = np.int64((1023 - np.int64(k)) << 52).view(np.float64)
+    return (low + r8 * high) * two_to_minus_k
+
+
+@block_function
+def inverse_stribeck(v, Fc, dFs):
+    """``g(v) = 1/(Fc + dFs exp(-v^2))``: ``1/h(w)`` of (76) at ``v = |w|/ws``, computed.
+
+    ``dFs = Fs - Fc``. Beyond the table's ``v_max`` it is ``1/Fc`` exactly, as the table
+    gives it: ``dFs exp(-v^2) < 2^-54 Fc`` there, so the sum rounds to ``Fc``.
+    """
+    return 1.0 / (Fc + dFs * exp_neg(v * v))

@@ -15,12 +15,13 @@ from __future__ import annotations
 
 import ast
 import threading
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
-from frictionlab.sim import kernel
+from frictionlab._block import batch_form
+from frictionlab.sim import _batchcompiler, kernel
 from frictionlab.sim._codegen import LoopLayout, loop_source, source_module
 
 __all__ = [
@@ -129,6 +130,10 @@ def _template() -> str:
         "\n# --- _batch_rk4.py ---",
         "from frictionlab.sim._batchcompiler import BatchCompiler",
         "",
+        "# How BatchCompiler compiles (vector bits, stack alignment, interleave): in the text,",
+        "# so a change of them is a new module, not numba's cached code of the old one.",
+        f"_BATCH_COMPILER = {_batchcompiler.settings()!r}",
+        "",
         "_ENTRY = dict(_OPTIONS, nogil=True, _nrt=False, pipeline_class=BatchCompiler)",
     ]
     for node in tree.body:
@@ -201,13 +206,49 @@ CHUNK_STEPS = 1 << 13
 some milliseconds for a chunk of runs."""
 
 
+ALIGN = 64
+"""Bytes: a chunk's arrays start on a cache line (an AVX-512 register's width)."""
+
+
+def _aligned(a: np.ndarray) -> np.ndarray:
+    """A C-contiguous copy of ``a`` whose data start on an :data:`ALIGN`-byte boundary."""
+    buf = np.empty(a.nbytes + ALIGN, dtype=np.uint8)
+    start = -buf.ctypes.data % ALIGN
+    out = buf[start : start + a.nbytes].view(a.dtype).reshape(a.shape)
+    out[...] = a
+    return out
+
+
+def _chunk(p: Packed, j0: int, j1: int) -> Packed:
+    """Runs ``j0 .. j1 - 1`` of ``p`` as a batch of their own, in arrays of their own.
+
+    Two threads storing the state and accumulators of neighbouring columns of one array
+    share the cache lines at the border, which then travel between the cores at every
+    step (jobs=2 ran 1.3 to 1.5 times faster than jobs=1 with shared arrays, 1.9 with
+    these); and a chunk aligned on a cache line loads every register in one line.
+    """
+    Q = []
+    for k, q in enumerate(p.Q):
+        if k in _NUMBERS:
+            Q.append(_aligned(q[:, j0:j1]))
+        else:
+            shared = p.batch.shared[_ARRAYS.index(k)]
+            Q.append(tuple(a if same else a[j0:j1] for a, same in zip(q, shared, strict=True)))
+    out = p.out[j0:j1] if p.keep else p.out
+    return Packed(p.batch, tuple(Q), _aligned(p.X[:, j0:j1]), _aligned(p.ACC[:, j0:j1]), out,
+                  p.keep, p.dt, p.n_steps, p.decimation)  # fmt: skip
+
+
 def run_chunk(module, packed: Packed, j0: int, j1: int, stop: threading.Event) -> bool:
     """Integrate runs ``j0 .. j1 - 1`` of ``packed`` to the end; False if stopped.
 
-    The kernel's entry functions release the GIL, so threads running chunks of runs
-    run on separate cores.
+    The runs are integrated in arrays of their own (:func:`_chunk`), copied back into
+    ``packed`` at the end (a stopped chunk leaves ``packed`` as it was). The kernel's
+    entry functions release the GIL, so threads running chunks of runs run on separate
+    cores.
     """
-    p = packed
+    p = _chunk(packed, j0, j1)
+    first, j0, j1 = j0, 0, j1 - j0
     args = (p.X, p.Q)
     module.batch_begin(*args, p.dt, p.ACC, p.out, p.keep, j0, j1)
     row, countdown = 0, p.decimation
@@ -222,7 +263,19 @@ def run_chunk(module, packed: Packed, j0: int, j1: int, stop: threading.Event) -
         )  # fmt: skip
         n = n_end
     module.batch_end(*args, p.dt, p.n_steps, p.decimation, p.ACC, p.out, p.keep, j0, j1, row)
+    packed.X[:, first : first + j1] = p.X
+    packed.ACC[:, first : first + j1] = p.ACC
     return True
+
+
+def batch_forms(layout: LoopLayout) -> LoopLayout:
+    """``layout`` with each block function replaced by its declared batch form
+    (:func:`frictionlab._block.batch_form`: LuGre's ``1/h(w)`` computed, not read from a
+    table at a per-run index)."""
+    return replace(layout, **{
+        block: tuple((role, batch_form(function)) for role, function in getattr(layout, block))
+        for block in ("friction", "controller", "compensator", "reference")
+    })  # fmt: skip
 
 
 def batch_layout(inputs: list) -> BatchLayout:
@@ -236,7 +289,7 @@ def batch_layout(inputs: list) -> BatchLayout:
         )
         for k in _ARRAYS
     )
-    return BatchLayout(first.layout, counts, shared)
+    return BatchLayout(batch_forms(first.layout), counts, shared)
 
 
 def batch_key(inputs) -> tuple:

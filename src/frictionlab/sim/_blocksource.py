@@ -129,8 +129,10 @@ class _Function:
         if args.defaults or args.kw_defaults:
             raise self.refuse("has a default argument")
         for decorator in node.decorator_list:
-            if not (isinstance(decorator, ast.Name | ast.Attribute)
-                    and ast.unparse(decorator).endswith("block_function")):  # fmt: skip
+            # @block_function or @block_function(batch=...) (its batch form, _block.py)
+            named = decorator.func if isinstance(decorator, ast.Call) else decorator
+            if not (isinstance(named, ast.Name | ast.Attribute)
+                    and ast.unparse(named).endswith("block_function")):  # fmt: skip
                 raise self.refuse(f"has the decorator {ast.unparse(decorator)!r}")
         node.decorator_list = []
         node.returns = None

@@ -15,9 +15,10 @@ layout of the loop:
   indices, then ``B_*``), its numbers column ``j`` of the parameter arrays of ``Q``;
 * the loop over runs is innermost (``run_step`` inlined into it, nothing called), so
   LLVM vectorises it across runs, 8 runs per AVX-512 register;
-* a run is branch-free: a step that becomes non-finite is not taken (every store
-  selects the old value), the step's index goes into ``ACC[B_FAIL_STEP]`` and the run
-  stays where it was, as the single loop stops there; the other runs go on;
+* a run is branch-free: a step that becomes non-finite is not taken (the state's
+  stores select the old value), the step's index goes into ``ACC[B_FAIL_STEP]`` and the
+  run stays where it was, as the single loop stops there; the other runs go on (the
+  failed run's accumulators, never read, go on too);
 * what is the same for every run (the step's times, the trace's row countdown) is
   outside the loop over runs. The dwell record and the switch count, which are no
   metric, are left out.
@@ -80,7 +81,9 @@ def run_step(X, Q, ACC, j, n, t, dt, half, t_next, t_mid_next):
     alive = fail_step < 0.0
     ok = alive & math.isfinite(state_sum(x_new))
     # A run that fails here stays at the state it had at this step's start (the single
-    # loop's message names it); its accumulators keep their values.
+    # loop's message names it). Its accumulators go on from that state: a failed run's
+    # metrics are never read (simulate_many reports them null), so they are stored as
+    # they come, without a select each.
     ACC[B_FAIL_STEP, j] = n if alive and not ok else fail_step
     x = pick(ok, x_new, x)
     store_state(X, j, x)
@@ -114,14 +117,14 @@ def run_step(X, Q, ACC, j, n, t, dt, half, t_next, t_mid_next):
     e_next = tracking_error(x, t_next, t_mid_next, P)
     if abs(e_next) > maxabs:
         maxabs = abs(e_next)
-    ACC[M_IAE, j] = iae if ok else ACC[M_IAE, j]
-    ACC[M_ITAE, j] = itae if ok else ACC[M_ITAE, j]
-    ACC[M_ISE, j] = ise if ok else ACC[M_ISE, j]
-    ACC[M_MAXABS, j] = maxabs if ok else ACC[M_MAXABS, j]
-    ACC[M_MAXW, j] = maxw if ok else ACC[M_MAXW, j]
-    ACC[C_BEYOND, j] = beyond if ok else ACC[C_BEYOND, j]
-    ACC[M_AC_LAST_OUT, j] = last_out if ok else ACC[M_AC_LAST_OUT, j]
-    ACC[C_E_START, j] = e_next if ok else e_start
+    ACC[M_IAE, j] = iae
+    ACC[M_ITAE, j] = itae
+    ACC[M_ISE, j] = ise
+    ACC[M_MAXABS, j] = maxabs
+    ACC[M_MAXW, j] = maxw
+    ACC[C_BEYOND, j] = beyond
+    ACC[M_AC_LAST_OUT, j] = last_out
+    ACC[C_E_START, j] = e_next
 
 
 def note_row(X, Q, ACC, out, keep, j, row, t, t_mid):
