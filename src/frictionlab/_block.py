@@ -143,11 +143,15 @@ class BlockKernel:
     def function(self, role: str):
         """The plain-Python block function of ``role`` (what the engine compiles)."""
         import importlib
+        import sys
 
         entry = self.functions[role]
         if callable(entry):
             return entry
-        return getattr(importlib.import_module(self.module), entry)
+        # sys.modules first: import_module's own lookup was a third of building a sweep
+        # run's loop inputs (9 roles a run).
+        module = sys.modules.get(self.module) or importlib.import_module(self.module)
+        return getattr(module, entry)
 
 
 def block_function(function=None, *, batch=None):

@@ -62,11 +62,14 @@ class Params(BaseModel):
         if not isinstance(data, dict):
             return data
         problems = []
+        kinds = _field_kinds(cls)
         for name, value in data.items():
-            field = cls.model_fields.get(name) if isinstance(name, str) else None
-            kind = _value_kind(field.annotation) if field is not None else None  # cached
+            kind = kinds.get(name) if isinstance(name, str) else None
+            if kind is None:
+                continue
             if kind == "number":
-                problems += _not_a_number(name, value)
+                if type(value) is not float:  # the common case, in one comparison
+                    problems += _not_a_number(name, value)
             elif kind == "numbers" and isinstance(value, np.ndarray):
                 if value.dtype.kind not in "iuf":
                     problems.append((name, value, f"must be numbers, not {value.dtype} values"))
@@ -131,12 +134,19 @@ def format_validation_error(
 
 
 @functools.cache
-def _value_kind(annotation: object) -> str | None:
-    """``"number"``, ``"numbers"`` (a tuple of numbers), ``"bool"`` or None for others.
+def _field_kinds(cls: type[BaseModel]) -> dict[str, str]:
+    """Field name to :func:`_value_kind` for the fields of ``cls`` that have one.
 
-    Cached: a field's annotation is fixed when its class is made, and the question was
-    a quarter of a sweep's validation time (1,000 scenarios, ``benchmarks/bench_sweep.py``).
+    Cached per class (its fields are fixed when it is made): asked field by field, it
+    was a quarter of a sweep's validation time (1,000 scenarios,
+    ``benchmarks/bench_sweep.py``).
     """
+    kinds = {name: _value_kind(field.annotation) for name, field in cls.model_fields.items()}
+    return {name: kind for name, kind in kinds.items() if kind is not None}
+
+
+def _value_kind(annotation: object) -> str | None:
+    """``"number"``, ``"numbers"`` (a tuple of numbers), ``"bool"`` or None for others."""
     args = [a for a in typing.get_args(annotation) if a is not type(None)]
     if isinstance(annotation, types.UnionType) or typing.get_origin(annotation) is typing.Union:
         return _value_kind(args[0]) if len(args) == 1 else None

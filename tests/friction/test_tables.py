@@ -30,13 +30,22 @@ def _direct(Fc, Fs, v):
 
 @settings(max_examples=25, deadline=None)
 @given(Fc=st.floats(1e-3, 10.0), ratio=st.floats(1.0, 5.0))
-def test_table_matches_direct_formula(Fc, ratio):
+def test_table_and_computed_form_match_the_direct_formula(Fc, ratio):
     Fs = Fc * ratio
     table, per_unit, n = inverse_stribeck_table(Fc, Fs)
     v = np.linspace(0.0, 1.5 * max(saturation_velocity(Fc, Fs), 1.0), 200_001)
     tabulated = evaluate_table(table, per_unit, n, Fc, v)
     # 4e-15: a few units in the last place (the direct formula itself rounds exp, +, /).
     np.testing.assert_allclose(tabulated, _direct(Fc, Fs, v), rtol=4e-15, atol=0)
+    # The batch kernel's form (every 10th point: plain Python), to the same 4e-15; so the
+    # two forms agree to twice that, which the batch kernel's metrics rest on
+    # (tests/sim/test_many.py). Beyond the table both are 1/Fc exactly.
+    some = v[::10]
+    computed = np.array([inverse_stribeck(float(x), Fc, Fs - Fc) for x in some])
+    np.testing.assert_allclose(computed, _direct(Fc, Fs, some), rtol=4e-15, atol=0)
+    np.testing.assert_allclose(computed, tabulated[::10], rtol=8e-15, atol=0)
+    beyond = some >= n / per_unit if n else np.ones_like(some, dtype=bool)
+    assert (computed[beyond] == 1.0 / Fc).all()
 
 
 def test_table_is_exact_beyond_saturation_and_for_equal_torques():
@@ -78,22 +87,6 @@ def test_exp_neg_is_numpys_exp_to_two_ulp_and_clamps_beyond_700():
     assert exp_neg(701.0) == exp_neg(1e300) == exp_neg(math.inf) == exp_neg(700.0)
     with np.errstate(all="ignore"):  # the plain-Python twin casts NaN to an integer
         assert math.isnan(exp_neg(math.nan))
-
-
-@settings(max_examples=25, deadline=None)
-@given(Fc=st.floats(1e-3, 10.0), ratio=st.floats(1.0, 5.0))
-def test_computed_inverse_matches_the_direct_formula_and_the_table(Fc, ratio):
-    Fs = Fc * ratio
-    table, per_unit, n = inverse_stribeck_table(Fc, Fs)
-    v = np.linspace(0.0, 1.5 * max(saturation_velocity(Fc, Fs), 1.0), 20_001)
-    computed = np.array([inverse_stribeck(float(x), Fc, Fs - Fc) for x in v])
-    # The same 4e-15 as the table's (a few ulp: exp, +, / round); so the two forms agree
-    # to twice that, which is what the batch kernel's metrics rest on (tests/sim/test_many.py).
-    np.testing.assert_allclose(computed, _direct(Fc, Fs, v), rtol=4e-15, atol=0)
-    np.testing.assert_allclose(computed, evaluate_table(table, per_unit, n, Fc, v), rtol=8e-15)
-    # Beyond the table both are 1/Fc exactly.
-    beyond = v >= n / per_unit if n else np.ones_like(v, dtype=bool)
-    assert (computed[beyond] == 1.0 / Fc).all()
 
 
 def test_lugre_force_declares_its_computed_batch_form_and_the_two_agree():

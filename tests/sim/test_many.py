@@ -271,6 +271,9 @@ def test_the_loop_over_runs_is_vectorised_across_runs():
     # step's arithmetic; a scalar loop would have vfmadd...sd on xmm only).
     packed_fma = re.findall(rf"vfn?m(?:add|sub)\d+pd\s+[^\n]*%{wide}", asm)
     assert len(packed_fma) > 20, f"{len(packed_fma)} packed FMAs on {wide}"
+    # The frame is realigned to 64 bytes for the spilled registers (alignstack(64),
+    # sim/_batchcompiler.py): without it a spill crossed a cache line or not by chance.
+    assert re.search(r"andq\s+\$-64, %rsp", asm), "the batch kernel's stack is not realigned"
 
 
 def test_no_scenarios_give_empty_arrays():

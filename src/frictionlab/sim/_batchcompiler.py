@@ -1,9 +1,9 @@
 """The batch kernel's numba compiler: array arguments that do not overlap, 512-bit vectors.
 
 The batch kernel's loop over runs (:mod:`frictionlab.sim._batch`) stores each run's state
-and accumulators and reads its numbers and the friction's table (at an index computed
-per run: a gather). Two things stand between that loop and LLVM's loop vectoriser, and
-numba's ``njit`` has an option for neither:
+and accumulators and reads its numbers and, for some blocks, a table at an index
+computed per run (a gather). Two things stand between that loop and LLVM's loop
+vectoriser, and numba's ``njit`` has an option for neither:
 
 * **aliasing**: without knowing that those arrays are separate memory, the vectoriser
   refuses the loop ("cannot identify array bounds", "unsafe indirect dependence": an
@@ -34,9 +34,10 @@ Two more settings, measured on the LuGre adaptive loop (``benchmarks/bench_sweep
   chains run side by side.
 
 All of these are numba internals (``Flags.noalias``, ``NativeLowering.lowering_class``,
-``Lower.pre_lower``) as of numba 0.68; ``tests/sim/test_many.py`` checks in the
-compiled assembly that the loop is vectorised 8 wide, so a numba that changes them
-fails a test instead of getting slow in silence.
+``NativeLowering.run_pass``, ``Lower.pre_lower``) as of numba 0.68;
+``tests/sim/test_many.py`` checks in the compiled assembly that the loop is vectorised 8
+wide and the frame realigned, so a numba that changes them fails a test instead of
+getting slow in silence.
 """
 
 from __future__ import annotations
