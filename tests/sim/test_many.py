@@ -359,3 +359,29 @@ def test_a_chunk_runs_in_aligned_arrays_of_its_own_and_lands_in_the_batch():
         assert _batch.run_chunk(module, packed, j0, j1, threading.Event())
     single = fl.simulate_many(scenarios, engine="single")
     np.testing.assert_allclose(packed.ACC[0], single.metrics["itae"], rtol=1e-12, atol=0)
+
+
+def test_blocks_of_runs_change_no_number_and_a_refusal_comes_before_any_run(monkeypatch):
+    # simulate_batch builds and packs BLOCK_RUNS runs while the threads integrate the
+    # ones before: blocks of 2 (three groups of one layout, one of another, a dopri5 run
+    # one by one) must give the same numbers as one block, bit for bit (each run's
+    # arithmetic is its own whatever its neighbours: chunks have arrays of their own).
+    from frictionlab.sim import _batch, _batchrun
+
+    coulomb = _variants(_base("paper-coulomb-62.8-adaptive").with_settings(t_end=0.02))
+    lugre = _base("paper-lugre-62.8-fixed").with_settings(t_end=0.02)
+    scenarios = [*coulomb, lugre, coulomb[0].with_settings(integrator="dopri5"), coulomb[1]]
+    whole = fl.simulate_many(scenarios, jobs=2)
+    monkeypatch.setattr(_batchrun, "BLOCK_RUNS", 2)
+    blocks = fl.simulate_many(scenarios, jobs=2)
+    assert whole.ok.all() and blocks.reason == whole.reason
+    for name in METRIC_NAMES:
+        np.testing.assert_array_equal(blocks.metrics[name], whole.metrics[name])
+    # A scenario that fails its validation (a step made negative behind pydantic's back)
+    # is refused before any chunk runs, wherever it is in the list.
+    bad = lugre.model_copy(update={"settings": lugre.settings.model_copy(update={"dt": -1.0})})
+    calls = []
+    monkeypatch.setattr(_batch, "run_chunk", lambda *args: calls.append(args))
+    with pytest.raises(fl.ParameterError, match="dt"):
+        fl.simulate_many([*scenarios, bad], jobs=2)
+    assert calls == []

@@ -8,8 +8,10 @@ shapes (:func:`~frictionlab.sim._batch.batch_key`) and one step grid (``dt``,
 ``n_steps``, the trace's decimation) are one group, one kernel; dopri5 runs, sampled
 loops and runs of a block that declares a ``jump`` (GMS's element modes) are simulated
 one by one.
-Within a group, chunks of :data:`CHUNK_RUNS` runs go to ``jobs`` threads (the kernel
-releases the GIL). After the run, each run's accumulators pass the single run's
+Every scenario is validated first (a refusal comes before any run); then, block by block
+of :data:`BLOCK_RUNS`, their loop inputs are built and packed, and each group's chunks of
+:data:`CHUNK_RUNS` runs go to ``jobs`` threads (the kernel releases the GIL) while this
+thread builds the next block. After the run, each run's accumulators pass the single run's
 checks (:func:`~frictionlab.sim._failures.nonfinite_error`, ``_check_integrals``,
 ``_check_rk4_limit``) and become its :class:`~frictionlab.sim.result.Metrics` through the
 single run's own function, so the two engines cannot disagree on what a metric is.
@@ -42,7 +44,7 @@ from frictionlab.sim.series import compensator_column
 if TYPE_CHECKING:
     from frictionlab.sim.scenario import Scenario
 
-__all__ = ["CHUNK_RUNS", "simulate_batch"]
+__all__ = ["BLOCK_RUNS", "CHUNK_RUNS", "simulate_batch"]
 
 CHUNK_RUNS = 64
 """Runs per chunk: one thread integrates a chunk over the whole run. 64 runs keep a
@@ -58,28 +60,50 @@ def _trace_columns(inputs) -> tuple[str, ...]:
     )
 
 
-def _run_packed(module, packed: _batch.Packed, jobs: int) -> None:
-    """All runs of ``packed`` in chunks of :data:`CHUNK_RUNS`, on up to ``jobs`` threads."""
-    n = packed.X.shape[1]
-    chunks = [(j0, min(j0 + CHUNK_RUNS, n)) for j0 in range(0, n, CHUNK_RUNS)]
-    stop = threading.Event()
-    if jobs == 1 or len(chunks) == 1:
-        for j0, j1 in chunks:
-            _batch.run_chunk(module, packed, j0, j1, stop)
-        return
-    with ThreadPoolExecutor(max_workers=min(jobs, len(chunks))) as pool:
-        futures = [pool.submit(_batch.run_chunk, module, packed, j0, j1, stop)
-                   for j0, j1 in chunks]  # fmt: skip
-        try:
-            done, _ = wait(futures, return_when=FIRST_EXCEPTION)
-            for future in done:
-                future.result()
-        except BaseException:
-            # Ctrl-C (or a failed chunk): the running chunks stop after their time chunk.
-            stop.set()
-            for future in futures:
+class _Chunks:
+    """Chunks of :data:`CHUNK_RUNS` runs on up to ``jobs`` threads (in this thread for
+    ``jobs == 1``), with one stop request for all of them.
+
+    A context manager: leaving it by an exception (Ctrl-C, a failed chunk, a refused
+    scenario further on) asks the running chunks to stop after their time chunk and
+    drops those not started, then waits for the threads.
+    """
+
+    def __init__(self, jobs: int) -> None:
+        self.pool = ThreadPoolExecutor(max_workers=jobs) if jobs > 1 else None
+        self.stop = threading.Event()
+        self.futures: list = []
+
+    def run(self, module, packed: _batch.Packed) -> None:
+        """Integrate every run of ``packed``: now (one thread), or on the threads."""
+        n = packed.X.shape[1]
+        for j0 in range(0, n, CHUNK_RUNS):
+            j1 = min(j0 + CHUNK_RUNS, n)
+            if self.pool is None:
+                _batch.run_chunk(module, packed, j0, j1, self.stop)
+            else:
+                self.futures.append(
+                    self.pool.submit(_batch.run_chunk, module, packed, j0, j1, self.stop)
+                )
+
+    def wait(self) -> None:
+        """Until every chunk has run; a chunk's exception is raised here."""
+        done, _ = wait(self.futures, return_when=FIRST_EXCEPTION)
+        for future in done:
+            future.result()
+        for future in self.futures:
+            future.result()
+
+    def __enter__(self) -> _Chunks:
+        return self
+
+    def __exit__(self, kind, value, traceback) -> None:
+        if kind is not None:
+            self.stop.set()
+            for future in self.futures:
                 future.cancel()
-            raise
+        if self.pool is not None:
+            self.pool.shutdown(wait=True)
 
 
 def _compile(module, packed: _batch.Packed) -> None:
@@ -111,57 +135,70 @@ def _outcome(scenario, inputs, packed: _batch.Packed, j: int) -> tuple[list[floa
     return [np.nan if v is None else float(v) for v in metrics.as_dict().values()], ""
 
 
+BLOCK_RUNS = 256
+"""Runs whose loop inputs are built and packed before their chunks start: with ``jobs >
+1`` the threads integrate one block while this thread builds the next, so that Python's
+part (0.1 ms a run) runs beside the kernel instead of before it."""
+
+
 def simulate_batch(scenarios: list, keep: str, jobs: int) -> BatchRuns:
     """:func:`~frictionlab.sim.many.simulate_many` with ``engine="batch"``."""
     n = len(scenarios)
-    checked = [checked_scenario(s) for s in scenarios]
+    checked = [checked_scenario(s) for s in scenarios]  # every refusal before any run
     if n:
         check_one_grid(checked, keep)
     kernel.note_uncached()
     values = np.full((len(METRIC_NAMES), n), np.nan)
     ok = np.zeros(n, dtype=bool)
     reason = [""] * n
-    groups: dict[tuple, list[int]] = {}
+    one_by_one = [i for i, scenario in enumerate(checked) if _one_by_one(scenario)]
+    batched = [i for i in range(n) if not _one_by_one(checked[i])]
+    # Traces are merged per group into one array: one block, as many groups as layouts.
+    block = len(batched) if keep == "traces" else BLOCK_RUNS
     inputs: dict[int, object] = {}
-    for i, scenario in enumerate(checked):
-        settings = scenario.settings
-        if settings.integrator != "rk4" or _jumps(scenario) or scenario.sampling is not None:
-            groups.setdefault(("one by one",), []).append(i)
-            continue
-        inputs[i] = _inputs_of_checked(scenario)
-        key = (_batch.batch_key(inputs[i]), settings.dt, settings.n_steps, settings.decimation)
-        groups.setdefault(key, []).append(i)
+    groups = []  # (members, packed)
+    with _Chunks(jobs) as chunks:
+        for b0 in range(0, len(batched), max(block, 1)):
+            members_of: dict[tuple, list[int]] = {}
+            for i in batched[b0 : b0 + block]:
+                settings = checked[i].settings
+                inputs[i] = _inputs_of_checked(checked[i])
+                key = (_batch.batch_key(inputs[i]), settings.dt, settings.n_steps,
+                       settings.decimation)  # fmt: skip
+                members_of.setdefault(key, []).append(i)
+            for members in members_of.values():
+                first = checked[members[0]]
+                _warn_unresolved_trace(first)
+                packed = _batch.pack([inputs[i] for i in members],
+                                     [_estimate_target(checked[i]) for i in members],
+                                     first.settings, keep == "traces")  # fmt: skip
+                with interrupts_held():  # numba's loading or compiling is not cut in half
+                    module = _batch.batch_module(packed.batch)
+                    _compile(module, packed)
+                chunks.run(module, packed)
+                groups.append((members, packed))
+        single = simulate_single([checked[i] for i in one_by_one], keep) if one_by_one else None
+        chunks.wait()
     traces = time = None
     columns: tuple[str, ...] = ()
-    for key, members in groups.items():
-        if key == ("one by one",):
-            single = simulate_single([checked[i] for i in members], keep)
-            for k, name in enumerate(METRIC_NAMES):
-                values[k, members] = single.metrics[name]
-            ok[members] = single.ok
-            for i, why in zip(members, single.reason, strict=True):
-                reason[i] = why
-            if keep == "traces" and single.traces is not None:
-                traces, columns, time = _merge(traces, columns, time, n, members,
-                                               single.traces, single.columns, single.time,
-                                               checked)  # fmt: skip
-            continue
-        first = checked[members[0]]
-        _warn_unresolved_trace(first)
-        group_inputs = [inputs[i] for i in members]
-        packed = _batch.pack(group_inputs, [_estimate_target(checked[i]) for i in members],
-                             first.settings, keep == "traces")  # fmt: skip
-        with interrupts_held():  # numba's loading or compiling is not cut in half
-            module = _batch.batch_module(packed.batch)
-            _compile(module, packed)
-        _run_packed(module, packed, jobs)
+    if single is not None:
+        for k, name in enumerate(METRIC_NAMES):
+            values[k, one_by_one] = single.metrics[name]
+        ok[one_by_one] = single.ok
+        for i, why in zip(one_by_one, single.reason, strict=True):
+            reason[i] = why
+        if keep == "traces" and single.traces is not None:
+            traces, columns, time = _merge(traces, columns, time, n, one_by_one, single.traces,
+                                           single.columns, single.time, checked)  # fmt: skip
+    for members, packed in groups:
         for j, i in enumerate(members):
             row, reason[i] = _outcome(checked[i], inputs[i], packed, j)
             values[:, i] = row
             ok[i] = not reason[i]
         if keep == "traces":
             traces, columns, time = _merge(traces, columns, time, n, members,
-                                           packed.out[:, :, 1:], _trace_columns(group_inputs[0]),
+                                           packed.out[:, :, 1:],
+                                           _trace_columns(inputs[members[0]]),
                                            packed.out[0, :, 0], checked)  # fmt: skip
     if traces is not None:
         traces[~ok] = np.nan
@@ -172,6 +209,14 @@ def simulate_batch(scenarios: list, keep: str, jobs: int) -> BatchRuns:
         traces=traces,
         columns=columns,
         time=None if time is None else np.array(time),
+    )
+
+
+def _one_by_one(scenario) -> bool:
+    """Runs the batch loop does not hold (dopri5, jumps, sample instants): simulated one
+    by one, as single runs."""
+    return (
+        scenario.settings.integrator != "rk4" or _jumps(scenario) or scenario.sampling is not None
     )
 
 
