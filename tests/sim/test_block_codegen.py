@@ -406,6 +406,23 @@ def _arguments(role: str, params, arrays, states, rng, edges, n_switch=0):
     return draws
 
 
+def _batch_twin(function):
+    """``function`` as the batch kernel runs it, in plain Python: its batch form, with
+    every helper it calls swapped for its batch form too (the helpers are looked up in
+    the function's module at call time, so the twin is a copy with those names swapped)."""
+    import types
+
+    own = batch_form(function)
+    called = {name: own.__globals__[name] for name in own.__code__.co_names
+              if name in own.__globals__}  # fmt: skip
+    swapped = {name: batch_form(value) for name, value in called.items()
+               if batch_form(value) is not value}  # fmt: skip
+    if not swapped:
+        return own
+    names = dict(own.__globals__, **swapped)
+    return types.FunctionType(own.__code__, names, own.__name__)
+
+
 @pytest.mark.parametrize("case", list(_blocks()), ids=lambda c: c[0])
 def test_every_role_compiled_is_its_python_twin_to_the_bit(case):
     # Compiled without fastmath's contraction (fastmath=False, error_model "numpy"), so
@@ -413,19 +430,22 @@ def test_every_role_compiled_is_its_python_twin_to_the_bit(case):
     # the unrolled tuple and sum) change no operation. The loop itself compiles with
     # "contract" too, which may fuse a multiply-add (1 rounding instead of 2); that is
     # covered by the parity test (12 paper scenarios to 1e-9, tests/sim/test_v010_parity.py).
-    # A role's batch form (_block.batch_form: what the batch kernel compiles in its place,
-    # LuGre's force) is compiled and compared the same way, against its own twin.
+    # The batch kernel's copy (every function as its batch form, _block.batch_form: LuGre's
+    # force, the LuGre observer's bristle rate) is compiled and compared the same way,
+    # against the batch forms' own plain-Python twins.
     label, block, params, states = case
     spec = RoleSpec(getattr(params, "_fields", None), tuple(s.name for s in states))
-    bundle = Bundle()
-    functions = {}
+    bundle, batch = Bundle(), Bundle(batch=True)
+    functions, names, modules = {}, {}, {}
     for role in sorted(block.kernel.roles):
         function = block.kernel.function(role)
         functions[role] = function
-        if batch_form(function) is not function:
-            functions[f"{role} (batch form)"] = batch_form(function)
-    names = {key: bundle.add(function, label, spec) for key, function in functions.items()}
-    module = source_module(bundle_source(bundle, fastmath=False))
+        names[role] = (bundle, bundle.add(function, label, spec))
+        if _batch_twin(function) is not function:
+            functions[f"{role} (batch form)"] = _batch_twin(function)
+            names[f"{role} (batch form)"] = (batch, batch.add(function, label, spec))
+    for b in (bundle, batch):
+        modules[id(b)] = source_module(bundle_source(b, fastmath=False)) if b.functions else None
     given = block.block_arrays() if hasattr(block, "block_arrays") else ()
     arrays = tuple(np.array(a, dtype=float) for a in given) or (np.zeros(1),)
     plain = tuple(float(v) for v in params) or (0.0,)
@@ -434,8 +454,8 @@ def test_every_role_compiled_is_its_python_twin_to_the_bit(case):
     n_switch = 0
     if block.kernel.has("switch"):
         n_switch = len(block.kernel.function("switch")(params, arrays, (0.0,) * len(states), 0.0))
-    for key, name in names.items():
-        compiled = getattr(module, name)
+    for key, (owner, name) in names.items():
+        compiled = getattr(modules[id(owner)], name)
         python = functions[key]
         role = key.removesuffix(" (batch form)")
         compared = 0

@@ -321,23 +321,25 @@ def test_a_run_beyond_rk4s_limit_is_failed_with_the_single_runs_message():
     _assert_batch_equals_single(batch, single)
 
 
-def test_the_lugre_batch_kernel_computes_1_over_h_and_reads_no_table():
-    # Each run reading its own row of the 1/h(w) table is a gather per coefficient in the
-    # vectorised loop (24 a step): the batch kernel compiles LuGre's batch form instead
-    # (friction/models.py, lugre_force_batch; the two forms agree in tests/friction).
-    from frictionlab.friction.models import lugre_force, lugre_force_batch
+@pytest.mark.parametrize("name", ["paper-lugre-62.8-adaptive", "lugre+lugre-observer"])
+def test_the_lugre_batch_kernels_read_no_table_and_call_no_exp(name):
+    # Each run reading its own row of LuGre's 1/h(w) table is a gather per coefficient in
+    # the vectorised loop (24 a step), and math.exp (the LuGre observer's h) a call per
+    # run: the batch kernel compiles their batch forms instead (friction/models.py's
+    # lugre_force_batch, observers/lugre_observer.py's bristle rate; both with exp_neg).
     from frictionlab.sim import _batch
     from frictionlab.sim._codegen import loop_source
     from frictionlab.sim.engine import _estimate_target, loop_inputs
 
-    base = _base("paper-lugre-62.8-adaptive")
+    base = _base(name)
     inputs = [loop_inputs(base)] * 2
-    assert dict(inputs[0].layout.friction)["force"] is lugre_force
     packed = _batch.pack(inputs, [_estimate_target(base)] * 2, base.settings, False)
-    assert dict(packed.batch.layout.friction)["force"] is lugre_force_batch
     source = _batch.batch_source(packed.batch, cache=False)
-    assert "gtab[" not in source and "_b_friction_tables__exp_neg" in source
-    assert "gtab[" in loop_source(inputs[0].layout, cache=False)  # the single loop reads it
+    single = loop_source(inputs[0].layout, cache=False)
+    assert "gtab[" in single and "gtab[" not in source  # the single loop reads the table
+    assert "force=frictionlab.friction.models.lugre_force_batch" in source
+    assert "_b_friction_tables__exp_neg(" in source and "math.exp(" not in source
+    assert ("math.exp(" in single) == (name == "lugre+lugre-observer")
 
 
 def test_a_chunk_runs_in_aligned_arrays_of_its_own_and_lands_in_the_batch():

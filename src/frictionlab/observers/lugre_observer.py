@@ -18,6 +18,7 @@ from pydantic import Field
 
 from frictionlab._block import BlockKernel, Capabilities, State, block_function
 from frictionlab.friction.models import LuGre
+from frictionlab.friction.tables import exp_neg
 from frictionlab.observers.compensators import COMPENSATORS, Compensator
 from frictionlab.plant import Plant
 
@@ -42,6 +43,18 @@ class LuGreObserverParams(NamedTuple):
 
 
 @block_function
+def lugre_observer_bristle_rate_batch(sigma0, Fc, dF, inv_ws, z_hat, w):
+    """:func:`lugre_observer_bristle_rate` with ``exp_neg`` (its batch form).
+
+    ``math.exp`` is a call per run in the batch kernel's vectorised loop;
+    :func:`~frictionlab.friction.tables.exp_neg` is arithmetic, within 2 ulp of it.
+    """
+    v = w * inv_ws
+    h = Fc + dF * exp_neg(v * v)
+    return w - sigma0 * abs(w) * z_hat / h
+
+
+@block_function(batch=lugre_observer_bristle_rate_batch)
 def lugre_observer_bristle_rate(sigma0, Fc, dF, inv_ws, z_hat, w):
     """The model's bristle rate ``w - sigma0 |w| z_hat / h(w)`` at ``z_hat``, rad/s."""
     v = w * inv_ws

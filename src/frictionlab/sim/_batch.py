@@ -1,8 +1,9 @@
 """The batch kernel: many runs of one loop layout in one compiled module, vectorised.
 
 :func:`batch_module` writes, for a :class:`BatchLayout`, the single loop's generated
-module (:func:`frictionlab.sim._codegen.loop_source`: the same block functions, the same
-glue, ``rk4_step`` inlined) and after it the batch glue of this layout (how run ``j``'s
+module (:func:`frictionlab.sim._codegen.loop_source`: the same block functions, each as
+its declared batch form where it has one, the same glue, ``rk4_step`` inlined) and
+after it the batch glue of this layout (how run ``j``'s
 numbers, arrays and state are read from the batch's arrays) and the template
 ``loops/_batch_rk4.py``. So a block is written once, as a plain Python function, and
 both loops are generated from it (``docs/performance.md``, "The batch kernel").
@@ -15,12 +16,11 @@ from __future__ import annotations
 
 import ast
 import threading
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from frictionlab._block import batch_form
 from frictionlab.sim import _batchcompiler, kernel
 from frictionlab.sim._codegen import LoopLayout, loop_source, source_module
 
@@ -147,7 +147,7 @@ def _template() -> str:
 def batch_source(batch: BatchLayout, *, cache: bool = True) -> str:
     """The whole text of the batch module of ``batch`` (``cache``: numba's disk cache)."""
     return (
-        loop_source(batch.layout, cache=cache, step="_INLINE")
+        loop_source(batch.layout, cache=cache, step="_INLINE", batch=True)
         + _batch_glue(batch)
         + _template()
         + "\n"
@@ -268,16 +268,6 @@ def run_chunk(module, packed: Packed, j0: int, j1: int, stop: threading.Event) -
     return True
 
 
-def batch_forms(layout: LoopLayout) -> LoopLayout:
-    """``layout`` with each block function replaced by its declared batch form
-    (:func:`frictionlab._block.batch_form`: LuGre's ``1/h(w)`` computed, not read from a
-    table at a per-run index)."""
-    return replace(layout, **{
-        block: tuple((role, batch_form(function)) for role, function in getattr(layout, block))
-        for block in ("friction", "controller", "compensator", "reference")
-    })  # fmt: skip
-
-
 def batch_layout(inputs: list) -> BatchLayout:
     """The :class:`BatchLayout` of runs of one key (:func:`batch_key`)."""
     first = inputs[0]
@@ -289,7 +279,7 @@ def batch_layout(inputs: list) -> BatchLayout:
         )
         for k in _ARRAYS
     )
-    return BatchLayout(batch_forms(first.layout), counts, shared)
+    return BatchLayout(first.layout, counts, shared)
 
 
 def batch_key(inputs) -> tuple:

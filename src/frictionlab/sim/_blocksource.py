@@ -42,6 +42,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from frictionlab._block import batch_form
 from frictionlab.errors import BlockCompositionError
 
 __all__ = ["BUILTINS", "Bundle", "RoleSpec"]
@@ -388,7 +389,10 @@ class Bundle:
     suffix); a helper (a marked function a role function calls) is copied once.
     """
 
-    def __init__(self) -> None:
+    def __init__(self, *, batch: bool = False) -> None:
+        # batch: every function, role or helper, is copied as its declared batch form
+        # (frictionlab._block.batch_form), what the batch kernel compiles.
+        self.batch = batch
         self.names: dict[tuple, str] = {}
         self.taken: set[str] = set()
         self.functions: list[str] = []
@@ -400,6 +404,8 @@ class Bundle:
         ``spec`` is given for a role function (its block's parameter and state names);
         a helper gets ``None`` and reads no parameter by name.
         """
+        if self.batch:
+            function = batch_form(function)
         key = (id(function), spec)
         if key in self.names:
             return self.names[key]

@@ -36,6 +36,7 @@ import types
 from dataclasses import dataclass
 from pathlib import Path
 
+from frictionlab._block import batch_form
 from frictionlab.errors import BlockCompositionError
 from frictionlab.sim._blocksource import Bundle, RoleSpec
 from frictionlab.sim._glue import glue_source
@@ -172,14 +173,18 @@ def bundle_source(bundle: Bundle, *, cache: bool = True, fastmath: bool = True) 
     return "\n".join(parts) + "\n"
 
 
-def loop_source(layout: LoopLayout, *, cache: bool = True, step: str = "_OPTIONS") -> str:
+def loop_source(
+    layout: LoopLayout, *, cache: bool = True, step: str = "_OPTIONS", batch: bool = False
+) -> str:
     """The whole text of the generated module for ``layout`` (``cache``: numba's disk cache).
 
     ``step``: the options of ``rk4_step``, ``"_OPTIONS"`` (a function of its own, the
     single loop) or ``"_INLINE"`` (inlined where it is called: the batch kernel's loop
     over runs vectorises only with nothing called in it, :mod:`frictionlab.sim._batch`).
+    ``batch``: every block function, role or helper, is copied as its declared batch form
+    (:func:`frictionlab._block.batch_form`; the batch kernel's module).
     """
-    bundle = Bundle()
+    bundle = Bundle(batch=batch)
     names = {}
     for block in ("friction", "controller", "compensator", "reference"):
         spec = layout.spec(block)
@@ -188,7 +193,8 @@ def loop_source(layout: LoopLayout, *, cache: bool = True, step: str = "_OPTIONS
             for role, function in getattr(layout, block)
         }
     def named(pairs: tuple) -> str:
-        return ", ".join(f"{role}={fn.__module__}.{fn.__name__}" for role, fn in pairs)
+        forms = ((role, batch_form(fn) if batch else fn) for role, fn in pairs)
+        return ", ".join(f"{role}={fn.__module__}.{fn.__name__}" for role, fn in forms)
 
     header = "\n".join(
         _header(
