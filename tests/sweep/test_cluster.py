@@ -47,9 +47,12 @@ def test_the_scheduler_path_gives_the_local_dataset_bit_for_bit(local_dataset, c
 
 
 def test_a_worker_killed_half_way_changes_nothing(cluster):
-    # Chunks of about 0.1 s (4 runs of 2e5 steps at ~100 ns, docs/performance.md), so the
-    # killed worker is busy with one when it dies.
-    slow = {**SWEEP, "settings": {"t_end": 0.2, "dt": 1e-6},
+    # Chunks of about 0.1 s (4 runs of 2e6 steps at about 10 ns a run-step in the batch
+    # kernel, docs/performance.md), so the killed worker is busy with one when it dies.
+    # (With chunks ten times shorter it could die holding a computed chunk not yet
+    # fetched, which run.py's _compute now waits for again: distributed raised a
+    # RuntimeError from the failed fetch once in CI.)
+    slow = {**SWEEP, "settings": {"t_end": 2.0, "dt": 1e-6},
             "axis": [{"path": "compensator.K", "linspace": [36.0, 144.0, 16]}],
             "sweep": {"chunk": 4}}  # fmt: skip
     with distributed.Client(cluster) as client:

@@ -196,13 +196,20 @@ def _compute(plan: SweepPlan, store_bounds, todo: list[int], client, jobs, on_ch
         )
         futures[future] = index
     try:
-        for future in as_completed(futures):
+        finished = as_completed(futures)
+        for future in finished:
             index = futures[future]
             try:
                 runs = future.result()
             except FrictionLabError:
                 raise
             except Exception as exc:  # a worker lost for good (KilledWorker), a broken task
+                if future.status in ("pending", "lost"):
+                    # Computed, then lost with its worker before this client fetched it:
+                    # the scheduler computes it again (distributed may raise anything from
+                    # the failed fetch, seen: a RuntimeError from its event loop). Wait for it.
+                    finished.add(future)
+                    continue
                 raise BatchError(
                     f"{plan.base.name} chunk {index}", f"{type(exc).__name__}: {exc}"
                 ) from exc
