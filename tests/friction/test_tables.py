@@ -98,6 +98,9 @@ def test_lugre_force_declares_its_computed_batch_form_and_the_two_agree():
     name = bundle.add(lugre_force_batch, "friction block", RoleSpec(LuGreParams._fields, ("z",)))
     # Compiled as the batch kernel compiles it (fastmath "contract").
     force = getattr(source_module(bundle_source(bundle)), name)
+    # rel 1e-13: as the table form's test above. Measured on these 200 draws: z' within
+    # 9.6e-15 of the model and 6.0e-14 of the table form (w - sigma0|w|z/h cancels near
+    # steady sliding, which magnifies 1/h's few ulp), F within 3.4e-16 of both.
     rng = np.random.default_rng(5)
     for w, z in zip(rng.normal(0, 0.03, 200), rng.normal(0, 5e-6, 200), strict=True):
         F, (dz,) = force(tuple(p), arrays, (z,), w, 0.0)

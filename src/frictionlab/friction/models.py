@@ -26,7 +26,7 @@ from pydantic import Field, model_validator
 from frictionlab._block import RK4_STABILITY_MARGIN, BlockKernel, State, block_function, sgn
 from frictionlab._params import Params
 from frictionlab._registry import Registry
-from frictionlab.friction.tables import inverse_stribeck
+from frictionlab.friction.tables import inverse_stribeck, inverse_stribeck_table
 
 __all__ = [
     "FRICTION_MODELS",
@@ -355,8 +355,6 @@ class LuGre(_StribeckParams):
         return (self.z0,)
 
     def block_params(self, plant) -> LuGreParams:
-        from frictionlab.friction.tables import inverse_stribeck_table
-
         _, per_unit_v, n = inverse_stribeck_table(self.Fc, self.Fs)
         return LuGreParams(
             sigma0=self.sigma0, sigma1=self.sigma1, Fv=self.Fv,
@@ -381,8 +379,6 @@ class LuGre(_StribeckParams):
         )
 
     def block_arrays(self) -> tuple[np.ndarray, ...]:
-        from frictionlab.friction.tables import inverse_stribeck_table
-
         return (np.ascontiguousarray(inverse_stribeck_table(self.Fc, self.Fs)[0], dtype=float),)
 
     def bristle_rate(self, w: float, z: float) -> float:

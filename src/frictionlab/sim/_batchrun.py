@@ -37,7 +37,13 @@ from frictionlab.sim.engine import (
     _warn_unresolved_trace,
     checked_scenario,
 )
-from frictionlab.sim.many import METRIC_NAMES, BatchRuns, check_one_grid, simulate_single
+from frictionlab.sim.many import (
+    METRIC_NAMES,
+    BatchRuns,
+    batch_runs,
+    check_one_grid,
+    simulate_single,
+)
 from frictionlab.sim.result import _metrics
 from frictionlab.sim.series import compensator_column
 
@@ -87,11 +93,10 @@ class _Chunks:
                 )
 
     def wait(self) -> None:
-        """Until every chunk has run; a chunk's exception is raised here."""
+        """Until every chunk has run; a chunk's exception is raised here (without one,
+        ``done`` is every chunk)."""
         done, _ = wait(self.futures, return_when=FIRST_EXCEPTION)
         for future in done:
-            future.result()
-        for future in self.futures:
             future.result()
 
     def __enter__(self) -> _Chunks:
@@ -202,14 +207,7 @@ def simulate_batch(scenarios: list, keep: str, jobs: int) -> BatchRuns:
                                            packed.out[0, :, 0], checked)  # fmt: skip
     if traces is not None:
         traces[~ok] = np.nan
-    return BatchRuns(
-        metrics={name: values[k] for k, name in enumerate(METRIC_NAMES)},
-        ok=ok,
-        reason=tuple(reason),
-        traces=traces,
-        columns=columns,
-        time=None if time is None else np.array(time),
-    )
+    return batch_runs(values, ok, reason, traces, columns, None if time is None else np.array(time))
 
 
 def _one_by_one(scenario) -> bool:

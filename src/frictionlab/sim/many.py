@@ -24,7 +24,14 @@ from frictionlab.errors import ParameterError, SimulationError, bounded_repr
 from frictionlab.sim.result import Metrics, SimulationResult
 from frictionlab.sim.scenario import Scenario
 
-__all__ = ["METRIC_NAMES", "BatchRuns", "check_one_grid", "simulate_many", "simulate_single"]
+__all__ = [
+    "METRIC_NAMES",
+    "BatchRuns",
+    "batch_runs",
+    "check_one_grid",
+    "simulate_many",
+    "simulate_single",
+]
 
 METRIC_NAMES: tuple[str, ...] = tuple(Metrics.__dataclass_fields__)
 """The metrics of a run, named as in ``metrics.json`` (:meth:`Metrics.as_dict`)."""
@@ -165,6 +172,13 @@ def simulate_single(scenarios: Sequence[Scenario], keep: str) -> BatchRuns:
                 "one loop structure and one t_end and output_rate"
             )
         traces[i] = np.column_stack([result.series[c] for c in columns])
+    return batch_runs(values, ok, reason, traces, columns, time)
+
+
+def batch_runs(values: np.ndarray, ok: np.ndarray, reason: list[str], traces, columns: tuple,
+               time) -> BatchRuns:  # fmt: skip
+    """The :class:`BatchRuns` of both engines: ``values`` has a row per metric of
+    :data:`METRIC_NAMES`, a column per run."""
     return BatchRuns(
         metrics={name: values[k] for k, name in enumerate(METRIC_NAMES)},
         ok=ok,
