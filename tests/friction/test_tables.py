@@ -2,6 +2,8 @@
 the direct formula (76) to a few ulp."""
 
 import math
+from decimal import Decimal, localcontext
+from fractions import Fraction
 
 import numpy as np
 import pytest
@@ -10,6 +12,7 @@ from hypothesis import strategies as st
 
 import frictionlab as fl
 from frictionlab._block import batch_form
+from frictionlab.friction import tables
 from frictionlab.friction.models import LuGreParams, lugre_force, lugre_force_batch
 from frictionlab.friction.tables import (
     evaluate_table,
@@ -74,6 +77,34 @@ def test_kernel_lugre_friction_agrees_with_the_model():
 def test_lugre_requires_positive_coulomb_torque():
     with pytest.raises(fl.ParameterError, match=r"LuGre\.Fc: Input should be greater than 0"):
         fl.LuGre(Fc=0.0, Fs=0.3, ws=0.01, sigma0=1e4, sigma1=0.1)
+
+
+def _chebyshev_exp(degree: int) -> list[Fraction]:
+    """Monomial coefficients of the polynomial interpolating ``exp`` at the ``degree + 1``
+    Chebyshev nodes of ``[-ln 2 / 2, ln 2 / 2]``, exactly (nodes rounded to 2^-30, ``exp``
+    to 50 digits, Newton's divided differences in rationals)."""
+    a = math.log(2.0) / 2.0
+    m = degree + 1
+    nodes = [Fraction(round(a * math.cos((2 * i + 1) * math.pi / (2 * m)) * 2**30), 2**30)
+             for i in range(m)]  # fmt: skip
+    with localcontext() as context:
+        context.prec = 50
+        values = [Fraction((Decimal(x.numerator) / Decimal(x.denominator)).exp()) for x in nodes]
+    dd = values[:]
+    for j in range(1, m):
+        for i in range(m - 1, j - 1, -1):
+            dd[i] = (dd[i] - dd[i - 1]) / (nodes[i] - nodes[i - j])
+    poly = [Fraction(0)] * m
+    for i in range(m - 1, -1, -1):  # poly = poly * (x - nodes[i]) + dd[i]
+        poly = [(poly[k - 1] if k else Fraction(0)) - poly[k] * nodes[i] for k in range(m)]
+        poly[0] += dd[i]
+    return poly
+
+
+def test_exp_neg_coefficients_are_the_chebyshev_interpolant_of_degree_11():
+    exact = _chebyshev_exp(11)
+    assert [float(c) for c in exact[:2]] == [1.0, 1.0]  # exp_neg writes them as 1.0
+    assert [float(c) for c in exact[2:]] == [getattr(tables, f"C{k}") for k in range(2, 12)]
 
 
 def test_exp_neg_is_numpys_exp_to_two_ulp_and_clamps_beyond_700():

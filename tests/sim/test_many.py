@@ -387,3 +387,59 @@ def test_blocks_of_runs_change_no_number_and_a_refusal_comes_before_any_run(monk
     with pytest.raises(fl.ParameterError, match="dt"):
         fl.simulate_many([*scenarios, bad], jobs=2)
     assert calls == []
+
+
+def test_the_lazy_failure_test_finds_the_failing_step_and_its_state(monkeypatch):
+    # batch_steps_lazy leaves out the per-step test; run_chunk reads the state at the end
+    # of each time chunk and integrates the chunk with a failure again, step by step
+    # tested. The diverging run of the test above fails at step 1772: with time chunks of
+    # 500 steps, in the fourth; 32 runs, so that the vectorised loop runs them.
+    import threading
+
+    from frictionlab.sim import _batch, kernel
+    from frictionlab.sim.engine import _estimate_target, loop_inputs
+
+    base = fl.paper_scenario("lugre-62.8", "none").with_settings(dt=1e-4, t_end=0.5)
+    sigma0 = [*np.geomspace(3e3, 1.2e4, 31)]
+    sigma0.insert(5, 3.5e4)
+    scenarios = [base.with_values({"friction.sigma0": float(s)}) for s in sigma0]
+    inputs = [loop_inputs(s) for s in scenarios]
+    targets = [_estimate_target(s) for s in scenarios]
+    monkeypatch.setattr(_batch, "CHUNK_STEPS", 500)
+    results = {}
+    for lazy in (False, True):
+        packed = _batch.pack(inputs, targets, base.settings, False)
+        module = _batch.batch_module(packed.batch)
+        calls = []
+        for name in ("batch_steps", "batch_steps_lazy"):
+            function = getattr(module, name)
+            monkeypatch.setattr(module, name, lambda *a, f=function, k=name, c=calls: (
+                c.append((k, a[3])), f(*a))[1])  # fmt: skip
+        assert _batch.run_chunk(module, packed, 0, 32, threading.Event(), lazy=lazy)
+        monkeypatch.undo()
+        monkeypatch.setattr(_batch, "CHUNK_STEPS", 500)
+        results[lazy] = (packed.X, packed.ACC, calls)
+    fail_step = results[True][1][_batch.B_FAIL_STEP]
+    assert fail_step[5] == 1772 and (np.delete(fail_step, 5) == -1).all()
+    np.testing.assert_array_equal(results[True][1][_batch.B_FAIL_STEP],
+                                  results[False][1][_batch.B_FAIL_STEP])  # fmt: skip
+    # Every state, the failed run's at the start of its failing step included, bit for bit.
+    np.testing.assert_array_equal(results[True][0], results[False][0])
+    # The metrics of the others to an ulp: the two entries are compiled apart, and LLVM
+    # fuses a sum of two products (the trapezoids of ITAE and ISE) into one multiply-add
+    # either way (measured: 1 ulp, in ITAE and ISE only).
+    ok = fail_step < 0
+    for row in (kernel.M_ITAE, kernel.M_IAE, kernel.M_ISE, kernel.M_MAXABS, kernel.M_MAXW):
+        np.testing.assert_allclose(results[True][1][row, ok], results[False][1][row, ok],
+                                   rtol=4.5e-16, atol=0)  # fmt: skip
+    starts = range(0, 5000, 500)
+    assert results[False][2] == [("batch_steps", n) for n in starts]
+    assert results[True][2] == [("batch_steps_lazy", n) for n in starts[:4]] + [
+        ("batch_steps", n) for n in starts[3:]
+    ]
+    # What the state is read for: a component inf or NaN, not the state's sum (which
+    # overflows with every component finite).
+    probe, nx = module.nonfinite_probe, module.NX
+    assert probe((1e308,) * nx) == 0.0
+    assert math.isnan(probe((1.0,) * (nx - 1) + (math.inf,)))
+    assert math.isnan(probe((math.nan,) * nx))

@@ -36,22 +36,28 @@ from frictionlab.errors import ParameterError
 
 __all__ = ["N_INTERVALS", "evaluate_table", "exp_neg", "inverse_stribeck", "inverse_stribeck_table"]
 
-# exp_neg's constants: 1/ln 2, ln 2 in two parts (fdlibm's: LN2_HI has 32 trailing zero
-# bits, so k * LN2_HI is exact for the k that occur), and 1/n! for n = 3 .. 13.
+# exp_neg's constants: 1/ln 2; ln 2 in two parts (fdlibm's: LN2_HI has 32 trailing zero
+# bits, so k * LN2_HI is exact for the k that occur); 1.5 * 2^52, whose addition rounds
+# y / ln 2 to an integer k held in the low bits of the sum; the bits of 1.0.
 INV_LN2 = 1.4426950408889634
 LN2_HI = 6.93147180369123816490e-01
 LN2_LO = 1.90821492927058770002e-10
-E3 = 0.16666666666666666
-E4 = 0.041666666666666664
-E5 = 0.008333333333333333
-E6 = 0.001388888888888889
-E7 = 0.0001984126984126984
-E8 = 2.48015873015873e-05
-E9 = 2.7557319223985893e-06
-E10 = 2.755731922398589e-07
-E11 = 2.505210838544172e-08
-E12 = 2.08767569878681e-09
-E13 = 1.6059043836821613e-10
+ROUNDER = 6755399441055744.0
+ONE_BITS = 0x3FF0000000000000
+# exp(r) on |r| <= ln 2 / 2: the degree-11 polynomial interpolating it at the 12 Chebyshev
+# nodes, computed in exact rational arithmetic and rounded (its truncation is 1.7e-17
+# relative, against 6.3e-15 for the Taylor polynomial of the same degree;
+# tests/friction/test_tables.py computes them again). C0 = C1 = 1 after rounding.
+C2 = 0.5000000000000019
+C3 = 0.1666666666666668
+C4 = 0.0416666666664881
+C5 = 0.008333333333319601
+C6 = 0.0013888888952314775
+C7 = 0.00019841269890047113
+C8 = 2.4801485482328477e-05
+C9 = 2.7557240918578957e-06
+C10 = 2.76326396390326e-07
+C11 = 2.5110037605957295e-08
 
 N_INTERVALS = 512
 DEGREE = 5
@@ -125,23 +131,25 @@ def exp_neg(y):
     """``exp(-y)`` for ``y >= 0`` (beyond 700, ``exp(-700)``), within 1 ulp, vectorisable.
 
     ``y = k ln 2 - r`` with ``k`` the nearest integer to ``y / ln 2`` (Cody and Waite:
-    ``|r| <= ln 2 / 2``, exact); ``exp(r)`` by its Taylor polynomial of degree 13
-    (truncation 4e-18 relative at ``|r| = ln 2 / 2``), evaluated by Estrin's scheme (a
-    shorter chain of dependent operations than Horner's); ``2^-k`` from the bits of its
-    exponent. No branch (the clamp is a select) and no call, so the batch kernel's loop
-    over runs vectorises through it. Measured against ``numpy.exp`` on ``[0, 45]``: at
-    most 4.3e-16 relative (``tests/friction/test_tables.py``).
+    ``|r| <= ln 2 / 2``, exact). ``k`` is rounded by adding ``1.5 * 2^52``, which leaves it
+    in the sum's low bits, so ``2^-k`` is those bits shifted into the exponent (no
+    ``floor``, no conversion). ``exp(r)`` is a degree-11 polynomial (truncation 1.7e-17
+    relative) evaluated by Estrin's scheme, a shorter chain of dependent operations than
+    Horner's. No branch (the clamp is a select) and no call, so the batch kernel's loop
+    over runs vectorises through it: 22 vector operations. Measured against
+    ``numpy.exp`` on ``[0, 700]``: within 2 ulp (``tests/friction/test_tables.py``).
     """
     if y > 700.0:
         y = 700.0
-    k = np.floor(y * INV_LN2 + 0.5)
+    t = y * INV_LN2 + ROUNDER
+    k = t - ROUNDER
     r = (k * LN2_HI - y) + k * LN2_LO
     r2 = r * r
     r4 = r2 * r2
     r8 = r4 * r4
-    low = ((1.0 + r) + r2 * (0.5 + r * E3)) + r4 * ((E4 + r * E5) + r2 * (E6 + r * E7))
-    high = ((E8 + r * E9) + r2 * (E10 + r * E11)) + r4 * (E12 + r * E13)
-    two_to_minus_k = np.int64((1023 - np.int64(k)) << 52).view(np.float64)
+    low = ((1.0 + r) + r2 * (C2 + r * C3)) + r4 * ((C4 + r * C5) + r2 * (C6 + r * C7))
+    high = (C8 + r * C9) + r2 * (C10 + r * C11)
+    two_to_minus_k = np.int64(ONE_BITS - (np.float64(t).view(np.int64) << 52)).view(np.float64)
     return (low + r8 * high) * two_to_minus_k
 
 

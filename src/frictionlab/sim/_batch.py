@@ -239,13 +239,22 @@ def _chunk(p: Packed, j0: int, j1: int) -> Packed:
                   p.keep, p.dt, p.n_steps, p.decimation)  # fmt: skip
 
 
-def run_chunk(module, packed: Packed, j0: int, j1: int, stop: threading.Event) -> bool:
+def run_chunk(module, packed: Packed, j0: int, j1: int, stop: threading.Event,
+              lazy: bool = True) -> bool:  # fmt: skip
     """Integrate runs ``j0 .. j1 - 1`` of ``packed`` to the end; False if stopped.
 
     The runs are integrated in arrays of their own (:func:`_chunk`), copied back into
     ``packed`` at the end (a stopped chunk leaves ``packed`` as it was). The kernel's
     entry functions release the GIL, so threads running chunks of runs run on separate
     cores.
+
+    With ``lazy`` (and no exact stick in the loop), each time chunk runs without the test
+    for a non-finite step (``batch_steps_lazy``, a twentieth faster) while no run has
+    failed; if a run's state ends the time chunk with a component inf or NaN, the time
+    chunk is integrated again from its start, and every one after it, by the kernel that
+    tests each step (``batch_steps``): the failing step and the states are the same
+    either way, bit for bit (the metrics of the other runs to an ulp: the two entries are
+    compiled apart, ``tests/sim/test_many.py``).
     """
     p = _chunk(packed, j0, j1)
     first, j0, j1 = j0, 0, j1 - j0
@@ -253,14 +262,21 @@ def run_chunk(module, packed: Packed, j0: int, j1: int, stop: threading.Event) -
     module.batch_begin(*args, p.dt, p.ACC, p.out, p.keep, j0, j1)
     row, countdown = 0, p.decimation
     n = 0
+    lazy = lazy and not module.HAS_STICK
     while n < p.n_steps:
         if stop.is_set():
             return False
         n_end = min(n + CHUNK_STEPS, p.n_steps)
-        row, countdown = module.batch_steps(
-            *args, p.dt, n, n_end, p.n_steps, p.decimation, p.ACC, p.out, p.keep, j0, j1,
-            row, countdown,
-        )  # fmt: skip
+        grid = (p.dt, n, n_end, p.n_steps, p.decimation, p.ACC, p.out, p.keep, j0, j1)
+        if lazy:
+            start = (p.X.copy(), p.ACC.copy(), row, countdown)
+            row, countdown = module.batch_steps_lazy(*args, *grid, row, countdown)
+            if np.isfinite(p.X).all():
+                n = n_end
+                continue
+            lazy = False  # a run failed in this time chunk: again, step by step tested
+            p.X[...], p.ACC[...], row, countdown = start
+        row, countdown = module.batch_steps(*args, *grid, row, countdown)
         n = n_end
     module.batch_end(*args, p.dt, p.n_steps, p.decimation, p.ACC, p.out, p.keep, j0, j1, row)
     packed.X[:, first : first + j1] = p.X

@@ -116,8 +116,9 @@ def _compile(module, packed: _batch.Packed) -> None:
     a call over no runs and no steps."""
     p = packed
     module.batch_begin(p.X, p.Q, p.dt, p.ACC, p.out, p.keep, 0, 0)
-    module.batch_steps(p.X, p.Q, p.dt, 0, 0, p.n_steps, p.decimation, p.ACC, p.out, p.keep,
-                       0, 0, 0, p.decimation)  # fmt: skip
+    for steps in (module.batch_steps, module.batch_steps_lazy):
+        steps(p.X, p.Q, p.dt, 0, 0, p.n_steps, p.decimation, p.ACC, p.out, p.keep, 0, 0, 0,
+              p.decimation)  # fmt: skip
     module.batch_end(p.X, p.Q, p.dt, p.n_steps, p.decimation, p.ACC, p.out, p.keep, 0, 0, 0)
 
 

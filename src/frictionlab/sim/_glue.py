@@ -149,8 +149,11 @@ def as_tuple(a):
 
 
 @njit(**_INLINE)
-def state_sum(x):
-    return {" + ".join(f"x[{i}]" for i in range(nx))}
+def nonfinite_probe(x):
+    """0.0 when every component of ``x`` is finite, NaN when one is not (``v * 0.0`` is
+    NaN for an infinite or NaN ``v``; a sum of zeros cannot overflow, as the state's own
+    sum could with every component finite)."""
+    return {" + ".join(f"x[{i}] * 0.0" for i in range(nx))}
 
 
 @njit(**_INLINE)

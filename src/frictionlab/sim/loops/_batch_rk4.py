@@ -19,6 +19,11 @@ layout of the loop:
   stores select the old value), the step's index goes into ``ACC[B_FAIL_STEP]`` and the
   run stays where it was, as the single loop stops there; the other runs go on (the
   failed run's accumulators, never read, go on too);
+* that test costs a twentieth of a step, so :func:`batch_steps_lazy` leaves it out: a
+  component of the state that is inf or NaN stays so through every later RK4 step
+  (``x + h * k``), so whether a run failed in a time chunk is read from its state at the
+  chunk's end (:func:`frictionlab.sim._batch.run_chunk`), and only a chunk in which one
+  did is integrated again, from its start, by :func:`batch_steps`, which tests each step;
 * what is the same for every run (the step's times, the trace's row countdown) is
   outside the loop over runs. The dwell record and the switch count, which are no
   metric, are left out.
@@ -31,8 +36,8 @@ import math
 
 import numpy as np
 
-INLINE = ("run_step", "note_row")
-ENTRY = ("batch_begin", "batch_steps", "batch_end")
+INLINE = ("run_step", "note_row", "steps")
+ENTRY = ("batch_begin", "batch_steps", "batch_steps_lazy", "batch_end")
 
 
 def batch_begin(X, Q, dt, ACC, out, keep, j0, j1):
@@ -68,8 +73,9 @@ def batch_begin(X, Q, dt, ACC, out, keep, j0, j1):
             record(out[j], 0, x, 0.0, half, P, stuck0)
 
 
-def run_step(X, Q, ACC, j, n, t, dt, half, t_next, t_mid_next):
-    """Step ``n`` of run ``j`` and its metrics, as ``run_rk4``'s loop body, branch-free."""
+def run_step(X, Q, ACC, j, n, t, dt, half, t_next, t_mid_next, check):
+    """Step ``n`` of run ``j`` and its metrics, as ``run_rk4``'s loop body, branch-free
+    (``check``, a constant: test the step for a non-finite state)."""
     P = run_params(Q, j)
     x = load_state(X, j)
     stuck = 0
@@ -77,18 +83,23 @@ def run_step(X, Q, ACC, j, n, t, dt, half, t_next, t_mid_next):
         x_new, stuck = stick_step(x, t, dt, P, int(ACC[C_STUCK, j]))
     else:
         x_new = rk4_step(x, t, dt, P, 0)
-    fail_step = ACC[B_FAIL_STEP, j]
-    alive = fail_step < 0.0
-    ok = alive & math.isfinite(state_sum(x_new))
-    # A run that fails here stays at the state it had at this step's start (the single
-    # loop's message names it). Its accumulators go on from that state: a failed run's
-    # metrics are never read (simulate_many reports them null), so they are stored as
-    # they come, without a select each.
-    ACC[B_FAIL_STEP, j] = n if alive and not ok else fail_step
-    x = pick(ok, x_new, x)
+    if check:
+        fail_step = ACC[B_FAIL_STEP, j]
+        alive = fail_step < 0.0
+        ok = alive & math.isfinite(nonfinite_probe(x_new))
+        # A run that fails here stays at the state it had at this step's start (the
+        # single loop's message names it). Its accumulators go on from that state: a
+        # failed run's metrics are never read (simulate_many reports them null), so they
+        # are stored as they come, without a select each.
+        ACC[B_FAIL_STEP, j] = n if alive and not ok else fail_step
+        x = pick(ok, x_new, x)
+        if HAS_STICK:
+            ACC[C_STUCK, j] = stuck if ok else ACC[C_STUCK, j]
+    else:
+        x = x_new
+        if HAS_STICK:
+            ACC[C_STUCK, j] = stuck
     store_state(X, j, x)
-    if HAS_STICK:
-        ACC[C_STUCK, j] = stuck if ok else ACC[C_STUCK, j]
     # Trapezoid over this step with the reference it held (left limit at t_next).
     e_start = ACC[C_E_START, j]
     e_end = tracking_error(x, t_next, t + half, P)
@@ -138,7 +149,24 @@ def note_row(X, Q, ACC, out, keep, j, row, t, t_mid):
 
 def batch_steps(X, Q, dt, n_begin, n_end, n_steps, decimation, ACC, out, keep, j0, j1, row,
                 countdown):  # fmt: skip
-    """Steps ``n_begin .. n_end - 1`` of runs ``j0 .. j1 - 1``; ``(row, countdown)`` after."""
+    """Steps ``n_begin .. n_end - 1`` of runs ``j0 .. j1 - 1``, each step tested for a
+    non-finite state; ``(row, countdown)`` after."""
+    return steps(X, Q, dt, n_begin, n_end, n_steps, decimation, ACC, out, keep, j0, j1, row,
+                 countdown, True)  # fmt: skip
+
+
+def batch_steps_lazy(X, Q, dt, n_begin, n_end, n_steps, decimation, ACC, out, keep, j0, j1,
+                     row, countdown):  # fmt: skip
+    """:func:`batch_steps` without the test: for runs none of which has failed, whose
+    state is then read for a non-finite component (``HAS_STICK`` loops excepted: a stick
+    sets ``w`` to 0, whatever it was)."""
+    return steps(X, Q, dt, n_begin, n_end, n_steps, decimation, ACC, out, keep, j0, j1, row,
+                 countdown, False)  # fmt: skip
+
+
+def steps(X, Q, dt, n_begin, n_end, n_steps, decimation, ACC, out, keep, j0, j1, row,
+          countdown, check):  # fmt: skip
+    """The loop of :func:`batch_steps` (``check``: a constant, so each entry compiles its own)."""
     half = 0.5 * dt
     for n in range(n_begin, n_end):
         t = n * dt
@@ -146,7 +174,7 @@ def batch_steps(X, Q, dt, n_begin, n_end, n_steps, decimation, ACC, out, keep, j
         # After the last step there is none: the samples at t_end keep its reference.
         t_mid_next = t_next + half if n + 1 < n_steps else t_next - half
         for j in range(np.uint64(j0), np.uint64(j1)):
-            run_step(X, Q, ACC, j, n, t, dt, half, t_next, t_mid_next)
+            run_step(X, Q, ACC, j, n, t, dt, half, t_next, t_mid_next, check)
         countdown -= 1
         if countdown == 0:
             countdown = decimation

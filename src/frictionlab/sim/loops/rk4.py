@@ -145,7 +145,7 @@ def run_rk4(x0, P, dt, n_begin, n_end, n_steps, decimation, out, acc, dwell, las
             x_new, stuck = stick_step(x, t, dt, P, stuck)
         else:
             x_new = rk4_step(x, t, dt, P, SLIDING)
-        if not math.isfinite(state_sum(x_new)):
+        if not math.isfinite(nonfinite_probe(x_new)):  # a component is inf or NaN
             status = STATUS_NONFINITE
             n_done = n
             break
