@@ -68,7 +68,7 @@ class Params(BaseModel):
             if kind is None:
                 continue
             if kind == "number":
-                if type(value) is not float:  # the common case, in one comparison
+                if type(value) is not float and value is not None:  # the common cases
                     problems += _not_a_number(name, value)
             elif kind == "numbers" and isinstance(value, np.ndarray):
                 if value.dtype.kind not in "iuf":

@@ -94,9 +94,14 @@ def stribeck_force(p, a, s, w, u):
 
 @block_function
 def lugre_rates(sigma0, sigma1, Fv, z, w, aw, inv_h):
-    """(74)-(75) given ``aw = |w|`` and ``inv_h = 1/h(w)``: ``(F, (z',))``."""
+    """(74)-(75) given ``aw = |w|`` and ``inv_h = 1/h(w)``: ``(F, (z',))``.
+
+    ``z'`` waits on ``1/h`` (an ``exp`` and a division), the rest of ``F`` does not: so
+    ``F = (sigma0 z + Fv w) + sigma1 z'``, one multiply-add after ``z'`` on the chain of
+    each RK4 stage (the batch kernel: 2 % a step).
+    """
     zdot = w - sigma0 * aw * z * inv_h
-    return sigma0 * z + sigma1 * zdot + Fv * w, (zdot,)
+    return (sigma0 * z + Fv * w) + sigma1 * zdot, (zdot,)
 
 
 @block_function

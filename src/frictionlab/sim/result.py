@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass, fields
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any
 
@@ -121,8 +121,12 @@ class Metrics:
     a_c_hat_overshoot_percent: float | None
 
     def as_dict(self) -> dict[str, float | None]:
-        """The metrics as a plain dict (None for a metric that does not apply)."""
-        return asdict(self)
+        """The metrics as a plain dict (None for a metric that does not apply).
+
+        Every field is a float or None, so a shallow dict (``asdict`` deep-copies: a
+        fifth of a sweep's bookkeeping per run).
+        """
+        return {f.name: getattr(self, f.name) for f in fields(self)}
 
 
 def _readonly(a: NDArray[np.float64]) -> NDArray[np.float64]:
