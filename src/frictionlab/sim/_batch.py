@@ -23,6 +23,7 @@ import numpy as np
 
 from frictionlab.sim import _batchcompiler, kernel
 from frictionlab.sim._codegen import LoopLayout, loop_source, source_module
+from frictionlab.sim._interrupts import interrupts_held
 
 __all__ = [
     "B_FAIL_STEP",
@@ -252,7 +253,8 @@ def run_chunk(module, packed: Packed, j0: int, j1: int, stop: threading.Event,
     for a non-finite step (``batch_steps_lazy``, a twentieth faster) while no run has
     failed; if a run's state ends the time chunk with a component inf or NaN, the time
     chunk is integrated again from its start, and every one after it, by the kernel that
-    tests each step (``batch_steps``): the failing step and the states are the same
+    tests each step (``batch_steps``, loaded or compiled then: a batch in which no run
+    fails compiles one entry, not two): the failing step and the states are the same
     either way, bit for bit (the metrics of the other runs to an ulp: the two entries are
     compiled apart, ``tests/sim/test_many.py``).
     """
@@ -276,7 +278,8 @@ def run_chunk(module, packed: Packed, j0: int, j1: int, stop: threading.Event,
                 continue
             lazy = False  # a run failed in this time chunk: again, step by step tested
             p.X[...], p.ACC[...], row, countdown = start
-        row, countdown = module.batch_steps(*args, *grid, row, countdown)
+        with interrupts_held():  # the tested entry loads (or compiles) on its first call
+            row, countdown = module.batch_steps(*args, *grid, row, countdown)
         n = n_end
     module.batch_end(*args, p.dt, p.n_steps, p.decimation, p.ACC, p.out, p.keep, j0, j1, row)
     packed.X[:, first : first + j1] = p.X

@@ -113,12 +113,14 @@ class _Chunks:
 
 def _compile(module, packed: _batch.Packed) -> None:
     """Load (or compile) the kernel's entry functions here, before any thread calls them:
-    a call over no runs and no steps."""
+    a call over no runs and no steps. Of the two step entries, the one the runs start
+    with (:func:`~frictionlab.sim._batch.run_chunk`): the one that tests each step is
+    loaded when a run fails, if one does (a cold compile of each takes about 11 s)."""
     p = packed
     module.batch_begin(p.X, p.Q, p.dt, p.ACC, p.out, p.keep, 0, 0)
-    for steps in (module.batch_steps, module.batch_steps_lazy):
-        steps(p.X, p.Q, p.dt, 0, 0, p.n_steps, p.decimation, p.ACC, p.out, p.keep, 0, 0, 0,
-              p.decimation)  # fmt: skip
+    steps = module.batch_steps if module.HAS_STICK else module.batch_steps_lazy
+    steps(p.X, p.Q, p.dt, 0, 0, p.n_steps, p.decimation, p.ACC, p.out, p.keep, 0, 0, 0,
+          p.decimation)  # fmt: skip
     module.batch_end(p.X, p.Q, p.dt, p.n_steps, p.decimation, p.ACC, p.out, p.keep, 0, 0, 0)
 
 
