@@ -263,9 +263,12 @@ def test_the_loop_over_runs_is_vectorised_across_runs():
     packed = _batch.pack(inputs, [_estimate_target(base)] * 2, base.settings, False)
     module = _codegen.source_module(_batch.batch_source(packed.batch, cache=False))
     p = packed
-    module.batch_steps(p.X, p.Q, p.dt, 0, 0, p.n_steps, p.decimation, p.ACC, p.out, p.keep,
-                       0, 0, 0, p.decimation)  # fmt: skip
-    asm = module.batch_steps.inspect_asm(module.batch_steps.signatures[0])
+    # The entry the runs of a loop without exact stick spend their steps in (the one that
+    # tests each step is the same loop with the test, compiled for a run that failed).
+    steps = module.batch_steps_lazy
+    steps(p.X, p.Q, p.dt, 0, 0, p.n_steps, p.decimation, p.ACC, p.out, p.keep, 0, 0, 0,
+          p.decimation)  # fmt: skip
+    asm = steps.inspect_asm(steps.signatures[0])
     wide = "zmm" if "+avx512f" in llvm.get_host_cpu_features().flatten() else "ymm"
     # Packed FMAs on full-width registers: 8 runs per instruction with AVX-512 (the
     # step's arithmetic; a scalar loop would have vfmadd...sd on xmm only).
@@ -389,57 +392,71 @@ def test_blocks_of_runs_change_no_number_and_a_refusal_comes_before_any_run(monk
     assert calls == []
 
 
-def test_the_lazy_failure_test_finds_the_failing_step_and_its_state(monkeypatch):
+def test_a_failed_run_is_found_lazily_and_changes_no_other_runs_number(monkeypatch):
     # batch_steps_lazy leaves out the per-step test; run_chunk reads the state at the end
-    # of each time chunk and integrates the chunk with a failure again, step by step
-    # tested. The diverging run of the test above fails at step 1772: with time chunks of
-    # 500 steps, in the fourth; 32 runs, so that the vectorised loop runs them.
+    # of each time chunk and integrates a run that failed in it again, alone, step by step
+    # tested (_batch._replay_failures). The diverging run of the test above fails at step
+    # 1772: with time chunks of 500 steps, in the fourth. 32 runs, so that the vectorised
+    # loop runs them, with traces; the same batch with a stable run in that column gives
+    # every other run the same state, accumulators and trace, bit for bit.
     import threading
 
-    from frictionlab.sim import _batch, kernel
+    from frictionlab.sim import _batch
     from frictionlab.sim.engine import _estimate_target, loop_inputs
 
     base = fl.paper_scenario("lugre-62.8", "none").with_settings(dt=1e-4, t_end=0.5)
-    sigma0 = [*np.geomspace(3e3, 1.2e4, 31)]
-    sigma0.insert(5, 3.5e4)
-    scenarios = [base.with_values({"friction.sigma0": float(s)}) for s in sigma0]
-    inputs = [loop_inputs(s) for s in scenarios]
-    targets = [_estimate_target(s) for s in scenarios]
+    sigma0 = [*np.geomspace(3e3, 1.2e4, 32)]
     monkeypatch.setattr(_batch, "CHUNK_STEPS", 500)
     results = {}
-    for lazy in (False, True):
-        packed = _batch.pack(inputs, targets, base.settings, False)
+    for failing in (3.5e4, 5e3):
+        values = sigma0[:5] + [failing] + sigma0[6:]
+        scenarios = [base.with_values({"friction.sigma0": float(s)}) for s in values]
+        inputs = [loop_inputs(s) for s in scenarios]
+        packed = _batch.pack(inputs, [_estimate_target(s) for s in scenarios], base.settings,
+                             True)  # fmt: skip
         module = _batch.batch_module(packed.batch)
         calls = []
         for name in ("batch_steps", "batch_steps_lazy"):
             function = getattr(module, name)
             monkeypatch.setattr(module, name, lambda *a, f=function, k=name, c=calls: (
-                c.append((k, a[3])), f(*a))[1])  # fmt: skip
-        assert _batch.run_chunk(module, packed, 0, 32, threading.Event(), lazy=lazy)
+                c.append((k, a[3], a[-3] - a[-4])), f(*a))[1])  # fmt: skip
+        assert _batch.run_chunk(module, packed, 0, 32, threading.Event())
         monkeypatch.undo()
         monkeypatch.setattr(_batch, "CHUNK_STEPS", 500)
-        results[lazy] = (packed.X, packed.ACC, calls)
-    fail_step = results[True][1][_batch.B_FAIL_STEP]
+        results[failing] = (packed, calls)
+    failed, calls = results[3.5e4]
+    stable = results[5e3][0]
+    fail_step = failed.ACC[_batch.B_FAIL_STEP]
     assert fail_step[5] == 1772 and (np.delete(fail_step, 5) == -1).all()
-    np.testing.assert_array_equal(results[True][1][_batch.B_FAIL_STEP],
-                                  results[False][1][_batch.B_FAIL_STEP])  # fmt: skip
-    # Every state, the failed run's at the start of its failing step included, bit for bit.
-    np.testing.assert_array_equal(results[True][0], results[False][0])
-    # The metrics of the others to an ulp: the two entries are compiled apart, and LLVM
-    # fuses a sum of two products (the trapezoids of ITAE and ISE) into one multiply-add
-    # either way (measured: 1 ulp, in ITAE and ISE only).
-    ok = fail_step < 0
-    for row in (kernel.M_ITAE, kernel.M_IAE, kernel.M_ISE, kernel.M_MAXABS, kernel.M_MAXW):
-        np.testing.assert_allclose(results[True][1][row, ok], results[False][1][row, ok],
-                                   rtol=4.5e-16, atol=0)  # fmt: skip
+    others = np.arange(32) != 5
+    np.testing.assert_array_equal(failed.X[:, others], stable.X[:, others])
+    np.testing.assert_array_equal(failed.ACC[:, others], stable.ACC[:, others])
+    np.testing.assert_array_equal(failed.out[others], stable.out[others])
+    # Lazily throughout; the failed run alone (one run: 1 column) again over the fourth.
     starts = range(0, 5000, 500)
-    assert results[False][2] == [("batch_steps", n) for n in starts]
-    assert results[True][2] == [("batch_steps_lazy", n) for n in starts[:4]] + [
-        ("batch_steps", n) for n in starts[3:]
-    ]
+    assert calls == [("batch_steps_lazy", n, 32) for n in starts[:4]] + [
+        ("batch_steps", 1500, 1)] + [("batch_steps_lazy", n, 32) for n in starts[4:]]
     # What the state is read for: a component inf or NaN, not the state's sum (which
     # overflows with every component finite).
     probe, nx = module.nonfinite_probe, module.NX
     assert probe((1e308,) * nx) == 0.0
     assert math.isnan(probe((1.0,) * (nx - 1) + (math.inf,)))
     assert math.isnan(probe((math.nan,) * nx))
+
+
+def test_runs_that_fail_on_two_threads_are_found_and_reported(monkeypatch):
+    # Chunks of 2 runs on 2 threads, a diverging run in each: the tested entry is called
+    # (loaded, or compiled, once) from the pool's threads.
+    from frictionlab.sim import _batch, _batchrun
+
+    base = fl.paper_scenario("lugre-62.8", "none").with_settings(dt=1e-4, t_end=0.3)
+    scenarios = [base.with_values({"friction.sigma0": s}) for s in (1e4, 3.5e4, 3.5e4, 3e3)]
+    monkeypatch.setattr(_batchrun, "CHUNK_RUNS", 2)
+    monkeypatch.setattr(_batch, "CHUNK_STEPS", 500)
+    two = fl.simulate_many(scenarios, jobs=2)
+    one = fl.simulate_many(scenarios, jobs=1)
+    assert two.ok.tolist() == [True, False, False, True]
+    assert two.reason == one.reason
+    assert "in the RK4 step from t = 0.1772 s" in two.reason[1]
+    for name in METRIC_NAMES:
+        np.testing.assert_array_equal(two.metrics[name], one.metrics[name])

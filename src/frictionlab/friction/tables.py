@@ -128,7 +128,7 @@ def evaluate_table(
 
 @block_function
 def exp_neg(y):
-    """``exp(-y)`` for ``y >= 0`` (beyond 700, ``exp(-700)``), within 1 ulp, vectorisable.
+    """``exp(-y)`` for ``y >= 0`` (beyond 700, ``exp(-700)``), within 2 ulp, vectorisable.
 
     ``y = k ln 2 - r`` with ``k`` the nearest integer to ``y / ln 2`` (Cody and Waite:
     ``|r| <= ln 2 / 2``, exact). ``k`` is rounded by adding ``1.5 * 2^52``, which leaves it

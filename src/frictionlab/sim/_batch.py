@@ -249,14 +249,11 @@ def run_chunk(module, packed: Packed, j0: int, j1: int, stop: threading.Event,
     entry functions release the GIL, so threads running chunks of runs run on separate
     cores.
 
-    With ``lazy`` (and no exact stick in the loop), each time chunk runs without the test
-    for a non-finite step (``batch_steps_lazy``, a twentieth faster) while no run has
-    failed; if a run's state ends the time chunk with a component inf or NaN, the time
-    chunk is integrated again from its start, and every one after it, by the kernel that
-    tests each step (``batch_steps``, loaded or compiled then: a batch in which no run
-    fails compiles one entry, not two): the failing step and the states are the same
-    either way, bit for bit (the metrics of the other runs to an ulp: the two entries are
-    compiled apart, ``tests/sim/test_many.py``).
+    With ``lazy`` (and no exact stick in the loop), the time chunks run without the test
+    for a non-finite step (``batch_steps_lazy``, a twentieth faster), and
+    :func:`_replay_failures` finds the runs that failed in each from its state at the end.
+    A run's numbers then do not depend on whether another run of the chunk failed
+    (``tests/sim/test_many.py``).
     """
     p = _chunk(packed, j0, j1)
     first, j0, j1 = j0, 0, j1 - j0
@@ -265,25 +262,54 @@ def run_chunk(module, packed: Packed, j0: int, j1: int, stop: threading.Event,
     row, countdown = 0, p.decimation
     n = 0
     lazy = lazy and not module.HAS_STICK
+    steps = module.batch_steps_lazy if lazy else module.batch_steps
+    failed: dict[int, tuple] = {}
     while n < p.n_steps:
         if stop.is_set():
             return False
         n_end = min(n + CHUNK_STEPS, p.n_steps)
-        grid = (p.dt, n, n_end, p.n_steps, p.decimation, p.ACC, p.out, p.keep, j0, j1)
-        if lazy:
-            start = (p.X.copy(), p.ACC.copy(), row, countdown)
-            row, countdown = module.batch_steps_lazy(*args, *grid, row, countdown)
-            if np.isfinite(p.X).all():
-                n = n_end
-                continue
-            lazy = False  # a run failed in this time chunk: again, step by step tested
-            p.X[...], p.ACC[...], row, countdown = start
-        with interrupts_held():  # the tested entry loads (or compiles) on its first call
-            row, countdown = module.batch_steps(*args, *grid, row, countdown)
+        start = (p.X.copy(), p.ACC.copy()) if lazy else None
+        after = steps(*args, p.dt, n, n_end, p.n_steps, p.decimation, p.ACC, p.out, p.keep,
+                      j0, j1, row, countdown)  # fmt: skip
+        if start is not None and not _replay_failures(module, p, start, failed, n, n_end,
+                                                      (row, countdown), stop):  # fmt: skip
+            return False
+        row, countdown = after
         n = n_end
     module.batch_end(*args, p.dt, p.n_steps, p.decimation, p.ACC, p.out, p.keep, j0, j1, row)
     packed.X[:, first : first + j1] = p.X
     packed.ACC[:, first : first + j1] = p.ACC
+    return True
+
+
+def _replay_failures(module, p: Packed, start: tuple, failed: dict, n: int, n_end: int,
+                     rows: tuple, stop: threading.Event) -> bool:  # fmt: skip
+    """After a time chunk without the failure test: find the runs that failed in it.
+
+    A component of the state that is inf or NaN stays so through every later RK4 step
+    (``x + h k``), so a run failed in the time chunk if its state ends it with one. Such a
+    run is integrated again, alone, from the time chunk's start (``start``: the state and
+    accumulators then; ``rows``: the trace's row and countdown) by ``batch_steps``, which
+    tests each step: that gives its failing step and the state at that step's start
+    (loaded or compiled on the first failure: a batch in which no run fails compiles one
+    entry). The other runs keep their numbers; a run that failed before (``failed``:
+    column -> state and accumulators) is put back where it failed. False if stopped.
+    """
+    for j, (x, acc) in failed.items():
+        p.X[:, j] = x
+        p.ACC[:, j] = acc
+    for j in np.flatnonzero(~np.isfinite(p.X).all(axis=0)):
+        if stop.is_set():
+            return False
+        alone = _chunk(Packed(p.batch, p.Q, start[0], start[1], p.out, p.keep, p.dt,
+                              p.n_steps, p.decimation), j, j + 1)  # fmt: skip
+        with interrupts_held():  # numba's loading or compiling is not cut in half
+            module.batch_steps(alone.X, alone.Q, p.dt, n, n_end, p.n_steps, p.decimation,
+                               alone.ACC, alone.out, p.keep, 0, 1, *rows)  # fmt: skip
+        p.X[:, j] = alone.X[:, 0]
+        p.ACC[:, j] = alone.ACC[:, 0]
+        if alone.ACC[B_FAIL_STEP, 0] >= 0:
+            failed[j] = (alone.X[:, 0].copy(), alone.ACC[:, 0].copy())
     return True
 
 

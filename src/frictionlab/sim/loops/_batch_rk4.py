@@ -19,11 +19,12 @@ layout of the loop:
   stores select the old value), the step's index goes into ``ACC[B_FAIL_STEP]`` and the
   run stays where it was, as the single loop stops there; the other runs go on (the
   failed run's accumulators, never read, go on too);
-* that test costs a twentieth of a step, so :func:`batch_steps_lazy` leaves it out: a
-  component of the state that is inf or NaN stays so through every later RK4 step
-  (``x + h * k``), so whether a run failed in a time chunk is read from its state at the
-  chunk's end (:func:`frictionlab.sim._batch.run_chunk`), and only a chunk in which one
-  did is integrated again, from its start, by :func:`batch_steps`, which tests each step;
+* that test costs a twentieth of a step, so :func:`batch_steps_lazy` leaves it out (in
+  loops without exact stick): a component of the state that is inf or NaN stays so
+  through every later RK4 step (``x + h * k``), so whether a run failed in a time chunk
+  is read from its state at the chunk's end, and such a run alone is integrated again
+  from the chunk's start by :func:`batch_steps`, which tests each step
+  (:func:`frictionlab.sim._batch._replay_failures`);
 * what is the same for every run (the step's times, the trace's row countdown) is
   outside the loop over runs. The dwell record and the switch count, which are no
   metric, are left out.
@@ -157,9 +158,8 @@ def batch_steps(X, Q, dt, n_begin, n_end, n_steps, decimation, ACC, out, keep, j
 
 def batch_steps_lazy(X, Q, dt, n_begin, n_end, n_steps, decimation, ACC, out, keep, j0, j1,
                      row, countdown):  # fmt: skip
-    """:func:`batch_steps` without the test: for runs none of which has failed, whose
-    state is then read for a non-finite component (``HAS_STICK`` loops excepted: a stick
-    sets ``w`` to 0, whatever it was)."""
+    """:func:`batch_steps` without the test: the state is then read for a non-finite
+    component (``HAS_STICK`` loops excepted: a stick sets ``w`` to 0, whatever it was)."""
     return steps(X, Q, dt, n_begin, n_end, n_steps, decimation, ACC, out, keep, j0, j1, row,
                  countdown, False)  # fmt: skip
 
