@@ -416,13 +416,12 @@ def test_a_failed_run_is_found_lazily_and_changes_no_other_runs_number(monkeypat
                              True)  # fmt: skip
         module = _batch.batch_module(packed.batch)
         calls = []
-        for name in ("batch_steps", "batch_steps_lazy"):
-            function = getattr(module, name)
-            monkeypatch.setattr(module, name, lambda *a, f=function, k=name, c=calls: (
-                c.append((k, a[3], a[-3] - a[-4])), f(*a))[1])  # fmt: skip
-        assert _batch.run_chunk(module, packed, 0, 32, threading.Event())
-        monkeypatch.undo()
-        monkeypatch.setattr(_batch, "CHUNK_STEPS", 500)
+        with monkeypatch.context() as spy:  # each entry's calls: (entry, first step, runs)
+            for name in ("batch_steps", "batch_steps_lazy"):
+                function = getattr(module, name)
+                spy.setattr(module, name, lambda *a, f=function, k=name, c=calls: (
+                    c.append((k, a[3], a[-3] - a[-4])), f(*a))[1])  # fmt: skip
+            assert _batch.run_chunk(module, packed, 0, 32, threading.Event())
         results[failing] = (packed, calls)
     failed, calls = results[3.5e4]
     stable = results[5e3][0]

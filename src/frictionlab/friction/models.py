@@ -98,7 +98,8 @@ def lugre_rates(sigma0, sigma1, Fv, z, w, aw, inv_h):
 
     ``z'`` waits on ``1/h`` (an ``exp`` and a division), the rest of ``F`` does not: so
     ``F = (sigma0 z + Fv w) + sigma1 z'``, one multiply-add after ``z'`` on the chain of
-    each RK4 stage (the batch kernel: 2 % a step).
+    each RK4 stage (the batch kernel: 2 % a step; the single loop, whose step is that
+    chain, more: ``docs/performance.md``).
     """
     zdot = w - sigma0 * aw * z * inv_h
     return (sigma0 * z + Fv * w) + sigma1 * zdot, (zdot,)

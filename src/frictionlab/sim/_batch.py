@@ -271,8 +271,8 @@ def run_chunk(module, packed: Packed, j0: int, j1: int, stop: threading.Event,
         start = (p.X.copy(), p.ACC.copy()) if lazy else None
         after = steps(*args, p.dt, n, n_end, p.n_steps, p.decimation, p.ACC, p.out, p.keep,
                       j0, j1, row, countdown)  # fmt: skip
-        if start is not None and not _replay_failures(module, p, start, failed, n, n_end,
-                                                      (row, countdown), stop):  # fmt: skip
+        if lazy and not _replay_failures(module, p, start, failed, n, n_end, (row, countdown),
+                                         stop):  # fmt: skip
             return False
         row, countdown = after
         n = n_end

@@ -159,8 +159,9 @@ def simulate_batch(scenarios: list, keep: str, jobs: int) -> BatchRuns:
     values = np.full((len(METRIC_NAMES), n), np.nan)
     ok = np.zeros(n, dtype=bool)
     reason = [""] * n
-    one_by_one = [i for i, scenario in enumerate(checked) if _one_by_one(scenario)]
-    batched = [i for i in range(n) if not _one_by_one(checked[i])]
+    alone = [_one_by_one(scenario) for scenario in checked]
+    one_by_one = [i for i in range(n) if alone[i]]
+    batched = [i for i in range(n) if not alone[i]]
     # Traces are merged per group into one array: one block, as many groups as layouts.
     block = len(batched) if keep == "traces" else BLOCK_RUNS
     inputs: dict[int, object] = {}

@@ -123,8 +123,8 @@ class Metrics:
     def as_dict(self) -> dict[str, float | None]:
         """The metrics as a plain dict (None for a metric that does not apply).
 
-        Every field is a float or None, so a shallow dict (``asdict`` deep-copies: a
-        fifth of a sweep's bookkeeping per run).
+        Every field is a float or None, so a shallow dict (``asdict`` deep-copies: about
+        a quarter of the batch engine's checks and metrics of a run, measured).
         """
         return {f.name: getattr(self, f.name) for f in fields(self)}
 

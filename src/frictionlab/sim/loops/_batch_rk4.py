@@ -94,13 +94,12 @@ def run_step(X, Q, ACC, j, n, t, dt, half, t_next, t_mid_next, check):
         # are stored as they come, without a select each.
         ACC[B_FAIL_STEP, j] = n if alive and not ok else fail_step
         x = pick(ok, x_new, x)
-        if HAS_STICK:
-            ACC[C_STUCK, j] = stuck if ok else ACC[C_STUCK, j]
     else:
+        ok = True
         x = x_new
-        if HAS_STICK:
-            ACC[C_STUCK, j] = stuck
     store_state(X, j, x)
+    if HAS_STICK:
+        ACC[C_STUCK, j] = stuck if ok else ACC[C_STUCK, j]
     # Trapezoid over this step with the reference it held (left limit at t_next).
     e_start = ACC[C_E_START, j]
     e_end = tracking_error(x, t_next, t + half, P)
